@@ -1,0 +1,38 @@
+cmake_minimum_required(VERSION 3.25)
+# C as well as C++: the DDS type code that idlc generates later is C.
+project(kenka VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(KENKA_WERROR "Treat warnings as errors" ON)
+option(KENKA_BUILD_TESTS "Build the tests" ON)
+option(KENKA_BUILD_BENCH "Build the benchmarks" ON)
+
+# Determinism: no fused multiply-add contraction, no fast-math, anywhere.
+add_compile_options(-ffp-contract=off -fno-fast-math -Wall -Wextra)
+if(KENKA_WERROR)
+  add_compile_options(-Werror)
+endif()
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  # GCC 12 reports false -Wrestrict on std::string at -O3 (GCC bug 105329).
+  add_compile_options(-Wno-restrict)
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+
+set(KENKA_ASSET_DIR "${CMAKE_CURRENT_SOURCE_DIR}/assets" CACHE PATH
+    "Where kenka finds its assets when KENKA_ASSETS is not set")
+
+add_subdirectory(core)
+add_subdirectory(cli)
+
+if(KENKA_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(KENKA_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,15 @@
+find_package(benchmark 1.5 REQUIRED)
+# Bullet in double precision, like kenka's core: the float64 build Debian ships beside the
+# float one, described by BulletConfig-float64.cmake next to BulletConfig.cmake.
+find_package(Bullet CONFIG REQUIRED)
+include(${Bullet_DIR}/BulletConfig-float64.cmake)
+
+add_executable(kenka_bench flight_bench.cpp line_vs_bullet_bench.cpp)
+target_link_libraries(kenka_bench PRIVATE kenka_core benchmark::benchmark_main)
+target_include_directories(kenka_bench SYSTEM PRIVATE ${BULLET_ROOT_DIR}/${BULLET_INCLUDE_DIR})
+target_compile_definitions(kenka_bench PRIVATE ${BULLET_DEFINITIONS} KENKA_BENCH_ASSET_DIR="${PROJECT_SOURCE_DIR}/assets")
+# Only what the rope needs (Debian's float64 build has no BulletInverseDynamics).
+foreach(lib BulletSoftBody-float64 BulletDynamics-float64 BulletCollision-float64 LinearMath-float64)
+  find_library(KENKA_BULLET_${lib} ${lib} HINTS ${BULLET_ROOT_DIR}/${BULLET_LIBRARY_DIRS} REQUIRED)
+  target_link_libraries(kenka_bench PRIVATE ${KENKA_BULLET_${lib}})
+endforeach()

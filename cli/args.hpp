@@ -1,0 +1,32 @@
+// A small strict option parser for the kenka subcommands: --name value or --name=value,
+// flags without values; every problem is a one-line UsageError naming the option.
+#pragma once
+
+#include <map>
+#include <set>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace kenka::cli {
+
+class UsageError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+class Args {
+ public:
+  // `valued`: options that take a value; `flags`: options that do not.
+  Args(const std::vector<std::string>& argv, const std::set<std::string>& valued,
+       const std::set<std::string>& flags);
+  bool has(const std::string& name) const { return values_.count(name) > 0; }
+  std::string str(const std::string& name, const std::string& fallback) const;
+  double num(const std::string& name, double fallback) const;
+  long long integer(const std::string& name, long long fallback) const;
+
+ private:
+  std::map<std::string, std::string> values_;
+};
+
+}  // namespace kenka::cli

@@ -1,0 +1,12 @@
+// Writes a file atomically: to a temporary beside it, then rename(2), so a reader never sees
+// half a file and a failed write leaves the old one in place.
+#pragma once
+
+#include <string>
+
+namespace kenka::cli {
+
+// Throws std::runtime_error naming the path and the reason.
+void write_file_atomically(const std::string& path, const std::string& contents);
+
+}  // namespace kenka::cli

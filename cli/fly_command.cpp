@@ -1,0 +1,172 @@
+// kenka fly: one kite, uniform wind, a hand held still or walking backwards.
+#include <unistd.h>
+
+#include <cinttypes>
+#include <cstdio>
+#include <sstream>
+#include <stdexcept>
+
+#include "args.hpp"
+#include "atomic_file.hpp"
+#include "commands.hpp"
+#include "kenka/asset_error.hpp"
+#include "kenka/scenario.hpp"
+
+namespace kenka::cli {
+
+namespace {
+
+const char* kHelp =
+    "usage: kenka fly [options]\n"
+    "\n"
+    "Flies one kite on a line from a hand in uniform wind and prints how it flew: the kite's\n"
+    "elevation seen from the hand, its height, angle of attack, the line tension at the hand,\n"
+    "the largest line strain, whether it settled, and the state hash (equal hashes mean\n"
+    "bit-identical runs).\n"
+    "\n"
+    "options:\n"
+    "  --kite NAME|PATH   kite design: a name from assets/kites (rectangle, diamond, yakko,\n"
+    "                     rokkaku) or a .kite file (default rectangle)\n"
+    "  --wind M/S         wind speed, 0..60 (default 6)\n"
+    "  --direction DEG    direction the wind blows toward, from +x (default 0)\n"
+    "  --line M           line length, 1..1000 (default 30)\n"
+    "  --segments N       line segments (default 30)\n"
+    "  --material NAME    line material: polyester, nylon, dyneema (default dyneema)\n"
+    "  --diameter MM      line diameter (default 0.8)\n"
+    "  --seconds S        simulated time (default 30)\n"
+    "  --walk M/S         walk backwards (upwind) at this speed, 0..10 (default 0)\n"
+    "  --walk-after S     start walking after this many seconds (default 0)\n"
+    "  --reel M/S         let line out (>0) or reel it in (<0) at this rate (default 0)\n"
+    "  --seed N           tilts the kite at launch by a seeded angle up to 3 deg; 0: none\n"
+    "                     (default 1)\n"
+    "  --no-tails         fly the design without its tails\n"
+    "  --substeps N       physics substeps per 1/120 s tick (default 2)\n"
+    "  --json             print the summary as one JSON object\n"
+    "  --csv FILE         write the trajectory, one row per tick (written atomically)\n"
+    "  --assets DIR       asset folder (default $KENKA_ASSETS or the source tree's assets/)\n"
+    "\n"
+    "Exit status: 0 flown, 1 the simulation failed, 2 bad arguments or kite file.\n";
+
+std::string fmt(const char* f, double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, f, v);
+  return buf;
+}
+
+}  // namespace
+
+int fly_command(const std::vector<std::string>& argv) {
+  FlyScenario sc;
+  std::string csv_path;
+  bool json = false;
+  try {
+    Args a(argv,
+           {"kite", "wind", "direction", "line", "segments", "material", "diameter", "seconds", "walk",
+            "walk-after", "reel", "seed", "substeps", "csv", "assets"},
+           {"json", "no-tails", "help"});
+    if (a.has("help")) {
+      std::fputs(kHelp, stdout);
+      return 0;
+    }
+    if (a.has("assets")) ::setenv("KENKA_ASSETS", a.str("assets", "").c_str(), 1);
+    sc.design = load_kite_design(resolve_kite_path(a.str("kite", "rectangle")));
+    if (a.has("no-tails")) sc.design.tails.clear();
+    sc.wind_m_s = a.num("wind", 6.0);
+    sc.wind_direction_deg = a.num("direction", 0.0);
+    sc.line_m = a.num("line", 30.0);
+    const long long seg = a.integer("segments", 30);
+    if (seg < 1 || seg > 5000) throw UsageError("--segments must be 1 to 5000");
+    sc.segments = static_cast<int>(seg);
+    sc.line_material = a.str("material", "dyneema");
+    sc.line_diameter_m = a.num("diameter", 0.8) * 1e-3;
+    sc.seconds = a.num("seconds", 30.0);
+    sc.walk_m_s = a.num("walk", 0.0);
+    sc.walk_after_s = a.num("walk-after", 0.0);
+    sc.reel_m_s = a.num("reel", 0.0);
+    const long long seed = a.integer("seed", 1);
+    if (seed < 0) throw UsageError("--seed must be >= 0");
+    sc.seed = static_cast<std::uint64_t>(seed);
+    const long long sub = a.integer("substeps", 2);
+    if (sub < 1 || sub > 64) throw UsageError("--substeps must be 1 to 64");
+    sc.substeps = static_cast<int>(sub);
+    csv_path = a.str("csv", "");
+    json = a.has("json");
+  } catch (const UsageError& e) {
+    std::fprintf(stderr, "kenka fly: %s\n", e.what());
+    return 2;
+  } catch (const AssetError& e) {
+    std::fprintf(stderr, "kenka fly: bad kite file: %s\n", e.what());
+    return 2;
+  }
+
+  Flight flight;
+  try {
+    flight = make_flight(sc, AeroTable::load(asset_dir() + "/aero/flat_kite.aero"));
+  } catch (const AssetError& e) {
+    std::fprintf(stderr, "kenka fly: %s\n", e.what());
+    return 2;
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "kenka fly: %s\n", e.what());
+    return 2;
+  }
+
+  std::ostringstream csv;
+  if (!csv_path.empty()) {
+    csv << "t_s,kite_x_m,kite_y_m,kite_z_m,kite_vx_m_s,kite_vy_m_s,kite_vz_m_s,hand_x_m,hand_y_m,hand_z_m,"
+           "q_w,q_x,q_y,q_z,w_body_x_rad_s,w_body_y_rad_s,w_body_z_rad_s,elevation_deg,angle_of_attack_deg,hand_tension_n,max_strain,line_m\n";
+    csv.precision(9);
+  }
+  const bool progress = ::isatty(2) && !json;
+  const auto total = static_cast<long long>(sc.seconds / flight.model.dt_s);
+  long long done = 0;
+  const FlightSummary s = run_flight(sc, flight, [&](const FlightSample& p) {
+    if (!csv_path.empty()) {
+      csv << p.t_s << ',' << p.kite_x.x() << ',' << p.kite_x.y() << ',' << p.kite_x.z() << ',' << p.kite_v.x()
+          << ',' << p.kite_v.y() << ',' << p.kite_v.z() << ',' << p.hand.x() << ',' << p.hand.y() << ','
+          << p.hand.z() << ',' << p.q.w() << ',' << p.q.x() << ',' << p.q.y() << ',' << p.q.z() << ',' << p.w_body.x() << ',' << p.w_body.y() << ',' << p.w_body.z() << ',' << p.elevation_deg << ',' << p.angle_of_attack_deg << ',' << p.hand_tension_n
+          << ',' << p.max_strain << ',' << p.line_m << '\n';
+    }
+    if (progress && (++done % 1200 == 0)) {
+      std::fprintf(stderr, "\rflying: %5.1f / %.1f s simulated (%3lld%%)", p.t_s, sc.seconds, 100 * done / total);
+    }
+  });
+  if (progress && done >= 1200) std::fputs("\r\033[K", stderr);
+
+  if (!csv_path.empty()) {
+    try {
+      write_file_atomically(csv_path, csv.str());
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "kenka fly: %s\n", e.what());
+      return 1;
+    }
+  }
+
+  char hash[32];
+  std::snprintf(hash, sizeof hash, "%016" PRIx64, s.state_hash);
+  if (json) {
+    std::printf(
+        "{\"kite\":\"%s\",\"wind_m_s\":%g,\"line_m\":%g,\"segments\":%d,\"seconds\":%g,\"walk_m_s\":%g,"
+        "\"elevation_deg\":%.4f,\"height_m\":%.4f,\"angle_of_attack_deg\":%.4f,\"hand_tension_n\":%.5f,"
+        "\"max_strain\":%.3e,\"settled\":%s,\"max_rate_last_2s_rad_s\":%.4g,\"ticks\":%llu,"
+        "\"state_hash\":\"%s\",\"errors\":%zu}\n",
+        sc.design.name.c_str(), sc.wind_m_s, sc.line_m, sc.segments, sc.seconds, sc.walk_m_s, s.elevation_deg,
+        s.height_m, s.angle_of_attack_deg, s.hand_tension_n, s.max_strain, s.settled ? "true" : "false",
+        s.max_rate_last_2s, static_cast<unsigned long long>(s.ticks), hash, s.errors.size());
+  } else {
+    std::printf("kite %s, %g m/s wind, %g m line in %d segments, %g s%s\n", sc.design.name.c_str(), sc.wind_m_s,
+                sc.line_m, sc.segments, sc.seconds,
+                sc.walk_m_s > 0 ? (", walking back at " + fmt("%g", sc.walk_m_s) + " m/s").c_str() : "");
+    std::printf("  elevation        %8.2f deg (seen from the hand)\n", s.elevation_deg);
+    std::printf("  height           %8.2f m\n", s.height_m);
+    std::printf("  angle of attack  %8.2f deg\n", s.angle_of_attack_deg);
+    std::printf("  tension at hand  %8.3f N\n", s.hand_tension_n);
+    std::printf("  max line strain  %8.2e\n", s.max_strain);
+    std::printf("  settled          %8s (max attitude rate over the last 2 s: %.3g rad/s)\n",
+                s.settled ? "yes" : "no", s.max_rate_last_2s);
+    std::printf("  state hash       %s\n", hash);
+  }
+  for (const auto& e : s.errors) std::fprintf(stderr, "kenka fly: %s\n", e.c_str());
+  return s.errors.empty() ? 0 : 1;
+}
+
+}  // namespace kenka::cli

@@ -1,0 +1,39 @@
+// kenka: one program, one subcommand per job.
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "commands.hpp"
+
+namespace {
+
+const char* kUsage =
+    "kenka - an authoritative server and simulator for kenka-dako, the Japanese fighting-kite game\n"
+    "\n"
+    "usage: kenka <command> [options]\n"
+    "\n"
+    "commands:\n"
+    "  fly      fly one kite in uniform wind and report how it settles\n"
+    "  help     show this text, or `kenka help <command>` for a command's options\n"
+    "\n"
+    "Run `kenka <command> --help` for the options of a command.\n";
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<std::string> args(argv + 1, argv + argc);
+  if (args.empty()) {
+    std::fputs(kUsage, stderr);
+    return 2;
+  }
+  const std::string cmd = args[0];
+  args.erase(args.begin());
+  if (cmd == "help" || cmd == "--help" || cmd == "-h") {
+    if (!args.empty() && args[0] == "fly") return kenka::cli::fly_command({"--help"});
+    std::fputs(kUsage, stdout);
+    return 0;
+  }
+  if (cmd == "fly") return kenka::cli::fly_command(args);
+  std::fprintf(stderr, "kenka: unknown command '%s' (try `kenka --help`)\n", cmd.c_str());
+  return 2;
+}

@@ -1,0 +1,26 @@
+add_library(kenka_core
+  src/aero_table.cpp
+  src/apply_inputs.cpp
+  src/bend_spars.cpp
+  src/chain.cpp
+  src/chain_drag.cpp
+  src/chain_springs.cpp
+  src/fast_projection.cpp
+  src/finish_substep.cpp
+  src/ground_contact.cpp
+  src/integrate.cpp
+  src/kite_aerodynamics.cpp
+  src/kite_design.cpp
+  src/kite_model.cpp
+  src/line_material.cpp
+  src/reel.cpp
+  src/scenario.cpp
+  src/spar_bending.cpp
+  src/state_hash.cpp
+  src/step.cpp
+  src/text_file.cpp
+  src/wind.cpp
+)
+target_include_directories(kenka_core PUBLIC include PRIVATE src)
+target_link_libraries(kenka_core PUBLIC Eigen3::Eigen)
+target_compile_definitions(kenka_core PRIVATE KENKA_ASSET_DIR="${KENKA_ASSET_DIR}")

@@ -1,0 +1,48 @@
+// A kite design as its maker describes it: the outline of the sail, the spars, the bridle
+// point and the tails. Loaded from a .kite file (format in assets/kites/README.md); the
+// derived model the physics uses is built by build_kite_model() (kite_model.hpp).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "kenka/math.hpp"
+
+namespace kenka {
+
+struct SparSpec {
+  std::string name;
+  Vec2 from, to;  // design frame (x across the span, y from trailing edge up), metres
+  double width_m = 0.0;      // in the sail plane
+  double thickness_m = 0.0;  // normal to the sail: the bending direction
+  double youngs_pa = 0.0;
+  double density_kg_m3 = 0.0;
+  bool bows = false;  // a cross spar that bends under the line tension (paper, 3.5)
+};
+
+struct TailSpec {
+  Vec2 anchor;  // on the sail, design frame
+  double length_m = 0.0;
+  int segments = 0;
+  double width_m = 0.0;
+  double density_kg_m2 = 0.0;  // ribbon areal density
+};
+
+struct KiteDesign {
+  std::string name;
+  std::vector<Vec2> outline;  // simple polygon, either winding
+  double sail_density_kg_m2 = 0.0;
+  std::vector<SparSpec> spars;
+  Vec2 bridle = Vec2::Zero();  // where the bridle lines meet, projected on the sail
+  double bridle_depth_m = 0.0;  // how far the bridle knot stands in front of the sail
+  std::vector<TailSpec> tails;
+  int pitch_strips = 1;  // strips across the span, each reaching top and bottom (3.6)
+  int roll_strips = 1;   // strips up the height, each reaching left and right
+  double yaw_damping = 0.0;  // dimensionless, see kite_model.hpp
+};
+
+// Parses a design; `source` names it in errors. Throws AssetError "source:line: problem".
+KiteDesign parse_kite_design(const std::string& text, const std::string& source);
+KiteDesign load_kite_design(const std::string& path);
+
+}  // namespace kenka

@@ -1,0 +1,85 @@
+// Scenarios, each defined once and used by the tests, the benchmarks and `kenka fly`.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "kenka/kite_design.hpp"
+#include "kenka/world.hpp"
+
+namespace kenka {
+
+// Where assets live: $KENKA_ASSETS if set, else the source tree's assets/ (compiled in).
+std::string asset_dir();
+// A kite design by file path, or by bare name ("rectangle" -> <assets>/kites/rectangle.kite).
+std::string resolve_kite_path(const std::string& name_or_path);
+
+// One kite flown from a hand held still or walking backwards, in uniform wind.
+struct FlyScenario {
+  KiteDesign design;
+  double wind_m_s = 6.0;
+  double wind_direction_deg = 0.0;  // the direction the wind blows toward, from +x
+  double line_m = 30.0;
+  int segments = 30;
+  std::string line_material = "dyneema";
+  double line_diameter_m = 0.8e-3;
+  double seconds = 30.0;
+  double walk_m_s = 0.0;  // backwards (upwind) walking speed of the hand
+  double walk_after_s = 0.0;  // when the walk starts
+  std::uint64_t seed = 0;  // 0: no launch perturbation; else a seeded tilt of up to 3 deg
+  double launch_elevation_deg = 45.0;
+  double launch_pitch_deg = 30.0;  // the sail's angle to the wind at launch
+  double hand_height_m = 1.0;
+  double reel_m_s = 0.0;
+  int substeps = 2;
+  double dt_s = 1.0 / 120.0;
+};
+
+struct Flight {
+  Model model;
+  State state;
+};
+
+// Builds the model and initial state. Throws std::invalid_argument naming the bad value.
+Flight make_flight(const FlyScenario& scenario, const AeroTable& aero);
+
+// The hand's input for the given tick of a fly scenario.
+Inputs fly_inputs(const FlyScenario& scenario, const Flight& flight, std::uint64_t tick);
+
+struct FlightSample {
+  double t_s;
+  Vec3 kite_x;
+  Vec3 kite_v;
+  Quat q;
+  Vec3 w_body;
+  Vec3 hand;
+  double elevation_deg;
+  double angle_of_attack_deg;
+  double hand_tension_n;
+  double max_strain;
+  double line_m;
+};
+
+struct FlightSummary {
+  double elevation_deg = 0.0;
+  double height_m = 0.0;
+  double angle_of_attack_deg = 0.0;
+  double hand_tension_n = 0.0;
+  double max_strain = 0.0;  // over the whole flight
+  bool settled = false;     // attitude rates below 0.05 rad/s and speed below 0.1 m/s over the last 2 s
+  double max_rate_last_2s = 0.0;
+  std::uint64_t state_hash = 0;
+  std::uint64_t ticks = 0;
+  int rejected_inputs = 0;
+  std::vector<std::string> errors;
+};
+
+// Runs the scenario to the end. `on_sample`, if given, sees every tick.
+FlightSummary run_flight(const FlyScenario& scenario, Flight& flight,
+                         const std::function<void(const FlightSample&)>& on_sample = {});
+
+FlightSample sample_flight(const Flight& flight);
+
+}  // namespace kenka

@@ -1,0 +1,110 @@
+// The simulated world: an immutable Model, a mutable State and per-tick Inputs, advanced by
+// step(model, state, inputs). A snapshot, rollback or replay is one copy of State.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "kenka/aero_table.hpp"
+#include "kenka/chain.hpp"
+#include "kenka/kite_model.hpp"
+#include "kenka/math.hpp"
+
+namespace kenka {
+
+struct Environment {
+  double air_density_kg_m3 = 1.225;      // ISA sea level
+  double air_kinematic_viscosity_m2_s = 1.5e-5;  // air at 20 C
+  double gravity_m_s2 = 9.80665;          // standard gravity
+  double ground_friction = 0.6;           // Coulomb coefficient, grass-like
+};
+
+// Uniform wind for now; the stable-fluids grid replaces it where an arena is given.
+struct WindModel {
+  Vec3 velocity_m_s = Vec3::Zero();
+};
+
+struct FlierModel {
+  KiteModel kite;
+  ChainMaterial line;
+  std::vector<ChainMaterial> tails;  // one per kite.tails entry
+  double segment_m = 1.0;      // nominal line segment length: reeling splits and merges at it
+  double min_line_m = 1.0;     // reeling in stops here
+  double max_line_m = 1000.0;  // reeling out stops here
+  double max_reel_m_s = 5.0;   // reel rate bound (input validation)
+  double max_hand_speed_m_s = 12.0;  // a sprinting player; the hand never moves faster
+  bool kite_held = false;  // the kite is held still (by a helper at launch, or a test rig)
+};
+
+struct ProjectionSettings {
+  double strain_tolerance = 1e-6;  // stop when every segment is this close to its length: looser
+                                   // leaves a residual that the next substep turns into jitter
+  int max_iterations = 12;
+};
+
+struct Model {
+  Environment env;
+  WindModel wind;
+  AeroTable aero;
+  std::vector<FlierModel> fliers;
+  double dt_s = 1.0 / 120.0;  // one tick
+  int substeps = 2;
+  ProjectionSettings projection;
+  double world_limit_m = 1.0e4;  // hand targets beyond this are rejected
+};
+
+struct KiteBodyState {
+  Vec3 x = Vec3::Zero();      // centre of mass, world
+  Vec3 v = Vec3::Zero();
+  Quat q = Quat::Identity();  // body to world
+  Vec3 w_body = Vec3::Zero();  // angular velocity, body frame
+  double spar_load_n = 0.0;    // line tension that bends the spars (last substep)
+  double span_ratio = 1.0;     // l'/l of the bowed spars: S = S_init l'/l (3.5)
+  double angle_of_attack_deg = 0.0;  // of the whole kite, from the flow at its centre
+};
+
+struct FlierState {
+  KiteBodyState kite;
+  ChainState line;
+  std::vector<ChainState> tails;
+  Vec3 hand = Vec3::Zero();
+  Vec3 hand_v = Vec3::Zero();
+  double reel_material_m = 0.0;  // material coordinate at the hand: line paid out from the reel
+};
+
+struct State {
+  std::uint64_t tick = 0;
+  std::vector<FlierState> fliers;
+};
+
+struct FlierInput {
+  Vec3 hand_target = Vec3::Zero();  // where the hand should be at the end of this tick
+  double reel_rate_m_s = 0.0;       // > 0 lets line out
+};
+
+struct Inputs {
+  std::vector<FlierInput> fliers;
+};
+
+// What one step noticed. An invalid input is ignored (the flier keeps its last hand
+// position and reel rate 0); a non-finite state is an engine error.
+struct StepReport {
+  int rejected_inputs = 0;
+  int refined_ticks = 0;  // ticks run again with more substeps (see step.cpp)
+  std::vector<std::string> errors;
+  double max_line_strain = 0.0;
+  bool ok() const { return errors.empty(); }
+};
+
+StepReport step(const Model& model, State& state, const Inputs& inputs);
+
+// FNV-1a over every number in the state, in a fixed order: bit-identical states, same hash.
+std::uint64_t state_hash(const State& state);
+
+// Derived quantities for reports and tests.
+Vec3 bridle_world(const FlierModel& flier, const KiteBodyState& kite);
+double hand_tension_n(const FlierState& flier);
+double elevation_deg(const FlierState& flier);  // of the kite seen from the hand
+
+}  // namespace kenka

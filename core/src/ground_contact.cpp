@@ -1,0 +1,75 @@
+// The ground is the plane z = 0. Line and tail nodes are pushed back onto it; the kite's
+// outline corners and bridle knot are point contacts on a rigid body. Both use position-level
+// contact with Coulomb friction (Mueller, Macklin, Chentanez, Jeschke, Kim, "Detailed Rigid
+// Body Simulation with Extended Position Based Dynamics", 2020, section 3.5): the normal
+// correction is the depth, and the tangential motion of the contact point during the substep
+// is undone up to mu times that correction.
+#include <algorithm>
+#include <cmath>
+
+#include "stages.hpp"
+
+namespace kenka::detail {
+
+namespace {
+
+void chain_ground(double mu, ChainState& c, const ChainScratch& cs) {
+  for (std::size_t j = 0; j < c.x.size(); ++j) {
+    if (cs.inv_mass[j] == 0.0 || c.x[j].z() >= 0.0) continue;
+    const double depth = -c.x[j].z();
+    c.x[j].z() = 0.0;
+    Vec3 slide = c.x[j] - cs.x_prev[j];
+    slide.z() = 0.0;
+    const double s = slide.norm();
+    if (s > 0.0) c.x[j] -= slide * std::min(1.0, mu * depth / s);
+  }
+}
+
+}  // namespace
+
+void ground_contact(const Model& model, const FlierModel& flier, FlierState& s, FlierScratch& scratch) {
+  const double mu = model.env.ground_friction;
+  chain_ground(mu, s.line, scratch.chains[0]);
+  for (std::size_t t = 0; t < s.tails.size(); ++t) chain_ground(mu, s.tails[t], scratch.chains[1 + t]);
+
+  if (flier.kite_held) return;
+  const KiteModel& km = flier.kite;
+  KiteBodyState& k = s.kite;
+  KiteScratch& ks = scratch.kite;
+  const Mat3 R_prev = ks.q_prev.toRotationMatrix();
+  const Vec3 n(0.0, 0.0, 1.0);
+  auto contact = [&](const Vec3& r_body) {
+    const Mat3 R = k.q.toRotationMatrix();
+    const Vec3 r = R * r_body;
+    const Vec3 p = k.x + r;
+    if (p.z() >= 0.0) return;
+    const Mat3& Iinv = ks.inv_inertia_world;
+    const double depth = -p.z();
+    const Vec3 rn = r.cross(n);
+    const double w_n = ks.inv_mass + rn.dot(Iinv * rn);
+    const double lambda_n = depth / w_n;
+    apply_kite_correction(km, k, ks, r, lambda_n * n);
+    // Static friction: undo the contact point's slide, limited by the cone.
+    const Vec3 r2 = k.q.toRotationMatrix() * r_body;
+    const Vec3 p_now = k.x + r2;
+    const Vec3 p_then = ks.x_prev + R_prev * r_body;
+    Vec3 slide = p_now - p_then;
+    slide.z() = 0.0;
+    const double sl = slide.norm();
+    if (sl <= 1e-12) return;
+    const Vec3 dir = slide / sl;
+    const Vec3 rt = r2.cross(dir);
+    const double w_t = ks.inv_mass + rt.dot(Iinv * rt);
+    const double lambda_t = std::min(sl / w_t, mu * lambda_n);
+    apply_kite_correction(km, k, ks, r2, -lambda_t * dir);
+  };
+  for (int pass = 0; pass < 2; ++pass) {
+    for (const auto& v : km.outline_body) contact(v);
+    contact(km.bridle_body);
+  }
+  // The kite moved: keep the nodes fixed to it where it is.
+  attach_to_kite(line_ends(flier), k, s.line);
+  for (std::size_t t = 0; t < s.tails.size(); ++t) attach_to_kite(tail_ends(flier, t), k, s.tails[t]);
+}
+
+}  // namespace kenka::detail

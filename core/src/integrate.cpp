@@ -1,0 +1,90 @@
+// Symplectic (semi-implicit) Euler: velocities first, then positions with the new
+// velocities. Node drag is taken implicitly so a light tail in a strong wind stays stable at
+// any substep; the kite's loads are explicit.
+#include <cmath>
+
+#include "stages.hpp"
+
+namespace kenka::detail {
+
+void integrate_kite(const Model&, const FlierModel& flier, KiteBodyState& kite, KiteScratch& ks, double h) {
+  const KiteModel& km = flier.kite;
+  ks.x_prev = kite.x;
+  ks.q_prev = kite.q;
+  ks.dx_correction.setZero();
+  ks.dtheta_correction.setZero();
+  if (flier.kite_held) {
+    // A held kite does not move, and nothing the lines do can move it.
+    kite.v.setZero();
+    kite.w_body.setZero();
+    ks.inv_mass = 0.0;
+    ks.inv_inertia_world.setZero();
+    ks.force_world.setZero();
+    ks.torque_body.setZero();
+    return;
+  }
+  // Linearly implicit in the aerodynamic force: (m + h c) (v' - v) = h F(v).
+  ks.inv_mass = 1.0 / (km.mass_kg + h * ks.drag_n_s_m);
+  kite.v += h * ks.force_world * ks.inv_mass;
+  const Mat3& I = km.inertia_body;
+  const Vec3 gyro = kite.w_body.cross(I * kite.w_body);
+  // Backward Euler on the aerodynamic damping: (I + h D) w' = I w + h (torque - w x I w).
+  const Mat3 A = I + h * Mat3(ks.damping_n_m_s.asDiagonal());
+  const Mat3 A_inv = A.inverse();
+  kite.w_body = A_inv * (I * kite.w_body + h * (ks.torque_body - gyro));
+  const Mat3 R = kite.q.toRotationMatrix();
+  ks.inv_inertia_world = R * A_inv * R.transpose();
+  kite.x += h * kite.v;
+  // q' = q (0, w_body) / 2, then renormalise.
+  const Vec3 half = 0.5 * h * kite.w_body;
+  const Quat dq(0.0, half.x(), half.y(), half.z());
+  Quat q = kite.q;
+  q.coeffs() += (kite.q * dq).coeffs();
+  kite.q = q.normalized();
+  ks.force_world.setZero();
+  ks.torque_body.setZero();
+}
+
+void attach_to_kite(const ChainEnds& ends, const KiteBodyState& kite, ChainState& c) {
+  if (!ends.first_on_kite && !ends.last_on_kite) return;
+  const Mat3 R = kite.q.toRotationMatrix();
+  const Vec3 r = R * ends.kite_point_body;
+  const Vec3 p = kite.x + r;
+  const Vec3 v = kite.v + (R * kite.w_body).cross(r);
+  const std::size_t j = ends.first_on_kite ? 0 : c.x.size() - 1;
+  c.x[j] = p;
+  c.v[j] = v;
+}
+
+void integrate_chain(const Model& model, const ChainMaterial& mat, const ChainEnds& ends, ChainState& c,
+                     ChainScratch& cs, double h) {
+  const int nodes = static_cast<int>(c.x.size());
+  cs.w_normal.assign(nodes, 0.0);
+  cs.w_tangent.assign(nodes, 0.0);
+  cs.tangent.assign(nodes, Vec3::Zero());
+  for (int j = 0; j < nodes; ++j) {
+    const double w = cs.inv_mass[j];
+    if (w == 0.0) continue;
+    const double m = 1.0 / w;
+    const Vec3 wind = wind_at(model, c.x[j]);
+    const NodeDrag d = chain_node_drag(model, mat, c, j, wind);
+    // m (v' - v) / h = F + a P_n (wind - v') + b P_t (wind - v'), solved for v' on the
+    // normal plane and the tangent separately.
+    const Vec3 rhs = m * c.v[j] + h * cs.force[j];
+    const Vec3 rhs_n = rhs + h * d.normal_coef * wind;
+    const Vec3 rhs_t = rhs + h * d.tangent_coef * wind;
+    const Vec3& t = d.tangent;
+    const Vec3 vn = (rhs_n - rhs_n.dot(t) * t) / (m + h * d.normal_coef);
+    const Vec3 vt = (rhs_t.dot(t) / (m + h * d.tangent_coef)) * t;
+    c.v[j] = vn + vt;
+    cs.w_normal[j] = 1.0 / (m + h * d.normal_coef);
+    cs.w_tangent[j] = 1.0 / (m + h * d.tangent_coef);
+    cs.tangent[j] = t;
+  }
+  for (int j = 0; j < nodes; ++j) {
+    if (cs.inv_mass[j] != 0.0) c.x[j] += h * c.v[j];
+  }
+  (void)ends;
+}
+
+}  // namespace kenka::detail

@@ -1,0 +1,156 @@
+#include "kenka/scenario.hpp"
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <stdexcept>
+
+#include "kenka/line_material.hpp"
+#include "kenka/rng.hpp"
+
+#ifndef KENKA_ASSET_DIR
+#define KENKA_ASSET_DIR "assets"
+#endif
+
+namespace kenka {
+
+std::string asset_dir() {
+  if (const char* env = std::getenv("KENKA_ASSETS"); env != nullptr && *env != '\0') return env;
+  return KENKA_ASSET_DIR;
+}
+
+std::string resolve_kite_path(const std::string& name) {
+  if (name.find('/') != std::string::npos || std::filesystem::exists(name)) return name;
+  return asset_dir() + "/kites/" + name + ".kite";
+}
+
+namespace {
+
+void require(bool ok, const std::string& what) {
+  if (!ok) throw std::invalid_argument(what);
+}
+
+Vec3 wind_direction(const FlyScenario& s) {
+  const double a = s.wind_direction_deg / kDegPerRad;
+  return Vec3(std::cos(a), std::sin(a), 0.0);
+}
+
+}  // namespace
+
+Flight make_flight(const FlyScenario& s, const AeroTable& aero) {
+  require(std::isfinite(s.wind_m_s) && s.wind_m_s >= 0.0 && s.wind_m_s <= 60.0,
+          "wind must be between 0 and 60 m/s");
+  require(std::isfinite(s.line_m) && s.line_m >= 1.0 && s.line_m <= 1000.0, "line must be 1 to 1000 m");
+  require(s.segments >= 1 && s.segments <= 5000, "segments must be 1 to 5000");
+  require(std::isfinite(s.seconds) && s.seconds > 0.0 && s.seconds <= 1.0e5, "seconds must be in (0, 100000]");
+  require(std::isfinite(s.walk_m_s) && s.walk_m_s >= 0.0 && s.walk_m_s <= 10.0, "walk must be 0 to 10 m/s");
+  require(std::isfinite(s.line_diameter_m) && s.line_diameter_m > 0.0 && s.line_diameter_m <= 0.02,
+          "line diameter must be in (0, 20] mm");
+  require(s.substeps >= 1 && s.substeps <= 64, "substeps must be 1 to 64");
+  require(std::isfinite(s.dt_s) && s.dt_s > 0.0 && s.dt_s <= 0.05, "dt must be in (0, 0.05] s");
+  const LineMaterialSpec* mat = find_line_material(s.line_material);
+  require(mat != nullptr, "unknown line material '" + s.line_material + "' (polyester, nylon, dyneema)");
+
+  Flight f;
+  Model& m = f.model;
+  m.aero = aero;
+  m.dt_s = s.dt_s;
+  m.substeps = s.substeps;
+  const Vec3 wdir = wind_direction(s);
+  m.wind.velocity_m_s = s.wind_m_s * wdir;
+
+  FlierModel fm;
+  fm.kite = build_kite_model(s.design);
+  fm.line = make_line_material(*mat, s.line_diameter_m);
+  for (const auto& t : fm.kite.tails) fm.tails.push_back(make_tail_material(t.width_m, t.density_kg_m2));
+  fm.segment_m = s.line_m / s.segments;
+  fm.max_line_m = std::max(1000.0, s.line_m);
+  m.fliers.push_back(fm);
+
+  FlierState fs;
+  fs.hand = Vec3(0.0, 0.0, s.hand_height_m);
+  const double elev = s.launch_elevation_deg / kDegPerRad;
+  const Vec3 up(0.0, 0.0, 1.0);
+  const Vec3 line_dir = std::cos(elev) * wdir + std::sin(elev) * up;
+  const Vec3 bridle = fs.hand + s.line_m * line_dir;
+  // Sail at launch_pitch to the wind, nose (body y) upwind and up, back (body z) downwind.
+  const double a = s.launch_pitch_deg / kDegPerRad;
+  const Vec3 ey = -std::cos(a) * wdir + std::sin(a) * up;
+  const Vec3 ez = std::sin(a) * wdir + std::cos(a) * up;
+  Mat3 R;
+  R.col(0) = ey.cross(ez);
+  R.col(1) = ey;
+  R.col(2) = ez;
+  Quat q(R);
+  if (s.seed != 0) {
+    Rng rng(s.seed);
+    const double tilt = rng.uniform(-3.0, 3.0) / kDegPerRad;
+    q = Quat(Eigen::AngleAxisd(tilt, line_dir)) * q;
+  }
+  fs.kite.q = q.normalized();
+  fs.kite.x = bridle - fs.kite.q * fm.kite.bridle_body;
+  fs.line = make_straight_chain(fs.hand, bridle, s.line_m, s.segments);
+  fs.reel_material_m = s.line_m;
+  for (const auto& t : fm.kite.tails) {
+    const Vec3 anchor = fs.kite.x + fs.kite.q * t.anchor_body;
+    fs.tails.push_back(make_straight_chain(anchor, anchor + t.length_m * wdir, t.length_m, t.segments));
+  }
+  f.state.fliers.push_back(std::move(fs));
+  return f;
+}
+
+Inputs fly_inputs(const FlyScenario& s, const Flight& f, std::uint64_t tick) {
+  const double t_end = static_cast<double>(tick + 1) * f.model.dt_s;
+  const double walked = s.walk_m_s * std::max(0.0, t_end - s.walk_after_s);
+  Inputs in;
+  in.fliers.push_back({Vec3(0.0, 0.0, s.hand_height_m) - walked * wind_direction(s), s.reel_m_s});
+  return in;
+}
+
+FlightSample sample_flight(const Flight& f) {
+  const FlierState& fs = f.state.fliers[0];
+  return {static_cast<double>(f.state.tick) * f.model.dt_s,
+          fs.kite.x,
+          fs.kite.v,
+          fs.kite.q,
+          fs.kite.w_body,
+          fs.hand,
+          elevation_deg(fs),
+          fs.kite.angle_of_attack_deg,
+          hand_tension_n(fs),
+          max_strain(fs.line),
+          fs.line.length_m()};
+}
+
+FlightSummary run_flight(const FlyScenario& s, Flight& f, const std::function<void(const FlightSample&)>& on_sample) {
+  FlightSummary out;
+  const auto ticks = static_cast<std::uint64_t>(std::llround(s.seconds / f.model.dt_s));
+  const auto window = static_cast<std::uint64_t>(std::llround(2.0 / f.model.dt_s));
+  double rate = 0.0, speed = 0.0;
+  for (std::uint64_t i = 0; i < ticks; ++i) {
+    const StepReport r = step(f.model, f.state, fly_inputs(s, f, f.state.tick));
+    out.rejected_inputs += r.rejected_inputs;
+    out.max_strain = std::max(out.max_strain, r.max_line_strain);
+    for (const auto& e : r.errors) out.errors.push_back(e);
+    if (!r.ok()) break;
+    const FlightSample smp = sample_flight(f);
+    if (on_sample) on_sample(smp);
+    if (i + window >= ticks) {
+      rate = std::max(rate, smp.w_body.norm());
+      // Walking moves the hand; settling is judged relative to it.
+      speed = std::max(speed, (smp.kite_v - f.state.fliers[0].hand_v).norm());
+    }
+  }
+  const FlightSample last = sample_flight(f);
+  out.elevation_deg = last.elevation_deg;
+  out.height_m = last.kite_x.z();
+  out.angle_of_attack_deg = last.angle_of_attack_deg;
+  out.hand_tension_n = last.hand_tension_n;
+  out.max_rate_last_2s = rate;
+  out.settled = out.errors.empty() && rate < 0.05 && speed < 0.1;
+  out.state_hash = state_hash(f.state);
+  out.ticks = f.state.tick;
+  return out;
+}
+
+}  // namespace kenka

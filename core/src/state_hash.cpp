@@ -1,0 +1,77 @@
+#include <cstring>
+
+#include "kenka/world.hpp"
+
+namespace kenka {
+
+namespace {
+
+struct Fnv1a {
+  std::uint64_t h = 1469598103934665603ull;
+  void bytes(const void* p, std::size_t n) {
+    const auto* b = static_cast<const unsigned char*>(p);
+    for (std::size_t i = 0; i < n; ++i) {
+      h ^= b[i];
+      h *= 1099511628211ull;
+    }
+  }
+  void num(double d) {
+    if (d == 0.0) d = 0.0;  // +0 and -0 hash alike
+    std::uint64_t u;
+    std::memcpy(&u, &d, sizeof u);
+    bytes(&u, sizeof u);
+  }
+  void vec(const Vec3& v) {
+    num(v.x());
+    num(v.y());
+    num(v.z());
+  }
+  void chain(const ChainState& c) {
+    const std::uint64_t n = c.x.size();
+    bytes(&n, sizeof n);
+    for (const auto& p : c.x) vec(p);
+    for (const auto& p : c.v) vec(p);
+    for (double r : c.rest_m) num(r);
+    for (double r : c.material_m) num(r);
+  }
+};
+
+}  // namespace
+
+std::uint64_t state_hash(const State& s) {
+  Fnv1a f;
+  f.bytes(&s.tick, sizeof s.tick);
+  for (const auto& fl : s.fliers) {
+    const auto& k = fl.kite;
+    f.vec(k.x);
+    f.vec(k.v);
+    f.num(k.q.w());
+    f.num(k.q.x());
+    f.num(k.q.y());
+    f.num(k.q.z());
+    f.vec(k.w_body);
+    f.num(k.spar_load_n);
+    f.num(k.span_ratio);
+    f.chain(fl.line);
+    for (const auto& t : fl.tails) f.chain(t);
+    f.vec(fl.hand);
+    f.vec(fl.hand_v);
+    f.num(fl.reel_material_m);
+  }
+  return f.h;
+}
+
+Vec3 bridle_world(const FlierModel& flier, const KiteBodyState& kite) {
+  return kite.x + kite.q * flier.kite.bridle_body;
+}
+
+double hand_tension_n(const FlierState& flier) {
+  return flier.line.tension_n.empty() ? 0.0 : flier.line.tension_n.front();
+}
+
+double elevation_deg(const FlierState& flier) {
+  const Vec3 d = flier.kite.x - flier.hand;
+  return std::atan2(d.z(), std::hypot(d.x(), d.y())) * kDegPerRad;
+}
+
+}  // namespace kenka

@@ -1,0 +1,65 @@
+#include "text_file.hpp"
+
+#include <cerrno>
+#include <cstring>
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "kenka/asset_error.hpp"
+
+namespace kenka::detail {
+
+std::string read_text_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw AssetError(path + ": cannot open file (" + std::string(std::strerror(errno)) + ")");
+  std::ostringstream buf;
+  buf << in.rdbuf();
+  if (in.bad()) throw AssetError(path + ": read error");
+  return buf.str();
+}
+
+std::vector<TextLine> tokenize(const std::string& text) {
+  std::vector<TextLine> lines;
+  std::istringstream in(text);
+  std::string raw;
+  int number = 0;
+  while (std::getline(in, raw)) {
+    ++number;
+    if (auto hash = raw.find('#'); hash != std::string::npos) raw.resize(hash);
+    std::istringstream words(raw);
+    TextLine line{number, {}};
+    for (std::string w; words >> w;) line.tokens.push_back(w);
+    if (!line.tokens.empty()) lines.push_back(std::move(line));
+  }
+  return lines;
+}
+
+void fail(const std::string& source, int line, const std::string& message) {
+  throw AssetError(source + ":" + std::to_string(line) + ": " + message);
+}
+
+double parse_number(const std::string& token, const std::string& source, int line,
+                    const std::string& what) {
+  double value = 0.0;
+  const char* first = token.data();
+  const char* last = token.data() + token.size();
+  auto [ptr, ec] = std::from_chars(first, last, value);
+  if (ec != std::errc() || ptr != last || !std::isfinite(value)) {
+    fail(source, line, what + " '" + token + "' is not a finite number");
+  }
+  return value;
+}
+
+int parse_int(const std::string& token, const std::string& source, int line,
+              const std::string& what) {
+  int value = 0;
+  auto [ptr, ec] = std::from_chars(token.data(), token.data() + token.size(), value);
+  if (ec != std::errc() || ptr != token.data() + token.size()) {
+    fail(source, line, what + " '" + token + "' is not an integer");
+  }
+  return value;
+}
+
+}  // namespace kenka::detail

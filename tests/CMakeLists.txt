@@ -1,0 +1,27 @@
+find_package(GTest 1.10 REQUIRED)
+include(GoogleTest)
+
+add_executable(kenka_core_tests
+  core/aero_table_test.cpp
+  core/chain_test.cpp
+  core/flight_test.cpp
+  core/kite_design_test.cpp
+  core/kite_model_test.cpp
+  core/spar_bending_test.cpp
+  core/step_test.cpp
+)
+target_include_directories(kenka_core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/core/src)
+target_link_libraries(kenka_core_tests PRIVATE kenka_core GTest::gtest_main)
+target_compile_definitions(kenka_core_tests PRIVATE KENKA_TEST_ASSET_DIR="${PROJECT_SOURCE_DIR}/assets")
+gtest_discover_tests(kenka_core_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "KENKA_ASSETS=${PROJECT_SOURCE_DIR}/assets")
+
+# The command-line program, run as a user runs it.
+add_test(NAME cli.fly_help COMMAND kenka fly --help)
+set_tests_properties(cli.fly_help PROPERTIES PASS_REGULAR_EXPRESSION "usage: kenka fly")
+add_test(NAME cli.fly_json COMMAND kenka fly --seconds 20 --json)
+set_tests_properties(cli.fly_json PROPERTIES
+  PASS_REGULAR_EXPRESSION "\"settled\":true.*\"state_hash\":\"[0-9a-f]+\""
+  ENVIRONMENT "KENKA_ASSETS=${PROJECT_SOURCE_DIR}/assets")
+add_test(NAME cli.fly_bad_kite_file COMMAND ${CMAKE_COMMAND}
+  -DKENKA=$<TARGET_FILE:kenka> -DSRC=${CMAKE_CURRENT_SOURCE_DIR}
+  -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/fly_errors.cmake)

@@ -1,0 +1,220 @@
+// Kite flight against independent checks:
+// - a quasi-static solution (moment balance about the bridle for alpha, then the force balance
+//   for the line angle), computed here from the tables and the kite's geometry alone;
+// - the paper's own observations: without yaw damping the kite does not settle (3.3), pulling
+//   the line by walking backwards makes it fly higher (5);
+// - a kite in still air falls and lies on the ground; a gale and a jerking hand break nothing.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "fixture.hpp"
+#include "kenka/rng.hpp"
+#include "kenka/spar_bending.hpp"
+
+namespace kenka {
+namespace {
+
+struct QuasiStatic {
+  double alpha_deg, elevation_deg, tension_n;
+};
+
+// Equilibrium of a kite held on a massless straight line in uniform wind U along +x, in the
+// x-z plane. The sail makes angle alpha with the wind, nose upwind and up. For a single pitch
+// strip (the rectangle): drag C_D q S along the wind, lift C_L q S straight up, acting at the
+// centre of pressure r(alpha) c below the leading edge; the weight at the centre of mass. The
+// line holds the kite at the bridle, so the moment about the bridle vanishes; the line lies
+// along the resultant, which gives its angle and the tension.
+QuasiStatic solve_quasi_static(const KiteModel& km, const AeroTable& aero, double U, double rho, double g) {
+  const auto& strip = km.pitch_strips.at(0);
+  const double c = strip.y_top_m - strip.y_bottom_m;
+  double span_ratio = 1.0;
+  QuasiStatic out{};
+  for (int outer = 0; outer < 20; ++outer) {  // spar bending depends on the tension
+    const double area = strip.width_m * span_ratio * c;
+    auto moment = [&](double alpha_deg, double* fx, double* fz) {
+      const double a = alpha_deg / kDegPerRad;
+      const double ey_x = -std::cos(a), ey_z = std::sin(a);  // body y (toward the nose)
+      const double ez_x = std::sin(a), ez_z = std::cos(a);   // body z (toward the back)
+      const double q = 0.5 * rho * U * U * area;
+      const double drag = q * aero.drag(alpha_deg, km.aspect_ratio_pitch);
+      const double lift = q * aero.lift(alpha_deg, km.aspect_ratio_pitch);
+      const double y_cp = strip.y_top_m - aero.cp_fraction(alpha_deg) * c;
+      // Positions relative to the bridle, in world x-z.
+      const Vec3& b = km.bridle_body;
+      const double bx = b.y() * ey_x + b.z() * ez_x, bz = b.y() * ey_z + b.z() * ez_z;
+      const double px = y_cp * ey_x - bx, pz = y_cp * ey_z - bz;  // centre of pressure
+      const double gx = -bx;  // centre of mass (only its x matters for a vertical force)
+      if (fx) *fx = drag;
+      if (fz) *fz = lift - km.mass_kg * g;
+      // Moment about +y of the world (r x F)_y = r_z F_x - r_x F_z.
+      return (pz * drag - px * lift) - (gx * -km.mass_kg * g);
+    };
+    double lo = 5.0, hi = 85.0;
+    const double m_lo = moment(lo, nullptr, nullptr);
+    for (int i = 0; i < 100; ++i) {
+      const double mid = 0.5 * (lo + hi);
+      ((moment(mid, nullptr, nullptr) > 0) == (m_lo > 0) ? lo : hi) = mid;
+    }
+    double fx, fz;
+    out.alpha_deg = 0.5 * (lo + hi);
+    moment(out.alpha_deg, &fx, &fz);
+    out.elevation_deg = std::atan2(fz, fx) * kDegPerRad;
+    out.tension_n = std::hypot(fx, fz);
+    span_ratio = km.bow_spars.empty() ? 1.0 : bend_spar(km.bow_spars[0].beam, out.tension_n).projected_ratio;
+  }
+  return out;
+}
+
+FlyScenario light_short_line(const std::string& kite, double wind) {
+  FlyScenario sc;
+  sc.design = test::design(kite);
+  sc.design.tails.clear();
+  sc.wind_m_s = wind;
+  sc.line_m = 10.0;
+  sc.segments = 10;
+  sc.line_diameter_m = 0.3e-3;  // 0.07 g/m: light
+  return sc;
+}
+
+TEST(Flight, SteadyFlightMatchesTheQuasiStaticSolution) {
+  for (double wind : {4.0, 6.0, 9.0}) {
+    const FlyScenario sc = light_short_line("rectangle", wind);
+    Flight f = make_flight(sc, test::aero());
+    EXPECT_LT(test::fly_ticks(sc, f, test::seconds_to_ticks(f, 40.0)), 0.01);
+    const FlierModel& fm = f.model.fliers[0];
+    const FlierState& s = f.state.fliers[0];
+    const QuasiStatic qs = solve_quasi_static(fm.kite, test::aero(), wind, f.model.env.air_density_kg_m3,
+                                              f.model.env.gravity_m_s2);
+    // The line's angle: hand to bridle (the kite's centre of mass sits off the line).
+    const Vec3 d = bridle_world(fm, s.kite) - s.hand;
+    const double line_elev = std::atan2(d.z(), std::hypot(d.x(), d.y())) * kDegPerRad;
+    EXPECT_NEAR(line_elev, qs.elevation_deg, 2.0) << "wind " << wind;
+    EXPECT_NEAR(hand_tension_n(s), qs.tension_n, 0.05 * qs.tension_n) << "wind " << wind;
+    EXPECT_NEAR(s.kite.angle_of_attack_deg, qs.alpha_deg, 2.0) << "wind " << wind;
+  }
+}
+
+// Amplitude of the kite's rotation rate about its normal and of its sideways travel over
+// the window [from, to) seconds of a flight.
+struct Swing {
+  double max_yaw_rate, max_side_m;
+  bool fell;
+};
+
+Swing swing_of(double yaw_damping) {
+  FlyScenario sc;
+  sc.design = test::design("rectangle");
+  sc.design.yaw_damping = yaw_damping;
+  sc.seed = 7;  // a tilted launch
+  Flight f = make_flight(sc, test::aero());
+  test::fly_ticks(sc, f, test::seconds_to_ticks(f, 20.0));
+  Swing out{0, 0, false};
+  for (int i = 0; i < 1200; ++i) {  // the next 10 s
+    test::fly_ticks(sc, f, 1);
+    const auto& k = f.state.fliers[0].kite;
+    out.max_yaw_rate = std::max(out.max_yaw_rate, std::abs(k.w_body.z()));
+    out.max_side_m = std::max(out.max_side_m, std::abs(k.x.y()));
+    out.fell = out.fell || k.x.z() < 2.0;
+  }
+  return out;
+}
+
+TEST(Flight, YawDampingStopsTheSwing) {
+  // Paper, 3.3: without the restoring moment of the bent spars the kite kept swinging from
+  // side to side; yaw damping in its place let it settle.
+  const Swing undamped = swing_of(0.0);
+  const Swing damped = swing_of(0.5);
+  EXPECT_TRUE(undamped.fell || undamped.max_side_m > 3.0 || undamped.max_yaw_rate > 0.5)
+      << "undamped: side " << undamped.max_side_m << " m, yaw rate " << undamped.max_yaw_rate;
+  EXPECT_FALSE(damped.fell);
+  EXPECT_LT(damped.max_side_m, 0.5);
+  EXPECT_LT(damped.max_yaw_rate, 0.05);
+}
+
+TEST(Flight, WalkingBackwardsFliesHigher) {
+  // Paper, 5: pulling the line strongly makes the kite fly higher, as with a real kite.
+  FlyScenario still;
+  still.design = test::design("rectangle");
+  FlyScenario walk = still;
+  walk.walk_m_s = 2.0;
+  walk.walk_after_s = 20.0;
+  Flight a = make_flight(still, test::aero());
+  Flight b = make_flight(walk, test::aero());
+  const auto ticks = test::seconds_to_ticks(a, 28.0);
+  test::fly_ticks(still, a, ticks);
+  test::fly_ticks(walk, b, ticks);
+  const double e_still = elevation_deg(a.state.fliers[0]);
+  const double e_walk = elevation_deg(b.state.fliers[0]);
+  EXPECT_GT(e_walk, e_still + 1.0) << "still " << e_still << " deg, walking " << e_walk << " deg";
+  EXPECT_GT(hand_tension_n(b.state.fliers[0]), hand_tension_n(a.state.fliers[0]));
+}
+
+TEST(Flight, TheFourShapesSettleAtDifferentEquilibria) {
+  std::vector<FlightSummary> results;
+  for (const char* name : {"rectangle", "diamond", "yakko", "rokkaku"}) {
+    FlyScenario sc;
+    sc.design = test::design(name);
+    sc.wind_m_s = 6.0;
+    sc.seconds = 40.0;
+    Flight f = make_flight(sc, test::aero());
+    const FlightSummary s = run_flight(sc, f);
+    EXPECT_TRUE(s.errors.empty());
+    EXPECT_TRUE(s.settled) << name << ": rate " << s.max_rate_last_2s;
+    EXPECT_GT(s.height_m, 10.0) << name;
+    EXPECT_LT(s.max_strain, 0.01) << name;
+    results.push_back(s);
+  }
+  for (std::size_t i = 0; i < results.size(); ++i) {
+    for (std::size_t j = i + 1; j < results.size(); ++j) {
+      const double de = std::abs(results[i].elevation_deg - results[j].elevation_deg);
+      const double da = std::abs(results[i].angle_of_attack_deg - results[j].angle_of_attack_deg);
+      EXPECT_TRUE(de > 0.5 || da > 0.5) << i << " vs " << j;
+    }
+  }
+}
+
+TEST(Flight, WithoutWindTheKiteFallsAndLiesOnTheGround) {
+  FlyScenario sc;
+  sc.design = test::design("rectangle");
+  sc.wind_m_s = 0.0;
+  Flight f = make_flight(sc, test::aero());
+  test::fly_ticks(sc, f, test::seconds_to_ticks(f, 30.0));
+  const FlierState& s = f.state.fliers[0];
+  const FlierModel& fm = f.model.fliers[0];
+  // Lying on the ground: no higher than its stiff bridle can prop it, not through it, still.
+  EXPECT_LT(s.kite.x.z(), fm.kite.bridle_body.norm());
+  EXPECT_LT(s.kite.v.norm(), 0.01);
+  EXPECT_LT(s.kite.w_body.norm(), 0.01);
+  double lowest = 1e9;
+  for (const auto& v : fm.kite.outline_body) lowest = std::min(lowest, (s.kite.x + s.kite.q * v).z());
+  EXPECT_NEAR(lowest, 0.0, 2e-3);
+  for (const auto& p : s.line.x) EXPECT_GE(p.z(), -2e-3);
+  for (const auto& t : s.tails) for (const auto& p : t.x) EXPECT_GE(p.z(), -1e-6);
+}
+
+TEST(Flight, AGaleAndAJerkingHandBreakNothing) {
+  for (const char* name : {"rectangle", "rokkaku"}) {
+    FlyScenario sc;
+    sc.design = test::design(name);
+    sc.wind_m_s = 25.0;
+    Flight f = make_flight(sc, test::aero());
+    Rng rng(42);
+    double worst = 0;
+    Vec3 hand = f.state.fliers[0].hand;
+    for (int i = 0; i < 120 * 20; ++i) {
+      if (i % 30 == 0) hand = Vec3(rng.uniform(-2, 2), rng.uniform(-2, 2), rng.uniform(0.5, 2.5));
+      Inputs in;
+      in.fliers.push_back({hand, rng.uniform(-1, 1)});
+      const StepReport r = step(f.model, f.state, in);
+      ASSERT_TRUE(r.ok()) << r.errors.front();
+      worst = std::max(worst, r.max_line_strain);
+    }
+    EXPECT_LT(worst, 0.01) << name;
+    const auto& k = f.state.fliers[0].kite;
+    EXPECT_TRUE(k.x.allFinite() && k.v.allFinite() && k.w_body.allFinite());
+  }
+}
+
+}  // namespace
+}  // namespace kenka

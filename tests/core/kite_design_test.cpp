@@ -1,0 +1,80 @@
+// Kite design files: the shipped designs load; malformed files are rejected with a message
+// that names the file, the line and the problem.
+#include "kenka/kite_design.hpp"
+
+#include <gtest/gtest.h>
+
+#include "fixture.hpp"
+#include "kenka/asset_error.hpp"
+
+namespace kenka {
+namespace {
+
+const char* kGood =
+    "name t\n"
+    "outline -0.4 0  0.4 0  0.4 1.2  -0.4 1.2\n"
+    "sail_density 0.1\n"
+    "bridle 0 0.75 0.1\n";
+
+std::string error_of(const std::string& text) {
+  try {
+    parse_kite_design(text, "k.kite");
+  } catch (const AssetError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(KiteDesign, ShippedDesignsLoad) {
+  for (const char* name : {"rectangle", "diamond", "yakko", "rokkaku"}) {
+    const KiteDesign d = test::design(name);
+    EXPECT_EQ(d.name, name);
+    EXPECT_GE(d.outline.size(), 3u);
+    EXPECT_FALSE(d.spars.empty());
+  }
+  EXPECT_EQ(test::design("rectangle").tails.size(), 2u);
+  EXPECT_EQ(test::design("rokkaku").tails.size(), 0u);
+}
+
+TEST(KiteDesign, ParsesAMinimalDesign) {
+  const KiteDesign d = parse_kite_design(kGood, "k.kite");
+  EXPECT_EQ(d.outline.size(), 4u);
+  EXPECT_DOUBLE_EQ(d.bridle_depth_m, 0.1);
+  EXPECT_EQ(d.pitch_strips, 1);
+}
+
+TEST(KiteDesign, ClockwiseOutlinesAreTurnedAround) {
+  const KiteDesign d = parse_kite_design(
+      "name t\noutline -0.4 1.2  0.4 1.2  0.4 0  -0.4 0\nsail_density 0.1\nbridle 0 0.75 0.1\n", "k.kite");
+  double area2 = 0;
+  for (std::size_t i = 0; i < d.outline.size(); ++i) {
+    const Vec2& a = d.outline[i];
+    const Vec2& b = d.outline[(i + 1) % d.outline.size()];
+    area2 += a.x() * b.y() - b.x() * a.y();
+  }
+  EXPECT_GT(area2, 0.0);
+}
+
+TEST(KiteDesign, RejectsBadFilesNamingTheProblem) {
+  EXPECT_EQ(error_of(std::string(kGood) + "colour red\n"),
+            "k.kite:5: unknown key 'colour' (expected name, outline, sail_density, spar, bridle, tail, strips, yaw_damping)");
+  EXPECT_EQ(error_of(std::string(kGood) + "spar s 0 0 0 1.2 0.008 thick 13e9 670\n"),
+            "k.kite:5: spar thickness (m) 'thick' is not a finite number");
+  EXPECT_EQ(error_of(std::string(kGood) + "spar s 0 0 0 1.2 0.008 -0.005 13e9 670\n"),
+            "k.kite:5: spar thickness (m) must be positive, got -0.005");
+  EXPECT_EQ(error_of(std::string(kGood) + "tail 0 0 1 0 0.04 0.08\n"), "k.kite:5: tail segments must be 1..200");
+  EXPECT_EQ(error_of(std::string(kGood) + "spar s -0.4 0.2 0.4 0.3 0.008 0.004 13e9 670 bows\n"),
+            "k.kite:5: a spar that bows must run straight across (y0 == y1)");
+  EXPECT_EQ(error_of("name t\nsail_density 0.1\nbridle 0 0.75 0.1\n"), "k.kite:0: missing 'outline'");
+  EXPECT_EQ(error_of("name t\noutline 0 0  2 0  0 1  1 1\nsail_density 0.1\nbridle 0.5 0.5 0\n"),
+            "k.kite:2: outline crosses itself (edges 2 and 4)");
+  EXPECT_EQ(error_of("name t\noutline 0 0  1 0  2 0\nsail_density 0.1\nbridle 0 0 0\n"),
+            "k.kite:2: outline has (almost) no area");
+  EXPECT_EQ(error_of(std::string(kGood) + "bridle 3 0.75 0.1\n"), "k.kite:0: bridle point lies outside the outline's bounds");
+  EXPECT_EQ(error_of(std::string(kGood) + "sail_density nan\n"), "k.kite:5: sail_density (kg/m^2) 'nan' is not a finite number");
+  EXPECT_EQ(error_of("outline 1 2 3\n"), "k.kite:1: 'outline' takes x y pairs, at least 3 points");
+  EXPECT_THROW(load_kite_design("/nonexistent/x.kite"), AssetError);
+}
+
+}  // namespace
+}  // namespace kenka

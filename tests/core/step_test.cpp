@@ -1,0 +1,90 @@
+// The step itself: determinism (bit-identical state hashes), snapshots as copies, input
+// validation, and reeling line in and out while flying.
+#include <gtest/gtest.h>
+
+#include <limits>
+
+#include "fixture.hpp"
+
+namespace kenka {
+namespace {
+
+FlyScenario standard() {
+  FlyScenario sc;
+  sc.design = test::design("rectangle");
+  sc.seed = 3;
+  return sc;
+}
+
+TEST(Step, TwoRunsGiveTheSameStateHash) {
+  const FlyScenario sc = standard();
+  Flight a = make_flight(sc, test::aero());
+  Flight b = make_flight(sc, test::aero());
+  test::fly_ticks(sc, a, 1200);
+  test::fly_ticks(sc, b, 1200);
+  EXPECT_EQ(state_hash(a.state), state_hash(b.state));
+  // And a different seed gives a different state.
+  FlyScenario other = sc;
+  other.seed = 4;
+  Flight c = make_flight(other, test::aero());
+  test::fly_ticks(other, c, 1200);
+  EXPECT_NE(state_hash(a.state), state_hash(c.state));
+}
+
+TEST(Step, ASnapshotIsACopy) {
+  const FlyScenario sc = standard();
+  Flight f = make_flight(sc, test::aero());
+  test::fly_ticks(sc, f, 600);
+  const State snapshot = f.state;
+  test::fly_ticks(sc, f, 600);
+  const std::uint64_t straight_on = state_hash(f.state);
+  f.state = snapshot;  // roll back and replay
+  test::fly_ticks(sc, f, 600);
+  EXPECT_EQ(state_hash(f.state), straight_on);
+}
+
+TEST(Step, RejectsInvalidInputsAndKeepsFlying) {
+  const FlyScenario sc = standard();
+  Flight f = make_flight(sc, test::aero());
+  test::fly_ticks(sc, f, 240);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const Vec3 hand = f.state.fliers[0].hand;
+  for (const FlierInput& bad : {FlierInput{Vec3(nan, 0, 1), 0.0}, FlierInput{Vec3(0, 0, 1), nan},
+                                FlierInput{Vec3(1e9, 0, 1), 0.0}, FlierInput{Vec3(0, 0, -5), 0.0},
+                                FlierInput{Vec3(0, 0, 1), 100.0}}) {
+    Inputs in;
+    in.fliers.push_back(bad);
+    const StepReport r = step(f.model, f.state, in);
+    EXPECT_EQ(r.rejected_inputs, 1);
+    EXPECT_TRUE(r.ok());
+    EXPECT_EQ(f.state.fliers[0].hand, hand);  // held where it was
+  }
+  EXPECT_LT(test::fly_ticks(sc, f, 240), 0.01);
+}
+
+TEST(Step, ReelingChangesTheLineWhileItFlies) {
+  FlyScenario sc = standard();
+  sc.reel_m_s = 2.0;  // let out 2 m/s
+  Flight f = make_flight(sc, test::aero());
+  test::fly_ticks(sc, f, test::seconds_to_ticks(f, 5.0));
+  const ChainState& line = f.state.fliers[0].line;
+  EXPECT_NEAR(line.length_m(), 40.0, 0.05);
+  EXPECT_EQ(line.segments(), 40);  // split at the nominal 1 m
+  // Material coordinates: 0 at the kite, the paid-out length at the hand, increasing.
+  EXPECT_DOUBLE_EQ(line.material_m.back(), 0.0);
+  EXPECT_NEAR(line.material_m.front(), 40.0, 0.05);
+  for (std::size_t j = 1; j < line.material_m.size(); ++j) EXPECT_GT(line.material_m[j - 1], line.material_m[j]);
+  // Reel in again.
+  sc.reel_m_s = -3.0;
+  double worst = 0;
+  for (int i = 0; i < 600; ++i) {
+    const StepReport r = step(f.model, f.state, fly_inputs(sc, f, f.state.tick));
+    ASSERT_TRUE(r.ok());
+    worst = std::max(worst, r.max_line_strain);
+  }
+  EXPECT_NEAR(f.state.fliers[0].line.length_m(), 25.0, 0.05);
+  EXPECT_LT(worst, 0.01);
+}
+
+}  // namespace
+}  // namespace kenka

@@ -1,0 +1,42 @@
+// Shared helpers for the core tests: assets, flights, and a step that fails the test on any
+// engine error.
+#pragma once
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "kenka/aero_table.hpp"
+#include "kenka/kite_design.hpp"
+#include "kenka/scenario.hpp"
+#include "kenka/world.hpp"
+
+namespace kenka::test {
+
+inline std::string asset(const std::string& rel) { return std::string(KENKA_TEST_ASSET_DIR) + "/" + rel; }
+
+inline const AeroTable& aero() {
+  static const AeroTable table = AeroTable::load(asset("aero/flat_kite.aero"));
+  return table;
+}
+
+inline KiteDesign design(const std::string& name) { return load_kite_design(asset("kites/" + name + ".kite")); }
+
+// Steps the flight `ticks` times with the scenario's inputs; any engine error fails the test.
+// Returns the largest line strain seen.
+inline double fly_ticks(const FlyScenario& sc, Flight& f, std::uint64_t ticks) {
+  double worst = 0.0;
+  for (std::uint64_t i = 0; i < ticks; ++i) {
+    const StepReport r = step(f.model, f.state, fly_inputs(sc, f, f.state.tick));
+    EXPECT_TRUE(r.ok()) << (r.errors.empty() ? "" : r.errors.front());
+    if (!r.ok()) break;
+    worst = std::max(worst, r.max_line_strain);
+  }
+  return worst;
+}
+
+inline std::uint64_t seconds_to_ticks(const Flight& f, double s) {
+  return static_cast<std::uint64_t>(s / f.model.dt_s + 0.5);
+}
+
+}  // namespace kenka::test
