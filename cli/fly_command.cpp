@@ -1,6 +1,7 @@
 // kenka fly: one kite, uniform wind, a hand held still or walking backwards.
 #include <unistd.h>
 
+#include <algorithm>
 #include <cinttypes>
 #include <cstdio>
 #include <sstream>
@@ -90,6 +91,12 @@ int fly_command(const std::vector<std::string>& argv) {
     if (sub < 1 || sub > 64) throw UsageError("--substeps must be 1 to 64");
     sc.substeps = static_cast<int>(sub);
     csv_path = a.str("csv", "");
+    if (!csv_path.empty()) {
+      // Say so now rather than after the flight.
+      const auto slash = csv_path.find_last_of('/');
+      const std::string dir = slash == std::string::npos ? "." : csv_path.substr(0, std::max<std::size_t>(slash, 1));
+      if (::access(dir.c_str(), W_OK) != 0) throw UsageError("--csv " + csv_path + ": cannot write in " + dir);
+    }
     json = a.has("json");
   } catch (const UsageError& e) {
     std::fprintf(stderr, "kenka fly: %s\n", e.what());
@@ -147,11 +154,12 @@ int fly_command(const std::vector<std::string>& argv) {
     std::printf(
         "{\"kite\":\"%s\",\"wind_m_s\":%g,\"line_m\":%g,\"segments\":%d,\"seconds\":%g,\"walk_m_s\":%g,"
         "\"elevation_deg\":%.4f,\"height_m\":%.4f,\"angle_of_attack_deg\":%.4f,\"hand_tension_n\":%.5f,"
-        "\"max_strain\":%.3e,\"settled\":%s,\"max_rate_last_2s_rad_s\":%.4g,\"ticks\":%llu,"
-        "\"state_hash\":\"%s\",\"errors\":%zu}\n",
+        "\"max_strain\":%.3e,\"settled\":%s,\"max_rate_last_2s_rad_s\":%.4g,\"line_out_m\":%.4f,"
+        "\"ticks\":%llu,\"state_hash\":\"%s\",\"errors\":%zu}\n",
         sc.design.name.c_str(), sc.wind_m_s, sc.line_m, sc.segments, sc.seconds, sc.walk_m_s, s.elevation_deg,
         s.height_m, s.angle_of_attack_deg, s.hand_tension_n, s.max_strain, s.settled ? "true" : "false",
-        s.max_rate_last_2s, static_cast<unsigned long long>(s.ticks), hash, s.errors.size());
+        s.max_rate_last_2s, flight.state.fliers[0].line.length_m(), static_cast<unsigned long long>(s.ticks), hash,
+        s.errors.size());
   } else {
     std::printf("kite %s, %g m/s wind, %g m line in %d segments, %g s%s\n", sc.design.name.c_str(), sc.wind_m_s,
                 sc.line_m, sc.segments, sc.seconds,
@@ -161,6 +169,7 @@ int fly_command(const std::vector<std::string>& argv) {
     std::printf("  angle of attack  %8.2f deg\n", s.angle_of_attack_deg);
     std::printf("  tension at hand  %8.3f N\n", s.hand_tension_n);
     std::printf("  max line strain  %8.2e\n", s.max_strain);
+    if (sc.reel_m_s != 0.0) std::printf("  line out         %8.2f m\n", flight.state.fliers[0].line.length_m());
     std::printf("  settled          %8s (max attitude rate over the last 2 s: %.3g rad/s)\n",
                 s.settled ? "yes" : "no", s.max_rate_last_2s);
     std::printf("  state hash       %s\n", hash);

@@ -3,17 +3,29 @@
 namespace kenka::detail {
 
 void bend_spars(const FlierModel& flier, KiteBodyState& kite) {
-  const auto& spars = flier.kite.bow_spars;
-  if (spars.empty()) {
+  const std::vector<BentSpar> bent = bent_spars(flier, kite);
+  if (bent.empty()) {
     kite.span_ratio = 1.0;
     return;
   }
-  // The line's pull is shared by the bowed spars; the sail spans as wide as they do on
-  // average (S = S_init l'/l, section 3.5).
-  const double load = kite.spar_load_n / static_cast<double>(spars.size());
+  // The sail spans as wide as the bowed spars do on average (S = S_init l'/l, section 3.5).
   double ratio = 0.0;
-  for (const auto& s : spars) ratio += bend_spar(s.beam, load).projected_ratio;
-  kite.span_ratio = ratio / static_cast<double>(spars.size());
+  for (const auto& b : bent) ratio += b.projected_ratio;
+  kite.span_ratio = ratio / static_cast<double>(bent.size());
 }
 
 }  // namespace kenka::detail
+
+namespace kenka {
+
+std::vector<BentSpar> bent_spars(const FlierModel& flier, const KiteBodyState& kite) {
+  const auto& spars = flier.kite.bow_spars;
+  std::vector<BentSpar> out;
+  out.reserve(spars.size());
+  // The line's pull is shared by the bowed spars.
+  const double load = spars.empty() ? 0.0 : kite.spar_load_n / static_cast<double>(spars.size());
+  for (const auto& s : spars) out.push_back(bend_spar(s.beam, load));
+  return out;
+}
+
+}  // namespace kenka

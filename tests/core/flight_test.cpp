@@ -218,3 +218,29 @@ TEST(Flight, AGaleAndAJerkingHandBreakNothing) {
 
 }  // namespace
 }  // namespace kenka
+
+namespace kenka {
+namespace {
+
+TEST(Flight, StrongerWindBowsTheSparsAndShrinksTheSail) {
+  // Section 3.5: the line's pull bends the cross spar; its ends draw in, S = S_init l'/l.
+  double last_ratio = 1.0, last_bow = 0.0;
+  for (double wind : {3.0, 6.0, 10.0}) {
+    FlyScenario sc;
+    sc.design = test::design("rectangle");
+    sc.wind_m_s = wind;
+    Flight f = make_flight(sc, test::aero());
+    test::fly_ticks(sc, f, test::seconds_to_ticks(f, 20.0));
+    const auto& k = f.state.fliers[0].kite;
+    const std::vector<BentSpar> bent = bent_spars(f.model.fliers[0], k);
+    ASSERT_EQ(bent.size(), 1u);  // the rectangle's upper cross spar
+    EXPECT_LT(k.span_ratio, last_ratio) << "wind " << wind;
+    EXPECT_GT(bent[0].mid_deflection_m, last_bow) << "wind " << wind;
+    EXPECT_NEAR(k.spar_load_n, hand_tension_n(f.state.fliers[0]), 0.1 * k.spar_load_n);
+    last_ratio = k.span_ratio;
+    last_bow = bent[0].mid_deflection_m;
+  }
+}
+
+}  // namespace
+}  // namespace kenka

@@ -106,5 +106,8 @@ std::uint64_t state_hash(const State& state);
 Vec3 bridle_world(const FlierModel& flier, const KiteBodyState& kite);
 double hand_tension_n(const FlierState& flier);
 double elevation_deg(const FlierState& flier);  // of the kite seen from the hand
+// The bowed spars as they are bent now (for rendering): one per `bows` spar of the design,
+// in the order of the design file, each loaded with its share of the line tension.
+std::vector<BentSpar> bent_spars(const FlierModel& flier, const KiteBodyState& kite);
 
 }  // namespace kenka
