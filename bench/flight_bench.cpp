@@ -34,7 +34,8 @@ void BM_FlyOneSimulatedSecond(benchmark::State& bench) {
       refined += r.refined_ticks;
     }
   }
-  bench.counters["x_realtime"] = benchmark::Counter(static_cast<double>(bench.iterations()), benchmark::Counter::kIsRate);
+  bench.counters["x_realtime"] =
+      benchmark::Counter(static_cast<double>(bench.iterations()), benchmark::Counter::kIsRate);
   bench.counters["max_strain"] = strain;
   bench.counters["refined_ticks"] = refined;
   bench.counters["nodes"] = static_cast<double>(f.state.fliers[0].line.x.size() + 20);

@@ -2,13 +2,12 @@
 // count (101), same time step (1/240 s), same load (its own weight, hung between two fixed
 // points 90 m apart with 100 m of line, 9.8 g/m), in double precision both. Reported per step:
 // time (the benchmark's own figure) and the largest strain over the run.
-#include <benchmark/benchmark.h>
-
+#include <BulletSoftBody/btDefaultSoftBodySolver.h>
 #include <BulletSoftBody/btSoftBody.h>
 #include <BulletSoftBody/btSoftBodyHelpers.h>
 #include <BulletSoftBody/btSoftBodyRigidBodyCollisionConfiguration.h>
 #include <BulletSoftBody/btSoftRigidDynamicsWorld.h>
-#include <BulletSoftBody/btDefaultSoftBodySolver.h>
+#include <benchmark/benchmark.h>
 #include <btBulletDynamicsCommon.h>
 
 #include <memory>
@@ -23,25 +22,19 @@ constexpr double kLength = 100.0, kSpan = 90.0, kHeight = 60.0, kDt = 1.0 / 240.
 constexpr double kDiameter = 3e-3;  // polyester, 9.75 g/m
 
 void BM_KenkaLine(benchmark::State& bench) {
-  kenka::FlyScenario sc;
-  sc.design = kenka::load_kite_design(std::string(KENKA_BENCH_ASSET_DIR) + "/kites/rectangle.kite");
-  sc.design.tails.clear();
-  sc.wind_m_s = 0.0;
-  sc.line_m = kLength;
-  sc.segments = kSegments;
-  sc.line_material = "polyester";
-  sc.line_diameter_m = kDiameter;
-  sc.hand_height_m = kHeight;
-  sc.launch_elevation_deg = 0.0;
-  sc.dt_s = kDt;
-  sc.substeps = 1;
-  const kenka::AeroTable aero = kenka::AeroTable::load(std::string(KENKA_BENCH_ASSET_DIR) + "/aero/flat_kite.aero");
-  kenka::Flight f = kenka::make_flight(sc, aero);
-  f.model.fliers[0].kite_held = true;
-  auto& s = f.state.fliers[0];
-  const kenka::Vec3 bridle = s.hand + kenka::Vec3(kSpan, 0, 0);
-  s.kite.x += bridle - kenka::bridle_world(f.model.fliers[0], s.kite);
-  for (int j = 0; j <= kSegments; ++j) s.line.x[j] = s.hand + (bridle - s.hand) * (double(j) / kSegments);
+  kenka::HangingLine spec;
+  spec.length_m = kLength;
+  spec.span_m = kSpan;
+  spec.segments = kSegments;
+  spec.height_m = kHeight;
+  spec.diameter_m = kDiameter;
+  spec.dt_s = kDt;
+  spec.substeps = 1;
+  const std::string assets = KENKA_BENCH_ASSET_DIR;
+  kenka::HangingFlight h = kenka::make_hanging_line(spec, kenka::load_kite_design(assets + "/kites/rectangle.kite"),
+                                                    kenka::AeroTable::load(assets + "/aero/flat_kite.aero"));
+  kenka::Flight& f = h.flight;
+  const auto& s = f.state.fliers[0];
   kenka::Inputs in;
   in.fliers.push_back({s.hand, 0.0});
   double strain = 0.0;
@@ -69,8 +62,8 @@ void BM_BulletRope(benchmark::State& bench) {
   info.air_density = 1.225;
   info.m_sparsesdf.Initialize();
   // CreateRope(from, to, res, fixeds): res inner nodes, so res + 2 nodes; both ends fixed.
-  btSoftBody* rope = btSoftBodyHelpers::CreateRope(info, btVector3(0, 0, kHeight), btVector3(kSpan, 0, kHeight),
-                                                   kSegments - 1, 1 | 2);
+  btSoftBody* rope =
+      btSoftBodyHelpers::CreateRope(info, btVector3(0, 0, kHeight), btVector3(kSpan, 0, kHeight), kSegments - 1, 1 | 2);
   rope->m_cfg.piterations = iterations;
   rope->m_materials[0]->m_kLST = 1.0;
   const double line_mass = 1380.0 * 3.14159265358979 * 0.25 * kDiameter * kDiameter * kLength;

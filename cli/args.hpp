@@ -18,8 +18,7 @@ class UsageError : public std::runtime_error {
 class Args {
  public:
   // `valued`: options that take a value; `flags`: options that do not.
-  Args(const std::vector<std::string>& argv, const std::set<std::string>& valued,
-       const std::set<std::string>& flags);
+  Args(const std::vector<std::string>& argv, const std::set<std::string>& valued, const std::set<std::string>& flags);
   bool has(const std::string& name) const { return values_.count(name) > 0; }
   std::string str(const std::string& name, const std::string& fallback) const;
   double num(const std::string& name, double fallback) const;

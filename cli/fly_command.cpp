@@ -22,8 +22,9 @@ const char* kHelp =
     "\n"
     "Flies one kite on a line from a hand in uniform wind and prints how it flew: the kite's\n"
     "elevation seen from the hand, its height, angle of attack, the line tension at the hand,\n"
-    "the largest line strain, whether it settled, and the state hash (equal hashes mean\n"
-    "bit-identical runs).\n"
+    "the largest line strain, whether it settled (over the last 2 s its rotation stayed below\n"
+    "0.05 rad/s and its speed relative to the hand below 0.1 m/s), and the state hash (equal\n"
+    "hashes mean bit-identical runs).\n"
     "\n"
     "options:\n"
     "  --kite NAME|PATH   kite design: a name from assets/kites (rectangle, diamond, yakko,\n"
@@ -62,8 +63,8 @@ int fly_command(const std::vector<std::string>& argv) {
   bool json = false;
   try {
     Args a(argv,
-           {"kite", "wind", "direction", "line", "segments", "material", "diameter", "seconds", "walk",
-            "walk-after", "reel", "seed", "substeps", "csv", "assets"},
+           {"kite", "wind", "direction", "line", "segments", "material", "diameter", "seconds", "walk", "walk-after",
+            "reel", "seed", "substeps", "csv", "assets"},
            {"json", "no-tails", "help"});
     if (a.has("help")) {
       std::fputs(kHelp, stdout);
@@ -120,7 +121,8 @@ int fly_command(const std::vector<std::string>& argv) {
   std::ostringstream csv;
   if (!csv_path.empty()) {
     csv << "t_s,kite_x_m,kite_y_m,kite_z_m,kite_vx_m_s,kite_vy_m_s,kite_vz_m_s,hand_x_m,hand_y_m,hand_z_m,"
-           "q_w,q_x,q_y,q_z,w_body_x_rad_s,w_body_y_rad_s,w_body_z_rad_s,elevation_deg,angle_of_attack_deg,hand_tension_n,max_strain,line_m\n";
+           "q_w,q_x,q_y,q_z,w_body_x_rad_s,w_body_y_rad_s,w_body_z_rad_s,elevation_deg,angle_of_attack_deg,hand_"
+           "tension_n,max_strain,line_m\n";
     csv.precision(9);
   }
   const bool progress = ::isatty(2) && !json;
@@ -128,9 +130,10 @@ int fly_command(const std::vector<std::string>& argv) {
   long long done = 0;
   const FlightSummary s = run_flight(sc, flight, [&](const FlightSample& p) {
     if (!csv_path.empty()) {
-      csv << p.t_s << ',' << p.kite_x.x() << ',' << p.kite_x.y() << ',' << p.kite_x.z() << ',' << p.kite_v.x()
-          << ',' << p.kite_v.y() << ',' << p.kite_v.z() << ',' << p.hand.x() << ',' << p.hand.y() << ','
-          << p.hand.z() << ',' << p.q.w() << ',' << p.q.x() << ',' << p.q.y() << ',' << p.q.z() << ',' << p.w_body.x() << ',' << p.w_body.y() << ',' << p.w_body.z() << ',' << p.elevation_deg << ',' << p.angle_of_attack_deg << ',' << p.hand_tension_n
+      csv << p.t_s << ',' << p.kite_x.x() << ',' << p.kite_x.y() << ',' << p.kite_x.z() << ',' << p.kite_v.x() << ','
+          << p.kite_v.y() << ',' << p.kite_v.z() << ',' << p.hand.x() << ',' << p.hand.y() << ',' << p.hand.z() << ','
+          << p.q.w() << ',' << p.q.x() << ',' << p.q.y() << ',' << p.q.z() << ',' << p.w_body.x() << ',' << p.w_body.y()
+          << ',' << p.w_body.z() << ',' << p.elevation_deg << ',' << p.angle_of_attack_deg << ',' << p.hand_tension_n
           << ',' << p.max_strain << ',' << p.line_m << '\n';
     }
     if (progress && (++done % 1200 == 0)) {
@@ -170,8 +173,8 @@ int fly_command(const std::vector<std::string>& argv) {
     std::printf("  tension at hand  %8.3f N\n", s.hand_tension_n);
     std::printf("  max line strain  %8.2e\n", s.max_strain);
     if (sc.reel_m_s != 0.0) std::printf("  line out         %8.2f m\n", flight.state.fliers[0].line.length_m());
-    std::printf("  settled          %8s (max attitude rate over the last 2 s: %.3g rad/s)\n",
-                s.settled ? "yes" : "no", s.max_rate_last_2s);
+    std::printf("  settled          %8s (max attitude rate over the last 2 s: %.3g rad/s)\n", s.settled ? "yes" : "no",
+                s.max_rate_last_2s);
     std::printf("  state hash       %s\n", hash);
   }
   for (const auto& e : s.errors) std::fprintf(stderr, "kenka fly: %s\n", e.c_str());

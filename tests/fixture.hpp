@@ -13,23 +13,32 @@
 
 namespace kenka::test {
 
-inline std::string asset(const std::string& rel) { return std::string(KENKA_TEST_ASSET_DIR) + "/" + rel; }
+inline std::string asset(const std::string& rel) {
+  return std::string(KENKA_TEST_ASSET_DIR) + "/" + rel;
+}
 
 inline const AeroTable& aero() {
   static const AeroTable table = AeroTable::load(asset("aero/flat_kite.aero"));
   return table;
 }
 
-inline KiteDesign design(const std::string& name) { return load_kite_design(asset("kites/" + name + ".kite")); }
+inline KiteDesign design(const std::string& name) {
+  return load_kite_design(asset("kites/" + name + ".kite"));
+}
 
-// Steps the flight `ticks` times with the scenario's inputs; any engine error fails the test.
-// Returns the largest line strain seen.
+// The line's strain bound (issue #2): every test holds the line within 1 % of its length.
+constexpr double kMaxLineStrain = 0.01;
+
+// Steps the flight `ticks` times with the scenario's inputs; an engine error or a line
+// stretched beyond the bound fails the test. Returns the largest line strain seen.
 inline double fly_ticks(const FlyScenario& sc, Flight& f, std::uint64_t ticks) {
   double worst = 0.0;
   for (std::uint64_t i = 0; i < ticks; ++i) {
     const StepReport r = step(f.model, f.state, fly_inputs(sc, f, f.state.tick));
     EXPECT_TRUE(r.ok()) << (r.errors.empty() ? "" : r.errors.front());
     if (!r.ok()) break;
+    EXPECT_LT(r.max_line_strain, kMaxLineStrain) << "at tick " << f.state.tick;
+    if (r.max_line_strain >= kMaxLineStrain) break;
     worst = std::max(worst, r.max_line_strain);
   }
   return worst;

@@ -20,9 +20,8 @@ double sample(const std::array<double, N>& table, double alpha_deg, int first_de
 
 }  // namespace
 
-double AeroTable::coef(const std::array<double, kCoefRows>& low,
-                       const std::array<double, kCoefRows>& high, double alpha_deg,
-                       double ar) const {
+double AeroTable::coef(const std::array<double, kCoefRows>& low, const std::array<double, kCoefRows>& high,
+                       double alpha_deg, double ar) const {
   const double lo = sample(low, alpha_deg, 0);
   const double hi = sample(high, alpha_deg, 0);
   // Weight 0 at ar_low returns the ar_low curve (the 2008 reference code had the weights
@@ -61,8 +60,8 @@ AeroTable AeroTable::parse(const std::string& text, const std::string& source) {
     const auto n = line.number;
     auto expect = [&](std::size_t count) {
       if (line.tokens.size() != count + 1) {
-        fail(source, n, "'" + k + "' takes " + std::to_string(count) + " values, got " +
-                            std::to_string(line.tokens.size() - 1));
+        fail(source, n,
+             "'" + k + "' takes " + std::to_string(count) + " values, got " + std::to_string(line.tokens.size() - 1));
       }
     };
     if (k == "ar_low" || k == "ar_high") {
@@ -75,11 +74,11 @@ AeroTable AeroTable::parse(const std::string& text, const std::string& source) {
       expect(5);
       const double alpha = parse_number(line.tokens[1], source, n, "alpha");
       if (coef_rows >= kCoefRows || alpha != coef_rows) {
-        fail(source, n, "coef rows must list alpha = 0, 1, ..., 45 deg in order; expected " +
-                            std::to_string(coef_rows) + ", got " + line.tokens[1]);
+        fail(source, n,
+             "coef rows must list alpha = 0, 1, ..., 45 deg in order; expected " + std::to_string(coef_rows) +
+                 ", got " + line.tokens[1]);
       }
-      double* dest[4] = {&t.cl_low_[coef_rows], &t.cl_high_[coef_rows], &t.cd_low_[coef_rows],
-                         &t.cd_high_[coef_rows]};
+      double* dest[4] = {&t.cl_low_[coef_rows], &t.cl_high_[coef_rows], &t.cd_low_[coef_rows], &t.cd_high_[coef_rows]};
       for (int c = 0; c < 4; ++c) {
         const double v = parse_number(line.tokens[2 + c], source, n, "coefficient");
         if (v < 0.0 || v > 5.0) fail(source, n, "coefficient " + line.tokens[2 + c] + " outside [0, 5]");
@@ -90,8 +89,9 @@ AeroTable AeroTable::parse(const std::string& text, const std::string& source) {
       expect(2);
       const double alpha = parse_number(line.tokens[1], source, n, "alpha");
       if (cp_rows >= kCpRows || alpha != kCpFirstDeg + cp_rows) {
-        fail(source, n, "cp rows must list alpha = 20, 21, ..., 90 deg in order; expected " +
-                            std::to_string(kCpFirstDeg + cp_rows) + ", got " + line.tokens[1]);
+        fail(source, n,
+             "cp rows must list alpha = 20, 21, ..., 90 deg in order; expected " +
+                 std::to_string(kCpFirstDeg + cp_rows) + ", got " + line.tokens[1]);
       }
       const double r = parse_number(line.tokens[2], source, n, "cp fraction");
       if (r < 0.0 || r > 1.0) fail(source, n, "cp fraction " + line.tokens[2] + " outside [0, 1]");

@@ -11,8 +11,8 @@ bool input_valid(const Model& model, const FlierModel& flier, const FlierInput& 
   return std::abs(in.reel_rate_m_s) <= flier.max_reel_m_s;
 }
 
-void move_hand(const FlierModel& flier, FlierState& s, const Vec3& hand_start, const Vec3& hand_goal,
-               int substep, int substeps, double dt_tick) {
+void move_hand(const FlierModel& flier, FlierState& s, const Vec3& hand_start, const Vec3& hand_goal, int substep,
+               int substeps, double dt_tick) {
   // A hand cannot jump: the goal is approached at most at the hand's top speed.
   Vec3 delta = hand_goal - hand_start;
   const double reach = flier.max_hand_speed_m_s * dt_tick;

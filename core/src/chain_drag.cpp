@@ -27,8 +27,7 @@ double cylinder_cd(double re) {
 
 }  // namespace
 
-NodeDrag chain_node_drag(const Model& model, const ChainMaterial& mat, const ChainState& c, int j,
-                         const Vec3& wind) {
+NodeDrag chain_node_drag(const Model& model, const ChainMaterial& mat, const ChainState& c, int j, const Vec3& wind) {
   const int last = static_cast<int>(c.x.size()) - 1;
   const Vec3 a = c.x[std::max(0, j - 1)];
   const Vec3 b = c.x[std::min(last, j + 1)];

@@ -8,8 +8,7 @@
 namespace kenka::detail {
 
 void chain_springs(const Model& model, const ChainMaterial& mat, const ChainEnds& ends, const KiteModel&,
-                   const KiteBodyState& kite, const ChainState& c, ChainScratch& cs, KiteScratch& ks,
-                   double h) {
+                   const KiteBodyState& kite, const ChainState& c, ChainScratch& cs, KiteScratch& ks, double h) {
   const int n = c.segments();
   const std::size_t nodes = c.x.size();
   cs.force.assign(nodes, Vec3::Zero());
@@ -22,8 +21,7 @@ void chain_springs(const Model& model, const ChainMaterial& mat, const ChainEnds
   for (std::size_t j = 0; j < nodes; ++j) {
     const double len = (j > 0 ? c.rest_m[j - 1] : 0.0) + (j < static_cast<std::size_t>(n) ? c.rest_m[j] : 0.0);
     const double m = 0.5 * mat.mass_per_m * len;
-    const bool fixed = (j == 0 && (ends.first_on_hand || ends.first_on_kite)) ||
-                       (j + 1 == nodes && ends.last_on_kite);
+    const bool fixed = (j == 0 && (ends.first_on_hand || ends.first_on_kite)) || (j + 1 == nodes && ends.last_on_kite);
     if (!fixed && m > 0.0) {
       cs.inv_mass[j] = 1.0 / m;
       cs.force[j] = m * g;

@@ -47,11 +47,12 @@ struct ProjectionWork {
   std::vector<double> c;   // constraint values
   std::vector<double> diag, off, rhs, mu;
   std::vector<char> active;
+  std::vector<double> diag_base, couple;  // the system before rows are dropped
   std::vector<Vec3> x_saved;
 };
 
 // W_j v for node j of a chain (0 for the hand and the nodes on the kite).
-inline Vec3 node_w(const ChainScratch& cs, int j, const Vec3& v) {
+[[gnu::always_inline]] inline Vec3 node_w(const ChainScratch& cs, int j, const Vec3& v) {
   const double wn = cs.w_normal[j];
   if (wn == 0.0) return Vec3::Zero();
   const Vec3& t = cs.tangent[j];
@@ -92,6 +93,32 @@ double project_chain_once(const KiteModel& km, const ChainEnds& ends, ChainState
     return g.squaredNorm() * ks.inv_mass + rg.dot(ks.inv_inertia_world * rg);
   };
 
+  // W_j = w_n I + (w_t - w_n) t t^T, so g.W_j g' = w_n g.g' + (w_t - w_n)(t.g)(t.g'): with the
+  // tangent's dot products against the two neighbouring gradients the system needs no
+  // matrix-vector products. diag_base and couple do not change between passes.
+  wk.diag_base.resize(n);
+  wk.couple.resize(n);
+  for (int i = 0; i < n; ++i) {
+    const Vec3& g = wk.grad[i];
+    double d = 0.0;
+    for (int j : {i, i + 1}) {
+      const double wn = cs.w_normal[j];
+      if (wn == 0.0) continue;
+      const double tg = cs.tangent[j].dot(g);
+      d += wn + (cs.w_tangent[j] - wn) * tg * tg;
+    }
+    if (i == 0 && ends.first_on_kite) d += kite_term(g);
+    if (i == n - 1 && ends.last_on_kite) d += kite_term(g);
+    wk.diag_base[i] = d;
+    wk.couple[i] = 0.0;
+    if (i + 1 < n) {
+      const double wn = cs.w_normal[i + 1];
+      if (wn != 0.0) {
+        const Vec3& t = cs.tangent[i + 1];
+        wk.couple[i] = -(wn * g.dot(wk.grad[i + 1]) + (cs.w_tangent[i + 1] - wn) * t.dot(g) * t.dot(wk.grad[i + 1]));
+      }
+    }
+  }
   for (int pass = 0; pass < 4; ++pass) {
     for (int i = 0; i < n; ++i) {
       if (!wk.active[i]) {
@@ -100,13 +127,9 @@ double project_chain_once(const KiteModel& km, const ChainEnds& ends, ChainState
         wk.rhs[i] = 0.0;
         continue;
       }
-      const Vec3& g = wk.grad[i];
-      double d = g.dot(node_w(cs, i, g)) + g.dot(node_w(cs, i + 1, g));
-      if (i == 0 && ends.first_on_kite) d += kite_term(g);
-      if (i == n - 1 && ends.last_on_kite) d += kite_term(g);
-      wk.diag[i] = d;
+      wk.diag[i] = wk.diag_base[i];
       wk.rhs[i] = wk.c[i];
-      wk.off[i] = (i + 1 < n && wk.active[i + 1]) ? -g.dot(node_w(cs, i + 1, wk.grad[i + 1])) : 0.0;
+      wk.off[i] = (i + 1 < n && wk.active[i + 1]) ? wk.couple[i] : 0.0;
     }
     // Thomas algorithm on the symmetric tridiagonal system (diag, off) mu = rhs.
     for (int i = 1; i < n; ++i) {

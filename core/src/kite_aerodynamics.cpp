@@ -104,8 +104,8 @@ void kite_aerodynamics(const Model& model, const FlierModel& flier, KiteBodyStat
     force.y() += f.along;
     force.z() += f.normal;
     torque.x() += y_cp * f.normal;  // (r x F)_x with r = (x, y_cp, 0)
-    damping.x() += 0.5 * rho * area * c * c / 12.0 *
-                   normal_force_rate(aero, km.aspect_ratio_pitch, f.alpha_deg, u.y(), u.z());
+    damping.x() +=
+        0.5 * rho * area * c * c / 12.0 * normal_force_rate(aero, km.aspect_ratio_pitch, f.alpha_deg, u.y(), u.z());
   }
   for (const auto& s : km.roll_strips) {
     const double xl = s.x_left_m * scale, xr = s.x_right_m * scale;
@@ -117,8 +117,8 @@ void kite_aerodynamics(const Model& model, const FlierModel& flier, KiteBodyStat
     const double x_cp = f.upwind_is_high ? xr - r : xl + r;
     force.x() += f.along;
     torque.y() += -x_cp * f.normal;  // (r x F)_y with r = (x_cp, y, 0), F = (Fx, 0, Fz)
-    damping.y() += 0.5 * rho * area * b * b / 12.0 *
-                   normal_force_rate(aero, km.aspect_ratio_roll, f.alpha_deg, u.x(), u.z());
+    damping.y() +=
+        0.5 * rho * area * b * b / 12.0 * normal_force_rate(aero, km.aspect_ratio_roll, f.alpha_deg, u.x(), u.z());
   }
   const Vec3 u_centre = relative_flow_body(Vec3::Zero());
   const double speed = u_centre.norm();
@@ -126,8 +126,7 @@ void kite_aerodynamics(const Model& model, const FlierModel& flier, KiteBodyStat
   // The damping grows with the wind; integrate_kite takes it implicitly so that it stays
   // stable at any wind speed.
   out.damping_n_m_s = damping;
-  kite.angle_of_attack_deg =
-      std::atan2(std::abs(u_centre.z()), std::abs(u_centre.y())) * kDegPerRad;
+  kite.angle_of_attack_deg = std::atan2(std::abs(u_centre.z()), std::abs(u_centre.y())) * kDegPerRad;
 
   out.force_world = R * force + Vec3(0.0, 0.0, -km.mass_kg * model.env.gravity_m_s2);
   // How fast the aerodynamic force changes with the kite's own velocity: for a force that

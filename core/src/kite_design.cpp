@@ -32,8 +32,7 @@ bool segments_cross(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2& d) 
 }
 
 bool inside_box(const Vec2& p, const Vec2& lo, const Vec2& hi, double tol) {
-  return p.x() >= lo.x() - tol && p.x() <= hi.x() + tol && p.y() >= lo.y() - tol &&
-         p.y() <= hi.y() + tol;
+  return p.x() >= lo.x() - tol && p.x() <= hi.x() + tol && p.y() >= lo.y() - tol && p.y() <= hi.y() + tol;
 }
 
 }  // namespace
@@ -49,9 +48,9 @@ KiteDesign parse_kite_design(const std::string& text, const std::string& source)
     const std::size_t args = t.size() - 1;
     auto expect = [&](std::size_t lo, std::size_t hi) {
       if (args < lo || args > hi) {
-        fail(source, n, "'" + k + "' takes " +
-                            (lo == hi ? std::to_string(lo) : std::to_string(lo) + " to " + std::to_string(hi)) +
-                            " values, got " + std::to_string(args));
+        fail(source, n,
+             "'" + k + "' takes " + (lo == hi ? std::to_string(lo) : std::to_string(lo) + " to " + std::to_string(hi)) +
+                 " values, got " + std::to_string(args));
       }
     };
     auto num = [&](std::size_t i, const char* what) { return parse_number(t[i], source, n, what); };
@@ -134,8 +133,8 @@ KiteDesign parse_kite_design(const std::string& text, const std::string& source)
     for (std::size_t j = i + 1; j < m; ++j) {
       if (j == i + 1 || (i == 0 && j == m - 1)) continue;
       if (segments_cross(d.outline[i], d.outline[(i + 1) % m], d.outline[j], d.outline[(j + 1) % m])) {
-        fail(source, outline_line, "outline crosses itself (edges " + std::to_string(i + 1) + " and " +
-                                       std::to_string(j + 1) + ")");
+        fail(source, outline_line,
+             "outline crosses itself (edges " + std::to_string(i + 1) + " and " + std::to_string(j + 1) + ")");
       }
     }
   }

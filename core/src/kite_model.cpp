@@ -130,14 +130,12 @@ KiteModel build_kite_model(const KiteDesign& d) {
   m.aspect_ratio_pitch = m.span_m * m.span_m / area;
   m.aspect_ratio_roll = m.height_m * m.height_m / area;
 
-  for (const auto& e : strips(d.pitch_strips, lo.x(), hi.x(), [&](double x, double& a, double& b) {
-         return vertical_extent(poly, x, a, b);
-       })) {
+  for (const auto& e : strips(d.pitch_strips, lo.x(), hi.x(),
+                              [&](double x, double&a, double&b) { return vertical_extent(poly, x, a, b); })) {
     m.pitch_strips.push_back({e.centre - cg.x(), e.width, e.hi - cg.y(), e.lo - cg.y()});
   }
-  for (const auto& e : strips(d.roll_strips, lo.y(), hi.y(), [&](double y, double& a, double& b) {
-         return horizontal_extent(poly, y, a, b);
-       })) {
+  for (const auto& e : strips(d.roll_strips, lo.y(), hi.y(),
+                              [&](double y, double&a, double&b) { return horizontal_extent(poly, y, a, b); })) {
     m.roll_strips.push_back({e.centre - cg.y(), e.width, e.lo - cg.x(), e.hi - cg.x()});
   }
 
@@ -149,8 +147,8 @@ KiteModel build_kite_model(const KiteDesign& d) {
   for (const auto& p : poly) m.outline_body.emplace_back(p.x() - cg.x(), p.y() - cg.y(), 0.0);
   m.bridle_body = Vec3(d.bridle.x() - cg.x(), d.bridle.y() - cg.y(), -d.bridle_depth_m);
   for (const auto& t : d.tails) {
-    m.tails.push_back({Vec3(t.anchor.x() - cg.x(), t.anchor.y() - cg.y(), 0.0), t.length_m, t.segments,
-                       t.width_m, t.density_kg_m2});
+    m.tails.push_back(
+        {Vec3(t.anchor.x() - cg.x(), t.anchor.y() - cg.y(), 0.0), t.length_m, t.segments, t.width_m, t.density_kg_m2});
   }
   m.yaw_damping = d.yaw_damping;
   return m;

@@ -38,8 +38,7 @@ Vec3 wind_direction(const FlyScenario& s) {
 }  // namespace
 
 Flight make_flight(const FlyScenario& s, const AeroTable& aero) {
-  require(std::isfinite(s.wind_m_s) && s.wind_m_s >= 0.0 && s.wind_m_s <= 60.0,
-          "wind must be between 0 and 60 m/s");
+  require(std::isfinite(s.wind_m_s) && s.wind_m_s >= 0.0 && s.wind_m_s <= 60.0, "wind must be between 0 and 60 m/s");
   require(std::isfinite(s.line_m) && s.line_m >= 1.0 && s.line_m <= 1000.0, "line must be 1 to 1000 m");
   require(s.segments >= 1 && s.segments <= 5000, "segments must be 1 to 5000");
   require(std::isfinite(s.seconds) && s.seconds > 0.0 && s.seconds <= 1.0e5, "seconds must be in (0, 100000]");
@@ -97,6 +96,32 @@ Flight make_flight(const FlyScenario& s, const AeroTable& aero) {
   }
   f.state.fliers.push_back(std::move(fs));
   return f;
+}
+
+HangingFlight make_hanging_line(const HangingLine& spec, const KiteDesign& kite, const AeroTable& aero) {
+  require(spec.span_m > 0.0 && spec.span_m <= spec.length_m, "the span must be positive and no longer than the line");
+  HangingFlight h;
+  FlyScenario& sc = h.scenario;
+  sc.design = kite;
+  sc.design.tails.clear();
+  sc.wind_m_s = 0.0;
+  sc.line_m = spec.length_m;
+  sc.segments = spec.segments;
+  sc.line_material = spec.material;
+  sc.line_diameter_m = spec.diameter_m;
+  sc.hand_height_m = spec.height_m;
+  sc.launch_elevation_deg = 0.0;
+  sc.dt_s = spec.dt_s;
+  sc.substeps = spec.substeps;
+  h.flight = make_flight(sc, aero);
+  h.flight.model.fliers[0].kite_held = true;
+  FlierState& s = h.flight.state.fliers[0];
+  const Vec3 bridle = s.hand + Vec3(spec.span_m, 0.0, 0.0);
+  s.kite.x += bridle - bridle_world(h.flight.model.fliers[0], s.kite);
+  for (int j = 0; j <= spec.segments; ++j) {
+    s.line.x[j] = s.hand + (bridle - s.hand) * (static_cast<double>(j) / spec.segments);
+  }
+  return h;
 }
 
 Inputs fly_inputs(const FlyScenario& s, const Flight& f, std::uint64_t tick) {

@@ -14,14 +14,17 @@ constexpr int kMaxSubsteps = 64;
 
 bool flier_finite(const FlierState& f) {
   auto chain_ok = [](const ChainState& c) {
-    for (const auto& p : c.x) if (!p.allFinite()) return false;
-    for (const auto& p : c.v) if (!p.allFinite()) return false;
+    for (const auto& p : c.x)
+      if (!p.allFinite()) return false;
+    for (const auto& p : c.v)
+      if (!p.allFinite()) return false;
     return true;
   };
   const auto& k = f.kite;
   if (!k.x.allFinite() || !k.v.allFinite() || !k.q.coeffs().allFinite() || !k.w_body.allFinite()) return false;
   if (!chain_ok(f.line)) return false;
-  for (const auto& t : f.tails) if (!chain_ok(t)) return false;
+  for (const auto& t : f.tails)
+    if (!chain_ok(t)) return false;
   return true;
 }
 
@@ -65,8 +68,8 @@ StepReport step(const Model& model, State& state, const Inputs& inputs) {
         detail::bend_spars(fm, fs.kite);
         // 3. forces: aerodynamics on the kite, springs, gravity
         detail::kite_aerodynamics(model, fm, fs.kite, sc.kite);
-        detail::chain_springs(model, fm.line, detail::line_ends(fm), fm.kite, fs.kite, fs.line, sc.chains[0],
-                              sc.kite, h);
+        detail::chain_springs(model, fm.line, detail::line_ends(fm), fm.kite, fs.kite, fs.line, sc.chains[0], sc.kite,
+                              h);
         for (std::size_t t = 0; t < fs.tails.size(); ++t) {
           detail::chain_springs(model, fm.tails[t], detail::tail_ends(fm, t), fm.kite, fs.kite, fs.tails[t],
                                 sc.chains[1 + t], sc.kite, h);

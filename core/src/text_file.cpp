@@ -1,9 +1,9 @@
 #include "text_file.hpp"
 
 #include <cerrno>
-#include <cstring>
 #include <charconv>
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <sstream>
 
@@ -40,8 +40,7 @@ void fail(const std::string& source, int line, const std::string& message) {
   throw AssetError(source + ":" + std::to_string(line) + ": " + message);
 }
 
-double parse_number(const std::string& token, const std::string& source, int line,
-                    const std::string& what) {
+double parse_number(const std::string& token, const std::string& source, int line, const std::string& what) {
   double value = 0.0;
   const char* first = token.data();
   const char* last = token.data() + token.size();
@@ -52,8 +51,7 @@ double parse_number(const std::string& token, const std::string& source, int lin
   return value;
 }
 
-int parse_int(const std::string& token, const std::string& source, int line,
-              const std::string& what) {
+int parse_int(const std::string& token, const std::string& source, int line, const std::string& what) {
   int value = 0;
   auto [ptr, ec] = std::from_chars(token.data(), token.data() + token.size(), value);
   if (ec != std::errc() || ptr != token.data() + token.size()) {

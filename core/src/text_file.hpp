@@ -17,10 +17,8 @@ std::string read_text_file(const std::string& path);
 // Non-empty, non-comment lines of `text`.
 std::vector<TextLine> tokenize(const std::string& text);
 // Parses a finite double; throws AssetError "source:line: <what> '<token>' is not a number".
-double parse_number(const std::string& token, const std::string& source, int line,
-                    const std::string& what);
-int parse_int(const std::string& token, const std::string& source, int line,
-              const std::string& what);
+double parse_number(const std::string& token, const std::string& source, int line, const std::string& what);
+int parse_int(const std::string& token, const std::string& source, int line, const std::string& what);
 [[noreturn]] void fail(const std::string& source, int line, const std::string& message);
 
 }  // namespace kenka::detail

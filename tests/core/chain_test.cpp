@@ -23,39 +23,19 @@ double catenary_parameter(double span, double length) {
   return 0.5 * (lo + hi);
 }
 
-// A line of length L between the hand and a held kite's bridle, D apart, in still air.
-struct Hanging {
-  FlyScenario sc;
-  Flight f;
-  double span = 10.0;
-};
-
-Hanging hang(double length, double span, int segments) {
-  Hanging h;
-  h.span = span;
-  h.sc.design = test::design("rectangle");
-  h.sc.design.tails.clear();
-  h.sc.wind_m_s = 0.0;
-  h.sc.line_m = length;
-  h.sc.segments = segments;
-  h.sc.line_material = "polyester";
-  h.sc.line_diameter_m = 3e-3;  // heavy: 9.8 g/m
-  h.sc.hand_height_m = 10.0;
-  h.sc.launch_elevation_deg = 0.0;
-  h.f = make_flight(h.sc, test::aero());
-  h.f.model.fliers[0].kite_held = true;
-  FlierState& s = h.f.state.fliers[0];
-  const Vec3 bridle = s.hand + Vec3(span, 0, 0);
-  s.kite.x += bridle - bridle_world(h.f.model.fliers[0], s.kite);
-  for (int j = 0; j <= segments; ++j) s.line.x[j] = s.hand + (bridle - s.hand) * (double(j) / segments);
-  return h;
+HangingFlight hang(double length, double span, int segments) {
+  HangingLine spec;
+  spec.length_m = length;
+  spec.span_m = span;
+  spec.segments = segments;
+  return make_hanging_line(spec, test::design("rectangle"), test::aero());
 }
 
 TEST(Chain, HeavyLineHangsAsACatenary) {
-  Hanging h = hang(12.0, 10.0, 48);
-  const double strain = test::fly_ticks(h.sc, h.f, test::seconds_to_ticks(h.f, 60.0));
+  HangingFlight h = hang(12.0, 10.0, 48);
+  const double strain = test::fly_ticks(h.scenario, h.flight, test::seconds_to_ticks(h.flight, 60.0));
   EXPECT_LT(strain, 0.01);
-  const FlierState& s = h.f.state.fliers[0];
+  const FlierState& s = h.flight.state.fliers[0];
   double lowest = 1e9;
   for (const auto& p : s.line.x) lowest = std::min(lowest, p.z());
   const double sag = s.hand.z() - lowest;
@@ -67,7 +47,7 @@ TEST(Chain, HeavyLineHangsAsACatenary) {
   for (const auto& v : s.line.v) speed = std::max(speed, v.norm());
   EXPECT_LT(speed, 0.05);
   // Tension at the support: w a cosh(D / 2a).
-  const double w = h.f.model.fliers[0].line.mass_per_m * h.f.model.env.gravity_m_s2;
+  const double w = h.flight.model.fliers[0].line.mass_per_m * h.flight.model.env.gravity_m_s2;
   const double expected_tension = w * a * std::cosh(5.0 / a);
   EXPECT_NEAR(hand_tension_n(s), expected_tension, 0.03 * expected_tension);
 }
@@ -75,14 +55,13 @@ TEST(Chain, HeavyLineHangsAsACatenary) {
 TEST(Chain, StaysInextensibleWhenYanked) {
   // The hand jerks a nearly taut line 3 m sideways in 0.3 s (the ends stay closer than the
   // line is long, so the line can follow without stretching).
-  Hanging h = hang(10.5, 10.0, 40);
-  h.sc.hand_height_m = 10.0;
+  HangingFlight h = hang(10.5, 10.0, 40);
   double worst = 0;
   for (int i = 0; i < 600; ++i) {
     Inputs in;
-    const double t = i * h.f.model.dt_s;
+    const double t = i * h.flight.model.dt_s;
     in.fliers.push_back({Vec3(0.0, t < 0.3 ? 10.0 * t : 3.0, 10.0), 0.0});
-    const StepReport r = step(h.f.model, h.f.state, in);
+    const StepReport r = step(h.flight.model, h.flight.state, in);
     ASSERT_TRUE(r.ok());
     worst = std::max(worst, r.max_line_strain);
   }

@@ -84,8 +84,8 @@ TEST(Flight, SteadyFlightMatchesTheQuasiStaticSolution) {
     EXPECT_LT(test::fly_ticks(sc, f, test::seconds_to_ticks(f, 40.0)), 0.01);
     const FlierModel& fm = f.model.fliers[0];
     const FlierState& s = f.state.fliers[0];
-    const QuasiStatic qs = solve_quasi_static(fm.kite, test::aero(), wind, f.model.env.air_density_kg_m3,
-                                              f.model.env.gravity_m_s2);
+    const QuasiStatic qs =
+        solve_quasi_static(fm.kite, test::aero(), wind, f.model.env.air_density_kg_m3, f.model.env.gravity_m_s2);
     // The line's angle: hand to bridle (the kite's centre of mass sits off the line).
     const Vec3 d = bridle_world(fm, s.kite) - s.hand;
     const double line_elev = std::atan2(d.z(), std::hypot(d.x(), d.y())) * kDegPerRad;
@@ -190,7 +190,8 @@ TEST(Flight, WithoutWindTheKiteFallsAndLiesOnTheGround) {
   for (const auto& v : fm.kite.outline_body) lowest = std::min(lowest, (s.kite.x + s.kite.q * v).z());
   EXPECT_NEAR(lowest, 0.0, 2e-3);
   for (const auto& p : s.line.x) EXPECT_GE(p.z(), -2e-3);
-  for (const auto& t : s.tails) for (const auto& p : t.x) EXPECT_GE(p.z(), -1e-6);
+  for (const auto& t : s.tails)
+    for (const auto& p : t.x) EXPECT_GE(p.z(), -1e-6);
 }
 
 TEST(Flight, AGaleAndAJerkingHandBreakNothing) {

@@ -56,8 +56,9 @@ TEST(KiteDesign, ClockwiseOutlinesAreTurnedAround) {
 }
 
 TEST(KiteDesign, RejectsBadFilesNamingTheProblem) {
-  EXPECT_EQ(error_of(std::string(kGood) + "colour red\n"),
-            "k.kite:5: unknown key 'colour' (expected name, outline, sail_density, spar, bridle, tail, strips, yaw_damping)");
+  EXPECT_EQ(
+      error_of(std::string(kGood) + "colour red\n"),
+      "k.kite:5: unknown key 'colour' (expected name, outline, sail_density, spar, bridle, tail, strips, yaw_damping)");
   EXPECT_EQ(error_of(std::string(kGood) + "spar s 0 0 0 1.2 0.008 thick 13e9 670\n"),
             "k.kite:5: spar thickness (m) 'thick' is not a finite number");
   EXPECT_EQ(error_of(std::string(kGood) + "spar s 0 0 0 1.2 0.008 -0.005 13e9 670\n"),
@@ -70,8 +71,10 @@ TEST(KiteDesign, RejectsBadFilesNamingTheProblem) {
             "k.kite:2: outline crosses itself (edges 2 and 4)");
   EXPECT_EQ(error_of("name t\noutline 0 0  1 0  2 0\nsail_density 0.1\nbridle 0 0 0\n"),
             "k.kite:2: outline has (almost) no area");
-  EXPECT_EQ(error_of(std::string(kGood) + "bridle 3 0.75 0.1\n"), "k.kite:0: bridle point lies outside the outline's bounds");
-  EXPECT_EQ(error_of(std::string(kGood) + "sail_density nan\n"), "k.kite:5: sail_density (kg/m^2) 'nan' is not a finite number");
+  EXPECT_EQ(error_of(std::string(kGood) + "bridle 3 0.75 0.1\n"),
+            "k.kite:0: bridle point lies outside the outline's bounds");
+  EXPECT_EQ(error_of(std::string(kGood) + "sail_density nan\n"),
+            "k.kite:5: sail_density (kg/m^2) 'nan' is not a finite number");
   EXPECT_EQ(error_of("outline 1 2 3\n"), "k.kite:1: 'outline' takes x y pairs, at least 3 points");
   EXPECT_THROW(load_kite_design("/nonexistent/x.kite"), AssetError);
 }

@@ -49,9 +49,9 @@ TEST(Step, RejectsInvalidInputsAndKeepsFlying) {
   test::fly_ticks(sc, f, 240);
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const Vec3 hand = f.state.fliers[0].hand;
-  for (const FlierInput& bad : {FlierInput{Vec3(nan, 0, 1), 0.0}, FlierInput{Vec3(0, 0, 1), nan},
-                                FlierInput{Vec3(1e9, 0, 1), 0.0}, FlierInput{Vec3(0, 0, -5), 0.0},
-                                FlierInput{Vec3(0, 0, 1), 100.0}}) {
+  for (const FlierInput& bad :
+       {FlierInput{Vec3(nan, 0, 1), 0.0}, FlierInput{Vec3(0, 0, 1), nan}, FlierInput{Vec3(1e9, 0, 1), 0.0},
+        FlierInput{Vec3(0, 0, -5), 0.0}, FlierInput{Vec3(0, 0, 1), 100.0}}) {
     Inputs in;
     in.fliers.push_back(bad);
     const StepReport r = step(f.model, f.state, in);

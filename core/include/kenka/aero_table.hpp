@@ -33,8 +33,8 @@ class AeroTable {
   static AeroTable load(const std::string& path);
 
  private:
-  double coef(const std::array<double, kCoefRows>& low, const std::array<double, kCoefRows>& high,
-              double alpha_deg, double ar) const;
+  double coef(const std::array<double, kCoefRows>& low, const std::array<double, kCoefRows>& high, double alpha_deg,
+              double ar) const;
 
   double ar_low_ = 0.68;
   double ar_high_ = 1.48;

@@ -17,18 +17,18 @@ enum class ChainDrag {
 // The material of a chain: immutable during a match.
 struct ChainMaterial {
   ChainDrag drag = ChainDrag::Cylinder;
-  double width_m = 0.0;        // diameter of a line, width of a ribbon
-  double mass_per_m = 0.0;     // kg/m
+  double width_m = 0.0;            // diameter of a line, width of a ribbon
+  double mass_per_m = 0.0;         // kg/m
   double axial_stiffness_n = 0.0;  // E A; the spring of eq. (3) is k_s = E A / l, capped for stability
-  double damping_ratio = 0.1;  // k_d of eq. (3) as a fraction of critical damping
-  double breaking_load_n = 0.0;  // informative for now; cutting comes with the fight
+  double damping_ratio = 0.1;      // k_d of eq. (3) as a fraction of critical damping
+  double breaking_load_n = 0.0;    // informative for now; cutting comes with the fight
 };
 
 // The changing part of a chain. Copyable: a snapshot is a copy.
 struct ChainState {
-  std::vector<Vec3> x;        // node positions
-  std::vector<Vec3> v;        // node velocities
-  std::vector<double> rest_m;  // rest length of segment i (nodes i, i+1)
+  std::vector<Vec3> x;             // node positions
+  std::vector<Vec3> v;             // node velocities
+  std::vector<double> rest_m;      // rest length of segment i (nodes i, i+1)
   std::vector<double> material_m;  // material coordinate of each node: distance from the far end
   std::vector<double> tension_n;   // tension of each segment at the end of the last step
 

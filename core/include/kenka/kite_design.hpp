@@ -12,7 +12,7 @@ namespace kenka {
 
 struct SparSpec {
   std::string name;
-  Vec2 from, to;  // design frame (x across the span, y from trailing edge up), metres
+  Vec2 from, to;             // design frame (x across the span, y from trailing edge up), metres
   double width_m = 0.0;      // in the sail plane
   double thickness_m = 0.0;  // normal to the sail: the bending direction
   double youngs_pa = 0.0;
@@ -33,11 +33,11 @@ struct KiteDesign {
   std::vector<Vec2> outline;  // simple polygon, either winding
   double sail_density_kg_m2 = 0.0;
   std::vector<SparSpec> spars;
-  Vec2 bridle = Vec2::Zero();  // where the bridle lines meet, projected on the sail
+  Vec2 bridle = Vec2::Zero();   // where the bridle lines meet, projected on the sail
   double bridle_depth_m = 0.0;  // how far the bridle knot stands in front of the sail
   std::vector<TailSpec> tails;
-  int pitch_strips = 1;  // strips across the span, each reaching top and bottom (3.6)
-  int roll_strips = 1;   // strips up the height, each reaching left and right
+  int pitch_strips = 1;      // strips across the span, each reaching top and bottom (3.6)
+  int roll_strips = 1;       // strips up the height, each reaching left and right
   double yaw_damping = 0.0;  // dimensionless, see kite_model.hpp
 };
 

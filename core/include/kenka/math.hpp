@@ -15,6 +15,8 @@ using Quat = Eigen::Quaterniond;
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kDegPerRad = 180.0 / kPi;
 
-inline bool all_finite(const Vec3& v) { return v.allFinite(); }
+inline bool all_finite(const Vec3& v) {
+  return v.allFinite();
+}
 
 }  // namespace kenka

@@ -26,9 +26,9 @@ struct FlyScenario {
   std::string line_material = "dyneema";
   double line_diameter_m = 0.8e-3;
   double seconds = 30.0;
-  double walk_m_s = 0.0;  // backwards (upwind) walking speed of the hand
+  double walk_m_s = 0.0;      // backwards (upwind) walking speed of the hand
   double walk_after_s = 0.0;  // when the walk starts
-  std::uint64_t seed = 0;  // 0: no launch perturbation; else a seeded tilt of up to 3 deg
+  std::uint64_t seed = 0;     // 0: no launch perturbation; else a seeded tilt of up to 3 deg
   double launch_elevation_deg = 45.0;
   double launch_pitch_deg = 30.0;  // the sail's angle to the wind at launch
   double hand_height_m = 1.0;
@@ -75,6 +75,25 @@ struct FlightSummary {
   int rejected_inputs = 0;
   std::vector<std::string> errors;
 };
+
+// A line hung between the hand and a held kite's bridle `span_m` apart at the hand's height,
+// in still air, nodes starting evenly spaced on the straight chord: for the catenary test and
+// the benchmark against Bullet's rope.
+struct HangingLine {
+  double length_m = 12.0;
+  double span_m = 10.0;
+  int segments = 48;
+  double height_m = 10.0;
+  std::string material = "polyester";
+  double diameter_m = 3e-3;
+  double dt_s = 1.0 / 120.0;
+  int substeps = 2;
+};
+struct HangingFlight {
+  FlyScenario scenario;  // its inputs hold the hand still
+  Flight flight;
+};
+HangingFlight make_hanging_line(const HangingLine& spec, const KiteDesign& kite, const AeroTable& aero);
 
 // Runs the scenario to the end. `on_sample`, if given, sees every tick.
 FlightSummary run_flight(const FlyScenario& scenario, Flight& flight,

@@ -14,10 +14,10 @@
 namespace kenka {
 
 struct Environment {
-  double air_density_kg_m3 = 1.225;      // ISA sea level
+  double air_density_kg_m3 = 1.225;              // ISA sea level
   double air_kinematic_viscosity_m2_s = 1.5e-5;  // air at 20 C
-  double gravity_m_s2 = 9.80665;          // standard gravity
-  double ground_friction = 0.6;           // Coulomb coefficient, grass-like
+  double gravity_m_s2 = 9.80665;                 // standard gravity
+  double ground_friction = 0.6;                  // Coulomb coefficient, grass-like
 };
 
 // Uniform wind for now; the stable-fluids grid replaces it where an arena is given.
@@ -29,12 +29,12 @@ struct FlierModel {
   KiteModel kite;
   ChainMaterial line;
   std::vector<ChainMaterial> tails;  // one per kite.tails entry
-  double segment_m = 1.0;      // nominal line segment length: reeling splits and merges at it
-  double min_line_m = 1.0;     // reeling in stops here
-  double max_line_m = 1000.0;  // reeling out stops here
-  double max_reel_m_s = 5.0;   // reel rate bound (input validation)
+  double segment_m = 1.0;            // nominal line segment length: reeling splits and merges at it
+  double min_line_m = 1.0;           // reeling in stops here
+  double max_line_m = 1000.0;        // reeling out stops here
+  double max_reel_m_s = 5.0;         // reel rate bound (input validation)
   double max_hand_speed_m_s = 12.0;  // a sprinting player; the hand never moves faster
-  bool kite_held = false;  // the kite is held still (by a helper at launch, or a test rig)
+  bool kite_held = false;            // the kite is held still (by a helper at launch, or a test rig)
 };
 
 struct ProjectionSettings {
@@ -55,12 +55,12 @@ struct Model {
 };
 
 struct KiteBodyState {
-  Vec3 x = Vec3::Zero();      // centre of mass, world
+  Vec3 x = Vec3::Zero();  // centre of mass, world
   Vec3 v = Vec3::Zero();
-  Quat q = Quat::Identity();  // body to world
-  Vec3 w_body = Vec3::Zero();  // angular velocity, body frame
-  double spar_load_n = 0.0;    // line tension that bends the spars (last substep)
-  double span_ratio = 1.0;     // l'/l of the bowed spars: S = S_init l'/l (3.5)
+  Quat q = Quat::Identity();         // body to world
+  Vec3 w_body = Vec3::Zero();        // angular velocity, body frame
+  double spar_load_n = 0.0;          // line tension that bends the spars (last substep)
+  double span_ratio = 1.0;           // l'/l of the bowed spars: S = S_init l'/l (3.5)
   double angle_of_attack_deg = 0.0;  // of the whole kite, from the flow at its centre
 };
 
