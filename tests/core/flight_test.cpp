@@ -133,20 +133,23 @@ TEST(Flight, YawDampingStopsTheSwing) {
 }
 
 TEST(Flight, WalkingBackwardsFliesHigher) {
-  // Paper, 5: pulling the line strongly makes the kite fly higher, as with a real kite.
+  // Paper, 5: pulling the line strongly makes the kite fly higher, as with a real kite. In a
+  // light wind, where it matters most.
   FlyScenario still;
   still.design = test::design("rectangle");
+  still.wind_m_s = 3.0;
   FlyScenario walk = still;
   walk.walk_m_s = 2.0;
   walk.walk_after_s = 20.0;
   Flight a = make_flight(still, test::aero());
   Flight b = make_flight(walk, test::aero());
-  const auto ticks = test::seconds_to_ticks(a, 28.0);
+  const auto ticks = test::seconds_to_ticks(a, 30.0);
   test::fly_ticks(still, a, ticks);
   test::fly_ticks(walk, b, ticks);
   const double e_still = elevation_deg(a.state.fliers[0]);
   const double e_walk = elevation_deg(b.state.fliers[0]);
-  EXPECT_GT(e_walk, e_still + 1.0) << "still " << e_still << " deg, walking " << e_walk << " deg";
+  EXPECT_GT(e_walk, e_still + 4.0) << "still " << e_still << " deg, walking " << e_walk << " deg";
+  EXPECT_GT(b.state.fliers[0].kite.x.z(), a.state.fliers[0].kite.x.z() + 1.0);
   EXPECT_GT(hand_tension_n(b.state.fliers[0]), hand_tension_n(a.state.fliers[0]));
 }
 
