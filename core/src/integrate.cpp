@@ -1,6 +1,7 @@
-// Symplectic (semi-implicit) Euler: velocities first, then positions with the new
-// velocities. Node drag is taken implicitly so a light tail in a strong wind stays stable at
-// any substep; the kite's loads are explicit.
+// Symplectic (semi-implicit) Euler: velocities first, then positions with the new velocities.
+// Linearly implicit in the stiff terms, so a light kite or tail in a gale stays stable: node
+// drag, the kite's aerodynamic damping of rotation, and its translational drag (Jacobian
+// 2|F|/|U|). The projection then moves each body through the same implicit mass.
 #include <cmath>
 
 #include "stages.hpp"

@@ -248,3 +248,27 @@ TEST(Flight, StrongerWindBowsTheSparsAndShrinksTheSail) {
 
 }  // namespace
 }  // namespace kenka
+
+namespace kenka {
+namespace {
+
+TEST(Flight, SteadyFlightDoesNotDependOnTheSubstep) {
+  // The projection moves each body through the matrix its implicit step used (M + h D); with
+  // M alone the implicit drag would resist the correction and the equilibrium would shift
+  // with h.
+  FlightSummary result[2];
+  for (int i = 0; i < 2; ++i) {
+    FlyScenario sc;
+    sc.design = test::design("rectangle");
+    sc.substeps = i == 0 ? 2 : 8;
+    Flight f = make_flight(sc, test::aero());
+    result[i] = run_flight(sc, f);
+    ASSERT_TRUE(result[i].settled);
+  }
+  EXPECT_NEAR(result[0].elevation_deg, result[1].elevation_deg, 0.05);
+  EXPECT_NEAR(result[0].angle_of_attack_deg, result[1].angle_of_attack_deg, 0.1);
+  EXPECT_NEAR(result[0].hand_tension_n, result[1].hand_tension_n, 0.005 * result[1].hand_tension_n);
+}
+
+}  // namespace
+}  // namespace kenka
