@@ -10,6 +10,7 @@
 #include "args.hpp"
 #include "atomic_file.hpp"
 #include "commands.hpp"
+#include "flight_svg.hpp"
 #include "kenka/asset_error.hpp"
 #include "kenka/scenario.hpp"
 
@@ -45,6 +46,8 @@ const char* kHelp =
     "  --substeps N       physics substeps per 1/120 s tick (default 2)\n"
     "  --json             print the summary as one JSON object\n"
     "  --csv FILE         write the trajectory, one row per tick (written atomically)\n"
+    "  --svg FILE         draw the flight: side and top views of the line, kite and tails at\n"
+    "                     the end, the kite's path, elevation and tension over time\n"
     "  --assets DIR       asset folder (default $KENKA_ASSETS or the source tree's assets/)\n"
     "\n"
     "Exit status: 0 flown, 1 the simulation failed, 2 bad arguments or kite file.\n";
@@ -59,12 +62,12 @@ std::string fmt(const char* f, double v) {
 
 int fly_command(const std::vector<std::string>& argv) {
   FlyScenario sc;
-  std::string csv_path;
+  std::string csv_path, svg_path;
   bool json = false;
   try {
     Args a(argv,
            {"kite", "wind", "direction", "line", "segments", "material", "diameter", "seconds", "walk", "walk-after",
-            "reel", "seed", "substeps", "csv", "assets"},
+            "reel", "seed", "substeps", "csv", "svg", "assets"},
            {"json", "no-tails", "help"});
     if (a.has("help")) {
       std::fputs(kHelp, stdout);
@@ -92,11 +95,15 @@ int fly_command(const std::vector<std::string>& argv) {
     if (sub < 1 || sub > 64) throw UsageError("--substeps must be 1 to 64");
     sc.substeps = static_cast<int>(sub);
     csv_path = a.str("csv", "");
-    if (!csv_path.empty()) {
+    svg_path = a.str("svg", "");
+    for (const auto& [option, path] : {std::pair{"csv", csv_path}, std::pair{"svg", svg_path}}) {
+      if (path.empty()) continue;
       // Say so now rather than after the flight.
-      const auto slash = csv_path.find_last_of('/');
-      const std::string dir = slash == std::string::npos ? "." : csv_path.substr(0, std::max<std::size_t>(slash, 1));
-      if (::access(dir.c_str(), W_OK) != 0) throw UsageError("--csv " + csv_path + ": cannot write in " + dir);
+      const auto slash = path.find_last_of('/');
+      const std::string dir = slash == std::string::npos ? "." : path.substr(0, std::max<std::size_t>(slash, 1));
+      if (::access(dir.c_str(), W_OK) != 0) {
+        throw UsageError(std::string("--") + option + " " + path + ": cannot write in " + dir);
+      }
     }
     json = a.has("json");
   } catch (const UsageError& e) {
@@ -128,7 +135,9 @@ int fly_command(const std::vector<std::string>& argv) {
   const bool progress = ::isatty(2) && !json;
   const auto total = static_cast<long long>(sc.seconds / flight.model.dt_s);
   long long done = 0;
+  std::vector<FlightSample> samples;
   const FlightSummary s = run_flight(sc, flight, [&](const FlightSample& p) {
+    if (!svg_path.empty()) samples.push_back(p);
     if (!csv_path.empty()) {
       csv << p.t_s << ',' << p.kite_x.x() << ',' << p.kite_x.y() << ',' << p.kite_x.z() << ',' << p.kite_v.x() << ','
           << p.kite_v.y() << ',' << p.kite_v.z() << ',' << p.hand.x() << ',' << p.hand.y() << ',' << p.hand.z() << ','
@@ -142,13 +151,17 @@ int fly_command(const std::vector<std::string>& argv) {
   });
   if (progress && done >= 1200) std::fputs("\r\033[K", stderr);
 
-  if (!csv_path.empty()) {
-    try {
-      write_file_atomically(csv_path, csv.str());
-    } catch (const std::exception& e) {
-      std::fprintf(stderr, "kenka fly: %s\n", e.what());
-      return 1;
+  try {
+    if (!csv_path.empty()) write_file_atomically(csv_path, csv.str());
+    if (!svg_path.empty()) {
+      char title[160];
+      std::snprintf(title, sizeof title, "kenka fly: %s, %g m/s wind, %g m line, %g s", sc.design.name.c_str(),
+                    sc.wind_m_s, sc.line_m, sc.seconds);
+      write_file_atomically(svg_path, flight_svg(title, samples, flight));
     }
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "kenka fly: %s\n", e.what());
+    return 1;
   }
 
   char hash[32];
