@@ -25,3 +25,7 @@ set_tests_properties(cli.fly_json PROPERTIES
 add_test(NAME cli.fly_bad_kite_file COMMAND ${CMAKE_COMMAND}
   -DKENKA=$<TARGET_FILE:kenka> -DSRC=${CMAKE_CURRENT_SOURCE_DIR}
   -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/fly_errors.cmake)
+add_test(NAME cli.readme_example COMMAND ${CMAKE_COMMAND}
+  -DKENKA=$<TARGET_FILE:kenka> -DREADME=${PROJECT_SOURCE_DIR}/README.md
+  -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/readme_example.cmake)
+set_tests_properties(cli.readme_example PROPERTIES ENVIRONMENT "KENKA_ASSETS=${PROJECT_SOURCE_DIR}/assets")
