@@ -93,8 +93,10 @@ StepReport step(const Model& model, State& state, const Inputs& inputs) {
     }
 
     if (!flier_finite(fs)) {
+      // Never hand on a corrupt state: the flier stays as it was at the start of the tick.
+      fs = start;
       report.errors.push_back("flier " + std::to_string(i) + ": state is not finite at tick " +
-                              std::to_string(state.tick));
+                              std::to_string(state.tick) + "; kept the state of the tick before");
     }
     report.max_line_strain = std::max(report.max_line_strain, max_strain(fs.line));
   }

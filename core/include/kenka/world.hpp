@@ -88,7 +88,8 @@ struct Inputs {
 };
 
 // What one step noticed. An invalid input is ignored (the flier keeps its last hand
-// position and reel rate 0); a non-finite state is an engine error.
+// position and reel rate 0); a non-finite state is an engine error, and that flier is left
+// as it was at the start of the tick.
 struct StepReport {
   int rejected_inputs = 0;
   int refined_ticks = 0;  // ticks run again with more substeps (see step.cpp)
