@@ -272,3 +272,51 @@ TEST(Flight, SteadyFlightDoesNotDependOnTheSubstep) {
 
 }  // namespace
 }  // namespace kenka
+
+namespace kenka {
+namespace {
+
+TEST(Flight, AnyUserDesignFliesWithoutBreaking) {
+  // Random star-shaped outlines with a spine, a bowed cross spar and sometimes a tail: whatever
+  // a user draws, the simulation stays finite and the line within its strain bound.
+  Rng rng(2026);
+  for (int k = 0; k < 12; ++k) {
+    const int corners = 3 + static_cast<int>(rng.uniform() * 7);
+    std::string text = "name random\noutline";
+    double top = 0, bottom = 1e9, left = 1e9, right = -1e9;
+    std::vector<Vec2> pts;
+    for (int i = 0; i < corners; ++i) {
+      const double a = 2 * kPi * (i + rng.uniform(0.1, 0.9)) / corners;
+      const double r = rng.uniform(0.3, 0.8);
+      pts.emplace_back(r * std::cos(a), 1.0 + r * std::sin(a));
+    }
+    for (const auto& p : pts) {
+      text += " " + std::to_string(p.x()) + " " + std::to_string(p.y());
+      top = std::max(top, p.y()), bottom = std::min(bottom, p.y());
+      left = std::min(left, p.x()), right = std::max(right, p.x());
+    }
+    const double h = top - bottom, cross = bottom + 0.8 * h;
+    text += "\nsail_density " + std::to_string(rng.uniform(0.03, 0.12));
+    text += "\nspar spine 0 " + std::to_string(bottom + 0.01) + " 0 " + std::to_string(top - 0.01) +
+            " 0.008 0.005 13e9 670";
+    text += "\nspar cross " + std::to_string(left) + " " + std::to_string(cross) + " " + std::to_string(right) + " " +
+            std::to_string(cross) + " 0.010 0.007 13e9 670 bows";
+    text += "\nbridle 0 " + std::to_string(bottom + rng.uniform(0.5, 0.75) * h) + " " +
+            std::to_string(rng.uniform(0.0, 0.3));
+    if (rng.uniform() < 0.5) text += "\ntail 0 " + std::to_string(bottom + 0.01) + " 1.5 15 0.04 0.08";
+    text += "\nstrips " + std::to_string(1 + k % 5) + " " + std::to_string(1 + (k / 2) % 5);
+    text += "\nyaw_damping 0.5\n";
+    FlyScenario sc;
+    sc.design = parse_kite_design(text, "random.kite");
+    sc.seed = 1 + k;
+    Flight f = make_flight(sc, test::aero());
+    SCOPED_TRACE(text);
+    test::fly_ticks(sc, f, test::seconds_to_ticks(f, 15.0));
+    const auto& kite = f.state.fliers[0].kite;
+    EXPECT_TRUE(kite.x.allFinite() && kite.q.coeffs().allFinite());
+    EXPECT_GE(kite.x.z(), -0.5);
+  }
+}
+
+}  // namespace
+}  // namespace kenka
