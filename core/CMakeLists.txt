@@ -20,6 +20,10 @@ add_library(kenka_core
   src/step.cpp
   src/text_file.cpp
   src/wind.cpp
+  src/wind_advection.cpp
+  src/wind_boundary.cpp
+  src/wind_grid.cpp
+  src/wind_projection.cpp
 )
 target_include_directories(kenka_core PUBLIC include PRIVATE src)
 target_link_libraries(kenka_core PUBLIC Eigen3::Eigen)

@@ -9,6 +9,7 @@ add_executable(kenka_core_tests
   core/kite_model_test.cpp
   core/spar_bending_test.cpp
   core/step_test.cpp
+  core/wind_grid_test.cpp
 )
 target_include_directories(kenka_core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/core/src)
 target_link_libraries(kenka_core_tests PRIVATE kenka_core GTest::gtest_main)

@@ -1,0 +1,77 @@
+// The shared wind (paper, section 4.1): Stam's stable fluids on a coarse regular grid over the
+// arena, one-way coupled (the wind moves kites and lines, they do not move it), driven by an
+// atmospheric boundary-layer inflow on the upwind faces. Staggered (MAC) grid: u on the faces
+// normal to x, v normal to y, w normal to z; cell (i, j, k) spans [i, i+1) dx and so on from
+// the origin. First increment of issue #3: advection, boundaries, projection, sampling.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "kenka/math.hpp"
+
+namespace kenka {
+
+// Immutable: the grid and the solid cells (terrain, buildings).
+struct WindGridModel {
+  int nx = 0, ny = 0, nz = 0;
+  double dx_m = 1.0;
+  Vec3 origin_m = Vec3::Zero();
+  std::vector<std::uint8_t> solid;  // nx*ny*nz, 1 = solid cell
+
+  int cell(int i, int j, int k) const { return i + nx * (j + ny * k); }
+  bool is_solid(int i, int j, int k) const;  // outside the grid counts as not solid
+};
+
+WindGridModel make_wind_grid(int nx, int ny, int nz, double dx_m, const Vec3& origin_m = Vec3::Zero());
+// Marks the cells whose centres lie inside the box [lo, hi] (world metres) as solid.
+void add_solid_box(WindGridModel& grid, const Vec3& lo_m, const Vec3& hi_m);
+
+// The wind arriving at the arena: a neutral atmospheric boundary layer, the log law
+// u(z) = (u* / kappa) ln(z / z0), kappa = 0.4, scaled so that it blows `speed_m_s` at
+// `reference_height_m`, toward `direction_deg` (from +x, counter-clockwise).
+struct WindInflow {
+  double speed_m_s = 6.0;
+  double direction_deg = 0.0;
+  double roughness_m = 0.03;  // z0: open farmland 0.03, mown grass 0.0024, water 0.0002, towns ~1
+  double reference_height_m = 10.0;
+};
+double log_law_speed(const WindInflow& inflow, double height_m);
+Vec3 inflow_velocity(const WindInflow& inflow, double height_m);
+
+// The changing part: face velocities and the pressure (kept to warm-start the next solve).
+struct WindGridState {
+  std::vector<float> u, v, w;  // (nx+1)*ny*nz, nx*(ny+1)*nz, nx*ny*(nz+1)
+  std::vector<float> pressure;  // nx*ny*nz, p dt / rho
+  std::uint64_t steps = 0;
+};
+
+// The inflow profile everywhere (solid faces at rest), projected to be divergence-free.
+WindGridState make_wind_state(const WindGridModel& grid, const WindInflow& inflow);
+
+struct WindSolverSettings {
+  double divergence_tolerance = 1e-4;  // max |div u| dx / U_ref after projection
+  int max_iterations = 2000;
+};
+
+struct WindStepStats {
+  int iterations = 0;
+  double max_divergence = 0.0;  // max |div u| dx / U_ref after the step
+  double rms_divergence = 0.0;
+};
+
+// One step of dt_s: boundaries, semi-Lagrangian advection (RK2 back-trace), boundaries,
+// pressure projection (conjugate gradients, warm-started).
+WindStepStats wind_step(const WindGridModel& grid, WindGridState& state, const WindInflow& inflow, double dt_s,
+                        const WindSolverSettings& settings = {});
+
+// Trilinear velocity at a world point (clamped to the grid).
+Vec3 sample_wind(const WindGridModel& grid, const WindGridState& state, const Vec3& p_m);
+
+// max and RMS of |div u| dx / u_ref over the fluid cells.
+void measure_divergence(const WindGridModel& grid, const WindGridState& state, double u_ref, double& max_out,
+                        double& rms_out);
+
+std::uint64_t wind_state_hash(const WindGridState& state);
+
+}  // namespace kenka

@@ -1,0 +1,161 @@
+#include "kenka/wind_grid.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+#include "wind_grid_detail.hpp"
+
+namespace kenka {
+
+bool WindGridModel::is_solid(int i, int j, int k) const {
+  if (i < 0 || j < 0 || k < 0 || i >= nx || j >= ny || k >= nz) return false;
+  return solid[cell(i, j, k)] != 0;
+}
+
+WindGridModel make_wind_grid(int nx, int ny, int nz, double dx_m, const Vec3& origin_m) {
+  WindGridModel g;
+  g.nx = nx;
+  g.ny = ny;
+  g.nz = nz;
+  g.dx_m = dx_m;
+  g.origin_m = origin_m;
+  g.solid.assign(static_cast<std::size_t>(nx) * ny * nz, 0);
+  return g;
+}
+
+void add_solid_box(WindGridModel& g, const Vec3& lo, const Vec3& hi) {
+  for (int k = 0; k < g.nz; ++k) {
+    for (int j = 0; j < g.ny; ++j) {
+      for (int i = 0; i < g.nx; ++i) {
+        const Vec3 c = g.origin_m + g.dx_m * Vec3(i + 0.5, j + 0.5, k + 0.5);
+        if ((c.array() >= lo.array()).all() && (c.array() <= hi.array()).all()) g.solid[g.cell(i, j, k)] = 1;
+      }
+    }
+  }
+}
+
+double log_law_speed(const WindInflow& in, double z) {
+  // u(z) = (u*/kappa) ln(z/z0); the ratio to the reference height fixes u*/kappa. Below z0
+  // the law gives no wind.
+  const double z0 = in.roughness_m;
+  if (z <= z0) return 0.0;
+  return in.speed_m_s * std::log(z / z0) / std::log(in.reference_height_m / z0);
+}
+
+Vec3 inflow_velocity(const WindInflow& in, double z) {
+  const double a = in.direction_deg / kDegPerRad;
+  return log_law_speed(in, z) * Vec3(std::cos(a), std::sin(a), 0.0);
+}
+
+WindGridState make_wind_state(const WindGridModel& g, const WindInflow& inflow) {
+  WindGridState s;
+  s.u.assign(static_cast<std::size_t>(g.nx + 1) * g.ny * g.nz, 0.0f);
+  s.v.assign(static_cast<std::size_t>(g.nx) * (g.ny + 1) * g.nz, 0.0f);
+  s.w.assign(static_cast<std::size_t>(g.nx) * g.ny * (g.nz + 1), 0.0f);
+  s.pressure.assign(static_cast<std::size_t>(g.nx) * g.ny * g.nz, 0.0f);
+  for (int k = 0; k < g.nz; ++k) {
+    const double z = g.origin_m.z() + (k + 0.5) * g.dx_m;
+    const Vec3 vel = inflow_velocity(inflow, z);
+    for (int j = 0; j < g.ny; ++j) {
+      for (int i = 0; i <= g.nx; ++i) s.u[detail::u_index(g, i, j, k)] = static_cast<float>(vel.x());
+    }
+    for (int j = 0; j <= g.ny; ++j) {
+      for (int i = 0; i < g.nx; ++i) s.v[detail::v_index(g, i, j, k)] = static_cast<float>(vel.y());
+    }
+  }
+  detail::apply_wind_boundaries(g, inflow, s);
+  detail::project_wind(g, inflow, s, WindSolverSettings{});
+  return s;
+}
+
+namespace {
+
+// Trilinear interpolation of a staggered component, at continuous index (gx, gy, gz) of its
+// own lattice of size (sx, sy, sz), clamped to it.
+double trilinear(const std::vector<float>& f, int sx, int sy, int sz, double gx, double gy, double gz) {
+  gx = std::clamp(gx, 0.0, static_cast<double>(sx - 1));
+  gy = std::clamp(gy, 0.0, static_cast<double>(sy - 1));
+  gz = std::clamp(gz, 0.0, static_cast<double>(sz - 1));
+  const int i = std::min(static_cast<int>(gx), std::max(sx - 2, 0));
+  const int j = std::min(static_cast<int>(gy), std::max(sy - 2, 0));
+  const int k = std::min(static_cast<int>(gz), std::max(sz - 2, 0));
+  const double tx = sx > 1 ? gx - i : 0.0, ty = sy > 1 ? gy - j : 0.0, tz = sz > 1 ? gz - k : 0.0;
+  const int i1 = std::min(i + 1, sx - 1), j1 = std::min(j + 1, sy - 1), k1 = std::min(k + 1, sz - 1);
+  auto at = [&](int a, int b, int c) { return static_cast<double>(f[a + sx * (b + sy * c)]); };
+  const double c00 = at(i, j, k) + tx * (at(i1, j, k) - at(i, j, k));
+  const double c10 = at(i, j1, k) + tx * (at(i1, j1, k) - at(i, j1, k));
+  const double c01 = at(i, j, k1) + tx * (at(i1, j, k1) - at(i, j, k1));
+  const double c11 = at(i, j1, k1) + tx * (at(i1, j1, k1) - at(i, j1, k1));
+  const double c0 = c00 + ty * (c10 - c00), c1 = c01 + ty * (c11 - c01);
+  return c0 + tz * (c1 - c0);
+}
+
+}  // namespace
+
+Vec3 sample_wind(const WindGridModel& g, const WindGridState& s, const Vec3& p) {
+  const Vec3 q = (p - g.origin_m) / g.dx_m;
+  return Vec3(trilinear(s.u, g.nx + 1, g.ny, g.nz, q.x(), q.y() - 0.5, q.z() - 0.5),
+              trilinear(s.v, g.nx, g.ny + 1, g.nz, q.x() - 0.5, q.y(), q.z() - 0.5),
+              trilinear(s.w, g.nx, g.ny, g.nz + 1, q.x() - 0.5, q.y() - 0.5, q.z()));
+}
+
+void measure_divergence(const WindGridModel& g, const WindGridState& s, double u_ref, double& max_out,
+                        double& rms_out) {
+  double mx = 0.0, sum2 = 0.0;
+  long count = 0;
+  for (int k = 0; k < g.nz; ++k) {
+    for (int j = 0; j < g.ny; ++j) {
+      for (int i = 0; i < g.nx; ++i) {
+        if (g.solid[g.cell(i, j, k)]) continue;
+        const double div = s.u[detail::u_index(g, i + 1, j, k)] - s.u[detail::u_index(g, i, j, k)] +
+                           s.v[detail::v_index(g, i, j + 1, k)] - s.v[detail::v_index(g, i, j, k)] +
+                           s.w[detail::w_index(g, i, j, k + 1)] - s.w[detail::w_index(g, i, j, k)];
+        // |div u| dx / U = |sum of face fluxes| / U (dx cancels)
+        const double scaled = std::abs(div) / u_ref;
+        mx = std::max(mx, scaled);
+        sum2 += scaled * scaled;
+        ++count;
+      }
+    }
+  }
+  max_out = mx;
+  rms_out = count > 0 ? std::sqrt(sum2 / count) : 0.0;
+}
+
+std::uint64_t wind_state_hash(const WindGridState& s) {
+  std::uint64_t h = 1469598103934665603ull;
+  auto mix = [&](const std::vector<float>& f) {
+    for (float x : f) {
+      std::uint32_t bits;
+      if (x == 0.0f) x = 0.0f;
+      std::memcpy(&bits, &x, sizeof bits);
+      for (int b = 0; b < 4; ++b) {
+        h ^= (bits >> (8 * b)) & 0xffu;
+        h *= 1099511628211ull;
+      }
+    }
+  };
+  mix(s.u);
+  mix(s.v);
+  mix(s.w);
+  mix(s.pressure);
+  return h;
+}
+
+WindStepStats wind_step(const WindGridModel& g, WindGridState& s, const WindInflow& inflow, double dt_s,
+                        const WindSolverSettings& settings) {
+  WindStepStats stats;
+  // 1. the wind arriving now, on the upwind faces
+  detail::apply_wind_boundaries(g, inflow, s);
+  // 2. the wind carries itself along
+  detail::advect_wind(g, s, dt_s);
+  detail::apply_wind_boundaries(g, inflow, s);
+  // 3. incompressible again
+  stats.iterations = detail::project_wind(g, inflow, s, settings);
+  measure_divergence(g, s, std::max(inflow.speed_m_s, 0.1), stats.max_divergence, stats.rms_divergence);
+  ++s.steps;
+  return stats;
+}
+
+}  // namespace kenka

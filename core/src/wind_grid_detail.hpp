@@ -1,0 +1,33 @@
+// Private layout helpers of the wind grid: face indexing and which faces are held fixed.
+#pragma once
+
+#include "kenka/wind_grid.hpp"
+
+namespace kenka::detail {
+
+inline int u_index(const WindGridModel& g, int i, int j, int k) { return i + (g.nx + 1) * (j + g.ny * k); }
+inline int v_index(const WindGridModel& g, int i, int j, int k) { return i + g.nx * (j + (g.ny + 1) * k); }
+inline int w_index(const WindGridModel& g, int i, int j, int k) { return i + g.nx * (j + g.ny * k); }
+
+// Which side faces let the wind in: the normal velocity there is the inflow profile. The
+// others are open (outflow): pressure zero outside, the velocity follows from the projection.
+struct InflowFaces {
+  bool x_lo = false, x_hi = false, y_lo = false, y_hi = false;
+};
+InflowFaces inflow_faces(const WindInflow& inflow);
+
+// A face whose normal velocity is prescribed (solid next to it, ground, lid, inflow).
+bool u_fixed(const WindGridModel& g, const InflowFaces& in, int i, int j, int k);
+bool v_fixed(const WindGridModel& g, const InflowFaces& in, int i, int j, int k);
+bool w_fixed(const WindGridModel& g, int i, int j, int k);
+
+// Puts the prescribed normal velocities on the fixed faces.
+void apply_wind_boundaries(const WindGridModel& g, const WindInflow& inflow, WindGridState& s);
+
+// Semi-Lagrangian advection of all face velocities by themselves over dt.
+void advect_wind(const WindGridModel& g, WindGridState& s, double dt_s);
+
+// Makes the field divergence-free; returns the iterations used.
+int project_wind(const WindGridModel& g, const WindInflow& inflow, WindGridState& s, const WindSolverSettings& settings);
+
+}  // namespace kenka::detail

@@ -1,0 +1,92 @@
+// The wind grid (issue #3, first increment) against independent expectations:
+// - incompressibility: after the projection max |div u| dx / U_in <= 1e-3;
+// - horizontal homogeneity of the atmospheric boundary layer: over flat open ground the
+//   log-law profile u(z) = (u*/kappa) ln(z/z0) that enters arrives unchanged at the outlet
+//   (Richards & Hoxey, J. Wind Eng. Ind. Aerodyn. 46-47, 1993, on modelling the neutral
+//   ABL: an inflow profile consistent with the ground stays so downstream), within 5 %;
+// - a building's lee: behind a bluff body the flow is sheltered; at one building height
+//   downstream and half its height the speed is at least 50 % below upstream (wind-tunnel
+//   wakes of cubes, e.g. Castro & Robins, J. Fluid Mech. 79, 1977, show recirculation out to
+//   about 1.5 heights).
+#include "kenka/wind_grid.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace kenka {
+namespace {
+
+TEST(WindGrid, LogLawMatchesItsReferenceAndGrowsWithHeight) {
+  WindInflow in;
+  in.speed_m_s = 6.0;
+  in.roughness_m = 0.03;
+  EXPECT_NEAR(log_law_speed(in, 10.0), 6.0, 1e-12);
+  // u(z2)/u(z1) = ln(z2/z0) / ln(z1/z0)
+  EXPECT_NEAR(log_law_speed(in, 40.0) / log_law_speed(in, 5.0), std::log(40.0 / 0.03) / std::log(5.0 / 0.03), 1e-12);
+  EXPECT_EQ(log_law_speed(in, 0.01), 0.0);
+  in.direction_deg = 90.0;
+  const Vec3 v = inflow_velocity(in, 10.0);
+  EXPECT_NEAR(v.x(), 0.0, 1e-12);
+  EXPECT_NEAR(v.y(), 6.0, 1e-12);
+}
+
+TEST(WindGrid, ProjectionLeavesNoDivergence) {
+  WindGridModel g = make_wind_grid(32, 16, 12, 2.0);
+  add_solid_box(g, Vec3(20, 12, 0), Vec3(28, 20, 10));  // a 8 x 8 x 10 m building
+  WindInflow in;
+  WindGridState s = make_wind_state(g, in);
+  for (int i = 0; i < 20; ++i) {
+    const WindStepStats st = wind_step(g, s, in, 0.25);
+    EXPECT_LE(st.max_divergence, 1e-3) << "step " << i;
+  }
+  double mx, rms;
+  measure_divergence(g, s, in.speed_m_s, mx, rms);
+  EXPECT_LE(mx, 1e-3);
+  EXPECT_LE(rms, mx);
+}
+
+TEST(WindGrid, EmptyArenaKeepsTheLogLawProfileDownstream) {
+  WindGridModel g = make_wind_grid(40, 8, 16, 2.0);
+  WindInflow in;
+  WindGridState s = make_wind_state(g, in);
+  for (int i = 0; i < 60; ++i) wind_step(g, s, in, 0.25);  // 15 s: the inflow has crossed the 80 m arena
+  for (double z : {3.0, 10.0, 25.0}) {
+    const double inlet = log_law_speed(in, z);
+    const double outlet = sample_wind(g, s, Vec3(76.0, 8.0, z)).x();
+    EXPECT_NEAR(outlet, inlet, 0.05 * inlet) << "height " << z << " m";
+  }
+}
+
+TEST(WindGrid, ABuildingShelteresItsLee) {
+  // A 10 m building, 10 m deep and 16 m wide, in a 6 m/s wind.
+  WindGridModel g = make_wind_grid(48, 24, 16, 2.0);
+  const double front = 30.0, back = 40.0, height = 10.0;
+  add_solid_box(g, Vec3(front, 16, 0), Vec3(back, 32, height));
+  WindInflow in;
+  WindGridState s = make_wind_state(g, in);
+  for (int i = 0; i < 80; ++i) wind_step(g, s, in, 0.25);
+  const double z = 0.5 * height;
+  const double upstream = sample_wind(g, s, Vec3(front - 2 * height, 24, z)).norm();
+  const double lee = sample_wind(g, s, Vec3(back + height, 24, z)).norm();
+  EXPECT_LT(lee, 0.5 * upstream) << "upstream " << upstream << " m/s, lee " << lee << " m/s";
+}
+
+TEST(WindGrid, SameInputsSameState) {
+  WindGridModel g = make_wind_grid(24, 12, 10, 2.0);
+  add_solid_box(g, Vec3(14, 8, 0), Vec3(20, 16, 8));
+  WindInflow in;
+  WindGridState a = make_wind_state(g, in), b = make_wind_state(g, in);
+  for (int i = 0; i < 10; ++i) {
+    wind_step(g, a, in, 0.25);
+    wind_step(g, b, in, 0.25);
+  }
+  EXPECT_EQ(wind_state_hash(a), wind_state_hash(b));
+  in.direction_deg = 10.0;
+  wind_step(g, b, in, 0.25);
+  wind_step(g, a, WindInflow{}, 0.25);
+  EXPECT_NE(wind_state_hash(a), wind_state_hash(b));
+}
+
+}  // namespace
+}  // namespace kenka
