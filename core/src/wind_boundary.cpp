@@ -1,5 +1,6 @@
-// Wind boundaries: the log-law inflow on the upwind side faces, open outflow on the others,
-// the ground and the lid closed (free slip), no flow through solid cells.
+// Wind boundaries: the log-law inflow on the side faces the wind enters by, walls where it runs
+// along a face (within 5 deg), open outflow on the others, the ground and the lid closed (free
+// slip), no flow through solid cells.
 #include <cmath>
 
 #include "wind_grid_detail.hpp"
@@ -9,19 +10,28 @@ namespace kenka::detail {
 InflowFaces inflow_faces(const WindInflow& inflow) {
   const double a = inflow.direction_deg / kDegPerRad;
   const double cx = std::cos(a), cy = std::sin(a);
-  constexpr double kAlong = 1e-9;  // a face the wind only grazes is open
-  return {cx > kAlong, cx < -kAlong, cy > kAlong, cy < -kAlong};
+  const double along = std::sin(5.0 / kDegPerRad);
+  // `into` is the wind's component into the grid through the face.
+  auto kind = [&](double into) { return into > along ? SideFace::In : (into < -along ? SideFace::Open : SideFace::Wall); };
+  return {kind(cx), kind(-cx), kind(cy), kind(-cy)};
 }
 
 bool u_fixed(const WindGridModel& g, const InflowFaces& in, int i, int j, int k) {
   if (g.is_solid(i - 1, j, k) || g.is_solid(i, j, k)) return true;
-  return (i == 0 && in.x_lo) || (i == g.nx && in.x_hi);
+  return (i == 0 && in.x_lo != SideFace::Open) || (i == g.nx && in.x_hi != SideFace::Open);
 }
 
 bool v_fixed(const WindGridModel& g, const InflowFaces& in, int i, int j, int k) {
   if (g.is_solid(i, j - 1, k) || g.is_solid(i, j, k)) return true;
-  return (j == 0 && in.y_lo) || (j == g.ny && in.y_hi);
+  return (j == 0 && in.y_lo != SideFace::Open) || (j == g.ny && in.y_hi != SideFace::Open);
 }
+
+namespace {
+bool is_wall(const WindGridModel& g, const InflowFaces& in, char axis, int index) {
+  if (axis == 'x') return (index == 0 && in.x_lo == SideFace::Wall) || (index == g.nx && in.x_hi == SideFace::Wall);
+  return (index == 0 && in.y_lo == SideFace::Wall) || (index == g.ny && in.y_hi == SideFace::Wall);
+}
+}  // namespace
 
 bool w_fixed(const WindGridModel& g, int i, int j, int k) {
   if (k == 0 || k == g.nz) return true;  // ground and lid
@@ -35,15 +45,15 @@ void apply_wind_boundaries(const WindGridModel& g, const WindInflow& inflow, Win
     for (int j = 0; j < g.ny; ++j) {
       for (int i = 0; i <= g.nx; ++i) {
         if (!u_fixed(g, in, i, j, k)) continue;
-        const bool solid = g.is_solid(i - 1, j, k) || g.is_solid(i, j, k);
-        s.u[u_index(g, i, j, k)] = solid ? 0.0f : static_cast<float>(vel.x());
+        const bool stop = g.is_solid(i - 1, j, k) || g.is_solid(i, j, k) || is_wall(g, in, 'x', i);
+        s.u[u_index(g, i, j, k)] = stop ? 0.0f : static_cast<float>(vel.x());
       }
     }
     for (int j = 0; j <= g.ny; ++j) {
       for (int i = 0; i < g.nx; ++i) {
         if (!v_fixed(g, in, i, j, k)) continue;
-        const bool solid = g.is_solid(i, j - 1, k) || g.is_solid(i, j, k);
-        s.v[v_index(g, i, j, k)] = solid ? 0.0f : static_cast<float>(vel.y());
+        const bool stop = g.is_solid(i, j - 1, k) || g.is_solid(i, j, k) || is_wall(g, in, 'y', j);
+        s.v[v_index(g, i, j, k)] = stop ? 0.0f : static_cast<float>(vel.y());
       }
     }
   }

@@ -9,10 +9,13 @@ inline int u_index(const WindGridModel& g, int i, int j, int k) { return i + (g.
 inline int v_index(const WindGridModel& g, int i, int j, int k) { return i + g.nx * (j + (g.ny + 1) * k); }
 inline int w_index(const WindGridModel& g, int i, int j, int k) { return i + g.nx * (j + g.ny * k); }
 
-// Which side faces let the wind in: the normal velocity there is the inflow profile. The
-// others are open (outflow): pressure zero outside, the velocity follows from the projection.
+// What each side face is. In: the wind enters, its normal velocity is the inflow profile's.
+// Wall: the wind runs along it (within 5 deg), no flow through it, so that an old wind does
+// not coast on after the wind turns. Open (outflow): pressure zero outside, the velocity
+// follows from the projection.
+enum class SideFace : std::uint8_t { In, Wall, Open };
 struct InflowFaces {
-  bool x_lo = false, x_hi = false, y_lo = false, y_hi = false;
+  SideFace x_lo = SideFace::Open, x_hi = SideFace::Open, y_lo = SideFace::Open, y_hi = SideFace::Open;
 };
 InflowFaces inflow_faces(const WindInflow& inflow);
 

@@ -90,3 +90,26 @@ TEST(WindGrid, SameInputsSameState) {
 
 }  // namespace
 }  // namespace kenka
+
+namespace kenka {
+namespace {
+
+TEST(WindGrid, TheFlowFollowsAWindThatTurns) {
+  // The paper's Fig. 11: the wind turns from left-right to front-back during a flight. After
+  // the turn the flow at the arena centre must follow within 15 deg once the new inflow has
+  // crossed half the arena (settling time: 40 m at 6 m/s, about 7 s; 10 s allowed).
+  WindGridModel g = make_wind_grid(24, 24, 10, 4.0);  // 96 x 96 x 40 m
+  WindInflow in;
+  WindGridState s = make_wind_state(g, in);
+  for (int i = 0; i < 40; ++i) wind_step(g, s, in, 0.25);
+  const Vec3 centre(48.0, 48.0, 10.0);
+  EXPECT_NEAR(std::atan2(sample_wind(g, s, centre).y(), sample_wind(g, s, centre).x()) * kDegPerRad, 0.0, 2.0);
+  in.direction_deg = 90.0;
+  for (int i = 0; i < 40; ++i) wind_step(g, s, in, 0.25);
+  const Vec3 v = sample_wind(g, s, centre);
+  EXPECT_NEAR(std::atan2(v.y(), v.x()) * kDegPerRad, 90.0, 15.0);
+  EXPECT_GT(v.norm(), 0.5 * log_law_speed(in, centre.z()));
+}
+
+}  // namespace
+}  // namespace kenka
