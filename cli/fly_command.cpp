@@ -30,7 +30,10 @@ const char* kHelp =
     "options:\n"
     "  --kite NAME|PATH   kite design: a name from assets/kites (rectangle, diamond, yakko,\n"
     "                     rokkaku) or a .kite file (default rectangle)\n"
-    "  --wind M/S         wind speed, 0..60 (default 6)\n"
+    "  --arena NAME|PATH  fly over an arena (riverbank, town, hill, or an .arena file) in the\n"
+    "                     simulated wind over it; without, the wind is uniform\n"
+    "  --spinup S         over an arena, let the wind run alone this long first (default 20)\n"
+    "  --wind M/S         wind speed, 0..60 (default 6); over an arena, at 10 m height\n"
     "  --direction DEG    direction the wind blows toward, from +x (default 0)\n"
     "  --line M           line length, 1..1000 (default 30)\n"
     "  --segments N       line segments (default 30)\n"
@@ -67,7 +70,7 @@ int fly_command(const std::vector<std::string>& argv) {
   try {
     Args a(argv,
            {"kite", "wind", "direction", "line", "segments", "material", "diameter", "seconds", "walk", "walk-after",
-            "reel", "seed", "substeps", "csv", "svg", "assets"},
+            "reel", "seed", "substeps", "csv", "svg", "assets", "arena", "spinup"},
            {"json", "no-tails", "help"});
     if (a.has("help")) {
       std::fputs(kHelp, stdout);
@@ -76,6 +79,8 @@ int fly_command(const std::vector<std::string>& argv) {
     if (a.has("assets")) ::setenv("KENKA_ASSETS", a.str("assets", "").c_str(), 1);
     sc.design = load_kite_design(resolve_kite_path(a.str("kite", "rectangle")));
     if (a.has("no-tails")) sc.design.tails.clear();
+    if (a.has("arena")) sc.arena = load_arena(resolve_arena_path(a.str("arena", "")));
+    sc.wind_spinup_s = a.num("spinup", 20.0);
     sc.wind_m_s = a.num("wind", 6.0);
     sc.wind_direction_deg = a.num("direction", 0.0);
     sc.line_m = a.num("line", 30.0);
@@ -110,7 +115,7 @@ int fly_command(const std::vector<std::string>& argv) {
     std::fprintf(stderr, "kenka fly: %s\n", e.what());
     return 2;
   } catch (const AssetError& e) {
-    std::fprintf(stderr, "kenka fly: bad kite file: %s\n", e.what());
+    std::fprintf(stderr, "kenka fly: bad kite or arena file: %s\n", e.what());
     return 2;
   }
 

@@ -1,6 +1,7 @@
 add_library(kenka_core
   src/aero_table.cpp
   src/apply_inputs.cpp
+  src/arena.cpp
   src/bend_spars.cpp
   src/chain.cpp
   src/chain_drag.cpp

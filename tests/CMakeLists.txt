@@ -3,6 +3,7 @@ include(GoogleTest)
 
 add_executable(kenka_core_tests
   core/aero_table_test.cpp
+  core/arena_test.cpp
   core/chain_test.cpp
   core/flight_test.cpp
   core/kite_design_test.cpp

@@ -57,7 +57,7 @@ void attach_to_kite(const ChainEnds& ends, const KiteBodyState& kite, ChainState
   c.v[j] = v;
 }
 
-void integrate_chain(const Model& model, const ChainMaterial& mat, const ChainEnds& ends, ChainState& c,
+void integrate_chain(const Model& model, const WindGridState& wind_state, const ChainMaterial& mat, const ChainEnds& ends, ChainState& c,
                      ChainScratch& cs, double h) {
   const int nodes = static_cast<int>(c.x.size());
   cs.w_normal.assign(nodes, 0.0);
@@ -67,7 +67,7 @@ void integrate_chain(const Model& model, const ChainMaterial& mat, const ChainEn
     const double w = cs.inv_mass[j];
     if (w == 0.0) continue;
     const double m = 1.0 / w;
-    const Vec3 wind = wind_at(model, c.x[j]);
+    const Vec3 wind = wind_at(model, wind_state, c.x[j]);
     const NodeDrag d = chain_node_drag(model, mat, c, j, wind);
     // m (v' - v) / h = F + a P_n (wind - v') + b P_t (wind - v'), solved for v' on the
     // normal plane and the tangent separately.

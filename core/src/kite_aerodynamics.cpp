@@ -66,7 +66,8 @@ double normal_force_rate(const AeroTable& aero, double ar, double alpha_deg, dou
 
 }  // namespace
 
-void kite_aerodynamics(const Model& model, const FlierModel& flier, KiteBodyState& kite, KiteScratch& out) {
+void kite_aerodynamics(const Model& model, const WindGridState& wind, const FlierModel& flier, KiteBodyState& kite,
+                       KiteScratch& out) {
   const KiteModel& km = flier.kite;
   const AeroTable& aero = model.aero;
   const double rho = model.env.air_density_kg_m3;
@@ -77,7 +78,7 @@ void kite_aerodynamics(const Model& model, const FlierModel& flier, KiteBodyStat
   auto relative_flow_body = [&](const Vec3& r_body) {
     const Vec3 r = R * r_body;
     const Vec3 p = kite.x + r;
-    const Vec3 u = wind_at(model, p) - (kite.v + w_world.cross(r));
+    const Vec3 u = wind_at(model, wind, p) - (kite.v + w_world.cross(r));
     return Vec3(R.transpose() * u);
   };
 

@@ -66,8 +66,20 @@ Flight make_flight(const FlyScenario& s, const AeroTable& aero) {
   fm.max_line_m = std::max(1000.0, s.line_m);
   m.fliers.push_back(fm);
 
+  if (s.arena) {
+    require(std::isfinite(s.wind_spinup_s) && s.wind_spinup_s >= 0.0 && s.wind_spinup_s <= 600.0,
+            "wind spin-up must be 0 to 600 s");
+    m.wind.has_grid = true;
+    m.wind.grid = build_arena_grid(*s.arena);
+    m.wind.inflow = WindInflow{s.wind_m_s, s.wind_direction_deg, s.arena->roughness_m, 10.0};
+    f.state.wind = make_wind_state(m.wind.grid, m.wind.inflow);
+    const double wind_dt = m.dt_s * m.wind.ticks_per_step;
+    const auto spinup = static_cast<int>(std::lround(s.wind_spinup_s / wind_dt));
+    for (int i = 0; i < spinup; ++i) wind_step(m.wind.grid, f.state.wind, m.wind.inflow, wind_dt, m.wind.solver);
+  }
+
   FlierState fs;
-  fs.hand = Vec3(0.0, 0.0, s.hand_height_m);
+  fs.hand = hand_start(s);
   const double elev = s.launch_elevation_deg / kDegPerRad;
   const Vec3 up(0.0, 0.0, 1.0);
   const Vec3 line_dir = std::cos(elev) * wdir + std::sin(elev) * up;
@@ -124,11 +136,17 @@ HangingFlight make_hanging_line(const HangingLine& spec, const KiteDesign& kite,
   return h;
 }
 
+Vec3 hand_start(const FlyScenario& s) {
+  if (!s.arena) return Vec3(0.0, 0.0, s.hand_height_m);
+  const Vec2 c = s.arena->spawn_centre();
+  return Vec3(c.x(), c.y(), s.hand_height_m);
+}
+
 Inputs fly_inputs(const FlyScenario& s, const Flight& f, std::uint64_t tick) {
   const double t_end = static_cast<double>(tick + 1) * f.model.dt_s;
   const double walked = s.walk_m_s * std::max(0.0, t_end - s.walk_after_s);
   Inputs in;
-  in.fliers.push_back({Vec3(0.0, 0.0, s.hand_height_m) - walked * wind_direction(s), s.reel_m_s});
+  in.fliers.push_back({hand_start(s) - walked * wind_direction(s), s.reel_m_s});
   return in;
 }
 

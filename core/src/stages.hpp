@@ -61,14 +61,16 @@ void move_hand(const FlierModel& flier, FlierState& s, const Vec3& hand_start, c
 // reel.cpp: let line out (rate > 0) or in at the hand; splits and merges the hand segment.
 void reel_line(const FlierModel& flier, FlierState& s, double rate_m_s, double h);
 
-// wind.cpp: the wind at a point.
-Vec3 wind_at(const Model& model, const Vec3& p);
+// wind.cpp: the wind at a point; the grid's own step, every ticks_per_step ticks.
+Vec3 wind_at(const Model& model, const WindGridState& wind, const Vec3& p);
+void advance_wind(const Model& model, State& state);
 
 // bend_spars.cpp: span ratio l'/l from the line tension (3.5).
 void bend_spars(const FlierModel& flier, KiteBodyState& kite);
 
 // kite_aerodynamics.cpp: lift, drag, moments and yaw damping on the kite (3.2, 3.3, 3.6).
-void kite_aerodynamics(const Model& model, const FlierModel& flier, KiteBodyState& kite, KiteScratch& out);
+void kite_aerodynamics(const Model& model, const WindGridState& wind, const FlierModel& flier, KiteBodyState& kite,
+                       KiteScratch& out);
 
 // chain_springs.cpp: masses, gravity and eq. (3) springs; forces at kite ends go to the kite.
 void chain_springs(const Model& model, const ChainMaterial& mat, const ChainEnds& ends, const KiteModel& kite_model,
@@ -76,8 +78,8 @@ void chain_springs(const Model& model, const ChainMaterial& mat, const ChainEnds
 
 // integrate.cpp: symplectic Euler for the kite; particles with implicit drag (chain_drag).
 void integrate_kite(const Model& model, const FlierModel& flier, KiteBodyState& kite, KiteScratch& ks, double h);
-void integrate_chain(const Model& model, const ChainMaterial& mat, const ChainEnds& ends, ChainState& c,
-                     ChainScratch& cs, double h);
+void integrate_chain(const Model& model, const WindGridState& wind, const ChainMaterial& mat, const ChainEnds& ends,
+                     ChainState& c, ChainScratch& cs, double h);
 // Puts the chain's kite-attached node where the kite now is.
 void attach_to_kite(const ChainEnds& ends, const KiteBodyState& kite, ChainState& c);
 

@@ -41,6 +41,8 @@ struct Fnv1a {
 std::uint64_t state_hash(const State& s) {
   Fnv1a f;
   f.bytes(&s.tick, sizeof s.tick);
+  const std::uint64_t wind = s.wind.u.empty() ? 0 : wind_state_hash(s.wind);
+  f.bytes(&wind, sizeof wind);
   for (const auto& fl : s.fliers) {
     const auto& k = fl.kite;
     f.vec(k.x);

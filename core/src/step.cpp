@@ -35,6 +35,8 @@ StepReport step(const Model& model, State& state, const Inputs& inputs) {
   thread_local std::vector<detail::FlierScratch> scratch;
   scratch.resize(state.fliers.size());
   const int n_base = std::clamp(model.substeps, 1, kMaxSubsteps);
+  // 0. the shared wind moves on (its own, slower rate); the fliers read it during the tick
+  detail::advance_wind(model, state);
 
   for (std::size_t i = 0; i < state.fliers.size(); ++i) {
     const FlierModel& fm = model.fliers[i];
@@ -67,7 +69,7 @@ StepReport step(const Model& model, State& state, const Inputs& inputs) {
         // 2. spars bend under the line's pull
         detail::bend_spars(fm, fs.kite);
         // 3. forces: aerodynamics on the kite, springs, gravity
-        detail::kite_aerodynamics(model, fm, fs.kite, sc.kite);
+        detail::kite_aerodynamics(model, state.wind, fm, fs.kite, sc.kite);
         detail::chain_springs(model, fm.line, detail::line_ends(fm), fm.kite, fs.kite, fs.line, sc.chains[0], sc.kite,
                               h);
         for (std::size_t t = 0; t < fs.tails.size(); ++t) {
@@ -76,9 +78,10 @@ StepReport step(const Model& model, State& state, const Inputs& inputs) {
         }
         // 4. integrate: kite, then the free nodes (drag implicit)
         detail::integrate_kite(model, fm, fs.kite, sc.kite, h);
-        detail::integrate_chain(model, fm.line, detail::line_ends(fm), fs.line, sc.chains[0], h);
+        detail::integrate_chain(model, state.wind, fm.line, detail::line_ends(fm), fs.line, sc.chains[0], h);
         for (std::size_t t = 0; t < fs.tails.size(); ++t) {
-          detail::integrate_chain(model, fm.tails[t], detail::tail_ends(fm, t), fs.tails[t], sc.chains[1 + t], h);
+          detail::integrate_chain(model, state.wind, fm.tails[t], detail::tail_ends(fm, t), fs.tails[t], sc.chains[1 + t],
+                                  h);
         }
         // 5. constraints: inextensible line and tails, coupled to the kite
         worst_left = std::max(worst_left, detail::fast_projection(model, fm, fs, sc, h));

@@ -1,9 +1,18 @@
+#include <algorithm>
+
 #include "stages.hpp"
 
 namespace kenka::detail {
 
-Vec3 wind_at(const Model& model, const Vec3&) {
+Vec3 wind_at(const Model& model, const WindGridState& wind, const Vec3& p) {
+  if (model.wind.has_grid) return sample_wind(model.wind.grid, wind, p);
   return model.wind.velocity_m_s;
+}
+
+void advance_wind(const Model& model, State& state) {
+  const WindModel& w = model.wind;
+  if (!w.has_grid || state.tick % static_cast<std::uint64_t>(std::max(1, w.ticks_per_step)) != 0) return;
+  wind_step(w.grid, state.wind, w.inflow, model.dt_s * std::max(1, w.ticks_per_step), w.solver);
 }
 
 }  // namespace kenka::detail

@@ -18,13 +18,13 @@ void advect_wind(const WindGridModel& g, WindGridState& s, double dt) {
     for (int j = 0; j < g.ny; ++j) {
       for (int i = 0; i <= g.nx; ++i) {
         const Vec3 x = o + h * Vec3(i, j + 0.5, k + 0.5);
-        s.u[u_index(g, i, j, k)] = static_cast<float>(sample_wind(g, old, back(x)).x());
+        s.u[u_index(g, i, j, k)] = static_cast<float>(sample_wind_component(g, old, 0, back(x)));
       }
     }
     for (int j = 0; j <= g.ny; ++j) {
       for (int i = 0; i < g.nx; ++i) {
         const Vec3 x = o + h * Vec3(i + 0.5, j, k + 0.5);
-        s.v[v_index(g, i, j, k)] = static_cast<float>(sample_wind(g, old, back(x)).y());
+        s.v[v_index(g, i, j, k)] = static_cast<float>(sample_wind_component(g, old, 1, back(x)));
       }
     }
   }
@@ -32,7 +32,7 @@ void advect_wind(const WindGridModel& g, WindGridState& s, double dt) {
     for (int j = 0; j < g.ny; ++j) {
       for (int i = 0; i < g.nx; ++i) {
         const Vec3 x = o + h * Vec3(i + 0.5, j + 0.5, k);
-        s.w[w_index(g, i, j, k)] = static_cast<float>(sample_wind(g, old, back(x)).z());
+        s.w[w_index(g, i, j, k)] = static_cast<float>(sample_wind_component(g, old, 2, back(x)));
       }
     }
   }

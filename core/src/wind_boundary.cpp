@@ -1,6 +1,6 @@
 // Wind boundaries: the log-law inflow on the side faces the wind enters by, walls where it runs
-// along a face (within 5 deg), open outflow on the others, the ground and the lid closed (free
-// slip), no flow through solid cells.
+// along a face (within 5 deg), open outflow on the others and on the top, the ground closed
+// (free slip), no flow through solid cells.
 #include <cmath>
 
 #include "wind_grid_detail.hpp"
@@ -34,7 +34,10 @@ bool is_wall(const WindGridModel& g, const InflowFaces& in, char axis, int index
 }  // namespace
 
 bool w_fixed(const WindGridModel& g, int i, int j, int k) {
-  if (k == 0 || k == g.nz) return true;  // ground and lid
+  // The ground is closed; the top is open like the outflow faces: a lid would squeeze the wind
+  // over a building and speed it up, as in a wind tunnel with too much blockage.
+  if (k == 0) return true;
+  if (k == g.nz) return false;
   return g.is_solid(i, j, k - 1) || g.is_solid(i, j, k);
 }
 

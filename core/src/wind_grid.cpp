@@ -36,11 +36,13 @@ void add_solid_box(WindGridModel& g, const Vec3& lo, const Vec3& hi) {
 }
 
 double log_law_speed(const WindInflow& in, double z) {
-  // u(z) = (u*/kappa) ln(z/z0); the ratio to the reference height fixes u*/kappa. Below z0
-  // the law gives no wind.
+  // u(z) = (u*/kappa) ln(z/z0): ratios of logarithms fix u*/kappa. Below z0 there is no wind.
   const double z0 = in.roughness_m;
   if (z <= z0) return 0.0;
-  return in.speed_m_s * std::log(z / z0) / std::log(in.reference_height_m / z0);
+  const double zb = in.blending_height_m;
+  const double at_blend = in.speed_m_s * std::log(zb / kOpenCountryRoughness_m) /
+                          std::log(in.reference_height_m / kOpenCountryRoughness_m);
+  return at_blend * std::log(z / z0) / std::log(zb / z0);
 }
 
 Vec3 inflow_velocity(const WindInflow& in, double z) {
@@ -92,6 +94,15 @@ double trilinear(const std::vector<float>& f, int sx, int sy, int sz, double gx,
 }
 
 }  // namespace
+
+namespace detail {
+double sample_wind_component(const WindGridModel& g, const WindGridState& s, int axis, const Vec3& p) {
+  const Vec3 q = (p - g.origin_m) / g.dx_m;
+  if (axis == 0) return trilinear(s.u, g.nx + 1, g.ny, g.nz, q.x(), q.y() - 0.5, q.z() - 0.5);
+  if (axis == 1) return trilinear(s.v, g.nx, g.ny + 1, g.nz, q.x() - 0.5, q.y(), q.z() - 0.5);
+  return trilinear(s.w, g.nx, g.ny, g.nz + 1, q.x() - 0.5, q.y() - 0.5, q.z());
+}
+}  // namespace detail
 
 Vec3 sample_wind(const WindGridModel& g, const WindGridState& s, const Vec3& p) {
   const Vec3 q = (p - g.origin_m) / g.dx_m;

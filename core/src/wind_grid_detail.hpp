@@ -24,6 +24,9 @@ bool u_fixed(const WindGridModel& g, const InflowFaces& in, int i, int j, int k)
 bool v_fixed(const WindGridModel& g, const InflowFaces& in, int i, int j, int k);
 bool w_fixed(const WindGridModel& g, int i, int j, int k);
 
+// One component (0 u, 1 v, 2 w) of sample_wind.
+double sample_wind_component(const WindGridModel& g, const WindGridState& s, int axis, const Vec3& p);
+
 // Puts the prescribed normal velocities on the fixed faces.
 void apply_wind_boundaries(const WindGridModel& g, const WindInflow& inflow, WindGridState& s);
 

@@ -6,6 +6,9 @@
 #include <string>
 #include <vector>
 
+#include <optional>
+
+#include "kenka/arena.hpp"
 #include "kenka/kite_design.hpp"
 #include "kenka/world.hpp"
 
@@ -35,7 +38,15 @@ struct FlyScenario {
   double reel_m_s = 0.0;
   int substeps = 2;
   double dt_s = 1.0 / 120.0;
+  // Over an arena the wind is the grid's (`wind_m_s` then blows at 10 m, the log law below and
+  // above), the hand stands at the arena's spawn centre, and the wind runs alone for
+  // `wind_spinup_s` first so that the kite meets a developed flow.
+  std::optional<Arena> arena;
+  double wind_spinup_s = 20.0;
 };
+
+// Where the hand starts: the origin, or the arena's spawn centre; at hand_height_m.
+Vec3 hand_start(const FlyScenario& scenario);
 
 struct Flight {
   Model model;

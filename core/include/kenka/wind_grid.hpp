@@ -28,14 +28,20 @@ WindGridModel make_wind_grid(int nx, int ny, int nz, double dx_m, const Vec3& or
 void add_solid_box(WindGridModel& grid, const Vec3& lo_m, const Vec3& hi_m);
 
 // The wind arriving at the arena: a neutral atmospheric boundary layer, the log law
-// u(z) = (u* / kappa) ln(z / z0), kappa = 0.4, scaled so that it blows `speed_m_s` at
-// `reference_height_m`, toward `direction_deg` (from +x, counter-clockwise).
+// u(z) = (u* / kappa) ln(z / z0), kappa = 0.4, toward `direction_deg` (from +x, counter-
+// clockwise). `speed_m_s` is the weather's wind: what it blows at `reference_height_m` over
+// open country (z0 = 0.03 m, where weather stations measure it). Over other ground the same
+// weather blows the same speed at the blending height, above which the ground no longer
+// matters, and follows that ground's log law below it; so a town has less wind than a field
+// at every height below the blending height.
 struct WindInflow {
   double speed_m_s = 6.0;
   double direction_deg = 0.0;
   double roughness_m = 0.03;  // z0: open farmland 0.03, mown grass 0.0024, water 0.0002, towns ~1
   double reference_height_m = 10.0;
+  double blending_height_m = 100.0;
 };
+constexpr double kOpenCountryRoughness_m = 0.03;
 double log_law_speed(const WindInflow& inflow, double height_m);
 Vec3 inflow_velocity(const WindInflow& inflow, double height_m);
 

@@ -10,6 +10,7 @@
 #include "kenka/chain.hpp"
 #include "kenka/kite_model.hpp"
 #include "kenka/math.hpp"
+#include "kenka/wind_grid.hpp"
 
 namespace kenka {
 
@@ -20,9 +21,15 @@ struct Environment {
   double ground_friction = 0.6;                  // Coulomb coefficient, grass-like
 };
 
-// Uniform wind for now; the stable-fluids grid replaces it where an arena is given.
+// The wind: uniform, or where an arena is given the stable-fluids grid over it (wind_grid.hpp),
+// which then moves the kite panels and every line and tail node.
 struct WindModel {
-  Vec3 velocity_m_s = Vec3::Zero();
+  Vec3 velocity_m_s = Vec3::Zero();  // uniform wind, used when there is no grid
+  bool has_grid = false;
+  WindGridModel grid;
+  WindInflow inflow;
+  int ticks_per_step = 12;  // the grid advances every this many ticks (10 Hz at 120 Hz ticks)
+  WindSolverSettings solver;
 };
 
 struct FlierModel {
@@ -75,6 +82,7 @@ struct FlierState {
 
 struct State {
   std::uint64_t tick = 0;
+  WindGridState wind;  // empty without a grid
   std::vector<FlierState> fliers;
 };
 

@@ -1,0 +1,76 @@
+// Arenas: the files load, their buildings and hills become solid cells, bad files are refused
+// with the line, and a kite feels the ground it is flown over.
+#include "kenka/arena.hpp"
+
+#include <gtest/gtest.h>
+
+#include "fixture.hpp"
+#include "kenka/asset_error.hpp"
+
+namespace kenka {
+namespace {
+
+Arena arena(const std::string& name) { return load_arena(test::asset("arenas/" + name + ".arena")); }
+
+int solid_cells(const WindGridModel& g) {
+  int n = 0;
+  for (auto c : g.solid) n += c;
+  return n;
+}
+
+TEST(Arena, ShippedArenasLoadAndBuildTheirGrids) {
+  const Arena field = arena("riverbank"), town = arena("town"), hill = arena("hill");
+  const WindGridModel gf = build_arena_grid(field), gt = build_arena_grid(town), gh = build_arena_grid(hill);
+  EXPECT_EQ(gf.nx, 60);
+  EXPECT_EQ(solid_cells(gf), 0);
+  // Two blocks: 25 x 120 x 24 m and 20 x 120 x 30 m in 5 m cells whose centres lie inside.
+  EXPECT_EQ(solid_cells(gt), 5 * 24 * 5 + 4 * 24 * 6);
+  EXPECT_GT(solid_cells(gh), 0);
+  EXPECT_NEAR(hill.ground_height_m(Vec2(120, 100)), 30.0, 1e-12);
+  EXPECT_NEAR(hill.ground_height_m(Vec2(200, 100)), 0.0, 1e-12);
+  EXPECT_EQ(town.spawn_centre(), Vec2(95, 80));
+}
+
+TEST(Arena, RejectsBadFilesNamingTheProblem) {
+  auto error_of = [](const std::string& text) {
+    try {
+      parse_arena(text, "a.arena");
+    } catch (const AssetError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  const std::string good = "name a\nsize 100 100 50\nspawn 10 10 20 20\n";
+  EXPECT_EQ(error_of(good), "");
+  EXPECT_EQ(error_of(good + "tree 1 2 3\n"),
+            "a.arena:4: unknown key 'tree' (expected name, size, cell, roughness, spawn, building, hill)");
+  EXPECT_EQ(error_of(good + "building 30 30 20 40 10\n"), "a.arena:4: a building needs x0 < x1 and y0 < y1");
+  EXPECT_EQ(error_of(good + "cell 0\n"), "a.arena:4: cell (m) must be positive, got 0");
+  EXPECT_EQ(error_of("name a\nsize 100 100 50\nspawn 10 10 200 20\n"), "a.arena:0: the spawn area lies outside the arena");
+  EXPECT_EQ(error_of("name a\nsize 10 100 50\nspawn 1 10 2 20\n"),
+            "a.arena:0: the arena needs at least 4 cells each way (size / cell)");
+  EXPECT_EQ(error_of(good + "roughness 3\n"), "a.arena:0: roughness must be well below the cell size");
+}
+
+TEST(Arena, AKiteInTheTownsLeeFliesLowerThanInTheOpenField) {
+  // Issue #3: the same kite on 60 m of line, 6 m/s weather, over the riverbank and in the lee
+  // of the town's blocks (wind-tunnel wakes of buildings reach a few heights downstream).
+  double elevation[2];
+  const char* names[2] = {"riverbank", "town"};
+  for (int i = 0; i < 2; ++i) {
+    FlyScenario sc;
+    sc.design = test::design("rectangle");
+    sc.arena = arena(names[i]);
+    sc.line_m = 60.0;
+    sc.segments = 30;
+    sc.wind_spinup_s = 10.0;
+    Flight f = make_flight(sc, test::aero());
+    test::fly_ticks(sc, f, test::seconds_to_ticks(f, 30.0));
+    elevation[i] = elevation_deg(f.state.fliers[0]);
+  }
+  EXPECT_GT(elevation[0], 45.0) << "open field";
+  EXPECT_GT(elevation[0], elevation[1] + 10.0) << "field " << elevation[0] << " deg, town " << elevation[1] << " deg";
+}
+
+}  // namespace
+}  // namespace kenka
