@@ -25,20 +25,13 @@ Arena parse_arena(const std::string& text, const std::string& source) {
   Arena a;
   bool have_size = false, have_spawn = false;
   for (const auto& line : detail::tokenize(text)) {
+    const detail::Record r(line, source);
     const auto& t = line.tokens;
-    const auto& k = t[0];
-    const int n = line.number;
-    auto expect = [&](std::size_t count) {
-      if (t.size() != count + 1) {
-        fail(source, n, "'" + k + "' takes " + std::to_string(count) + " values, got " + std::to_string(t.size() - 1));
-      }
-    };
-    auto num = [&](std::size_t i, const char* what) { return parse_number(t[i], source, n, what); };
-    auto positive = [&](std::size_t i, const char* what) {
-      const double v = num(i, what);
-      if (v <= 0.0) fail(source, n, std::string(what) + " must be positive, got " + t[i]);
-      return v;
-    };
+    const auto& k = r.key();
+    const int n = r.number();
+    auto expect = [&](std::size_t count) { r.expect(count); };
+    auto num = [&](std::size_t i, const char* what) { return r.num(i, what); };
+    auto positive = [&](std::size_t i, const char* what) { return r.positive(i, what); };
     if (k == "name") {
       expect(1);
       a.name = t[1];

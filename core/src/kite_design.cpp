@@ -42,23 +42,14 @@ KiteDesign parse_kite_design(const std::string& text, const std::string& source)
   bool have_outline = false, have_density = false, have_bridle = false;
   int outline_line = 0;
   for (const auto& line : detail::tokenize(text)) {
+    const detail::Record r(line, source);
     const auto& t = line.tokens;
-    const auto& k = t[0];
-    const int n = line.number;
-    const std::size_t args = t.size() - 1;
-    auto expect = [&](std::size_t lo, std::size_t hi) {
-      if (args < lo || args > hi) {
-        fail(source, n,
-             "'" + k + "' takes " + (lo == hi ? std::to_string(lo) : std::to_string(lo) + " to " + std::to_string(hi)) +
-                 " values, got " + std::to_string(args));
-      }
-    };
-    auto num = [&](std::size_t i, const char* what) { return parse_number(t[i], source, n, what); };
-    auto positive = [&](std::size_t i, const char* what) {
-      const double v = num(i, what);
-      if (v <= 0.0) fail(source, n, std::string(what) + " must be positive, got " + t[i]);
-      return v;
-    };
+    const auto& k = r.key();
+    const int n = r.number();
+    const std::size_t args = r.values();
+    auto expect = [&](std::size_t lo, std::size_t hi) { r.expect(lo, hi); };
+    auto num = [&](std::size_t i, const char* what) { return r.num(i, what); };
+    auto positive = [&](std::size_t i, const char* what) { return r.positive(i, what); };
     if (k == "name") {
       expect(1, 1);
       d.name = t[1];

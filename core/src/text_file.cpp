@@ -60,4 +60,28 @@ int parse_int(const std::string& token, const std::string& source, int line, con
   return value;
 }
 
+void Record::expect(std::size_t lo, std::size_t hi) const {
+  const std::size_t n = values();
+  if (n < lo || n > hi) {
+    fail("'" + key() + "' takes " + (lo == hi ? std::to_string(lo) : std::to_string(lo) + " to " + std::to_string(hi)) +
+         " values, got " + std::to_string(n));
+  }
+}
+
+double Record::num(std::size_t i, const std::string& what) const {
+  return parse_number(token(i), source_, line_.number, what);
+}
+
+double Record::positive(std::size_t i, const std::string& what) const {
+  const double v = num(i, what);
+  if (v <= 0.0) fail(what + " must be positive, got " + token(i));
+  return v;
+}
+
+int Record::integer(std::size_t i, const std::string& what) const {
+  return parse_int(token(i), source_, line_.number, what);
+}
+
+void Record::fail(const std::string& message) const { detail::fail(source_, line_.number, message); }
+
 }  // namespace kenka::detail

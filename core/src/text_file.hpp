@@ -21,4 +21,25 @@ double parse_number(const std::string& token, const std::string& source, int lin
 int parse_int(const std::string& token, const std::string& source, int line, const std::string& what);
 [[noreturn]] void fail(const std::string& source, int line, const std::string& message);
 
+// One record of an asset file: its key and values, with checks that fail naming the line.
+class Record {
+ public:
+  Record(const TextLine& line, const std::string& source) : line_(line), source_(source) {}
+  const std::string& key() const { return line_.tokens[0]; }
+  const std::string& token(std::size_t i) const { return line_.tokens[i]; }
+  std::size_t values() const { return line_.tokens.size() - 1; }
+  int number() const { return line_.number; }
+  // Fails unless the record has lo..hi values.
+  void expect(std::size_t lo, std::size_t hi) const;
+  void expect(std::size_t count) const { expect(count, count); }
+  double num(std::size_t i, const std::string& what) const;
+  double positive(std::size_t i, const std::string& what) const;
+  int integer(std::size_t i, const std::string& what) const;
+  [[noreturn]] void fail(const std::string& message) const;
+
+ private:
+  const TextLine& line_;
+  const std::string& source_;
+};
+
 }  // namespace kenka::detail
