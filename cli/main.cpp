@@ -13,7 +13,8 @@ const char* kUsage =
     "usage: kenka <command> [options]\n"
     "\n"
     "commands:\n"
-    "  fly      fly one kite in uniform wind and report how it settles\n"
+    "  fly      fly one kite in uniform wind or over an arena and report how it settles\n"
+    "  wind     run the wind over an arena alone: its cost, divergence, speeds, pictures\n"
     "  help     show this text, or `kenka help <command>` for a command's options\n"
     "\n"
     "Run `kenka <command> --help` for the options of a command.\n";
@@ -30,10 +31,12 @@ int main(int argc, char** argv) {
   args.erase(args.begin());
   if (cmd == "help" || cmd == "--help" || cmd == "-h") {
     if (!args.empty() && args[0] == "fly") return kenka::cli::fly_command({"--help"});
+    if (!args.empty() && args[0] == "wind") return kenka::cli::wind_command({"--help"});
     std::fputs(kUsage, stdout);
     return 0;
   }
   if (cmd == "fly") return kenka::cli::fly_command(args);
+  if (cmd == "wind") return kenka::cli::wind_command(args);
   std::fprintf(stderr, "kenka: unknown command '%s' (try `kenka --help`)\n", cmd.c_str());
   return 2;
 }

@@ -9,6 +9,7 @@ packages=(
   libgtest-dev libgmock-dev  # tests
   libbenchmark-dev       # bench/
   libbullet-dev          # bench/: the soft-body rope the line is compared against
+  libopencv-dev          # cli/: PNG pictures of the wind (core, imgproc, imgcodecs only)
 )
 
 missing=()

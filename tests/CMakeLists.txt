@@ -31,3 +31,5 @@ add_test(NAME cli.readme_example COMMAND ${CMAKE_COMMAND}
   -DKENKA=$<TARGET_FILE:kenka> -DREADME=${PROJECT_SOURCE_DIR}/README.md
   -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/readme_example.cmake)
 set_tests_properties(cli.readme_example PROPERTIES ENVIRONMENT "KENKA_ASSETS=${PROJECT_SOURCE_DIR}/assets")
+add_test(NAME cli.wind COMMAND ${CMAKE_COMMAND} -DKENKA=$<TARGET_FILE:kenka> -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/wind_cli.cmake)
+set_tests_properties(cli.wind PROPERTIES ENVIRONMENT "KENKA_ASSETS=${PROJECT_SOURCE_DIR}/assets")

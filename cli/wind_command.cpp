@@ -1,0 +1,168 @@
+// kenka wind: the arena's wind alone, with its cost, its divergence and a look at it.
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <numeric>
+#include <vector>
+
+#include "args.hpp"
+#include "commands.hpp"
+#include "kenka/arena.hpp"
+#include "kenka/asset_error.hpp"
+#include "kenka/wind_grid.hpp"
+#include "wind_picture.hpp"
+
+namespace kenka::cli {
+
+namespace {
+
+const char* kHelp =
+    "usage: kenka wind --arena NAME|PATH [options]\n"
+    "\n"
+    "Runs the wind over an arena alone (stable fluids on the arena's grid, the log-law inflow on\n"
+    "the upwind faces) and reports the cost of a step, the divergence left after the pressure\n"
+    "projection (max and RMS of |div u| dx / U), and the wind speed at a few heights above the\n"
+    "arena's centre.\n"
+    "\n"
+    "options:\n"
+    "  --arena NAME|PATH  riverbank, town, hill (assets/arenas) or an .arena file (required)\n"
+    "  --grid NXxNYxNZ    cells each way instead of the arena's; cells stay cubic, so NY and NZ\n"
+    "                     must match the arena's proportions\n"
+    "  --wind M/S         the weather's wind at 10 m over open country (default 6)\n"
+    "  --direction DEG    direction the wind blows toward, from +x (default 0)\n"
+    "  --seconds S        simulated time (default 20)\n"
+    "  --step S           wind time step (default 0.1, the rate kenka fly uses)\n"
+    "  --json             print the report as one JSON object\n"
+    "  --png PREFIX       write PREFIX-plan.png (wind speed 10 m above the ground) and\n"
+    "                     PREFIX-section.png (a vertical cut along the wind through the centre)\n"
+    "  --assets DIR       asset folder (default $KENKA_ASSETS or the source tree's assets/)\n"
+    "\n"
+    "Exit status: 0 done, 1 the run failed, 2 bad arguments or arena file.\n";
+
+double percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  return v[std::min(v.size() - 1, static_cast<std::size_t>(q * (v.size() - 1) + 0.5))];
+}
+
+}  // namespace
+
+int wind_command(const std::vector<std::string>& argv) {
+  Arena arena;
+  WindInflow inflow;
+  double seconds = 20.0, dt = 0.1;
+  bool json = false;
+  std::string png;
+  WindGridModel grid;
+  try {
+    Args a(argv, {"arena", "grid", "wind", "direction", "seconds", "step", "png", "assets"}, {"json", "help"});
+    if (a.has("help")) {
+      std::fputs(kHelp, stdout);
+      return 0;
+    }
+    if (a.has("assets")) ::setenv("KENKA_ASSETS", a.str("assets", "").c_str(), 1);
+    if (!a.has("arena")) throw UsageError("--arena is required (try --arena riverbank)");
+    arena = load_arena(resolve_arena_path(a.str("arena", "")));
+    inflow.speed_m_s = a.num("wind", 6.0);
+    if (inflow.speed_m_s < 0.0 || inflow.speed_m_s > 60.0) throw UsageError("--wind must be 0 to 60 m/s");
+    inflow.direction_deg = a.num("direction", 0.0);
+    inflow.roughness_m = arena.roughness_m;
+    seconds = a.num("seconds", 20.0);
+    if (!(seconds > 0.0 && seconds <= 3600.0)) throw UsageError("--seconds must be in (0, 3600]");
+    dt = a.num("step", 0.1);
+    if (!(dt > 0.0 && dt <= 2.0)) throw UsageError("--step must be in (0, 2] s");
+    if (a.has("grid")) {
+      int nx = 0, ny = 0, nz = 0;
+      const std::string g = a.str("grid", "");
+      if (std::sscanf(g.c_str(), "%dx%dx%d", &nx, &ny, &nz) != 3 || nx < 4 || ny < 4 || nz < 4 || nx > 1024 ||
+          ny > 1024 || nz > 512) {
+        throw UsageError("--grid must be NXxNYxNZ with 4 to 1024 cells each way, got '" + g + "'");
+      }
+      const double cell = arena.size_m.x() / nx;
+      const int want_y = static_cast<int>(std::lround(arena.size_m.y() / cell));
+      const int want_z = static_cast<int>(std::lround(arena.size_m.z() / cell));
+      if (ny != want_y || nz != want_z) {
+        throw UsageError("--grid " + g + " would stretch the cells; for this arena use " + std::to_string(nx) + "x" +
+                         std::to_string(want_y) + "x" + std::to_string(want_z));
+      }
+      arena.cell_m = cell;
+    }
+    if (a.has("png")) {
+      png = a.str("png", "");
+      const auto slash = png.find_last_of('/');
+      const std::string dir = slash == std::string::npos ? "." : png.substr(0, std::max<std::size_t>(slash, 1));
+      if (::access(dir.c_str(), W_OK) != 0) throw UsageError("--png " + png + ": cannot write in " + dir);
+    }
+    json = a.has("json");
+    grid = build_arena_grid(arena);
+  } catch (const UsageError& e) {
+    std::fprintf(stderr, "kenka wind: %s\n", e.what());
+    return 2;
+  } catch (const AssetError& e) {
+    std::fprintf(stderr, "kenka wind: bad arena file: %s\n", e.what());
+    return 2;
+  }
+
+  WindGridState state = make_wind_state(grid, inflow);
+  const int steps = std::max(1, static_cast<int>(std::lround(seconds / dt)));
+  std::vector<double> ms;
+  ms.reserve(steps);
+  WindStepStats last;
+  long iterations = 0;
+  double worst_div = 0.0;
+  const bool progress = ::isatty(2) && !json;
+  for (int i = 0; i < steps; ++i) {
+    const auto t0 = std::chrono::steady_clock::now();  // wall clock: for the report only, never in the core
+    last = wind_step(grid, state, inflow, dt);
+    const auto t1 = std::chrono::steady_clock::now();
+    ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
+    iterations += last.iterations;
+    worst_div = std::max(worst_div, last.max_divergence);
+    if (progress && i % 10 == 9) std::fprintf(stderr, "\rwind: step %d / %d", i + 1, steps);
+  }
+  if (progress) std::fputs("\r\033[K", stderr);
+
+  const Vec2 c = 0.5 * Vec2(arena.size_m.x(), arena.size_m.y());
+  const double ground = arena.ground_height_m(c);
+  const double heights[] = {2.0, 10.0, 30.0, 50.0};
+  double speed[4];
+  for (int h = 0; h < 4; ++h) speed[h] = sample_wind(grid, state, Vec3(c.x(), c.y(), ground + heights[h])).norm();
+  const double mean_ms = std::accumulate(ms.begin(), ms.end(), 0.0) / ms.size();
+  const double p95_ms = percentile(ms, 0.95);
+
+  if (!png.empty()) {
+    try {
+      write_wind_pictures(png, arena, grid, state, inflow);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "kenka wind: %s\n", e.what());
+      return 1;
+    }
+  }
+  if (json) {
+    std::printf(
+        "{\"arena\":\"%s\",\"grid\":[%d,%d,%d],\"cell_m\":%g,\"steps\":%d,\"step_s\":%g,\"step_ms_mean\":%.3f,"
+        "\"step_ms_p95\":%.3f,\"cg_iterations_mean\":%.1f,\"divergence_max\":%.3e,\"divergence_rms\":%.3e,"
+        "\"divergence_max_over_run\":%.3e,\"speed_at_height_m_s\":{\"2\":%.3f,\"10\":%.3f,\"30\":%.3f,\"50\":%.3f}}\n",
+        arena.name.c_str(), grid.nx, grid.ny, grid.nz, grid.dx_m, steps, dt, mean_ms, p95_ms,
+        static_cast<double>(iterations) / steps, last.max_divergence, last.rms_divergence, worst_div, speed[0], speed[1],
+        speed[2], speed[3]);
+  } else {
+    std::printf("wind over %s: %dx%dx%d cells of %g m, %d steps of %g s, %g m/s at 10 m toward %g deg\n",
+                arena.name.c_str(), grid.nx, grid.ny, grid.nz, grid.dx_m, steps, dt, inflow.speed_m_s,
+                inflow.direction_deg);
+    std::printf("  step time        %8.2f ms mean, %.2f ms p95 (%.1f CG iterations)\n", mean_ms, p95_ms,
+                static_cast<double>(iterations) / steps);
+    std::printf("  divergence       %8.2e max, %.2e rms (|div u| dx / U, last step; worst %.2e)\n",
+                last.max_divergence, last.rms_divergence, worst_div);
+    std::printf("  wind at centre   ");
+    for (int h = 0; h < 4; ++h) std::printf("%s%.2f m/s at %g m", h ? ", " : "", speed[h], heights[h]);
+    std::printf("\n");
+    if (!png.empty()) std::printf("  pictures         %s-plan.png, %s-section.png\n", png.c_str(), png.c_str());
+  }
+  return 0;
+}
+
+}  // namespace kenka::cli
