@@ -1,5 +1,8 @@
 #include "args.hpp"
 
+#include <unistd.h>
+
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 
@@ -59,6 +62,12 @@ long long Args::integer(const std::string& name, long long fallback) const {
     throw UsageError("--" + name + " must be an integer, got '" + s + "'");
   }
   return v;
+}
+
+void require_writable(const std::string& option, const std::string& path) {
+  const auto slash = path.find_last_of('/');
+  const std::string dir = slash == std::string::npos ? "." : path.substr(0, std::max<std::size_t>(slash, 1));
+  if (::access(dir.c_str(), W_OK) != 0) throw UsageError("--" + option + " " + path + ": cannot write in " + dir);
 }
 
 }  // namespace kenka::cli

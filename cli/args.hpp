@@ -28,4 +28,8 @@ class Args {
   std::map<std::string, std::string> values_;
 };
 
+// Throws UsageError "--<option> <path>: cannot write in <dir>" unless the folder that would
+// hold `path` is writable: said before a long run rather than after it.
+void require_writable(const std::string& option, const std::string& path);
+
 }  // namespace kenka::cli

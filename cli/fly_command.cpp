@@ -101,15 +101,8 @@ int fly_command(const std::vector<std::string>& argv) {
     sc.substeps = static_cast<int>(sub);
     csv_path = a.str("csv", "");
     svg_path = a.str("svg", "");
-    for (const auto& [option, path] : {std::pair{"csv", csv_path}, std::pair{"svg", svg_path}}) {
-      if (path.empty()) continue;
-      // Say so now rather than after the flight.
-      const auto slash = path.find_last_of('/');
-      const std::string dir = slash == std::string::npos ? "." : path.substr(0, std::max<std::size_t>(slash, 1));
-      if (::access(dir.c_str(), W_OK) != 0) {
-        throw UsageError(std::string("--") + option + " " + path + ": cannot write in " + dir);
-      }
-    }
+    if (!csv_path.empty()) require_writable("csv", csv_path);
+    if (!svg_path.empty()) require_writable("svg", svg_path);
     json = a.has("json");
   } catch (const UsageError& e) {
     std::fprintf(stderr, "kenka fly: %s\n", e.what());

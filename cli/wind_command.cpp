@@ -92,9 +92,7 @@ int wind_command(const std::vector<std::string>& argv) {
     }
     if (a.has("png")) {
       png = a.str("png", "");
-      const auto slash = png.find_last_of('/');
-      const std::string dir = slash == std::string::npos ? "." : png.substr(0, std::max<std::size_t>(slash, 1));
-      if (::access(dir.c_str(), W_OK) != 0) throw UsageError("--png " + png + ": cannot write in " + dir);
+      require_writable("png", png);
     }
     json = a.has("json");
     grid = build_arena_grid(arena);
