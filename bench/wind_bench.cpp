@@ -34,6 +34,7 @@ void BM_WindStep(benchmark::State& bench, kenka::WindGridModel grid, double dive
   kenka::WindInflow inflow;
   kenka::WindSolverSettings settings;
   settings.divergence_tolerance = divergence_tolerance;
+  settings.threads = static_cast<int>(bench.range(0));
   kenka::WindGridState s = kenka::make_wind_state(grid, inflow);
   for (int i = 0; i < 20; ++i) kenka::wind_step(grid, s, inflow, 0.1, settings);  // warm: wakes formed
   double iterations = 0, divergence = 0;
@@ -81,7 +82,7 @@ void BM_MeasureBandwidth(benchmark::State& bench) {
   bench.counters["best_GB_per_s"] = g_triad_bytes_per_s / 1e9;
 }
 BENCHMARK(BM_MeasureBandwidth)->Iterations(10)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_WindStep64)->Unit(benchmark::kMillisecond)->MinTime(2.0);
-BENCHMARK(BM_WindStepTown)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(BM_WindStep64)->ArgName("threads")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->MinTime(2.0)->UseRealTime();
+BENCHMARK(BM_WindStepTown)->ArgName("threads")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->MinTime(2.0)->UseRealTime();
 
 }  // namespace

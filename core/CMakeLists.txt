@@ -27,5 +27,5 @@ add_library(kenka_core
   src/wind_projection.cpp
 )
 target_include_directories(kenka_core PUBLIC include PRIVATE src)
-target_link_libraries(kenka_core PUBLIC Eigen3::Eigen)
+target_link_libraries(kenka_core PUBLIC Eigen3::Eigen Threads::Threads)
 target_compile_definitions(kenka_core PRIVATE KENKA_ASSET_DIR="${KENKA_ASSET_DIR}")

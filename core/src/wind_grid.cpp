@@ -160,7 +160,7 @@ WindStepStats wind_step(const WindGridModel& g, WindGridState& s, const WindInfl
   // 1. the wind arriving now, on the upwind faces
   detail::apply_wind_boundaries(g, inflow, s);
   // 2. the wind carries itself along
-  detail::advect_wind(g, s, dt_s);
+  detail::advect_wind(g, s, dt_s, settings.threads);
   detail::apply_wind_boundaries(g, inflow, s);
   // 3. incompressible again
   stats.iterations = detail::project_wind(g, inflow, s, settings);

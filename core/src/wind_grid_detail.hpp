@@ -31,7 +31,7 @@ double sample_wind_component(const WindGridModel& g, const WindGridState& s, int
 void apply_wind_boundaries(const WindGridModel& g, const WindInflow& inflow, WindGridState& s);
 
 // Semi-Lagrangian advection of all face velocities by themselves over dt.
-void advect_wind(const WindGridModel& g, WindGridState& s, double dt_s);
+void advect_wind(const WindGridModel& g, WindGridState& s, double dt_s, int threads);
 
 // Makes the field divergence-free; returns the iterations used.
 int project_wind(const WindGridModel& g, const WindInflow& inflow, WindGridState& s, const WindSolverSettings& settings);

@@ -130,3 +130,27 @@ TEST(WindGrid, RougherGroundHasLessWindBelowTheBlendingHeight) {
 
 }  // namespace
 }  // namespace kenka
+
+namespace kenka {
+namespace {
+
+TEST(WindGrid, OneOrTwoThreadsGiveTheSameWind) {
+  // Issue #3: bit-identical with 1 or 2 threads (fixed chunks, sums in chunk order). The grid
+  // is large enough (73728 cells) that the solver does use a second thread.
+  WindGridModel g = make_wind_grid(64, 32, 36, 2.5);
+  add_solid_box(g, Vec3(60, 30, 0), Vec3(90, 50, 20));
+  WindInflow in;
+  WindSolverSettings one, two;
+  one.threads = 1;
+  two.threads = 2;
+  WindGridState a = make_wind_state(g, in), b = make_wind_state(g, in);
+  for (int i = 0; i < 4; ++i) {
+    const WindStepStats sa = wind_step(g, a, in, 0.2, one);
+    const WindStepStats sb = wind_step(g, b, in, 0.2, two);
+    ASSERT_EQ(sa.iterations, sb.iterations);
+  }
+  EXPECT_EQ(wind_state_hash(a), wind_state_hash(b));
+}
+
+}  // namespace
+}  // namespace kenka

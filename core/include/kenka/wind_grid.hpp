@@ -58,6 +58,7 @@ WindGridState make_wind_state(const WindGridModel& grid, const WindInflow& inflo
 struct WindSolverSettings {
   double divergence_tolerance = 1e-4;  // max |div u| dx / U_ref after projection
   int max_iterations = 2000;
+  int threads = 2;  // results are bit-identical whatever the count (parallel_chunks.hpp)
 };
 
 struct WindStepStats {
