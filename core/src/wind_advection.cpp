@@ -1,7 +1,6 @@
 // Semi-Lagrangian advection (Stam, "Stable Fluids", SIGGRAPH 1999): each face velocity takes
 // the value found where the flow came from, traced back over dt with a midpoint (RK2) step and
 // read by trilinear interpolation; unconditionally stable at any time step.
-#include "parallel_chunks.hpp"
 #include "wind_grid_detail.hpp"
 
 namespace kenka::detail {
@@ -16,25 +15,11 @@ void advect_wind(const WindGridModel& g, WindGridState& s, double dt, int thread
   const double h = g.dx_m;
   const Vec3& o = g.origin_m;
   // Each face is computed from `old` alone, so faces can be shared out in any way.
-  const std::size_t nu = s.u.size(), nv = s.v.size();
-  parallel_chunks(threads, nu + nv + s.w.size(), [&](std::size_t b, std::size_t e, int) {
-    for (std::size_t f = b; f < e; ++f) {
-      if (f < nu) {
-        const int i = static_cast<int>(f % (g.nx + 1)), j = static_cast<int>(f / (g.nx + 1) % g.ny);
-        const int k = static_cast<int>(f / (static_cast<std::size_t>(g.nx + 1) * g.ny));
-        s.u[f] = static_cast<float>(sample_wind_component(g, old, 0, back(o + h * Vec3(i, j + 0.5, k + 0.5))));
-      } else if (f < nu + nv) {
-        const std::size_t q = f - nu;
-        const int i = static_cast<int>(q % g.nx), j = static_cast<int>(q / g.nx % (g.ny + 1));
-        const int k = static_cast<int>(q / (static_cast<std::size_t>(g.nx) * (g.ny + 1)));
-        s.v[q] = static_cast<float>(sample_wind_component(g, old, 1, back(o + h * Vec3(i + 0.5, j, k + 0.5))));
-      } else {
-        const std::size_t q = f - nu - nv;
-        const int i = static_cast<int>(q % g.nx), j = static_cast<int>(q / g.nx % g.ny);
-        const int k = static_cast<int>(q / (static_cast<std::size_t>(g.nx) * g.ny));
-        s.w[q] = static_cast<float>(sample_wind_component(g, old, 2, back(o + h * Vec3(i + 0.5, j + 0.5, k))));
-      }
-    }
+  static const Vec3 kOffset[3] = {Vec3(0.0, 0.5, 0.5), Vec3(0.5, 0.0, 0.5), Vec3(0.5, 0.5, 0.0)};
+  std::vector<float>* field[3] = {&s.u, &s.v, &s.w};
+  for_each_face(g, threads, [&](int axis, int i, int j, int k, std::size_t q) {
+    const Vec3 x = o + h * (Vec3(i, j, k) + kOffset[axis]);
+    (*field[axis])[q] = static_cast<float>(sample_wind_component(g, old, axis, back(x)));
   });
 }
 

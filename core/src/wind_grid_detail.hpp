@@ -2,12 +2,36 @@
 #pragma once
 
 #include "kenka/wind_grid.hpp"
+#include "parallel_chunks.hpp"
 
 namespace kenka::detail {
 
 inline int u_index(const WindGridModel& g, int i, int j, int k) { return i + (g.nx + 1) * (j + g.ny * k); }
 inline int v_index(const WindGridModel& g, int i, int j, int k) { return i + g.nx * (j + (g.ny + 1) * k); }
 inline int w_index(const WindGridModel& g, int i, int j, int k) { return i + g.nx * (j + g.ny * k); }
+
+// Calls fn(axis, i, j, k, q) for every face: axis 0 u, 1 v, 2 w; q its index in that array.
+// Shared out over `threads` in fixed chunks (parallel_chunks.hpp): fn must touch only its face.
+template <typename Fn>
+void for_each_face(const WindGridModel& g, int threads, Fn&& fn) {
+  const std::size_t nu = static_cast<std::size_t>(g.nx + 1) * g.ny * g.nz;
+  const std::size_t nv = static_cast<std::size_t>(g.nx) * (g.ny + 1) * g.nz;
+  const std::size_t nw = static_cast<std::size_t>(g.nx) * g.ny * (g.nz + 1);
+  parallel_chunks(threads, nu + nv + nw, [&](std::size_t b, std::size_t e, int) {
+    for (std::size_t f = b; f < e; ++f) {
+      int axis = 0, sx = g.nx + 1, sy = g.ny;
+      std::size_t q = f;
+      if (f >= nu + nv) {
+        axis = 2, sx = g.nx, sy = g.ny, q = f - nu - nv;
+      } else if (f >= nu) {
+        axis = 1, sx = g.nx, sy = g.ny + 1, q = f - nu;
+      }
+      const int i = static_cast<int>(q % sx), j = static_cast<int>(q / sx % sy);
+      const int k = static_cast<int>(q / (static_cast<std::size_t>(sx) * sy));
+      fn(axis, i, j, k, q);
+    }
+  });
+}
 
 // What each side face is. In: the wind enters, its normal velocity is the inflow profile's.
 // Wall: the wind runs along it (within 5 deg), no flow through it, so that an old wind does

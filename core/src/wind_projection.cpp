@@ -9,7 +9,6 @@
 #include <array>
 #include <cmath>
 
-#include "parallel_chunks.hpp"
 #include "wind_grid_detail.hpp"
 
 namespace kenka::detail {
@@ -180,25 +179,10 @@ int project_wind(const WindGridModel& g, const WindInflow& inflow, WindGridState
     return phi[g.cell(i, j, k)];
   };
   const InflowFaces& in = P.in;
-  const std::size_t nu = s.u.size(), nv = s.v.size();
-  parallel_chunks(threads, nu + nv + s.w.size(), [&](std::size_t fb, std::size_t fe, int) {
-    for (std::size_t f = fb; f < fe; ++f) {
-      if (f < nu) {
-        const int i = static_cast<int>(f % (g.nx + 1)), j = static_cast<int>(f / (g.nx + 1) % g.ny);
-        const int k = static_cast<int>(f / (static_cast<std::size_t>(g.nx + 1) * g.ny));
-        if (!u_fixed(g, in, i, j, k)) s.u[f] -= static_cast<float>((at(i, j, k) - at(i - 1, j, k)) / dx);
-      } else if (f < nu + nv) {
-        const std::size_t q = f - nu;
-        const int i = static_cast<int>(q % g.nx), j = static_cast<int>(q / g.nx % (g.ny + 1));
-        const int k = static_cast<int>(q / (static_cast<std::size_t>(g.nx) * (g.ny + 1)));
-        if (!v_fixed(g, in, i, j, k)) s.v[q] -= static_cast<float>((at(i, j, k) - at(i, j - 1, k)) / dx);
-      } else {
-        const std::size_t q = f - nu - nv;
-        const int i = static_cast<int>(q % g.nx), j = static_cast<int>(q / g.nx % g.ny);
-        const int k = static_cast<int>(q / (static_cast<std::size_t>(g.nx) * g.ny));
-        if (!w_fixed(g, i, j, k)) s.w[q] -= static_cast<float>((at(i, j, k) - at(i, j, k - 1)) / dx);
-      }
-    }
+  for_each_face(g, threads, [&](int axis, int i, int j, int k, std::size_t q) {
+    if (axis == 0 && !u_fixed(g, in, i, j, k)) s.u[q] -= static_cast<float>((at(i, j, k) - at(i - 1, j, k)) / dx);
+    if (axis == 1 && !v_fixed(g, in, i, j, k)) s.v[q] -= static_cast<float>((at(i, j, k) - at(i, j - 1, k)) / dx);
+    if (axis == 2 && !w_fixed(g, i, j, k)) s.w[q] -= static_cast<float>((at(i, j, k) - at(i, j, k - 1)) / dx);
   });
   return it;
 }
