@@ -33,6 +33,8 @@ const char* kHelp =
     "  --arena NAME|PATH  fly over an arena (riverbank, town, hill, or an .arena file) in the\n"
     "                     simulated wind over it; without, the wind is uniform\n"
     "  --spinup S         over an arena, let the wind run alone this long first (default 20)\n"
+    "  --gusts F          over an arena, gusts of this intensity (sigma_u / U, 0..0.5; open\n"
+    "                     country ~0.15), seeded by --seed (default 0.1)\n"
     "  --wind M/S         wind speed, 0..60 (default 6); over an arena, at 10 m height\n"
     "  --direction DEG    direction the wind blows toward, from +x (default 0)\n"
     "  --line M           line length, 1..1000 (default 30)\n"
@@ -70,7 +72,7 @@ int fly_command(const std::vector<std::string>& argv) {
   try {
     Args a(argv,
            {"kite", "wind", "direction", "line", "segments", "material", "diameter", "seconds", "walk", "walk-after",
-            "reel", "seed", "substeps", "csv", "svg", "assets", "arena", "spinup"},
+            "reel", "seed", "substeps", "csv", "svg", "assets", "arena", "spinup", "gusts"},
            {"json", "no-tails", "help"});
     if (a.has("help")) {
       std::fputs(kHelp, stdout);
@@ -81,6 +83,7 @@ int fly_command(const std::vector<std::string>& argv) {
     if (a.has("no-tails")) sc.design.tails.clear();
     if (a.has("arena")) sc.arena = load_arena(resolve_arena_path(a.str("arena", "")));
     sc.wind_spinup_s = a.num("spinup", 20.0);
+    sc.gustiness = a.num("gusts", 0.1);
     sc.wind_m_s = a.num("wind", 6.0);
     sc.wind_direction_deg = a.num("direction", 0.0);
     sc.line_m = a.num("line", 30.0);

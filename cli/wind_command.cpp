@@ -35,6 +35,8 @@ const char* kHelp =
     "  --direction DEG    direction the wind blows toward, from +x (default 0)\n"
     "  --seconds S        simulated time (default 20)\n"
     "  --step S           wind time step (default 0.1, the rate kenka fly uses)\n"
+    "  --gusts F          gust intensity on the inflow (sigma_u / U, 0..0.5; default 0.1)\n"
+    "  --seed N           seeds the gusts (default 1)\n"
     "  --json             print the report as one JSON object\n"
     "  --png PREFIX       write PREFIX-plan.png (wind speed 10 m above the ground) and\n"
     "                     PREFIX-section.png (a vertical cut along the wind through the centre)\n"
@@ -58,7 +60,8 @@ int wind_command(const std::vector<std::string>& argv) {
   std::string png;
   WindGridModel grid;
   try {
-    Args a(argv, {"arena", "grid", "wind", "direction", "seconds", "step", "png", "assets"}, {"json", "help"});
+    Args a(argv, {"arena", "grid", "wind", "direction", "seconds", "step", "png", "assets", "gusts", "seed"},
+           {"json", "help"});
     if (a.has("help")) {
       std::fputs(kHelp, stdout);
       return 0;
@@ -70,6 +73,11 @@ int wind_command(const std::vector<std::string>& argv) {
     if (inflow.speed_m_s < 0.0 || inflow.speed_m_s > 60.0) throw UsageError("--wind must be 0 to 60 m/s");
     inflow.direction_deg = a.num("direction", 0.0);
     inflow.roughness_m = arena.roughness_m;
+    inflow.gustiness = a.num("gusts", 0.1);
+    if (inflow.gustiness < 0.0 || inflow.gustiness > 0.5) throw UsageError("--gusts must be 0 to 0.5");
+    const long long seed = a.integer("seed", 1);
+    if (seed < 0) throw UsageError("--seed must be >= 0");
+    inflow.gust_seed = static_cast<std::uint64_t>(seed);
     seconds = a.num("seconds", 20.0);
     if (!(seconds > 0.0 && seconds <= 3600.0)) throw UsageError("--seconds must be in (0, 3600]");
     dt = a.num("step", 0.1);

@@ -71,7 +71,10 @@ Flight make_flight(const FlyScenario& s, const AeroTable& aero) {
             "wind spin-up must be 0 to 600 s");
     m.wind.has_grid = true;
     m.wind.grid = build_arena_grid(*s.arena);
+    require(std::isfinite(s.gustiness) && s.gustiness >= 0.0 && s.gustiness <= 0.5, "gustiness must be 0 to 0.5");
     m.wind.inflow = WindInflow{s.wind_m_s, s.wind_direction_deg, s.arena->roughness_m, 10.0};
+    m.wind.inflow.gustiness = s.gustiness;
+    m.wind.inflow.gust_seed = s.seed;
     f.state.wind = make_wind_state(m.wind.grid, m.wind.inflow);
     const double wind_dt = m.dt_s * m.wind.ticks_per_step;
     const auto spinup = static_cast<int>(std::lround(s.wind_spinup_s / wind_dt));

@@ -43,20 +43,24 @@ bool w_fixed(const WindGridModel& g, int i, int j, int k) {
 
 void apply_wind_boundaries(const WindGridModel& g, const WindInflow& inflow, WindGridState& s) {
   const InflowFaces in = inflow_faces(inflow);
+  const bool gusty = inflow.gustiness > 0.0;
   for (int k = 0; k < g.nz; ++k) {
-    const Vec3 vel = inflow_velocity(inflow, g.origin_m.z() + (k + 0.5) * g.dx_m);
+    const double z = g.origin_m.z() + (k + 0.5) * g.dx_m;
+    const Vec3 vel = inflow_velocity(inflow, z);
     for (int j = 0; j < g.ny; ++j) {
+      const double gust = gusty ? gust_factor(inflow, s.time_s, g.origin_m.y() + (j + 0.5) * g.dx_m, z) : 1.0;
       for (int i = 0; i <= g.nx; ++i) {
         if (!u_fixed(g, in, i, j, k)) continue;
         const bool stop = g.is_solid(i - 1, j, k) || g.is_solid(i, j, k) || is_wall(g, in, 'x', i);
-        s.u[u_index(g, i, j, k)] = stop ? 0.0f : static_cast<float>(vel.x());
+        s.u[u_index(g, i, j, k)] = stop ? 0.0f : static_cast<float>(gust * vel.x());
       }
     }
     for (int j = 0; j <= g.ny; ++j) {
       for (int i = 0; i < g.nx; ++i) {
         if (!v_fixed(g, in, i, j, k)) continue;
+        const double gust = gusty ? gust_factor(inflow, s.time_s, g.origin_m.x() + (i + 0.5) * g.dx_m, z) : 1.0;
         const bool stop = g.is_solid(i, j - 1, k) || g.is_solid(i, j, k) || is_wall(g, in, 'y', j);
-        s.v[v_index(g, i, j, k)] = stop ? 0.0f : static_cast<float>(vel.y());
+        s.v[v_index(g, i, j, k)] = stop ? 0.0f : static_cast<float>(gust * vel.y());
       }
     }
   }

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstring>
 
+#include "kenka/rng.hpp"
 #include "wind_grid_detail.hpp"
 
 namespace kenka {
@@ -43,6 +44,24 @@ double log_law_speed(const WindInflow& in, double z) {
   const double at_blend = in.speed_m_s * std::log(zb / kOpenCountryRoughness_m) /
                           std::log(in.reference_height_m / kOpenCountryRoughness_m);
   return at_blend * std::log(z / z0) / std::log(zb / z0);
+}
+
+double gust_factor(const WindInflow& in, double t, double across, double z) {
+  // Eight waves with seeded periods (4 to 60 s), lateral wavelengths (60 to 400 m) and phases;
+  // each has amplitude sqrt(2/8) sigma so that the sum's variance over time is sigma^2. Near the
+  // ground the waves are slowed with the wind (a rough frozen-turbulence picture).
+  constexpr int kWaves = 8;
+  Rng rng(in.gust_seed);
+  double sum = 0.0;
+  const double amplitude = std::sqrt(2.0 / kWaves) * in.gustiness;
+  const double height_phase = 0.02 * z;  // gusts arrive a little later aloft than below
+  for (int m = 0; m < kWaves; ++m) {
+    const double period = rng.uniform(4.0, 60.0);
+    const double wavelength = rng.uniform(60.0, 400.0);
+    const double phase = rng.uniform(0.0, 2.0 * kPi);
+    sum += amplitude * std::sin(2.0 * kPi * (t / period + across / wavelength) + phase + height_phase);
+  }
+  return std::max(0.0, 1.0 + sum);
 }
 
 Vec3 inflow_velocity(const WindInflow& in, double z) {
@@ -151,6 +170,10 @@ std::uint64_t wind_state_hash(const WindGridState& s) {
   mix(s.v);
   mix(s.w);
   mix(s.pressure);
+  for (int b = 0; b < 8; ++b) {
+    h ^= (s.steps >> (8 * b)) & 0xffu;
+    h *= 1099511628211ull;
+  }
   return h;
 }
 
@@ -164,6 +187,7 @@ WindStepStats wind_step(const WindGridModel& g, WindGridState& s, const WindInfl
   detail::apply_wind_boundaries(g, inflow, s);
   // 3. incompressible again
   stats.iterations = detail::project_wind(g, inflow, s, settings);
+  s.time_s += dt_s;
   measure_divergence(g, s, std::max(inflow.speed_m_s, 0.1), stats.max_divergence, stats.rms_divergence);
   ++s.steps;
   return stats;

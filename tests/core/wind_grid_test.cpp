@@ -154,3 +154,55 @@ TEST(WindGrid, OneOrTwoThreadsGiveTheSameWind) {
 
 }  // namespace
 }  // namespace kenka
+
+namespace kenka {
+namespace {
+
+TEST(WindGrid, GustsAreSeededAndHaveTheirIntensity) {
+  WindInflow in;
+  in.gustiness = 0.15;
+  // Over a long record the multiplier averages 1 with standard deviation ~ the gustiness
+  // (a sum of waves of amplitude sqrt(2/N) sigma has variance sigma^2).
+  double sum = 0, sum2 = 0;
+  const int n = 20000;
+  for (int i = 0; i < n; ++i) {
+    const double f = gust_factor(in, 0.1 * i, 30.0, 10.0);
+    sum += f;
+    sum2 += f * f;
+  }
+  const double mean = sum / n, sd = std::sqrt(sum2 / n - mean * mean);
+  EXPECT_NEAR(mean, 1.0, 0.02);
+  EXPECT_NEAR(sd, 0.15, 0.03);
+  // Reproducible from the seed, different for another seed, varying across the face.
+  WindInflow other = in;
+  other.gust_seed = 2;
+  EXPECT_EQ(gust_factor(in, 12.3, 40.0, 10.0), gust_factor(in, 12.3, 40.0, 10.0));
+  EXPECT_NE(gust_factor(in, 12.3, 40.0, 10.0), gust_factor(other, 12.3, 40.0, 10.0));
+  EXPECT_NE(gust_factor(in, 12.3, 40.0, 10.0), gust_factor(in, 12.3, 140.0, 10.0));
+  in.gustiness = 0.0;
+  EXPECT_EQ(gust_factor(in, 12.3, 40.0, 10.0), 1.0);
+}
+
+TEST(WindGrid, GustsMakeTheWindAliveInsideTheArena) {
+  WindGridModel g = make_wind_grid(32, 16, 10, 4.0);
+  for (double gustiness : {0.0, 0.15}) {
+    WindInflow in;
+    in.gustiness = gustiness;
+    WindGridState s = make_wind_state(g, in);
+    double lo = 1e9, hi = 0;
+    for (int i = 0; i < 300; ++i) {
+      wind_step(g, s, in, 0.2);
+      if (i < 100) continue;  // the first gusts cross the arena
+      const double v = sample_wind(g, s, Vec3(64, 32, 10)).norm();
+      lo = std::min(lo, v), hi = std::max(hi, v);
+    }
+    if (gustiness == 0.0) {
+      EXPECT_LT(hi - lo, 0.01 * in.speed_m_s);
+    } else {
+      EXPECT_GT(hi - lo, 0.1 * in.speed_m_s) << "speed from " << lo << " to " << hi;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace kenka

@@ -43,6 +43,7 @@ struct FlyScenario {
   // `wind_spinup_s` first so that the kite meets a developed flow.
   std::optional<Arena> arena;
   double wind_spinup_s = 20.0;
+  double gustiness = 0.0;  // over an arena: see WindInflow::gustiness; seeded by `seed`
 };
 
 // Where the hand starts: the origin, or the arena's spawn centre; at hand_height_m.

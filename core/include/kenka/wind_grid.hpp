@@ -40,8 +40,17 @@ struct WindInflow {
   double roughness_m = 0.03;  // z0: open farmland 0.03, mown grass 0.0024, water 0.0002, towns ~1
   double reference_height_m = 10.0;
   double blending_height_m = 100.0;
+  // Gusts: the inflow's speed varies by this fraction (turbulence intensity sigma_u / U; open
+  // country near the ground: ~0.15-0.2) as a seeded sum of waves travelling with the wind,
+  // periods 4 to 60 s, so the same seed gives the same gusts. 0: steady.
+  double gustiness = 0.0;
+  std::uint64_t gust_seed = 1;
 };
 constexpr double kOpenCountryRoughness_m = 0.03;
+
+// The gust multiplier of the inflow at time t and at a point across the inflow face
+// (`across_m`) and height: mean 1, standard deviation `gustiness` over time.
+double gust_factor(const WindInflow& inflow, double t_s, double across_m, double height_m);
 double log_law_speed(const WindInflow& inflow, double height_m);
 Vec3 inflow_velocity(const WindInflow& inflow, double height_m);
 
@@ -50,6 +59,7 @@ struct WindGridState {
   std::vector<float> u, v, w;  // (nx+1)*ny*nz, nx*(ny+1)*nz, nx*ny*(nz+1)
   std::vector<float> pressure;  // nx*ny*nz, p dt / rho
   std::uint64_t steps = 0;
+  double time_s = 0.0;  // the wind's own clock: gusts follow it
 };
 
 // The inflow profile everywhere (solid faces at rest), projected to be divergence-free.
