@@ -63,11 +63,13 @@ void integrate_chain(const Model& model, const WindGridState& wind_state, const 
   cs.w_normal.assign(nodes, 0.0);
   cs.w_tangent.assign(nodes, 0.0);
   cs.tangent.assign(nodes, Vec3::Zero());
+  // The wind at every node in one call (the grid samples them together).
+  wind_at_batch(model, wind_state, c.x, cs.wind);
   for (int j = 0; j < nodes; ++j) {
     const double w = cs.inv_mass[j];
     if (w == 0.0) continue;
     const double m = 1.0 / w;
-    const Vec3 wind = wind_at(model, wind_state, c.x[j]);
+    const Vec3& wind = cs.wind[j];
     const NodeDrag d = chain_node_drag(model, mat, c, j, wind);
     // m (v' - v) / h = F + a P_n (wind - v') + b P_t (wind - v'), solved for v' on the
     // normal plane and the tangent separately.

@@ -28,6 +28,7 @@ struct ChainScratch {
   // 1/(m + h b) along its tangent. Zero where inv_mass is zero.
   std::vector<double> w_normal, w_tangent;
   std::vector<Vec3> tangent;
+  std::vector<Vec3> wind;  // per node, this substep
   std::vector<Vec3> x_prev;
   std::vector<double> impulse_sum;  // per segment: sum of projection multipliers this substep
   std::vector<double> spring_n;     // per segment: eq. (3) force this substep
@@ -63,6 +64,8 @@ void reel_line(const FlierModel& flier, FlierState& s, double rate_m_s, double h
 
 // wind.cpp: the wind at a point; the grid's own step, every ticks_per_step ticks.
 Vec3 wind_at(const Model& model, const WindGridState& wind, const Vec3& p);
+void wind_at_batch(const Model& model, const WindGridState& wind, const std::vector<Vec3>& points,
+                   std::vector<Vec3>& out);
 void advance_wind(const Model& model, State& state);
 
 // bend_spars.cpp: span ratio l'/l from the line tension (3.5).

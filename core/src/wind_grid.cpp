@@ -5,6 +5,7 @@
 #include <cstring>
 
 #include "kenka/rng.hpp"
+#include "parallel_chunks.hpp"
 #include "wind_grid_detail.hpp"
 
 namespace kenka {
@@ -128,6 +129,14 @@ Vec3 sample_wind(const WindGridModel& g, const WindGridState& s, const Vec3& p) 
   return Vec3(trilinear(s.u, g.nx + 1, g.ny, g.nz, q.x(), q.y() - 0.5, q.z() - 0.5),
               trilinear(s.v, g.nx, g.ny + 1, g.nz, q.x() - 0.5, q.y(), q.z() - 0.5),
               trilinear(s.w, g.nx, g.ny, g.nz + 1, q.x() - 0.5, q.y() - 0.5, q.z()));
+}
+
+void sample_wind_batch(const WindGridModel& g, const WindGridState& s, const std::vector<Vec3>& points,
+                       std::vector<Vec3>& out, int threads) {
+  out.resize(points.size());
+  detail::parallel_chunks(threads, points.size(), [&](std::size_t b, std::size_t e, int) {
+    for (std::size_t i = b; i < e; ++i) out[i] = sample_wind(g, s, points[i]);
+  });
 }
 
 void measure_divergence(const WindGridModel& g, const WindGridState& s, double u_ref, double& max_out,

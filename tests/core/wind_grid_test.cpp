@@ -206,3 +206,23 @@ TEST(WindGrid, GustsMakeTheWindAliveInsideTheArena) {
 
 }  // namespace
 }  // namespace kenka
+
+namespace kenka {
+namespace {
+
+TEST(WindGrid, BatchedSamplingMatchesOnePointAtATime) {
+  WindGridModel g = make_wind_grid(24, 12, 10, 2.0);
+  add_solid_box(g, Vec3(14, 8, 0), Vec3(20, 16, 8));
+  WindInflow in;
+  in.gustiness = 0.1;
+  WindGridState s = make_wind_state(g, in);
+  for (int i = 0; i < 5; ++i) wind_step(g, s, in, 0.25);
+  std::vector<Vec3> points, out;
+  for (int i = 0; i < 500; ++i) points.emplace_back(0.1 * i, 0.05 * i, 0.03 * i);  // inside and outside
+  sample_wind_batch(g, s, points, out, 2);
+  ASSERT_EQ(out.size(), points.size());
+  for (std::size_t i = 0; i < points.size(); ++i) EXPECT_EQ(out[i], sample_wind(g, s, points[i])) << i;
+}
+
+}  // namespace
+}  // namespace kenka

@@ -84,6 +84,9 @@ WindStepStats wind_step(const WindGridModel& grid, WindGridState& state, const W
 
 // Trilinear velocity at a world point (clamped to the grid).
 Vec3 sample_wind(const WindGridModel& grid, const WindGridState& state, const Vec3& p_m);
+// The same for many points at once (all the nodes of all lines and tails), on `threads`.
+void sample_wind_batch(const WindGridModel& grid, const WindGridState& state, const std::vector<Vec3>& points_m,
+                       std::vector<Vec3>& out, int threads = 1);
 
 // max and RMS of |div u| dx / u_ref over the fluid cells.
 void measure_divergence(const WindGridModel& grid, const WindGridState& state, double u_ref, double& max_out,
