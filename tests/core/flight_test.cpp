@@ -220,11 +220,6 @@ TEST(Flight, AGaleAndAJerkingHandBreakNothing) {
   }
 }
 
-}  // namespace
-}  // namespace kenka
-
-namespace kenka {
-namespace {
 
 TEST(Flight, StrongerWindBowsTheSparsAndShrinksTheSail) {
   // Section 3.5: the line's pull bends the cross spar; its ends draw in, S = S_init l'/l.
@@ -246,11 +241,6 @@ TEST(Flight, StrongerWindBowsTheSparsAndShrinksTheSail) {
   }
 }
 
-}  // namespace
-}  // namespace kenka
-
-namespace kenka {
-namespace {
 
 TEST(Flight, SteadyFlightDoesNotDependOnTheSubstep) {
   // The projection moves each body through the matrix its implicit step used (M + h D); with
@@ -270,11 +260,6 @@ TEST(Flight, SteadyFlightDoesNotDependOnTheSubstep) {
   EXPECT_NEAR(result[0].hand_tension_n, result[1].hand_tension_n, 0.005 * result[1].hand_tension_n);
 }
 
-}  // namespace
-}  // namespace kenka
-
-namespace kenka {
-namespace {
 
 TEST(Flight, AnyUserDesignFliesWithoutBreaking) {
   // Random star-shaped outlines with a spine, a bowed cross spar and sometimes a tail: whatever

@@ -88,11 +88,6 @@ TEST(WindGrid, SameInputsSameState) {
   EXPECT_NE(wind_state_hash(a), wind_state_hash(b));
 }
 
-}  // namespace
-}  // namespace kenka
-
-namespace kenka {
-namespace {
 
 TEST(WindGrid, TheFlowFollowsAWindThatTurns) {
   // The paper's Fig. 11: the wind turns from left-right to front-back during a flight. After
@@ -112,11 +107,6 @@ TEST(WindGrid, TheFlowFollowsAWindThatTurns) {
   EXPECT_GT(v.norm(), 0.5 * log_law_speed(in, centre.z()));
 }
 
-}  // namespace
-}  // namespace kenka
-
-namespace kenka {
-namespace {
 
 TEST(WindGrid, RougherGroundHasLessWindBelowTheBlendingHeight) {
   // The same weather over a field (z0 = 0.03 m) and a town (z0 = 0.5 m): equal at the blending
@@ -128,11 +118,6 @@ TEST(WindGrid, RougherGroundHasLessWindBelowTheBlendingHeight) {
   for (double z : {5.0, 10.0, 30.0, 60.0}) EXPECT_LT(log_law_speed(town, z), log_law_speed(field, z)) << z;
 }
 
-}  // namespace
-}  // namespace kenka
-
-namespace kenka {
-namespace {
 
 TEST(WindGrid, OneOrTwoThreadsGiveTheSameWind) {
   // Issue #3: bit-identical with 1 or 2 threads (fixed chunks, sums in chunk order). The grid
@@ -152,11 +137,6 @@ TEST(WindGrid, OneOrTwoThreadsGiveTheSameWind) {
   EXPECT_EQ(wind_state_hash(a), wind_state_hash(b));
 }
 
-}  // namespace
-}  // namespace kenka
-
-namespace kenka {
-namespace {
 
 TEST(WindGrid, GustsAreSeededAndHaveTheirIntensity) {
   WindInflow in;
@@ -204,11 +184,6 @@ TEST(WindGrid, GustsMakeTheWindAliveInsideTheArena) {
   }
 }
 
-}  // namespace
-}  // namespace kenka
-
-namespace kenka {
-namespace {
 
 TEST(WindGrid, BatchedSamplingMatchesOnePointAtATime) {
   WindGridModel g = make_wind_grid(24, 12, 10, 2.0);
