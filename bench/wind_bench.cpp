@@ -30,11 +30,14 @@ void BM_StreamTriad(benchmark::State& bench) {
 }
 BENCHMARK(BM_StreamTriad)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 
-void BM_WindStep(benchmark::State& bench, kenka::WindGridModel grid, double divergence_tolerance) {
+void BM_WindStep(benchmark::State& bench, kenka::WindGridModel grid, double divergence_tolerance,
+                 kenka::WindSolverSettings::Method method = kenka::WindSolverSettings::Method::ConjugateGradient) {
   kenka::WindInflow inflow;
   kenka::WindSolverSettings settings;
   settings.divergence_tolerance = divergence_tolerance;
   settings.threads = static_cast<int>(bench.range(0));
+  settings.method = method;
+  settings.max_iterations = 100000;
   kenka::WindGridState s = kenka::make_wind_state(grid, inflow);
   for (int i = 0; i < 20; ++i) kenka::wind_step(grid, s, inflow, 0.1, settings);  // warm: wakes formed
   double iterations = 0, divergence = 0;
@@ -61,6 +64,17 @@ kenka::WindGridModel cube64() {
 }
 
 void BM_WindStep64(benchmark::State& bench) { BM_WindStep(bench, cube64(), 1e-3); }
+
+// The baseline beside the solver, at 32^3 (Jacobi needs thousands of sweeps at 64^3).
+kenka::WindGridModel cube32() {
+  kenka::WindGridModel g = kenka::make_wind_grid(32, 32, 32, 4.0);
+  kenka::add_solid_box(g, kenka::Vec3(40, 48, 0), kenka::Vec3(56, 80, 20));
+  return g;
+}
+void BM_WindStep32(benchmark::State& bench) { BM_WindStep(bench, cube32(), 1e-3); }
+void BM_WindStep32Jacobi(benchmark::State& bench) {
+  BM_WindStep(bench, cube32(), 1e-3, kenka::WindSolverSettings::Method::Jacobi);
+}
 void BM_WindStepTown(benchmark::State& bench) {
   BM_WindStep(bench, kenka::build_arena_grid(kenka::load_arena(std::string(KENKA_BENCH_ASSET_DIR) + "/arenas/town.arena")),
               1e-4);
@@ -83,6 +97,8 @@ void BM_MeasureBandwidth(benchmark::State& bench) {
 }
 BENCHMARK(BM_MeasureBandwidth)->Iterations(10)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_WindStep64)->ArgName("threads")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->MinTime(2.0)->UseRealTime();
+BENCHMARK(BM_WindStep32)->ArgName("threads")->Arg(2)->Unit(benchmark::kMillisecond)->MinTime(1.0)->UseRealTime();
+BENCHMARK(BM_WindStep32Jacobi)->ArgName("threads")->Arg(2)->Unit(benchmark::kMillisecond)->MinTime(1.0)->UseRealTime();
 BENCHMARK(BM_WindStepTown)->ArgName("threads")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->MinTime(2.0)->UseRealTime();
 
 }  // namespace

@@ -126,7 +126,27 @@ int project_wind(const WindGridModel& g, const WindInflow& inflow, WindGridState
   const int chunks = std::max(1, chunk_count(n));
   std::vector<double> part(chunks), part2(chunks);
   int it = 0;
-  if (max_abs(r) > r_stop) {
+  if (settings.method == WindSolverSettings::Method::Jacobi && max_abs(r) > r_stop) {
+    // The plain baseline: x <- x + D^-1 (b - A x) until the residual is small enough.
+    for (it = 1; it <= settings.max_iterations; ++it) {
+      parallel_chunks(threads, n, [&](std::size_t b0, std::size_t e0, int) {
+        for (std::size_t m = b0; m < e0; ++m) z[m] = x[m] + r[m] / P.diag[m];
+      });
+      x.swap(z);
+      parallel_chunks(threads, n, [&](std::size_t b0, std::size_t e0, int c) {
+        P.apply(x, q, b0, e0);
+        double worst = 0.0;
+        for (std::size_t m = b0; m < e0; ++m) {
+          r[m] = b[m] - q[m];
+          worst = std::max(worst, std::abs(r[m]));
+        }
+        part2[c] = worst;
+      });
+      double worst = 0.0;
+      for (double w : part2) worst = std::max(worst, w);
+      if (worst <= r_stop) break;
+    }
+  } else if (max_abs(r) > r_stop) {
     parallel_chunks(threads, n, [&](std::size_t b, std::size_t e, int c) {
       double rz = 0.0;
       for (std::size_t m = b; m < e; ++m) {

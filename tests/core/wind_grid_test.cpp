@@ -46,6 +46,22 @@ TEST(WindGrid, ProjectionLeavesNoDivergence) {
   EXPECT_LE(rms, mx);
 }
 
+TEST(WindGrid, TheJacobiBaselineProjectsTooButNeedsManyMoreIterations) {
+  WindGridModel g = make_wind_grid(16, 16, 16, 4.0);
+  add_solid_box(g, Vec3(20, 24, 0), Vec3(36, 40, 20));
+  WindInflow in;
+  WindGridState a = make_wind_state(g, in), b = a;
+  WindSolverSettings cg, jacobi;
+  jacobi.method = WindSolverSettings::Method::Jacobi;
+  jacobi.max_iterations = 100000;
+  cg.divergence_tolerance = jacobi.divergence_tolerance = 1e-3;
+  const WindStepStats sc = wind_step(g, a, in, 0.5, cg);
+  const WindStepStats sj = wind_step(g, b, in, 0.5, jacobi);
+  EXPECT_LE(sc.max_divergence, 1e-3);
+  EXPECT_LE(sj.max_divergence, 1e-3);
+  EXPECT_GT(sj.iterations, 3 * sc.iterations);
+}
+
 TEST(WindGrid, EmptyArenaKeepsTheLogLawProfileDownstream) {
   WindGridModel g = make_wind_grid(40, 8, 16, 2.0);
   WindInflow in;

@@ -69,6 +69,8 @@ struct WindSolverSettings {
   double divergence_tolerance = 1e-4;  // max |div u| dx / U_ref after projection
   int max_iterations = 2000;
   int threads = 2;  // results are bit-identical whatever the count (parallel_chunks.hpp)
+  // Conjugate gradients (the solver); Jacobi iteration only as the benchmarks' baseline.
+  enum class Method { ConjugateGradient, Jacobi } method = Method::ConjugateGradient;
 };
 
 struct WindStepStats {
