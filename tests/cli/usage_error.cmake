@@ -1,0 +1,17 @@
+# expect_usage_error(<command> <expected text> <args...>): `kenka <command> <args>` must fail
+# with exit status 2 and a one-line error on stderr that contains the expected text.
+function(expect_usage_error command expected_text)
+  execute_process(COMMAND ${KENKA} ${command} ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(NOT rc EQUAL 2)
+    message(FATAL_ERROR "kenka ${command} ${ARGN}: expected exit status 2, got ${rc}\n${out}${err}")
+  endif()
+  string(FIND "${err}" "${expected_text}" pos)
+  if(pos EQUAL -1)
+    message(FATAL_ERROR "kenka ${command} ${ARGN}: stderr lacks '${expected_text}':\n${err}")
+  endif()
+  string(STRIP "${err}" stripped)
+  string(FIND "${stripped}" "\n" newline)
+  if(NOT newline EQUAL -1)
+    message(FATAL_ERROR "kenka ${command} ${ARGN}: error is more than one line:\n${err}")
+  endif()
+endfunction()
