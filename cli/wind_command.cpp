@@ -37,6 +37,8 @@ const char* kHelp =
     "  --step S           wind time step (default 0.1, the rate kenka fly uses)\n"
     "  --gusts F          gust intensity on the inflow (sigma_u / U, 0..0.5; default 0.1)\n"
     "  --seed N           seeds the gusts (default 1)\n"
+    "  --threads N        threads for the solver, 1..16 (default 2); the wind is the same\n"
+    "                     to the last bit whatever the number\n"
     "  --json             print the report as one JSON object\n"
     "  --png PREFIX       write PREFIX-plan.png (wind speed 10 m above the ground) and\n"
     "                     PREFIX-section.png (a vertical cut along the wind through the centre)\n"
@@ -59,8 +61,9 @@ int wind_command(const std::vector<std::string>& argv) {
   bool json = false;
   std::string png;
   WindGridModel grid;
+  WindSolverSettings settings;
   try {
-    Args a(argv, {"arena", "grid", "wind", "direction", "seconds", "step", "png", "assets", "gusts", "seed"},
+    Args a(argv, {"arena", "grid", "wind", "direction", "seconds", "step", "png", "assets", "gusts", "seed", "threads"},
            {"json", "help"});
     if (a.has("help")) {
       std::fputs(kHelp, stdout);
@@ -78,6 +81,9 @@ int wind_command(const std::vector<std::string>& argv) {
     const long long seed = a.integer("seed", 1);
     if (seed < 0) throw UsageError("--seed must be >= 0");
     inflow.gust_seed = static_cast<std::uint64_t>(seed);
+    const long long threads = a.integer("threads", 2);
+    if (threads < 1 || threads > 16) throw UsageError("--threads must be 1 to 16");
+    settings.threads = static_cast<int>(threads);
     seconds = a.num("seconds", 20.0);
     if (!(seconds > 0.0 && seconds <= 3600.0)) throw UsageError("--seconds must be in (0, 3600]");
     dt = a.num("step", 0.1);
@@ -113,6 +119,7 @@ int wind_command(const std::vector<std::string>& argv) {
   }
 
   WindGridState state = make_wind_state(grid, inflow);
+  std::uint64_t hash = 0;
   const int steps = std::max(1, static_cast<int>(std::lround(seconds / dt)));
   std::vector<double> ms;
   ms.reserve(steps);
@@ -122,7 +129,7 @@ int wind_command(const std::vector<std::string>& argv) {
   const bool progress = ::isatty(2) && !json;
   for (int i = 0; i < steps; ++i) {
     const auto t0 = std::chrono::steady_clock::now();  // wall clock: for the report only, never in the core
-    last = wind_step(grid, state, inflow, dt);
+    last = wind_step(grid, state, inflow, dt, settings);
     const auto t1 = std::chrono::steady_clock::now();
     ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
     iterations += last.iterations;
@@ -130,6 +137,7 @@ int wind_command(const std::vector<std::string>& argv) {
     if (progress && i % 10 == 9) std::fprintf(stderr, "\rwind: step %d / %d", i + 1, steps);
   }
   if (progress) std::fputs("\r\033[K", stderr);
+  hash = wind_state_hash(state);
 
   const Vec2 c = 0.5 * Vec2(arena.size_m.x(), arena.size_m.y());
   const double ground = arena.ground_height_m(c);
@@ -151,10 +159,11 @@ int wind_command(const std::vector<std::string>& argv) {
     std::printf(
         "{\"arena\":\"%s\",\"grid\":[%d,%d,%d],\"cell_m\":%g,\"steps\":%d,\"step_s\":%g,\"step_ms_mean\":%.3f,"
         "\"step_ms_p95\":%.3f,\"cg_iterations_mean\":%.1f,\"divergence_max\":%.3e,\"divergence_rms\":%.3e,"
-        "\"divergence_max_over_run\":%.3e,\"speed_at_height_m_s\":{\"2\":%.3f,\"10\":%.3f,\"30\":%.3f,\"50\":%.3f}}\n",
+        "\"divergence_max_over_run\":%.3e,\"speed_at_height_m_s\":{\"2\":%.3f,\"10\":%.3f,\"30\":%.3f,\"50\":%.3f},"
+        "\"threads\":%d,\"state_hash\":\"%016llx\"}\n",
         arena.name.c_str(), grid.nx, grid.ny, grid.nz, grid.dx_m, steps, dt, mean_ms, p95_ms,
         static_cast<double>(iterations) / steps, last.max_divergence, last.rms_divergence, worst_div, speed[0], speed[1],
-        speed[2], speed[3]);
+        speed[2], speed[3], settings.threads, static_cast<unsigned long long>(hash));
   } else {
     std::printf("wind over %s: %dx%dx%d cells of %g m, %d steps of %g s, %g m/s at 10 m toward %g deg\n",
                 arena.name.c_str(), grid.nx, grid.ny, grid.nz, grid.dx_m, steps, dt, inflow.speed_m_s,
@@ -166,6 +175,7 @@ int wind_command(const std::vector<std::string>& argv) {
     std::printf("  wind at centre   ");
     for (int h = 0; h < 4; ++h) std::printf("%s%.2f m/s at %g m", h ? ", " : "", speed[h], heights[h]);
     std::printf("\n");
+    std::printf("  state hash       %016llx (%d threads)\n", static_cast<unsigned long long>(hash), settings.threads);
     if (!png.empty()) std::printf("  pictures         %s-plan.png, %s-section.png\n", png.c_str(), png.c_str());
   }
   return 0;
