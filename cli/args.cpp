@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <charconv>
+#include <cstdio>
 #include <cmath>
 
 namespace kenka::cli {
@@ -62,6 +63,26 @@ long long Args::integer(const std::string& name, long long fallback) const {
     throw UsageError("--" + name + " must be an integer, got '" + s + "'");
   }
   return v;
+}
+
+std::vector<WindChange> parse_turns(const std::string& text, double speed_m_s, double offset_s) {
+  std::vector<WindChange> out;
+  std::size_t start = 0;
+  while (start <= text.size()) {
+    const std::size_t comma = text.find(',', start);
+    const std::string item = text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    double deg = 0, at = 0, ramp = 5.0;
+    char tail = 0;
+    const int got = std::sscanf(item.c_str(), "%lf@%lf:%lf%c", &deg, &at, &ramp, &tail);
+    if (got < 2 || got > 3 || !std::isfinite(deg) || !std::isfinite(at) || !(at >= 0.0) || !(ramp >= 0.0) ||
+        (!out.empty() && at + offset_s < out.back().time_s)) {
+      throw UsageError("--turn wants DEG@SECONDS[:RAMP], in time order, comma separated; got '" + item + "'");
+    }
+    out.push_back({at + offset_s, ramp, speed_m_s, deg});
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return out;
 }
 
 void require_writable(const std::string& option, const std::string& path) {

@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "kenka/wind_grid.hpp"
+
 namespace kenka::cli {
 
 class UsageError : public std::runtime_error {
@@ -27,6 +29,10 @@ class Args {
  private:
   std::map<std::string, std::string> values_;
 };
+
+// Parses "--turn DEG@S[:RAMP],..." into wind changes keeping `speed_m_s`, each `offset_s` later
+// on the wind's clock; throws UsageError naming the bad item.
+std::vector<WindChange> parse_turns(const std::string& text, double speed_m_s, double offset_s);
 
 // Throws UsageError "--<option> <path>: cannot write in <dir>" unless the folder that would
 // hold `path` is writable: said before a long run rather than after it.

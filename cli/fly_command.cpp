@@ -33,6 +33,8 @@ const char* kHelp =
     "  --arena NAME|PATH  fly over an arena (riverbank, town, hill, or an .arena file) in the\n"
     "                     simulated wind over it; without, the wind is uniform\n"
     "  --spinup S         over an arena, let the wind run alone this long first (default 20)\n"
+    "  --turn DEG@S[:R]   over an arena, turn the wind toward DEG S seconds into the flight,\n"
+    "                     over R seconds (default 5); several: 90@20,180@60\n"
     "  --gusts F          over an arena, gusts of this intensity (sigma_u / U, 0..0.5; open\n"
     "                     country ~0.15), seeded by --seed (default 0.1)\n"
     "  --wind M/S         wind speed, 0..60 (default 6); over an arena, at 10 m height\n"
@@ -67,12 +69,12 @@ std::string fmt(const char* f, double v) {
 
 int fly_command(const std::vector<std::string>& argv) {
   FlyScenario sc;
-  std::string csv_path, svg_path;
+  std::string csv_path, svg_path, turns;
   bool json = false;
   try {
     Args a(argv,
            {"kite", "wind", "direction", "line", "segments", "material", "diameter", "seconds", "walk", "walk-after",
-            "reel", "seed", "substeps", "csv", "svg", "assets", "arena", "spinup", "gusts"},
+            "reel", "seed", "substeps", "csv", "svg", "assets", "arena", "spinup", "gusts", "turn"},
            {"json", "no-tails", "help"});
     if (a.has("help")) {
       std::fputs(kHelp, stdout);
@@ -84,6 +86,7 @@ int fly_command(const std::vector<std::string>& argv) {
     if (a.has("arena")) sc.arena = load_arena(resolve_arena_path(a.str("arena", "")));
     sc.wind_spinup_s = a.num("spinup", 20.0);
     sc.gustiness = a.num("gusts", 0.1);
+    turns = a.str("turn", "");
     sc.wind_m_s = a.num("wind", 6.0);
     sc.wind_direction_deg = a.num("direction", 0.0);
     sc.line_m = a.num("line", 30.0);
@@ -118,10 +121,17 @@ int fly_command(const std::vector<std::string>& argv) {
   Flight flight;
   try {
     flight = make_flight(sc, AeroTable::load(asset_dir() + "/aero/flat_kite.aero"));
+    if (!turns.empty()) {
+      if (!sc.arena) throw UsageError("--turn needs --arena (the uniform wind does not turn)");
+      flight.model.wind.schedule = parse_turns(turns, sc.wind_m_s, flight.state.wind.time_s);
+    }
   } catch (const AssetError& e) {
     std::fprintf(stderr, "kenka fly: %s\n", e.what());
     return 2;
   } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "kenka fly: %s\n", e.what());
+    return 2;
+  } catch (const UsageError& e) {
     std::fprintf(stderr, "kenka fly: %s\n", e.what());
     return 2;
   }

@@ -37,6 +37,8 @@ const char* kHelp =
     "  --step S           wind time step (default 0.1, the rate kenka fly uses)\n"
     "  --gusts F          gust intensity on the inflow (sigma_u / U, 0..0.5; default 0.1)\n"
     "  --seed N           seeds the gusts (default 1)\n"
+    "  --turn DEG@S[:R]   turn the wind toward DEG at S seconds, over R seconds (default 5);\n"
+    "                     several: 90@20,180@60\n"
     "  --threads N        threads for the solver, 1..16 (default 2); the wind is the same\n"
     "                     to the last bit whatever the number\n"
     "  --json             print the report as one JSON object\n"
@@ -62,8 +64,9 @@ int wind_command(const std::vector<std::string>& argv) {
   std::string png;
   WindGridModel grid;
   WindSolverSettings settings;
+  std::vector<WindChange> schedule;
   try {
-    Args a(argv, {"arena", "grid", "wind", "direction", "seconds", "step", "png", "assets", "gusts", "seed", "threads"},
+    Args a(argv, {"arena", "grid", "wind", "direction", "seconds", "step", "png", "assets", "gusts", "seed", "threads", "turn"},
            {"json", "help"});
     if (a.has("help")) {
       std::fputs(kHelp, stdout);
@@ -84,6 +87,7 @@ int wind_command(const std::vector<std::string>& argv) {
     const long long threads = a.integer("threads", 2);
     if (threads < 1 || threads > 16) throw UsageError("--threads must be 1 to 16");
     settings.threads = static_cast<int>(threads);
+    if (a.has("turn")) schedule = parse_turns(a.str("turn", ""), inflow.speed_m_s, 0.0);
     seconds = a.num("seconds", 20.0);
     if (!(seconds > 0.0 && seconds <= 3600.0)) throw UsageError("--seconds must be in (0, 3600]");
     dt = a.num("step", 0.1);
@@ -129,7 +133,7 @@ int wind_command(const std::vector<std::string>& argv) {
   const bool progress = ::isatty(2) && !json;
   for (int i = 0; i < steps; ++i) {
     const auto t0 = std::chrono::steady_clock::now();  // wall clock: for the report only, never in the core
-    last = wind_step(grid, state, inflow, dt, settings);
+    last = wind_step(grid, state, inflow_at(inflow, schedule, state.time_s), dt, settings);
     const auto t1 = std::chrono::steady_clock::now();
     ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
     iterations += last.iterations;
@@ -144,6 +148,8 @@ int wind_command(const std::vector<std::string>& argv) {
   const double heights[] = {2.0, 10.0, 30.0, 50.0};
   double speed[4];
   for (int h = 0; h < 4; ++h) speed[h] = sample_wind(grid, state, Vec3(c.x(), c.y(), ground + heights[h])).norm();
+  const Vec3 at10 = sample_wind(grid, state, Vec3(c.x(), c.y(), ground + 10.0));
+  const double direction10 = std::atan2(at10.y(), at10.x()) * kDegPerRad;
   const double mean_ms = std::accumulate(ms.begin(), ms.end(), 0.0) / ms.size();
   const double p95_ms = percentile(ms, 0.95);
 
@@ -160,21 +166,21 @@ int wind_command(const std::vector<std::string>& argv) {
         "{\"arena\":\"%s\",\"grid\":[%d,%d,%d],\"cell_m\":%g,\"steps\":%d,\"step_s\":%g,\"step_ms_mean\":%.3f,"
         "\"step_ms_p95\":%.3f,\"cg_iterations_mean\":%.1f,\"divergence_max\":%.3e,\"divergence_rms\":%.3e,"
         "\"divergence_max_over_run\":%.3e,\"speed_at_height_m_s\":{\"2\":%.3f,\"10\":%.3f,\"30\":%.3f,\"50\":%.3f},"
-        "\"threads\":%d,\"state_hash\":\"%016llx\"}\n",
+        "\"direction_at_10m_deg\":%.2f,\"threads\":%d,\"state_hash\":\"%016llx\"}\n",
         arena.name.c_str(), grid.nx, grid.ny, grid.nz, grid.dx_m, steps, dt, mean_ms, p95_ms,
         static_cast<double>(iterations) / steps, last.max_divergence, last.rms_divergence, worst_div, speed[0], speed[1],
-        speed[2], speed[3], settings.threads, static_cast<unsigned long long>(hash));
+        speed[2], speed[3], direction10, settings.threads, static_cast<unsigned long long>(hash));
   } else {
     std::printf("wind over %s: %dx%dx%d cells of %g m, %d steps of %g s, %g m/s at 10 m toward %g deg\n",
                 arena.name.c_str(), grid.nx, grid.ny, grid.nz, grid.dx_m, steps, dt, inflow.speed_m_s,
-                inflow.direction_deg);
+                inflow_at(inflow, schedule, state.time_s).direction_deg);
     std::printf("  step time        %8.2f ms mean, %.2f ms p95 (%.1f CG iterations)\n", mean_ms, p95_ms,
                 static_cast<double>(iterations) / steps);
     std::printf("  divergence       %8.2e max, %.2e rms (|div u| dx / U, last step; worst %.2e)\n",
                 last.max_divergence, last.rms_divergence, worst_div);
     std::printf("  wind at centre   ");
     for (int h = 0; h < 4; ++h) std::printf("%s%.2f m/s at %g m", h ? ", " : "", speed[h], heights[h]);
-    std::printf("\n");
+    std::printf("\n  wind direction   %8.1f deg at 10 m above the centre\n", direction10);
     std::printf("  state hash       %016llx (%d threads)\n", static_cast<unsigned long long>(hash), settings.threads);
     if (!png.empty()) std::printf("  pictures         %s-plan.png, %s-section.png\n", png.c_str(), png.c_str());
   }

@@ -21,7 +21,8 @@ void wind_at_batch(const Model& model, const WindGridState& wind, const std::vec
 void advance_wind(const Model& model, State& state) {
   const WindModel& w = model.wind;
   if (!w.has_grid || state.tick % static_cast<std::uint64_t>(std::max(1, w.ticks_per_step)) != 0) return;
-  wind_step(w.grid, state.wind, w.inflow, model.dt_s * std::max(1, w.ticks_per_step), w.solver);
+  wind_step(w.grid, state.wind, inflow_at(w.inflow, w.schedule, state.wind.time_s),
+            model.dt_s * std::max(1, w.ticks_per_step), w.solver);
 }
 
 }  // namespace kenka::detail

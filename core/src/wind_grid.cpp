@@ -65,6 +65,20 @@ double gust_factor(const WindInflow& in, double t, double across, double z) {
   return std::max(0.0, 1.0 + sum);
 }
 
+WindInflow inflow_at(const WindInflow& base, const std::vector<WindChange>& schedule, double t) {
+  WindInflow in = base;
+  for (const auto& c : schedule) {
+    if (t <= c.time_s) break;
+    const double f = c.ramp_s > 0.0 ? std::min(1.0, (t - c.time_s) / c.ramp_s) : 1.0;
+    double turn = std::fmod(c.direction_deg - in.direction_deg, 360.0);
+    if (turn > 180.0) turn -= 360.0;
+    if (turn < -180.0) turn += 360.0;
+    in.direction_deg += f * turn;
+    in.speed_m_s += f * (c.speed_m_s - in.speed_m_s);
+  }
+  return in;
+}
+
 Vec3 inflow_velocity(const WindInflow& in, double z) {
   const double a = in.direction_deg / kDegPerRad;
   return log_law_speed(in, z) * Vec3(std::cos(a), std::sin(a), 0.0);

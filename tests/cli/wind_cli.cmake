@@ -47,3 +47,12 @@ endforeach()
 if(NOT hash_1 STREQUAL hash_2)
   message(FATAL_ERROR "1 thread: ${hash_1}, 2 threads: ${hash_2}")
 endif()
+
+# --turn: the paper's Fig. 11, the wind turning from along x to along y mid-run; the flow over
+# the arena's centre follows (slowly: the interior adapts as the new wind sweeps across).
+execute_process(COMMAND ${KENKA} wind --arena riverbank --seconds 60 --turn 90@10 --gusts 0 --json OUTPUT_VARIABLE out RESULT_VARIABLE rc)
+string(REGEX MATCH "\"direction_at_10m_deg\":([0-9.-]+)" m "${out}")
+if(NOT rc EQUAL 0 OR CMAKE_MATCH_1 LESS 45 OR CMAKE_MATCH_1 GREATER 95)
+  message(FATAL_ERROR "after turning toward 90 deg the wind at the centre points ${CMAKE_MATCH_1} deg:\n${out}")
+endif()
+expect_usage_error(wind "--turn wants DEG@SECONDS" --arena town --turn 90)

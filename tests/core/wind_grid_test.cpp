@@ -215,5 +215,22 @@ TEST(WindGrid, BatchedSamplingMatchesOnePointAtATime) {
   for (std::size_t i = 0; i < points.size(); ++i) EXPECT_EQ(out[i], sample_wind(g, s, points[i])) << i;
 }
 
+
+TEST(WindGrid, AScheduleTurnsAndChangesTheWindOverItsRamp) {
+  WindInflow base;
+  base.speed_m_s = 6.0;
+  base.direction_deg = 350.0;
+  const std::vector<WindChange> schedule = {{10.0, 4.0, 8.0, 20.0}, {30.0, 0.0, 4.0, 200.0}};
+  EXPECT_EQ(inflow_at(base, schedule, 5.0).direction_deg, 350.0);
+  // Halfway through the first ramp: the shorter way round, 350 -> 20 through 0.
+  const WindInflow mid = inflow_at(base, schedule, 12.0);
+  EXPECT_NEAR(mid.direction_deg, 365.0, 1e-12);
+  EXPECT_NEAR(mid.speed_m_s, 7.0, 1e-12);
+  EXPECT_NEAR(std::fmod(inflow_at(base, schedule, 20.0).direction_deg, 360.0), 20.0, 1e-12);
+  // A change without a ramp is a step.
+  EXPECT_NEAR(std::fmod(inflow_at(base, schedule, 30.5).direction_deg + 360.0, 360.0), 200.0, 1e-9);
+  EXPECT_NEAR(inflow_at(base, schedule, 30.5).speed_m_s, 4.0, 1e-12);
+}
+
 }  // namespace
 }  // namespace kenka

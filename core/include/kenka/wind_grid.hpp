@@ -48,6 +48,19 @@ struct WindInflow {
 };
 constexpr double kOpenCountryRoughness_m = 0.03;
 
+// A change of the weather during a match (the paper's Fig. 11 turns the wind mid-flight): from
+// `time_s` on, by the wind's own clock, the wind turns and changes speed linearly over
+// `ramp_s` to the new values.
+struct WindChange {
+  double time_s = 0.0;
+  double ramp_s = 5.0;
+  double speed_m_s = 6.0;
+  double direction_deg = 0.0;
+};
+// The inflow at wind time t: `base` with the changes applied in the order given (the shorter
+// way round when turning).
+WindInflow inflow_at(const WindInflow& base, const std::vector<WindChange>& schedule, double t_s);
+
 // The gust multiplier of the inflow at time t and at a point across the inflow face
 // (`across_m`) and height: mean 1, standard deviation `gustiness` over time.
 double gust_factor(const WindInflow& inflow, double t_s, double across_m, double height_m);

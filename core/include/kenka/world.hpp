@@ -28,6 +28,7 @@ struct WindModel {
   bool has_grid = false;
   WindGridModel grid;
   WindInflow inflow;
+  std::vector<WindChange> schedule;  // changes of the grid's inflow during the match
   int ticks_per_step = 12;  // the grid advances every this many ticks (10 Hz at 120 Hz ticks)
   WindSolverSettings solver;
 };
