@@ -1,4 +1,5 @@
-// The ground is the plane z = 0. Line and tail nodes are pushed back onto it; the kite's
+// The ground is the plane z = 0 or the arena's terrain (taken as locally level: the contact
+// normal is vertical, fine for the gentle slopes of hills). Line and tail nodes are pushed back onto it; the kite's
 // outline corners and bridle knot are point contacts on a rigid body. Both use position-level
 // contact with Coulomb friction (Mueller, Macklin, Chentanez, Jeschke, Kim, "Detailed Rigid
 // Body Simulation with Extended Position Based Dynamics", 2020, section 3.5): the normal
@@ -13,11 +14,13 @@ namespace kenka::detail {
 
 namespace {
 
-void chain_ground(double mu, ChainState& c, const ChainScratch& cs) {
+void chain_ground(const GroundModel& ground, double mu, ChainState& c, const ChainScratch& cs) {
   for (std::size_t j = 0; j < c.x.size(); ++j) {
-    if (cs.inv_mass[j] == 0.0 || c.x[j].z() >= 0.0) continue;
-    const double depth = -c.x[j].z();
-    c.x[j].z() = 0.0;
+    if (cs.inv_mass[j] == 0.0) continue;
+    const double h = ground.height_at(c.x[j].x(), c.x[j].y());
+    if (c.x[j].z() >= h) continue;
+    const double depth = h - c.x[j].z();
+    c.x[j].z() = h;
     Vec3 slide = c.x[j] - cs.x_prev[j];
     slide.z() = 0.0;
     const double s = slide.norm();
@@ -29,8 +32,8 @@ void chain_ground(double mu, ChainState& c, const ChainScratch& cs) {
 
 void ground_contact(const Model& model, const FlierModel& flier, FlierState& s, FlierScratch& scratch) {
   const double mu = model.env.ground_friction;
-  chain_ground(mu, s.line, scratch.chains[0]);
-  for (std::size_t t = 0; t < s.tails.size(); ++t) chain_ground(mu, s.tails[t], scratch.chains[1 + t]);
+  chain_ground(model.ground, mu, s.line, scratch.chains[0]);
+  for (std::size_t t = 0; t < s.tails.size(); ++t) chain_ground(model.ground, mu, s.tails[t], scratch.chains[1 + t]);
 
   if (flier.kite_held) return;
   const KiteModel& km = flier.kite;
@@ -42,9 +45,10 @@ void ground_contact(const Model& model, const FlierModel& flier, FlierState& s, 
     const Mat3 R = k.q.toRotationMatrix();
     const Vec3 r = R * r_body;
     const Vec3 p = k.x + r;
-    if (p.z() >= 0.0) return;
+    const double h = model.ground.height_at(p.x(), p.y());
+    if (p.z() >= h) return;
     const Mat3& Iinv = ks.inv_inertia_world;
-    const double depth = -p.z();
+    const double depth = h - p.z();
     const Vec3 rn = r.cross(n);
     const double w_n = ks.inv_mass + rn.dot(Iinv * rn);
     const double lambda_n = depth / w_n;
@@ -73,3 +77,19 @@ void ground_contact(const Model& model, const FlierModel& flier, FlierState& s, 
 }
 
 }  // namespace kenka::detail
+
+namespace kenka {
+
+double GroundModel::height_at(double x, double y) const {
+  if (height_m.empty()) return 0.0;
+  const double gx = std::clamp(x / cell_m, 0.0, static_cast<double>(nx));
+  const double gy = std::clamp(y / cell_m, 0.0, static_cast<double>(ny));
+  const int i = std::min(static_cast<int>(gx), nx - 1), j = std::min(static_cast<int>(gy), ny - 1);
+  const double tx = gx - i, ty = gy - j;
+  auto at = [&](int a, int b) { return static_cast<double>(height_m[a + (nx + 1) * b]); };
+  const double lo = at(i, j) + tx * (at(i + 1, j) - at(i, j));
+  const double hi = at(i, j + 1) + tx * (at(i + 1, j + 1) - at(i, j + 1));
+  return lo + ty * (hi - lo);
+}
+
+}  // namespace kenka

@@ -76,6 +76,17 @@ Flight make_flight(const FlyScenario& s, const AeroTable& aero) {
     m.wind.inflow.gustiness = s.gustiness;
     m.wind.inflow.gust_seed = s.seed;
     f.state.wind = make_wind_state(m.wind.grid, m.wind.inflow);
+    if (!s.arena->hills.empty()) {
+      GroundModel& g = m.ground;
+      g.cell_m = s.arena->cell_m;
+      g.nx = m.wind.grid.nx;
+      g.ny = m.wind.grid.ny;
+      for (int j = 0; j <= g.ny; ++j) {
+        for (int i = 0; i <= g.nx; ++i) {
+          g.height_m.push_back(static_cast<float>(s.arena->ground_height_m(Vec2(i * g.cell_m, j * g.cell_m))));
+        }
+      }
+    }
     const double wind_dt = m.dt_s * m.wind.ticks_per_step;
     const auto spinup = static_cast<int>(std::lround(s.wind_spinup_s / wind_dt));
     for (int i = 0; i < spinup; ++i) wind_step(m.wind.grid, f.state.wind, m.wind.inflow, wind_dt, m.wind.solver);
@@ -142,7 +153,7 @@ HangingFlight make_hanging_line(const HangingLine& spec, const KiteDesign& kite,
 Vec3 hand_start(const FlyScenario& s) {
   if (!s.arena) return Vec3(0.0, 0.0, s.hand_height_m);
   const Vec2 c = s.arena->spawn_centre();
-  return Vec3(c.x(), c.y(), s.hand_height_m);
+  return Vec3(c.x(), c.y(), s.arena->ground_height_m(c) + s.hand_height_m);
 }
 
 Inputs fly_inputs(const FlyScenario& s, const Flight& f, std::uint64_t tick) {

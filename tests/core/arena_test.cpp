@@ -72,5 +72,32 @@ TEST(Arena, AKiteInTheTownsLeeFliesLowerThanInTheOpenField) {
   EXPECT_GT(elevation[0], elevation[1] + 10.0) << "field " << elevation[0] << " deg, town " << elevation[1] << " deg";
 }
 
+TEST(Arena, AKiteFallsOntoAHillAndNotThroughIt) {
+  // Still air over a hill: the kite, its line and tails come down on the hill's slope.
+  FlyScenario sc;
+  sc.design = test::design("rectangle");
+  sc.arena = parse_arena("name mound\nsize 200 200 60\ncell 5\nhill 100 100 80 30\nspawn 60 95 70 105\n", "mound");
+  sc.wind_m_s = 0.0;
+  sc.wind_spinup_s = 0.0;
+  sc.gustiness = 0.0;
+  Flight f = make_flight(sc, test::aero());
+  EXPECT_NEAR(f.state.fliers[0].hand.z(), sc.arena->ground_height_m(Vec2(65, 100)) + sc.hand_height_m, 1e-9);
+  test::fly_ticks(sc, f, test::seconds_to_ticks(f, 15.0));
+  const FlierState& s = f.state.fliers[0];
+  const GroundModel& ground = f.model.ground;
+  double above_flat = 0.0;
+  for (const auto& v : f.model.fliers[0].kite.outline_body) {
+    const Vec3 p = s.kite.x + s.kite.q * v;
+    EXPECT_GE(p.z(), ground.height_at(p.x(), p.y()) - 2e-3);
+    above_flat = std::max(above_flat, p.z());
+  }
+  EXPECT_GT(above_flat, 5.0);  // it lies on the hill, well above the plane z = 0
+  for (const auto& p : s.line.x) EXPECT_GE(p.z(), ground.height_at(p.x(), p.y()) - 2e-3);
+  for (const auto& t : s.tails) {
+    for (const auto& p : t.x) EXPECT_GE(p.z(), ground.height_at(p.x(), p.y()) - 1e-6);
+  }
+  EXPECT_NEAR(ground.height_at(100, 100), 30.0, 1e-4);
+}
+
 }  // namespace
 }  // namespace kenka

@@ -46,7 +46,7 @@ struct FlyScenario {
   double gustiness = 0.0;  // over an arena: see WindInflow::gustiness; seeded by `seed`
 };
 
-// Where the hand starts: the origin, or the arena's spawn centre; at hand_height_m.
+// Where the hand starts: the origin, or the arena's spawn centre; hand_height_m above the ground.
 Vec3 hand_start(const FlyScenario& scenario);
 
 struct Flight {

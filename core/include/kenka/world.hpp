@@ -33,6 +33,15 @@ struct WindModel {
   WindSolverSettings solver;
 };
 
+// The ground under the fliers: the plane z = 0, or an arena's terrain (hills) sampled at grid
+// corners and interpolated bilinearly. Lines, tails and kites rest on it.
+struct GroundModel {
+  int nx = 0, ny = 0;  // cells; corners are (nx + 1) x (ny + 1)
+  double cell_m = 1.0;
+  std::vector<float> height_m;  // empty: flat
+  double height_at(double x_m, double y_m) const;
+};
+
 struct FlierModel {
   KiteModel kite;
   ChainMaterial line;
@@ -54,6 +63,7 @@ struct ProjectionSettings {
 struct Model {
   Environment env;
   WindModel wind;
+  GroundModel ground;
   AeroTable aero;
   std::vector<FlierModel> fliers;
   double dt_s = 1.0 / 120.0;  // one tick
