@@ -65,6 +65,20 @@ long long Args::integer(const std::string& name, long long fallback) const {
   return v;
 }
 
+long long Args::integer_in(const std::string& name, long long fallback, long long lo, long long hi) const {
+  const long long v = integer(name, fallback);
+  if (v < lo || v > hi) {
+    throw UsageError("--" + name + " must be " + std::to_string(lo) + " to " + std::to_string(hi));
+  }
+  return v;
+}
+
+long long Args::integer_at_least(const std::string& name, long long fallback, long long lo) const {
+  const long long v = integer(name, fallback);
+  if (v < lo) throw UsageError("--" + name + " must be >= " + std::to_string(lo));
+  return v;
+}
+
 std::vector<WindChange> parse_turns(const std::string& text, double speed_m_s, double offset_s) {
   std::vector<WindChange> out;
   std::size_t start = 0;

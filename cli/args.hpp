@@ -25,6 +25,10 @@ class Args {
   std::string str(const std::string& name, const std::string& fallback) const;
   double num(const std::string& name, double fallback) const;
   long long integer(const std::string& name, long long fallback) const;
+  // An integer in [lo, hi]; otherwise UsageError "--name must be lo to hi" (or ">= lo" when
+  // there is no upper bound worth naming).
+  long long integer_in(const std::string& name, long long fallback, long long lo, long long hi) const;
+  long long integer_at_least(const std::string& name, long long fallback, long long lo) const;
 
  private:
   std::map<std::string, std::string> values_;

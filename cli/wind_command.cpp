@@ -81,12 +81,8 @@ int wind_command(const std::vector<std::string>& argv) {
     inflow.roughness_m = arena.roughness_m;
     inflow.gustiness = a.num("gusts", 0.1);
     if (inflow.gustiness < 0.0 || inflow.gustiness > 0.5) throw UsageError("--gusts must be 0 to 0.5");
-    const long long seed = a.integer("seed", 1);
-    if (seed < 0) throw UsageError("--seed must be >= 0");
-    inflow.gust_seed = static_cast<std::uint64_t>(seed);
-    const long long threads = a.integer("threads", 2);
-    if (threads < 1 || threads > 16) throw UsageError("--threads must be 1 to 16");
-    settings.threads = static_cast<int>(threads);
+    inflow.gust_seed = static_cast<std::uint64_t>(a.integer_at_least("seed", 1, 0));
+    settings.threads = static_cast<int>(a.integer_in("threads", 2, 1, 16));
     if (a.has("turn")) schedule = parse_turns(a.str("turn", ""), inflow.speed_m_s, 0.0);
     seconds = a.num("seconds", 20.0);
     if (!(seconds > 0.0 && seconds <= 3600.0)) throw UsageError("--seconds must be in (0, 3600]");

@@ -58,7 +58,9 @@ StepReport step(const Model& model, State& state, const Inputs& inputs) {
     // more in one substep than the projection can take back; then the tick is run again from
     // its start with twice the substeps. The retry depends only on the state, so it is as
     // deterministic as the rest.
-    const FlierState start = fs;
+    // Kept in a reused buffer: the copy is made every tick and should not allocate.
+    thread_local FlierState start;
+    start = fs;
     for (int n = n_base;; n *= 2) {
       const double h = model.dt_s / n;
       double worst_left = 0.0;
