@@ -1,9 +1,12 @@
 // The wind step (issue #3) beside this machine's memory bandwidth, measured in the same run by a
 // STREAM-like triad (a = b + s c over arrays far larger than the caches). The step's bound is the
-// least traffic it needs: advection reads and writes the three float velocity fields (24 bytes
-// a cell), and each conjugate-gradient iteration streams about ten double vectors (80 bytes a
-// cell); bound = traffic / triad bandwidth. Goal (issue #3): a 64^3 step within 2x of its bound
-// and in 8 ms or less on 2 cores at divergence <= 1e-3.
+// least traffic it needs over the triad bandwidth, with float fields and vectors: advection reads
+// and writes the three velocity fields (24 bytes a cell); the projection's set-up and velocity
+// update read and write them again with the pressure (44 bytes); each conjugate-gradient
+// iteration streams its vectors (68 bytes a cell with the diagonal preconditioner, 166 with the
+// multigrid cycle: four smoothing passes, the residual, restriction and prolongation at the
+// finest level, an eighth more for the coarser ones). Goal (issue #3): a 64^3 step within 2x of
+// its bound and in 8 ms or less on 2 cores at divergence <= 1e-3.
 #include <benchmark/benchmark.h>
 
 #include <chrono>
@@ -31,7 +34,7 @@ void BM_StreamTriad(benchmark::State& bench) {
 BENCHMARK(BM_StreamTriad)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 
 void BM_WindStep(benchmark::State& bench, kenka::WindGridModel grid, double divergence_tolerance,
-                 kenka::WindSolverSettings::Method method = kenka::WindSolverSettings::Method::ConjugateGradient) {
+                 kenka::WindSolverSettings::Method method = kenka::WindSolverSettings::Method::MultigridCG) {
   kenka::WindInflow inflow;
   kenka::WindSolverSettings settings;
   settings.divergence_tolerance = divergence_tolerance;
@@ -51,7 +54,10 @@ void BM_WindStep(benchmark::State& bench, kenka::WindGridModel grid, double dive
   bench.counters["cells"] = cells;
   bench.counters["cg_iterations"] = it;
   bench.counters["max_divergence"] = divergence;
-  const double traffic = cells * (24.0 + 80.0 * it);
+  const double per_iteration = method == kenka::WindSolverSettings::Method::MultigridCG  ? 166.0
+                               : method == kenka::WindSolverSettings::Method::DiagonalCG ? 68.0
+                                                                                         : 44.0;
+  const double traffic = cells * (24.0 + 44.0 + per_iteration * it);
   bench.counters["traffic_MB"] = traffic / 1e6;
   // The bound from the triad measured in this run (0 if the triad was filtered out).
   bench.counters["bound_ms"] = g_triad_bytes_per_s > 0 ? 1e3 * traffic / g_triad_bytes_per_s : 0.0;
@@ -63,7 +69,14 @@ kenka::WindGridModel cube64() {
   return g;
 }
 
-void BM_WindStep64(benchmark::State& bench) { BM_WindStep(bench, cube64(), 1e-3); }
+void BM_WindStep64(benchmark::State& bench) {
+  BM_WindStep(bench, cube64(), 1e-3);
+}
+// The same step with conjugate gradients preconditioned by the diagonal alone (the first
+// version's solver), to show what the multigrid cycle buys.
+void BM_WindStep64DiagonalCG(benchmark::State& bench) {
+  BM_WindStep(bench, cube64(), 1e-3, kenka::WindSolverSettings::Method::DiagonalCG);
+}
 
 // The baseline beside the solver, at 32^3 (Jacobi needs thousands of sweeps at 64^3).
 kenka::WindGridModel cube32() {
@@ -71,12 +84,15 @@ kenka::WindGridModel cube32() {
   kenka::add_solid_box(g, kenka::Vec3(40, 48, 0), kenka::Vec3(56, 80, 20));
   return g;
 }
-void BM_WindStep32(benchmark::State& bench) { BM_WindStep(bench, cube32(), 1e-3); }
+void BM_WindStep32(benchmark::State& bench) {
+  BM_WindStep(bench, cube32(), 1e-3);
+}
 void BM_WindStep32Jacobi(benchmark::State& bench) {
   BM_WindStep(bench, cube32(), 1e-3, kenka::WindSolverSettings::Method::Jacobi);
 }
 void BM_WindStepTown(benchmark::State& bench) {
-  BM_WindStep(bench, kenka::build_arena_grid(kenka::load_arena(std::string(KENKA_BENCH_ASSET_DIR) + "/arenas/town.arena")),
+  BM_WindStep(bench,
+              kenka::build_arena_grid(kenka::load_arena(std::string(KENKA_BENCH_ASSET_DIR) + "/arenas/town.arena")),
               1e-4);
 }
 
@@ -96,9 +112,16 @@ void BM_MeasureBandwidth(benchmark::State& bench) {
   bench.counters["best_GB_per_s"] = g_triad_bytes_per_s / 1e9;
 }
 BENCHMARK(BM_MeasureBandwidth)->Iterations(10)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_WindStep64)->ArgName("threads")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->MinTime(2.0)->UseRealTime();
-BENCHMARK(BM_WindStep32)->ArgName("threads")->Arg(2)->Unit(benchmark::kMillisecond)->MinTime(1.0)->UseRealTime();
-BENCHMARK(BM_WindStep32Jacobi)->ArgName("threads")->Arg(2)->Unit(benchmark::kMillisecond)->MinTime(1.0)->UseRealTime();
-BENCHMARK(BM_WindStepTown)->ArgName("threads")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->MinTime(2.0)->UseRealTime();
+// Each wind benchmark on the thread counts given, timed by the wall clock.
+void wind_benchmark(benchmark::internal::Benchmark* b, std::initializer_list<int> threads, double min_time_s) {
+  b->ArgName("threads");
+  for (int t : threads) b->Arg(t);
+  b->Unit(benchmark::kMillisecond)->MinTime(min_time_s)->UseRealTime();
+}
+BENCHMARK(BM_WindStep64)->Apply([](auto* b) { wind_benchmark(b, {1, 2}, 2.0); });
+BENCHMARK(BM_WindStep64DiagonalCG)->Apply([](auto* b) { wind_benchmark(b, {2}, 2.0); });
+BENCHMARK(BM_WindStep32)->Apply([](auto* b) { wind_benchmark(b, {2}, 1.0); });
+BENCHMARK(BM_WindStep32Jacobi)->Apply([](auto* b) { wind_benchmark(b, {2}, 1.0); });
+BENCHMARK(BM_WindStepTown)->Apply([](auto* b) { wind_benchmark(b, {1, 2}, 2.0); });
 
 }  // namespace

@@ -28,7 +28,8 @@ const char* kHelp =
     "arena's centre.\n"
     "\n"
     "options:\n"
-    "  --arena NAME|PATH  riverbank, town, hill (assets/arenas) or an .arena file (required)\n"
+    "  --arena NAME|PATH  riverbank, town, hill, valley (assets/arenas) or an .arena file\n"
+    "                     (required)\n"
     "  --grid NXxNYxNZ    cells each way instead of the arena's; cells stay cubic, so NY and NZ\n"
     "                     must match the arena's proportions\n"
     "  --wind M/S         the weather's wind at 10 m over open country (default 6)\n"
@@ -39,6 +40,11 @@ const char* kHelp =
     "  --seed N           seeds the gusts (default 1)\n"
     "  --turn DEG@S[:R]   turn the wind toward DEG at S seconds, over R seconds (default 5);\n"
     "                     several: 90@20,180@60\n"
+    "  --advection A      semi-lagrangian (default) or maccormack (less numerical diffusion,\n"
+    "                     about twice the cost)\n"
+    "  --solver S         pressure solver: multigrid (multigrid-preconditioned conjugate\n"
+    "                     gradients, default), diagonal (conjugate gradients, diagonal\n"
+    "                     preconditioner) or jacobi (plain Jacobi iteration; slow, a baseline)\n"
     "  --threads N        threads for the solver, 1..16 (default 2); the wind is the same\n"
     "                     to the last bit whatever the number\n"
     "  --json             print the report as one JSON object\n"
@@ -66,7 +72,9 @@ int wind_command(const std::vector<std::string>& argv) {
   WindSolverSettings settings;
   std::vector<WindChange> schedule;
   try {
-    Args a(argv, {"arena", "grid", "wind", "direction", "seconds", "step", "png", "assets", "gusts", "seed", "threads", "turn"},
+    Args a(argv,
+           {"arena", "grid", "wind", "direction", "seconds", "step", "png", "assets", "gusts", "seed", "threads",
+            "turn", "advection", "solver"},
            {"json", "help"});
     if (a.has("help")) {
       std::fputs(kHelp, stdout);
@@ -83,6 +91,21 @@ int wind_command(const std::vector<std::string>& argv) {
     if (inflow.gustiness < 0.0 || inflow.gustiness > 0.5) throw UsageError("--gusts must be 0 to 0.5");
     inflow.gust_seed = static_cast<std::uint64_t>(a.integer_at_least("seed", 1, 0));
     settings.threads = static_cast<int>(a.integer_in("threads", 2, 1, 16));
+    const std::string advection = a.str("advection", "semi-lagrangian");
+    if (advection == "maccormack") {
+      settings.advection = WindSolverSettings::Advection::MacCormack;
+    } else if (advection != "semi-lagrangian") {
+      throw UsageError("--advection must be semi-lagrangian or maccormack, got '" + advection + "'");
+    }
+    const std::string solver = a.str("solver", "multigrid");
+    if (solver == "diagonal") {
+      settings.method = WindSolverSettings::Method::DiagonalCG;
+    } else if (solver == "jacobi") {
+      settings.method = WindSolverSettings::Method::Jacobi;
+      settings.max_iterations = 100000;
+    } else if (solver != "multigrid") {
+      throw UsageError("--solver must be multigrid, diagonal or jacobi, got '" + solver + "'");
+    }
     if (a.has("turn")) schedule = parse_turns(a.str("turn", ""), inflow.speed_m_s, 0.0);
     seconds = a.num("seconds", 20.0);
     if (!(seconds > 0.0 && seconds <= 3600.0)) throw UsageError("--seconds must be in (0, 3600]");
@@ -164,16 +187,16 @@ int wind_command(const std::vector<std::string>& argv) {
         "\"divergence_max_over_run\":%.3e,\"speed_at_height_m_s\":{\"2\":%.3f,\"10\":%.3f,\"30\":%.3f,\"50\":%.3f},"
         "\"direction_at_10m_deg\":%.2f,\"threads\":%d,\"state_hash\":\"%016llx\"}\n",
         arena.name.c_str(), grid.nx, grid.ny, grid.nz, grid.dx_m, steps, dt, mean_ms, p95_ms,
-        static_cast<double>(iterations) / steps, last.max_divergence, last.rms_divergence, worst_div, speed[0], speed[1],
-        speed[2], speed[3], direction10, settings.threads, static_cast<unsigned long long>(hash));
+        static_cast<double>(iterations) / steps, last.max_divergence, last.rms_divergence, worst_div, speed[0],
+        speed[1], speed[2], speed[3], direction10, settings.threads, static_cast<unsigned long long>(hash));
   } else {
     std::printf("wind over %s: %dx%dx%d cells of %g m, %d steps of %g s, %g m/s at 10 m toward %g deg\n",
                 arena.name.c_str(), grid.nx, grid.ny, grid.nz, grid.dx_m, steps, dt, inflow.speed_m_s,
                 inflow_at(inflow, schedule, state.time_s).direction_deg);
-    std::printf("  step time        %8.2f ms mean, %.2f ms p95 (%.1f CG iterations)\n", mean_ms, p95_ms,
+    std::printf("  step time        %8.2f ms mean, %.2f ms p95 (%.1f solver iterations)\n", mean_ms, p95_ms,
                 static_cast<double>(iterations) / steps);
-    std::printf("  divergence       %8.2e max, %.2e rms (|div u| dx / U, last step; worst %.2e)\n",
-                last.max_divergence, last.rms_divergence, worst_div);
+    std::printf("  divergence       %8.2e max, %.2e rms (|div u| dx / U, last step; worst %.2e)\n", last.max_divergence,
+                last.rms_divergence, worst_div);
     std::printf("  wind at centre   ");
     for (int h = 0; h < 4; ++h) std::printf("%s%.2f m/s at %g m", h ? ", " : "", speed[h], heights[h]);
     std::printf("\n  wind direction   %8.1f deg at 10 m above the centre\n", direction10);

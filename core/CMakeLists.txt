@@ -11,6 +11,7 @@ add_library(kenka_core
   src/ground_contact.cpp
   src/integrate.cpp
   src/kite_aerodynamics.cpp
+  src/height_map.cpp
   src/kite_design.cpp
   src/kite_model.cpp
   src/line_material.cpp
@@ -25,6 +26,9 @@ add_library(kenka_core
   src/wind_boundary.cpp
   src/wind_grid.cpp
   src/wind_projection.cpp
+  src/wind_multigrid.cpp
+  src/wind_viscosity.cpp
+  src/parallel_chunks.cpp
 )
 target_include_directories(kenka_core PUBLIC include PRIVATE src)
 target_link_libraries(kenka_core PUBLIC Eigen3::Eigen Threads::Threads)

@@ -6,11 +6,14 @@ add_executable(kenka_core_tests
   core/arena_test.cpp
   core/chain_test.cpp
   core/flight_test.cpp
+  core/height_map_test.cpp
   core/kite_design_test.cpp
   core/kite_model_test.cpp
   core/spar_bending_test.cpp
   core/step_test.cpp
   core/wind_grid_test.cpp
+  core/wind_advection_test.cpp
+  core/wind_viscosity_test.cpp
 )
 target_include_directories(kenka_core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/core/src)
 target_link_libraries(kenka_core_tests PRIVATE kenka_core GTest::gtest_main)

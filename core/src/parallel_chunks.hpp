@@ -2,10 +2,13 @@
 // that does not depend on the thread count, chunk c goes to thread c mod threads, and anything
 // summed is summed per chunk and then over the chunks in order. So 1 or 2 threads give
 // bit-identical results (the rule), and the threads only decide who does which chunk.
+// The threads are kept between calls (a multigrid cycle makes dozens of parallel loops a step,
+// and starting a thread costs tens of microseconds).
 #pragma once
 
+#include <algorithm>
+#include <cstddef>
 #include <functional>
-#include <thread>
 #include <vector>
 
 namespace kenka::detail {
@@ -20,29 +23,35 @@ inline void chunk_range(std::size_t items, int chunks, int c, std::size_t& begin
   end = items * static_cast<std::size_t>(c + 1) / static_cast<std::size_t>(chunks);
 }
 
-// Runs fn(begin, end, chunk) over [0, items) in chunk_count(items) chunks on `threads` threads.
-inline void parallel_chunks(int threads, std::size_t items,
-                            const std::function<void(std::size_t, std::size_t, int)>& fn) {
-  const int chunks = std::max(1, chunk_count(items));
-  auto work = [&](int t, int stride) {
-    for (int c = t; c < chunks; c += stride) {
+// Runs fn(t) for t in [0, threads) at once, t = 0 on the calling thread; returns when all are
+// done. The helper threads live in a pool for the life of the program.
+void run_on_threads(int threads, const std::function<void(int)>& fn);
+
+// Runs fn(begin, end, chunk) over [0, items) cut into `chunks` fixed chunks, on `threads`.
+inline void parallel_chunks_of(int threads, std::size_t items, int chunks,
+                               const std::function<void(std::size_t, std::size_t, int)>& fn) {
+  chunks = std::max(1, chunks);
+  const int n = std::max(1, std::min(threads, chunks));
+  auto work = [&](int t) {
+    for (int c = t; c < chunks; c += n) {
       std::size_t b, e;
       chunk_range(items, chunks, c, b, e);
       fn(b, e, c);
     }
   };
-  // Starting a thread costs tens of microseconds: small loops stay on one.
-  constexpr int kChunksPerThread = 8;
-  const int n = std::max(1, std::min(threads, chunks / kChunksPerThread));
   if (n == 1) {
-    work(0, 1);
+    work(0);
     return;
   }
-  std::vector<std::thread> pool;
-  pool.reserve(n - 1);
-  for (int t = 1; t < n; ++t) pool.emplace_back(work, t, n);
-  work(0, n);
-  for (auto& th : pool) th.join();
+  run_on_threads(n, work);
+}
+
+// The same with chunks of about 4096 items; small loops stay on one thread.
+inline void parallel_chunks(int threads, std::size_t items,
+                            const std::function<void(std::size_t, std::size_t, int)>& fn) {
+  const int chunks = std::max(1, chunk_count(items));
+  constexpr int kChunksPerThread = 4;
+  parallel_chunks_of(std::min(threads, std::max(1, chunks / kChunksPerThread)), items, chunks, fn);
 }
 
 // Sum of per-chunk partial sums, in chunk order.

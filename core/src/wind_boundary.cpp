@@ -1,18 +1,22 @@
 // Wind boundaries: the log-law inflow on the side faces the wind enters by, walls where it runs
 // along a face (within 5 deg), open outflow on the others and on the top, the ground closed
-// (free slip), no flow through solid cells.
+// (free slip), no flow through solid cells. A box (WindBoundaries::Kind::Box) is walls all round.
 #include <cmath>
 
 #include "wind_grid_detail.hpp"
 
 namespace kenka::detail {
 
-InflowFaces inflow_faces(const WindInflow& inflow) {
+InflowFaces inflow_faces(const WindGridModel& g, const WindInflow& inflow) {
+  if (g.boundaries.kind == WindBoundaries::Kind::Box)
+    return {SideFace::Wall, SideFace::Wall, SideFace::Wall, SideFace::Wall};
   const double a = inflow.direction_deg / kDegPerRad;
   const double cx = std::cos(a), cy = std::sin(a);
   const double along = std::sin(5.0 / kDegPerRad);
   // `into` is the wind's component into the grid through the face.
-  auto kind = [&](double into) { return into > along ? SideFace::In : (into < -along ? SideFace::Open : SideFace::Wall); };
+  auto kind = [&](double into) {
+    return into > along ? SideFace::In : (into < -along ? SideFace::Open : SideFace::Wall);
+  };
   return {kind(cx), kind(-cx), kind(cy), kind(-cy)};
 }
 
@@ -37,12 +41,12 @@ bool w_fixed(const WindGridModel& g, int i, int j, int k) {
   // The ground is closed; the top is open like the outflow faces: a lid would squeeze the wind
   // over a building and speed it up, as in a wind tunnel with too much blockage.
   if (k == 0) return true;
-  if (k == g.nz) return false;
+  if (k == g.nz) return g.boundaries.kind == WindBoundaries::Kind::Box;
   return g.is_solid(i, j, k - 1) || g.is_solid(i, j, k);
 }
 
 void apply_wind_boundaries(const WindGridModel& g, const WindInflow& inflow, WindGridState& s) {
-  const InflowFaces in = inflow_faces(inflow);
+  const InflowFaces in = inflow_faces(g, inflow);
   const bool gusty = inflow.gustiness > 0.0;
   for (int k = 0; k < g.nz; ++k) {
     const double z = g.origin_m.z() + (k + 0.5) * g.dx_m;

@@ -26,6 +26,20 @@ WindGridModel make_wind_grid(int nx, int ny, int nz, double dx_m, const Vec3& or
   return g;
 }
 
+void add_canopy_box(WindGridModel& g, const Vec3& lo, const Vec3& hi, double drag_per_m) {
+  if (g.canopy_drag_per_m.empty()) g.canopy_drag_per_m.assign(g.solid.size(), 0.0f);
+  for (int k = 0; k < g.nz; ++k) {
+    for (int j = 0; j < g.ny; ++j) {
+      for (int i = 0; i < g.nx; ++i) {
+        const Vec3 c = g.origin_m + g.dx_m * Vec3(i + 0.5, j + 0.5, k + 0.5);
+        if ((c.array() >= lo.array()).all() && (c.array() <= hi.array()).all()) {
+          g.canopy_drag_per_m[g.cell(i, j, k)] += static_cast<float>(drag_per_m);
+        }
+      }
+    }
+  }
+}
+
 void add_solid_box(WindGridModel& g, const Vec3& lo, const Vec3& hi) {
   for (int k = 0; k < g.nz; ++k) {
     for (int j = 0; j < g.ny; ++j) {
@@ -42,8 +56,8 @@ double log_law_speed(const WindInflow& in, double z) {
   const double z0 = in.roughness_m;
   if (z <= z0) return 0.0;
   const double zb = in.blending_height_m;
-  const double at_blend = in.speed_m_s * std::log(zb / kOpenCountryRoughness_m) /
-                          std::log(in.reference_height_m / kOpenCountryRoughness_m);
+  const double at_blend =
+      in.speed_m_s * std::log(zb / kOpenCountryRoughness_m) / std::log(in.reference_height_m / kOpenCountryRoughness_m);
   return at_blend * std::log(z / z0) / std::log(zb / z0);
 }
 
@@ -153,6 +167,10 @@ void sample_wind_batch(const WindGridModel& g, const WindGridState& s, const std
   });
 }
 
+double reference_speed(const WindGridModel& g, const WindInflow& inflow) {
+  return std::max({inflow.speed_m_s, g.boundaries.lid_velocity_m_s.norm(), 0.1});
+}
+
 void measure_divergence(const WindGridModel& g, const WindGridState& s, double u_ref, double& max_out,
                         double& rms_out) {
   double mx = 0.0, sum2 = 0.0;
@@ -206,12 +224,15 @@ WindStepStats wind_step(const WindGridModel& g, WindGridState& s, const WindInfl
   // 1. the wind arriving now, on the upwind faces
   detail::apply_wind_boundaries(g, inflow, s);
   // 2. the wind carries itself along
-  detail::advect_wind(g, s, dt_s, settings.threads);
+  detail::advect_wind(g, s, dt_s, settings.threads, settings.advection == WindSolverSettings::Advection::MacCormack);
+  // 3. trees slow it, viscosity spreads it
+  detail::apply_canopy_drag(g, s, dt_s);
+  detail::diffuse_wind(g, inflow, s, dt_s);
   detail::apply_wind_boundaries(g, inflow, s);
-  // 3. incompressible again
+  // 4. incompressible again
   stats.iterations = detail::project_wind(g, inflow, s, settings);
   s.time_s += dt_s;
-  measure_divergence(g, s, std::max(inflow.speed_m_s, 0.1), stats.max_divergence, stats.rms_divergence);
+  measure_divergence(g, s, reference_speed(g, inflow), stats.max_divergence, stats.rms_divergence);
   ++s.steps;
   return stats;
 }

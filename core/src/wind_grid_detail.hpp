@@ -6,9 +6,15 @@
 
 namespace kenka::detail {
 
-inline int u_index(const WindGridModel& g, int i, int j, int k) { return i + (g.nx + 1) * (j + g.ny * k); }
-inline int v_index(const WindGridModel& g, int i, int j, int k) { return i + g.nx * (j + (g.ny + 1) * k); }
-inline int w_index(const WindGridModel& g, int i, int j, int k) { return i + g.nx * (j + g.ny * k); }
+inline int u_index(const WindGridModel& g, int i, int j, int k) {
+  return i + (g.nx + 1) * (j + g.ny * k);
+}
+inline int v_index(const WindGridModel& g, int i, int j, int k) {
+  return i + g.nx * (j + (g.ny + 1) * k);
+}
+inline int w_index(const WindGridModel& g, int i, int j, int k) {
+  return i + g.nx * (j + g.ny * k);
+}
 
 // Calls fn(axis, i, j, k, q) for every face: axis 0 u, 1 v, 2 w; q its index in that array.
 // Shared out over `threads` in fixed chunks (parallel_chunks.hpp): fn must touch only its face.
@@ -41,7 +47,7 @@ enum class SideFace : std::uint8_t { In, Wall, Open };
 struct InflowFaces {
   SideFace x_lo = SideFace::Open, x_hi = SideFace::Open, y_lo = SideFace::Open, y_hi = SideFace::Open;
 };
-InflowFaces inflow_faces(const WindInflow& inflow);
+InflowFaces inflow_faces(const WindGridModel& g, const WindInflow& inflow);
 
 // A face whose normal velocity is prescribed (solid next to it, ground, lid, inflow).
 bool u_fixed(const WindGridModel& g, const InflowFaces& in, int i, int j, int k);
@@ -54,10 +60,17 @@ double sample_wind_component(const WindGridModel& g, const WindGridState& s, int
 // Puts the prescribed normal velocities on the fixed faces.
 void apply_wind_boundaries(const WindGridModel& g, const WindInflow& inflow, WindGridState& s);
 
-// Semi-Lagrangian advection of all face velocities by themselves over dt.
-void advect_wind(const WindGridModel& g, WindGridState& s, double dt_s, int threads);
+// Semi-Lagrangian advection of all face velocities by themselves over dt (MacCormack-corrected
+// if asked).
+void advect_wind(const WindGridModel& g, WindGridState& s, double dt_s, int threads, bool maccormack);
+
+// Implicit viscous diffusion (nothing without a viscosity); returns the iterations used.
+int diffuse_wind(const WindGridModel& g, const WindInflow& inflow, WindGridState& s, double dt_s);
+// Porous drag of the canopy cells (trees).
+void apply_canopy_drag(const WindGridModel& g, WindGridState& s, double dt_s);
 
 // Makes the field divergence-free; returns the iterations used.
-int project_wind(const WindGridModel& g, const WindInflow& inflow, WindGridState& s, const WindSolverSettings& settings);
+int project_wind(const WindGridModel& g, const WindInflow& inflow, WindGridState& s,
+                 const WindSolverSettings& settings);
 
 }  // namespace kenka::detail

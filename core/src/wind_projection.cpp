@@ -1,79 +1,19 @@
 // Pressure projection: u <- u - grad(phi) with phi = p dt / rho, where phi solves the Poisson
-// equation sum over open faces (phi_nb - phi) / dx^2 = div u* on every fluid cell. Faces with a
-// prescribed velocity (solid, ground, lid, inflow) carry no pressure gradient (Neumann);
-// outflow faces see phi = 0 outside (Dirichlet), which also makes the system definite.
-// Solved by conjugate gradients with a Jacobi preconditioner, warm-started from the last phi,
-// on settings.threads threads with results independent of their number.
-// (Issue #3 asks for multigrid; this is the correct, slower first version.)
+// equation sum over open faces (phi_nb - phi) / dx^2 = div u* on every fluid cell (the system
+// of wind_poisson.hpp). Faces with a prescribed velocity (solid, ground, walls, inflow) carry
+// no pressure gradient (Neumann); outflow faces and the open top see phi = 0 outside
+// (Dirichlet). Solved by conjugate gradients preconditioned with a multigrid V-cycle (or, as
+// baselines, with the diagonal alone, or by plain Jacobi iteration), warm-started from the last
+// phi, on settings.threads threads with results independent of their number.
 #include <algorithm>
-#include <array>
 #include <cmath>
 
 #include "wind_grid_detail.hpp"
+#include "wind_poisson.hpp"
 
 namespace kenka::detail {
 
 namespace {
-
-// The Poisson system's structure: which cells are unknowns, and for each unknown the unknowns
-// across its open faces (-1 where the face opens to the outside, phi = 0 there).
-struct Poisson {
-  int nx = 0, ny = 0, nz = 0;
-  InflowFaces in;
-  std::uint64_t solid_hash = 0;
-  std::vector<int> fluid;    // cell index of each unknown
-  std::vector<int> unknown;  // unknown of each cell, -1 for solid
-  std::vector<std::array<int, 6>> across;  // per unknown: the neighbour unknown, -1 outside, -2 closed
-  std::vector<double> diag;
-
-  Poisson() = default;
-  Poisson(const WindGridModel& g, const InflowFaces& inflow, std::uint64_t hash) : nx(g.nx), ny(g.ny), nz(g.nz), in(inflow), solid_hash(hash) {
-    unknown.assign(g.solid.size(), -1);
-    for (std::size_t c = 0; c < g.solid.size(); ++c) {
-      if (g.solid[c]) continue;
-      unknown[c] = static_cast<int>(fluid.size());
-      fluid.push_back(static_cast<int>(c));
-    }
-    static constexpr int d[6][3] = {{-1, 0, 0}, {1, 0, 0}, {0, -1, 0}, {0, 1, 0}, {0, 0, -1}, {0, 0, 1}};
-    across.resize(fluid.size());
-    diag.resize(fluid.size());
-    for (std::size_t n = 0; n < fluid.size(); ++n) {
-      const int c = fluid[n];
-      const int i = c % nx, j = (c / nx) % ny, k = c / (nx * ny);
-      const bool open[6] = {!u_fixed(g, in, i, j, k), !u_fixed(g, in, i + 1, j, k), !v_fixed(g, in, i, j, k),
-                            !v_fixed(g, in, i, j + 1, k), !w_fixed(g, i, j, k),      !w_fixed(g, i, j, k + 1)};
-      int count = 0;
-      for (int f = 0; f < 6; ++f) {
-        if (!open[f]) {
-          across[n][f] = -2;
-          continue;
-        }
-        ++count;
-        const int a = i + d[f][0], b = j + d[f][1], e = k + d[f][2];
-        const bool outside = a < 0 || b < 0 || e < 0 || a >= nx || b >= ny || e >= nz;
-        across[n][f] = outside ? -1 : unknown[g.cell(a, b, e)];
-      }
-      diag[n] = count;
-    }
-  }
-
-  bool matches(const WindGridModel& g, const InflowFaces& inflow, std::uint64_t hash) const {
-    return nx == g.nx && ny == g.ny && nz == g.nz && in.x_lo == inflow.x_lo && in.x_hi == inflow.x_hi &&
-           in.y_lo == inflow.y_lo && in.y_hi == inflow.y_hi && solid_hash == hash;
-  }
-
-  // y = A x with A = diag - sum of open neighbours (the negated, dx^2-scaled Laplacian), for
-  // the unknowns [begin, end).
-  void apply(const std::vector<double>& x, std::vector<double>& y, std::size_t begin, std::size_t end) const {
-    for (std::size_t n = begin; n < end; ++n) {
-      double sum = diag[n] * x[n];
-      for (int m : across[n]) {
-        if (m >= 0) sum -= x[m];
-      }
-      y[n] = sum;
-    }
-  }
-};
 
 std::uint64_t hash_solid(const std::vector<std::uint8_t>& solid) {
   std::uint64_t h = 1469598103934665603ull;
@@ -84,126 +24,227 @@ std::uint64_t hash_solid(const std::vector<std::uint8_t>& solid) {
   return h;
 }
 
-// The structure depends only on the grid and on which side faces let the wind in: built once
-// and kept (per thread) until either changes.
-const Poisson& poisson_for(const WindGridModel& g, const InflowFaces& in) {
-  thread_local Poisson cached;
+// The hierarchy depends only on the grid and on which sides are open: built once and kept (per
+// thread) until either changes.
+struct Cached {
+  int nx = -1, ny = -1, nz = -1;
+  OpenSides open{};
+  std::uint64_t solid_hash = 0;
+  Multigrid mg;
+  // No face opens to the outside (a closed box): phi is defined up to a constant, and the
+  // system is solved in the space of zero-mean vectors (conjugate gradients converge on a
+  // singular system whose right-hand side has no part along its null space).
+  bool closed = false;
+  std::vector<std::uint8_t> free_face[3];  // per u, v, w face: 1 where the projection may change it
+};
+
+const OpenSides open_sides(const WindGridModel& g, const InflowFaces& in) {
+  const bool box = g.boundaries.kind == WindBoundaries::Kind::Box;
+  return {in.x_lo == SideFace::Open,
+          in.x_hi == SideFace::Open,
+          in.y_lo == SideFace::Open,
+          in.y_hi == SideFace::Open,
+          false,
+          !box};
+}
+
+Cached& structure_for(const WindGridModel& g, const InflowFaces& in) {
+  thread_local Cached cached;
   const std::uint64_t h = hash_solid(g.solid);
-  if (!cached.matches(g, in, h) || cached.unknown.size() != g.solid.size()) cached = Poisson(g, in, h);
+  const OpenSides open = open_sides(g, in);
+  if (cached.nx != g.nx || cached.ny != g.ny || cached.nz != g.nz || cached.open != open || cached.solid_hash != h) {
+    std::vector<std::uint8_t> fluid(g.solid.size());
+    for (std::size_t c = 0; c < g.solid.size(); ++c) fluid[c] = g.solid[c] ? 0 : 1;
+    cached.mg = Multigrid(g.nx, g.ny, g.nz, fluid, open);
+    cached.closed = std::find(open.begin(), open.end(), true) == open.end();
+    cached.nx = g.nx;
+    cached.ny = g.ny;
+    cached.nz = g.nz;
+    cached.open = open;
+    cached.solid_hash = h;
+    cached.free_face[0].assign(static_cast<std::size_t>(g.nx + 1) * g.ny * g.nz, 0);
+    cached.free_face[1].assign(static_cast<std::size_t>(g.nx) * (g.ny + 1) * g.nz, 0);
+    cached.free_face[2].assign(static_cast<std::size_t>(g.nx) * g.ny * (g.nz + 1), 0);
+    for_each_face(g, 1, [&](int axis, int i, int j, int k, std::size_t f) {
+      const bool fixed = axis == 0   ? u_fixed(g, in, i, j, k)
+                         : axis == 1 ? v_fixed(g, in, i, j, k)
+                                     : w_fixed(g, i, j, k);
+      cached.free_face[axis][f] = fixed ? 0 : 1;
+    });
+  }
   return cached;
 }
 
+// Per-chunk partials combined in chunk order: the same sums whatever the thread count.
+struct RowLoop {
+  const PoissonLevel& L;
+  int threads;
+  int chunks;
+  std::vector<double> a, b;
+  RowLoop(const PoissonLevel& level, int t)
+      : L(level), threads(t), chunks(std::max(1, level.rows() * level.nx / 4096)) {
+    a.assign(chunks, 0.0);
+    b.assign(chunks, 0.0);
+  }
+  template <typename Fn>
+  void run(Fn&& fn) {
+    parallel_chunks_of(threads, static_cast<std::size_t>(L.rows()), chunks, [&](std::size_t r0, std::size_t r1, int c) {
+      fn(static_cast<int>(r0), static_cast<int>(r1), a[c], b[c]);
+    });
+  }
+  double sum_a() const { return ordered_sum(a); }
+  double max_b() const { return *std::max_element(b.begin(), b.end()); }
+};
+
 }  // namespace
 
-int project_wind(const WindGridModel& g, const WindInflow& inflow, WindGridState& s, const WindSolverSettings& settings) {
-  const Poisson& P = poisson_for(g, inflow_faces(inflow));
-  const std::size_t n = P.fluid.size();
-  if (n == 0) return 0;
+int project_wind(const WindGridModel& g, const WindInflow& inflow, WindGridState& s,
+                 const WindSolverSettings& settings) {
+  const InflowFaces in = inflow_faces(g, inflow);
+  Cached& structure = structure_for(g, in);
+  Multigrid& mg = structure.mg;
+  const PoissonLevel& L = mg.finest();
+  if (L.fluid_cells == 0) return 0;
   const double dx = g.dx_m;
+  const std::size_t n = L.size();
   // b = -dx^2 div u* = -dx * (sum of outward face velocities)
-  std::vector<double> b(n), x(n), r(n), z(n), p(n), q(n);
-  for (std::size_t m = 0; m < n; ++m) {
-    const int c = P.fluid[m];
-    const int i = c % g.nx, j = (c / g.nx) % g.ny, k = c / (g.nx * g.ny);
-    const double flux = s.u[u_index(g, i + 1, j, k)] - s.u[u_index(g, i, j, k)] + s.v[v_index(g, i, j + 1, k)] -
-                        s.v[v_index(g, i, j, k)] + s.w[w_index(g, i, j, k + 1)] - s.w[w_index(g, i, j, k)];
-    b[m] = -dx * flux;
-    x[m] = s.pressure[c];
-  }
-  // Stop when |div u| dx / U <= tolerance everywhere: |r| = dx^2 |div u|.
-  const double u_ref = std::max(inflow.speed_m_s, 0.1);
-  const double r_stop = settings.divergence_tolerance * dx * u_ref;
-  P.apply(x, q, 0, n);
-  for (std::size_t m = 0; m < n; ++m) r[m] = b[m] - q[m];
-  auto max_abs = [](const std::vector<double>& v) {
-    double a = 0.0;
-    for (double e : v) a = std::max(a, std::abs(e));
-    return a;
-  };
-  // Conjugate gradients; each loop is cut into fixed chunks (parallel_chunks.hpp), and the dot
-  // products and maxima are combined over the chunks in order, whatever the thread count.
-  const int threads = settings.threads;
-  const int chunks = std::max(1, chunk_count(n));
-  std::vector<double> part(chunks), part2(chunks);
-  int it = 0;
-  if (settings.method == WindSolverSettings::Method::Jacobi && max_abs(r) > r_stop) {
-    // The plain baseline: x <- x + D^-1 (b - A x) until the residual is small enough.
-    for (it = 1; it <= settings.max_iterations; ++it) {
-      parallel_chunks(threads, n, [&](std::size_t b0, std::size_t e0, int) {
-        for (std::size_t m = b0; m < e0; ++m) z[m] = x[m] + r[m] / P.diag[m];
-      });
-      x.swap(z);
-      parallel_chunks(threads, n, [&](std::size_t b0, std::size_t e0, int c) {
-        P.apply(x, q, b0, e0);
-        double worst = 0.0;
-        for (std::size_t m = b0; m < e0; ++m) {
-          r[m] = b[m] - q[m];
-          worst = std::max(worst, std::abs(r[m]));
-        }
-        part2[c] = worst;
-      });
-      double worst = 0.0;
-      for (double w : part2) worst = std::max(worst, w);
-      if (worst <= r_stop) break;
-    }
-  } else if (max_abs(r) > r_stop) {
-    parallel_chunks(threads, n, [&](std::size_t b, std::size_t e, int c) {
-      double rz = 0.0;
-      for (std::size_t m = b; m < e; ++m) {
-        z[m] = r[m] / P.diag[m];
-        p[m] = z[m];
-        rz += r[m] * z[m];
+  std::vector<float> b(n, 0.0f), x(n, 0.0f), r(n, 0.0f), z(n, 0.0f), p(n, 0.0f), q(n, 0.0f);
+  for (int k = 0; k < g.nz; ++k) {
+    for (int j = 0; j < g.ny; ++j) {
+      for (int i = 0; i < g.nx; ++i) {
+        const int c = L.at(i, j, k);
+        if (L.diag[c] == 0.0f) continue;
+        const double flux = s.u[u_index(g, i + 1, j, k)] - s.u[u_index(g, i, j, k)] + s.v[v_index(g, i, j + 1, k)] -
+                            s.v[v_index(g, i, j, k)] + s.w[w_index(g, i, j, k + 1)] - s.w[w_index(g, i, j, k)];
+        b[c] = static_cast<float>(-dx * flux);
+        x[c] = s.pressure[g.cell(i, j, k)];
       }
-      part[c] = rz;
-    });
-    double rz = ordered_sum(part);
-    for (it = 1; it <= settings.max_iterations; ++it) {
-      parallel_chunks(threads, n, [&](std::size_t b, std::size_t e, int c) {
-        P.apply(p, q, b, e);
-        double pq = 0.0;
-        for (std::size_t m = b; m < e; ++m) pq += p[m] * q[m];
-        part[c] = pq;
-      });
-      const double alpha = rz / ordered_sum(part);
-      parallel_chunks(threads, n, [&](std::size_t b, std::size_t e, int c) {
-        double worst = 0.0, rz_new = 0.0;
-        for (std::size_t m = b; m < e; ++m) {
-          x[m] += alpha * p[m];
-          r[m] -= alpha * q[m];
-          worst = std::max(worst, std::abs(r[m]));
-          z[m] = r[m] / P.diag[m];
-          rz_new += r[m] * z[m];
-        }
-        part[c] = rz_new;
-        part2[c] = worst;
-      });
-      double worst = 0.0;
-      for (double w : part2) worst = std::max(worst, w);
-      if (worst <= r_stop) break;
-      const double rz_new = ordered_sum(part);
-      const double beta = rz_new / rz;
-      rz = rz_new;
-      parallel_chunks(threads, n, [&](std::size_t b, std::size_t e, int) {
-        for (std::size_t m = b; m < e; ++m) p[m] = z[m] + beta * p[m];
-      });
     }
   }
-  // u <- u - grad(phi) on the open faces; phi = 0 outside the grid.
-  std::vector<double> phi(g.solid.size(), 0.0);
-  for (std::size_t m = 0; m < n; ++m) {
-    phi[P.fluid[m]] = x[m];
-    s.pressure[P.fluid[m]] = static_cast<float>(x[m]);
-  }
-  auto at = [&](int i, int j, int k) {
-    if (i < 0 || j < 0 || k < 0 || i >= g.nx || j >= g.ny || k >= g.nz) return 0.0;
-    return phi[g.cell(i, j, k)];
+  // The mean over the fluid cells, taken off where the system is singular (in chunk order).
+  auto remove_mean = [&](std::vector<float>& v) {
+    if (!structure.closed) return;
+    double sum = 0.0;
+    for (std::size_t c = 0; c < n; ++c) sum += L.diag[c] > 0.0f ? v[c] : 0.0f;
+    const float mean = static_cast<float>(sum / L.fluid_cells);
+    for (std::size_t c = 0; c < n; ++c) {
+      if (L.diag[c] > 0.0f) v[c] -= mean;
+    }
   };
-  const InflowFaces& in = P.in;
-  for_each_face(g, threads, [&](int axis, int i, int j, int k, std::size_t q) {
-    if (axis == 0 && !u_fixed(g, in, i, j, k)) s.u[q] -= static_cast<float>((at(i, j, k) - at(i - 1, j, k)) / dx);
-    if (axis == 1 && !v_fixed(g, in, i, j, k)) s.v[q] -= static_cast<float>((at(i, j, k) - at(i, j - 1, k)) / dx);
-    if (axis == 2 && !w_fixed(g, i, j, k)) s.w[q] -= static_cast<float>((at(i, j, k) - at(i, j, k - 1)) / dx);
-  });
+  remove_mean(b);  // the net flux into a closed box is zero up to rounding
+  // Stop when |div u| dx / U <= tolerance everywhere: |r| = dx^2 |div u|.
+  const double r_stop = settings.divergence_tolerance * dx * reference_speed(g, inflow);
+  const int threads = settings.threads;
+  RowLoop loop(L, threads);
+  auto row = [&](int r_index) { return L.row_start(r_index); };
+  // r = b - A x, and max |r| (in loop.max_b())
+  auto residual = [&] {
+    loop.run([&](int r0, int r1, double&, double& worst) {
+      apply_poisson(L, x.data(), q.data(), r0, r1);
+      worst = 0.0;
+      for (int rr = r0; rr < r1; ++rr) {
+        for (int c = row(rr); c < row(rr) + L.nx; ++c) {
+          r[c] = b[c] - q[c];
+          worst = std::max(worst, static_cast<double>(std::abs(r[c])));
+        }
+      }
+    });
+  };
+  residual();
+  int it = 0;
+  if (loop.max_b() > r_stop) {
+    using Method = WindSolverSettings::Method;
+    if (settings.method == Method::Jacobi) {
+      // The plain baseline: x <- x + D^-1 (b - A x) until the residual is small enough.
+      for (it = 1; it <= settings.max_iterations; ++it) {
+        loop.run([&](int r0, int r1, double&, double&) {
+          for (int rr = r0; rr < r1; ++rr) {
+            for (int c = row(rr); c < row(rr) + L.nx; ++c) z[c] = x[c] + r[c] * L.inv_diag[c];
+          }
+        });
+        x.swap(z);
+        residual();
+        if (loop.max_b() <= r_stop) break;
+      }
+    } else {
+      const bool multigrid = settings.method == Method::MultigridCG;
+      // z = M^-1 r, and r . z
+      auto precondition = [&]() {
+        if (multigrid) {
+          mg.precondition(r.data(), z.data(), threads);
+        } else {
+          for (std::size_t c = 0; c < n; ++c) z[c] = r[c] * L.inv_diag[c];
+        }
+        remove_mean(z);
+        loop.run([&](int r0, int r1, double& rz, double&) {
+          rz = 0.0;
+          for (int rr = r0; rr < r1; ++rr) {
+            for (int c = row(rr); c < row(rr) + L.nx; ++c) rz += static_cast<double>(r[c]) * z[c];
+          }
+        });
+        return loop.sum_a();
+      };
+      double rz = precondition();
+      p = z;
+      for (it = 1; it <= settings.max_iterations; ++it) {
+        loop.run([&](int r0, int r1, double& pq, double&) {
+          apply_poisson(L, p.data(), q.data(), r0, r1);
+          pq = 0.0;
+          for (int rr = r0; rr < r1; ++rr) {
+            for (int c = row(rr); c < row(rr) + L.nx; ++c) pq += static_cast<double>(p[c]) * q[c];
+          }
+        });
+        const double pq = loop.sum_a();
+        if (!(pq > 0.0)) break;  // converged to the float precision already
+        const float alpha = static_cast<float>(rz / pq);
+        loop.run([&](int r0, int r1, double&, double& worst) {
+          worst = 0.0;
+          for (int rr = r0; rr < r1; ++rr) {
+            for (int c = row(rr); c < row(rr) + L.nx; ++c) {
+              x[c] += alpha * p[c];
+              r[c] -= alpha * q[c];
+              worst = std::max(worst, static_cast<double>(std::abs(r[c])));
+            }
+          }
+        });
+        if (loop.max_b() <= r_stop) break;
+        const double rz_new = precondition();
+        const float beta = static_cast<float>(rz_new / rz);
+        rz = rz_new;
+        loop.run([&](int r0, int r1, double&, double&) {
+          for (int rr = r0; rr < r1; ++rr) {
+            for (int c = row(rr); c < row(rr) + L.nx; ++c) p[c] = z[c] + beta * p[c];
+          }
+        });
+      }
+    }
+  }
+  // u <- u - grad(phi) on the open faces; phi = 0 outside the grid (the ghosts).
+  for (int k = 0; k < g.nz; ++k) {
+    for (int j = 0; j < g.ny; ++j) {
+      for (int i = 0; i < g.nx; ++i) s.pressure[g.cell(i, j, k)] = x[L.at(i, j, k)];
+    }
+  }
+  const float inv_dx = static_cast<float>(1.0 / dx);
+  std::vector<float>* field[3] = {&s.u, &s.v, &s.w};
+  const int stride[3] = {1, L.sx, L.sxy};
+  for (int axis = 0; axis < 3; ++axis) {
+    const int sx = g.nx + (axis == 0), sy = g.ny + (axis == 1), sz = g.nz + (axis == 2);
+    float* vel = field[axis]->data();
+    const std::uint8_t* open = structure.free_face[axis].data();
+    const int rows = sy * sz, d = stride[axis];
+    parallel_chunks_of(threads, static_cast<std::size_t>(rows), std::max(1, rows * sx / 4096),
+                       [&](std::size_t r0, std::size_t r1, int) {
+                         for (std::size_t r = r0; r < r1; ++r) {
+                           const int j = static_cast<int>(r) % sy, k = static_cast<int>(r) / sy;
+                           const int c0 = L.at(0, j, k);
+                           for (int i = 0; i < sx; ++i) {
+                             const std::size_t f = r * sx + i;
+                             if (open[f]) vel[f] -= (x[c0 + i] - x[c0 + i - d]) * inv_dx;
+                           }
+                         }
+                       });
+  }
   return it;
 }
 

@@ -34,6 +34,15 @@ expect_usage_error(wind "for this arena use 30x16x8" --arena town --grid 30x30x3
 expect_usage_error(wind "cannot open file" --arena /nonexistent.arena)
 expect_usage_error(wind "--wind must be 0 to 60 m/s" --arena town --wind 100)
 expect_usage_error(wind "--threads must be 1 to 16" --arena town --threads 0)
+expect_usage_error(wind "--advection must be semi-lagrangian or maccormack, got 'bfecc'" --arena town --advection bfecc)
+expect_usage_error(wind "--solver must be multigrid, diagonal or jacobi" --arena town --solver sor)
+
+# The valley: terrain from its height map, an orchard; MacCormack and the diagonal solver run too.
+execute_process(COMMAND ${KENKA} wind --arena valley --seconds 1 --advection maccormack --solver diagonal --json
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 0 OR NOT out MATCHES "\"arena\":\"valley\"")
+  message(FATAL_ERROR "kenka wind --arena valley failed (${rc}): ${err}${out}")
+endif()
 
 # The same wind to the last bit with 1 and 2 threads (the state hash in the report).
 foreach(t 1 2)

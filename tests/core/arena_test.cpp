@@ -4,13 +4,17 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "fixture.hpp"
 #include "kenka/asset_error.hpp"
 
 namespace kenka {
 namespace {
 
-Arena arena(const std::string& name) { return load_arena(test::asset("arenas/" + name + ".arena")); }
+Arena arena(const std::string& name) {
+  return load_arena(test::asset("arenas/" + name + ".arena"));
+}
 
 int solid_cells(const WindGridModel& g) {
   int n = 0;
@@ -31,6 +35,22 @@ TEST(Arena, ShippedArenasLoadAndBuildTheirGrids) {
   EXPECT_EQ(town.spawn_centre(), Vec2(95, 80));
 }
 
+TEST(Arena, TheValleysTerrainComesFromItsHeightMapAndItsOrchardIsPorous) {
+  const Arena valley = arena("valley");
+  ASSERT_FALSE(valley.terrain.empty());
+  // valley.pgm: h = 26 (d/100)^2 + 3 (1 + cos(2 pi x / 160)) d/100, d = |y - 100|, quantised to
+  // 30/255 m; at a pixel centre (x = 162.5, y = 22.5: d = 77.5 m):
+  const double d = 77.5 / 100.0, h = 26.0 * d * d + 3.0 * (1.0 + std::cos(2.0 * kPi * 162.5 / 160.0)) * d;
+  EXPECT_NEAR(valley.ground_height_m(Vec2(162.5, 22.5)), h, 30.0 / 255.0);
+  EXPECT_LT(valley.ground_height_m(Vec2(160, 100)), 1.0);  // the valley floor
+  const WindGridModel g = build_arena_grid(valley);
+  EXPECT_GT(solid_cells(g), 0);
+  ASSERT_EQ(g.canopy_drag_per_m.size(), g.solid.size());
+  // Inside the orchard, 2.5 m up: Cd LAI / height = 0.2 * 4 / 12 per metre.
+  EXPECT_NEAR(g.canopy_drag_per_m[g.cell(85 / 5, 100 / 5, 0)], 0.2 * 4.0 / 12.0, 1e-6);
+  EXPECT_EQ(g.canopy_drag_per_m[g.cell(85 / 5, 100 / 5, 3)], 0.0f);  // 17.5 m: above the crowns
+}
+
 TEST(Arena, RejectsBadFilesNamingTheProblem) {
   auto error_of = [](const std::string& text) {
     try {
@@ -43,10 +63,17 @@ TEST(Arena, RejectsBadFilesNamingTheProblem) {
   const std::string good = "name a\nsize 100 100 50\nspawn 10 10 20 20\n";
   EXPECT_EQ(error_of(good), "");
   EXPECT_EQ(error_of(good + "tree 1 2 3\n"),
-            "a.arena:4: unknown key 'tree' (expected name, size, cell, roughness, spawn, building, hill)");
+            "a.arena:4: unknown key 'tree' (expected name, size, cell, roughness, spawn, building, hill, trees, "
+            "terrain)");
+  EXPECT_EQ(error_of(good + "trees 30 30 20 40 10\n"), "a.arena:4: trees need x0 < x1 and y0 < y1");
+  EXPECT_EQ(error_of(good + "trees 10 10 20 40 10 50\n"),
+            "a.arena:4: a leaf area index above 20 is not a tree (forests: 3-6)");
+  EXPECT_EQ(error_of(good + "terrain missing.pgm 10\n"),
+            "a.arena:4: terrain: missing.pgm: cannot open file (No such file or directory)");
   EXPECT_EQ(error_of(good + "building 30 30 20 40 10\n"), "a.arena:4: a building needs x0 < x1 and y0 < y1");
   EXPECT_EQ(error_of(good + "cell 0\n"), "a.arena:4: cell (m) must be positive, got 0");
-  EXPECT_EQ(error_of("name a\nsize 100 100 50\nspawn 10 10 200 20\n"), "a.arena:0: the spawn area lies outside the arena");
+  EXPECT_EQ(error_of("name a\nsize 100 100 50\nspawn 10 10 200 20\n"),
+            "a.arena:0: the spawn area lies outside the arena");
   EXPECT_EQ(error_of("name a\nsize 10 100 50\nspawn 1 10 2 20\n"),
             "a.arena:0: the arena needs at least 4 cells each way (size / cell)");
   EXPECT_EQ(error_of(good + "roughness 3\n"), "a.arena:0: roughness must be well below the cell size");

@@ -62,6 +62,54 @@ TEST(WindGrid, TheJacobiBaselineProjectsTooButNeedsManyMoreIterations) {
   EXPECT_GT(sj.iterations, 3 * sc.iterations);
 }
 
+TEST(WindGrid, MultigridPreconditioningCutsTheIterationsAndAgreesWithTheDiagonal) {
+  // Both solve the same system to the same tolerance: the winds agree to that tolerance, and
+  // the multigrid cycle carries information across the grid in one application, so it needs
+  // several times fewer iterations (McAdams et al. 2010 report iteration counts nearly
+  // independent of the grid size).
+  WindGridModel g = make_wind_grid(48, 32, 24, 2.0);
+  add_solid_box(g, Vec3(30, 20, 0), Vec3(46, 44, 20));
+  WindInflow in;
+  WindGridState a = make_wind_state(g, in);
+  for (int i = 0; i < 5; ++i) wind_step(g, a, in, 0.25);
+  WindGridState b = a;
+  WindSolverSettings mg, diagonal;
+  diagonal.method = WindSolverSettings::Method::DiagonalCG;
+  mg.divergence_tolerance = diagonal.divergence_tolerance = 1e-5;
+  a.pressure.assign(a.pressure.size(), 0.0f);  // a cold start: no help from the last step
+  b.pressure = a.pressure;
+  const WindStepStats sm = wind_step(g, a, in, 0.25, mg);
+  const WindStepStats sd = wind_step(g, b, in, 0.25, diagonal);
+  EXPECT_LE(sm.max_divergence, 1e-5);
+  EXPECT_LE(sd.max_divergence, 1e-5);
+  EXPECT_LT(4 * sm.iterations, sd.iterations) << "multigrid " << sm.iterations << ", diagonal " << sd.iterations;
+  double worst = 0.0;
+  for (std::size_t f = 0; f < a.u.size(); ++f) worst = std::max(worst, static_cast<double>(std::abs(a.u[f] - b.u[f])));
+  EXPECT_LT(worst, 0.01 * in.speed_m_s);
+}
+
+TEST(WindGrid, AClosedBoxProjectsWithoutAnOpenFace) {
+  // All six faces walls: the pressure is defined up to a constant; the projection must still
+  // remove all divergence (a random start, so nothing is divergence-free by construction).
+  WindGridModel g = make_wind_grid(12, 10, 8, 1.0);
+  g.boundaries.kind = WindBoundaries::Kind::Box;
+  add_solid_box(g, Vec3(4, 3, 0), Vec3(7, 6, 4));
+  WindInflow in;
+  in.speed_m_s = 1.0;
+  WindGridState s = make_wind_state(g, in);
+  std::uint64_t x = 12345;
+  auto next = [&] {
+    x = x * 6364136223846793005ull + 1442695040888963407ull;
+    return static_cast<float>((x >> 40) * (1.0 / (1 << 24)) - 0.5);
+  };
+  for (auto& e : s.u) e = next();
+  for (auto& e : s.v) e = next();
+  for (auto& e : s.w) e = next();
+  const WindStepStats st = wind_step(g, s, in, 0.1);
+  EXPECT_LE(st.max_divergence, 1e-4);
+  EXPECT_GT(st.iterations, 0);
+}
+
 TEST(WindGrid, EmptyArenaKeepsTheLogLawProfileDownstream) {
   WindGridModel g = make_wind_grid(40, 8, 16, 2.0);
   WindInflow in;
@@ -88,6 +136,24 @@ TEST(WindGrid, ABuildingShelteresItsLee) {
   EXPECT_LT(lee, 0.5 * upstream) << "upstream " << upstream << " m/s, lee " << lee << " m/s";
 }
 
+TEST(WindGrid, TreesSlowTheWindInsideTheirCrowns) {
+  // A 10 m deep stand of trees (LAI 4, Cd 0.2: Cd a = 0.08 /m) across the wind. Inside dense
+  // canopies the mean wind at half the canopy height is a small fraction of the wind above
+  // them, typically 0.2-0.5 of it at the canopy top (Raupach, Finnigan & Brunet, Boundary-Layer
+  // Meteorol. 78, 1996, fig. 2): here, 40 m into the stand at half its height, the wind must be
+  // at most half of what blows at that height upstream of it.
+  WindGridModel g = make_wind_grid(60, 8, 16, 2.0);
+  add_canopy_box(g, Vec3(30, 0, 0), Vec3(90, 16, 10), 0.2 * 4.0 / 10.0);
+  WindInflow in;
+  WindGridState s = make_wind_state(g, in);
+  for (int i = 0; i < 100; ++i) wind_step(g, s, in, 0.25);
+  const double upstream = sample_wind(g, s, Vec3(20, 8, 5)).norm();
+  const double inside = sample_wind(g, s, Vec3(70, 8, 5)).norm();
+  const double above = sample_wind(g, s, Vec3(70, 8, 20)).norm();
+  EXPECT_LT(inside, 0.5 * upstream) << "upstream " << upstream << " m/s, inside " << inside << " m/s";
+  EXPECT_GT(above, upstream);  // the wind goes over the stand
+}
+
 TEST(WindGrid, SameInputsSameState) {
   WindGridModel g = make_wind_grid(24, 12, 10, 2.0);
   add_solid_box(g, Vec3(14, 8, 0), Vec3(20, 16, 8));
@@ -103,7 +169,6 @@ TEST(WindGrid, SameInputsSameState) {
   wind_step(g, a, WindInflow{}, 0.25);
   EXPECT_NE(wind_state_hash(a), wind_state_hash(b));
 }
-
 
 TEST(WindGrid, TheFlowFollowsAWindThatTurns) {
   // The paper's Fig. 11: the wind turns from left-right to front-back during a flight. After
@@ -123,7 +188,6 @@ TEST(WindGrid, TheFlowFollowsAWindThatTurns) {
   EXPECT_GT(v.norm(), 0.5 * log_law_speed(in, centre.z()));
 }
 
-
 TEST(WindGrid, RougherGroundHasLessWindBelowTheBlendingHeight) {
   // The same weather over a field (z0 = 0.03 m) and a town (z0 = 0.5 m): equal at the blending
   // height, slower over the town below it; the field blows its reference speed at 10 m.
@@ -133,7 +197,6 @@ TEST(WindGrid, RougherGroundHasLessWindBelowTheBlendingHeight) {
   EXPECT_NEAR(log_law_speed(town, 100.0), log_law_speed(field, 100.0), 1e-12);
   for (double z : {5.0, 10.0, 30.0, 60.0}) EXPECT_LT(log_law_speed(town, z), log_law_speed(field, z)) << z;
 }
-
 
 TEST(WindGrid, OneOrTwoThreadsGiveTheSameWind) {
   // Issue #3: bit-identical with 1 or 2 threads (fixed chunks, sums in chunk order). The grid
@@ -152,7 +215,6 @@ TEST(WindGrid, OneOrTwoThreadsGiveTheSameWind) {
   }
   EXPECT_EQ(wind_state_hash(a), wind_state_hash(b));
 }
-
 
 TEST(WindGrid, GustsAreSeededAndHaveTheirIntensity) {
   WindInflow in;
@@ -200,7 +262,6 @@ TEST(WindGrid, GustsMakeTheWindAliveInsideTheArena) {
   }
 }
 
-
 TEST(WindGrid, BatchedSamplingMatchesOnePointAtATime) {
   WindGridModel g = make_wind_grid(24, 12, 10, 2.0);
   add_solid_box(g, Vec3(14, 8, 0), Vec3(20, 16, 8));
@@ -214,7 +275,6 @@ TEST(WindGrid, BatchedSamplingMatchesOnePointAtATime) {
   ASSERT_EQ(out.size(), points.size());
   for (std::size_t i = 0; i < points.size(); ++i) EXPECT_EQ(out[i], sample_wind(g, s, points[i])) << i;
 }
-
 
 TEST(WindGrid, AScheduleTurnsAndChangesTheWindOverItsRamp) {
   WindInflow base;

@@ -2,7 +2,7 @@
 // arena, one-way coupled (the wind moves kites and lines, they do not move it), driven by an
 // atmospheric boundary-layer inflow on the upwind faces. Staggered (MAC) grid: u on the faces
 // normal to x, v normal to y, w normal to z; cell (i, j, k) spans [i, i+1) dx and so on from
-// the origin. First increment of issue #3: advection, boundaries, projection, sampling.
+// the origin.
 #pragma once
 
 #include <cstdint>
@@ -12,12 +12,34 @@
 
 namespace kenka {
 
-// Immutable: the grid and the solid cells (terrain, buildings).
+// What the grid's outer faces are. OpenAir (arenas): the wind comes in by the upwind sides and
+// leaves by the others and by the top; the ground is closed. Box (a closed tank, for checks
+// against laboratory flows: the Taylor-Green vortex, the lid-driven cavity): all six faces are
+// walls and the top one slides at `lid_velocity_m_s`.
+struct WindBoundaries {
+  enum class Kind { OpenAir, Box } kind = Kind::OpenAir;
+  Vec3 lid_velocity_m_s = Vec3::Zero();
+  // Walls and solid cells hold the tangential wind at rest under viscosity (no slip); otherwise
+  // it slides along them (free slip). Only matters with a viscosity. A grid one cell thick in a
+  // direction is a 2-D flow, and its two walls across that direction always slide.
+  bool no_slip = false;
+};
+
+// Immutable: the grid, the solid cells (terrain, buildings), the porous cells (trees) and the
+// air's properties.
 struct WindGridModel {
   int nx = 0, ny = 0, nz = 0;
   double dx_m = 1.0;
   Vec3 origin_m = Vec3::Zero();
   std::vector<std::uint8_t> solid;  // nx*ny*nz, 1 = solid cell
+  // Trees as porous drag: per cell the drag coefficient times the leaf area per volume,
+  // Cd * a (1/m); the wind in the cell loses speed as du/dt = -Cd a |u| u. 0: clear air. Empty
+  // vector: no trees anywhere.
+  std::vector<float> canopy_drag_per_m;
+  // Kinematic viscosity, diffused implicitly. The air's own 1.5e-5 m^2/s does nothing at metre
+  // cells, so arenas leave it 0 and rely on the advection's numerical viscosity.
+  double viscosity_m2_s = 0.0;
+  WindBoundaries boundaries;
 
   int cell(int i, int j, int k) const { return i + nx * (j + ny * k); }
   bool is_solid(int i, int j, int k) const;  // outside the grid counts as not solid
@@ -26,6 +48,8 @@ struct WindGridModel {
 WindGridModel make_wind_grid(int nx, int ny, int nz, double dx_m, const Vec3& origin_m = Vec3::Zero());
 // Marks the cells whose centres lie inside the box [lo, hi] (world metres) as solid.
 void add_solid_box(WindGridModel& grid, const Vec3& lo_m, const Vec3& hi_m);
+// Adds porous drag Cd * a (1/m) to the cells whose centres lie inside [lo, hi].
+void add_canopy_box(WindGridModel& grid, const Vec3& lo_m, const Vec3& hi_m, double drag_per_m);
 
 // The wind arriving at the arena: a neutral atmospheric boundary layer, the log law
 // u(z) = (u* / kappa) ln(z / z0), kappa = 0.4, toward `direction_deg` (from +x, counter-
@@ -69,7 +93,7 @@ Vec3 inflow_velocity(const WindInflow& inflow, double height_m);
 
 // The changing part: face velocities and the pressure (kept to warm-start the next solve).
 struct WindGridState {
-  std::vector<float> u, v, w;  // (nx+1)*ny*nz, nx*(ny+1)*nz, nx*ny*(nz+1)
+  std::vector<float> u, v, w;   // (nx+1)*ny*nz, nx*(ny+1)*nz, nx*ny*(nz+1)
   std::vector<float> pressure;  // nx*ny*nz, p dt / rho
   std::uint64_t steps = 0;
   double time_s = 0.0;  // the wind's own clock: gusts follow it
@@ -82,8 +106,13 @@ struct WindSolverSettings {
   double divergence_tolerance = 1e-4;  // max |div u| dx / U_ref after projection
   int max_iterations = 2000;
   int threads = 2;  // results are bit-identical whatever the count (parallel_chunks.hpp)
-  // Conjugate gradients (the solver); Jacobi iteration only as the benchmarks' baseline.
-  enum class Method { ConjugateGradient, Jacobi } method = Method::ConjugateGradient;
+  // Conjugate gradients preconditioned by a multigrid V-cycle (the solver); conjugate gradients
+  // with the diagonal alone and plain Jacobi iteration as the benchmarks' baselines.
+  enum class Method { MultigridCG, DiagonalCG, Jacobi } method = Method::MultigridCG;
+  // Semi-Lagrangian advection (Stam 1999) or its MacCormack correction (Selle et al., J. Sci.
+  // Comput. 35, 2008: one step forward, one back, half the round trip's error taken off, the
+  // result limited to the values it was interpolated from), which diffuses much less.
+  enum class Advection { SemiLagrangian, MacCormack } advection = Advection::SemiLagrangian;
 };
 
 struct WindStepStats {
@@ -92,8 +121,8 @@ struct WindStepStats {
   double rms_divergence = 0.0;
 };
 
-// One step of dt_s: boundaries, semi-Lagrangian advection (RK2 back-trace), boundaries,
-// pressure projection (conjugate gradients, warm-started).
+// One step of dt_s: boundaries, advection (RK2 back-trace), canopy drag, viscosity, boundaries,
+// pressure projection (multigrid-preconditioned conjugate gradients, warm-started).
 WindStepStats wind_step(const WindGridModel& grid, WindGridState& state, const WindInflow& inflow, double dt_s,
                         const WindSolverSettings& settings = {});
 
@@ -103,6 +132,8 @@ Vec3 sample_wind(const WindGridModel& grid, const WindGridState& state, const Ve
 void sample_wind_batch(const WindGridModel& grid, const WindGridState& state, const std::vector<Vec3>& points_m,
                        std::vector<Vec3>& out, int threads = 1);
 
+// The speed that divergence is measured against: the inflow's speed, or a box's lid speed.
+double reference_speed(const WindGridModel& grid, const WindInflow& inflow);
 // max and RMS of |div u| dx / u_ref over the fluid cells.
 void measure_divergence(const WindGridModel& grid, const WindGridState& state, double u_ref, double& max_out,
                         double& rms_out);

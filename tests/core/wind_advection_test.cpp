@@ -1,0 +1,131 @@
+// Advection of the wind grid against the numerical viscosity of semi-Lagrangian transport.
+// The 2-D Taylor-Green vortex u = U sin x cos y, v = -U cos x sin y in the box [0, pi]^2 with
+// free-slip walls is a steady solution of the inviscid equations, so all its loss of kinetic
+// energy is the scheme's. Linear interpolation at a fraction a of a cell diffuses like a
+// viscosity nu = dx^2 a (1 - a) / (2 dt) along each axis (the modified equation of the upwind
+// scheme it is equivalent to: e.g. Leveque, "Finite Volume Methods for Hyperbolic Problems",
+// 2002, section 8.6; for semi-Lagrangian transport, Stam 1999 and Selle et al. 2008), with a
+// from the local velocity. The interpolation error is local, d phi/dt = nu_x(x) phi_xx +
+// nu_y(x) phi_yy at each face, so the predicted loss is dE/dt = sum phi (nu_x phi_xx + nu_y phi_yy)
+// over both components; for this vortex phi_xx = phi_yy = -phi. The MacCormack correction
+// removes the leading error term and must lose much less.
+// Measured here (32 cells, RK2 trace): at CFL 0.05 the loss is 0.0854/s against 0.0853/s
+// predicted, at 0.25 0.0832 against 0.0731; at larger steps the scheme loses more than the
+// estimate (CFL 0.5: 0.080 against 0.058; 0.95: 0.075 against 0.030), so the check is made
+// where the estimate holds, at small steps.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "kenka/wind_grid.hpp"
+
+namespace kenka {
+namespace {
+
+constexpr int kN = 32;
+constexpr double kU = 1.0;
+
+struct Vortex {
+  WindGridModel grid;
+  WindGridState state;
+  WindInflow reference;  // only its speed: divergence is measured against U
+};
+
+Vortex taylor_green() {
+  Vortex t;
+  const double dx = kPi / kN;
+  t.grid = make_wind_grid(kN, kN, 1, dx);
+  t.grid.boundaries.kind = WindBoundaries::Kind::Box;
+  t.reference.speed_m_s = kU;
+  WindGridState& s = t.state;
+  s.u.assign((kN + 1) * kN, 0.0f);
+  s.v.assign(kN * (kN + 1), 0.0f);
+  s.w.assign(kN * kN * 2, 0.0f);
+  s.pressure.assign(kN * kN, 0.0f);
+  for (int j = 0; j < kN; ++j) {
+    for (int i = 0; i <= kN; ++i) {
+      s.u[i + (kN + 1) * j] = static_cast<float>(kU * std::sin(i * dx) * std::cos((j + 0.5) * dx));
+    }
+  }
+  for (int j = 0; j <= kN; ++j) {
+    for (int i = 0; i < kN; ++i) {
+      s.v[i + kN * j] = static_cast<float>(-kU * std::cos((i + 0.5) * dx) * std::sin(j * dx));
+    }
+  }
+  return t;
+}
+
+double kinetic_energy(const WindGridState& s) {
+  double e = 0.0;
+  for (float x : s.u) e += 0.5 * x * x;
+  for (float x : s.v) e += 0.5 * x * x;
+  return e;
+}
+
+// The predicted rate of loss over the energy, -dE/dt / E, from the analytic field.
+double predicted_loss_rate(double dt) {
+  const double dx = kPi / kN;
+  auto nu = [&](double speed) {
+    const double a = std::abs(speed) * dt / dx;  // below one cell: dt is chosen so
+    return dx * dx * a * (1.0 - a) / (2.0 * dt);
+  };
+  double loss = 0.0, energy = 0.0;
+  for (int j = 0; j < kN; ++j) {
+    for (int i = 0; i <= kN; ++i) {  // u faces
+      const double x = i * dx, y = (j + 0.5) * dx;
+      const double u = kU * std::sin(x) * std::cos(y), v = -kU * std::cos(x) * std::sin(y);
+      loss += (nu(u) + nu(v)) * u * u;
+      energy += 0.5 * u * u;
+    }
+  }
+  for (int j = 0; j <= kN; ++j) {
+    for (int i = 0; i < kN; ++i) {  // v faces
+      const double x = (i + 0.5) * dx, y = j * dx;
+      const double u = kU * std::sin(x) * std::cos(y), v = -kU * std::cos(x) * std::sin(y);
+      loss += (nu(u) + nu(v)) * v * v;
+      energy += 0.5 * v * v;
+    }
+  }
+  return loss / energy;
+}
+
+double measured_loss_rate(WindSolverSettings::Advection scheme, double dt, int steps) {
+  Vortex t = taylor_green();
+  WindSolverSettings settings;
+  settings.advection = scheme;
+  settings.divergence_tolerance = 1e-5;
+  const double e0 = kinetic_energy(t.state);
+  for (int n = 0; n < steps; ++n) {
+    const WindStepStats st = wind_step(t.grid, t.state, t.reference, dt, settings);
+    EXPECT_LE(st.max_divergence, 1e-5);
+  }
+  return -std::log(kinetic_energy(t.state) / e0) / (steps * dt);
+}
+
+TEST(WindAdvection, TheDiscreteTaylorGreenVortexIsDivergenceFree) {
+  Vortex t = taylor_green();
+  double mx, rms;
+  measure_divergence(t.grid, t.state, kU, mx, rms);
+  EXPECT_LT(mx, 1e-5);
+}
+
+TEST(WindAdvection, SemiLagrangianLosesTaylorGreenEnergyAsItsNumericalViscosityPredicts) {
+  const double dx = kPi / kN;
+  for (double cfl : {0.05, 0.25}) {
+    const double dt = cfl * dx / kU;
+    const double predicted = predicted_loss_rate(dt);
+    const double measured = measured_loss_rate(WindSolverSettings::Advection::SemiLagrangian, dt, 5.0 / cfl);
+    EXPECT_NEAR(measured, predicted, 0.25 * predicted) << "CFL " << cfl;
+  }
+}
+
+TEST(WindAdvection, MacCormackLosesMuchLessThanSemiLagrangian) {
+  const double dt = 0.5 * (kPi / kN) / kU;
+  const double plain = measured_loss_rate(WindSolverSettings::Advection::SemiLagrangian, dt, 20);
+  const double corrected = measured_loss_rate(WindSolverSettings::Advection::MacCormack, dt, 20);
+  EXPECT_GT(corrected, 0.0);  // it still may not create energy
+  EXPECT_LT(corrected, 0.3 * plain) << "semi-Lagrangian " << plain << "/s, MacCormack " << corrected << "/s";
+}
+
+}  // namespace
+}  // namespace kenka
