@@ -23,6 +23,10 @@ endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Threads REQUIRED)
+# The fight: FCL for the contacts (its CMake target; not pkg-config, which forces -std=c++11),
+# Box2D for the players on the ground.
+find_package(fcl 0.7 REQUIRED)
+find_package(box2d 2.4 REQUIRED)
 
 set(KENKA_ASSET_DIR "${CMAKE_CURRENT_SOURCE_DIR}/assets" CACHE PATH
     "Where kenka finds its assets when KENKA_ASSETS is not set")

@@ -4,7 +4,7 @@ find_package(benchmark 1.5 REQUIRED)
 find_package(Bullet CONFIG REQUIRED)
 include(${Bullet_DIR}/BulletConfig-float64.cmake)
 
-add_executable(kenka_bench flight_bench.cpp line_vs_bullet_bench.cpp wind_bench.cpp)
+add_executable(kenka_bench flight_bench.cpp line_vs_bullet_bench.cpp match_bench.cpp wind_bench.cpp)
 target_link_libraries(kenka_bench PRIVATE kenka_core benchmark::benchmark_main)
 target_include_directories(kenka_bench SYSTEM PRIVATE ${BULLET_ROOT_DIR}/${BULLET_INCLUDE_DIR})
 target_compile_definitions(kenka_bench PRIVATE ${BULLET_DEFINITIONS} KENKA_BENCH_ASSET_DIR="${PROJECT_SOURCE_DIR}/assets")

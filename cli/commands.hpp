@@ -8,5 +8,6 @@ namespace kenka::cli {
 // Each returns the process exit code: 0 ok, 1 the run failed, 2 bad usage or input.
 int fly_command(const std::vector<std::string>& args);
 int wind_command(const std::vector<std::string>& args);
+int match_command(const std::vector<std::string>& args);
 
 }  // namespace kenka::cli

@@ -6,16 +6,22 @@ add_library(kenka_core
   src/chain.cpp
   src/chain_drag.cpp
   src/chain_springs.cpp
+  src/cut_lines.cpp
   src/fast_projection.cpp
   src/finish_substep.cpp
+  src/ground_players.cpp
   src/ground_contact.cpp
   src/integrate.cpp
   src/kite_aerodynamics.cpp
   src/height_map.cpp
   src/kite_design.cpp
   src/kite_model.cpp
+  src/line_contacts.cpp
   src/line_material.cpp
+  src/match.cpp
+  src/bots.cpp
   src/reel.cpp
+  src/rules.cpp
   src/scenario.cpp
   src/spar_bending.cpp
   src/state_hash.cpp
@@ -31,5 +37,5 @@ add_library(kenka_core
   src/parallel_chunks.cpp
 )
 target_include_directories(kenka_core PUBLIC include PRIVATE src)
-target_link_libraries(kenka_core PUBLIC Eigen3::Eigen Threads::Threads)
+target_link_libraries(kenka_core PUBLIC Eigen3::Eigen Threads::Threads PRIVATE fcl box2d::box2d)
 target_compile_definitions(kenka_core PRIVATE KENKA_ASSET_DIR="${KENKA_ASSET_DIR}")

@@ -10,6 +10,8 @@ packages=(
   libbenchmark-dev       # bench/
   libbullet-dev          # bench/: the soft-body rope the line is compared against
   libopencv-dev          # cli/: PNG pictures of the wind (core, imgproc, imgcodecs only)
+  libfcl-dev             # core/: collisions between lines, tails and kites
+  libbox2d-dev           # core/: the players on the ground
 )
 
 missing=()

@@ -9,6 +9,8 @@ add_executable(kenka_core_tests
   core/height_map_test.cpp
   core/kite_design_test.cpp
   core/kite_model_test.cpp
+  core/line_contacts_test.cpp
+  core/match_test.cpp
   core/spar_bending_test.cpp
   core/step_test.cpp
   core/wind_grid_test.cpp
@@ -16,7 +18,7 @@ add_executable(kenka_core_tests
   core/wind_viscosity_test.cpp
 )
 target_include_directories(kenka_core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/core/src)
-target_link_libraries(kenka_core_tests PRIVATE kenka_core GTest::gtest_main)
+target_link_libraries(kenka_core_tests PRIVATE kenka_core fcl GTest::gtest_main)
 target_compile_definitions(kenka_core_tests PRIVATE KENKA_TEST_ASSET_DIR="${PROJECT_SOURCE_DIR}/assets")
 gtest_discover_tests(kenka_core_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "KENKA_ASSETS=${PROJECT_SOURCE_DIR}/assets")
 
@@ -35,4 +37,5 @@ add_test(NAME cli.readme_example COMMAND ${CMAKE_COMMAND}
   -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/readme_example.cmake)
 set_tests_properties(cli.readme_example PROPERTIES ENVIRONMENT "KENKA_ASSETS=${PROJECT_SOURCE_DIR}/assets")
 add_test(NAME cli.wind COMMAND ${CMAKE_COMMAND} -DKENKA=$<TARGET_FILE:kenka> -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/wind_cli.cmake)
-set_tests_properties(cli.wind PROPERTIES ENVIRONMENT "KENKA_ASSETS=${PROJECT_SOURCE_DIR}/assets")
+add_test(NAME cli.match COMMAND ${CMAKE_COMMAND} -DKENKA=$<TARGET_FILE:kenka> -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/match_cli.cmake)
+set_tests_properties(cli.wind cli.match PROPERTIES ENVIRONMENT "KENKA_ASSETS=${PROJECT_SOURCE_DIR}/assets")

@@ -19,8 +19,10 @@ void move_hand(const FlierModel& flier, FlierState& s, const Vec3& hand_start, c
   if (delta.norm() > reach) delta *= reach / delta.norm();
   s.hand_v = delta / dt_tick;
   s.hand = hand_start + delta * (static_cast<double>(substep + 1) / static_cast<double>(substeps));
-  s.line.x[0] = s.hand;
-  s.line.v[0] = s.hand_v;
+  ChainState& held = s.line_cut ? s.remnant : s.line;
+  if (held.x.empty()) return;
+  held.x[0] = s.hand;
+  held.v[0] = s.hand_v;
 }
 
 }  // namespace kenka::detail

@@ -192,7 +192,7 @@ double project_chain_once(const KiteModel& km, const ChainEnds& ends, ChainState
 double fast_projection(const Model& model, const FlierModel& flier, FlierState& s, FlierScratch& scratch, double) {
   thread_local ProjectionWork wk;
   const auto& settings = model.projection;
-  const ChainEnds line = line_ends(flier);
+  const ChainEnds line = line_ends(flier, s);
   for (int it = 0; it < settings.max_iterations; ++it) {
     const double tol = settings.strain_tolerance;
     double worst = project_chain_once(flier.kite, line, s.line, scratch.chains[0], s.kite, scratch.kite, tol, wk);
@@ -200,11 +200,16 @@ double fast_projection(const Model& model, const FlierModel& flier, FlierState& 
       worst = std::max(worst, project_chain_once(flier.kite, tail_ends(flier, t), s.tails[t], scratch.chains[1 + t],
                                                  s.kite, scratch.kite, tol, wk));
     }
+    if (s.line_cut && s.remnant.segments() > 0) {
+      worst = std::max(worst, project_chain_once(flier.kite, remnant_ends(), s.remnant, scratch.chains[remnant_slot(s)],
+                                                 s.kite, scratch.kite, tol, wk));
+    }
 
     if (worst <= settings.strain_tolerance) break;
   }
   double left = max_strain(s.line);
   for (const auto& t : s.tails) left = std::max(left, max_strain(t));
+  if (s.line_cut) left = std::max(left, max_strain(s.remnant));
   return left;
 }
 

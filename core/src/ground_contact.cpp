@@ -34,6 +34,9 @@ void ground_contact(const Model& model, const FlierModel& flier, FlierState& s, 
   const double mu = model.env.ground_friction;
   chain_ground(model.ground, mu, s.line, scratch.chains[0]);
   for (std::size_t t = 0; t < s.tails.size(); ++t) chain_ground(model.ground, mu, s.tails[t], scratch.chains[1 + t]);
+  if (s.line_cut && s.remnant.segments() > 0) {
+    chain_ground(model.ground, mu, s.remnant, scratch.chains[remnant_slot(s)]);
+  }
 
   if (flier.kite_held) return;
   const KiteModel& km = flier.kite;
@@ -72,7 +75,7 @@ void ground_contact(const Model& model, const FlierModel& flier, FlierState& s, 
     contact(km.bridle_body);
   }
   // The kite moved: keep the nodes fixed to it where it is.
-  attach_to_kite(line_ends(flier), k, s.line);
+  attach_to_kite(line_ends(flier, s), k, s.line);
   for (std::size_t t = 0; t < s.tails.size(); ++t) attach_to_kite(tail_ends(flier, t), k, s.tails[t]);
 }
 

@@ -5,7 +5,7 @@
 namespace kenka::detail {
 
 void reel_line(const FlierModel& flier, FlierState& s, double rate_m_s, double h) {
-  if (rate_m_s == 0.0) return;
+  if (rate_m_s == 0.0 || s.line_cut) return;  // a cut line's reel holds only the rest
   ChainState& c = s.line;
   const double length = c.length_m();
   double dl = rate_m_s * h;

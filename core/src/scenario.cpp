@@ -37,60 +37,17 @@ Vec3 wind_direction(const FlyScenario& s) {
 
 }  // namespace
 
-Flight make_flight(const FlyScenario& s, const AeroTable& aero) {
-  require(std::isfinite(s.wind_m_s) && s.wind_m_s >= 0.0 && s.wind_m_s <= 60.0, "wind must be between 0 and 60 m/s");
-  require(std::isfinite(s.line_m) && s.line_m >= 1.0 && s.line_m <= 1000.0, "line must be 1 to 1000 m");
-  require(s.segments >= 1 && s.segments <= 5000, "segments must be 1 to 5000");
-  require(std::isfinite(s.seconds) && s.seconds > 0.0 && s.seconds <= 1.0e5, "seconds must be in (0, 100000]");
-  require(std::isfinite(s.walk_m_s) && s.walk_m_s >= 0.0 && s.walk_m_s <= 10.0, "walk must be 0 to 10 m/s");
-  require(std::isfinite(s.line_diameter_m) && s.line_diameter_m > 0.0 && s.line_diameter_m <= 0.02,
-          "line diameter must be in (0, 20] mm");
-  require(s.substeps >= 1 && s.substeps <= 64, "substeps must be 1 to 64");
-  require(std::isfinite(s.dt_s) && s.dt_s > 0.0 && s.dt_s <= 0.05, "dt must be in (0, 0.05] s");
+void add_flier(const FlyScenario& s, Flight& f) {
   const LineMaterialSpec* mat = find_line_material(s.line_material);
   require(mat != nullptr, "unknown line material '" + s.line_material + "' (polyester, nylon, dyneema)");
-
-  Flight f;
-  Model& m = f.model;
-  m.aero = aero;
-  m.dt_s = s.dt_s;
-  m.substeps = s.substeps;
   const Vec3 wdir = wind_direction(s);
-  m.wind.velocity_m_s = s.wind_m_s * wdir;
-
   FlierModel fm;
   fm.kite = build_kite_model(s.design);
   fm.line = make_line_material(*mat, s.line_diameter_m);
   for (const auto& t : fm.kite.tails) fm.tails.push_back(make_tail_material(t.width_m, t.density_kg_m2));
   fm.segment_m = s.line_m / s.segments;
   fm.max_line_m = std::max(1000.0, s.line_m);
-  m.fliers.push_back(fm);
-
-  if (s.arena) {
-    require(std::isfinite(s.wind_spinup_s) && s.wind_spinup_s >= 0.0 && s.wind_spinup_s <= 600.0,
-            "wind spin-up must be 0 to 600 s");
-    m.wind.has_grid = true;
-    m.wind.grid = build_arena_grid(*s.arena);
-    require(std::isfinite(s.gustiness) && s.gustiness >= 0.0 && s.gustiness <= 0.5, "gustiness must be 0 to 0.5");
-    m.wind.inflow = WindInflow{s.wind_m_s, s.wind_direction_deg, s.arena->roughness_m, 10.0};
-    m.wind.inflow.gustiness = s.gustiness;
-    m.wind.inflow.gust_seed = s.seed;
-    f.state.wind = make_wind_state(m.wind.grid, m.wind.inflow);
-    if (!s.arena->hills.empty()) {
-      GroundModel& g = m.ground;
-      g.cell_m = s.arena->cell_m;
-      g.nx = m.wind.grid.nx;
-      g.ny = m.wind.grid.ny;
-      for (int j = 0; j <= g.ny; ++j) {
-        for (int i = 0; i <= g.nx; ++i) {
-          g.height_m.push_back(static_cast<float>(s.arena->ground_height_m(Vec2(i * g.cell_m, j * g.cell_m))));
-        }
-      }
-    }
-    const double wind_dt = m.dt_s * m.wind.ticks_per_step;
-    const auto spinup = static_cast<int>(std::lround(s.wind_spinup_s / wind_dt));
-    for (int i = 0; i < spinup; ++i) wind_step(m.wind.grid, f.state.wind, m.wind.inflow, wind_dt, m.wind.solver);
-  }
+  f.model.fliers.push_back(fm);
 
   FlierState fs;
   fs.hand = hand_start(s);
@@ -121,6 +78,56 @@ Flight make_flight(const FlyScenario& s, const AeroTable& aero) {
     fs.tails.push_back(make_straight_chain(anchor, anchor + t.length_m * wdir, t.length_m, t.segments));
   }
   f.state.fliers.push_back(std::move(fs));
+}
+
+Flight make_flight(const FlyScenario& s, const AeroTable& aero) {
+  require(std::isfinite(s.wind_m_s) && s.wind_m_s >= 0.0 && s.wind_m_s <= 60.0, "wind must be between 0 and 60 m/s");
+  require(std::isfinite(s.line_m) && s.line_m >= 1.0 && s.line_m <= 1000.0, "line must be 1 to 1000 m");
+  require(s.segments >= 1 && s.segments <= 5000, "segments must be 1 to 5000");
+  require(std::isfinite(s.seconds) && s.seconds > 0.0 && s.seconds <= 1.0e5, "seconds must be in (0, 100000]");
+  require(std::isfinite(s.walk_m_s) && s.walk_m_s >= 0.0 && s.walk_m_s <= 10.0, "walk must be 0 to 10 m/s");
+  require(std::isfinite(s.line_diameter_m) && s.line_diameter_m > 0.0 && s.line_diameter_m <= 0.02,
+          "line diameter must be in (0, 20] mm");
+  require(s.substeps >= 1 && s.substeps <= 64, "substeps must be 1 to 64");
+  require(std::isfinite(s.dt_s) && s.dt_s > 0.0 && s.dt_s <= 0.05, "dt must be in (0, 0.05] s");
+  const LineMaterialSpec* mat = find_line_material(s.line_material);
+  require(mat != nullptr, "unknown line material '" + s.line_material + "' (polyester, nylon, dyneema)");
+
+  Flight f;
+  Model& m = f.model;
+  m.aero = aero;
+  m.dt_s = s.dt_s;
+  m.substeps = s.substeps;
+  const Vec3 wdir = wind_direction(s);
+  m.wind.velocity_m_s = s.wind_m_s * wdir;
+
+  if (s.arena) {
+    require(std::isfinite(s.wind_spinup_s) && s.wind_spinup_s >= 0.0 && s.wind_spinup_s <= 600.0,
+            "wind spin-up must be 0 to 600 s");
+    m.wind.has_grid = true;
+    m.wind.grid = build_arena_grid(*s.arena);
+    require(std::isfinite(s.gustiness) && s.gustiness >= 0.0 && s.gustiness <= 0.5, "gustiness must be 0 to 0.5");
+    m.wind.inflow = WindInflow{s.wind_m_s, s.wind_direction_deg, s.arena->roughness_m, 10.0};
+    m.wind.inflow.gustiness = s.gustiness;
+    m.wind.inflow.gust_seed = s.seed;
+    f.state.wind = make_wind_state(m.wind.grid, m.wind.inflow);
+    if (!s.arena->hills.empty() || !s.arena->terrain.empty()) {
+      GroundModel& g = m.ground;
+      g.cell_m = s.arena->cell_m;
+      g.nx = m.wind.grid.nx;
+      g.ny = m.wind.grid.ny;
+      for (int j = 0; j <= g.ny; ++j) {
+        for (int i = 0; i <= g.nx; ++i) {
+          g.height_m.push_back(static_cast<float>(s.arena->ground_height_m(Vec2(i * g.cell_m, j * g.cell_m))));
+        }
+      }
+    }
+    const double wind_dt = m.dt_s * m.wind.ticks_per_step;
+    const auto spinup = static_cast<int>(std::lround(s.wind_spinup_s / wind_dt));
+    for (int i = 0; i < spinup; ++i) wind_step(m.wind.grid, f.state.wind, m.wind.inflow, wind_dt, m.wind.solver);
+  }
+
+  add_flier(s, f);
   return f;
 }
 
@@ -150,9 +157,45 @@ HangingFlight make_hanging_line(const HangingLine& spec, const KiteDesign& kite,
   return h;
 }
 
+Flight make_crossed_lines(const CrossedLines& spec, const KiteDesign& kite, const AeroTable& aero) {
+  require(spec.span_m > 0.0 && spec.length_a_m >= spec.span_m && spec.length_b_m >= spec.span_m,
+          "the lines must be at least as long as the span");
+  HangingLine a;
+  a.length_m = spec.length_a_m;
+  a.span_m = spec.span_m;
+  a.segments = spec.segments;
+  a.height_m = spec.height_m;
+  a.material = spec.material;
+  a.diameter_m = spec.diameter_a_m;
+  HangingLine b = a;
+  b.length_m = spec.length_b_m;
+  b.diameter_m = spec.diameter_b_m;
+  b.height_m = spec.height_m + spec.b_above_m;
+  Flight f = make_hanging_line(a, kite, aero).flight;
+  Flight g = make_hanging_line(b, kite, aero).flight;
+  // b turned to run along +y, crossing a at the middle of both spans.
+  const Vec3 pivot(0.0, 0.0, 0.0), shift(0.5 * spec.span_m, -0.5 * spec.span_m, 0.0);
+  const Quat turn(Eigen::AngleAxisd(0.5 * kPi, Vec3::UnitZ()));
+  FlierState fb = g.state.fliers[0];
+  auto move = [&](Vec3& p) { p = turn * (p - pivot) + shift; };
+  for (auto& x : fb.line.x) move(x);
+  move(fb.hand);
+  move(fb.kite.x);
+  fb.kite.q = turn * fb.kite.q;
+  for (auto& t : fb.tails) {
+    for (auto& x : t.x) move(x);
+  }
+  f.model.fliers.push_back(g.model.fliers[0]);
+  f.state.fliers.push_back(fb);
+  f.model.fliers[0].line_abrasiveness = spec.abrasiveness_a;
+  f.model.fliers[1].line_abrasiveness = spec.abrasiveness_b;
+  f.model.contacts.enabled = true;
+  return f;
+}
+
 Vec3 hand_start(const FlyScenario& s) {
   if (!s.arena) return Vec3(0.0, 0.0, s.hand_height_m);
-  const Vec2 c = s.arena->spawn_centre();
+  const Vec2 c = s.stand_m ? *s.stand_m : s.arena->spawn_centre();
   return Vec3(c.x(), c.y(), s.arena->ground_height_m(c) + s.hand_height_m);
 }
 

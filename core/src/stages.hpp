@@ -44,11 +44,19 @@ struct ChainEnds {
 
 struct FlierScratch {
   KiteScratch kite;
-  std::vector<ChainScratch> chains;  // [0] the line, then the tails
+  std::vector<ChainScratch> chains;  // [0] the line, then the tails, then the remnant
 };
 
-inline ChainEnds line_ends(const FlierModel& f) {
-  return {false, true, true, f.kite.bridle_body};
+inline ChainEnds line_ends(const FlierModel& f, const FlierState& s) {
+  return {false, true, !s.line_cut, f.kite.bridle_body};
+}
+// What the hand holds after a cut: from the hand to a free end.
+inline ChainEnds remnant_ends() {
+  return {false, false, true, Vec3::Zero()};
+}
+// The scratch of a flier's chains: [0] the line, [1 + t] tail t, [1 + tails] the remnant.
+inline std::size_t remnant_slot(const FlierState& s) {
+  return 1 + s.tails.size();
 }
 inline ChainEnds tail_ends(const FlierModel& f, std::size_t i) {
   return {true, false, false, f.kite.tails[i].anchor_body};
@@ -97,6 +105,36 @@ NodeDrag chain_node_drag(const Model& model, const ChainMaterial& mat, const Cha
 // fast_projection.cpp: inextensibility for the line and tails together with the kite.
 // Returns the largest strain left.
 double fast_projection(const Model& model, const FlierModel& flier, FlierState& s, FlierScratch& scratch, double h);
+
+// line_contacts.cpp: lines, tails and kites of different fliers touch (FCL broad phase),
+// crossings are tracked so that lines cannot pass through each other, friction, and Archard
+// wear laid along the lines. Once a substep, after every flier's projection.
+struct WearDeposit {
+  int flier;
+  double lo_m, hi_m;  // material coordinates it is spread over
+  double volume_m3;
+  int cutter;
+};
+struct ContactStats {
+  int line_contacts = 0;
+  double max_penetration_m = 0.0;
+  std::vector<MatchEvent> new_contacts;
+  std::vector<WearDeposit> wear;  // laid on the lines once the tick is done (a retried tick drops them)
+};
+// Lays the tick's wear on the lines.
+void apply_wear(const Model& model, State& state, const std::vector<WearDeposit>& wear);
+void line_contacts(const Model& model, State& state, std::vector<FlierScratch>& scratch, double h, ContactStats& stats);
+
+// cut_lines.cpp: a line breaks where its worn cross-section can no longer carry its tension.
+void cut_lines(const Model& model, State& state, std::vector<MatchEvent>& events);
+
+// ground_players.cpp: the players' bodies on the ground (Box2D), moved by their inputs; the
+// hand's goal from the device position. Returns the hands' goals.
+void move_players(const Model& model, State& state, const Inputs& inputs, std::vector<FlierInput>& hands,
+                  int& rejected);
+
+// rules.cpp: kites down, the last one flying, the clock, the score.
+void apply_rules(const Model& model, State& state, std::vector<MatchEvent>& events);
 
 // ground_contact.cpp: nothing goes below z = 0; friction on what lies there.
 void ground_contact(const Model& model, const FlierModel& flier, FlierState& s, FlierScratch& scratch);

@@ -59,6 +59,38 @@ std::uint64_t state_hash(const State& s) {
     f.vec(fl.hand);
     f.vec(fl.hand_v);
     f.num(fl.reel_material_m);
+    // The fight's parts only where present, so that a lone flier hashes as it always has.
+    if (fl.line_cut) {
+      f.bytes("cut", 3);
+      f.chain(fl.remnant);
+    }
+    if (fl.overload_ticks != 0) f.bytes(&fl.overload_ticks, sizeof fl.overload_ticks);
+    for (const auto& w : fl.wear) {
+      f.bytes(&w.bin, sizeof w.bin);
+      f.num(w.worn_m3);
+      f.bytes(&w.last_cutter, sizeof w.last_cutter);
+    }
+  }
+  for (const auto& hk : s.contacts.hooks) {
+    const int ids[5] = {hk.flier_a, hk.chain_a, hk.flier_b, hk.chain_b, hk.side};
+    f.bytes(ids, sizeof ids);
+    f.num(hk.s_a_m);
+    f.num(hk.s_b_m);
+    f.bytes(&hk.since_tick, sizeof hk.since_tick);
+  }
+  for (const auto& p : s.players) {
+    f.num(p.x.x());
+    f.num(p.x.y());
+    f.num(p.v.x());
+    f.num(p.v.y());
+    f.vec(p.workspace_m);
+    f.bytes(&p.connected, sizeof p.connected);
+  }
+  if (s.progress.started) {
+    const std::uint8_t flags[2] = {s.progress.started, s.progress.over};
+    f.bytes(flags, sizeof flags);
+    for (double x : s.progress.score) f.num(x);
+    for (auto d : s.progress.down) f.bytes(&d, sizeof d);
   }
   return f.h;
 }

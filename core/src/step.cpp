@@ -12,20 +12,54 @@ namespace {
 constexpr double kRetryStrain = 1e-3;
 constexpr int kMaxSubsteps = 64;
 
+bool chain_finite(const ChainState& c) {
+  for (const auto& p : c.x)
+    if (!p.allFinite()) return false;
+  for (const auto& p : c.v)
+    if (!p.allFinite()) return false;
+  return true;
+}
+
 bool flier_finite(const FlierState& f) {
-  auto chain_ok = [](const ChainState& c) {
-    for (const auto& p : c.x)
-      if (!p.allFinite()) return false;
-    for (const auto& p : c.v)
-      if (!p.allFinite()) return false;
-    return true;
-  };
   const auto& k = f.kite;
   if (!k.x.allFinite() || !k.v.allFinite() || !k.q.coeffs().allFinite() || !k.w_body.allFinite()) return false;
-  if (!chain_ok(f.line)) return false;
+  if (!chain_finite(f.line) || !chain_finite(f.remnant)) return false;
   for (const auto& t : f.tails)
-    if (!chain_ok(t)) return false;
+    if (!chain_finite(t)) return false;
   return true;
+}
+
+// Stages 1-4 of one substep for one flier: its hand and reel, spars, forces, integration.
+void advance_flier(const Model& model, const State& state, const FlierModel& fm, FlierState& fs,
+                   detail::FlierScratch& sc, const FlierInput& in, const Vec3& hand_start, int k, int n) {
+  const double h = model.dt_s / n;
+  // 1. inputs: hand and reel
+  detail::move_hand(fm, fs, hand_start, in.hand_target, k, n, model.dt_s);
+  detail::reel_line(fm, fs, in.reel_rate_m_s, h);
+  // 2. spars bend under the line's pull
+  detail::bend_spars(fm, fs.kite);
+  // 3. forces: aerodynamics on the kite, springs, gravity
+  const detail::ChainEnds line = detail::line_ends(fm, fs);
+  detail::kite_aerodynamics(model, state.wind, fm, fs.kite, sc.kite);
+  detail::chain_springs(model, fm.line, line, fm.kite, fs.kite, fs.line, sc.chains[0], sc.kite, h);
+  for (std::size_t t = 0; t < fs.tails.size(); ++t) {
+    detail::chain_springs(model, fm.tails[t], detail::tail_ends(fm, t), fm.kite, fs.kite, fs.tails[t], sc.chains[1 + t],
+                          sc.kite, h);
+  }
+  const std::size_t rest = detail::remnant_slot(fs);
+  if (fs.line_cut && fs.remnant.segments() > 0) {
+    detail::chain_springs(model, fm.line, detail::remnant_ends(), fm.kite, fs.kite, fs.remnant, sc.chains[rest],
+                          sc.kite, h);
+  }
+  // 4. integrate: kite, then the free nodes (drag implicit)
+  detail::integrate_kite(model, fm, fs.kite, sc.kite, h);
+  detail::integrate_chain(model, state.wind, fm.line, line, fs.line, sc.chains[0], h);
+  for (std::size_t t = 0; t < fs.tails.size(); ++t) {
+    detail::integrate_chain(model, state.wind, fm.tails[t], detail::tail_ends(fm, t), fs.tails[t], sc.chains[1 + t], h);
+  }
+  if (fs.line_cut && fs.remnant.segments() > 0) {
+    detail::integrate_chain(model, state.wind, fm.line, detail::remnant_ends(), fs.remnant, sc.chains[rest], h);
+  }
 }
 
 }  // namespace
@@ -33,78 +67,97 @@ bool flier_finite(const FlierState& f) {
 StepReport step(const Model& model, State& state, const Inputs& inputs) {
   StepReport report;
   thread_local std::vector<detail::FlierScratch> scratch;
-  scratch.resize(state.fliers.size());
+  const std::size_t fliers = state.fliers.size();
+  scratch.resize(fliers);
   const int n_base = std::clamp(model.substeps, 1, kMaxSubsteps);
   // 0. the shared wind moves on (its own, slower rate); the fliers read it during the tick
   detail::advance_wind(model, state);
 
-  for (std::size_t i = 0; i < state.fliers.size(); ++i) {
-    const FlierModel& fm = model.fliers[i];
-    FlierState& fs = state.fliers[i];
-    auto& sc = scratch[i];
-    sc.chains.resize(1 + fs.tails.size());
-
-    FlierInput in{fs.hand, 0.0};
-    if (i < inputs.fliers.size()) {
-      if (detail::input_valid(model, fm, inputs.fliers[i])) {
-        in = inputs.fliers[i];
+  // 1. inputs: validated; with ground players, their bodies walk (Box2D) and carry the hands
+  std::vector<FlierInput> in(fliers);
+  for (std::size_t i = 0; i < fliers; ++i) in[i] = {state.fliers[i].hand, 0.0};
+  if (model.ground_players.enabled) {
+    detail::move_players(model, state, inputs, in, report.rejected_inputs);
+  } else {
+    for (std::size_t i = 0; i < fliers && i < inputs.fliers.size(); ++i) {
+      if (detail::input_valid(model, model.fliers[i], inputs.fliers[i])) {
+        in[i] = inputs.fliers[i];
       } else {
         ++report.rejected_inputs;
       }
     }
-    const Vec3 hand_start = fs.hand;
+  }
+  for (std::size_t i = 0; i < fliers; ++i) {
+    scratch[i].chains.resize(2 + state.fliers[i].tails.size());
+  }
 
-    // A jerk in a strong wind (a line snapping taut, a launch in a gale) can stretch the line
-    // more in one substep than the projection can take back; then the tick is run again from
-    // its start with twice the substeps. The retry depends only on the state, so it is as
-    // deterministic as the rest.
-    // Kept in a reused buffer: the copy is made every tick and should not allocate.
-    thread_local FlierState start;
-    start = fs;
-    for (int n = n_base;; n *= 2) {
-      const double h = model.dt_s / n;
-      double worst_left = 0.0;
-      for (int k = 0; k < n; ++k) {
-        // 1. inputs: hand and reel
-        detail::move_hand(fm, fs, hand_start, in.hand_target, k, n, model.dt_s);
-        detail::reel_line(fm, fs, in.reel_rate_m_s, h);
-        // 2. spars bend under the line's pull
-        detail::bend_spars(fm, fs.kite);
-        // 3. forces: aerodynamics on the kite, springs, gravity
-        detail::kite_aerodynamics(model, state.wind, fm, fs.kite, sc.kite);
-        detail::chain_springs(model, fm.line, detail::line_ends(fm), fm.kite, fs.kite, fs.line, sc.chains[0], sc.kite,
-                              h);
-        for (std::size_t t = 0; t < fs.tails.size(); ++t) {
-          detail::chain_springs(model, fm.tails[t], detail::tail_ends(fm, t), fm.kite, fs.kite, fs.tails[t],
-                                sc.chains[1 + t], sc.kite, h);
-        }
-        // 4. integrate: kite, then the free nodes (drag implicit)
-        detail::integrate_kite(model, fm, fs.kite, sc.kite, h);
-        detail::integrate_chain(model, state.wind, fm.line, detail::line_ends(fm), fs.line, sc.chains[0], h);
-        for (std::size_t t = 0; t < fs.tails.size(); ++t) {
-          detail::integrate_chain(model, state.wind, fm.tails[t], detail::tail_ends(fm, t), fs.tails[t], sc.chains[1 + t],
-                                  h);
-        }
-        // 5. constraints: inextensible line and tails, coupled to the kite
-        worst_left = std::max(worst_left, detail::fast_projection(model, fm, fs, sc, h));
-        // 6. ground
-        detail::ground_contact(model, fm, fs, sc);
-        // 7. velocities and tensions
-        detail::finish_substep(fm, fs, sc, h);
+  // A jerk in a strong wind (a line snapping taut, a launch in a gale) can stretch a line more
+  // in one substep than the projection can take back; then the tick is run again from its
+  // start with twice the substeps, for every flier since contacts couple them. The retry
+  // depends only on the state, so it is as deterministic as the rest. Kept in reused buffers:
+  // the copy is made every tick and should not allocate.
+  // The wear record can be long and changes only once the tick is done: it stays out of the copy.
+  thread_local std::vector<FlierState> start;
+  thread_local ContactState contacts_start;
+  std::vector<std::vector<WearSpot>> wear(fliers);
+  for (std::size_t i = 0; i < fliers; ++i) wear[i].swap(state.fliers[i].wear);
+  start = state.fliers;
+  contacts_start = state.contacts;
+  std::vector<Vec3> hand_start(fliers);
+  for (std::size_t i = 0; i < fliers; ++i) hand_start[i] = state.fliers[i].hand;
+  detail::ContactStats contact_stats;
+  for (int n = n_base;; n *= 2) {
+    const double h = model.dt_s / n;
+    double worst_left = 0.0;
+    contact_stats = {};
+    for (int k = 0; k < n; ++k) {
+      // 1-5. each flier on its own: inputs, spars, forces, integration, inextensibility
+      for (std::size_t i = 0; i < fliers; ++i) {
+        advance_flier(model, state, model.fliers[i], state.fliers[i], scratch[i], in[i], hand_start[i], k, n);
+        worst_left =
+            std::max(worst_left, detail::fast_projection(model, model.fliers[i], state.fliers[i], scratch[i], h));
       }
-      if (worst_left <= kRetryStrain || n >= kMaxSubsteps) break;
-      fs = start;
-      ++report.refined_ticks;
+      // 6. fliers touch: lines, tails and kites, with friction and wear; after the projection,
+      // so that no line is left through another (the projection restores the lengths next
+      // substep)
+      if (model.contacts.enabled) detail::line_contacts(model, state, scratch, h, contact_stats);
+      // 7. ground, then velocities and tensions
+      for (std::size_t i = 0; i < fliers; ++i) {
+        detail::ground_contact(model, model.fliers[i], state.fliers[i], scratch[i]);
+        detail::finish_substep(model.fliers[i], state.fliers[i], scratch[i], h);
+      }
     }
+    if (worst_left <= kRetryStrain || n >= kMaxSubsteps) break;
+    state.fliers = start;
+    state.contacts = contacts_start;
+    ++report.refined_ticks;
+  }
+  for (std::size_t i = 0; i < fliers; ++i) {
+    state.fliers[i].wear.swap(wear[i]);
+    start[i].wear = {};
+  }
+  detail::apply_wear(model, state, contact_stats.wear);
+  report.line_contacts = contact_stats.line_contacts;
+  report.max_penetration_m = contact_stats.max_penetration_m;
+  report.events = std::move(contact_stats.new_contacts);
 
+  for (std::size_t i = 0; i < fliers; ++i) {
+    FlierState& fs = state.fliers[i];
     if (!flier_finite(fs)) {
       // Never hand on a corrupt state: the flier stays as it was at the start of the tick.
-      fs = start;
+      std::vector<WearSpot> kept;
+      kept.swap(fs.wear);
+      fs = start[i];
+      fs.wear.swap(kept);
       report.errors.push_back("flier " + std::to_string(i) + ": state is not finite at tick " +
                               std::to_string(state.tick) + "; kept the state of the tick before");
     }
     report.max_line_strain = std::max(report.max_line_strain, max_strain(fs.line));
   }
+  // 8. worn lines break
+  if (model.contacts.enabled) detail::cut_lines(model, state, report.events);
+  // 9. rules: kites down, the clock, the score
+  if (model.rules.enabled) detail::apply_rules(model, state, report.events);
   ++state.tick;
   return report;
 }

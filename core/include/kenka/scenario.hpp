@@ -3,10 +3,9 @@
 
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
-
-#include <optional>
 
 #include "kenka/arena.hpp"
 #include "kenka/kite_design.hpp"
@@ -43,7 +42,8 @@ struct FlyScenario {
   // `wind_spinup_s` first so that the kite meets a developed flow.
   std::optional<Arena> arena;
   double wind_spinup_s = 20.0;
-  double gustiness = 0.0;  // over an arena: see WindInflow::gustiness; seeded by `seed`
+  double gustiness = 0.0;       // over an arena: see WindInflow::gustiness; seeded by `seed`
+  std::optional<Vec2> stand_m;  // over an arena: where the flier stands, instead of the spawn centre
 };
 
 // Where the hand starts: the origin, or the arena's spawn centre; hand_height_m above the ground.
@@ -56,6 +56,8 @@ struct Flight {
 
 // Builds the model and initial state. Throws std::invalid_argument naming the bad value.
 Flight make_flight(const FlyScenario& scenario, const AeroTable& aero);
+// Adds one more flier of the scenario (its kite, line and hand) to a flight's world.
+void add_flier(const FlyScenario& scenario, Flight& flight);
 
 // The hand's input for the given tick of a fly scenario.
 Inputs fly_inputs(const FlyScenario& scenario, const Flight& flight, std::uint64_t tick);
@@ -106,6 +108,22 @@ struct HangingFlight {
   Flight flight;
 };
 HangingFlight make_hanging_line(const HangingLine& spec, const KiteDesign& kite, const AeroTable& aero);
+
+// Two lines crossed at right angles (issue #4's contact and wear tests): each hung between a
+// hand and a kite held still (a test rig), line a along +x, line b along +y above it with more
+// slack, so that b sags onto a at the middle of both. Contacts are on, there is no wind.
+struct CrossedLines {
+  double span_m = 10.0;
+  double length_a_m = 10.1;  // a little slack: it sags about 0.3 m
+  double length_b_m = 10.6;  // more: it drapes over a
+  double height_m = 10.0;
+  double b_above_m = 0.5;  // b's ends above a's
+  int segments = 40;
+  std::string material = "polyester";
+  double diameter_a_m = 3e-3, diameter_b_m = 3e-3;
+  double abrasiveness_a = 1.0, abrasiveness_b = 1.0;
+};
+Flight make_crossed_lines(const CrossedLines& spec, const KiteDesign& kite, const AeroTable& aero);
 
 // Runs the scenario to the end. `on_sample`, if given, sees every tick.
 FlightSummary run_flight(const FlyScenario& scenario, Flight& flight,

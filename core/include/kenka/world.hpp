@@ -8,6 +8,7 @@
 
 #include "kenka/aero_table.hpp"
 #include "kenka/chain.hpp"
+#include "kenka/fight.hpp"
 #include "kenka/kite_model.hpp"
 #include "kenka/math.hpp"
 #include "kenka/wind_grid.hpp"
@@ -29,7 +30,7 @@ struct WindModel {
   WindGridModel grid;
   WindInflow inflow;
   std::vector<WindChange> schedule;  // changes of the grid's inflow during the match
-  int ticks_per_step = 12;  // the grid advances every this many ticks (10 Hz at 120 Hz ticks)
+  int ticks_per_step = 12;           // the grid advances every this many ticks (10 Hz at 120 Hz ticks)
   WindSolverSettings solver;
 };
 
@@ -52,6 +53,11 @@ struct FlierModel {
   double max_reel_m_s = 5.0;         // reel rate bound (input validation)
   double max_hand_speed_m_s = 12.0;  // a sprinting player; the hand never moves faster
   bool kite_held = false;            // the kite is held still (by a helper at launch, or a test rig)
+  // For the fight: how much the line's coating abrades others (0 plain, 1 glass-coated manja)
+  // and how hard its surface is (Archard's H: Vickers hardness of polyamides and polyesters,
+  // 10-20 HV, about 0.1-0.2 GPa).
+  double line_abrasiveness = 0.0;
+  double line_hardness_pa = 1.5e8;
 };
 
 struct ProjectionSettings {
@@ -70,6 +76,10 @@ struct Model {
   int substeps = 2;
   ProjectionSettings projection;
   double world_limit_m = 1.0e4;  // hand targets beyond this are rejected
+  // The fight (fight.hpp); all off for a lone flier.
+  ContactModel contacts;
+  GroundModel2D ground_players;
+  RulesModel rules;
 };
 
 struct KiteBodyState {
@@ -89,12 +99,21 @@ struct FlierState {
   Vec3 hand = Vec3::Zero();
   Vec3 hand_v = Vec3::Zero();
   double reel_material_m = 0.0;  // material coordinate at the hand: line paid out from the reel
+  // After a cut the line (kite side) has a free first node, and the hand holds what is left
+  // below the cut (`remnant`, node 0 at the hand, its last node free).
+  bool line_cut = false;
+  ChainState remnant;
+  std::vector<WearSpot> wear;  // sorted by bin
+  int overload_ticks = 0;      // ticks in a row with some stretch loaded beyond what it can carry
 };
 
 struct State {
   std::uint64_t tick = 0;
   WindGridState wind;  // empty without a grid
   std::vector<FlierState> fliers;
+  ContactState contacts;
+  std::vector<PlayerState> players;  // with ground players: one per flier
+  MatchProgress progress;
 };
 
 struct FlierInput {
@@ -102,8 +121,11 @@ struct FlierInput {
   double reel_rate_m_s = 0.0;       // > 0 lets line out
 };
 
+// Per tick: world-frame hands (a lone flier, tests), or with ground players what each player's
+// device and legs do (then `fliers` is ignored).
 struct Inputs {
   std::vector<FlierInput> fliers;
+  std::vector<PlayerInput> players;
 };
 
 // What one step noticed. An invalid input is ignored (the flier keeps its last hand
@@ -114,6 +136,9 @@ struct StepReport {
   int refined_ticks = 0;  // ticks run again with more substeps (see step.cpp)
   std::vector<std::string> errors;
   double max_line_strain = 0.0;
+  std::vector<MatchEvent> events;  // this tick's
+  int line_contacts = 0;           // segment pairs in contact, last substep
+  double max_penetration_m = 0.0;  // deepest overlap of two lines left after the contacts
   bool ok() const { return errors.empty(); }
 };
 

@@ -1,0 +1,46 @@
+// The standard match of issue #4 (match.hpp: kites of mixed shapes on 100 m lines in 100
+// segments with their tails, the meadow's 64 x 32 x 64 wind at 30 Hz, fighters and fliers),
+// one simulated second per iteration, for 2, 4 and 8 kites. Reported: wall time per simulated
+// second and its inverse, the real-time factor (goal: 10 or more at 8 kites on one core).
+#include <benchmark/benchmark.h>
+
+#include "kenka/bots.hpp"
+#include "kenka/match.hpp"
+
+namespace {
+
+void BM_StandardMatch(benchmark::State& bench) {
+  const int players = static_cast<int>(bench.range(0));
+  const kenka::AeroTable aero = kenka::AeroTable::load(kenka::asset_dir() + "/aero/flat_kite.aero");
+  kenka::MatchConfig c = kenka::standard_match(players, 1);
+  c.rules.match_s = 3600.0;
+  kenka::Match m = kenka::make_match(c, aero);
+  m.model.wind.solver.threads = 1;  // the goal is for one core
+  std::vector<kenka::BotKind> kinds;
+  for (const auto& p : c.players) {
+    kenka::BotKind k;
+    kenka::parse_bot_kind(p.bot, k);
+    kinds.push_back(k);
+  }
+  const kenka::BotSettings settings;
+  auto second = [&] {
+    for (int t = 0; t < 120; ++t) {
+      kenka::Inputs in;
+      for (int i = 0; i < players; ++i) in.players.push_back(kenka::bot_input(kinds[i], m.model, m.state, i, settings));
+      kenka::step(m.model, m.state, in);
+    }
+  };
+  second();  // launched
+  for (auto _ : bench) second();
+  bench.counters["x_real_time"] = benchmark::Counter(1.0, benchmark::Counter::kIsIterationInvariantRate);
+}
+BENCHMARK(BM_StandardMatch)
+    ->ArgName("kites")
+    ->Arg(2)
+    ->Arg(4)
+    ->Arg(8)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(3)
+    ->UseRealTime();
+
+}  // namespace

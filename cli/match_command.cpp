@@ -1,0 +1,204 @@
+// kenka match: a headless match between bots, in-process, with its events and result.
+#include <unistd.h>
+
+#include <cstdio>
+#include <sstream>
+#include <stdexcept>
+
+#include "args.hpp"
+#include "commands.hpp"
+#include "kenka/asset_error.hpp"
+#include "kenka/bots.hpp"
+#include "kenka/match.hpp"
+
+namespace kenka::cli {
+
+namespace {
+
+const char* kHelp =
+    "usage: kenka match [options]\n"
+    "\n"
+    "Plays a headless match between bots: kites on a shared simulated wind over an arena, lines\n"
+    "that hook, saw and cut each other, players walking on the ground. Prints the match's\n"
+    "events (start, contact, cut, kite down, end) and the result; with --json, one JSON object.\n"
+    "\n"
+    "options:\n"
+    "  --arena NAME|PATH  meadow (default), riverbank, town, hill, valley or an .arena file\n"
+    "  --bots LIST        one bot per player, 2 to 16: flier (keeps its kite steady), fighter\n"
+    "                     (crosses an opponent's line and saws at it), chaos (random valid\n"
+    "                     inputs); default fighter,flier\n"
+    "  --kites LIST       kite designs by player, repeated as needed (default rectangle)\n"
+    "  --seconds S        match length, the rules' clock (default 180)\n"
+    "  --line M           line length of every player, 5..500 (default 50)\n"
+    "  --segments N       line segments (default: one a metre)\n"
+    "  --manja LIST       glass coating of each player's line, 0 (plain) to 1, repeated as\n"
+    "                     needed (default 1: fighting line)\n"
+    "  --wind M/S         the weather's wind at 10 m (default 6)\n"
+    "  --gusts F          gust intensity on the inflow, 0..0.5 (default 0.1)\n"
+    "  --seed N           seeds the gusts, the launch and the chaos bots (default 1)\n"
+    "  --teams            two teams: odd players against even ones\n"
+    "  --threads N        threads for the wind solver, 1..16 (default 2); same result\n"
+    "  --json             print the events and result as one JSON object\n"
+    "  --assets DIR       asset folder (default $KENKA_ASSETS or the source tree's assets/)\n"
+    "\n"
+    "Exit status: 0 played, 1 the simulation failed, 2 bad arguments or asset file.\n";
+
+std::vector<std::string> split(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream in(s);
+  std::string item;
+  while (std::getline(in, item, ',')) out.push_back(item);
+  return out;
+}
+
+}  // namespace
+
+int match_command(const std::vector<std::string>& argv) {
+  MatchConfig c;
+  std::vector<BotKind> kinds;
+  bool json = false;
+  int threads = 2;
+  try {
+    Args a(argv,
+           {"arena", "bots", "kites", "seconds", "line", "segments", "manja", "wind", "gusts", "seed", "threads",
+            "assets"},
+           {"json", "teams", "help"});
+    if (a.has("help")) {
+      std::fputs(kHelp, stdout);
+      return 0;
+    }
+    if (a.has("assets")) ::setenv("KENKA_ASSETS", a.str("assets", "").c_str(), 1);
+    c.arena = load_arena(resolve_arena_path(a.str("arena", "meadow")));
+    const std::vector<std::string> bots = split(a.str("bots", "fighter,flier"));
+    if (bots.size() < kMinPlayers || bots.size() > kMaxPlayers) {
+      throw UsageError("--bots needs 2 to 16 players, got " + std::to_string(bots.size()));
+    }
+    const std::vector<std::string> kites = split(a.str("kites", "rectangle"));
+    const std::vector<std::string> manja = split(a.str("manja", "1"));
+    const double line = a.num("line", 50.0);
+    if (!(line >= 5.0 && line <= 500.0)) throw UsageError("--line must be 5 to 500 m");
+    const int segments = static_cast<int>(a.integer_in("segments", static_cast<long long>(line + 0.5), 5, 1000));
+    for (std::size_t i = 0; i < bots.size(); ++i) {
+      BotKind k;
+      if (!parse_bot_kind(bots[i], k)) {
+        throw UsageError("--bots: unknown bot '" + bots[i] + "' (flier, fighter, chaos)");
+      }
+      kinds.push_back(k);
+      PlayerConfig p;
+      p.bot = bots[i];
+      p.name = bots[i] + " " + std::to_string(i + 1);
+      p.kite = kites[i % kites.size()];
+      p.line.length_m = line;
+      p.line.segments = segments;
+      char* end = nullptr;
+      const std::string& m = manja[i % manja.size()];
+      p.line.abrasiveness = std::strtod(m.c_str(), &end);
+      if (m.empty() || *end != '\0' || !(p.line.abrasiveness >= 0.0 && p.line.abrasiveness <= 1.0)) {
+        throw UsageError("--manja: '" + m + "' is not a coating from 0 to 1");
+      }
+      p.team = a.has("teams") ? static_cast<int>(i % 2) : static_cast<int>(i);
+      c.players.push_back(p);
+    }
+    c.rules.teams = a.has("teams");
+    c.rules.match_s = a.num("seconds", 180.0);
+    if (!(c.rules.match_s > 0.0 && c.rules.match_s <= 3600.0)) throw UsageError("--seconds must be in (0, 3600]");
+    c.wind_m_s = a.num("wind", 6.0);
+    if (!(c.wind_m_s >= 0.0 && c.wind_m_s <= 30.0)) throw UsageError("--wind must be 0 to 30 m/s");
+    c.gustiness = a.num("gusts", 0.1);
+    if (!(c.gustiness >= 0.0 && c.gustiness <= 0.5)) throw UsageError("--gusts must be 0 to 0.5");
+    c.seed = static_cast<std::uint64_t>(a.integer_at_least("seed", 1, 0));
+    threads = static_cast<int>(a.integer_in("threads", 2, 1, 16));
+    json = a.has("json");
+  } catch (const UsageError& e) {
+    std::fprintf(stderr, "kenka match: %s\n", e.what());
+    return 2;
+  } catch (const AssetError& e) {
+    std::fprintf(stderr, "kenka match: %s\n", e.what());
+    return 2;
+  }
+
+  Match m;
+  try {
+    m = make_match(c, AeroTable::load(asset_dir() + "/aero/flat_kite.aero"));
+  } catch (const AssetError& e) {
+    std::fprintf(stderr, "kenka match: %s\n", e.what());
+    return 2;
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "kenka match: %s\n", e.what());
+    return 2;
+  }
+  m.model.wind.solver.threads = threads;
+  BotSettings settings;
+  settings.seed = c.seed;
+  std::vector<MatchEvent> events;
+  const bool progress = ::isatty(2) && !json;
+  const auto total = static_cast<std::uint64_t>(c.rules.match_s / m.model.dt_s + 0.5);
+  const auto name = [&](int i) { return i < 0 ? std::string("-") : m.model.ground_players.players[i].name; };
+  while (!m.state.progress.over) {
+    Inputs in;
+    for (int i = 0; i < static_cast<int>(kinds.size()); ++i) {
+      in.players.push_back(bot_input(kinds[i], m.model, m.state, i, settings));
+    }
+    const StepReport r = step(m.model, m.state, in);
+    if (!r.ok()) {
+      if (progress) std::fputs("\r\033[K", stderr);
+      std::fprintf(stderr, "kenka match: %s\n", r.errors.front().c_str());
+      return 1;
+    }
+    for (const MatchEvent& e : r.events) {
+      events.push_back(e);
+      if (json) continue;
+      if (progress) std::fputs("\r\033[K", stderr);
+      const double t = e.tick * m.model.dt_s;
+      switch (e.kind) {
+        case EventKind::Contact:
+          std::printf("%7.2f s  contact   %s and %s, %.1f m up\n", t, name(e.player).c_str(), name(e.other).c_str(),
+                      e.height_m);
+          break;
+        case EventKind::Cut:
+          std::printf("%7.2f s  cut       %s's line, %.1f m up%s%s\n", t, name(e.player).c_str(), e.height_m,
+                      e.other >= 0 ? ", by " : " (overloaded)", e.other >= 0 ? name(e.other).c_str() : "");
+          break;
+        case EventKind::KiteDown:
+          std::printf("%7.2f s  down      %s's kite\n", t, name(e.player).c_str());
+          break;
+        default:
+          std::printf("%7.2f s  %s\n", t, event_name(e.kind));
+      }
+    }
+    if (progress && m.state.tick % 240 == 0) {
+      const int width = 30, done = static_cast<int>(width * m.state.tick / std::max<std::uint64_t>(total, 1));
+      std::fprintf(stderr, "\r[%.*s%*s] %.0f / %.0f s", done, "##############################", width - done, "",
+                   m.state.tick * m.model.dt_s, c.rules.match_s);
+    }
+  }
+  if (progress) std::fputs("\r\033[K", stderr);
+  const std::uint64_t hash = state_hash(m.state);
+  if (json) {
+    std::printf("{\"arena\":\"%s\",\"seconds\":%.2f,\"seed\":%llu,\"events\":[", c.arena.name.c_str(),
+                m.state.tick * m.model.dt_s, static_cast<unsigned long long>(c.seed));
+    for (std::size_t i = 0; i < events.size(); ++i) {
+      const MatchEvent& e = events[i];
+      std::printf("%s{\"t_s\":%.3f,\"tick\":%llu,\"kind\":\"%s\",\"player\":%d,\"other\":%d,\"height_m\":%.2f}",
+                  i ? "," : "", e.tick * m.model.dt_s, static_cast<unsigned long long>(e.tick), event_name(e.kind),
+                  e.player, e.other, e.height_m);
+    }
+    std::printf("],\"players\":[");
+    for (std::size_t i = 0; i < c.players.size(); ++i) {
+      std::printf("%s{\"name\":\"%s\",\"bot\":\"%s\",\"kite\":\"%s\",\"team\":%d,\"score\":%.2f,\"down\":%s}",
+                  i ? "," : "", name(static_cast<int>(i)).c_str(), c.players[i].bot.c_str(), c.players[i].kite.c_str(),
+                  c.players[i].team, m.state.progress.score[i], m.state.progress.down[i] ? "true" : "false");
+    }
+    std::printf("],\"state_hash\":\"%016llx\"}\n", static_cast<unsigned long long>(hash));
+    return 0;
+  }
+  std::printf("result after %.1f s on %s:\n", m.state.tick * m.model.dt_s, c.arena.name.c_str());
+  for (std::size_t i = 0; i < c.players.size(); ++i) {
+    std::printf("  %-12s %-9s %6.1f points%s\n", name(static_cast<int>(i)).c_str(), c.players[i].kite.c_str(),
+                m.state.progress.score[i], m.state.progress.down[i] ? "  (kite down)" : "");
+  }
+  std::printf("state hash %016llx\n", static_cast<unsigned long long>(hash));
+  return 0;
+}
+
+}  // namespace kenka::cli

@@ -1,0 +1,67 @@
+// A match (issue #4): an immutable config (arena, players with their kites and lines, rules,
+// seed) turned into the world's Model and initial State, stepped by step(). The standard
+// match is defined here once for the tests, the benchmark and `kenka match`.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "kenka/aero_table.hpp"
+#include "kenka/arena.hpp"
+#include "kenka/scenario.hpp"
+#include "kenka/world.hpp"
+
+namespace kenka {
+
+struct LineSpec {
+  double length_m = 100.0;
+  int segments = 100;
+  std::string material = "polyester";
+  double diameter_m = 0.8e-3;  // a fighting line: 0.5-1 mm
+  double abrasiveness = 0.0;   // 0 plain, 1 glass-coated (manja)
+};
+
+struct PlayerConfig {
+  std::string name;
+  std::string kite = "rectangle";  // a design name or .kite path
+  LineSpec line;
+  int team = 0;
+  std::string bot;  // "flier", "fighter", "chaos", or empty for a person
+};
+
+struct MatchConfig {
+  Arena arena;
+  std::vector<PlayerConfig> players;  // 2 to 16
+  RulesModel rules;
+  std::uint64_t seed = 1;
+  double wind_m_s = 6.0;
+  double wind_direction_deg = 0.0;
+  double gustiness = 0.1;
+  std::vector<WindChange> schedule;
+  double wind_spinup_s = 20.0;
+  int wind_hz = 10;                                      // how often the wind grid steps
+  Eigen::Vector3i grid_cells = Eigen::Vector3i::Zero();  // instead of the arena's cells (cubic: x sets the size)
+  int substeps = 2;
+  double dt_s = 1.0 / 120.0;
+};
+
+struct Match {
+  MatchConfig config;
+  Model model;
+  State state;
+};
+
+constexpr int kMinPlayers = 2;
+constexpr int kMaxPlayers = 16;
+
+// Builds the world: each player stands on a row across the wind in the arena's spawn area,
+// its kite launched downwind. Throws std::invalid_argument or AssetError naming the problem.
+Match make_match(const MatchConfig& config, const AeroTable& aero);
+
+// The standard match of issue #4's benchmark: kites of mixed shapes (rectangle, diamond, yakko,
+// rokkaku in turn, with the designs' own tails), 100 m lines in 100 segments, the meadow at
+// 64 x 32 x 64 wind cells updated at 30 Hz, fighters and fliers in turn.
+MatchConfig standard_match(int players, std::uint64_t seed);
+
+}  // namespace kenka

@@ -1,0 +1,488 @@
+// Contacts between fliers (issue #4): every line, tail and remnant segment is a capsule and
+// every kite a thin box, in one FCL broad-phase manager (a dynamic AABB tree) updated each
+// substep; FCL's narrow phase gives the kites' contacts, the segments' closest points come from
+// segment_distance.hpp (checked against FCL's capsule distance in the tests).
+//
+// Line on line: where two segments cross (the closest points of their infinite lines lie on
+// both), the signed distance along the common normal t_a x t_b must keep the side the lines
+// had when they first met (a `Hook` in the state) and at least the sum of their radii: so a
+// line pulled across another under tension stays hooked and slides along it, and a fast line
+// cannot pass through another between two substeps, whatever it moved. Elsewhere (ends,
+// parallel runs) the closest points are pushed apart to the sum of the radii. Corrections are
+// position-level and shared by the four nodes by their barycentric weights and inverse masses
+// (as edge-edge contacts in position-based dynamics: Mueller et al., "Position Based Dynamics",
+// 2007). Friction: the tangential slide of the contact during the substep is undone up to mu
+// times the normal correction (Mueller, Macklin et al., "Detailed Rigid Body Simulation with
+// Extended Position Based Dynamics", 2020). The normal force, for the wear, is the larger of the
+// correction's multiplier over h^2 and the pull of the lines' tensions where they bend round
+// each other.
+//
+// Wear (Archard): V = K F_n s / H on each line of a line-line contact, K from the other line's
+// abrasiveness, laid uniformly over the stretch of the line's own material that passed through
+// the contact during the substep, or over the other line's diameter when that is shorter (a
+// line held still wears at one spot).
+#include <fcl/broadphase/broadphase_dynamic_AABB_tree.h>
+#include <fcl/geometry/shape/box.h>
+#include <fcl/geometry/shape/capsule.h>
+#include <fcl/narrowphase/collision.h>
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <tuple>
+
+#include "segment_distance.hpp"
+#include "stages.hpp"
+
+namespace kenka::detail {
+
+namespace {
+
+// What one broad-phase object is.
+struct Ref {
+  int flier = 0;
+  int chain = 0;  // scratch slot: 0 line, 1 + t tail, 1 + tails the remnant; -1 the kite
+  int segment = 0;
+};
+
+const ChainState* chain_of(const FlierState& f, int slot) {
+  if (slot == 0) return &f.line;
+  if (slot <= static_cast<int>(f.tails.size())) return &f.tails[slot - 1];
+  return f.line_cut ? &f.remnant : nullptr;
+}
+ChainState* chain_of(FlierState& f, int slot) {
+  return const_cast<ChainState*>(chain_of(static_cast<const FlierState&>(f), slot));
+}
+bool is_line(const FlierState& f, int slot) {
+  return slot == 0 || slot == static_cast<int>(1 + f.tails.size());
+}
+
+double radius_of(const Model& m, const FlierState& f, int flier, int slot) {
+  if (is_line(f, slot)) return 0.5 * m.fliers[flier].line.width_m;
+  return 0.25 * m.fliers[flier].tails[slot - 1].width_m;  // a ribbon twists: a quarter of its width
+}
+
+// The kite as a box around its outline in the body frame (sail plane x-y, normal z).
+void kite_box(const KiteModel& km, double thickness, Vec3& centre_body, Vec3& size) {
+  Vec3 lo = Vec3::Constant(1e9), hi = Vec3::Constant(-1e9);
+  for (const auto& p : km.outline_body) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  centre_body = 0.5 * (lo + hi);
+  size = (hi - lo).cwiseMax(Vec3::Constant(thickness));
+  size.z() = thickness;
+}
+
+// The kite's box and its pose in the world.
+fcl::Boxd kite_shape(const KiteModel& km, const KiteBodyState& kite, double thickness, fcl::Transform3d& pose) {
+  Vec3 centre, size;
+  kite_box(km, thickness, centre, size);
+  pose = fcl::Transform3d::Identity();
+  pose.linear() = kite.q.toRotationMatrix();
+  pose.translation() = kite.x + kite.q * centre;
+  return fcl::Boxd(size);
+}
+
+struct Broadphase {
+  std::vector<Ref> refs;
+  std::vector<std::shared_ptr<fcl::CollisionGeometryd>> shapes;
+  std::vector<std::unique_ptr<fcl::CollisionObjectd>> objects;
+  fcl::DynamicAABBTreeCollisionManagerd manager;
+  std::vector<std::tuple<int, int>> pairs;
+};
+
+bool collect_pair(fcl::CollisionObjectd* o1, fcl::CollisionObjectd* o2, void* data) {
+  auto* bp = static_cast<Broadphase*>(data);
+  const int i = static_cast<int>(reinterpret_cast<std::intptr_t>(o1->getUserData()));
+  const int j = static_cast<int>(reinterpret_cast<std::intptr_t>(o2->getUserData()));
+  if (bp->refs[i].flier != bp->refs[j].flier) bp->pairs.emplace_back(std::min(i, j), std::max(i, j));
+  return false;  // keep going
+}
+
+fcl::Transform3d capsule_pose(const Vec3& a, const Vec3& b) {
+  fcl::Transform3d tf = fcl::Transform3d::Identity();
+  tf.translation() = 0.5 * (a + b);
+  const Vec3 d = b - a;
+  if (d.norm() > 1e-12) tf.linear() = Quat::FromTwoVectors(Vec3::UnitZ(), d).toRotationMatrix();
+  return tf;
+}
+
+// Moves the four nodes of a segment-segment contact apart by `delta` along n (b's way) and
+// returns the multiplier lambda (delta / W).
+struct Contact4 {
+  Vec3* x[4];
+  double w[4];  // inverse mass times barycentric weight^2 terms are built from these
+  double c[4];  // barycentric weights: a0, a1 (sign -1) and b0, b1 (sign +1)
+};
+double push(Contact4& q, const Vec3& n, double delta) {
+  double W = 0.0;
+  for (int i = 0; i < 4; ++i) W += q.c[i] * q.c[i] * q.w[i];
+  if (W <= 0.0) return 0.0;
+  const double lambda = delta / W;
+  for (int i = 0; i < 4; ++i) {
+    const double sign = i < 2 ? -1.0 : 1.0;
+    *q.x[i] += sign * lambda * q.c[i] * q.w[i] * n;
+  }
+  return lambda;
+}
+
+// The force a line's tension puts on a contact where it bends round it: at the node nearest the
+// contact, T_j e_j - T_(j-1) e_(j-1) (the change of the pull along the line), along n. This is
+// the statics of a line over a peg; the position correction alone sees only what one substep's
+// motion pushed in.
+double bend_force(const ChainState& c, int seg, double t, const Vec3& n) {
+  const int j = t < 0.5 ? seg : seg + 1;
+  if (j <= 0 || j >= c.segments() || static_cast<int>(c.tension_n.size()) < c.segments()) return 0.0;
+  const Vec3 e_out = (c.x[j + 1] - c.x[j]).normalized(), e_in = (c.x[j] - c.x[j - 1]).normalized();
+  const Vec3 f = std::max(0.0, c.tension_n[j]) * e_out - std::max(0.0, c.tension_n[j - 1]) * e_in;
+  return std::abs(f.dot(n));
+}
+
+double material_at(const ChainState& c, int seg, double t) {
+  return c.material_m[seg] + t * (c.material_m[seg + 1] - c.material_m[seg]);
+}
+
+}  // namespace
+
+void line_contacts(const Model& model, State& state, std::vector<FlierScratch>& scratch, double h,
+                   ContactStats& stats) {
+  const ContactModel& cm = model.contacts;
+  thread_local Broadphase bp;
+  // 1. this substep's objects: how far anything moved sets the margin, so that pairs that
+  // could meet before the next substep are found.
+  double moved = 0.0;
+  std::vector<Ref> refs;
+  for (std::size_t i = 0; i < state.fliers.size(); ++i) {
+    const FlierState& f = state.fliers[i];
+    const int slots = static_cast<int>(2 + f.tails.size());
+    for (int slot = 0; slot < slots; ++slot) {
+      const ChainState* c = chain_of(f, slot);
+      if (!c) continue;
+      const ChainScratch& cs = scratch[i].chains[slot];
+      for (std::size_t j = 0; j < c->x.size(); ++j) moved = std::max(moved, (c->x[j] - cs.x_prev[j]).norm());
+      for (int s = 0; s < c->segments(); ++s) refs.push_back({static_cast<int>(i), slot, s});
+    }
+    refs.push_back({static_cast<int>(i), -1, 0});
+  }
+  const double margin = std::min(2.0 * moved, 2.0) + 0.01;
+  const bool same = refs.size() == bp.refs.size() &&
+                    std::equal(refs.begin(), refs.end(), bp.refs.begin(), [](const Ref& a, const Ref& b) {
+                      return a.flier == b.flier && a.chain == b.chain && a.segment == b.segment;
+                    });
+  if (!same) {
+    bp.manager.clear();
+    bp.objects.clear();
+    bp.shapes.clear();
+    bp.refs = refs;
+    for (std::size_t r = 0; r < refs.size(); ++r) {
+      std::shared_ptr<fcl::CollisionGeometryd> g;
+      if (refs[r].chain < 0) {
+        g = std::make_shared<fcl::Boxd>(1.0, 1.0, 1.0);
+      } else {
+        g = std::make_shared<fcl::Capsuled>(0.01, 1.0);
+      }
+      bp.shapes.push_back(g);
+      bp.objects.push_back(std::make_unique<fcl::CollisionObjectd>(g));
+      bp.objects.back()->setUserData(reinterpret_cast<void*>(static_cast<std::intptr_t>(r)));
+    }
+    std::vector<fcl::CollisionObjectd*> raw;
+    for (auto& o : bp.objects) raw.push_back(o.get());
+    bp.manager.registerObjects(raw);
+    bp.manager.setup();
+  }
+  for (std::size_t r = 0; r < bp.refs.size(); ++r) {
+    const Ref& ref = bp.refs[r];
+    const FlierState& f = state.fliers[ref.flier];
+    if (ref.chain < 0) {
+      Vec3 centre, size;
+      kite_box(model.fliers[ref.flier].kite, cm.kite_thickness_m, centre, size);
+      auto* box = static_cast<fcl::Boxd*>(bp.shapes[r].get());
+      box->side = size + Vec3::Constant(2.0 * margin);
+      box->computeLocalAABB();
+      fcl::Transform3d tf = fcl::Transform3d::Identity();
+      tf.linear() = f.kite.q.toRotationMatrix();
+      tf.translation() = f.kite.x + f.kite.q * centre;
+      bp.objects[r]->setTransform(tf);
+    } else {
+      const ChainState& c = *chain_of(f, ref.chain);
+      const Vec3& a = c.x[ref.segment];
+      const Vec3& b = c.x[ref.segment + 1];
+      auto* cap = static_cast<fcl::Capsuled*>(bp.shapes[r].get());
+      cap->radius = radius_of(model, f, ref.flier, ref.chain) + margin;
+      cap->lz = std::max((b - a).norm(), 1e-6);
+      cap->computeLocalAABB();
+      bp.objects[r]->setTransform(capsule_pose(a, b));
+    }
+    bp.objects[r]->computeAABB();
+  }
+  bp.manager.update();
+  // 2. candidate pairs from different fliers, in a fixed order (the tree's own order depends
+  // on its history; the results must not)
+  bp.pairs.clear();
+  bp.manager.collide(&bp, collect_pair);
+  std::sort(bp.pairs.begin(), bp.pairs.end(), [&](const auto& p, const auto& q) {
+    auto key = [&](int r) { return std::make_tuple(bp.refs[r].flier, bp.refs[r].chain, bp.refs[r].segment); };
+    return std::make_tuple(key(std::get<0>(p)), key(std::get<1>(p))) <
+           std::make_tuple(key(std::get<0>(q)), key(std::get<1>(q)));
+  });
+
+  std::vector<Hook>& hooks = state.contacts.hooks;
+  std::vector<std::uint8_t> matched(hooks.size(), 0);
+  std::vector<Hook> fresh;
+  for (const auto& [ra, rb] : bp.pairs) {
+    Ref A = bp.refs[ra], B = bp.refs[rb];
+    if (std::make_tuple(A.flier, A.chain) > std::make_tuple(B.flier, B.chain)) std::swap(A, B);
+    if (A.chain < 0 || B.chain < 0) continue;  // kites below
+    FlierState& fa = state.fliers[A.flier];
+    FlierState& fb = state.fliers[B.flier];
+    ChainState& ca = *chain_of(fa, A.chain);
+    ChainState& cb = *chain_of(fb, B.chain);
+    const ChainScratch& sa = scratch[A.flier].chains[A.chain];
+    const ChainScratch& sb = scratch[B.flier].chains[B.chain];
+    Vec3& a0 = ca.x[A.segment];
+    Vec3& a1 = ca.x[A.segment + 1];
+    Vec3& b0 = cb.x[B.segment];
+    Vec3& b1 = cb.x[B.segment + 1];
+    const double r_sum = radius_of(model, fa, A.flier, A.chain) + radius_of(model, fb, B.flier, B.chain);
+    double t = 0.0, u = 0.0;
+    constexpr double kOverlap = 0.05;  // a crossing at a node belongs to both segments
+    const bool crossing = line_parameters(a0, a1, b0, b1, t, u) && t >= -kOverlap && t <= 1.0 + kOverlap &&
+                          u >= -kOverlap && u <= 1.0 + kOverlap;
+    Vec3 n;
+    double gap = 0.0;
+    Hook* hook = nullptr;
+    if (crossing) {
+      t = std::clamp(t, 0.0, 1.0);
+      u = std::clamp(u, 0.0, 1.0);
+      n = (a1 - a0).cross(b1 - b0).normalized();
+      const double s_a = material_at(ca, A.segment, t), s_b = material_at(cb, B.segment, u);
+      // The crossing's hook: the nearest tracked one of these two chains.
+      constexpr double kMatch_m = 0.5;
+      for (std::size_t k = 0; k < hooks.size(); ++k) {
+        Hook& hk = hooks[k];
+        if (hk.flier_a == A.flier && hk.chain_a == A.chain && hk.flier_b == B.flier && hk.chain_b == B.chain &&
+            std::abs(hk.s_a_m - s_a) < kMatch_m && std::abs(hk.s_b_m - s_b) < kMatch_m) {
+          hook = &hk;
+          matched[k] = 1;
+          break;
+        }
+      }
+      const double s = ((b0 + u * (b1 - b0)) - (a0 + t * (a1 - a0))).dot(n);
+      if (!hook) {
+        for (Hook& hk : fresh) {
+          if (hk.flier_a == A.flier && hk.chain_a == A.chain && hk.flier_b == B.flier && hk.chain_b == B.chain &&
+              std::abs(hk.s_a_m - s_a) < kMatch_m && std::abs(hk.s_b_m - s_b) < kMatch_m) {
+            hook = &hk;
+          }
+        }
+      }
+      if (!hook) {
+        // A contact event when two lines meet that were not touching anywhere.
+        const auto same_pair = [&](const Hook& hk) {
+          return hk.flier_a == A.flier && hk.chain_a == A.chain && hk.flier_b == B.flier && hk.chain_b == B.chain;
+        };
+        const bool first =
+            std::none_of(hooks.begin(), hooks.end(), same_pair) && std::none_of(fresh.begin(), fresh.end(), same_pair);
+        fresh.push_back({A.flier, A.chain, B.flier, B.chain, s_a, s_b, s >= 0.0 ? 1 : -1, state.tick});
+        hook = &fresh.back();
+        if (first && is_line(fa, A.chain) && is_line(fb, B.chain)) {
+          stats.new_contacts.push_back({state.tick, EventKind::Contact, A.flier, B.flier, (a0 + t * (a1 - a0)).z()});
+        }
+      }
+      n *= hook->side;
+      gap = hook->side * s;
+    } else {
+      const SegmentPair sp = closest_points(a0, a1, b0, b1);
+      t = sp.t;
+      u = sp.u;
+      const Vec3 d = (b0 + u * (b1 - b0)) - (a0 + t * (a1 - a0));
+      if (sp.distance >= r_sum || sp.distance < 1e-12) continue;
+      n = d / sp.distance;
+      gap = sp.distance;
+    }
+    if (gap >= r_sum) {
+      if (hook) {
+        hook->s_a_m = material_at(ca, A.segment, t);
+        hook->s_b_m = material_at(cb, B.segment, u);
+      }
+      continue;
+    }
+    ++stats.line_contacts;
+    Contact4 q{{&a0, &a1, &b0, &b1},
+               {sa.inv_mass[A.segment], sa.inv_mass[A.segment + 1], sb.inv_mass[B.segment], sb.inv_mass[B.segment + 1]},
+               {1.0 - t, t, 1.0 - u, u}};
+    const double depth = r_sum - gap;
+    const double lambda = push(q, n, depth);
+    if (lambda <= 0.0) continue;
+    // Friction: undo the contact's relative slide, within the cone.
+    const Vec3 pa_prev = sa.x_prev[A.segment] + t * (sa.x_prev[A.segment + 1] - sa.x_prev[A.segment]);
+    const Vec3 pb_prev = sb.x_prev[B.segment] + u * (sb.x_prev[B.segment + 1] - sb.x_prev[B.segment]);
+    Vec3 slide = ((b0 + u * (b1 - b0)) - pb_prev) - ((a0 + t * (a1 - a0)) - pa_prev);
+    slide -= slide.dot(n) * n;
+    const double slide_m = slide.norm();
+    double kept_m = slide_m;  // what still slides after friction
+    if (slide_m > 1e-12) {
+      const double mu = cm.line_friction;
+      double W = 0.0;
+      for (int i = 0; i < 4; ++i) W += q.c[i] * q.c[i] * q.w[i];
+      const double undo_m = std::min(slide_m, mu * lambda * W);
+      push(q, -slide / slide_m, undo_m);
+      kept_m = slide_m - undo_m;
+    }
+    // The normal force: the larger of what the correction needed this substep and what the two
+    // lines' tensions press with where they bend round each other.
+    const double normal_n =
+        std::max(lambda / (h * h), 0.5 * (bend_force(ca, A.segment, t, n) + bend_force(cb, B.segment, u, n)));
+    // Archard wear on each line of a line-line contact.
+    if (is_line(fa, A.chain) && is_line(fb, B.chain) && kept_m > 0.0) {
+      const double s_a = material_at(ca, A.segment, t), s_b = material_at(cb, B.segment, u);
+      auto wear_line = [&](FlierState& victim, int victim_flier, const FlierModel& vm, const FlierModel& other,
+                           int other_flier, double s_now, double s_then) {
+        const double k = cm.wear_plain + other.line_abrasiveness * (cm.wear_abrasive - cm.wear_plain);
+        const double volume = k * normal_n * kept_m / vm.line_hardness_pa;
+        double lo = std::min(s_now, s_then), hi = std::max(s_now, s_then);
+        const double spot = other.line.width_m;
+        if (hi - lo < spot) {
+          const double mid = 0.5 * (lo + hi);
+          lo = mid - 0.5 * spot;
+          hi = mid + 0.5 * spot;
+        }
+        stats.wear.push_back({victim_flier, lo, hi, volume, other_flier});
+        (void)victim;
+      };
+      const double then_a = hook ? hook->s_a_m : s_a, then_b = hook ? hook->s_b_m : s_b;
+      wear_line(fa, A.flier, model.fliers[A.flier], model.fliers[B.flier], B.flier, s_a, then_a);
+      wear_line(fb, B.flier, model.fliers[B.flier], model.fliers[A.flier], A.flier, s_b, then_b);
+    }
+    if (hook) {
+      hook->s_a_m = material_at(ca, A.segment, t);
+      hook->s_b_m = material_at(cb, B.segment, u);
+    }
+    // What is left of the overlap, for the report.
+    double left = 0.0;
+    if (crossing) {
+      left = r_sum - ((b0 + u * (b1 - b0)) - (a0 + t * (a1 - a0))).dot(n);
+    } else {
+      left = r_sum - closest_points(a0, a1, b0, b1).distance;
+    }
+    stats.max_penetration_m = std::max(stats.max_penetration_m, left);
+  }
+
+  // 3. kites: against the other fliers' segments and kites (FCL's narrow phase)
+  for (const auto& [ra, rb] : bp.pairs) {
+    const Ref A = bp.refs[ra], B = bp.refs[rb];
+    if (A.chain >= 0 && B.chain >= 0) continue;
+    const Ref& K = A.chain < 0 ? A : B;
+    const Ref& O = A.chain < 0 ? B : A;
+    const KiteModel& km = model.fliers[K.flier].kite;
+    KiteBodyState& kite = state.fliers[K.flier].kite;
+    KiteScratch& ks = scratch[K.flier].kite;
+    if (model.fliers[K.flier].kite_held || ks.inv_mass <= 0.0) continue;
+    fcl::Transform3d tk;
+    const fcl::Boxd box = kite_shape(km, kite, cm.kite_thickness_m, tk);
+    fcl::CollisionRequestd request(1, true);
+    fcl::CollisionResultd result;
+    if (O.chain >= 0) {
+      FlierState& fo = state.fliers[O.flier];
+      ChainState& c = *chain_of(fo, O.chain);
+      const ChainScratch& cs = scratch[O.flier].chains[O.chain];
+      Vec3& a = c.x[O.segment];
+      Vec3& b = c.x[O.segment + 1];
+      const fcl::Capsuled cap(radius_of(model, fo, O.flier, O.chain), std::max((b - a).norm(), 1e-6));
+      fcl::collide(&box, tk, &cap, capsule_pose(a, b), request, result);
+      if (!result.isCollision()) continue;
+      const fcl::Contactd& ct = result.getContact(0);
+      const Vec3 n = ct.normal.normalized();  // from the kite toward the segment
+      const double depth = ct.penetration_depth;
+      const Vec3 p = ct.pos;
+      const double tt = std::clamp((p - a).dot(b - a) / std::max((b - a).squaredNorm(), 1e-12), 0.0, 1.0);
+      const Vec3 r = p - kite.x;
+      const Vec3 rn = r.cross(n);
+      const double w_kite = ks.inv_mass + rn.dot(ks.inv_inertia_world * rn);
+      const double w0 = cs.inv_mass[O.segment], w1 = cs.inv_mass[O.segment + 1];
+      const double W = w_kite + (1 - tt) * (1 - tt) * w0 + tt * tt * w1;
+      if (W <= 0.0 || depth <= 0.0) continue;
+      const double lambda = depth / W;
+      a += lambda * (1 - tt) * w0 * n;
+      b += lambda * tt * w1 * n;
+      apply_kite_correction(km, kite, ks, r, -lambda * n);
+    } else {
+      const Ref& K2 = O;
+      const KiteModel& km2 = model.fliers[K2.flier].kite;
+      KiteBodyState& kite2 = state.fliers[K2.flier].kite;
+      KiteScratch& ks2 = scratch[K2.flier].kite;
+      fcl::Transform3d t2;
+      const fcl::Boxd box2 = kite_shape(km2, kite2, cm.kite_thickness_m, t2);
+      fcl::collide(&box, tk, &box2, t2, request, result);
+      if (!result.isCollision()) continue;
+      const fcl::Contactd& ct = result.getContact(0);
+      const Vec3 n = ct.normal.normalized();
+      const double depth = ct.penetration_depth;
+      const Vec3 r1 = ct.pos - kite.x, r2 = ct.pos - kite2.x;
+      const Vec3 rn1 = r1.cross(n), rn2 = r2.cross(n);
+      const double w2 = model.fliers[K2.flier].kite_held ? 0.0 : ks2.inv_mass + rn2.dot(ks2.inv_inertia_world * rn2);
+      const double W = ks.inv_mass + rn1.dot(ks.inv_inertia_world * rn1) + w2;
+      if (W <= 0.0 || depth <= 0.0) continue;
+      const double lambda = depth / W;
+      apply_kite_correction(km, kite, ks, r1, -lambda * n);
+      if (w2 > 0.0) apply_kite_correction(km2, kite2, ks2, r2, lambda * n);
+    }
+  }
+
+  // 4. hooks: keep those met this substep or still close, add the new ones, in a fixed order
+  // A hook not met this substep is kept while its two lines are still within the release
+  // distance of each other where it was (a strong push can part them for a substep or two).
+  auto segment_at = [](const ChainState& c, double s_m) {
+    for (int i = 0; i < c.segments(); ++i) {
+      if (c.material_m[i] >= s_m && s_m >= c.material_m[i + 1]) return i;
+    }
+    return -1;
+  };
+  std::vector<Hook> kept;
+  for (std::size_t k = 0; k < hooks.size(); ++k) {
+    const Hook& hk = hooks[k];
+    if (matched[k]) {
+      kept.push_back(hk);
+      continue;
+    }
+    const ChainState* ca = chain_of(state.fliers[hk.flier_a], hk.chain_a);
+    const ChainState* cb = chain_of(state.fliers[hk.flier_b], hk.chain_b);
+    if (!ca || !cb) continue;
+    const int ia = segment_at(*ca, hk.s_a_m), ib = segment_at(*cb, hk.s_b_m);
+    if (ia < 0 || ib < 0) continue;
+    if (closest_points(ca->x[ia], ca->x[ia + 1], cb->x[ib], cb->x[ib + 1]).distance < cm.hook_release_m) {
+      kept.push_back(hk);
+    }
+  }
+  for (const Hook& hk : fresh) kept.push_back(hk);
+  std::sort(kept.begin(), kept.end(), [](const Hook& a, const Hook& b) {
+    return std::make_tuple(a.flier_a, a.chain_a, a.flier_b, a.chain_b, a.s_a_m) <
+           std::make_tuple(b.flier_a, b.chain_a, b.flier_b, b.chain_b, b.s_a_m);
+  });
+  hooks = std::move(kept);
+}
+
+void apply_wear(const Model& model, State& state, const std::vector<WearDeposit>& deposits) {
+  const double bin_m = model.contacts.wear_bin_m;
+  for (const WearDeposit& d : deposits) {
+    if (!(d.volume_m3 > 0.0)) continue;
+    std::vector<WearSpot>& wear = state.fliers[d.flier].wear;
+    const auto b0 = static_cast<std::int64_t>(std::floor(d.lo_m / bin_m));
+    const auto b1 = static_cast<std::int64_t>(std::floor(d.hi_m / bin_m));
+    const double span = std::max(d.hi_m - d.lo_m, 1e-12);
+    auto it =
+        std::lower_bound(wear.begin(), wear.end(), b0, [](const WearSpot& w, std::int64_t key) { return w.bin < key; });
+    for (std::int64_t b = b0; b <= b1; ++b) {
+      const double overlap = std::min(d.hi_m, (b + 1) * bin_m) - std::max(d.lo_m, b * bin_m);
+      if (overlap <= 0.0 && b0 != b1) continue;
+      const double share = b0 == b1 ? d.volume_m3 : d.volume_m3 * overlap / span;
+      while (it != wear.end() && it->bin < b) ++it;
+      if (it == wear.end() || it->bin != b) it = wear.insert(it, WearSpot{b, 0.0, d.cutter});
+      it->worn_m3 += share;
+      it->last_cutter = d.cutter;
+    }
+  }
+}
+
+}  // namespace kenka::detail

@@ -1,0 +1,27 @@
+# kenka match as a user runs it: a short bot match's JSON report, the same hash twice, and
+# one-line errors.
+execute_process(COMMAND ${KENKA} match --seconds 15 --line 30 --json RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "kenka match failed (${rc}): ${err}")
+endif()
+foreach(field "\"arena\":\"meadow\"" "\"kind\":\"start\"" "\"kind\":\"end\"" "\"bot\":\"fighter\"" "\"bot\":\"flier\""
+              "\"score\":" "\"state_hash\":\"[0-9a-f]+\"")
+  if(NOT out MATCHES "${field}")
+    message(FATAL_ERROR "kenka match --json lacks ${field}:\n${out}")
+  endif()
+endforeach()
+string(REGEX MATCH "\"state_hash\":\"([0-9a-f]+)\"" m "${out}")
+set(first ${CMAKE_MATCH_1})
+execute_process(COMMAND ${KENKA} match --seconds 15 --line 30 --json --threads 1 OUTPUT_VARIABLE out2 RESULT_VARIABLE rc)
+string(REGEX MATCH "\"state_hash\":\"([0-9a-f]+)\"" m "${out2}")
+if(NOT rc EQUAL 0 OR NOT CMAKE_MATCH_1 STREQUAL first)
+  message(FATAL_ERROR "the same match gave ${first} and ${CMAKE_MATCH_1} (1 thread)")
+endif()
+
+include(${CMAKE_CURRENT_LIST_DIR}/usage_error.cmake)
+expect_usage_error(match "--bots needs 2 to 16 players, got 1" --bots chaos)
+expect_usage_error(match "unknown bot 'pilot'" --bots flier,pilot)
+expect_usage_error(match "--manja: 'glass' is not a coating from 0 to 1" --manja glass)
+expect_usage_error(match "--line must be 5 to 500 m" --line 2)
+expect_usage_error(match "cannot open file" --arena /nonexistent.arena)
+expect_usage_error(match "--bots needs 2 to 16 players, got 17" --bots flier,flier,flier,flier,flier,flier,flier,flier,flier,flier,flier,flier,flier,flier,flier,flier,flier)
