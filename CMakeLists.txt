@@ -31,6 +31,20 @@ find_package(box2d 2.4 REQUIRED)
 set(KENKA_ASSET_DIR "${CMAKE_CURRENT_SOURCE_DIR}/assets" CACHE PATH
     "Where kenka finds its assets when KENKA_ASSETS is not set")
 
+# The build id that replays carry: the commit this tree was configured from, "+dirty" with
+# uncommitted changes (re-run cmake after committing to refresh it).
+execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
+                OUTPUT_VARIABLE KENKA_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET RESULT_VARIABLE kenka_git_rc)
+if(NOT kenka_git_rc EQUAL 0 OR KENKA_GIT_COMMIT STREQUAL "")
+  set(KENKA_GIT_COMMIT "unknown")
+else()
+  execute_process(COMMAND git diff --quiet HEAD WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR} RESULT_VARIABLE kenka_dirty ERROR_QUIET)
+  if(NOT kenka_dirty EQUAL 0)
+    string(APPEND KENKA_GIT_COMMIT "+dirty")
+  endif()
+endif()
+set(KENKA_BUILD_ID "kenka-${PROJECT_VERSION}-${KENKA_GIT_COMMIT}")
+
 add_subdirectory(core)
 add_subdirectory(cli)
 

@@ -9,5 +9,6 @@ namespace kenka::cli {
 int fly_command(const std::vector<std::string>& args);
 int wind_command(const std::vector<std::string>& args);
 int match_command(const std::vector<std::string>& args);
+int replay_command(const std::vector<std::string>& args);
 
 }  // namespace kenka::cli

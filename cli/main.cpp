@@ -16,6 +16,7 @@ const char* kUsage =
     "  fly      fly one kite in uniform wind or over an arena and report how it settles\n"
     "  wind     run the wind over an arena alone: its cost, divergence, speeds, pictures\n"
     "  match    a headless match between bots: kites that hook, saw and cut each other\n"
+    "  replay   what a match replay holds, whether it still plays the same, seek in it\n"
     "  help     show this text, or `kenka help <command>` for a command's options\n"
     "\n"
     "Run `kenka <command> --help` for the options of a command.\n";
@@ -34,12 +35,14 @@ int main(int argc, char** argv) {
     if (!args.empty() && args[0] == "fly") return kenka::cli::fly_command({"--help"});
     if (!args.empty() && args[0] == "wind") return kenka::cli::wind_command({"--help"});
     if (!args.empty() && args[0] == "match") return kenka::cli::match_command({"--help"});
+    if (!args.empty() && args[0] == "replay") return kenka::cli::replay_command({"--help"});
     std::fputs(kUsage, stdout);
     return 0;
   }
   if (cmd == "fly") return kenka::cli::fly_command(args);
   if (cmd == "wind") return kenka::cli::wind_command(args);
   if (cmd == "match") return kenka::cli::match_command(args);
+  if (cmd == "replay") return kenka::cli::replay_command(args);
   std::fprintf(stderr, "kenka: unknown command '%s' (try `kenka --help`)\n", cmd.c_str());
   return 2;
 }

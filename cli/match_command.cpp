@@ -2,6 +2,7 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <memory>
 #include <sstream>
 #include <stdexcept>
 
@@ -10,6 +11,7 @@
 #include "kenka/asset_error.hpp"
 #include "kenka/bots.hpp"
 #include "kenka/match.hpp"
+#include "kenka/replay.hpp"
 
 namespace kenka::cli {
 
@@ -38,6 +40,9 @@ const char* kHelp =
     "  --seed N           seeds the gusts, the launch and the chaos bots (default 1)\n"
     "  --teams            two teams: odd players against even ones\n"
     "  --threads N        threads for the wind solver, 1..16 (default 2); same result\n"
+    "  --record FILE      write the match's replay (inputs, hashes, keyframes; format in\n"
+    "                     docs/replay-format.md), a chunk at a time to FILE.part, moved to\n"
+    "                     FILE at the end; check it with `kenka replay verify FILE`\n"
     "  --json             print the events and result as one JSON object\n"
     "  --assets DIR       asset folder (default $KENKA_ASSETS or the source tree's assets/)\n"
     "\n"
@@ -58,17 +63,21 @@ int match_command(const std::vector<std::string>& argv) {
   std::vector<BotKind> kinds;
   bool json = false;
   int threads = 2;
+  std::string arena_ref, record;
   try {
     Args a(argv,
            {"arena", "bots", "kites", "seconds", "line", "segments", "manja", "wind", "gusts", "seed", "threads",
-            "assets"},
+            "assets", "record"},
            {"json", "teams", "help"});
     if (a.has("help")) {
       std::fputs(kHelp, stdout);
       return 0;
     }
     if (a.has("assets")) ::setenv("KENKA_ASSETS", a.str("assets", "").c_str(), 1);
-    c.arena = load_arena(resolve_arena_path(a.str("arena", "meadow")));
+    arena_ref = a.str("arena", "meadow");
+    c.arena = load_arena(resolve_arena_path(arena_ref));
+    record = a.str("record", "");
+    if (!record.empty()) require_writable("record", record);
     const std::vector<std::string> bots = split(a.str("bots", "fighter,flier"));
     if (bots.size() < kMinPlayers || bots.size() > kMaxPlayers) {
       throw UsageError("--bots needs 2 to 16 players, got " + std::to_string(bots.size()));
@@ -128,6 +137,13 @@ int match_command(const std::vector<std::string>& argv) {
     return 2;
   }
   m.model.wind.solver.threads = threads;
+  std::unique_ptr<ReplayWriter> writer;
+  try {
+    if (!record.empty()) writer = std::make_unique<ReplayWriter>(record, c, arena_ref, m.state);
+  } catch (const ReplayError& e) {
+    std::fprintf(stderr, "kenka match: %s\n", e.what());
+    return 2;
+  }
   BotSettings settings;
   settings.seed = c.seed;
   std::vector<MatchEvent> events;
@@ -140,6 +156,7 @@ int match_command(const std::vector<std::string>& argv) {
       in.players.push_back(bot_input(kinds[i], m.model, m.state, i, settings));
     }
     const StepReport r = step(m.model, m.state, in);
+    if (writer) writer->record(in, m.state);
     if (!r.ok()) {
       if (progress) std::fputs("\r\033[K", stderr);
       std::fprintf(stderr, "kenka match: %s\n", r.errors.front().c_str());
@@ -173,6 +190,14 @@ int match_command(const std::vector<std::string>& argv) {
     }
   }
   if (progress) std::fputs("\r\033[K", stderr);
+  if (writer) {
+    try {
+      writer->finish();
+    } catch (const ReplayError& e) {
+      std::fprintf(stderr, "kenka match: %s\n", e.what());
+      return 1;
+    }
+  }
   const std::uint64_t hash = state_hash(m.state);
   if (json) {
     std::printf("{\"arena\":\"%s\",\"seconds\":%.2f,\"seed\":%llu,\"events\":[", c.arena.name.c_str(),

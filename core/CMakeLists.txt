@@ -21,6 +21,7 @@ add_library(kenka_core
   src/match.cpp
   src/bots.cpp
   src/reel.cpp
+  src/replay.cpp
   src/rules.cpp
   src/scenario.cpp
   src/spar_bending.cpp
@@ -39,3 +40,4 @@ add_library(kenka_core
 target_include_directories(kenka_core PUBLIC include PRIVATE src)
 target_link_libraries(kenka_core PUBLIC Eigen3::Eigen Threads::Threads PRIVATE fcl box2d::box2d)
 target_compile_definitions(kenka_core PRIVATE KENKA_ASSET_DIR="${KENKA_ASSET_DIR}")
+set_source_files_properties(src/replay.cpp PROPERTIES COMPILE_DEFINITIONS "KENKA_BUILD_ID=\"${KENKA_BUILD_ID}\"")

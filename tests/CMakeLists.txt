@@ -11,6 +11,7 @@ add_executable(kenka_core_tests
   core/kite_model_test.cpp
   core/line_contacts_test.cpp
   core/match_test.cpp
+  core/replay_test.cpp
   core/spar_bending_test.cpp
   core/step_test.cpp
   core/wind_grid_test.cpp
@@ -38,4 +39,14 @@ add_test(NAME cli.readme_example COMMAND ${CMAKE_COMMAND}
 set_tests_properties(cli.readme_example PROPERTIES ENVIRONMENT "KENKA_ASSETS=${PROJECT_SOURCE_DIR}/assets")
 add_test(NAME cli.wind COMMAND ${CMAKE_COMMAND} -DKENKA=$<TARGET_FILE:kenka> -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/wind_cli.cmake)
 add_test(NAME cli.match COMMAND ${CMAKE_COMMAND} -DKENKA=$<TARGET_FILE:kenka> -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/match_cli.cmake)
-set_tests_properties(cli.wind cli.match PROPERTIES ENVIRONMENT "KENKA_ASSETS=${PROJECT_SOURCE_DIR}/assets")
+add_test(NAME cli.replay COMMAND ${CMAKE_COMMAND} -DKENKA=$<TARGET_FILE:kenka> -DWORK=${CMAKE_CURRENT_BINARY_DIR}
+  -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/replay_cli.cmake)
+# The golden replays (made by scripts/make-golden-replays.sh): the headless match replay tests.
+file(GLOB kenka_golden_replays ${CMAKE_CURRENT_SOURCE_DIR}/replays/*.kenkarpl)
+foreach(replay ${kenka_golden_replays})
+  get_filename_component(name ${replay} NAME_WE)
+  add_test(NAME replay.${name} COMMAND kenka replay verify ${replay})
+  set_tests_properties(replay.${name} PROPERTIES ENVIRONMENT "KENKA_ASSETS=${PROJECT_SOURCE_DIR}/assets"
+    PASS_REGULAR_EXPRESSION "verified: [0-9]+ ticks replayed")
+endforeach()
+set_tests_properties(cli.wind cli.match cli.replay PROPERTIES ENVIRONMENT "KENKA_ASSETS=${PROJECT_SOURCE_DIR}/assets")

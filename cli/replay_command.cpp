@@ -1,0 +1,142 @@
+// kenka replay: what a replay holds, whether it still plays the same, and the match at a tick.
+#include <cinttypes>
+#include <cstdio>
+
+#include "args.hpp"
+#include "commands.hpp"
+#include "kenka/asset_error.hpp"
+#include "kenka/replay.hpp"
+
+namespace kenka::cli {
+
+namespace {
+
+const char* kHelp =
+    "usage: kenka replay info FILE\n"
+    "       kenka replay verify FILE\n"
+    "       kenka replay seek FILE --tick N [--json]\n"
+    "\n"
+    "info: the replay's build, config, length, and its chunks.\n"
+    "verify: re-simulates the match from its config and inputs and compares every stored state\n"
+    "  hash; prints the first tick that differs, if any (a different build is named: its\n"
+    "  physics may differ).\n"
+    "seek: the match at tick N, from the nearest keyframe before it: kites, players, score,\n"
+    "  and the state hash (checked against the replay's where it has one).\n"
+    "\n"
+    "options:\n"
+    "  --tick N           for seek (a tick is 1/120 s)\n"
+    "  --json             for seek: one JSON object\n"
+    "  --assets DIR       asset folder (default $KENKA_ASSETS or the source tree's assets/)\n"
+    "\n"
+    "Exit status: 0 fine, 1 verify found a divergence, 2 bad arguments or a malformed,\n"
+    "truncated or mismatched replay (the error names the byte offset).\n";
+
+}  // namespace
+
+int replay_command(const std::vector<std::string>& argv) {
+  if (argv.empty() || argv[0] == "--help" || argv[0] == "-h") {
+    std::fputs(kHelp, argv.empty() ? stderr : stdout);
+    return argv.empty() ? 2 : 0;
+  }
+  const std::string action = argv[0];
+  if (action != "info" && action != "verify" && action != "seek") {
+    std::fprintf(stderr, "kenka replay: unknown action '%s' (info, verify, seek)\n", action.c_str());
+    return 2;
+  }
+  std::vector<std::string> rest(argv.begin() + 1, argv.end());
+  std::string path;
+  if (!rest.empty() && rest[0].rfind("--", 0) != 0) {
+    path = rest[0];
+    rest.erase(rest.begin());
+  }
+  long long tick = 0;
+  bool json = false;
+  try {
+    Args a(rest, {"tick", "assets"}, {"json", "help"});
+    if (a.has("assets")) ::setenv("KENKA_ASSETS", a.str("assets", "").c_str(), 1);
+    if (path.empty()) throw UsageError("which replay? (kenka replay " + action + " FILE)");
+    if (action == "seek") {
+      if (!a.has("tick")) throw UsageError("seek needs --tick N");
+      tick = a.integer_at_least("tick", 0, 0);
+    }
+    json = a.has("json");
+  } catch (const UsageError& e) {
+    std::fprintf(stderr, "kenka replay: %s\n", e.what());
+    return 2;
+  }
+  try {
+    const Replay r = read_replay(path);
+    if (action == "info") {
+      std::printf("replay %s: version %u, %" PRIu64 " bytes in %d chunks\n", path.c_str(), r.version, r.bytes,
+                  r.chunks);
+      std::printf("  build      %s%s\n", r.build.c_str(), r.build == build_id() ? " (this build)" : "");
+      std::printf("  length     %zu ticks (%.2f s), %zu hashes, %zu keyframes%s\n", r.inputs.size(),
+                  r.inputs.size() / 120.0, r.hashes.size(), r.keyframes.size(),
+                  r.finished ? "" : " (unfinished: no end mark)");
+      std::printf("  config\n");
+      std::string line;
+      for (char ch : r.config_text) {
+        if (ch == '\n') {
+          std::printf("    %s\n", line.c_str());
+          line.clear();
+        } else {
+          line += ch;
+        }
+      }
+      return 0;
+    }
+    const AeroTable aero = AeroTable::load(asset_dir() + "/aero/flat_kite.aero");
+    if (action == "verify") {
+      const VerifyResult v = verify_replay(r, aero);
+      if (!v.note.empty()) std::printf("note: %s\n", v.note.c_str());
+      if (!r.finished) std::printf("note: the recording has no end mark (it was cut short); verifying what is there\n");
+      if (!v.ok) {
+        std::printf("DIVERGES at tick %" PRId64 " (%.2f s): the state hash differs from the recording%s\n",
+                    v.first_divergent_tick, v.first_divergent_tick / 120.0,
+                    v.note.empty() ? "" : "; the builds differ, so the physics may have changed");
+        return 1;
+      }
+      std::printf("verified: %" PRIu64 " ticks replayed, %" PRIu64 " state hashes match\n", v.ticks, v.hashes_checked);
+      return 0;
+    }
+    const Match m = seek_replay(r, aero, static_cast<std::uint64_t>(tick));
+    const std::uint64_t hash = state_hash(m.state);
+    const auto stored = r.hashes.find(m.state.tick);
+    const char* check = stored == r.hashes.end() ? "no stored hash here"
+                        : stored->second == hash ? "matches the recording"
+                                                 : "DIFFERS from the recording";
+    if (json) {
+      std::printf("{\"tick\":%" PRIu64 ",\"t_s\":%.3f,\"state_hash\":\"%016" PRIx64 "\",\"check\":\"%s\",\"kites\":[",
+                  m.state.tick, m.state.tick * m.model.dt_s, hash, check);
+      for (std::size_t i = 0; i < m.state.fliers.size(); ++i) {
+        const auto& k = m.state.fliers[i].kite.x;
+        std::printf("%s{\"x\":%.3f,\"y\":%.3f,\"z\":%.3f,\"cut\":%s,\"score\":%.2f}", i ? "," : "", k.x(), k.y(), k.z(),
+                    m.state.fliers[i].line_cut ? "true" : "false",
+                    i < m.state.progress.score.size() ? m.state.progress.score[i] : 0.0);
+      }
+      std::printf("]}\n");
+    } else {
+      std::printf("tick %" PRIu64 " (%.2f s): state hash %016" PRIx64 " (%s)\n", m.state.tick,
+                  m.state.tick * m.model.dt_s, hash, check);
+      for (std::size_t i = 0; i < m.state.fliers.size(); ++i) {
+        const auto& k = m.state.fliers[i].kite.x;
+        std::printf("  %-12s kite at (%.1f, %.1f, %.1f) m%s, %.1f points\n",
+                    m.model.ground_players.players[i].name.c_str(), k.x(), k.y(), k.z(),
+                    m.state.fliers[i].line_cut ? ", line cut" : "",
+                    i < m.state.progress.score.size() ? m.state.progress.score[i] : 0.0);
+      }
+    }
+    return stored != r.hashes.end() && stored->second != hash ? 1 : 0;
+  } catch (const ReplayError& e) {
+    std::fprintf(stderr, "kenka replay: %s\n", e.what());
+    return 2;
+  } catch (const AssetError& e) {
+    std::fprintf(stderr, "kenka replay: %s\n", e.what());
+    return 2;
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "kenka replay: %s\n", e.what());
+    return 2;
+  }
+}
+
+}  // namespace kenka::cli

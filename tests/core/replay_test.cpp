@@ -1,0 +1,153 @@
+// Replays (issue #4, docs/replay-format.md): a keyframe is the whole State (it re-serialises
+// to the same bytes and hashes the same), a recorded match verifies and seeks to the states it
+// had, a tampered input is found at its tick, and cut or corrupt files are refused naming the
+// byte offset; an unfinished recording stays readable up to its last chunk.
+#include "kenka/replay.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "fixture.hpp"
+#include "kenka/bots.hpp"
+
+namespace kenka {
+namespace {
+
+MatchConfig pocket_match() {
+  MatchConfig c;
+  c.arena = load_arena(resolve_arena_path("pocket"));
+  c.wind_spinup_s = 5.0;
+  c.rules.match_s = 3.0;
+  for (const char* bot : {"fighter", "flier"}) {
+    PlayerConfig p;
+    p.bot = bot;
+    p.line.length_m = 20.0;
+    p.line.segments = 20;
+    p.line.abrasiveness = 1.0;
+    c.players.push_back(p);
+  }
+  return c;
+}
+
+std::string temp(const std::string& name) {
+  return (std::filesystem::temp_directory_path() / ("kenka-test-" + name)).string();
+}
+
+// Plays the match, recording it; returns the state hash at every tick.
+std::vector<std::uint64_t> record(const MatchConfig& c, const std::string& path, bool finish = true) {
+  Match m = make_match(c, test::aero());
+  std::vector<std::uint64_t> hashes{state_hash(m.state)};
+  ReplayWriter w(path, c, "pocket", m.state, 120, 120, 60);
+  const BotKind kinds[2] = {BotKind::Fighter, BotKind::Flier};
+  while (!m.state.progress.over) {
+    Inputs in;
+    for (int i = 0; i < 2; ++i) in.players.push_back(bot_input(kinds[i], m.model, m.state, i, BotSettings{}));
+    const StepReport r = step(m.model, m.state, in);
+    EXPECT_TRUE(r.ok());
+    w.record(in, m.state);
+    hashes.push_back(state_hash(m.state));
+  }
+  if (finish) w.finish();
+  return hashes;
+}
+
+std::string bytes_of(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(f), {});
+}
+void write_bytes(const std::string& path, const std::string& b) {
+  std::ofstream(path, std::ios::binary) << b;
+}
+
+std::string error_of(const std::string& path) {
+  try {
+    read_replay(path);
+  } catch (const ReplayError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Replay, AKeyframeIsTheWholeState) {
+  Match m = make_match(pocket_match(), test::aero());
+  for (int t = 0; t < 240; ++t) {
+    Inputs in;
+    for (int i = 0; i < 2; ++i) in.players.push_back(bot_input(BotKind::Fighter, m.model, m.state, i, BotSettings{}));
+    step(m.model, m.state, in);
+  }
+  const std::string bytes = serialize_state(m.state);
+  const State back = deserialize_state(bytes, "test");
+  EXPECT_EQ(state_hash(back), state_hash(m.state));
+  EXPECT_EQ(serialize_state(back), bytes);
+  // And it steps on exactly as the original does.
+  Match copy = m;
+  copy.state = back;
+  Inputs in;
+  in.players.resize(2);
+  step(m.model, m.state, in);
+  step(copy.model, copy.state, in);
+  EXPECT_EQ(state_hash(copy.state), state_hash(m.state));
+}
+
+TEST(Replay, ARecordedMatchVerifiesAndSeeksToTheStatesItHad) {
+  const std::string path = temp("match.kenkarpl");
+  const std::vector<std::uint64_t> hashes = record(pocket_match(), path);
+  EXPECT_FALSE(std::filesystem::exists(path + ".part"));
+  const Replay r = read_replay(path);
+  EXPECT_EQ(r.inputs.size(), hashes.size() - 1);
+  EXPECT_EQ(r.build, build_id());
+  EXPECT_GE(r.keyframes.size(), 3u);  // the start and every 120 ticks here
+  const VerifyResult v = verify_replay(r, test::aero());
+  EXPECT_TRUE(v.ok) << "diverged at " << v.first_divergent_tick;
+  EXPECT_EQ(v.hashes_checked, r.hashes.size());
+  for (std::uint64_t tick : {0ull, 100ull, 250ull, static_cast<unsigned long long>(r.inputs.size())}) {
+    const Match m = seek_replay(r, test::aero(), tick);
+    EXPECT_EQ(state_hash(m.state), hashes[tick]) << "tick " << tick;
+  }
+  std::filesystem::remove(path);
+}
+
+TEST(Replay, ATamperedInputIsFoundAtItsTick) {
+  const std::string path = temp("tampered.kenkarpl");
+  record(pocket_match(), path);
+  Replay r = read_replay(path);
+  r.inputs[150].players[0].walk_m_s += Vec2(0.5, 0.0);
+  const VerifyResult v = verify_replay(r, test::aero());
+  EXPECT_FALSE(v.ok);
+  EXPECT_GT(v.first_divergent_tick, 150);
+  EXPECT_LE(v.first_divergent_tick, 240);  // the next stored hash
+  std::filesystem::remove(path);
+}
+
+TEST(Replay, CutOrCorruptFilesAreRefusedNamingTheOffset) {
+  const std::string path = temp("bad.kenkarpl");
+  record(pocket_match(), path);
+  const std::string good = bytes_of(path);
+  write_bytes(path, good.substr(0, good.size() - 7));
+  EXPECT_NE(error_of(path).find("the file is cut inside a chunk"), std::string::npos) << error_of(path);
+  EXPECT_NE(error_of(path).find(": byte "), std::string::npos);
+  std::string flipped = good;
+  flipped[good.size() / 2] ^= 0x40;
+  write_bytes(path, flipped);
+  EXPECT_NE(error_of(path).find("checksum mismatch"), std::string::npos) << error_of(path);
+  write_bytes(path, "not a replay at all");
+  EXPECT_EQ(error_of(path), path + ": byte 0: not a kenka replay (no KENKARPL mark)");
+  std::filesystem::remove(path);
+}
+
+TEST(Replay, AnUnfinishedRecordingStaysReadable) {
+  const std::string path = temp("crashed.kenkarpl");
+  const std::vector<std::uint64_t> hashes = record(pocket_match(), path, false);  // no finish(): a crash
+  ASSERT_TRUE(std::filesystem::exists(path + ".part"));
+  EXPECT_FALSE(std::filesystem::exists(path));
+  const Replay r = read_replay(path + ".part");
+  // Everything but the inputs still buffered (under one chunk of 60 ticks) is there.
+  EXPECT_GT(r.inputs.size() + 60, hashes.size() - 1);
+  EXPECT_TRUE(verify_replay(r, test::aero()).ok);
+  std::filesystem::remove(path + ".part");
+}
+
+}  // namespace
+}  // namespace kenka
