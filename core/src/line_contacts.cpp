@@ -228,6 +228,9 @@ void line_contacts(const Model& model, State& state, std::vector<FlierScratch>& 
   });
 
   std::vector<Hook>& hooks = state.contacts.hooks;
+  // Where each crossing was at the start of the substep: the wear of this substep is laid
+  // from there to where it is now (several segment pairs may hold one crossing).
+  const std::vector<Hook> before = hooks;
   std::vector<std::uint8_t> matched(hooks.size(), 0);
   std::vector<Hook> fresh;
   for (const auto& [ra, rb] : bp.pairs) {
@@ -252,6 +255,7 @@ void line_contacts(const Model& model, State& state, std::vector<FlierScratch>& 
     Vec3 n;
     double gap = 0.0;
     Hook* hook = nullptr;
+    const Hook* then = nullptr;  // the hook as it was at the start of the substep
     if (crossing) {
       t = std::clamp(t, 0.0, 1.0);
       u = std::clamp(u, 0.0, 1.0);
@@ -264,6 +268,7 @@ void line_contacts(const Model& model, State& state, std::vector<FlierScratch>& 
         if (hk.flier_a == A.flier && hk.chain_a == A.chain && hk.flier_b == B.flier && hk.chain_b == B.chain &&
             std::abs(hk.s_a_m - s_a) < kMatch_m && std::abs(hk.s_b_m - s_b) < kMatch_m) {
           hook = &hk;
+          then = &before[k];
           matched[k] = 1;
           break;
         }
@@ -351,7 +356,7 @@ void line_contacts(const Model& model, State& state, std::vector<FlierScratch>& 
         stats.wear.push_back({victim_flier, lo, hi, volume, other_flier});
         (void)victim;
       };
-      const double then_a = hook ? hook->s_a_m : s_a, then_b = hook ? hook->s_b_m : s_b;
+      const double then_a = then ? then->s_a_m : s_a, then_b = then ? then->s_b_m : s_b;
       wear_line(fa, A.flier, model.fliers[A.flier], model.fliers[B.flier], B.flier, s_a, then_a);
       wear_line(fb, B.flier, model.fliers[B.flier], model.fliers[A.flier], A.flier, s_b, then_b);
     }
