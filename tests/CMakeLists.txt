@@ -23,6 +23,14 @@ target_link_libraries(kenka_core_tests PRIVATE kenka_core fcl GTest::gtest_main)
 target_compile_definitions(kenka_core_tests PRIVATE KENKA_TEST_ASSET_DIR="${PROJECT_SOURCE_DIR}/assets")
 gtest_discover_tests(kenka_core_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "KENKA_ASSETS=${PROJECT_SOURCE_DIR}/assets")
 
+# The bots' trials: whole matches, minutes each (label `trials`; the asan preset skips them).
+add_executable(kenka_trials trials/bot_trials_test.cpp)
+target_include_directories(kenka_trials PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(kenka_trials PRIVATE kenka_core GTest::gtest_main)
+target_compile_definitions(kenka_trials PRIVATE KENKA_TEST_ASSET_DIR="${PROJECT_SOURCE_DIR}/assets")
+gtest_discover_tests(kenka_trials DISCOVERY_TIMEOUT 60 PROPERTIES LABELS trials
+  ENVIRONMENT "KENKA_ASSETS=${PROJECT_SOURCE_DIR}/assets")
+
 # The command-line program, run as a user runs it.
 add_test(NAME cli.fly_help COMMAND kenka fly --help)
 set_tests_properties(cli.fly_help PROPERTIES PASS_REGULAR_EXPRESSION "usage: kenka fly")

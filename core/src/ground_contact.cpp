@@ -14,36 +14,42 @@ namespace kenka::detail {
 
 namespace {
 
-void chain_ground(const GroundModel& ground, double mu, ChainState& c, const ChainScratch& cs) {
+bool chain_ground(const GroundModel& ground, double mu, ChainState& c, const ChainScratch& cs) {
+  bool touched = false;
   for (std::size_t j = 0; j < c.x.size(); ++j) {
     if (cs.inv_mass[j] == 0.0) continue;
     const double h = ground.height_at(c.x[j].x(), c.x[j].y());
     if (c.x[j].z() >= h) continue;
     const double depth = h - c.x[j].z();
+    touched = true;
     c.x[j].z() = h;
     Vec3 slide = c.x[j] - cs.x_prev[j];
     slide.z() = 0.0;
     const double s = slide.norm();
     if (s > 0.0) c.x[j] -= slide * std::min(1.0, mu * depth / s);
   }
+  return touched;
 }
 
 }  // namespace
 
-void ground_contact(const Model& model, const FlierModel& flier, FlierState& s, FlierScratch& scratch) {
+bool ground_contact(const Model& model, const FlierModel& flier, FlierState& s, FlierScratch& scratch) {
   const double mu = model.env.ground_friction;
-  chain_ground(model.ground, mu, s.line, scratch.chains[0]);
-  for (std::size_t t = 0; t < s.tails.size(); ++t) chain_ground(model.ground, mu, s.tails[t], scratch.chains[1 + t]);
+  bool touched = chain_ground(model.ground, mu, s.line, scratch.chains[0]);
+  for (std::size_t t = 0; t < s.tails.size(); ++t) {
+    touched = chain_ground(model.ground, mu, s.tails[t], scratch.chains[1 + t]) || touched;
+  }
   if (s.line_cut && s.remnant.segments() > 0) {
-    chain_ground(model.ground, mu, s.remnant, scratch.chains[remnant_slot(s)]);
+    touched = chain_ground(model.ground, mu, s.remnant, scratch.chains[remnant_slot(s)]) || touched;
   }
 
-  if (flier.kite_held) return;
+  if (flier.kite_held) return touched;
   const KiteModel& km = flier.kite;
   KiteBodyState& k = s.kite;
   KiteScratch& ks = scratch.kite;
   const Mat3 R_prev = ks.q_prev.toRotationMatrix();
   const Vec3 n(0.0, 0.0, 1.0);
+  bool kite_touched = false;
   auto contact = [&](const Vec3& r_body) {
     const Mat3 R = k.q.toRotationMatrix();
     const Vec3 r = R * r_body;
@@ -52,6 +58,7 @@ void ground_contact(const Model& model, const FlierModel& flier, FlierState& s, 
     if (p.z() >= h) return;
     const Mat3& Iinv = ks.inv_inertia_world;
     const double depth = h - p.z();
+    kite_touched = true;
     const Vec3 rn = r.cross(n);
     const double w_n = ks.inv_mass + rn.dot(Iinv * rn);
     const double lambda_n = depth / w_n;
@@ -77,6 +84,7 @@ void ground_contact(const Model& model, const FlierModel& flier, FlierState& s, 
   // The kite moved: keep the nodes fixed to it where it is.
   attach_to_kite(line_ends(flier, s), k, s.line);
   for (std::size_t t = 0; t < s.tails.size(); ++t) attach_to_kite(tail_ends(flier, t), k, s.tails[t]);
+  return touched || kite_touched;
 }
 
 }  // namespace kenka::detail

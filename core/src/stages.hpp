@@ -137,7 +137,8 @@ void move_players(const Model& model, State& state, const Inputs& inputs, std::v
 void apply_rules(const Model& model, State& state, std::vector<MatchEvent>& events);
 
 // ground_contact.cpp: nothing goes below z = 0; friction on what lies there.
-void ground_contact(const Model& model, const FlierModel& flier, FlierState& s, FlierScratch& scratch);
+// Returns whether any node of a chain touched the ground.
+bool ground_contact(const Model& model, const FlierModel& flier, FlierState& s, FlierScratch& scratch);
 
 // finish_substep.cpp: velocities from positions, tensions.
 void finish_substep(const FlierModel& flier, FlierState& s, FlierScratch& scratch, double h);

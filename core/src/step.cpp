@@ -122,10 +122,17 @@ StepReport step(const Model& model, State& state, const Inputs& inputs) {
       // substep)
       if (model.contacts.enabled) detail::line_contacts(model, state, scratch, h, contact_stats);
       // 7. ground, then velocities and tensions
+      // What lies on the ground is projected once more: the ground's friction holds nodes
+      // that the line's other end drags (a cut line behind its falling kite).
       for (std::size_t i = 0; i < fliers; ++i) {
-        detail::ground_contact(model, model.fliers[i], state.fliers[i], scratch[i]);
+        if (detail::ground_contact(model, model.fliers[i], state.fliers[i], scratch[i])) {
+          detail::fast_projection(model, model.fliers[i], state.fliers[i], scratch[i], h);
+        }
         detail::finish_substep(model.fliers[i], state.fliers[i], scratch[i], h);
       }
+      // What the contacts and the ground left stretched counts for the retry too (a cut line
+      // dragged over the ground by its kite).
+      for (const FlierState& f : state.fliers) worst_left = std::max(worst_left, max_strain(f.line));
     }
     if (worst_left <= kRetryStrain || n >= kMaxSubsteps) break;
     state.fliers = start;

@@ -1,0 +1,71 @@
+// The bots' trials (issue #4): whole seeded matches, minutes of match time each, so they carry
+// the ctest label `trials` and the sanitizer preset leaves them out (they would take an hour
+// there); the release preset runs them. Each match fails on any engine error.
+#include <gtest/gtest.h>
+
+#include "fixture.hpp"
+#include "kenka/bots.hpp"
+#include "kenka/match.hpp"
+
+namespace kenka {
+namespace {
+
+MatchConfig trial(const std::vector<std::string>& bots, std::uint64_t seed, double seconds) {
+  MatchConfig c;
+  c.arena = load_arena(test::asset("arenas/meadow.arena"));
+  c.seed = seed;
+  c.gustiness = 0.15;  // open country near the ground, sigma_u / U ~0.15-0.2
+  c.rules.match_s = seconds;
+  for (const std::string& bot : bots) {
+    PlayerConfig p;
+    p.bot = bot;
+    p.line.length_m = 50.0;
+    p.line.segments = 50;
+    c.players.push_back(p);
+  }
+  return c;
+}
+
+class FlierTrial : public testing::TestWithParam<int> {};
+
+TEST_P(FlierTrial, TheFlierKeepsItsKiteAloftThroughTheGusts) {
+  // Two fliers, a 3-minute match in gusty wind: each kite must be up (not down, its centre more
+  // than 5 m above the ground) at least 95 % of the ticks.
+  Match m = make_match(trial({"flier", "flier"}, static_cast<std::uint64_t>(GetParam()), 180.0), test::aero());
+  long up[2] = {0, 0}, ticks = 0;
+  while (!m.state.progress.over) {
+    Inputs in;
+    for (int i = 0; i < 2; ++i) in.players.push_back(bot_input(BotKind::Flier, m.model, m.state, i, BotSettings{}));
+    const StepReport r = step(m.model, m.state, in);
+    ASSERT_TRUE(r.ok()) << r.errors.front();
+    ++ticks;
+    for (int i = 0; i < 2; ++i) up[i] += !m.state.progress.down[i] && m.state.fliers[i].kite.x.z() > 5.0;
+  }
+  for (int i = 0; i < 2; ++i) EXPECT_GE(up[i], 0.95 * ticks) << "flier " << i << " seed " << GetParam();
+}
+INSTANTIATE_TEST_SUITE_P(TenSeeds, FlierTrial, testing::Range(1, 11));
+
+TEST(ChaosTrial, TenMinutesOfChaosBreakNothing) {
+  // Three chaos bots and a flier for 10 minutes of match time (on past kites down and the
+  // match's end): no engine error, no non-finite number, every line within its strain bound.
+  Match m = make_match(trial({"chaos", "chaos", "chaos", "flier"}, 11, 600.0), test::aero());
+  BotSettings settings;
+  settings.seed = 11;
+  const BotKind kinds[4] = {BotKind::Chaos, BotKind::Chaos, BotKind::Chaos, BotKind::Flier};
+  const auto ticks = static_cast<int>(600.0 / m.model.dt_s);
+  for (int t = 0; t < ticks; ++t) {
+    Inputs in;
+    for (int i = 0; i < 4; ++i) in.players.push_back(bot_input(kinds[i], m.model, m.state, i, settings));
+    const StepReport r = step(m.model, m.state, in);
+    ASSERT_TRUE(r.ok()) << r.errors.front();
+    ASSERT_EQ(r.rejected_inputs, 0) << "a chaos bot sent an invalid input at tick " << t;
+    ASSERT_LT(r.max_line_strain, test::kMaxLineStrain) << "tick " << t;
+  }
+  for (const FlierState& f : m.state.fliers) {
+    EXPECT_TRUE(f.kite.x.allFinite());
+    for (const Vec3& p : f.line.x) ASSERT_TRUE(p.allFinite());
+  }
+}
+
+}  // namespace
+}  // namespace kenka
