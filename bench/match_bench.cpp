@@ -1,13 +1,21 @@
 // The standard match of issue #4 (match.hpp: kites of mixed shapes on 100 m lines in 100
 // segments with their tails, the meadow's 64 x 32 x 64 wind at 30 Hz, fighters and fliers),
 // one simulated second per iteration, for 2, 4 and 8 kites. Reported: wall time per simulated
-// second and its inverse, the real-time factor (goal: 10 or more at 8 kites on one core).
+// second and its inverse, the real-time factor (goal: 10 or more at 8 kites on one core), and
+// the share of each stage of the step (stage_profile.hpp).
 #include <benchmark/benchmark.h>
+
+#include <chrono>
 
 #include "kenka/bots.hpp"
 #include "kenka/match.hpp"
+#include "kenka/stage_profile.hpp"
 
 namespace {
+
+double now_s() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
 
 void BM_StandardMatch(benchmark::State& bench) {
   const int players = static_cast<int>(bench.range(0));
@@ -31,14 +39,24 @@ void BM_StandardMatch(benchmark::State& bench) {
     }
   };
   second();  // launched
+  kenka::StageProfile profile;
+  profile.now_s = now_s;
+  kenka::set_stage_profile(&profile);
   for (auto _ : bench) second();
+  kenka::set_stage_profile(nullptr);
   bench.counters["x_real_time"] = benchmark::Counter(1.0, benchmark::Counter::kIsIterationInvariantRate);
+  double total = 0.0;
+  for (double s : profile.seconds) total += s;
+  for (int i = 0; i < static_cast<int>(kenka::Stage::Count); ++i) {
+    bench.counters[std::string("pct_") + kenka::kStageNames[i]] = total > 0 ? 100.0 * profile.seconds[i] / total : 0.0;
+  }
 }
 BENCHMARK(BM_StandardMatch)
     ->ArgName("kites")
     ->Arg(2)
     ->Arg(4)
     ->Arg(8)
+    ->Arg(16)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(3)
     ->UseRealTime();

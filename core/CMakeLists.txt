@@ -25,6 +25,7 @@ add_library(kenka_core
   src/rules.cpp
   src/scenario.cpp
   src/spar_bending.cpp
+  src/stage_profile.cpp
   src/state_hash.cpp
   src/step.cpp
   src/text_file.cpp

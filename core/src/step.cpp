@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "kenka/stage_profile.hpp"
 #include "kenka/world.hpp"
 #include "stages.hpp"
 
@@ -70,8 +71,10 @@ StepReport step(const Model& model, State& state, const Inputs& inputs) {
   const std::size_t fliers = state.fliers.size();
   scratch.resize(fliers);
   const int n_base = std::clamp(model.substeps, 1, kMaxSubsteps);
+  detail::stage_start();
   // 0. the shared wind moves on (its own, slower rate); the fliers read it during the tick
   detail::advance_wind(model, state);
+  detail::stage_done(Stage::Wind);
 
   // 1. inputs: validated; with ground players, their bodies walk (Box2D) and carry the hands
   std::vector<FlierInput> in(fliers);
@@ -90,6 +93,7 @@ StepReport step(const Model& model, State& state, const Inputs& inputs) {
   for (std::size_t i = 0; i < fliers; ++i) {
     scratch[i].chains.resize(2 + state.fliers[i].tails.size());
   }
+  detail::stage_done(Stage::Players);
 
   // A jerk in a strong wind (a line snapping taut, a launch in a gale) can stretch a line more
   // in one substep than the projection can take back; then the tick is run again from its
@@ -117,10 +121,12 @@ StepReport step(const Model& model, State& state, const Inputs& inputs) {
         worst_left =
             std::max(worst_left, detail::fast_projection(model, model.fliers[i], state.fliers[i], scratch[i], h));
       }
+      detail::stage_done(Stage::Fliers);
       // 6. fliers touch: lines, tails and kites, with friction and wear; after the projection,
       // so that no line is left through another (the projection restores the lengths next
       // substep)
       if (model.contacts.enabled) detail::line_contacts(model, state, scratch, h, contact_stats);
+      detail::stage_done(Stage::Contacts);
       // 7. ground, then velocities and tensions
       // What lies on the ground is projected once more: the ground's friction holds nodes
       // that the line's other end drags (a cut line behind its falling kite).
@@ -133,6 +139,7 @@ StepReport step(const Model& model, State& state, const Inputs& inputs) {
       // What the contacts and the ground left stretched counts for the retry too (a cut line
       // dragged over the ground by its kite).
       for (const FlierState& f : state.fliers) worst_left = std::max(worst_left, max_strain(f.line));
+      detail::stage_done(Stage::GroundAndFinish);
     }
     if (worst_left <= kRetryStrain || n >= kMaxSubsteps) break;
     state.fliers = start;
@@ -165,6 +172,7 @@ StepReport step(const Model& model, State& state, const Inputs& inputs) {
   if (model.contacts.enabled) detail::cut_lines(model, state, report.events);
   // 9. rules: kites down, the clock, the score
   if (model.rules.enabled) detail::apply_rules(model, state, report.events);
+  detail::stage_done(Stage::CutsAndRules);
   ++state.tick;
   return report;
 }

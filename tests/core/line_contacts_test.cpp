@@ -121,6 +121,23 @@ TEST(LineContacts, ALineDrapedOverAnotherRestsOnItAtTheSumOfTheRadii) {
   EXPECT_GT(b_mid_z, alone.f.state.fliers[1].line.x[spec.segments / 2].z() + 0.1);
 }
 
+TEST(LineContacts, AFastLineDoesNotPassThroughAnother) {
+  // A nearly straight b is driven down onto a slack a at 10 m/s: 4 cm a substep, thirteen times
+  // the radii. A contact test at each substep alone would let it through; the tracked crossing
+  // does not: a is pushed down ahead of b or slides off along it, but b stays above it.
+  CrossedLines spec;
+  spec.length_a_m = 12.0;   // sags about 2.7 m
+  spec.length_b_m = 10.05;  // nearly straight
+  spec.b_above_m = 1.0;
+  Rig r = rig(spec);
+  run(r, 3.0);
+  ASSERT_GT(gap_over(r.f), 1.0);
+  run(r, 0.4, [](double t) { return Vec3(0.0, 0.0, -10.0 * std::max(0.0, t - 3.0)); });  // 4 m down
+  EXPECT_GT(gap_over(r.f), 0.0) << "b went through a";
+  run(r, 1.0, [](double) { return Vec3(0.0, 0.0, -4.0); });
+  EXPECT_GT(gap_over(r.f), 0.0) << "b went through a";
+}
+
 TEST(LineContacts, LiftedAwayTheLinesSeparate) {
   CrossedLines spec;
   Rig r = rig(spec);
