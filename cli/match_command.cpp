@@ -2,6 +2,7 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <map>
 #include <memory>
 #include <sstream>
 #include <stdexcept>
@@ -147,6 +148,7 @@ int match_command(const std::vector<std::string>& argv) {
   BotSettings settings;
   settings.seed = c.seed;
   std::vector<MatchEvent> events;
+  std::map<std::pair<int, int>, std::uint64_t> last_contact;
   const bool progress = ::isatty(2) && !json;
   const auto total = static_cast<std::uint64_t>(c.rules.match_s / m.model.dt_s + 0.5);
   const auto name = [&](int i) { return i < 0 ? std::string("-") : m.model.ground_players.players[i].name; };
@@ -163,6 +165,15 @@ int match_command(const std::vector<std::string>& argv) {
       return 1;
     }
     for (const MatchEvent& e : r.events) {
+      // Lines that part and touch again within a second are one contact to a reader.
+      if (e.kind == EventKind::Contact) {
+        const auto key = std::make_pair(std::min(e.player, e.other), std::max(e.player, e.other));
+        const auto it = last_contact.find(key);
+        const bool again =
+            it != last_contact.end() && e.tick - it->second < static_cast<std::uint64_t>(1.0 / m.model.dt_s);
+        last_contact[key] = e.tick;
+        if (again) continue;
+      }
       events.push_back(e);
       if (json) continue;
       if (progress) std::fputs("\r\033[K", stderr);
