@@ -45,7 +45,7 @@ struct View {
   Vec2 downwind;  // from the hand toward the kite, on the ground
   Vec2 field_lo, field_hi;
   double t_s = 0.0;
-  double top_speed = 6.0, max_reel = 5.0, max_line = 1000.0, min_line = 1.0;
+  double top_speed = 6.0, max_reel = 5.0, max_line = 1000.0;
 };
 
 View view_of(const Model& m, const State& s, int i) {
@@ -67,7 +67,6 @@ View view_of(const Model& m, const State& s, int i) {
   v.top_speed = m.ground_players.players[i].top_speed_m_s;
   v.max_reel = m.fliers[i].max_reel_m_s;
   v.max_line = m.fliers[i].max_line_m;
-  v.min_line = m.fliers[i].min_line_m;
   return v;
 }
 

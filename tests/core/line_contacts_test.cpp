@@ -47,7 +47,7 @@ TEST(LineContacts, ClosestPointsAgreeWithFclCapsuleDistance) {
 
 struct Rig {
   Flight f;
-  // Line b's rig (its hand and held kite) moved across by `offset` metres along y, down by `drop`.
+  // Line b's rig (its hand and held kite) moved by `offset` from where it was made.
   void place_b(const Vec3& offset) {
     FlierState& b = f.state.fliers[1];
     b.kite.x += offset - moved_;

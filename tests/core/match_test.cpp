@@ -116,7 +116,8 @@ TEST(Match, TheRulesAnnounceTheStartAndEndOnTheClock) {
 }
 
 TEST(Match, ChaosBotsSendOnlyValidInputsAndBreakNothing) {
-  // Issue #4 asks for 10 minutes of chaos (still to come, with the other bot trials); here 30 s.
+  // A short run for every build; the ten minutes issue #4 asks for are the trial
+  // ChaosTrial.TenMinutesOfChaosBreakNothing (tests/trials/, release only).
   MatchConfig c = two_players("chaos", "chaos", 5);
   c.players.push_back(c.players[0]);
   c.rules.match_s = 600.0;

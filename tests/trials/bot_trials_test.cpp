@@ -45,6 +45,33 @@ TEST_P(FlierTrial, TheFlierKeepsItsKiteAloftThroughTheGusts) {
 }
 INSTANTIATE_TEST_SUITE_P(TenSeeds, FlierTrial, testing::Range(1, 11));
 
+TEST(FighterTrial, AFighterCutsAFlierInSixOfTenMatches) {
+  // A fighter with a glass-coated line against a flier with a plain one, ten seeded 3-minute
+  // matches: the flier's line must be cut, by the fighter, in at least six.
+  int cuts = 0;
+  std::string log;
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    MatchConfig c = trial({"fighter", "flier"}, seed, 180.0);
+    c.players[0].line.abrasiveness = 1.0;
+    c.players[1].line.abrasiveness = 0.0;
+    Match m = make_match(c, test::aero());
+    BotSettings settings;
+    bool cut = false;
+    while (!m.state.progress.over) {
+      Inputs in;
+      in.players.push_back(bot_input(BotKind::Fighter, m.model, m.state, 0, settings));
+      in.players.push_back(bot_input(BotKind::Flier, m.model, m.state, 1, settings));
+      const StepReport r = step(m.model, m.state, in);
+      ASSERT_TRUE(r.ok()) << r.errors.front();
+      for (const MatchEvent& e : r.events) cut = cut || (e.kind == EventKind::Cut && e.player == 1 && e.other == 0);
+    }
+    cuts += cut;
+    log += " " + std::to_string(seed) + (cut ? ":cut" : ":-");
+  }
+  RecordProperty("flier_cut_in", log);
+  EXPECT_GE(cuts, 6) << log;
+}
+
 TEST(ChaosTrial, TenMinutesOfChaosBreakNothing) {
   // Three chaos bots and a flier for 10 minutes of match time (on past kites down and the
   // match's end): no engine error, no non-finite number, every line within its strain bound.

@@ -19,7 +19,6 @@ struct ContactModel {
   // "Tribology", 2nd ed. 2017, table 3.2: nylon on nylon 0.15-0.25); a glass-coated line grips
   // more.
   double line_friction = 0.25;
-  double kite_friction = 0.4;      // paper and bamboo on line or kite
   double kite_thickness_m = 0.03;  // a kite as a thin box: sail and spars
   // Archard's law, V = K F_n s / H: worn volume from the normal force F_n and the sliding
   // distance s, for a line of indentation hardness H. Dimensionless K: mild adhesive wear of
