@@ -4,8 +4,9 @@
 
 #include <algorithm>
 #include <charconv>
-#include <cstdio>
 #include <cmath>
+#include <cstdio>
+#include <sstream>
 
 namespace kenka::cli {
 
@@ -103,6 +104,14 @@ void require_writable(const std::string& option, const std::string& path) {
   const auto slash = path.find_last_of('/');
   const std::string dir = slash == std::string::npos ? "." : path.substr(0, std::max<std::size_t>(slash, 1));
   if (::access(dir.c_str(), W_OK) != 0) throw UsageError("--" + option + " " + path + ": cannot write in " + dir);
+}
+
+std::vector<std::string> split_list(const std::string& text) {
+  std::vector<std::string> out;
+  std::stringstream in(text);
+  std::string item;
+  while (std::getline(in, item, ',')) out.push_back(item);
+  return out;
 }
 
 }  // namespace kenka::cli

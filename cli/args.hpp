@@ -38,6 +38,9 @@ class Args {
 // on the wind's clock; throws UsageError naming the bad item.
 std::vector<WindChange> parse_turns(const std::string& text, double speed_m_s, double offset_s);
 
+// "a,b,c" -> {"a", "b", "c"} (an option's list).
+std::vector<std::string> split_list(const std::string& text);
+
 // Throws UsageError "--<option> <path>: cannot write in <dir>" unless the folder that would
 // hold `path` is writable: said before a long run rather than after it.
 void require_writable(const std::string& option, const std::string& path);

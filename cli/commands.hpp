@@ -10,5 +10,8 @@ int fly_command(const std::vector<std::string>& args);
 int wind_command(const std::vector<std::string>& args);
 int match_command(const std::vector<std::string>& args);
 int replay_command(const std::vector<std::string>& args);
+int host_command(const std::vector<std::string>& args);
+int join_command(const std::vector<std::string>& args);
+int bot_command(const std::vector<std::string>& args);
 
 }  // namespace kenka::cli

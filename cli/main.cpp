@@ -17,6 +17,9 @@ const char* kUsage =
     "  wind     run the wind over an arena alone: its cost, divergence, speeds, pictures\n"
     "  match    a headless match between bots: kites that hook, saw and cut each other\n"
     "  replay   what a match replay holds, whether it still plays the same, seek in it\n"
+    "  host     host a match over DDS for players and bots to join\n"
+    "  join     join a hosted match as a player\n"
+    "  bot      a bot player in its own process, joining a hosted match over DDS\n"
     "  help     show this text, or `kenka help <command>` for a command's options\n"
     "\n"
     "Run `kenka <command> --help` for the options of a command.\n";
@@ -36,6 +39,9 @@ int main(int argc, char** argv) {
     if (!args.empty() && args[0] == "wind") return kenka::cli::wind_command({"--help"});
     if (!args.empty() && args[0] == "match") return kenka::cli::match_command({"--help"});
     if (!args.empty() && args[0] == "replay") return kenka::cli::replay_command({"--help"});
+    if (!args.empty() && args[0] == "host") return kenka::cli::host_command({"--help"});
+    if (!args.empty() && args[0] == "join") return kenka::cli::join_command({"--help"});
+    if (!args.empty() && args[0] == "bot") return kenka::cli::bot_command({"--help"});
     std::fputs(kUsage, stdout);
     return 0;
   }
@@ -43,6 +49,9 @@ int main(int argc, char** argv) {
   if (cmd == "wind") return kenka::cli::wind_command(args);
   if (cmd == "match") return kenka::cli::match_command(args);
   if (cmd == "replay") return kenka::cli::replay_command(args);
+  if (cmd == "host") return kenka::cli::host_command(args);
+  if (cmd == "join") return kenka::cli::join_command(args);
+  if (cmd == "bot") return kenka::cli::bot_command(args);
   std::fprintf(stderr, "kenka: unknown command '%s' (try `kenka --help`)\n", cmd.c_str());
   return 2;
 }

@@ -49,14 +49,6 @@ const char* kHelp =
     "\n"
     "Exit status: 0 played, 1 the simulation failed, 2 bad arguments or asset file.\n";
 
-std::vector<std::string> split(const std::string& s) {
-  std::vector<std::string> out;
-  std::stringstream in(s);
-  std::string item;
-  while (std::getline(in, item, ',')) out.push_back(item);
-  return out;
-}
-
 }  // namespace
 
 int match_command(const std::vector<std::string>& argv) {
@@ -79,12 +71,12 @@ int match_command(const std::vector<std::string>& argv) {
     c.arena = load_arena(resolve_arena_path(arena_ref));
     record = a.str("record", "");
     if (!record.empty()) require_writable("record", record);
-    const std::vector<std::string> bots = split(a.str("bots", "fighter,flier"));
+    const std::vector<std::string> bots = split_list(a.str("bots", "fighter,flier"));
     if (bots.size() < kMinPlayers || bots.size() > kMaxPlayers) {
       throw UsageError("--bots needs 2 to 16 players, got " + std::to_string(bots.size()));
     }
-    const std::vector<std::string> kites = split(a.str("kites", "rectangle"));
-    const std::vector<std::string> manja = split(a.str("manja", "1"));
+    const std::vector<std::string> kites = split_list(a.str("kites", "rectangle"));
+    const std::vector<std::string> manja = split_list(a.str("manja", "1"));
     const double line = a.num("line", 50.0);
     if (!(line >= 5.0 && line <= 500.0)) throw UsageError("--line must be 5 to 500 m");
     const int segments = static_cast<int>(a.integer_in("segments", static_cast<long long>(line + 0.5), 5, 1000));

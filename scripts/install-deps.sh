@@ -12,6 +12,8 @@ packages=(
   libopencv-dev          # cli/: PNG pictures of the wind (core, imgproc, imgcodecs only)
   libfcl-dev             # core/: collisions between lines, tails and kites
   libbox2d-dev           # core/: the players on the ground
+  cyclonedds-dev cyclonedds-tools  # server/, client/: the network (C API, idlc)
+  python3 python3-venv   # tests/net: the Python DDS peer (its cyclonedds package comes from PyPI)
 )
 
 missing=()

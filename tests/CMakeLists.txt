@@ -58,3 +58,19 @@ foreach(replay ${kenka_golden_replays})
     PASS_REGULAR_EXPRESSION "verified: [0-9]+ ticks replayed")
 endforeach()
 set_tests_properties(cli.wind cli.match cli.replay PROPERTIES ENVIRONMENT "KENKA_ASSETS=${PROJECT_SOURCE_DIR}/assets")
+
+# The protocol, the host's gate and the client's world, without a network (also under ASan).
+add_executable(kenka_net_tests server/input_gate_test.cpp server/snapshot_codec_test.cpp client/world_view_test.cpp)
+target_include_directories(kenka_net_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(kenka_net_tests PRIVATE kenka_server kenka_client GTest::gtest_main)
+target_compile_definitions(kenka_net_tests PRIVATE KENKA_TEST_ASSET_DIR="${PROJECT_SOURCE_DIR}/assets")
+gtest_discover_tests(kenka_net_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "KENKA_ASSETS=${PROJECT_SOURCE_DIR}/assets")
+
+# The network (issue #5): real processes on real DDS over loopback, each test on its own domain.
+add_executable(kenka_rogue net/rogue_client.cpp)
+target_link_libraries(kenka_rogue PRIVATE kenka_client)
+foreach(t match_with_bot_processes killed_bot rogue_client late_join python_peer)
+  add_test(NAME net.${t} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/net/${t}.sh)
+  set_tests_properties(net.${t} PROPERTIES LABELS net TIMEOUT 300 SKIP_RETURN_CODE 77
+    ENVIRONMENT "KENKA=$<TARGET_FILE:kenka>;KENKA_ROGUE=$<TARGET_FILE:kenka_rogue>;KENKA_ASSETS=${PROJECT_SOURCE_DIR}/assets;KENKA_IDL=${PROJECT_SOURCE_DIR}/server/idl/kenka.idl;WORK=${CMAKE_CURRENT_BINARY_DIR}/net")
+endforeach()

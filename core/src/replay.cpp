@@ -282,6 +282,7 @@ MatchConfig config_from_text(const std::string& text, const std::string& source,
       std::stringstream parts(rest);
       std::string item;
       while (std::getline(parts, item, '|')) f.push_back(item);
+      if (!rest.empty() && rest.back() == '|') f.emplace_back();  // a person: no bot named last
       if (f.size() != 10) fail("a player needs 10 fields, got " + std::to_string(f.size()));
       PlayerConfig p;
       p.name = f[0];

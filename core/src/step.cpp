@@ -11,6 +11,10 @@ namespace kenka {
 namespace {
 
 constexpr double kRetryStrain = 1e-3;
+// What contacts and the ground leave stretched at the end of a substep is taken back by the
+// next substep's projection; it calls for a retry only when it is large. A tangle of lines
+// pressed together leaves a little everywhere, and finer substeps hardly ease it.
+constexpr double kRetryContactStrain = 5e-3;
 constexpr int kMaxSubsteps = 64;
 
 bool chain_finite(const ChainState& c) {
@@ -112,7 +116,7 @@ StepReport step(const Model& model, State& state, const Inputs& inputs) {
   detail::ContactStats contact_stats;
   for (int n = n_base;; n *= 2) {
     const double h = model.dt_s / n;
-    double worst_left = 0.0;
+    double worst_left = 0.0, worst_contact = 0.0;
     contact_stats = {};
     for (int k = 0; k < n; ++k) {
       // 1-5. each flier on its own: inputs, spars, forces, integration, inextensibility
@@ -138,10 +142,10 @@ StepReport step(const Model& model, State& state, const Inputs& inputs) {
       }
       // What the contacts and the ground left stretched counts for the retry too (a cut line
       // dragged over the ground by its kite).
-      for (const FlierState& f : state.fliers) worst_left = std::max(worst_left, max_strain(f.line));
+      for (const FlierState& f : state.fliers) worst_contact = std::max(worst_contact, max_strain(f.line));
       detail::stage_done(Stage::GroundAndFinish);
     }
-    if (worst_left <= kRetryStrain || n >= kMaxSubsteps) break;
+    if ((worst_left <= kRetryStrain && worst_contact <= kRetryContactStrain) || n >= kMaxSubsteps) break;
     state.fliers = start;
     state.contacts = contacts_start;
     ++report.refined_ticks;

@@ -151,3 +151,27 @@ TEST(Replay, AnUnfinishedRecordingStaysReadable) {
 
 }  // namespace
 }  // namespace kenka
+
+namespace kenka {
+namespace {
+
+// A hosted match has people in it: a player with no bot (the last field empty) and a name
+// with spaces must come back from the config text as it went in.
+TEST(Replay, TheConfigTextKeepsPeopleAndTheirNames) {
+  MatchConfig c = pocket_match();
+  c.players[1].bot.clear();
+  c.players[1].name = "alice of the river";
+  c.players[0].name = "fighter 1";
+  std::string arena;
+  const MatchConfig back = config_from_text(config_to_text(c, "pocket"), "test", arena);
+  ASSERT_EQ(back.players.size(), 2u);
+  EXPECT_EQ(back.players[0].bot, "fighter");
+  EXPECT_EQ(back.players[0].name, "fighter 1");
+  EXPECT_EQ(back.players[1].bot, "");
+  EXPECT_EQ(back.players[1].name, "alice of the river");
+  EXPECT_EQ(arena, "pocket");
+  EXPECT_EQ(config_to_text(back, arena), config_to_text(c, "pocket"));
+}
+
+}  // namespace
+}  // namespace kenka

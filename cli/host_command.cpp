@@ -1,0 +1,181 @@
+// kenka host: the authoritative match server on Cyclone DDS.
+#include <unistd.h>
+
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+#include <random>
+#include <sstream>
+
+#include "args.hpp"
+#include "commands.hpp"
+#include "dds_util.hpp"
+#include "kenka/asset_error.hpp"
+#include "kenka/bots.hpp"
+#include "kenka/replay.hpp"
+#include "match_host.hpp"
+
+namespace kenka::cli {
+
+namespace {
+
+const char* kHelp =
+    "usage: kenka host [options]\n"
+    "\n"
+    "Hosts a match over DDS: announces it, lets players and bots join (`kenka join`, `kenka bot`),\n"
+    "runs the world at a fixed tick from their inputs, sends them snapshots, events and their\n"
+    "haptic feed, writes the replay as it goes and ends the match by its rules. Prints who\n"
+    "joined, the events and the result; with --json, one JSON object a line.\n"
+    "\n"
+    "options:\n"
+    "  --arena NAME|PATH   meadow (default), riverbank, town, hill, valley or an .arena file\n"
+    "  --slots N           players, 2 to 16 (default: the bots and one more, at least 2)\n"
+    "  --bots LIST         the host's own bots in the first slots: flier, fighter, chaos\n"
+    "  --id NAME           the match's id, that clients join by (default <arena>-<4 hex digits>)\n"
+    "  --tick HZ           world ticks a second, 30..240 (default 120)\n"
+    "  --snapshot HZ       snapshots a second, dividing the tick (default 60)\n"
+    "  --start-when-full   start when every slot is taken (the default)\n"
+    "  --start-after S     start S seconds after announcing, whoever has joined\n"
+    "  --seconds S         match length, the rules' clock (default 180)\n"
+    "  --record FILE       write the replay (`kenka replay verify FILE` checks it)\n"
+    "  --domain ID         DDS domain, 0..230 (default 0); each id is its own network\n"
+    "  --kites LIST        kite designs by slot, repeated as needed (default rectangle)\n"
+    "  --line M            line length, 5..500 (default 50)\n"
+    "  --manja LIST        glass coating by slot, 0..1, repeated (default 1)\n"
+    "  --wind M/S          wind at 10 m (default 6)     --gusts F  gust intensity (default 0.1)\n"
+    "  --seed N            seeds the gusts, the launch and chaos bots (default 1)\n"
+    "  --teams             two teams: odd slots against even ones\n"
+    "  --chains N          chain shapes per snapshot, 1..16 (default 2): bandwidth against detail\n"
+    "  --threads N         wind solver threads (default 2)\n"
+    "  --json              the log as JSON lines\n"
+    "  --assets DIR        asset folder (default $KENKA_ASSETS or the source tree's assets/)\n"
+    "\n"
+    "DDS stays on the loopback interface (assets/dds/loopback.xml) unless CYCLONEDDS_URI names\n"
+    "another configuration; docs/protocol.md says how to play over a LAN.\n"
+    "Exit status: 0 the match ended (or was stopped with Ctrl-C), 1 it failed, 2 bad arguments.\n";
+
+std::atomic<bool> g_stop{false};
+extern "C" void on_signal(int) {
+  g_stop.store(true);
+}
+
+}  // namespace
+
+int host_command(const std::vector<std::string>& argv) {
+  net::HostSettings hs;
+  bool json = false;
+  try {
+    Args a(argv,
+           {"arena", "slots", "bots", "id", "tick", "snapshot", "start-after", "seconds", "record", "domain", "kites",
+            "line", "manja", "wind", "gusts", "seed", "chains", "threads", "assets"},
+           {"start-when-full", "teams", "json", "help"});
+    if (a.has("help")) {
+      std::fputs(kHelp, stdout);
+      return 0;
+    }
+    if (a.has("assets")) ::setenv("KENKA_ASSETS", a.str("assets", "").c_str(), 1);
+    MatchConfig& c = hs.config;
+    hs.arena_ref = a.str("arena", "meadow");
+    c.arena = load_arena(resolve_arena_path(hs.arena_ref));
+    const std::vector<std::string> bots = a.has("bots") ? split_list(a.str("bots", "")) : std::vector<std::string>{};
+    const int slots = static_cast<int>(a.integer_in(
+        "slots", std::max<long long>(2, static_cast<long long>(bots.size()) + 1), kMinPlayers, kMaxPlayers));
+    if (static_cast<int>(bots.size()) > slots) {
+      throw UsageError("--bots names " + std::to_string(bots.size()) + " bots for " + std::to_string(slots) + " slots");
+    }
+    hs.tick_hz = static_cast<int>(a.integer_in("tick", 120, 30, 240));
+    hs.snapshot_hz = static_cast<int>(a.integer_in("snapshot", std::min(60, hs.tick_hz), 1, hs.tick_hz));
+    if (hs.tick_hz % hs.snapshot_hz != 0) {
+      throw UsageError("--snapshot " + std::to_string(hs.snapshot_hz) + " must divide the tick rate " +
+                       std::to_string(hs.tick_hz));
+    }
+    if (a.has("start-when-full") && a.has("start-after")) {
+      throw UsageError("--start-when-full and --start-after: choose one");
+    }
+    hs.start_when_full = !a.has("start-after");
+    hs.start_after_s = a.num("start-after", 0.0);
+    if (!(hs.start_after_s >= 0.0 && hs.start_after_s <= 3600.0)) throw UsageError("--start-after must be 0 to 3600 s");
+    c.rules.match_s = a.num("seconds", 180.0);
+    if (!(c.rules.match_s > 0.0 && c.rules.match_s <= 3600.0)) throw UsageError("--seconds must be in (0, 3600]");
+    hs.record = a.str("record", "");
+    if (!hs.record.empty()) require_writable("record", hs.record);
+    hs.domain = static_cast<int>(a.integer_in("domain", 0, 0, 230));
+    const std::vector<std::string> kites = split_list(a.str("kites", "rectangle"));
+    const std::vector<std::string> manja = split_list(a.str("manja", "1"));
+    const double line = a.num("line", 50.0);
+    if (!(line >= 5.0 && line <= 500.0)) throw UsageError("--line must be 5 to 500 m");
+    c.rules.teams = a.has("teams");
+    for (int i = 0; i < slots; ++i) {
+      PlayerConfig p;
+      if (i < static_cast<int>(bots.size())) {
+        BotKind k;
+        if (!parse_bot_kind(bots[i], k))
+          throw UsageError("--bots: unknown bot '" + bots[i] + "' (flier, fighter, chaos)");
+        p.bot = bots[i];
+        p.name = bots[i] + " " + std::to_string(i + 1);
+      } else {
+        p.name = "slot " + std::to_string(i + 1);
+      }
+      p.kite = kites[i % kites.size()];
+      p.line.length_m = line;
+      p.line.segments = static_cast<int>(line + 0.5);
+      const std::string& m = manja[i % manja.size()];
+      char* end = nullptr;
+      p.line.abrasiveness = std::strtod(m.c_str(), &end);
+      if (m.empty() || *end != '\0' || !(p.line.abrasiveness >= 0.0 && p.line.abrasiveness <= 1.0)) {
+        throw UsageError("--manja: '" + m + "' is not a coating from 0 to 1");
+      }
+      p.team = c.rules.teams ? i % 2 : i;
+      c.players.push_back(p);
+    }
+    c.wind_m_s = a.num("wind", 6.0);
+    if (!(c.wind_m_s >= 0.0 && c.wind_m_s <= 30.0)) throw UsageError("--wind must be 0 to 30 m/s");
+    c.gustiness = a.num("gusts", 0.1);
+    if (!(c.gustiness >= 0.0 && c.gustiness <= 0.5)) throw UsageError("--gusts must be 0 to 0.5");
+    c.seed = static_cast<std::uint64_t>(a.integer_at_least("seed", 1, 0));
+    c.wind_hz = std::max(1, std::min(c.wind_hz, hs.tick_hz));
+    hs.chains_per_snapshot = static_cast<int>(a.integer_in("chains", 2, 1, 16));
+    hs.threads = static_cast<int>(a.integer_in("threads", 2, 1, 16));
+    hs.match_id = a.str("id", "");
+    if (hs.match_id.empty()) {
+      char hex[8];
+      std::snprintf(hex, sizeof hex, "%04x", static_cast<unsigned>(std::random_device{}() & 0xffffu));
+      hs.match_id = c.arena.name + "-" + hex;
+    }
+    if (hs.match_id.size() > 32) throw UsageError("--id is at most 32 characters");
+    json = a.has("json");
+  } catch (const UsageError& e) {
+    std::fprintf(stderr, "kenka host: %s\n", e.what());
+    return 2;
+  } catch (const AssetError& e) {
+    std::fprintf(stderr, "kenka host: %s\n", e.what());
+    return 2;
+  }
+  const net::HostLog log = [json](const std::string& text, const std::string& js) {
+    if (json) {
+      if (!js.empty()) std::printf("%s\n", js.c_str());
+    } else {
+      std::printf("%s\n", text.c_str());
+    }
+    std::fflush(stdout);
+  };
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  try {
+    const std::string dds = net::use_loopback_config_unless_set();
+    if (!json) std::printf("DDS: %s\n", dds.c_str());
+    net::MatchHost host(hs, AeroTable::load(asset_dir() + "/aero/flat_kite.aero"), log);
+    return host.run(g_stop);
+  } catch (const AssetError& e) {
+    std::fprintf(stderr, "kenka host: %s\n", e.what());
+    return 2;
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "kenka host: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "kenka host: %s\n", e.what());
+    return 1;
+  }
+}
+
+}  // namespace kenka::cli

@@ -1,0 +1,273 @@
+#include "match_client.hpp"
+
+#include <algorithm>
+#include <cstring>
+#include <map>
+#include <random>
+#include <thread>
+
+namespace kenka::net {
+
+namespace {
+
+template <typename T, typename F>
+void take_all(dds_entity_t reader, F&& each) {
+  void* samples[32] = {nullptr};
+  dds_sample_info_t infos[32];
+  for (;;) {
+    const dds_return_t n = dds_take(reader, samples, infos, 32, 32);
+    if (n <= 0) return;
+    for (int k = 0; k < n; ++k) {
+      if (infos[k].valid_data) each(*static_cast<const T*>(samples[k]));
+    }
+    dds_return_loan(reader, samples, n);
+  }
+}
+
+std::string text_of(const char* s, std::size_t n) {
+  return std::string(s, strnlen(s, n));
+}
+
+}  // namespace
+
+MatchClient::MatchClient(ClientSettings settings, const AeroTable& aero) : set_(std::move(settings)), aero_(aero) {
+  participant_ = Owned(make_participant(set_.domain));
+  topics_ = make_topics(participant_.get());
+  ann_r_ = make_reader(participant_.get(), topics_.announcement, QosKind::Announcement);
+  reply_r_ = make_reader(participant_.get(), topics_.join_reply, QosKind::Join);
+  req_w_ = make_writer(participant_.get(), topics_.join_request, QosKind::Join);
+  snap_r_ = make_reader(participant_.get(), topics_.snapshot, QosKind::Snapshot);
+  event_r_ = make_reader(participant_.get(), topics_.event, QosKind::Event);
+}
+
+MatchClient::~MatchClient() {
+  participant_.reset();
+}
+
+bool MatchClient::find_match() {
+  struct Seen {
+    kenka_net_MatchPhase phase;
+    std::uint64_t incarnation;
+    std::uint32_t protocol;
+    std::string config;
+    int tick_hz, snapshot_hz;
+  };
+  std::map<std::string, Seen> seen;
+  const auto t0 = Clock::now();
+  Clock::time_point first{};
+  for (;;) {
+    take_all<kenka_net_Announcement>(ann_r_, [&](const kenka_net_Announcement& a) {
+      Seen s{a.phase, a.incarnation, a.protocol, a.config ? a.config : "", a.tick_hz, a.snapshot_hz};
+      seen[text_of(a.match_id, sizeof a.match_id)] = s;
+    });
+    const double waited = std::chrono::duration<double>(Clock::now() - t0).count();
+    if (!seen.empty() && first == Clock::time_point{}) first = Clock::now();
+    std::string pick;
+    if (!set_.match_id.empty()) {
+      if (seen.count(set_.match_id)) pick = set_.match_id;
+    } else if (!seen.empty() && std::chrono::duration<double>(Clock::now() - first).count() > 0.3) {
+      // Give other hosts' announcements a moment to arrive before taking the only one.
+      if (seen.size() > 1) {
+        std::string names;
+        for (const auto& [id, s] : seen) names += (names.empty() ? "" : ", ") + id;
+        throw NetError("several matches are announced (" + names + "): say which with --match");
+      }
+      pick = seen.begin()->first;
+    }
+    if (!pick.empty()) {
+      const Seen& s = seen[pick];
+      if (s.protocol != kenka_net_kProtocolVersion) {
+        throw NetError("match " + pick + " speaks protocol " + std::to_string(s.protocol) + "; this client speaks " +
+                       std::to_string(kenka_net_kProtocolVersion));
+      }
+      match_id_ = pick;
+      incarnation_ = s.incarnation;
+      config_text_ = s.config;
+      phase_ = s.phase;
+      tick_hz_ = std::max(1, s.tick_hz);
+      snapshot_hz_ = std::max(1, s.snapshot_hz);
+      return true;
+    }
+    if (waited > set_.find_timeout_s) {
+      if (!set_.match_id.empty() && !seen.empty()) {
+        std::string names;
+        for (const auto& [id, s] : seen) names += (names.empty() ? "" : ", ") + id;
+        throw NetError("no match '" + set_.match_id + "' on domain " + std::to_string(set_.domain) +
+                       " (announced: " + names + ")");
+      }
+      throw NetError("no match announced on domain " + std::to_string(set_.domain) + " within " +
+                     std::to_string(static_cast<int>(set_.find_timeout_s)) + " s (is `kenka host` running there?)");
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+}
+
+void MatchClient::join() {
+  find_match();
+  // The world first (it takes a moment: the wind spins up), so that a player is ready to play
+  // when the host counts it in.
+  world_ = std::make_unique<WorldView>(config_text_, aero_);
+  std::mt19937_64 rng(std::random_device{}());
+  kenka_net_JoinRequest req{};
+  put(req.match_id, match_id_);
+  req.nonce = rng();
+  req.protocol = kenka_net_kProtocolVersion;
+  put(req.name, set_.name);
+  put(req.client_kind, set_.kind);
+  req.rejoin_token = set_.rejoin_token;
+  req.rejoin_player = static_cast<std::int16_t>(set_.rejoin_player);
+  // The host's reader may not have matched ours yet: wait for the match, then ask (again now
+  // and then; the host answers a repeated request with the same reply).
+  const auto t0 = Clock::now();
+  auto asked = Clock::time_point{};
+  for (;;) {
+    dds_publication_matched_status_t st;
+    dds_get_publication_matched_status(req_w_, &st);
+    if (st.current_count > 0 && Clock::now() - asked > std::chrono::seconds(1)) {
+      check(dds_write(req_w_, &req), "sending the join request");
+      asked = Clock::now();
+    }
+    bool got = false;
+    take_all<kenka_net_JoinReply>(reply_r_, [&](const kenka_net_JoinReply& r) {
+      if (got || r.nonce != req.nonce || text_of(r.match_id, sizeof r.match_id) != match_id_) return;
+      got = true;
+      if (!r.accepted) {
+        why_ = text_of(r.reason, sizeof r.reason);
+        return;
+      }
+      player_ = r.player;
+      token_ = r.token;
+      incarnation_ = r.incarnation;
+    });
+    if (got) break;
+    if (std::chrono::duration<double>(Clock::now() - t0).count() > set_.find_timeout_s) {
+      throw NetError("no reply from the host of match " + match_id_ + " within " +
+                     std::to_string(static_cast<int>(set_.find_timeout_s)) + " s");
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  if (!why_.empty()) throw NetError("match " + match_id_ + " refused to let us join: " + why_);
+  if (player_ >= 0) {
+    input_w_ = make_writer(participant_.get(), topics_.input, QosKind::InputWriter);
+    const std::string part = haptic_partition(match_id_, player_);
+    dds_qos_t* q = dds_create_qos();
+    dds_qset_partition1(q, part.c_str());
+    const dds_entity_t sub = check(dds_create_subscriber(participant_.get(), q, nullptr), "creating a subscriber");
+    dds_delete_qos(q);
+    haptic_r_ = make_reader(sub, topics_.haptic, QosKind::Haptic);
+  }
+  last_snapshot_at_ = Clock::now();
+}
+
+bool MatchClient::poll() {
+  bool restarted = false;
+  take_all<kenka_net_Announcement>(ann_r_, [&](const kenka_net_Announcement& a) {
+    if (text_of(a.match_id, sizeof a.match_id) != match_id_) return;
+    if (a.incarnation != incarnation_) restarted = true;
+    phase_ = a.phase;
+  });
+  take_all<kenka_net_Snapshot>(snap_r_, [&](const kenka_net_Snapshot& s) {
+    if (text_of(s.match_id, sizeof s.match_id) != match_id_) return;
+    const std::string bad = world_->apply(s);
+    if (!bad.empty()) {
+      ++rejected_snapshots_;
+      return;
+    }
+    snapshot_bytes_ += snapshot_payload_bytes(s);
+    if (s.tick > last_snapshot_tick_) {
+      last_snapshot_tick_ = s.tick;
+      last_snapshot_at_ = Clock::now();
+    }
+    if (player_ >= 0 && player_ < static_cast<int>(s.kites._length)) {
+      const int age = s.kites._buffer[player_].input_age;
+      if (age != 255 && s.tick >= 1u + age) {
+        const std::uint64_t applied = s.tick - 1 - age;
+        const auto now = Clock::now();
+        while (!pending_.empty() && pending_.front().first <= applied) {
+          latencies_ms_.push_back(std::chrono::duration<double, std::milli>(now - pending_.front().second).count());
+          pending_.pop_front();
+        }
+      }
+    }
+  });
+  take_all<kenka_net_MatchEvent>(event_r_, [&](const kenka_net_MatchEvent& e) {
+    if (text_of(e.match_id, sizeof e.match_id) != match_id_) return;
+    ClientEvent c{e.seq, e.tick, e.kind, e.player, e.other, e.height_m, text_of(e.text, sizeof e.text)};
+    early_.push_back(c);
+  });
+  std::sort(early_.begin(), early_.end(), [](const ClientEvent& a, const ClientEvent& b) { return a.seq < b.seq; });
+  while (!early_.empty() && early_.front().seq <= next_event_) {
+    if (early_.front().seq == next_event_) {
+      events_.push_back(early_.front());
+      ++next_event_;
+    }
+    early_.erase(early_.begin());
+  }
+  if (haptic_r_) {
+    take_all<kenka_net_HapticFeed>(haptic_r_, [&](const kenka_net_HapticFeed& h) {
+      if (h.player != player_ || h.tick < haptic_.tick) return;
+      haptic_ = {h.tick,
+                 h.tension_n,
+                 h.stiffness_n_m,
+                 Vec3(h.direction[0], h.direction[1], h.direction[2]),
+                 Vec3(h.hand_m[0], h.hand_m[1], h.hand_m[2]),
+                 true};
+    });
+  }
+  if (restarted) {
+    why_ = "the host restarted";
+    return false;
+  }
+  if (phase_ == kenka_net_OVER) {
+    why_ = "the match is over";
+    return false;
+  }
+  if (phase_ == kenka_net_CLOSING) {
+    why_ = "the host closed the match";
+    return false;
+  }
+  return true;
+}
+
+std::vector<ClientEvent> MatchClient::take_events() {
+  std::vector<ClientEvent> out;
+  out.swap(events_);
+  return out;
+}
+
+void MatchClient::send(const PlayerInput& in, std::uint64_t tick) {
+  if (player_ < 0 || !input_w_) return;
+  kenka_net_InputFrame f{};
+  f.tick = tick;
+  for (int a = 0; a < 3; ++a) f.workspace_m[a] = static_cast<float>(in.workspace_m[a]);
+  f.reel_rate_m_s = static_cast<float>(in.reel_rate_m_s);
+  f.walk_m_s[0] = static_cast<float>(in.walk_m_s.x());
+  f.walk_m_s[1] = static_cast<float>(in.walk_m_s.y());
+  f.buttons = in.buttons;
+  if (!sent_.empty() && sent_.front().tick == tick) sent_.pop_front();
+  sent_.push_front(f);
+  while (sent_.size() > 4) sent_.pop_back();
+  std::vector<kenka_net_InputFrame> frames(sent_.begin(), sent_.end());
+  kenka_net_PlayerInput s{};
+  put(s.match_id, match_id_);
+  s.player = static_cast<std::int16_t>(player_);
+  s.token = token_;
+  s.serial = ++serial_;
+  s.frames._buffer = frames.data();
+  s.frames._length = s.frames._maximum = static_cast<std::uint32_t>(frames.size());
+  s.frames._release = false;
+  check(dds_write(input_w_, &s), "sending an input");
+  pending_.emplace_back(tick, Clock::now());
+  while (pending_.size() > 1000) pending_.pop_front();
+}
+
+std::uint64_t MatchClient::host_tick_estimate() const {
+  // Counted on from the newest snapshot at the tick rate, but no further than two snapshots'
+  // worth: a host that falls behind its clock is not run ahead of (its frames would be refused
+  // as far ahead).
+  const double since = std::chrono::duration<double>(Clock::now() - last_snapshot_at_).count();
+  const double most = 2.0 * tick_hz_ / snapshot_hz_;
+  return last_snapshot_tick_ + static_cast<std::uint64_t>(std::clamp(since * tick_hz_, 0.0, most));
+}
+
+}  // namespace kenka::net

@@ -1,0 +1,115 @@
+// A client of a match host (issue #5): finds the match, joins it (player, bot or spectator),
+// keeps a WorldView from the snapshots, reads the events and its haptic feed, and sends its
+// player's inputs, each sample repeating the last few frames.
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <deque>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "dds_util.hpp"
+#include "kenka/fight.hpp"
+#include "topics.hpp"
+#include "world_view.hpp"
+
+namespace kenka::net {
+
+struct ClientSettings {
+  std::string match_id;  // empty: the only match announced
+  std::string name = "player";
+  std::string kind = "player";  // player, bot or spectator
+  int domain = 0;
+  double find_timeout_s = 10.0;  // for the announcement and the join reply
+  std::uint64_t rejoin_token = 0;
+  int rejoin_player = -1;
+};
+
+struct ClientEvent {
+  std::uint32_t seq = 0;
+  std::uint64_t tick = 0;
+  kenka_net_EventKind kind = kenka_net_START;
+  int player = -1, other = -1;
+  double height_m = 0.0;
+  std::string text;
+};
+
+struct HapticSample {
+  std::uint64_t tick = 0;
+  double tension_n = 0.0, stiffness_n_m = 0.0;
+  Vec3 direction = Vec3::UnitZ(), hand_m = Vec3::Zero();
+  bool valid = false;
+};
+
+class MatchClient {
+ public:
+  MatchClient(ClientSettings settings, const AeroTable& aero);
+  ~MatchClient();
+  MatchClient(const MatchClient&) = delete;
+  MatchClient& operator=(const MatchClient&) = delete;
+
+  // Finds the match and joins it. Throws NetError naming why not (no match announced, several
+  // and no id given, refused and the host's reason, no reply).
+  void join();
+
+  // Takes what has arrived. Returns false once the match is over or its host has closed or
+  // restarted (`why` says which).
+  bool poll();
+  // New events since the last call, in order.
+  std::vector<ClientEvent> take_events();
+
+  // Sends the input for `tick` (the last few go along).
+  void send(const PlayerInput& input, std::uint64_t tick);
+  // The tick the host is about to step, estimated from the newest snapshot's arrival.
+  std::uint64_t host_tick_estimate() const;
+
+  int player() const { return player_; }
+  std::uint64_t token() const { return token_; }
+  const std::string& match_id() const { return match_id_; }
+  int tick_hz() const { return tick_hz_; }
+  int snapshot_hz() const { return snapshot_hz_; }
+  const WorldView& world() const { return *world_; }
+  WorldView& world() { return *world_; }
+  const HapticSample& haptic() const { return haptic_; }
+  const std::string& why_over() const { return why_; }
+  std::uint64_t rejected_snapshots() const { return rejected_snapshots_; }
+  bool running() const { return phase_ == kenka_net_RUNNING; }
+  // For tools that speak the protocol beyond this class (the tests' rogue client).
+  dds_entity_t participant() const { return participant_.get(); }
+  const Topics& topics() const { return topics_; }
+
+  // Input-to-snapshot latency: for each input tick sent, the time until a snapshot showed the
+  // host had applied it (ms).
+  const std::vector<double>& latencies_ms() const { return latencies_ms_; }
+  // Bytes of snapshot payload received, and how many.
+  std::uint64_t snapshot_bytes() const { return snapshot_bytes_; }
+
+ private:
+  using Clock = std::chrono::steady_clock;
+  bool find_match();
+  ClientSettings set_;
+  const AeroTable& aero_;
+  Owned participant_;
+  Topics topics_;
+  dds_entity_t ann_r_ = 0, req_w_ = 0, reply_r_ = 0, input_w_ = 0, snap_r_ = 0, event_r_ = 0, haptic_r_ = 0;
+  std::string match_id_, config_text_, why_;
+  std::uint64_t incarnation_ = 0, token_ = 0;
+  int player_ = -1, tick_hz_ = 120, snapshot_hz_ = 60;
+  kenka_net_MatchPhase phase_ = kenka_net_LOBBY;
+  std::unique_ptr<WorldView> world_;
+  std::vector<ClientEvent> events_;
+  std::uint32_t next_event_ = 0;
+  std::vector<ClientEvent> early_;  // events that came ahead of one missing before them
+  HapticSample haptic_;
+  std::deque<kenka_net_InputFrame> sent_;
+  std::deque<std::pair<std::uint64_t, Clock::time_point>> pending_;  // input tick, sent at
+  std::uint64_t serial_ = 0;
+  std::uint64_t last_snapshot_tick_ = 0;
+  Clock::time_point last_snapshot_at_;
+  std::vector<double> latencies_ms_;
+  std::uint64_t snapshot_bytes_ = 0, rejected_snapshots_ = 0;
+};
+
+}  // namespace kenka::net

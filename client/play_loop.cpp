@@ -1,0 +1,81 @@
+#include "play_loop.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <thread>
+
+namespace kenka::net {
+
+namespace {
+double percentile(std::vector<double> v, double p) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  return v[static_cast<std::size_t>(std::min<double>(v.size() - 1, p * (v.size() - 1) + 0.5))];
+}
+}  // namespace
+
+PlaySummary play(MatchClient& c, const Controller& controller, const std::atomic<bool>& stop,
+                 const std::function<void(const ClientEvent&)>& on_event,
+                 const std::function<void(const MatchClient&)>& on_second, double leave_after_s) {
+  using Clock = std::chrono::steady_clock;
+  PlaySummary out;
+  const auto t0 = Clock::now();
+  auto last_second = t0;
+  std::uint64_t last_sent_tick = ~0ull;
+  bool going = true;
+  while (going && !stop.load()) {
+    going = c.poll();
+    for (const ClientEvent& e : c.take_events()) {
+      ++out.events;
+      if (on_event) on_event(e);
+    }
+    if (!going) break;
+    const double elapsed = std::chrono::duration<double>(Clock::now() - t0).count();
+    if (leave_after_s > 0.0 && elapsed > leave_after_s) {
+      out.why_over = "left after " + std::to_string(static_cast<int>(leave_after_s)) + " s";
+      break;
+    }
+    if (c.running() && c.world().has_snapshot() && c.player() >= 0) {
+      const std::uint64_t tick = c.host_tick_estimate();
+      if (tick != last_sent_tick) {
+        const PlayerInput in = controller(c.world().model(), c.world().state(), c.player());
+        // What the device did is the client's own: the next decision starts from it.
+        c.world().state().players[c.player()].workspace_m = in.workspace_m;
+        c.send(in, tick);
+        last_sent_tick = tick;
+        ++out.inputs_sent;
+      }
+    }
+    if (on_second && Clock::now() - last_second > std::chrono::seconds(1)) {
+      last_second = Clock::now();
+      if (c.running()) on_second(c);
+    }
+    // Look again soon: what arrives is seen within a millisecond (the latency figures count
+    // from the send to the moment the client sees the snapshot), a decision is made once a tick.
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  if (out.why_over.empty()) out.why_over = stop.load() ? "stopped" : c.why_over();
+  // The last reliable samples (the end event) may trail the announcement that the match is over.
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  c.poll();
+  for (const ClientEvent& e : c.take_events()) {
+    ++out.events;
+    if (on_event) on_event(e);
+  }
+  out.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  out.snapshots = c.world().snapshots();
+  out.rejected_snapshots = c.rejected_snapshots();
+  out.latency_p50_ms = percentile(c.latencies_ms(), 0.5);
+  out.latency_p99_ms = percentile(c.latencies_ms(), 0.99);
+  out.latency_max_ms =
+      c.latencies_ms().empty() ? 0.0 : *std::max_element(c.latencies_ms().begin(), c.latencies_ms().end());
+  out.snapshot_bytes_per_s = out.seconds > 0 ? c.snapshot_bytes() / out.seconds : 0.0;
+  const State& s = c.world().state();
+  if (c.player() >= 0 && c.player() < static_cast<int>(s.progress.score.size())) {
+    out.final_score = s.progress.score[c.player()];
+    out.kite_down = s.progress.down[c.player()];
+  }
+  return out;
+}
+
+}  // namespace kenka::net

@@ -1,0 +1,105 @@
+#include "world_view.hpp"
+
+#include <algorithm>
+
+#include "kenka/replay.hpp"
+
+namespace kenka::net {
+
+WorldView::WorldView(const std::string& config_text, const AeroTable& aero) {
+  MatchConfig c = config_from_text(config_text, "the host's announced config", arena_ref_);
+  // The client's wind is not simulated (the snapshots say what the kites do): no spin-up.
+  c.wind_spinup_s = 0.0;
+  match_ = make_match(c, aero);
+  origin_ = quantisation_origin(c.arena.size_m);
+}
+
+namespace {
+
+// A chain from the points a snapshot sent: the rest lengths are the chords, scaled to the
+// line paid out where that is known, so that a bot reads the right length.
+void fill_chain(ChainState& c, const std::vector<Vec3>& pts, double length_m) {
+  const int n = static_cast<int>(pts.size());
+  std::vector<Vec3> v(n, Vec3::Zero());
+  c.x = pts;
+  c.v = v;
+  c.rest_m.assign(n - 1, 0.0);
+  double chord = 0.0;
+  for (int i = 0; i + 1 < n; ++i) chord += (c.rest_m[i] = (pts[i + 1] - pts[i]).norm());
+  if (length_m > 0.0 && chord > 1e-9) {
+    for (double& r : c.rest_m) r *= length_m / chord;
+  }
+  c.material_m.assign(n, 0.0);
+  for (int i = n - 2; i >= 0; --i) c.material_m[i] = c.material_m[i + 1] + c.rest_m[i];
+  c.tension_n.resize(n - 1, 0.0);
+}
+
+}  // namespace
+
+std::string WorldView::apply(const kenka_net_Snapshot& s) {
+  if (snapshots_ > 0 && s.tick <= last_.tick) return "";  // an old one, overtaken
+  SnapshotView v;
+  try {
+    v = decode_snapshot(s, origin_, players());
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  State& st = match_.state;
+  for (int i = 0; i < players(); ++i) {
+    const KiteView& k = v.kites[i];
+    FlierState& f = st.fliers[i];
+    if (i < static_cast<int>(st.players.size())) st.players[i].x = k.body;
+    f.hand = k.hand;
+    f.kite.x = k.kite;
+    f.kite.v = k.kite_v;
+    f.kite.q = k.attitude;
+    f.line_cut = k.cut;
+    if (i < static_cast<int>(st.progress.down.size())) st.progress.down[i] = k.down;
+    if (i < static_cast<int>(st.progress.score.size())) st.progress.score[i] = v.score[i];
+    // Until its shape arrives, a line runs straight from the hand to the kite.
+    if (f.line.x.size() < 2 || snapshots_ == 0) fill_chain(f.line, {k.hand, k.kite}, k.line_m);
+    // The line keeps its last shape; its rest lengths follow the line paid out.
+    double sum = 0.0;
+    for (double r : f.line.rest_m) sum += r;
+    if (sum > 1e-9 && k.line_m > 0.0) {
+      for (double& r : f.line.rest_m) r *= k.line_m / sum;
+    }
+    if (!f.line.tension_n.empty()) f.line.tension_n.front() = k.tension_n;
+  }
+  for (const ChainView& c : v.chains) {
+    FlierState& f = st.fliers[c.player];
+    if (c.chain == 0) {
+      fill_chain(f.line, c.points, v.kites[c.player].line_m);
+      // The ends are the newest known: the hand and the kite of this snapshot.
+      if (!f.line.tension_n.empty()) f.line.tension_n.front() = v.kites[c.player].tension_n;
+    } else if (c.chain == 1) {
+      fill_chain(f.remnant, c.points, 0.0);
+    } else if (c.chain - 2 < static_cast<int>(f.tails.size())) {
+      fill_chain(f.tails[c.chain - 2], c.points, 0.0);
+    }
+  }
+  st.tick = v.tick;
+  prev_ = snapshots_ > 0 ? last_ : v;
+  last_ = std::move(v);
+  ++snapshots_;
+  return "";
+}
+
+KiteView WorldView::kite_at(int player, double tick) const {
+  const KiteView& b = last_.kites.at(player);
+  if (prev_.kites.empty() || last_.tick == prev_.tick) return b;
+  const KiteView& a = prev_.kites.at(player);
+  const double u =
+      std::clamp((tick - static_cast<double>(prev_.tick)) / static_cast<double>(last_.tick - prev_.tick), 0.0, 1.0);
+  KiteView k = u < 0.5 ? a : b;
+  k.body = a.body + u * (b.body - a.body);
+  k.hand = a.hand + u * (b.hand - a.hand);
+  k.kite = a.kite + u * (b.kite - a.kite);
+  k.kite_v = a.kite_v + u * (b.kite_v - a.kite_v);
+  k.attitude = a.attitude.slerp(u, b.attitude);
+  k.line_m = a.line_m + u * (b.line_m - a.line_m);
+  k.tension_n = a.tension_n + u * (b.tension_n - a.tension_n);
+  return k;
+}
+
+}  // namespace kenka::net

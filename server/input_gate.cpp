@@ -1,0 +1,122 @@
+#include "input_gate.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace kenka::net {
+
+InputGate::InputGate(int players, int tick_hz, double flood_factor)
+    : slots_(static_cast<std::size_t>(std::max(players, 0))),
+      rate_(flood_factor * tick_hz),
+      burst_(flood_factor * tick_hz * 0.25) {}
+
+void InputGate::bind(int player, const std::string& participant, std::uint64_t token) {
+  Slot& s = slots_.at(player);
+  s.participant = participant;
+  s.token = token;
+  s.bound = true;
+  s.bucket = burst_;
+}
+
+void InputGate::unbind(int player) {
+  Slot& s = slots_.at(player);
+  s.bound = false;
+  s.participant.clear();
+}
+
+bool InputGate::bound(int player) const {
+  return player >= 0 && player < static_cast<int>(slots_.size()) && slots_[player].bound;
+}
+
+const std::string& InputGate::participant_of(int player) const {
+  return slots_.at(player).participant;
+}
+
+std::uint64_t InputGate::newest_tick(int player) const {
+  const std::int64_t n = slots_.at(player).newest;
+  return n < 0 ? 0 : static_cast<std::uint64_t>(n);
+}
+
+bool InputGate::offer(int player, const std::string& participant, std::uint64_t token,
+                      const std::vector<GateFrame>& frames, std::uint64_t now_tick, double now_s) {
+  if (player < 0 || player >= static_cast<int>(slots_.size()) || !slots_[player].bound) {
+    ++counters_.unknown_player;
+    return false;
+  }
+  Slot& s = slots_[player];
+  if (participant != s.participant) {
+    ++counters_.wrong_participant;
+    return false;
+  }
+  if (token != s.token) {
+    ++counters_.bad_token;
+    return false;
+  }
+  // Token bucket, per player: refills at `rate_` samples a second up to `burst_`.
+  s.bucket = std::min(burst_, s.bucket + (now_s - s.bucket_s) * rate_);
+  s.bucket_s = now_s;
+  if (s.bucket < 1.0) {
+    ++counters_.flood;
+    return false;
+  }
+  s.bucket -= 1.0;
+  int taken = 0;
+  for (const GateFrame& f : frames) {
+    const float values[] = {f.workspace_m[0], f.workspace_m[1], f.workspace_m[2],
+                            f.reel_rate_m_s,  f.walk_m_s[0],    f.walk_m_s[1]};
+    if (!std::all_of(std::begin(values), std::end(values), [](float v) { return std::isfinite(v); })) {
+      ++counters_.not_finite;
+      continue;
+    }
+    const double ws = std::max({std::abs(f.workspace_m[0]), std::abs(f.workspace_m[1]), std::abs(f.workspace_m[2])});
+    if (ws > kWorkspaceHalf_m || std::abs(f.reel_rate_m_s) > 20.0f || std::hypot(f.walk_m_s[0], f.walk_m_s[1]) > 20.0) {
+      ++counters_.out_of_range;
+      continue;
+    }
+    if (f.tick + kStaleTicks < now_tick) {
+      ++counters_.stale;
+      continue;
+    }
+    if (f.tick > now_tick + kFutureTicks) {
+      ++counters_.future;
+      continue;
+    }
+    if (s.frames.count(f.tick)) continue;  // a repeat of a frame already taken
+    PlayerInput in;
+    in.workspace_m = Vec3(f.workspace_m[0], f.workspace_m[1], f.workspace_m[2]);
+    in.reel_rate_m_s = f.reel_rate_m_s;
+    in.walk_m_s = Vec2(f.walk_m_s[0], f.walk_m_s[1]);
+    in.buttons = f.buttons;
+    s.frames.emplace(f.tick, in);
+    s.newest = std::max<std::int64_t>(s.newest, static_cast<std::int64_t>(f.tick));
+    ++taken;
+  }
+  if (taken == 0 && !frames.empty()) return false;
+  ++counters_.accepted_samples;
+  counters_.accepted_frames += static_cast<std::uint64_t>(taken);
+  return true;
+}
+
+PlayerInput InputGate::input_for(int player, std::uint64_t tick, int& age) {
+  Slot& s = slots_.at(player);
+  auto it = s.frames.upper_bound(tick);
+  if (it == s.frames.begin()) {
+    age = -1;
+    return PlayerInput{};
+  }
+  --it;
+  age = static_cast<int>(std::min<std::uint64_t>(tick - it->first, 100000));
+  return it->second;
+}
+
+void InputGate::forget_before(std::uint64_t tick) {
+  for (Slot& s : slots_) {
+    // Keep the newest frame at or before `tick` (it is the one that repeats).
+    auto it = s.frames.upper_bound(tick);
+    if (it == s.frames.begin()) continue;
+    --it;
+    s.frames.erase(s.frames.begin(), it);
+  }
+}
+
+}  // namespace kenka::net

@@ -1,0 +1,78 @@
+// What the host lets through from the input topic (issue #5, "Trust and bad input"). A player's
+// inputs count only from the participant that joined as that player and only with its token;
+// frames with NaN, values out of range, ticks long past or far ahead, and samples beyond the
+// flood limit are dropped and counted, never applied. Pure logic (no DDS): the host feeds it.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "kenka/fight.hpp"
+
+namespace kenka::net {
+
+struct GateCounters {
+  std::uint64_t accepted_samples = 0, accepted_frames = 0;
+  std::uint64_t unknown_player = 0, wrong_participant = 0, bad_token = 0, not_finite = 0, out_of_range = 0, stale = 0,
+                future = 0, flood = 0;
+  std::uint64_t rejected() const {
+    return unknown_player + wrong_participant + bad_token + not_finite + out_of_range + stale + future + flood;
+  }
+};
+
+struct GateFrame {
+  std::uint64_t tick = 0;
+  float workspace_m[3] = {0, 0, 0};
+  float reel_rate_m_s = 0;
+  float walk_m_s[2] = {0, 0};
+  std::uint32_t buttons = 0;
+};
+
+class InputGate {
+ public:
+  // `tick_hz`: the match tick. A client sends one sample a tick; the flood limit lets through
+  // `flood_factor` times that (bursts after a stall) and drops the rest.
+  InputGate(int players, int tick_hz, double flood_factor = 3.0);
+
+  // Who may speak for `player`: the participant (its GUID as text) and the token from the join.
+  void bind(int player, const std::string& participant, std::uint64_t token);
+  void unbind(int player);
+  bool bound(int player) const;
+  const std::string& participant_of(int player) const;
+
+  // One sample from `participant` for `player`. `now_tick` is the tick about to be stepped and
+  // `now_s` the host's clock (for the flood limit). Returns false when the whole sample was
+  // rejected.
+  bool offer(int player, const std::string& participant, std::uint64_t token, const std::vector<GateFrame>& frames,
+             std::uint64_t now_tick, double now_s);
+
+  // The input for `tick`: the newest accepted frame at or before it (a missed tick repeats the
+  // last input, the hand held where it was); `age` is how many ticks old it is (-1: none yet).
+  PlayerInput input_for(int player, std::uint64_t tick, int& age);
+  // Drops frames older than `tick` that a newer one has replaced.
+  void forget_before(std::uint64_t tick);
+
+  const GateCounters& counters() const { return counters_; }
+  std::uint64_t newest_tick(int player) const;
+
+  // How far behind or ahead of the tick being stepped a frame may be.
+  static constexpr std::uint64_t kStaleTicks = 120;  // a second at 120 Hz
+  static constexpr std::uint64_t kFutureTicks = 120;
+
+ private:
+  struct Slot {
+    std::string participant;
+    std::uint64_t token = 0;
+    bool bound = false;
+    std::map<std::uint64_t, PlayerInput> frames;  // by tick
+    double bucket = 0.0, bucket_s = 0.0;
+    std::int64_t newest = -1;
+  };
+  std::vector<Slot> slots_;
+  double rate_, burst_;
+  GateCounters counters_;
+};
+
+}  // namespace kenka::net

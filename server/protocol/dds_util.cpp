@@ -1,0 +1,54 @@
+#include "dds_util.hpp"
+
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+
+#include "kenka/scenario.hpp"
+
+namespace kenka::net {
+
+dds_entity_t check(dds_entity_t rc, const std::string& what) {
+  if (rc < 0) throw NetError(what + ": " + dds_strretcode(rc));
+  return rc;
+}
+
+std::string use_loopback_config_unless_set() {
+  const char* set = std::getenv("CYCLONEDDS_URI");
+  if (set && *set) return std::string("CYCLONEDDS_URI=") + set;
+  const std::string path = asset_dir() + "/dds/loopback.xml";
+  if (std::FILE* f = std::fopen(path.c_str(), "r")) {
+    std::fclose(f);
+  } else {
+    throw NetError("the DDS configuration " + path + " is missing (set KENKA_ASSETS or CYCLONEDDS_URI)");
+  }
+  const std::string uri = "file://" + path;
+  ::setenv("CYCLONEDDS_URI", uri.c_str(), 1);
+  return "loopback only (" + path + ")";
+}
+
+dds_entity_t make_participant(int domain) {
+  if (domain < 0 || domain > 230) throw NetError("--domain must be 0 to 230, got " + std::to_string(domain));
+  return check(dds_create_participant(static_cast<dds_domainid_t>(domain), nullptr, nullptr),
+               "creating a DDS participant on domain " + std::to_string(domain));
+}
+
+std::string guid_text(const dds_guid_t& g) {
+  char out[2 * 16 + 1];
+  for (int i = 0; i < 16; ++i) std::snprintf(out + 2 * i, 3, "%02x", g.v[i]);
+  return out;
+}
+
+bool same_guid(const dds_guid_t& a, const dds_guid_t& b) {
+  return std::memcmp(a.v, b.v, 16) == 0;
+}
+
+bool writer_participant(dds_entity_t reader, dds_instance_handle_t publication, dds_guid_t& out) {
+  dds_builtintopic_endpoint_t* e = dds_get_matched_publication_data(reader, publication);
+  if (!e) return false;
+  out = e->participant_key;
+  dds_builtintopic_free_endpoint(e);
+  return true;
+}
+
+}  // namespace kenka::net

@@ -1,0 +1,70 @@
+// Small helpers over Cyclone DDS's C API: errors as exceptions, owned entities, the loopback
+// configuration, GUIDs as text.
+#pragma once
+
+#include <dds/dds.h>
+
+#include <stdexcept>
+#include <string>
+
+namespace kenka::net {
+
+// A DDS call that failed, or a protocol rule broken by a peer; the message names both.
+class NetError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// Returns rc, or throws NetError naming `what` and DDS's reason when rc < 0.
+dds_entity_t check(dds_entity_t rc, const std::string& what);
+
+// Points CYCLONEDDS_URI at the project's loopback-only configuration (assets/dds/loopback.xml)
+// unless the user has set one; returns the configuration in use, for the log.
+std::string use_loopback_config_unless_set();
+
+// A participant on `domain` (0..230: each id takes its own UDP ports).
+dds_entity_t make_participant(int domain);
+
+// Deletes the entity (and its children) when it goes out of scope.
+class Owned {
+ public:
+  Owned() = default;
+  explicit Owned(dds_entity_t e) : e_(e) {}
+  ~Owned() { reset(); }
+  Owned(const Owned&) = delete;
+  Owned& operator=(const Owned&) = delete;
+  Owned(Owned&& o) noexcept : e_(o.e_) { o.e_ = 0; }
+  Owned& operator=(Owned&& o) noexcept {
+    if (this != &o) {
+      reset();
+      e_ = o.e_;
+      o.e_ = 0;
+    }
+    return *this;
+  }
+  void reset() {
+    if (e_ > 0) dds_delete(e_);
+    e_ = 0;
+  }
+  dds_entity_t get() const { return e_; }
+
+ private:
+  dds_entity_t e_ = 0;
+};
+
+std::string guid_text(const dds_guid_t& g);
+bool same_guid(const dds_guid_t& a, const dds_guid_t& b);
+
+// The participant that owns the remote writer `publication` matched by `reader`; false when it
+// is no longer known.
+bool writer_participant(dds_entity_t reader, dds_instance_handle_t publication, dds_guid_t& out);
+
+// Copies `text` into a bounded IDL string (char[N + 1]), cut to fit.
+template <std::size_t N>
+void put(char (&dst)[N], const std::string& text) {
+  const std::size_t n = text.size() < N - 1 ? text.size() : N - 1;
+  text.copy(dst, n);
+  dst[n] = '\0';
+}
+
+}  // namespace kenka::net

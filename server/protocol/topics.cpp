@@ -1,0 +1,90 @@
+#include "topics.hpp"
+
+#include "dds_util.hpp"
+
+namespace kenka::net {
+
+std::string haptic_partition(const std::string& match_id, int player) {
+  return "kenka." + match_id + ".player" + std::to_string(player);
+}
+
+dds_qos_t* make_qos(QosKind kind) {
+  dds_qos_t* q = dds_create_qos();
+  switch (kind) {
+    case QosKind::Announcement:
+      // A late client must find the matches: the last announcement of each stays with the writer.
+      dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
+      dds_qset_durability(q, DDS_DURABILITY_TRANSIENT_LOCAL);
+      dds_qset_history(q, DDS_HISTORY_KEEP_LAST, 1);
+      break;
+    case QosKind::Join:
+      // Every request and reply matters, once.
+      dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
+      dds_qset_durability(q, DDS_DURABILITY_VOLATILE);
+      dds_qset_history(q, DDS_HISTORY_KEEP_ALL, 0);
+      break;
+    case QosKind::InputWriter:
+      // Fresh beats complete: a lost sample is covered by the frames the next one repeats. The
+      // lease lets the host notice a client that died.
+      dds_qset_reliability(q, DDS_RELIABILITY_BEST_EFFORT, 0);
+      dds_qset_history(q, DDS_HISTORY_KEEP_LAST, 1);
+      dds_qset_liveliness(q, DDS_LIVELINESS_AUTOMATIC, DDS_SECS(1));
+      break;
+    case QosKind::InputReader:
+      // Keep all until the tick takes them: a flood on one player's key must not push out the
+      // real client's samples (keep-last would keep only the flood's newest).
+      dds_qset_reliability(q, DDS_RELIABILITY_BEST_EFFORT, 0);
+      dds_qset_history(q, DDS_HISTORY_KEEP_ALL, 0);
+      dds_qset_resource_limits(q, 16384, 64, 4096);
+      dds_qset_liveliness(q, DDS_LIVELINESS_AUTOMATIC, DDS_SECS(1));
+      break;
+    case QosKind::Snapshot:
+      // Only the newest world matters.
+      dds_qset_reliability(q, DDS_RELIABILITY_BEST_EFFORT, 0);
+      dds_qset_history(q, DDS_HISTORY_KEEP_LAST, 1);
+      break;
+    case QosKind::Event:
+      // Every event, in order, also for a client that joins late.
+      dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
+      dds_qset_durability(q, DDS_DURABILITY_TRANSIENT_LOCAL);
+      dds_qset_history(q, DDS_HISTORY_KEEP_ALL, 0);
+      dds_qset_destination_order(q, DDS_DESTINATIONORDER_BY_SOURCE_TIMESTAMP);
+      break;
+    case QosKind::Haptic:
+      dds_qset_reliability(q, DDS_RELIABILITY_BEST_EFFORT, 0);
+      dds_qset_history(q, DDS_HISTORY_KEEP_LAST, 1);
+      break;
+  }
+  return q;
+}
+
+Topics make_topics(dds_entity_t p) {
+  Topics t;
+  auto topic = [&](const dds_topic_descriptor_t* d, const char* name) {
+    return check(dds_create_topic(p, d, name, nullptr, nullptr), std::string("creating topic ") + name);
+  };
+  t.announcement = topic(&kenka_net_Announcement_desc, kAnnouncementTopic);
+  t.join_request = topic(&kenka_net_JoinRequest_desc, kJoinRequestTopic);
+  t.join_reply = topic(&kenka_net_JoinReply_desc, kJoinReplyTopic);
+  t.input = topic(&kenka_net_PlayerInput_desc, kInputTopic);
+  t.snapshot = topic(&kenka_net_Snapshot_desc, kSnapshotTopic);
+  t.event = topic(&kenka_net_MatchEvent_desc, kEventTopic);
+  t.haptic = topic(&kenka_net_HapticFeed_desc, kHapticTopic);
+  return t;
+}
+
+dds_entity_t make_reader(dds_entity_t parent, dds_entity_t topic, QosKind kind, const dds_listener_t* listener) {
+  dds_qos_t* q = make_qos(kind);
+  const dds_entity_t r = dds_create_reader(parent, topic, q, listener);
+  dds_delete_qos(q);
+  return check(r, "creating a reader");
+}
+
+dds_entity_t make_writer(dds_entity_t parent, dds_entity_t topic, QosKind kind) {
+  dds_qos_t* q = make_qos(kind);
+  const dds_entity_t w = dds_create_writer(parent, topic, q, nullptr);
+  dds_delete_qos(q);
+  return check(w, "creating a writer");
+}
+
+}  // namespace kenka::net

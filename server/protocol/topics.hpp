@@ -1,0 +1,43 @@
+// The protocol's topics on one participant, each with the QoS docs/protocol.md gives and why.
+#pragma once
+
+#include <dds/dds.h>
+
+#include <string>
+
+#include "kenka.h"
+
+namespace kenka::net {
+
+// Topic names (DDS names; the types are those of server/idl/kenka.idl).
+constexpr const char* kAnnouncementTopic = "kenka_announcement";
+constexpr const char* kJoinRequestTopic = "kenka_join_request";
+constexpr const char* kJoinReplyTopic = "kenka_join_reply";
+constexpr const char* kInputTopic = "kenka_input";
+constexpr const char* kSnapshotTopic = "kenka_snapshot";
+constexpr const char* kEventTopic = "kenka_event";
+constexpr const char* kHapticTopic = "kenka_haptic";
+
+// The partition that carries one player's haptic feed (only that player's client reads it).
+std::string haptic_partition(const std::string& match_id, int player);
+
+// How long an input writer may go quiet before the host counts its player as gone.
+constexpr double kInputLivelinessLease_s = 1.0;
+
+enum class QosKind { Announcement, Join, InputWriter, InputReader, Snapshot, Event, Haptic };
+// A new QoS object (dds_delete_qos it).
+dds_qos_t* make_qos(QosKind kind);
+
+struct Topics {
+  dds_entity_t announcement = 0, join_request = 0, join_reply = 0, input = 0, snapshot = 0, event = 0, haptic = 0;
+};
+// Creates (or finds) every topic on `participant`.
+Topics make_topics(dds_entity_t participant);
+
+// A reader or writer of `topic` with the QoS of `kind`, on `parent` (participant, subscriber or
+// publisher).
+dds_entity_t make_reader(dds_entity_t parent, dds_entity_t topic, QosKind kind,
+                         const dds_listener_t* listener = nullptr);
+dds_entity_t make_writer(dds_entity_t parent, dds_entity_t topic, QosKind kind);
+
+}  // namespace kenka::net

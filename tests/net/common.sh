@@ -1,0 +1,31 @@
+# Shared by the network tests: each runs real kenka processes on its own DDS domain over
+# loopback, in its own folder under $WORK, and kills what it started on the way out.
+set -u
+PIDS=()
+cleanup() { for p in "${PIDS[@]}"; do kill -9 "$p" 2>/dev/null; done; }
+trap cleanup EXIT
+fail() {
+  echo "FAIL: $*" >&2
+  for f in *.log *.jsonl *.json *.err; do [ -s "$f" ] && { echo "--- $f" >&2; tail -n 15 "$f" >&2; }; done
+  exit 1
+}
+# start OUT CMD...: runs CMD in the background, stdout to OUT, stderr to OUT.err; $LAST is its pid.
+start() { local out=$1; shift; "$@" > "$out" 2> "$out.err" & LAST=$!; PIDS+=($LAST); }
+# wait_for PID SECONDS: waits for the process and returns its exit status; fails past the limit.
+wait_for() {
+  local pid=$1 limit=$2 t=0
+  while kill -0 "$pid" 2>/dev/null; do
+    sleep 0.5; t=$((t + 1))
+    [ $t -gt $((limit * 2)) ] && fail "process $pid still running after $limit s"
+  done
+  wait "$pid"
+}
+# py EXPR FILE: evaluates EXPR with `lines` the JSON objects of FILE (one a line) and `last`
+# the last of them; prints the value.
+py() { python3 -c "import json,sys
+lines=[json.loads(l) for l in open(sys.argv[2]) if l.strip().startswith('{')]
+last=lines[-1] if lines else {}
+print($1)" "$1" "$2"; }
+# check EXPR FILE WHAT: fails with WHAT unless EXPR holds.
+check() { [ "$(py "$1" "$2")" = "True" ] || fail "$3 ($1 on $2)"; }
+mkdir -p "$WORK/$TEST" && cd "$WORK/$TEST" && rm -f ./*
