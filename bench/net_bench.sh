@@ -11,7 +11,7 @@ export KENKA_ASSETS=${KENKA_ASSETS:-$PWD/assets}
 W=$(mktemp -d)
 lo() { awk '/^ *lo:/ {print $2}' /proc/net/dev; }
 before=$(lo)
-"$K" host --slots "$N" --id bench --domain "$D" --seconds "$S" --snapshot "$SNAP" --manja 0 --json > "$W/host.jsonl" &
+"$K" host --slots "$N" --id bench --domain "$D" --seconds "$S" --snapshot "$SNAP" --manja 0 ${KENKA_HOST_ARGS:-} --json > "$W/host.jsonl" &
 H=$!
 kinds=(fighter flier flier chaos)
 for i in $(seq "$N"); do "$K" bot --kind "${kinds[$((i % 4))]}" --domain "$D" --json > "$W/bot$i.json" & done

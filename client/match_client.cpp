@@ -38,6 +38,15 @@ MatchClient::MatchClient(ClientSettings settings, const AeroTable& aero) : set_(
   req_w_ = make_writer(participant_.get(), topics_.join_request, QosKind::Join);
   snap_r_ = make_reader(participant_.get(), topics_.snapshot, QosKind::Snapshot);
   event_r_ = make_reader(participant_.get(), topics_.event, QosKind::Event);
+  waitset_ = check(dds_create_waitset(participant_.get()), "creating a waitset");
+  for (dds_entity_t r : {snap_r_, event_r_, ann_r_}) {
+    const dds_entity_t cond = check(dds_create_readcondition(r, DDS_ANY_STATE), "creating a read condition");
+    check(dds_waitset_attach(waitset_, cond, r), "attaching a read condition");
+  }
+}
+
+void MatchClient::wait(double timeout_s) {
+  dds_waitset_wait(waitset_, nullptr, 0, static_cast<dds_duration_t>(std::max(0.0, timeout_s) * 1e9));
 }
 
 MatchClient::~MatchClient() {

@@ -54,6 +54,9 @@ class MatchClient {
   // and no id given, refused and the host's reason, no reply).
   void join();
 
+  // Sleeps until a snapshot or event arrives, or `timeout_s` has passed.
+  void wait(double timeout_s);
+
   // Takes what has arrived. Returns false once the match is over or its host has closed or
   // restarted (`why` says which).
   bool poll();
@@ -93,6 +96,7 @@ class MatchClient {
   const AeroTable& aero_;
   Owned participant_;
   Topics topics_;
+  dds_entity_t waitset_ = 0;
   dds_entity_t ann_r_ = 0, req_w_ = 0, reply_r_ = 0, input_w_ = 0, snap_r_ = 0, event_r_ = 0, haptic_r_ = 0;
   std::string match_id_, config_text_, why_;
   std::uint64_t incarnation_ = 0, token_ = 0;

@@ -50,9 +50,9 @@ PlaySummary play(MatchClient& c, const Controller& controller, const std::atomic
       last_second = Clock::now();
       if (c.running()) on_second(c);
     }
-    // Look again soon: what arrives is seen within a millisecond (the latency figures count
-    // from the send to the moment the client sees the snapshot), a decision is made once a tick.
-    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    // Sleep until something arrives (a snapshot is seen the moment it comes: the latency
+    // figures count to then) or the next tick is due.
+    c.wait(0.5 / c.tick_hz());
   }
   if (out.why_over.empty()) out.why_over = stop.load() ? "stopped" : c.why_over();
   // The last reliable samples (the end event) may trail the announcement that the match is over.
