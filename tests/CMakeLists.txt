@@ -46,6 +46,8 @@ add_test(NAME cli.readme_example COMMAND ${CMAKE_COMMAND}
   -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/readme_example.cmake)
 set_tests_properties(cli.readme_example PROPERTIES ENVIRONMENT "KENKA_ASSETS=${PROJECT_SOURCE_DIR}/assets")
 add_test(NAME cli.wind COMMAND ${CMAKE_COMMAND} -DKENKA=$<TARGET_FILE:kenka> -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/wind_cli.cmake)
+add_test(NAME cli.net COMMAND ${CMAKE_COMMAND} -DKENKA=$<TARGET_FILE:kenka> -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/net_cli.cmake)
+set_tests_properties(cli.net PROPERTIES ENVIRONMENT "KENKA_ASSETS=${PROJECT_SOURCE_DIR}/assets")
 add_test(NAME cli.match COMMAND ${CMAKE_COMMAND} -DKENKA=$<TARGET_FILE:kenka> -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/match_cli.cmake)
 add_test(NAME cli.replay COMMAND ${CMAKE_COMMAND} -DKENKA=$<TARGET_FILE:kenka> -DWORK=${CMAKE_CURRENT_BINARY_DIR}
   -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/replay_cli.cmake)
