@@ -37,27 +37,32 @@ std::uint64_t InputGate::newest_tick(int player) const {
   return n < 0 ? 0 : static_cast<std::uint64_t>(n);
 }
 
-bool InputGate::offer(int player, const std::string& participant, std::uint64_t token,
-                      const std::vector<GateFrame>& frames, std::uint64_t now_tick, double now_s) {
+Offer InputGate::offer(int player, const std::string& participant, std::uint64_t token,
+                       const std::vector<GateFrame>& frames, std::uint64_t now_tick, double now_s) {
+  Offer out;
+  const auto refuse = [&out](std::uint64_t& counter, const char* why) {
+    ++counter;
+    if (!out.refused) out.refused = why;
+  };
   if (player < 0 || player >= static_cast<int>(slots_.size()) || !slots_[player].bound) {
-    ++counters_.unknown_player;
-    return false;
+    refuse(counters_.unknown_player, "input for a player that has not joined");
+    return out;
   }
   Slot& s = slots_[player];
   if (participant != s.participant) {
-    ++counters_.wrong_participant;
-    return false;
+    refuse(counters_.wrong_participant, "input for a player it did not join as");
+    return out;
   }
   if (token != s.token) {
-    ++counters_.bad_token;
-    return false;
+    refuse(counters_.bad_token, "input with a wrong token");
+    return out;
   }
   // Token bucket, per player: refills at `rate_` samples a second up to `burst_`.
   s.bucket = std::min(burst_, s.bucket + (now_s - s.bucket_s) * rate_);
   s.bucket_s = now_s;
   if (s.bucket < 1.0) {
-    ++counters_.flood;
-    return false;
+    refuse(counters_.flood, "inputs faster than the flood limit");
+    return out;
   }
   s.bucket -= 1.0;
   int taken = 0;
@@ -65,20 +70,20 @@ bool InputGate::offer(int player, const std::string& participant, std::uint64_t 
     const float values[] = {f.workspace_m[0], f.workspace_m[1], f.workspace_m[2],
                             f.reel_rate_m_s,  f.walk_m_s[0],    f.walk_m_s[1]};
     if (!std::all_of(std::begin(values), std::end(values), [](float v) { return std::isfinite(v); })) {
-      ++counters_.not_finite;
+      refuse(counters_.not_finite, "input that is not finite");
       continue;
     }
     const double ws = std::max({std::abs(f.workspace_m[0]), std::abs(f.workspace_m[1]), std::abs(f.workspace_m[2])});
     if (ws > kWorkspaceHalf_m || std::abs(f.reel_rate_m_s) > 20.0f || std::hypot(f.walk_m_s[0], f.walk_m_s[1]) > 20.0) {
-      ++counters_.out_of_range;
+      refuse(counters_.out_of_range, "input out of range");
       continue;
     }
     if (f.tick + kStaleTicks < now_tick) {
-      ++counters_.stale;
+      refuse(counters_.stale, "input for a tick long past");
       continue;
     }
     if (f.tick > now_tick + kFutureTicks) {
-      ++counters_.future;
+      refuse(counters_.future, "input for a tick far ahead");
       continue;
     }
     if (s.frames.count(f.tick)) continue;  // a repeat of a frame already taken
@@ -91,10 +96,11 @@ bool InputGate::offer(int player, const std::string& participant, std::uint64_t 
     s.newest = std::max<std::int64_t>(s.newest, static_cast<std::int64_t>(f.tick));
     ++taken;
   }
-  if (taken == 0 && !frames.empty()) return false;
+  if (taken == 0 && !frames.empty()) return out;
   ++counters_.accepted_samples;
   counters_.accepted_frames += static_cast<std::uint64_t>(taken);
-  return true;
+  out.accepted = true;
+  return out;
 }
 
 PlayerInput InputGate::input_for(int player, std::uint64_t tick, int& age) {

@@ -30,6 +30,14 @@ struct GateFrame {
   std::uint32_t buttons = 0;
 };
 
+// What became of a sample: taken (at least one new frame) or not, and the first reason any of
+// it was refused (nullptr when none was), for the host's log.
+struct Offer {
+  bool accepted = false;
+  const char* refused = nullptr;
+  explicit operator bool() const { return accepted; }
+};
+
 class InputGate {
  public:
   // `tick_hz`: the match tick. A client sends one sample a tick; the flood limit lets through
@@ -43,10 +51,9 @@ class InputGate {
   const std::string& participant_of(int player) const;
 
   // One sample from `participant` for `player`. `now_tick` is the tick about to be stepped and
-  // `now_s` the host's clock (for the flood limit). Returns false when the whole sample was
-  // rejected.
-  bool offer(int player, const std::string& participant, std::uint64_t token, const std::vector<GateFrame>& frames,
-             std::uint64_t now_tick, double now_s);
+  // `now_s` the host's clock (for the flood limit).
+  Offer offer(int player, const std::string& participant, std::uint64_t token, const std::vector<GateFrame>& frames,
+              std::uint64_t now_tick, double now_s);
 
   // The input for `tick`: the newest accepted frame at or before it (a missed tick repeats the
   // last input, the hand held where it was); `age` is how many ticks old it is (-1: none yet).

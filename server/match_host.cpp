@@ -88,6 +88,7 @@ struct MatchHost::Impl {
   Vec3 origin;
   std::uint64_t incarnation = 0;
   std::mt19937_64 token_rng;
+  std::string config_text;  // as announced; the players' names go in at the start
 
   Owned participant;
   Topics topics;
@@ -131,6 +132,7 @@ struct MatchHost::Impl {
     }
     input_age.assign(slots.size(), -1);
     incarnation = token_rng();
+    config_text = config_to_text(set.config, set.arena_ref);
   }
 
   double now_s() const { return std::chrono::duration<double>(Clock::now() - t0).count(); }
@@ -198,8 +200,7 @@ struct MatchHost::Impl {
     a.snapshot_hz = static_cast<std::uint16_t>(set.snapshot_hz);
     a.tick = match.state.tick;
     a.match_s = set.config.rules.match_s;
-    std::string config = config_to_text(set.config, set.arena_ref);
-    a.config = config.data();
+    a.config = config_text.data();
     std::vector<kenka_net_SlotInfo> info(slots.size());
     for (std::size_t i = 0; i < slots.size(); ++i) {
       put(info[i].name, slots[i].joined ? slots[i].name : std::string());
@@ -363,10 +364,8 @@ struct MatchHost::Impl {
           std::memcpy(g.walk_m_s, f.walk_m_s, sizeof g.walk_m_s);
           g.buttons = f.buttons;
         }
-        const GateCounters before = gate.counters();
-        const bool ok = gate.offer(s->player, who, s->token, frames, match.state.tick, t);
-        const GateCounters& after = gate.counters();
-        if (ok) {
+        const Offer offer = gate.offer(s->player, who, s->token, frames, match.state.tick, t);
+        if (offer.accepted) {
           const int p = s->player;
           slots[p].last_input_s = t;
           slots[p].heard = true;
@@ -377,23 +376,7 @@ struct MatchHost::Impl {
             announce();
           }
         }
-        const char* why = nullptr;
-        if (after.unknown_player > before.unknown_player)
-          why = "input for a player that has not joined";
-        else if (after.wrong_participant > before.wrong_participant)
-          why = "input for a player it did not join as";
-        else if (after.bad_token > before.bad_token)
-          why = "input with a wrong token";
-        else if (after.not_finite > before.not_finite)
-          why = "input that is not finite";
-        else if (after.out_of_range > before.out_of_range)
-          why = "input out of range";
-        else if (after.stale > before.stale)
-          why = "input for a tick long past";
-        else if (after.future > before.future)
-          why = "input for a tick far ahead";
-        else if (after.flood > before.flood)
-          why = "inputs faster than the flood limit";
+        const char* why = offer.refused;
         if (why) {
           once(who + why, std::string(why) + " (player " + std::to_string(s->player) + ", from participant " +
                               who.substr(0, 12) + "; counted, not applied; said once)");
@@ -438,6 +421,7 @@ struct MatchHost::Impl {
       set.config.players[i].name = slots[i].joined ? slots[i].name : "empty slot " + std::to_string(i + 1);
       match.model.ground_players.players[i].name = set.config.players[i].name;
     }
+    config_text = config_to_text(set.config, set.arena_ref);
     if (!set.record.empty())
       writer = std::make_unique<ReplayWriter>(set.record, set.config, set.arena_ref, match.state);
     note("started: " + std::to_string(slots.size()) + " players, " + std::to_string(set.tick_hz) + " Hz ticks, " +

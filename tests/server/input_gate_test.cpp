@@ -24,8 +24,9 @@ TEST(InputGate, OnlyTheBoundParticipantWithItsTokenSpeaksForAPlayer) {
   EXPECT_FALSE(g.offer(1, "alice", 42, {frame(10)}, 10, 0.0));    // a player nobody joined as
   EXPECT_FALSE(g.offer(0, "mallory", 42, {frame(10)}, 10, 0.0));  // the token, from elsewhere
   EXPECT_FALSE(g.offer(0, "alice", 41, {frame(10)}, 10, 0.0));    // a wrong token
+  EXPECT_STREQ(g.offer(0, "mallory", 42, {frame(10)}, 10, 0.0).refused, "input for a player it did not join as");
   EXPECT_EQ(g.counters().unknown_player, 1u);
-  EXPECT_EQ(g.counters().wrong_participant, 1u);
+  EXPECT_EQ(g.counters().wrong_participant, 2u);
   EXPECT_EQ(g.counters().bad_token, 1u);
   int age = 0;
   EXPECT_EQ(g.input_for(0, 10, age).reel_rate_m_s, 0.0);
