@@ -1,13 +1,22 @@
 // kenka join and kenka bot: clients of a match host over DDS.
+#include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <csignal>
 #include <cstdio>
+#include <memory>
+#include <sstream>
 
 #include "args.hpp"
+#include "atomic_file.hpp"
 #include "commands.hpp"
 #include "dds_util.hpp"
+#include "force_loop.hpp"
 #include "kenka/asset_error.hpp"
 #include "kenka/bots.hpp"
+#include "kenka/haptics/input_devices.hpp"
+#include "kenka/haptics/phantom_device.hpp"
+#include "kenka/haptics/sim_device.hpp"
 #include "kenka/replay.hpp"
 #include "kenka/scenario.hpp"
 #include "match_client.hpp"
@@ -22,13 +31,36 @@ const char* kJoinHelp =
     "\n"
     "Joins a match hosted by `kenka host` as a player, flies your kite with your device and prints\n"
     "the match's events, your kite and the pull on your hand once a second, and a summary at the\n"
-    "end (with --json, one JSON object).\n"
+    "end (with --json, one JSON object), with the force loop's: servo rate and period, the largest\n"
+    "force sent, the clamp and how often each safety limit acted.\n"
+    "\n"
+    "The device moves your hand (its workspace mapped about your shoulder) and displays the pull\n"
+    "of your line, beta_F times its tension, from a 1 kHz servo loop: clamped to the device's\n"
+    "continuous force, changing at most 1/25 of it a millisecond, starting softly, and falling\n"
+    "to zero within 100 ms when the host goes quiet or your line is cut.\n"
     "\n"
     "options:\n"
     "  --match ID        the match to join (default: the only one announced)\n"
     "  --name NAME       your name (default player)\n"
-    "  --device KIND     sim (default): a simulated hand that keeps the kite flying;\n"
-    "                    phantom: a PHANTOM Omni (comes with the haptic layer, issue #6)\n"
+    "  --device KIND     sim (default): a simulated Omni held by a virtual hand that keeps\n"
+    "                    the kite flying and feels the line; phantom: a PHANTOM (Omni, Touch)\n"
+    "                    through OpenHaptics (libHD.so, loaded at run time); gamepad: the\n"
+    "                    sticks move the stylus, buttons 1 and 2 reel (no force); keyboard:\n"
+    "                    arrows, w and s move it 5 mm a press, o and i reel, space stops,\n"
+    "                    c centres (no force)\n"
+    "  --gamepad PATH    the gamepad's joystick device (default /dev/input/js0)\n"
+    "  --force-preset P  child, adult (default) or strong: the pull at the stylus per newton\n"
+    "                    of line tension (0.01, 0.02, 0.03)\n"
+    "  --force-scale B   that factor (beta_F) directly, 0 to 0.1\n"
+    "  --reach G         workspace metres per metre of stylus (default 1; the match turns a\n"
+    "                    workspace metre into 5 m of hand)\n"
+    "  --reel-speed V    m/s of line the stylus buttons reel: front out, back in (default 1)\n"
+    "  --legs KIND       auto (default): your body walks as a flier would, to launch and keep\n"
+    "                    the kite up; still: it stands\n"
+    "  --hd-library PATH the OpenHaptics HD library (default $KENKA_HD_LIBRARY, libHD.so)\n"
+    "  --force-log FILE  every servo tick's force, and the fed tension, as CSV\n"
+    "  --servo-priority N  the simulated device's servo thread: SCHED_FIFO priority 1-99\n"
+    "                    (default 80, where the system allows), 0 for normal scheduling\n"
     "  --domain ID       DDS domain, 0..230 (default 0)\n"
     "  --rejoin PLAYER:TOKEN   take back your player after a lost connection (the token is\n"
     "                    printed when you join)\n"
@@ -37,8 +69,8 @@ const char* kJoinHelp =
     "  --json            the summary as one JSON object\n"
     "  --assets DIR      asset folder (must match the host's; default $KENKA_ASSETS)\n"
     "\n"
-    "Exit status: 0 played to the end (or left), 1 the match could not be found or joined,\n"
-    "2 bad arguments.\n";
+    "Exit status: 0 played to the end (or left), 1 the match could not be found or joined, or\n"
+    "the device could not be opened, 2 bad arguments.\n";
 
 const char* kBotHelp =
     "usage: kenka bot [options]\n"
@@ -52,6 +84,10 @@ const char* kBotHelp =
     "                  line and saws at it), chaos (random valid inputs)\n"
     "  --name NAME     default: the kind\n"
     "  --seed N        the chaos bot's seed (default 1)\n"
+    "  --device sim    play through the haptic path: the bot's hand commands move a simulated\n"
+    "                  Omni, whose stylus (pushed by the line's pull) gives the inputs; the\n"
+    "                  summary then has the force loop's figures (see kenka join --help)\n"
+    "  --force-scale B beta_F for it (default 0.02)\n"
     "  --domain ID     DDS domain, 0..230 (default 0)\n"
     "  --leave-after S leave after S seconds (default: stay to the end)\n"
     "  --timeout S     how long to look for the match (default 10)\n"
@@ -87,11 +123,62 @@ const char* kind_text(kenka_net_EventKind k) {
   return "?";
 }
 
-int run_client(const char* who, net::ClientSettings cs, const net::Controller& controller, double leave_after_s,
-               bool json) {
+// The haptic path: a device, the force loop between it and the feed, and how its stylus
+// becomes the player's input.
+struct HapticChoice {
+  std::string device;  // empty: no device (a bot's plain path)
+  std::string hd_library;
+  double force_scale = 0.02, reach = 1.0, reel_speed_m_s = 1.0;
+  bool legs_auto = true;
+  std::string force_log;
+  int servo_priority = 80;
+  std::string gamepad = "/dev/input/js0";
+};
+
+double steady_s() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+std::string force_loop_json(const net::ForceLoopSummary& f, double transit_p50_ms, double transit_p99_ms) {
+  char buf[1024];
+  std::snprintf(buf, sizeof buf,
+                "{\"servo_rate_hz\":%.2f,\"period_mean_ms\":%.4f,\"period_p99_ms\":%.3f,\"period_max_ms\":%.3f,"
+                "\"overruns\":%llu,\"realtime\":%s,\"max_force_n\":%.4f,\"clamp_n\":%.3f,\"force_scale\":%.4f,"
+                "\"coupling_n_m\":%.1f,\"feeds\":%llu,\"feed_transit_p50_ms\":%.3f,\"feed_transit_p99_ms\":%.3f,"
+                "\"safety\":{\"clamped\":%llu,\"rate_limited\":%llu,\"soft_start\":%llu,\"stale\":%llu,\"cut\":%llu,"
+                "\"not_finite\":%llu}}",
+                f.servo.rate_hz, f.servo.period_mean_ms, f.servo.period_p99_ms, f.servo.period_max_ms,
+                static_cast<unsigned long long>(f.servo.overruns), f.servo.realtime ? "true" : "false",
+                f.safety.max_force_n, f.clamp_n, f.force_scale, f.coupling_stiffness_n_m,
+                static_cast<unsigned long long>(f.feeds), transit_p50_ms, transit_p99_ms,
+                static_cast<unsigned long long>(f.safety.clamped),
+                static_cast<unsigned long long>(f.safety.rate_limited),
+                static_cast<unsigned long long>(f.safety.soft_start), static_cast<unsigned long long>(f.safety.stale),
+                static_cast<unsigned long long>(f.safety.cut), static_cast<unsigned long long>(f.safety.not_finite));
+  return buf;
+}
+
+// `bot` decides the legs, the reel and (through the device, on the haptic path) the hand.
+int run_client(const char* who, net::ClientSettings cs, BotKind bot, const BotSettings& bs, const HapticChoice& hc,
+               double leave_after_s, bool json) {
   std::signal(SIGINT, on_client_signal);
   std::signal(SIGTERM, on_client_signal);
   try {
+    // The device first: a missing PHANTOM is said before a slot is taken.
+    std::unique_ptr<haptics::Device> device;
+    haptics::SimDevice* sim = nullptr;
+    if (hc.device == "phantom") {
+      device = std::make_unique<haptics::PhantomDevice>(hc.hd_library);
+    } else if (hc.device == "gamepad") {
+      device = std::make_unique<haptics::GamepadDevice>(hc.gamepad);
+    } else if (hc.device == "keyboard") {
+      device = std::make_unique<haptics::KeyboardDevice>(0);
+    } else if (hc.device == "sim") {
+      auto d = std::make_unique<haptics::SimDevice>();
+      d->set_servo_priority(hc.servo_priority);
+      sim = d.get();
+      device = std::move(d);
+    }
     net::use_loopback_config_unless_set();
     const AeroTable aero = AeroTable::load(asset_dir() + "/aero/flat_kite.aero");
     net::MatchClient client(cs, aero);
@@ -101,31 +188,141 @@ int run_client(const char* who, net::ClientSettings cs, const net::Controller& c
                   client.player(), cs.name.c_str(), client.player(), static_cast<unsigned long long>(client.token()));
       std::fflush(stdout);
     }
+    const double t0 = steady_s();
+    const auto now = [t0] { return steady_s() - t0; };
+    std::unique_ptr<net::ForceLoop> loop;
+    struct StopOnExit {
+      haptics::Device* device = nullptr;
+      ~StopOnExit() {
+        if (device) device->stop();
+      }
+    } stop_device;
+    if (device) {
+      const haptics::DeviceLimits lim = device->limits();
+      net::ForceLoopSettings fs;
+      fs.feel.force_scale = hc.force_scale;
+      const int p = client.player();
+      const auto& gp = client.world().model().ground_players.players;
+      const double match_scale = p >= 0 && p < static_cast<int>(gp.size()) ? gp[p].workspace_scale : 5.0;
+      fs.feel.world_per_device = match_scale * hc.reach;
+      fs.feel.coupling_stiffness_n_m = net::coupling_stiffness_for(lim);
+      fs.feel.blend_s = 1.0 / client.snapshot_hz();
+      fs.safety = haptics::safety_for(lim.max_continuous_force_n);
+      fs.keep_log = !hc.force_log.empty();
+      loop = std::make_unique<net::ForceLoop>(fs);
+      if (!json) {
+        std::printf("device: %s; pull %.3f x tension, clamp %.2f N, coupling %.0f N/m\n", device->name().c_str(),
+                    hc.force_scale, fs.safety.clamp_n, fs.feel.coupling_stiffness_n_m);
+        std::fflush(stdout);
+      }
+      net::ForceLoop* l = loop.get();
+      l->enable(now());
+      // Stopped before the loop it calls goes (and on any way out of here).
+      stop_device.device = device.get();
+      device->start([l, now](const haptics::DeviceReading& r) { return l->servo(r, now()); });
+    }
+    std::vector<double> transit_ms;
+    std::uint64_t feeds_seen = 0;
+    bool cut_told = false;
     const double dt = 1.0 / client.tick_hz();
-    const auto on_event = [&](const net::ClientEvent& e) {
+    net::PlayHooks hooks;
+    hooks.on_event = [&](const net::ClientEvent& e) {
       if (json) return;
       std::printf("%7.2f s  %-8s %s\n", e.tick * dt, kind_text(e.kind), e.text.c_str());
       std::fflush(stdout);
     };
-    const auto on_second = [&](const net::MatchClient& c) {
+    hooks.on_second = [&](const net::MatchClient& c) {
       if (json || c.player() < 0) return;
       const net::KiteView k = c.world().kite_at(
           c.player(), static_cast<double>(c.host_tick_estimate()) - c.tick_hz() / static_cast<double>(c.snapshot_hz()));
-      std::printf("          kite %.1f m up, %.1f m out; hand feels %.1f N\n", k.kite.z(), k.line_m,
+      std::printf("          kite %.1f m up, %.1f m out; hand feels %.1f N", k.kite.z(), k.line_m,
                   c.haptic().valid ? c.haptic().tension_n : k.tension_n);
+      if (loop) {
+        const haptics::DeviceReading r = loop->latest();
+        std::printf("; stylus pulled %.2f N, at (%+.0f, %+.0f, %+.0f) mm", loop->displayed().norm(),
+                    1e3 * r.position_m.x(), 1e3 * r.position_m.y(), 1e3 * r.position_m.z());
+      }
+      std::printf("\n");
       std::fflush(stdout);
     };
-    const net::PlaySummary s = net::play(client, controller, g_stop, on_event, on_second, leave_after_s);
+    hooks.on_update = [&](const net::MatchClient& c) {
+      if (!loop || c.player() < 0) return;
+      if (c.haptic_feeds() != feeds_seen) {
+        feeds_seen = c.haptic_feeds();
+        const net::HapticSample& h = c.haptic();
+        loop->on_feed(h.tension_n, h.stiffness_n_m, h.direction, h.tick, h.input_tick, now());
+        transit_ms.push_back(h.transit_ms);
+      }
+      const State& st = c.world().state();
+      if (!cut_told && c.player() < static_cast<int>(st.fliers.size()) && st.fliers[c.player()].line_cut) {
+        loop->on_cut();
+        cut_told = true;
+      }
+    };
+    const net::Controller controller = [&](const Model& m, const State& st, int p, std::uint64_t tick) {
+      PlayerInput want = bot_input(bot, m, st, p, bs);
+      if (!loop) return want;
+      // The bot's hand aims the stylus (through the virtual hand); the stylus, pushed by the
+      // line, is the input. Its buttons are the reel.
+      if (sim) {
+        haptics::HandCommand cmd;
+        cmd.aim_m = want.workspace_m / hc.reach;
+        cmd.buttons = want.reel_rate_m_s > 0.05    ? haptics::kButton1
+                      : want.reel_rate_m_s < -0.05 ? haptics::kButton2
+                                                   : 0u;
+        sim->command(cmd);
+      }
+      const haptics::DeviceReading r = loop->latest();
+      PlayerInput in;
+      in.workspace_m = (hc.reach * r.position_m).cwiseMax(Vec3::Constant(-0.24)).cwiseMin(Vec3::Constant(0.24));
+      in.reel_rate_m_s = (r.buttons & haptics::kButton1)   ? hc.reel_speed_m_s
+                         : (r.buttons & haptics::kButton2) ? -hc.reel_speed_m_s
+                                                           : 0.0;
+      in.walk_m_s = hc.legs_auto ? want.walk_m_s : Vec2::Zero();
+      in.buttons = r.buttons;
+      loop->note_sent(tick, r.position_m);
+      return in;
+    };
+    const net::PlaySummary s = net::play(client, controller, g_stop, hooks, leave_after_s);
+    std::string haptic_json;
+    if (device) {
+      device->stop();
+      net::ForceLoopSummary f = loop->summary();
+      f.servo = device->servo_stats();
+      haptic_json = force_loop_json(f, net::percentile(transit_ms, 0.5), net::percentile(transit_ms, 0.99));
+      if (!hc.force_log.empty()) {
+        std::ostringstream csv;
+        csv << "t_s,feed_tick,feed_tension_n,force_n,wanted_n\n";
+        char row[160];
+        for (const net::ForceLogRow& w : loop->log()) {
+          std::snprintf(row, sizeof row, "%.4f,%llu,%.4f,%.5f,%.5f\n", w.t_s,
+                        static_cast<unsigned long long>(w.feed_tick), w.feed_tension_n, w.force_n, w.wanted_n);
+          csv << row;
+        }
+        write_file_atomically(hc.force_log, csv.str());
+      }
+      if (!json) {
+        std::printf(
+            "force loop: %.1f Hz (period p99 %.2f ms, max %.2f ms%s); largest force %.3f N of a %.2f N clamp; "
+            "safety acted: clamp %llu, rate %llu, soft start %llu, stale feed %llu, cut %llu, NaN %llu ticks\n",
+            f.servo.rate_hz, f.servo.period_p99_ms, f.servo.period_max_ms,
+            f.servo.realtime ? ", real-time" : (", " + f.servo.realtime_note).c_str(), f.safety.max_force_n, f.clamp_n,
+            static_cast<unsigned long long>(f.safety.clamped), static_cast<unsigned long long>(f.safety.rate_limited),
+            static_cast<unsigned long long>(f.safety.soft_start), static_cast<unsigned long long>(f.safety.stale),
+            static_cast<unsigned long long>(f.safety.cut), static_cast<unsigned long long>(f.safety.not_finite));
+      }
+    }
     if (json) {
       std::printf(
           "{\"match\":\"%s\",\"player\":%d,\"why_over\":\"%s\",\"seconds\":%.2f,\"snapshots\":%llu,"
           "\"rejected_snapshots\":%llu,\"inputs_sent\":%llu,\"events\":%llu,\"latency_p50_ms\":%.3f,"
           "\"latency_p99_ms\":%.3f,\"latency_max_ms\":%.3f,\"snapshot_bytes_per_s\":%.0f,\"score\":%.1f,"
-          "\"kite_down\":%s}\n",
+          "\"kite_down\":%s%s%s}\n",
           client.match_id().c_str(), client.player(), s.why_over.c_str(), s.seconds,
           static_cast<unsigned long long>(s.snapshots), static_cast<unsigned long long>(s.rejected_snapshots),
           static_cast<unsigned long long>(s.inputs_sent), static_cast<unsigned long long>(s.events), s.latency_p50_ms,
-          s.latency_p99_ms, s.latency_max_ms, s.snapshot_bytes_per_s, s.final_score, s.kite_down ? "true" : "false");
+          s.latency_p99_ms, s.latency_max_ms, s.snapshot_bytes_per_s, s.final_score, s.kite_down ? "true" : "false",
+          haptic_json.empty() ? "" : ",\"force_loop\":", haptic_json.c_str());
     } else {
       std::printf(
           "%s: %s after %.1f s; %llu snapshots (%.1f kB/s), input to snapshot %.1f ms p50, %.1f ms p99; "
@@ -135,6 +332,9 @@ int run_client(const char* who, net::ClientSettings cs, const net::Controller& c
           s.kite_down ? " (kite down)" : "");
     }
     return 0;
+  } catch (const haptics::DeviceError& e) {
+    std::fprintf(stderr, "kenka %s: --device %s: %s\n", who, hc.device.c_str(), e.what());
+    return 1;
   } catch (const AssetError& e) {
     std::fprintf(stderr, "kenka %s: %s\n", who, e.what());
     return 1;
@@ -159,10 +359,14 @@ void common(const Args& a, net::ClientSettings& cs) {
 
 int join_command(const std::vector<std::string>& argv) {
   net::ClientSettings cs;
+  HapticChoice hc;
   double leave = 0.0;
   bool json = false;
   try {
-    Args a(argv, {"match", "name", "device", "domain", "rejoin", "leave-after", "timeout", "assets"}, {"json", "help"});
+    Args a(argv,
+           {"match", "name", "device", "domain", "rejoin", "leave-after", "timeout", "assets", "force-preset",
+            "force-scale", "reach", "reel-speed", "legs", "hd-library", "force-log", "servo-priority", "gamepad"},
+           {"json", "help"});
     if (a.has("help")) {
       std::fputs(kJoinHelp, stdout);
       return 0;
@@ -170,14 +374,28 @@ int join_command(const std::vector<std::string>& argv) {
     common(a, cs);
     cs.name = a.str("name", "player");
     cs.kind = "player";
-    const std::string device = a.str("device", "sim");
-    if (device == "phantom") {
-      std::fprintf(stderr,
-                   "kenka join: --device phantom: the PHANTOM backend comes with the haptic layer (issue #6); "
-                   "use --device sim for now\n");
-      return 1;
-    }
-    if (device != "sim") throw UsageError("--device: unknown device '" + device + "' (sim, phantom)");
+    hc.device = a.str("device", "sim");
+    if (hc.device != "sim" && hc.device != "phantom" && hc.device != "gamepad" && hc.device != "keyboard")
+      throw UsageError("--device: unknown device '" + hc.device + "' (sim, phantom, gamepad, keyboard)");
+    hc.gamepad = a.str("gamepad", hc.gamepad);
+    if (a.has("force-preset") && a.has("force-scale"))
+      throw UsageError("--force-preset and --force-scale: one or the other");
+    const std::string preset = a.str("force-preset", "adult");
+    if (!net::force_preset(preset, hc.force_scale))
+      throw UsageError("--force-preset: unknown preset '" + preset + "' (child, adult, strong)");
+    hc.force_scale = a.num("force-scale", hc.force_scale);
+    if (!(hc.force_scale >= 0.0 && hc.force_scale <= 0.1)) throw UsageError("--force-scale must be 0 to 0.1");
+    hc.reach = a.num("reach", 1.0);
+    if (!(hc.reach >= 0.2 && hc.reach <= 10.0)) throw UsageError("--reach must be 0.2 to 10");
+    hc.reel_speed_m_s = a.num("reel-speed", 1.0);
+    if (!(hc.reel_speed_m_s > 0.0 && hc.reel_speed_m_s <= 5.0)) throw UsageError("--reel-speed must be in (0, 5] m/s");
+    const std::string legs = a.str("legs", "auto");
+    if (legs != "auto" && legs != "still") throw UsageError("--legs: auto or still, not '" + legs + "'");
+    hc.legs_auto = legs == "auto";
+    hc.hd_library = a.str("hd-library", "");
+    hc.force_log = a.str("force-log", "");
+    hc.servo_priority = static_cast<int>(a.integer_in("servo-priority", 80, 0, 99));
+    if (!hc.force_log.empty()) require_writable("force-log", hc.force_log);
     if (a.has("rejoin")) {
       const std::string r = a.str("rejoin", "");
       const auto colon = r.find(':');
@@ -193,22 +411,22 @@ int join_command(const std::vector<std::string>& argv) {
     std::fprintf(stderr, "kenka join: %s\n", e.what());
     return 2;
   }
-  // The simulated device: a hand that holds the stylus still at the workspace's centre while
-  // its player walks to keep the kite up (the flier's judgement).
-  const net::Controller sim = [](const Model& m, const State& s, int p) {
-    return bot_input(BotKind::Flier, m, s, p, BotSettings{});
-  };
-  return run_client("join", cs, sim, leave, json);
+  // The legs, and the simulated hand's aim, are the flier's judgement: hold the stylus at the
+  // workspace's centre and walk to keep the kite up.
+  return run_client("join", cs, BotKind::Flier, BotSettings{}, hc, leave, json);
 }
 
 int bot_command(const std::vector<std::string>& argv) {
   net::ClientSettings cs;
+  HapticChoice hc;
   double leave = 0.0;
   bool json = false;
   BotKind kind = BotKind::Flier;
   BotSettings bs;
   try {
-    Args a(argv, {"match", "kind", "name", "seed", "domain", "leave-after", "timeout", "assets"}, {"json", "help"});
+    Args a(argv,
+           {"match", "kind", "name", "seed", "domain", "leave-after", "timeout", "assets", "device", "force-scale"},
+           {"json", "help"});
     if (a.has("help")) {
       std::fputs(kBotHelp, stdout);
       return 0;
@@ -219,16 +437,18 @@ int bot_command(const std::vector<std::string>& argv) {
     cs.name = a.str("name", k);
     cs.kind = "bot";
     bs.seed = static_cast<std::uint64_t>(a.integer_at_least("seed", 1, 0));
+    hc.device = a.str("device", "");
+    if (!hc.device.empty() && hc.device != "sim")
+      throw UsageError("--device: a bot plays through sim only, not '" + hc.device + "'");
+    hc.force_scale = a.num("force-scale", 0.02);
+    if (!(hc.force_scale >= 0.0 && hc.force_scale <= 0.1)) throw UsageError("--force-scale must be 0 to 0.1");
     leave = a.num("leave-after", 0.0);
     json = a.has("json");
   } catch (const UsageError& e) {
     std::fprintf(stderr, "kenka bot: %s\n", e.what());
     return 2;
   }
-  const net::Controller bot = [kind, bs](const Model& m, const State& s, int p) {
-    return bot_input(kind, m, s, p, bs);
-  };
-  return run_client("bot", cs, bot, leave, json);
+  return run_client("bot", cs, kind, bs, hc, leave, json);
 }
 
 }  // namespace kenka::cli

@@ -21,6 +21,7 @@ const char* kHelp =
     "  hash; prints the first tick that differs, if any (a different build is named: its\n"
     "  physics may differ).\n"
     "seek: the match at tick N, from the nearest keyframe before it: kites, players, score,\n"
+    "  the pull on each hand,\n"
     "  and the state hash (checked against the replay's where it has one).\n"
     "\n"
     "options:\n"
@@ -110,9 +111,10 @@ int replay_command(const std::vector<std::string>& argv) {
                   m.state.tick, m.state.tick * m.model.dt_s, hash, check);
       for (std::size_t i = 0; i < m.state.fliers.size(); ++i) {
         const auto& k = m.state.fliers[i].kite.x;
-        std::printf("%s{\"x\":%.3f,\"y\":%.3f,\"z\":%.3f,\"cut\":%s,\"score\":%.2f}", i ? "," : "", k.x(), k.y(), k.z(),
-                    m.state.fliers[i].line_cut ? "true" : "false",
-                    i < m.state.progress.score.size() ? m.state.progress.score[i] : 0.0);
+        std::printf("%s{\"x\":%.3f,\"y\":%.3f,\"z\":%.3f,\"cut\":%s,\"score\":%.2f,\"hand_tension_n\":%.4f}",
+                    i ? "," : "", k.x(), k.y(), k.z(), m.state.fliers[i].line_cut ? "true" : "false",
+                    i < m.state.progress.score.size() ? m.state.progress.score[i] : 0.0,
+                    hand_tension_n(m.state.fliers[i]));
       }
       std::printf("]}\n");
     } else {
@@ -120,10 +122,11 @@ int replay_command(const std::vector<std::string>& argv) {
                   m.state.tick * m.model.dt_s, hash, check);
       for (std::size_t i = 0; i < m.state.fliers.size(); ++i) {
         const auto& k = m.state.fliers[i].kite.x;
-        std::printf("  %-12s kite at (%.1f, %.1f, %.1f) m%s, %.1f points\n",
+        std::printf("  %-12s kite at (%.1f, %.1f, %.1f) m%s, %.1f points, hand pulled %.1f N\n",
                     m.model.ground_players.players[i].name.c_str(), k.x(), k.y(), k.z(),
                     m.state.fliers[i].line_cut ? ", line cut" : "",
-                    i < m.state.progress.score.size() ? m.state.progress.score[i] : 0.0);
+                    i < m.state.progress.score.size() ? m.state.progress.score[i] : 0.0,
+                    hand_tension_n(m.state.fliers[i]));
       }
     }
     return stored != r.hashes.end() && stored->second != hash ? 1 : 0;

@@ -1,8 +1,11 @@
-# The client side of a match: finding and joining it over DDS, the local copy of the world.
+# The client side of a match: finding and joining it over DDS, the local copy of the world, and
+# the force loop between the haptic feed and the player's device.
 add_library(kenka_client
+  force_loop.cpp
+  line_end_model.cpp
   match_client.cpp
   play_loop.cpp
   world_view.cpp
 )
 target_include_directories(kenka_client PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(kenka_client PUBLIC kenka_protocol)
+target_link_libraries(kenka_client PUBLIC kenka_protocol kenka_haptics)

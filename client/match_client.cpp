@@ -5,6 +5,7 @@
 #include <map>
 #include <random>
 #include <thread>
+#include <type_traits>
 
 namespace kenka::net {
 
@@ -18,7 +19,11 @@ void take_all(dds_entity_t reader, F&& each) {
     const dds_return_t n = dds_take(reader, samples, infos, 32, 32);
     if (n <= 0) return;
     for (int k = 0; k < n; ++k) {
-      if (infos[k].valid_data) each(*static_cast<const T*>(samples[k]));
+      if (!infos[k].valid_data) continue;
+      if constexpr (std::is_invocable_v<F, const T&, const dds_sample_info_t&>)
+        each(*static_cast<const T*>(samples[k]), infos[k]);
+      else
+        each(*static_cast<const T*>(samples[k]));
     }
     dds_return_loan(reader, samples, n);
   }
@@ -213,14 +218,13 @@ bool MatchClient::poll() {
     early_.erase(early_.begin());
   }
   if (haptic_r_) {
-    take_all<kenka_net_HapticFeed>(haptic_r_, [&](const kenka_net_HapticFeed& h) {
-      if (h.player != player_ || h.tick < haptic_.tick) return;
-      haptic_ = {h.tick,
-                 h.tension_n,
-                 h.stiffness_n_m,
-                 Vec3(h.direction[0], h.direction[1], h.direction[2]),
-                 Vec3(h.hand_m[0], h.hand_m[1], h.hand_m[2]),
-                 true};
+    take_all<kenka_net_HapticFeed>(haptic_r_, [&](const kenka_net_HapticFeed& h, const dds_sample_info_t& info) {
+      if (h.player != player_ || (haptic_.valid && h.tick <= haptic_.tick)) return;
+      haptic_ = {h.tick, h.tension_n, h.stiffness_n_m, Vec3(h.direction[0], h.direction[1], h.direction[2]),
+                 Vec3(h.hand_m[0], h.hand_m[1], h.hand_m[2]), true, h.input_tick,
+                 // Writer's clock to ours: meaningful where both run on one machine (the bench).
+                 1e-6 * static_cast<double>(dds_time() - info.source_timestamp)};
+      ++haptic_feeds_;
     });
   }
   if (restarted) {

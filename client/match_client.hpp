@@ -41,6 +41,8 @@ struct HapticSample {
   double tension_n = 0.0, stiffness_n_m = 0.0;
   Vec3 direction = Vec3::UnitZ(), hand_m = Vec3::Zero();
   bool valid = false;
+  std::uint64_t input_tick = 0;  // the newest of this player's inputs the host had applied
+  double transit_ms = 0.0;       // from the host's write to this client's take
 };
 
 class MatchClient {
@@ -76,6 +78,8 @@ class MatchClient {
   const WorldView& world() const { return *world_; }
   WorldView& world() { return *world_; }
   const HapticSample& haptic() const { return haptic_; }
+  // How many haptic feeds have arrived (a new one when this changes).
+  std::uint64_t haptic_feeds() const { return haptic_feeds_; }
   const std::string& why_over() const { return why_; }
   std::uint64_t rejected_snapshots() const { return rejected_snapshots_; }
   bool running() const { return phase_ == kenka_net_RUNNING; }
@@ -107,6 +111,7 @@ class MatchClient {
   std::uint32_t next_event_ = 0;
   std::vector<ClientEvent> early_;  // events that came ahead of one missing before them
   HapticSample haptic_;
+  std::uint64_t haptic_feeds_ = 0;
   std::deque<kenka_net_InputFrame> sent_;
   std::deque<std::pair<std::uint64_t, Clock::time_point>> pending_;  // input tick, sent at
   std::uint64_t serial_ = 0;

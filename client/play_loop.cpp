@@ -6,17 +6,16 @@
 
 namespace kenka::net {
 
-namespace {
 double percentile(std::vector<double> v, double p) {
   if (v.empty()) return 0.0;
   std::sort(v.begin(), v.end());
   return v[static_cast<std::size_t>(std::min<double>(v.size() - 1, p * (v.size() - 1) + 0.5))];
 }
-}  // namespace
 
-PlaySummary play(MatchClient& c, const Controller& controller, const std::atomic<bool>& stop,
-                 const std::function<void(const ClientEvent&)>& on_event,
-                 const std::function<void(const MatchClient&)>& on_second, double leave_after_s) {
+PlaySummary play(MatchClient& c, const Controller& controller, const std::atomic<bool>& stop, const PlayHooks& hooks,
+                 double leave_after_s) {
+  const auto& on_event = hooks.on_event;
+  const auto& on_second = hooks.on_second;
   using Clock = std::chrono::steady_clock;
   PlaySummary out;
   const auto t0 = Clock::now();
@@ -25,6 +24,7 @@ PlaySummary play(MatchClient& c, const Controller& controller, const std::atomic
   bool going = true;
   while (going && !stop.load()) {
     going = c.poll();
+    if (hooks.on_update) hooks.on_update(c);
     for (const ClientEvent& e : c.take_events()) {
       ++out.events;
       if (on_event) on_event(e);
@@ -38,7 +38,7 @@ PlaySummary play(MatchClient& c, const Controller& controller, const std::atomic
     if (c.running() && c.world().has_snapshot() && c.player() >= 0) {
       const std::uint64_t tick = c.host_tick_estimate();
       if (tick != last_sent_tick) {
-        const PlayerInput in = controller(c.world().model(), c.world().state(), c.player());
+        const PlayerInput in = controller(c.world().model(), c.world().state(), c.player(), tick);
         // What the device did is the client's own: the next decision starts from it.
         c.world().state().players[c.player()].workspace_m = in.workspace_m;
         c.send(in, tick);

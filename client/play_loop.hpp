@@ -6,12 +6,14 @@
 #include <atomic>
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "match_client.hpp"
 
 namespace kenka::net {
 
-using Controller = std::function<PlayerInput(const Model& model, const State& state, int player)>;
+// Chooses the input the client sends for `tick` (the tick the host is about to step).
+using Controller = std::function<PlayerInput(const Model& model, const State& state, int player, std::uint64_t tick)>;
 
 struct PlaySummary {
   std::string why_over;
@@ -23,9 +25,16 @@ struct PlaySummary {
   bool kite_down = false;
 };
 
-// `on_event` is told each match event in order; `on_second` once a second while running.
+struct PlayHooks {
+  std::function<void(const ClientEvent&)> on_event;   // each match event, in order
+  std::function<void(const MatchClient&)> on_second;  // once a second while running
+  std::function<void(const MatchClient&)> on_update;  // after each poll (the force loop's feed)
+};
+
+// The p-quantile (0..1) of `v`, nearest rank; 0 when empty.
+double percentile(std::vector<double> v, double p);
+
 PlaySummary play(MatchClient& client, const Controller& controller, const std::atomic<bool>& stop,
-                 const std::function<void(const ClientEvent&)>& on_event,
-                 const std::function<void(const MatchClient&)>& on_second, double leave_after_s = 0.0);
+                 const PlayHooks& hooks, double leave_after_s = 0.0);
 
 }  // namespace kenka::net

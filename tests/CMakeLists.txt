@@ -46,7 +46,8 @@ add_test(NAME cli.readme_example COMMAND ${CMAKE_COMMAND}
   -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/readme_example.cmake)
 set_tests_properties(cli.readme_example PROPERTIES ENVIRONMENT "KENKA_ASSETS=${PROJECT_SOURCE_DIR}/assets")
 add_test(NAME cli.wind COMMAND ${CMAKE_COMMAND} -DKENKA=$<TARGET_FILE:kenka> -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/wind_cli.cmake)
-add_test(NAME cli.net COMMAND ${CMAKE_COMMAND} -DKENKA=$<TARGET_FILE:kenka> -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/net_cli.cmake)
+add_test(NAME cli.net COMMAND ${CMAKE_COMMAND} -DKENKA=$<TARGET_FILE:kenka> -DFAKE_HD=$<TARGET_FILE:fake_hd>
+  -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/net_cli.cmake)
 set_tests_properties(cli.net PROPERTIES ENVIRONMENT "KENKA_ASSETS=${PROJECT_SOURCE_DIR}/assets")
 add_test(NAME cli.match COMMAND ${CMAKE_COMMAND} -DKENKA=$<TARGET_FILE:kenka> -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/match_cli.cmake)
 add_test(NAME cli.replay COMMAND ${CMAKE_COMMAND} -DKENKA=$<TARGET_FILE:kenka> -DWORK=${CMAKE_CURRENT_BINARY_DIR}
@@ -68,11 +69,31 @@ target_link_libraries(kenka_net_tests PRIVATE kenka_server kenka_client GTest::g
 target_compile_definitions(kenka_net_tests PRIVATE KENKA_TEST_ASSET_DIR="${PROJECT_SOURCE_DIR}/assets")
 gtest_discover_tests(kenka_net_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "KENKA_ASSETS=${PROJECT_SOURCE_DIR}/assets")
 
+# The device layer and the force loop (issue #6): the PHANTOM backend against a fake HD library
+# built here, the simulated device, the safety stage, the line end's model.
+add_library(fake_hd SHARED haptics/fake_hd.c)
+target_compile_options(fake_hd PRIVATE -Wno-unused-function)
+target_link_libraries(fake_hd PRIVATE Threads::Threads m)
+add_executable(kenka_haptics_tests
+  haptics/force_safety_test.cpp
+  haptics/input_devices_test.cpp
+  haptics/phantom_device_test.cpp
+  haptics/sim_device_test.cpp
+  client/force_loop_test.cpp
+  client/line_end_model_test.cpp
+)
+target_include_directories(kenka_haptics_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(kenka_haptics_tests PRIVATE kenka_client GTest::gtest_main)
+target_compile_definitions(kenka_haptics_tests PRIVATE KENKA_FAKE_HD="$<TARGET_FILE:fake_hd>"
+  KENKA_TEST_ASSET_DIR="${PROJECT_SOURCE_DIR}/assets")
+add_dependencies(kenka_haptics_tests fake_hd)
+gtest_discover_tests(kenka_haptics_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "KENKA_ASSETS=${PROJECT_SOURCE_DIR}/assets")
+
 # The network (issue #5): real processes on real DDS over loopback, each test on its own domain.
 add_executable(kenka_rogue net/rogue_client.cpp)
 target_link_libraries(kenka_rogue PRIVATE kenka_client)
-foreach(t match_with_bot_processes killed_bot rogue_client late_join python_peer)
+foreach(t match_with_bot_processes killed_bot rogue_client late_join python_peer haptic_join)
   add_test(NAME net.${t} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/net/${t}.sh)
   set_tests_properties(net.${t} PROPERTIES LABELS net TIMEOUT 300 SKIP_RETURN_CODE 77
-    ENVIRONMENT "KENKA=$<TARGET_FILE:kenka>;KENKA_ROGUE=$<TARGET_FILE:kenka_rogue>;KENKA_ASSETS=${PROJECT_SOURCE_DIR}/assets;KENKA_IDL=${PROJECT_SOURCE_DIR}/server/idl/kenka.idl;WORK=${CMAKE_CURRENT_BINARY_DIR}/net")
+    ENVIRONMENT "KENKA=$<TARGET_FILE:kenka>;FAKE_HD=$<TARGET_FILE:fake_hd>;KENKA_ROGUE=$<TARGET_FILE:kenka_rogue>;KENKA_ASSETS=${PROJECT_SOURCE_DIR}/assets;KENKA_IDL=${PROJECT_SOURCE_DIR}/server/idl/kenka.idl;WORK=${CMAKE_CURRENT_BINARY_DIR}/net")
 endforeach()

@@ -21,7 +21,26 @@ execute_process(COMMAND ${KENKA} bot --domain 229 --timeout 1 RESULT_VARIABLE rc
 if(NOT rc EQUAL 1 OR NOT err MATCHES "no match announced on domain 229 within 1 s")
   message(FATAL_ERROR "kenka bot with no host (${rc}): ${err}")
 endif()
-execute_process(COMMAND ${KENKA} join --device phantom RESULT_VARIABLE rc ERROR_VARIABLE err)
-if(NOT rc EQUAL 1 OR NOT err MATCHES "comes with the haptic layer")
-  message(FATAL_ERROR "kenka join --device phantom (${rc}): ${err}")
+expect_usage_error(join "--force-preset: unknown preset 'giant'" --force-preset giant)
+expect_usage_error(join "--force-scale must be 0 to 0.1" --force-scale 2)
+expect_usage_error(join "--force-preset and --force-scale: one or the other" --force-preset child --force-scale 0.01)
+expect_usage_error(join "--legs: auto or still" --legs run)
+expect_usage_error(bot "--device: a bot plays through sim only" --device phantom)
+# A PHANTOM without OpenHaptics: said before any match is looked for, with what to do (exit 1).
+execute_process(COMMAND ${CMAKE_COMMAND} -E env KENKA_HD_LIBRARY=/nonexistent/libHD.so ${KENKA} join --device phantom --domain 229
+  RESULT_VARIABLE rc ERROR_VARIABLE err)
+if(NOT rc EQUAL 1 OR NOT err MATCHES "--device phantom: the OpenHaptics HD library could not be loaded"
+   OR NOT err MATCHES "/nonexistent/libHD.so" OR NOT err MATCHES "--device sim")
+  message(FATAL_ERROR "kenka join --device phantom without the library (${rc}): ${err}")
+endif()
+execute_process(COMMAND ${KENKA} join --device gamepad --gamepad /nonexistent/js7 --domain 229
+  RESULT_VARIABLE rc ERROR_VARIABLE err)
+if(NOT rc EQUAL 1 OR NOT err MATCHES "cannot read the gamepad /nonexistent/js7")
+  message(FATAL_ERROR "kenka join --device gamepad without a pad (${rc}): ${err}")
+endif()
+# The library there but no device answering: the HD error text.
+execute_process(COMMAND ${CMAKE_COMMAND} -E env FAKE_HD_FAIL=hdInitDevice ${KENKA} join --device phantom
+  --hd-library ${FAKE_HD} --domain 229 RESULT_VARIABLE rc ERROR_VARIABLE err)
+if(NOT rc EQUAL 1 OR NOT err MATCHES "no PHANTOM answered" OR NOT err MATCHES "Communication error")
+  message(FATAL_ERROR "kenka join --device phantom with no device (${rc}): ${err}")
 endif()
