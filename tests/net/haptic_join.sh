@@ -30,6 +30,13 @@ python3 - "$BETA" "$P0" <<'PY' || fail "the displayed force does not track beta_
 import csv, json, sys
 beta, p = float(sys.argv[1]), int(sys.argv[2])
 rows = list(csv.DictReader(open('force.csv')))
+# The safety stage seen from outside: no displayed force above the clamp (0.88 N) nor a step
+# between servo ticks above the rate limit (0.88 / 25 N).
+forces = [float(r['force_n']) for r in rows]
+assert max(forces) <= 0.88 + 1e-4, f"force {max(forces)} N above the clamp"
+jump = max(abs(a - b) for a, b in zip(forces, forces[1:]))
+assert jump <= 0.88 / 25 + 1e-4, f"force stepped {jump} N in one tick"
+print(f"{len(rows)} servo ticks logged, largest force {max(forces):.4f} N, largest step {jump:.5f} N")
 last_by_feed = {}
 for r in rows:
     last_by_feed[int(r['feed_tick'])] = float(r['force_n'])
