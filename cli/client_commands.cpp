@@ -50,7 +50,7 @@ const char* kJoinHelp =
     "                    c centres (no force)\n"
     "  --gamepad PATH    the gamepad's joystick device (default /dev/input/js0)\n"
     "  --force-preset P  child, adult (default) or strong: the pull at the stylus per newton\n"
-    "                    of line tension (0.01, 0.02, 0.03)\n"
+    "                    of line tension (0.006, 0.012, 0.018)\n"
     "  --force-scale B   that factor (beta_F) directly, 0 to 0.1\n"
     "  --reach G         workspace metres per metre of stylus (default 1; the match turns a\n"
     "                    workspace metre into 5 m of hand)\n"
@@ -87,7 +87,7 @@ const char* kBotHelp =
     "  --device sim    play through the haptic path: the bot's hand commands move a simulated\n"
     "                  Omni, whose stylus (pushed by the line's pull) gives the inputs; the\n"
     "                  summary then has the force loop's figures (see kenka join --help)\n"
-    "  --force-scale B beta_F for it (default 0.02)\n"
+    "  --force-scale B beta_F for it (default 0.012, the adult preset)\n"
     "  --domain ID     DDS domain, 0..230 (default 0)\n"
     "  --leave-after S leave after S seconds (default: stay to the end)\n"
     "  --timeout S     how long to look for the match (default 10)\n"
@@ -128,7 +128,7 @@ const char* kind_text(kenka_net_EventKind k) {
 struct HapticChoice {
   std::string device;  // empty: no device (a bot's plain path)
   std::string hd_library;
-  double force_scale = 0.02, reach = 1.0, reel_speed_m_s = 1.0;
+  double force_scale = 0.012, reach = 1.0, reel_speed_m_s = 1.0;
   bool legs_auto = true;
   std::string force_log;
   int servo_priority = 80;
@@ -440,7 +440,7 @@ int bot_command(const std::vector<std::string>& argv) {
     hc.device = a.str("device", "");
     if (!hc.device.empty() && hc.device != "sim")
       throw UsageError("--device: a bot plays through sim only, not '" + hc.device + "'");
-    hc.force_scale = a.num("force-scale", 0.02);
+    hc.force_scale = a.num("force-scale", 0.012);
     if (!(hc.force_scale >= 0.0 && hc.force_scale <= 0.1)) throw UsageError("--force-scale must be 0 to 0.1");
     leave = a.num("leave-after", 0.0);
     json = a.has("json");

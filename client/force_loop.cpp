@@ -12,11 +12,11 @@ constexpr std::size_t kLogRows = 10 * 60 * 1000;  // ten minutes at 1 kHz
 
 bool force_preset(const std::string& name, double& force_scale) {
   if (name == "child") {
-    force_scale = 0.01;
+    force_scale = 0.006;
   } else if (name == "adult") {
-    force_scale = 0.02;
+    force_scale = 0.012;
   } else if (name == "strong") {
-    force_scale = 0.03;
+    force_scale = 0.018;
   } else {
     return false;
   }

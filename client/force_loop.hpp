@@ -22,9 +22,9 @@ struct ForceLoopSettings {
   bool keep_log = false;  // one row a servo tick, for --force-log
 };
 
-// beta_F presets: the tension of the default kite in 6 m/s of wind (28 N, `kenka fly --json`)
-// becomes 0.28 N (child), 0.56 N (adult) or 0.84 N (strong) at the stylus; the Omni's continuous
-// force (0.88 N) is the clamp.
+// beta_F presets: the flier of the default hosted match (`kenka host`, the meadow) pulls about
+// 50 N, which becomes 0.3 N (child), 0.6 N (adult) or 0.9 N (strong, at the Omni's continuous
+// 0.88 N clamp in gusts) at the stylus.
 bool force_preset(const std::string& name, double& force_scale);
 
 // Coupling stiffness for a device: half Colgate's bound 2 b / T at 1 kHz, and no more than the

@@ -20,7 +20,7 @@
 namespace kenka::net {
 
 struct LineFeel {
-  double force_scale = 0.02;              // beta_F: newtons at the stylus per newton of tension
+  double force_scale = 0.012;             // beta_F: newtons at the stylus per newton of tension
   double world_per_device = 5.0;          // metres of hand per metre of stylus
   double coupling_stiffness_n_m = 510.0;  // K_c at the stylus
   double blend_s = 1.0 / 60.0;            // a new feed is blended in over this (the feed interval)

@@ -43,6 +43,7 @@ TEST(LineEndModel, ShowsTheLinesStiffnessThroughTheCoupling) {
 
 TEST(LineEndModel, BlendsANewFeedInWithoutAStep) {
   LineFeel feel;
+  feel.force_scale = 0.02;
   feel.blend_s = 1.0 / 60.0;
   LineEndModel m(feel);
   m.refresh(feed(20.0, 100.0), 0.0, Vec3::Zero());
