@@ -13,3 +13,7 @@ foreach(lib BulletSoftBody-float64 BulletDynamics-float64 BulletCollision-float6
   find_library(KENKA_BULLET_${lib} ${lib} HINTS ${BULLET_ROOT_DIR}/${BULLET_LIBRARY_DIRS} REQUIRED)
   target_link_libraries(kenka_bench PRIVATE ${KENKA_BULLET_${lib}})
 endforeach()
+
+# Rendering (issue #7): its own program, so that kenka_bench needs no EGL.
+add_executable(kenka_render_bench render_bench.cpp)
+target_link_libraries(kenka_render_bench PRIVATE kenka_render benchmark::benchmark_main)

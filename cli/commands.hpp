@@ -10,6 +10,7 @@ int fly_command(const std::vector<std::string>& args);
 int wind_command(const std::vector<std::string>& args);
 int match_command(const std::vector<std::string>& args);
 int replay_command(const std::vector<std::string>& args);
+int replay_render_command(const std::vector<std::string>& args);  // replay_render_command.cpp
 int host_command(const std::vector<std::string>& args);
 int join_command(const std::vector<std::string>& args);
 int bot_command(const std::vector<std::string>& args);

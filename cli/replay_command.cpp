@@ -15,6 +15,7 @@ const char* kHelp =
     "usage: kenka replay info FILE\n"
     "       kenka replay verify FILE\n"
     "       kenka replay seek FILE --tick N [--json]\n"
+    "       kenka replay render FILE --out VIDEO [--camera KIND] [--size WxH] [--fps N]\n"
     "\n"
     "info: the replay's build, config, length, and its chunks.\n"
     "verify: re-simulates the match from its config and inputs and compares every stored state\n"
@@ -23,6 +24,8 @@ const char* kHelp =
     "seek: the match at tick N, from the nearest keyframe before it: kites, players, score,\n"
     "  the pull on each hand,\n"
     "  and the state hash (checked against the replay's where it has one).\n"
+    "render: draws the match off-screen (EGL) to a video, .mp4 (H.264) or .avi (Motion JPEG),\n"
+    "  with a progress bar and the time left (kenka replay render --help).\n"
     "\n"
     "options:\n"
     "  --tick N           for seek (a tick is 1/120 s)\n"
@@ -40,8 +43,9 @@ int replay_command(const std::vector<std::string>& argv) {
     return argv.empty() ? 2 : 0;
   }
   const std::string action = argv[0];
+  if (action == "render") return replay_render_command(std::vector<std::string>(argv.begin() + 1, argv.end()));
   if (action != "info" && action != "verify" && action != "seek") {
-    std::fprintf(stderr, "kenka replay: unknown action '%s' (info, verify, seek)\n", action.c_str());
+    std::fprintf(stderr, "kenka replay: unknown action '%s' (info, verify, seek, render)\n", action.c_str());
     return 2;
   }
   std::vector<std::string> rest(argv.begin() + 1, argv.end());

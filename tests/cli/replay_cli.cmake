@@ -30,4 +30,18 @@ expect_usage_error(replay "seek needs --tick N" seek ${file})
 expect_usage_error(replay "unknown action 'play'" play ${file})
 expect_usage_error(replay "not a kenka replay" info ${CMAKE_CURRENT_LIST_DIR}/replay_cli.cmake)
 expect_usage_error(replay "is past the replay's end" seek ${file} --tick 100000)
-file(REMOVE ${file} ${file}.cut)
+# Rendering it (issue #7): a small video, the progress bar on stderr, its summary on stdout.
+expect_usage_error(replay "render needs --out VIDEO" render ${file})
+expect_usage_error(replay "a video's name ends in .mp4 (H.264) or .avi" render ${file} --out x.gif)
+expect_usage_error(replay "--size wants WxH" render ${file} --out x.mp4 --size big)
+expect_usage_error(replay "--camera: unknown camera 'drone'" render ${file} --out x.mp4 --camera drone)
+expect_usage_error(replay "--fps must be 1 to 120" render ${file} --out x.mp4 --fps 0)
+# (Mesa keeps allocations to the end of the process: not ours to leak-check under ASan.)
+execute_process(COMMAND ${CMAKE_COMMAND} -E env MESA_SHADER_CACHE_DISABLE=true ASAN_OPTIONS=detect_leaks=0
+  ${KENKA} replay render ${file} --out ${WORK}/replay-cli.avi --size 160x90 --fps 10 --camera eye:1
+  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 0 OR NOT out MATCHES "wrote .*replay-cli.avi: 41 frames, 160x90 at 10 fps, MJPG"
+   OR NOT err MATCHES "100%  frame 41 of 41" OR NOT EXISTS ${WORK}/replay-cli.avi)
+  message(FATAL_ERROR "kenka replay render (${rc}):\n${out}\n${err}")
+endif()
+file(REMOVE ${file} ${file}.cut ${WORK}/replay-cli.avi)

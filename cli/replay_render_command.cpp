@@ -1,0 +1,132 @@
+// kenka replay render: a replay to a video, off-screen (issue #7).
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+
+#include "args.hpp"
+#include "commands.hpp"
+#include "egl_context.hpp"
+#include "kenka/asset_error.hpp"
+#include "kenka/replay.hpp"
+#include "kenka/scenario.hpp"
+#include "replay_render.hpp"
+
+namespace kenka::cli {
+
+namespace {
+
+const char* kHelp =
+    "usage: kenka replay render FILE --out VIDEO [options]\n"
+    "\n"
+    "Re-simulates the replay and draws it off-screen (OpenGL through EGL: Mesa's llvmpipe\n"
+    "without a GPU) into a video: the arena, every kite with its washi and bent spars, the\n"
+    "lines with their sag, the tails, the players, and a HUD with names, line tension, score\n"
+    "and clock. Shows a progress bar and the time left on stderr.\n"
+    "\n"
+    "options:\n"
+    "  --out VIDEO      .mp4 (H.264) or .avi (Motion JPEG); written whole or not at all\n"
+    "  --camera KIND    orbit (default: about the fight), follow[:P] (behind player P's kite),\n"
+    "                   eye[:P] (player P's eyes, looking up at the kite); P from 0\n"
+    "  --size WxH       frame size (default 1280x720)\n"
+    "  --fps N          frames per second of match time (default 30)\n"
+    "  --from S, --to S the stretch of the match to render, seconds (default all)\n"
+    "  --no-hud         without the text\n"
+    "  --assets DIR     asset folder (default $KENKA_ASSETS or the source tree's assets/)\n"
+    "\n"
+    "Exit status: 0 written, 1 rendering or encoding failed, 2 bad arguments or a bad replay.\n";
+
+bool parse_size(const std::string& s, int& w, int& h) {
+  char x = 0;
+  char rest = 0;
+  return std::sscanf(s.c_str(), "%d%c%d%c", &w, &x, &h, &rest) == 3 && (x == 'x' || x == 'X');
+}
+
+}  // namespace
+
+int replay_render_command(const std::vector<std::string>& argv) {
+  if (!argv.empty() && (argv[0] == "--help" || argv[0] == "-h")) {
+    std::fputs(kHelp, stdout);
+    return 0;
+  }
+  std::vector<std::string> rest = argv;
+  std::string path;
+  if (!rest.empty() && rest[0].rfind("--", 0) != 0) {
+    path = rest[0];
+    rest.erase(rest.begin());
+  }
+  render::RenderSettings s;
+  std::string out;
+  try {
+    Args a(rest, {"out", "camera", "size", "fps", "from", "to", "assets"}, {"no-hud", "help"});
+    if (a.has("help")) {
+      std::fputs(kHelp, stdout);
+      return 0;
+    }
+    if (a.has("assets")) ::setenv("KENKA_ASSETS", a.str("assets", "").c_str(), 1);
+    if (path.empty()) throw UsageError("which replay? (kenka replay render FILE --out VIDEO)");
+    out = a.str("out", "");
+    if (out.empty()) throw UsageError("render needs --out VIDEO (.mp4 or .avi)");
+    if (out.size() < 5 || (out.substr(out.size() - 4) != ".mp4" && out.substr(out.size() - 4) != ".avi"))
+      throw UsageError("--out " + out + ": a video's name ends in .mp4 (H.264) or .avi (Motion JPEG)");
+    require_writable("out", out);
+    std::string why;
+    if (!render::parse_camera(a.str("camera", "orbit"), s.camera, why)) throw UsageError("--camera: " + why);
+    if (a.has("size") && !parse_size(a.str("size", ""), s.width, s.height))
+      throw UsageError("--size wants WxH, e.g. 1280x720");
+    if (s.width < 16 || s.height < 16 || s.width > 7680 || s.height > 4320 || s.width % 2 || s.height % 2)
+      throw UsageError("--size must be even, 16x16 to 7680x4320");
+    s.fps = a.num("fps", 30.0);
+    if (!(s.fps >= 1.0 && s.fps <= 120.0)) throw UsageError("--fps must be 1 to 120");
+    s.from_s = a.num("from", 0.0);
+    s.to_s = a.num("to", -1.0);
+    if (s.from_s < 0.0 || (a.has("to") && !(s.to_s > s.from_s))) throw UsageError("--from and --to: 0 <= from < to");
+    s.hud = !a.has("no-hud");
+  } catch (const UsageError& e) {
+    std::fprintf(stderr, "kenka replay render: %s\n", e.what());
+    return 2;
+  }
+  try {
+    const Replay r = read_replay(path);
+    const AeroTable aero = AeroTable::load(asset_dir() + "/aero/flat_kite.aero");
+    const bool tty = ::isatty(2);
+    const auto t0 = std::chrono::steady_clock::now();
+    int last_decile = -1;
+    const auto progress = [&](const render::RenderProgress& p) {
+      const double done = static_cast<double>(p.frame) / std::max<long>(1, p.frames);
+      const double spent = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const double left = done > 0 ? spent * (1 - done) / done : 0.0;
+      const int decile = static_cast<int>(done * 10);
+      if (!tty && decile == last_decile && p.frame != p.frames) return;
+      last_decile = decile;
+      char bar[31];
+      const int n = static_cast<int>(done * 30);
+      for (int i = 0; i < 30; ++i) bar[i] = i < n ? '#' : '.';
+      bar[30] = 0;
+      std::fprintf(stderr, "%s[%s] %3.0f%%  frame %ld of %ld, %.1f s of match, %.1f frames/s, %.0f s left%s",
+                   tty ? "\r" : "", bar, 100 * done, p.frame, p.frames, p.match_s, p.frame / std::max(spent, 1e-9),
+                   left, tty ? "" : "\n");
+      std::fflush(stderr);
+    };
+    const render::RenderResult res = render::render_replay(r, aero, out, s, progress);
+    if (tty) std::fputc('\n', stderr);
+    std::printf(
+        "wrote %s: %ld frames, %dx%d at %.0f fps, %s; per frame: draw %.1f ms, encode %.1f ms, "
+        "simulate %.1f ms (%s)\n",
+        out.c_str(), res.frames, s.width, s.height, s.fps, res.codec.c_str(), res.render_ms_per_frame,
+        res.encode_ms_per_frame, res.simulate_ms_per_frame, res.renderer.c_str());
+    return 0;
+  } catch (const ReplayError& e) {
+    std::fprintf(stderr, "kenka replay render: %s\n", e.what());
+    return 2;
+  } catch (const render::RenderError& e) {
+    std::fprintf(stderr, "kenka replay render: %s\n", e.what());
+    return 1;
+  } catch (const AssetError& e) {
+    std::fprintf(stderr, "kenka replay render: %s\n", e.what());
+    return 1;
+  }
+}
+
+}  // namespace kenka::cli

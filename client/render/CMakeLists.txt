@@ -1,0 +1,17 @@
+# Off-screen rendering (issue #7): EGL's surfaceless platform, OpenGL 3.3 core, OpenCV for the
+# HUD's text, JPEG and video.
+set(OpenGL_GL_PREFERENCE GLVND)
+find_package(OpenGL REQUIRED COMPONENTS OpenGL EGL)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio)
+add_library(kenka_render
+  camera.cpp
+  egl_context.cpp
+  renderer.cpp
+  replay_render.cpp
+  scene.cpp
+  video_out.cpp
+)
+target_include_directories(kenka_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(kenka_render SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
+target_link_libraries(kenka_render PUBLIC kenka_core OpenGL::EGL OpenGL::OpenGL opencv_core opencv_imgproc
+  opencv_imgcodecs opencv_videoio)

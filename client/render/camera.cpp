@@ -1,0 +1,104 @@
+#include "camera.hpp"
+
+#include <cmath>
+#include <cstdlib>
+
+namespace kenka::render {
+
+bool parse_camera(const std::string& text, CameraChoice& out, std::string& why) {
+  const auto colon = text.find(':');
+  const std::string kind = text.substr(0, colon);
+  if (kind == "orbit") {
+    out.kind = CameraKind::Orbit;
+  } else if (kind == "follow") {
+    out.kind = CameraKind::Follow;
+  } else if (kind == "eye") {
+    out.kind = CameraKind::Eye;
+  } else {
+    why = "unknown camera '" + text + "' (orbit, follow[:PLAYER], eye[:PLAYER])";
+    return false;
+  }
+  out.player = 0;
+  if (colon != std::string::npos) {
+    char* end = nullptr;
+    const long p = std::strtol(text.c_str() + colon + 1, &end, 10);
+    if (kind == "orbit" || end == text.c_str() + colon + 1 || *end != '\0' || p < 0 || p > 15) {
+      why = "camera '" + text + "': the player is a number 0 to 15 after follow: or eye:";
+      return false;
+    }
+    out.player = static_cast<int>(p);
+  }
+  return true;
+}
+
+Eigen::Matrix4d Camera::view() const {
+  const Vec3 f = (target - eye).normalized();
+  const Vec3 s = f.cross(up).normalized();
+  const Vec3 u = s.cross(f);
+  Eigen::Matrix4d m = Eigen::Matrix4d::Identity();
+  m.block<1, 3>(0, 0) = s.transpose();
+  m.block<1, 3>(1, 0) = u.transpose();
+  m.block<1, 3>(2, 0) = -f.transpose();
+  m(0, 3) = -s.dot(eye);
+  m(1, 3) = -u.dot(eye);
+  m(2, 3) = f.dot(eye);
+  return m;
+}
+
+Eigen::Matrix4d Camera::projection(double aspect) const {
+  const double t = 1.0 / std::tan(0.5 * fov_y_deg * kPi / 180.0);
+  Eigen::Matrix4d p = Eigen::Matrix4d::Zero();
+  p(0, 0) = t / aspect;
+  p(1, 1) = t;
+  p(2, 2) = (far_m + near_m) / (near_m - far_m);
+  p(2, 3) = 2.0 * far_m * near_m / (near_m - far_m);
+  p(3, 2) = -1.0;
+  return p;
+}
+
+Camera place_camera(const CameraChoice& choice, const State& state, double t_s) {
+  Camera c;
+  if (state.fliers.empty()) return c;
+  const int p = std::clamp(choice.player, 0, static_cast<int>(state.fliers.size()) - 1);
+  const FlierState& f = state.fliers[p];
+  switch (choice.kind) {
+    case CameraKind::Orbit: {
+      // About the kites (and, less, the hands below them), far enough to hold them all, a little
+      // below their height so that they stand against the sky.
+      Vec3 lo = Vec3::Constant(1e9), hi = Vec3::Constant(-1e9), kites = Vec3::Zero();
+      for (const FlierState& g : state.fliers) {
+        lo = lo.cwiseMin(g.kite.x).cwiseMin(g.hand);
+        hi = hi.cwiseMax(g.kite.x).cwiseMax(g.hand);
+        kites += g.kite.x;
+      }
+      kites /= static_cast<double>(state.fliers.size());
+      const Vec3 centre = 0.5 * (lo + hi);
+      c.target = 0.8 * kites + 0.2 * centre;
+      const double r = std::max(25.0, 0.6 * (hi - lo).norm());
+      c.fov_y_deg = 35.0;                       // a spectator's longer lens: kites are small in the sky
+      const double a = 0.04 * t_s - 0.5 * kPi;  // starts beside the fight, looking across the wind
+      c.eye = c.target + Vec3(r * std::cos(a), r * std::sin(a), 0.0);
+      c.eye.z() = std::max(0.45 * c.target.z(), 2.0);
+      break;
+    }
+    case CameraKind::Follow: {
+      // Behind the kite, on the flier's side, a little above: the kite and its line in view.
+      Vec3 back = f.hand - f.kite.x;
+      back.z() = 0.0;
+      back = back.norm() > 1e-6 ? Vec3(back.normalized()) : Vec3(-1, 0, 0);
+      c.target = f.kite.x;
+      c.eye = f.kite.x + 18.0 * back + Vec3(0, 0, 4.0);
+      break;
+    }
+    case CameraKind::Eye: {
+      c.eye = f.hand + Vec3(0, 0, 0.3);
+      c.target = f.kite.x;
+      c.fov_y_deg = 60.0;
+      break;
+    }
+  }
+  if ((c.target - c.eye).norm() < 1e-3) c.target = c.eye + Vec3(1, 0, 0);
+  return c;
+}
+
+}  // namespace kenka::render

@@ -1,0 +1,69 @@
+#include "replay_render.hpp"
+
+#include <chrono>
+#include <cmath>
+
+#include "renderer.hpp"
+#include "video_out.hpp"
+
+namespace kenka::render {
+
+RenderResult render_replay(const Replay& replay, const AeroTable& aero, const std::string& out_path,
+                           const RenderSettings& s, const std::function<void(const RenderProgress&)>& progress) {
+  using Clock = std::chrono::steady_clock;
+  Match m = seek_replay(replay, aero, 0);
+  const double dt = m.model.dt_s;
+  const auto end_tick = static_cast<std::uint64_t>(
+      s.to_s >= 0 ? std::min<double>(replay.inputs.size(), std::floor(s.to_s / dt)) : replay.inputs.size());
+  const auto start_tick = static_cast<std::uint64_t>(std::max(0.0, std::floor(s.from_s / dt)));
+  if (start_tick >= end_tick) throw RenderError("nothing to render: --from is at or past the end of the replay");
+  if (start_tick > 0) m = seek_replay(replay, aero, start_tick);
+  Renderer renderer(s.width, s.height);
+  SceneSource src;
+  src.config = &m.config;
+  src.model = &m.model;
+  src.state = &m.state;
+  src.designs = designs_of(m.config);
+  renderer.set_arena(src);
+  VideoOut video(out_path, s.fps, cv::Size(s.width, s.height));
+  RenderResult result;
+  result.codec = video.codec();
+  result.renderer = renderer.description();
+  RenderProgress p;
+  p.frames = static_cast<long>(std::floor((end_tick - start_tick) * dt * s.fps)) + 1;
+  double render_s = 0, encode_s = 0, sim_s = 0;
+  double next_frame_s = start_tick * dt;
+  while (true) {
+    const double t = m.state.tick * dt;
+    if (t + 1e-9 >= next_frame_s) {
+      const auto t0 = Clock::now();
+      Hud hud = hud_of(&m.config, m.state, t, dt);
+      hud.show = s.hud;
+      const cv::Mat frame = renderer.render(src, place_camera(s.camera, m.state, t), hud);
+      const auto t1 = Clock::now();
+      video.write(frame);
+      const auto t2 = Clock::now();
+      render_s += std::chrono::duration<double>(t1 - t0).count();
+      encode_s += std::chrono::duration<double>(t2 - t1).count();
+      ++p.frame;
+      p.match_s = t;
+      if (progress) progress(p);
+      next_frame_s += 1.0 / s.fps;
+      if (p.frame >= p.frames) break;
+    }
+    if (m.state.tick >= end_tick) break;
+    const auto t0 = Clock::now();
+    step(m.model, m.state, replay.inputs[m.state.tick]);
+    sim_s += std::chrono::duration<double>(Clock::now() - t0).count();
+  }
+  video.close();
+  result.frames = video.frames();
+  if (result.frames > 0) {
+    result.render_ms_per_frame = 1e3 * render_s / result.frames;
+    result.encode_ms_per_frame = 1e3 * encode_s / result.frames;
+    result.simulate_ms_per_frame = 1e3 * sim_s / result.frames;
+  }
+  return result;
+}
+
+}  // namespace kenka::render

@@ -1,0 +1,46 @@
+// What a frame shows, as triangles: the arena (ground coloured by its roughness, buildings,
+// trees), each kite's washi sail and its spars (the bowed ones as they bend now), the lines
+// with their sag, the tails, and the players on the ground. Built on the CPU each frame from the
+// world's state; lines and tails are ribbons turned to the camera and at least a pixel and a
+// half wide, so that a 1 mm line 60 m away is still seen.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "camera.hpp"
+#include "kenka/kite_design.hpp"
+#include "kenka/match.hpp"
+
+namespace kenka::render {
+
+enum Material : int { kLit = 0, kGround = 1, kWashi = 2, kUnlit = 3 };
+
+struct Vertex {
+  float p[3];
+  float n[3];
+  float c[4];
+  float uv[2];
+  float material;
+};
+
+// Washi colours, one a player in turn: vermilion, indigo, ochre, pine, plum, persimmon,
+// sky, ink.
+Vec3 player_colour(int player);
+
+struct SceneSource {
+  const MatchConfig* config = nullptr;  // the arena; may be null (a bare field)
+  const Model* model = nullptr;
+  const State* state = nullptr;
+  std::vector<KiteDesign> designs;  // one a flier: the spars to draw
+};
+
+// The static part: ground and arena.
+void build_arena(const SceneSource& src, std::vector<Vertex>& out);
+// The moving part: kites, lines, tails, players.
+void build_fliers(const SceneSource& src, const Camera& cam, double pixel_at_1m, std::vector<Vertex>& out);
+
+// Loads each player's design (by name or path, as the config gives it) for the spars.
+std::vector<KiteDesign> designs_of(const MatchConfig& config);
+
+}  // namespace kenka::render
