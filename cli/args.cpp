@@ -114,4 +114,9 @@ std::vector<std::string> split_list(const std::string& text) {
   return out;
 }
 
+bool parse_size(const std::string& text, int& width, int& height) {
+  char x = 0, rest = 0;
+  return std::sscanf(text.c_str(), "%d%c%d%c", &width, &x, &height, &rest) == 3 && (x == 'x' || x == 'X');
+}
+
 }  // namespace kenka::cli

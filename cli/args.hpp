@@ -38,6 +38,9 @@ class Args {
 // on the wind's clock; throws UsageError naming the bad item.
 std::vector<WindChange> parse_turns(const std::string& text, double speed_m_s, double offset_s);
 
+// "1280x720" -> 1280, 720; false when it is not WIDTHxHEIGHT.
+bool parse_size(const std::string& text, int& width, int& height);
+
 // "a,b,c" -> {"a", "b", "c"} (an option's list).
 std::vector<std::string> split_list(const std::string& text);
 

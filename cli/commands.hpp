@@ -14,5 +14,6 @@ int replay_render_command(const std::vector<std::string>& args);  // replay_rend
 int host_command(const std::vector<std::string>& args);
 int join_command(const std::vector<std::string>& args);
 int bot_command(const std::vector<std::string>& args);
+int spectate_command(const std::vector<std::string>& args);  // spectate_command.cpp
 
 }  // namespace kenka::cli

@@ -37,12 +37,6 @@ const char* kHelp =
     "\n"
     "Exit status: 0 written, 1 rendering or encoding failed, 2 bad arguments or a bad replay.\n";
 
-bool parse_size(const std::string& s, int& w, int& h) {
-  char x = 0;
-  char rest = 0;
-  return std::sscanf(s.c_str(), "%d%c%d%c", &w, &x, &h, &rest) == 3 && (x == 'x' || x == 'X');
-}
-
 }  // namespace
 
 int replay_render_command(const std::vector<std::string>& argv) {

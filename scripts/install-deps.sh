@@ -17,8 +17,13 @@ packages=(
   libegl-dev libopengl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri  # client/render: EGL, OpenGL 3.3, llvmpipe
 )
 
+# Wanted but not needed: the tests that use them skip, saying so, where they cannot be installed.
+optional=(
+  chromium               # tests/net/spectate.sh: the spectator page in a headless browser
+)
+
 missing=()
-for p in "${packages[@]}"; do
+for p in "${packages[@]}" "${optional[@]}"; do
   if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
     missing+=("$p")
   fi
@@ -37,4 +42,16 @@ if [ "$(id -u)" -ne 0 ]; then
 fi
 export DEBIAN_FRONTEND=noninteractive
 "${sudo_cmd[@]}" apt-get update -q
-"${sudo_cmd[@]}" apt-get install -y -q --no-install-recommends "${missing[@]}"
+required=()
+for p in "${missing[@]}"; do
+  [[ " ${optional[*]} " == *" $p "* ]] || required+=("$p")
+done
+if [ ${#required[@]} -gt 0 ]; then
+  "${sudo_cmd[@]}" apt-get install -y -q --no-install-recommends "${required[@]}"
+fi
+for p in "${missing[@]}"; do
+  if [[ " ${optional[*]} " == *" $p "* ]]; then
+    "${sudo_cmd[@]}" apt-get install -y -q --no-install-recommends "$p" ||
+      echo "install-deps: could not install $p (optional: the tests that use it will skip)" >&2
+  fi
+done

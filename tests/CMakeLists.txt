@@ -92,7 +92,8 @@ gtest_discover_tests(kenka_haptics_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRON
 # Off-screen rendering (issue #7): a fixed scene against a pinhole camera and a golden image,
 # replays rendered to video and decoded. Mesa's shader cache stays out of ~/.cache; Mesa's own
 # allocations at exit are not ours to leak-check.
-add_executable(kenka_render_tests client/render/renderer_test.cpp client/render/replay_render_test.cpp)
+add_executable(kenka_render_tests client/render/mjpeg_server_test.cpp client/render/renderer_test.cpp
+  client/render/replay_render_test.cpp)
 target_include_directories(kenka_render_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(kenka_render_tests PRIVATE kenka_render GTest::gtest_main)
 target_compile_definitions(kenka_render_tests PRIVATE KENKA_TEST_ASSET_DIR="${PROJECT_SOURCE_DIR}/assets"
@@ -103,8 +104,12 @@ gtest_discover_tests(kenka_render_tests DISCOVERY_TIMEOUT 60 PROPERTIES
 # The network (issue #5): real processes on real DDS over loopback, each test on its own domain.
 add_executable(kenka_rogue net/rogue_client.cpp)
 target_link_libraries(kenka_rogue PRIVATE kenka_client)
-foreach(t match_with_bot_processes killed_bot rogue_client late_join python_peer haptic_join)
+add_executable(kenka_mjpeg_reader net/mjpeg_reader.cpp)
+target_link_libraries(kenka_mjpeg_reader PRIVATE kenka_render)  # for OpenCV's imgcodecs
+foreach(t match_with_bot_processes killed_bot rogue_client late_join python_peer haptic_join spectate)
   add_test(NAME net.${t} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/net/${t}.sh)
   set_tests_properties(net.${t} PROPERTIES LABELS net TIMEOUT 300 SKIP_RETURN_CODE 77
-    ENVIRONMENT "KENKA=$<TARGET_FILE:kenka>;FAKE_HD=$<TARGET_FILE:fake_hd>;KENKA_ROGUE=$<TARGET_FILE:kenka_rogue>;KENKA_ASSETS=${PROJECT_SOURCE_DIR}/assets;KENKA_IDL=${PROJECT_SOURCE_DIR}/server/idl/kenka.idl;WORK=${CMAKE_CURRENT_BINARY_DIR}/net")
+    ENVIRONMENT "KENKA=$<TARGET_FILE:kenka>;FAKE_HD=$<TARGET_FILE:fake_hd>;MJPEG_READER=$<TARGET_FILE:kenka_mjpeg_reader>;MESA_SHADER_CACHE_DISABLE=true;KENKA_ROGUE=$<TARGET_FILE:kenka_rogue>;KENKA_ASSETS=${PROJECT_SOURCE_DIR}/assets;KENKA_IDL=${PROJECT_SOURCE_DIR}/server/idl/kenka.idl;WORK=${CMAKE_CURRENT_BINARY_DIR}/net")
 endforeach()
+# The spectators' test judges the match's tick rate: nothing else runs beside it.
+set_tests_properties(net.spectate PROPERTIES RUN_SERIAL TRUE)

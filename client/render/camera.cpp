@@ -78,7 +78,8 @@ Camera place_camera(const CameraChoice& choice, const State& state, double t_s) 
       c.fov_y_deg = 35.0;                       // a spectator's longer lens: kites are small in the sky
       const double a = 0.04 * t_s - 0.5 * kPi;  // starts beside the fight, looking across the wind
       c.eye = c.target + Vec3(r * std::cos(a), r * std::sin(a), 0.0);
-      c.eye.z() = std::max(0.45 * c.target.z(), 2.0);
+      // Looking up at them by about 11 degrees: the horizon, and the fliers, low in the frame.
+      c.eye.z() = std::max(c.target.z() - 0.2 * r, 2.0);
       break;
     }
     case CameraKind::Follow: {

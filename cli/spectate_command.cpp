@@ -1,0 +1,236 @@
+// kenka spectate: joins a hosted match as a spectator (no player) and renders it off-screen, to
+// a live MJPEG stream for browsers and/or a video file (issue #7).
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <memory>
+
+#include "args.hpp"
+#include "commands.hpp"
+#include "dds_util.hpp"
+#include "kenka/asset_error.hpp"
+#include "kenka/replay.hpp"
+#include "kenka/scenario.hpp"
+#include "match_client.hpp"
+#include "mjpeg_server.hpp"
+#include "play_loop.hpp"
+#include "renderer.hpp"
+#include "video_out.hpp"
+
+namespace kenka::cli {
+
+namespace {
+
+const char* kHelp =
+    "usage: kenka spectate [options]\n"
+    "\n"
+    "Joins a match hosted by `kenka host` as a spectator (it takes no player's slot) and draws it\n"
+    "off-screen (OpenGL through EGL), at --fps frames a second: served live to browsers at\n"
+    "--http (a page at /, the Motion JPEG stream at /stream.mjpg, the newest frame at\n"
+    "/frame.jpg) and/or written to a video (--out). Kites are drawn where the host's snapshots,\n"
+    "interpolated, put them. A viewer too slow for the stream misses frames, never slows it.\n"
+    "Ends with the match, when the host goes, after --seconds, or on Ctrl-C, with a summary\n"
+    "(with --json, one JSON object).\n"
+    "\n"
+    "options:\n"
+    "  --match ID       the match to watch (default: the only one announced)\n"
+    "  --http HOST:PORT serve the stream there (e.g. 127.0.0.1:8080; port 0: any free one)\n"
+    "  --out VIDEO      also record it, .mp4 (H.264) or .avi (Motion JPEG)\n"
+    "  --camera KIND    orbit (default), follow[:P], eye[:P]\n"
+    "  --size WxH       frame size (default 1280x720)\n"
+    "  --fps N          frames a second (default 30)\n"
+    "  --quality Q      JPEG quality of the stream, 10 to 100 (default 80)\n"
+    "  --seconds S      leave after S seconds (default: stay to the end)\n"
+    "  --domain ID      DDS domain, 0..230 (default 0)\n"
+    "  --timeout S      how long to look for the match (default 10)\n"
+    "  --json           the summary as one JSON object\n"
+    "  --assets DIR     asset folder (must match the host's)\n"
+    "\n"
+    "Exit status: 0 watched to the end (or left), 1 no match, or rendering or the address\n"
+    "failed, 2 bad arguments.\n";
+
+std::atomic<bool> g_stop{false};
+extern "C" void on_spectate_signal(int) {
+  g_stop.store(true);
+}
+
+}  // namespace
+
+int spectate_command(const std::vector<std::string>& argv) {
+  net::ClientSettings cs;
+  cs.kind = "spectator";
+  cs.name = "spectator";
+  std::string http, out;
+  render::CameraChoice camera;
+  int width = 1280, height = 720, quality = 80;
+  double fps = 30.0, seconds = 0.0;
+  bool json = false;
+  try {
+    Args a(argv, {"match", "http", "out", "camera", "size", "fps", "quality", "seconds", "domain", "timeout", "assets"},
+           {"json", "help"});
+    if (a.has("help")) {
+      std::fputs(kHelp, stdout);
+      return 0;
+    }
+    if (a.has("assets")) ::setenv("KENKA_ASSETS", a.str("assets", "").c_str(), 1);
+    cs.match_id = a.str("match", "");
+    cs.domain = static_cast<int>(a.integer_in("domain", 0, 0, 230));
+    cs.find_timeout_s = a.num("timeout", 10.0);
+    if (!(cs.find_timeout_s > 0.0 && cs.find_timeout_s <= 600.0)) throw UsageError("--timeout must be in (0, 600] s");
+    http = a.str("http", "");
+    out = a.str("out", "");
+    if (http.empty() && out.empty()) throw UsageError("nothing to do: give --http HOST:PORT, --out VIDEO or both");
+    if (!out.empty()) {
+      if (out.size() < 5 || (out.substr(out.size() - 4) != ".mp4" && out.substr(out.size() - 4) != ".avi"))
+        throw UsageError("--out " + out + ": a video's name ends in .mp4 (H.264) or .avi (Motion JPEG)");
+      require_writable("out", out);
+    }
+    std::string why;
+    if (!render::parse_camera(a.str("camera", "orbit"), camera, why)) throw UsageError("--camera: " + why);
+    if (a.has("size") && !parse_size(a.str("size", ""), width, height))
+      throw UsageError("--size wants WxH, e.g. 1280x720");
+    if (width < 16 || height < 16 || width > 7680 || height > 4320 || width % 2 || height % 2)
+      throw UsageError("--size must be even, 16x16 to 7680x4320");
+    fps = a.num("fps", 30.0);
+    if (!(fps >= 1.0 && fps <= 120.0)) throw UsageError("--fps must be 1 to 120");
+    quality = static_cast<int>(a.integer_in("quality", 80, 10, 100));
+    seconds = a.num("seconds", 0.0);
+    if (seconds < 0.0) throw UsageError("--seconds must be positive");
+    json = a.has("json");
+  } catch (const UsageError& e) {
+    std::fprintf(stderr, "kenka spectate: %s\n", e.what());
+    return 2;
+  }
+  std::signal(SIGINT, on_spectate_signal);
+  std::signal(SIGTERM, on_spectate_signal);
+  using Clock = std::chrono::steady_clock;
+  try {
+    // The address first: one in use is said before the match is looked for.
+    std::unique_ptr<render::MjpegServer> server;
+    if (!http.empty()) server = std::make_unique<render::MjpegServer>(http, "kenka: a kite fight, live");
+    net::use_loopback_config_unless_set();
+    const AeroTable aero = AeroTable::load(asset_dir() + "/aero/flat_kite.aero");
+    net::MatchClient client(cs, aero);
+    client.join();
+    render::Renderer renderer(width, height);
+    net::WorldView& world = client.world();
+    State shown = world.state();
+    render::SceneSource src;
+    src.config = &world.config();
+    src.model = &world.model();
+    src.state = &shown;
+    src.designs = render::designs_of(world.config());
+    renderer.set_arena(src);
+    std::unique_ptr<render::VideoOut> video;
+    if (!out.empty()) video = std::make_unique<render::VideoOut>(out, fps, cv::Size(width, height));
+    if (!json) {
+      std::printf("watching match %s (%s)%s%s\n", client.match_id().c_str(), renderer.description().c_str(),
+                  server ? "; streaming at " : "", server ? server->url().c_str() : "");
+      std::fflush(stdout);
+    }
+    const auto t0 = Clock::now();
+    auto next = t0;
+    const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / fps));
+    std::uint64_t frames = 0, late = 0;
+    std::vector<double> draw_ms, encode_ms, age_ms;
+    std::string why = "stopped";
+    Clock::time_point snapshot_at = Clock::now();
+    std::uint64_t snapshots_seen = 0;
+    for (;;) {
+      if (g_stop.load()) break;
+      if (!client.poll()) {
+        why = client.why_over();
+        break;
+      }
+      client.take_events();
+      if (world.snapshots() != snapshots_seen) {
+        snapshots_seen = world.snapshots();
+        snapshot_at = Clock::now();
+      }
+      const double elapsed = std::chrono::duration<double>(Clock::now() - t0).count();
+      if (seconds > 0.0 && elapsed > seconds) {
+        why = "left after " + std::to_string(static_cast<int>(seconds)) + " s";
+        break;
+      }
+      if (Clock::now() >= next) {
+        if (world.has_snapshot()) {
+          // The world as the snapshots have it, the kites interpolated to one snapshot interval
+          // behind the host's clock (smooth, as the player clients show them).
+          shown = world.state();
+          const double tick = static_cast<double>(client.host_tick_estimate()) -
+                              client.tick_hz() / static_cast<double>(client.snapshot_hz());
+          for (int i = 0; i < world.players(); ++i) {
+            const net::KiteView k = world.kite_at(i, tick);
+            shown.fliers[i].kite.x = k.kite;
+            shown.fliers[i].kite.q = k.attitude;
+          }
+          const double t = shown.tick * world.model().dt_s;
+          const auto a = Clock::now();
+          render::Hud hud = render::hud_of(&world.config(), shown, t, world.model().dt_s);
+          hud.title = "match " + client.match_id();
+          for (int i = 0; i < world.players() && i < static_cast<int>(hud.players.size()); ++i)
+            hud.players[i].tension_n = world.kite_at(i, tick).tension_n;
+          const cv::Mat frame = renderer.render(src, render::place_camera(camera, shown, t), hud);
+          const auto b = Clock::now();
+          if (server) server->publish(render::jpeg(frame, quality));
+          if (video) video->write(frame);
+          const auto c = Clock::now();
+          draw_ms.push_back(std::chrono::duration<double, std::milli>(b - a).count());
+          encode_ms.push_back(std::chrono::duration<double, std::milli>(c - b).count());
+          age_ms.push_back(std::chrono::duration<double, std::milli>(c - snapshot_at).count());
+          ++frames;
+        }
+        next += period;
+        if (Clock::now() > next) {  // behind: skip the frames missed rather than burst
+          ++late;
+          next = Clock::now() + period;
+        }
+      }
+      const double until_next = std::chrono::duration<double>(next - Clock::now()).count();
+      client.wait(std::max(0.0, std::min(until_next, 0.02)));
+    }
+    if (video) video->close();
+    const double secs = std::chrono::duration<double>(Clock::now() - t0).count();
+    const render::StreamStats st = server ? server->stats() : render::StreamStats{};
+    const double fps_got = secs > 0 ? frames / secs : 0.0;
+    if (json) {
+      std::printf(
+          "{\"match\":\"%s\",\"why_over\":\"%s\",\"seconds\":%.2f,\"frames\":%llu,\"fps\":%.2f,\"late_frames\":%llu,"
+          "\"draw_p50_ms\":%.2f,\"draw_p99_ms\":%.2f,\"encode_p50_ms\":%.2f,\"snapshot_to_frame_p50_ms\":%.2f,"
+          "\"snapshot_to_frame_p99_ms\":%.2f,\"stream\":{\"published\":%llu,\"sent\":%llu,\"skipped\":%llu,"
+          "\"viewers\":%llu,\"dropped\":%llu},\"video\":\"%s\"}\n",
+          client.match_id().c_str(), why.c_str(), secs, static_cast<unsigned long long>(frames), fps_got,
+          static_cast<unsigned long long>(late), net::percentile(draw_ms, 0.5), net::percentile(draw_ms, 0.99),
+          net::percentile(encode_ms, 0.5), net::percentile(age_ms, 0.5), net::percentile(age_ms, 0.99),
+          static_cast<unsigned long long>(st.frames_published), static_cast<unsigned long long>(st.frames_sent),
+          static_cast<unsigned long long>(st.frames_skipped), static_cast<unsigned long long>(st.viewers_total),
+          static_cast<unsigned long long>(st.viewers_dropped), out.c_str());
+    } else {
+      std::printf(
+          "spectate: %s after %.1f s; %llu frames (%.1f a second, %llu late), draw %.1f ms and encode %.1f ms a "
+          "frame (p50), snapshot to frame %.1f ms p50; stream: %llu frames to %llu viewers, %llu skipped for slow "
+          "ones, %llu dropped%s%s\n",
+          why.c_str(), secs, static_cast<unsigned long long>(frames), fps_got, static_cast<unsigned long long>(late),
+          net::percentile(draw_ms, 0.5), net::percentile(encode_ms, 0.5), net::percentile(age_ms, 0.5),
+          static_cast<unsigned long long>(st.frames_sent), static_cast<unsigned long long>(st.viewers_total),
+          static_cast<unsigned long long>(st.frames_skipped), static_cast<unsigned long long>(st.viewers_dropped),
+          out.empty() ? "" : "; video ", out.c_str());
+    }
+    return 0;
+  } catch (const render::RenderError& e) {
+    std::fprintf(stderr, "kenka spectate: %s\n", e.what());
+    return 1;
+  } catch (const AssetError& e) {
+    std::fprintf(stderr, "kenka spectate: %s\n", e.what());
+    return 1;
+  } catch (const ReplayError& e) {
+    std::fprintf(stderr, "kenka spectate: the host's match config: %s\n", e.what());
+    return 1;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "kenka spectate: %s\n", e.what());
+    return 1;
+  }
+}
+
+}  // namespace kenka::cli
