@@ -90,16 +90,14 @@ add_dependencies(kenka_haptics_tests fake_hd)
 gtest_discover_tests(kenka_haptics_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "KENKA_ASSETS=${PROJECT_SOURCE_DIR}/assets")
 
 # Off-screen rendering (issue #7): a fixed scene against a pinhole camera and a golden image,
-# replays rendered to video and decoded. Mesa's shader cache stays out of ~/.cache; Mesa's own
-# allocations at exit are not ours to leak-check.
+# replays rendered to video and decoded (test_environment.cpp: Mesa's cache and ASan's leak check).
 add_executable(kenka_render_tests client/render/mjpeg_server_test.cpp client/render/renderer_test.cpp
-  client/render/replay_render_test.cpp)
+  client/render/replay_render_test.cpp client/render/test_environment.cpp)
 target_include_directories(kenka_render_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(kenka_render_tests PRIVATE kenka_render GTest::gtest_main)
 target_compile_definitions(kenka_render_tests PRIVATE KENKA_TEST_ASSET_DIR="${PROJECT_SOURCE_DIR}/assets"
   KENKA_TEST_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
-gtest_discover_tests(kenka_render_tests DISCOVERY_TIMEOUT 60 PROPERTIES
-  ENVIRONMENT "KENKA_ASSETS=${PROJECT_SOURCE_DIR}/assets;MESA_SHADER_CACHE_DISABLE=true;ASAN_OPTIONS=detect_leaks=0")
+gtest_discover_tests(kenka_render_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "KENKA_ASSETS=${PROJECT_SOURCE_DIR}/assets")
 
 # The network (issue #5): real processes on real DDS over loopback, each test on its own domain.
 add_executable(kenka_rogue net/rogue_client.cpp)
