@@ -33,6 +33,7 @@ const char* kHelp =
     "  --fps N          frames per second of match time (default 30)\n"
     "  --from S, --to S the stretch of the match to render, seconds (default all)\n"
     "  --no-hud         without the text\n"
+    "  --wind           show the wind: drifting streaks carried by the wind grid\n"
     "  --assets DIR     asset folder (default $KENKA_ASSETS or the source tree's assets/)\n"
     "\n"
     "Exit status: 0 written, 1 rendering or encoding failed, 2 bad arguments or a bad replay.\n";
@@ -53,7 +54,7 @@ int replay_render_command(const std::vector<std::string>& argv) {
   render::RenderSettings s;
   std::string out;
   try {
-    Args a(rest, {"out", "camera", "size", "fps", "from", "to", "assets"}, {"no-hud", "help"});
+    Args a(rest, {"out", "camera", "size", "fps", "from", "to", "assets"}, {"no-hud", "wind", "help"});
     if (a.has("help")) {
       std::fputs(kHelp, stdout);
       return 0;
@@ -77,6 +78,7 @@ int replay_render_command(const std::vector<std::string>& argv) {
     s.to_s = a.num("to", -1.0);
     if (s.from_s < 0.0 || (a.has("to") && !(s.to_s > s.from_s))) throw UsageError("--from and --to: 0 <= from < to");
     s.hud = !a.has("no-hud");
+    s.wind = a.has("wind");
   } catch (const UsageError& e) {
     std::fprintf(stderr, "kenka replay render: %s\n", e.what());
     return 2;

@@ -92,7 +92,7 @@ gtest_discover_tests(kenka_haptics_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRON
 # Off-screen rendering (issue #7): a fixed scene against a pinhole camera and a golden image,
 # replays rendered to video and decoded (test_environment.cpp: Mesa's cache and ASan's leak check).
 add_executable(kenka_render_tests client/render/mjpeg_server_test.cpp client/render/renderer_test.cpp
-  client/render/replay_render_test.cpp client/render/test_environment.cpp)
+  client/render/replay_render_test.cpp client/render/test_environment.cpp client/render/wind_streaks_test.cpp)
 target_include_directories(kenka_render_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(kenka_render_tests PRIVATE kenka_render GTest::gtest_main)
 target_compile_definitions(kenka_render_tests PRIVATE KENKA_TEST_ASSET_DIR="${PROJECT_SOURCE_DIR}/assets"

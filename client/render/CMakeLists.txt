@@ -11,6 +11,7 @@ add_library(kenka_render
   replay_render.cpp
   scene.cpp
   video_out.cpp
+  wind_streaks.cpp
 )
 target_include_directories(kenka_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(kenka_render SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})

@@ -19,14 +19,23 @@ namespace {
 }  // namespace
 
 EglContext::EglContext() {
-  // The surfaceless platform needs no display server (plain eglGetDisplay would want one).
+  // The surfaceless platform needs no display server (plain eglGetDisplay would want one); where
+  // an EGL has no surfaceless platform (some NVIDIA drivers), the first EGL device instead.
   auto get_platform_display =
       reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(eglGetProcAddress("eglGetPlatformDisplayEXT"));
   if (!get_platform_display) fail("eglGetProcAddress(eglGetPlatformDisplayEXT)");
   EGLDisplay dpy = get_platform_display(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
-  if (dpy == EGL_NO_DISPLAY) fail("eglGetPlatformDisplayEXT(surfaceless)");
   EGLint major = 0, minor = 0;
-  if (!eglInitialize(dpy, &major, &minor)) fail("eglInitialize");
+  if (dpy == EGL_NO_DISPLAY || !eglInitialize(dpy, &major, &minor)) {
+    auto query_devices = reinterpret_cast<PFNEGLQUERYDEVICESEXTPROC>(eglGetProcAddress("eglQueryDevicesEXT"));
+    EGLDeviceEXT devices[4];
+    EGLint n_devices = 0;
+    if (!query_devices || !query_devices(4, devices, &n_devices) || n_devices < 1)
+      fail("eglGetPlatformDisplayEXT(surfaceless) and eglQueryDevicesEXT");
+    dpy = get_platform_display(EGL_PLATFORM_DEVICE_EXT, devices[0], nullptr);
+    if (dpy == EGL_NO_DISPLAY) fail("eglGetPlatformDisplayEXT(device)");
+    if (!eglInitialize(dpy, &major, &minor)) fail("eglInitialize(device)");
+  }
   display_ = dpy;
   if (!eglBindAPI(EGL_OPENGL_API)) fail("eglBindAPI(OpenGL)");
   const EGLint config_attribs[] = {EGL_SURFACE_TYPE, 0, EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT, EGL_NONE};

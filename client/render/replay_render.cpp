@@ -5,6 +5,7 @@
 
 #include "renderer.hpp"
 #include "video_out.hpp"
+#include "wind_streaks.hpp"
 
 namespace kenka::render {
 
@@ -25,6 +26,15 @@ RenderResult render_replay(const Replay& replay, const AeroTable& aero, const st
   src.state = &m.state;
   src.designs = designs_of(m.config);
   renderer.set_arena(src);
+  // The air over the fight: the arena's box (or round the fliers), up to 80 m.
+  Vec3 lo(-60, -60, 1), hi(120, 60, 80);
+  if (m.config.arena.size_m.x() > 0) {
+    lo = Vec3(0, 0, 1);
+    hi = Vec3(m.config.arena.size_m.x(), m.config.arena.size_m.y(), std::min(80.0, m.config.arena.size_m.z()));
+  }
+  WindStreaks streaks(lo, hi, 600, m.config.seed);
+  std::vector<std::pair<Vec3, Vec3>> streak_lines;
+  if (s.wind) src.wind_streaks = &streak_lines;
   VideoOut video(out_path, s.fps, cv::Size(s.width, s.height));
   RenderResult result;
   result.codec = video.codec();
@@ -37,6 +47,10 @@ RenderResult render_replay(const Replay& replay, const AeroTable& aero, const st
     const double t = m.state.tick * dt;
     if (t + 1e-9 >= next_frame_s) {
       const auto t0 = Clock::now();
+      if (s.wind) {
+        streaks.advance(m.model, m.state, 1.0 / s.fps);
+        streak_lines = streaks.streaks();
+      }
       Hud hud = hud_of(&m.config, m.state, t, dt);
       hud.show = s.hud;
       const cv::Mat frame = renderer.render(src, place_camera(s.camera, m.state, t), hud);

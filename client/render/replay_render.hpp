@@ -16,6 +16,7 @@ struct RenderSettings {
   CameraChoice camera;
   double from_s = 0.0, to_s = -1.0;  // to_s < 0: to the end
   bool hud = true;
+  bool wind = false;  // drifting streaks that show the wind
 };
 
 struct RenderProgress {

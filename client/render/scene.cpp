@@ -161,6 +161,9 @@ void build_arena(const SceneSource& src, std::vector<Vertex>& out) {
 void build_fliers(const SceneSource& src, const Camera& cam, double pixel_at_1m, std::vector<Vertex>& out) {
   const Model& m = *src.model;
   const State& s = *src.state;
+  if (src.wind_streaks) {
+    for (const auto& [a, b] : *src.wind_streaks) ribbon(out, {a, b}, 0.02, Vec3(0.97, 0.97, 1.0), cam, pixel_at_1m);
+  }
   for (std::size_t i = 0; i < s.fliers.size() && i < m.fliers.size(); ++i) {
     const FlierState& f = s.fliers[i];
     const FlierModel& fm = m.fliers[i];

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "camera.hpp"
@@ -32,7 +33,8 @@ struct SceneSource {
   const MatchConfig* config = nullptr;  // the arena; may be null (a bare field)
   const Model* model = nullptr;
   const State* state = nullptr;
-  std::vector<KiteDesign> designs;  // one a flier: the spars to draw
+  std::vector<KiteDesign> designs;                                   // one a flier: the spars to draw
+  const std::vector<std::pair<Vec3, Vec3>>* wind_streaks = nullptr;  // optional (wind_streaks.hpp)
 };
 
 // The static part: ground and arena.
