@@ -133,6 +133,7 @@ int spectate_command(const std::vector<std::string>& argv) {
     auto next = t0;
     const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / fps));
     std::uint64_t frames = 0, late = 0;
+    Clock::time_point first_frame_at{}, last_frame_at{};
     std::vector<double> draw_ms, encode_ms, age_ms;
     std::string why = "stopped";
     Clock::time_point snapshot_at = Clock::now();
@@ -179,10 +180,14 @@ int spectate_command(const std::vector<std::string>& argv) {
           draw_ms.push_back(std::chrono::duration<double, std::milli>(b - a).count());
           encode_ms.push_back(std::chrono::duration<double, std::milli>(c - b).count());
           age_ms.push_back(std::chrono::duration<double, std::milli>(c - snapshot_at).count());
+          if (frames == 0) first_frame_at = c;
+          last_frame_at = c;
           ++frames;
         }
         next += period;
-        if (Clock::now() > next) {  // behind: skip the frames missed rather than burst
+        // A frame late by less than a period is caught up with the next one; more than a period
+        // behind, the frames missed are skipped (counted) rather than drawn in a burst.
+        if (Clock::now() > next + period) {
           ++late;
           next = Clock::now() + period;
         }
@@ -193,7 +198,9 @@ int spectate_command(const std::vector<std::string>& argv) {
     if (video) video->close();
     const double secs = std::chrono::duration<double>(Clock::now() - t0).count();
     const render::StreamStats st = server ? server->stats() : render::StreamStats{};
-    const double fps_got = secs > 0 ? frames / secs : 0.0;
+    // The rate from the first frame to the last (not counting the wait for the first snapshot).
+    const double span_s = std::chrono::duration<double>(last_frame_at - first_frame_at).count();
+    const double fps_got = frames > 1 && span_s > 0 ? (frames - 1) / span_s : 0.0;
     if (json) {
       std::printf(
           "{\"match\":\"%s\",\"why_over\":\"%s\",\"seconds\":%.2f,\"frames\":%llu,\"fps\":%.2f,\"late_frames\":%llu,"
