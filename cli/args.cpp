@@ -119,4 +119,20 @@ bool parse_size(const std::string& text, int& width, int& height) {
   return std::sscanf(text.c_str(), "%d%c%d%c", &width, &x, &height, &rest) == 3 && (x == 'x' || x == 'X');
 }
 
+void check_video_path(const std::string& path) {
+  const auto ends = [&](const char* ext) { return path.size() > 4 && path.compare(path.size() - 4, 4, ext) == 0; };
+  if (!ends(".mp4") && !ends(".avi"))
+    throw UsageError("--out " + path + ": a video's name ends in .mp4 (H.264) or .avi (Motion JPEG)");
+  require_writable("out", path);
+}
+
+void read_frame_options(const Args& a, int& width, int& height, double& fps) {
+  if (a.has("size") && !parse_size(a.str("size", ""), width, height))
+    throw UsageError("--size wants WxH, e.g. 1280x720");
+  if (width < 16 || height < 16 || width > 7680 || height > 4320 || width % 2 || height % 2)
+    throw UsageError("--size must be even, 16x16 to 7680x4320");
+  fps = a.num("fps", fps);
+  if (!(fps >= 1.0 && fps <= 120.0)) throw UsageError("--fps must be 1 to 120");
+}
+
 }  // namespace kenka::cli

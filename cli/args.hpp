@@ -41,6 +41,12 @@ std::vector<WindChange> parse_turns(const std::string& text, double speed_m_s, d
 // "1280x720" -> 1280, 720; false when it is not WIDTHxHEIGHT.
 bool parse_size(const std::string& text, int& width, int& height);
 
+// For the commands that make video: --out names an .mp4 (H.264) or .avi (Motion JPEG) in a
+// writable folder; --size WxH (even, 16x16 to 7680x4320) and --fps (1 to 120) as given or left.
+// Throws UsageError naming the option.
+void check_video_path(const std::string& path);
+void read_frame_options(const Args& a, int& width, int& height, double& fps);
+
 // "a,b,c" -> {"a", "b", "c"} (an option's list).
 std::vector<std::string> split_list(const std::string& text);
 

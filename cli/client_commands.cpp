@@ -233,8 +233,7 @@ int run_client(const char* who, net::ClientSettings cs, BotKind bot, const BotSe
     };
     hooks.on_second = [&](const net::MatchClient& c) {
       if (json || c.player() < 0) return;
-      const net::KiteView k = c.world().kite_at(
-          c.player(), static_cast<double>(c.host_tick_estimate()) - c.tick_hz() / static_cast<double>(c.snapshot_hz()));
+      const net::KiteView k = c.world().kite_at(c.player(), c.display_tick());
       std::printf("          kite %.1f m up, %.1f m out; hand feels %.1f N", k.kite.z(), k.line_m,
                   c.haptic().valid ? c.haptic().tension_n : k.tension_n);
       if (loop) {

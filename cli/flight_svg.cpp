@@ -12,7 +12,7 @@ namespace kenka::cli {
 
 namespace {
 
-struct Frame {  // maps a data rectangle onto a pixel rectangle, y up
+struct Frame {            // maps a data rectangle onto a pixel rectangle, y up
   double x0, x1, y0, y1;  // data
   double px, py, pw, ph;  // pixels
   double sx(double x) const { return px + (x - x0) / (x1 - x0) * pw; }
@@ -28,10 +28,14 @@ std::string num(double v) {
 std::string escape(const std::string& s) {
   std::string o;
   for (char c : s) {
-    if (c == '<') o += "&lt;";
-    else if (c == '>') o += "&gt;";
-    else if (c == '&') o += "&amp;";
-    else o += c;
+    if (c == '<')
+      o += "&lt;";
+    else if (c == '>')
+      o += "&gt;";
+    else if (c == '&')
+      o += "&amp;";
+    else
+      o += c;
   }
   return o;
 }
@@ -64,7 +68,9 @@ void begin_clip(std::ostringstream& o, const Frame& f) {
   o << "<clipPath id='c" << id << "'><rect x='" << num(f.px) << "' y='" << num(f.py) << "' width='" << num(f.pw)
     << "' height='" << num(f.ph) << "'/></clipPath>\n<g clip-path='url(#c" << id << ")'>\n";
 }
-void end_clip(std::ostringstream& o) { o << "</g>\n"; }
+void end_clip(std::ostringstream& o) {
+  o << "</g>\n";
+}
 
 // Rounds a span up to a tidy axis end.
 double tidy(double v) {
@@ -95,7 +101,8 @@ std::string flight_svg(const std::string& title, const std::vector<FlightSample>
     side = std::max(side, std::abs(p.y()));
   };
   for (const auto& p : s.line.x) grow(p);
-  for (const auto& t : s.tails) for (const auto& p : t.x) grow(p);
+  for (const auto& t : s.tails)
+    for (const auto& p : t.x) grow(p);
   for (const auto& smp : samples) grow(smp.kite_x);
   const double span = tidy(std::max(reach, top) * 1.05);
 
@@ -161,20 +168,27 @@ std::string flight_svg(const std::string& title, const std::vector<FlightSample>
   // Close-up of the kite from the side, to scale, with its bowed spars seen from above.
   {
     const double half = 0.5 * tidy(2.2 * std::max(fm.kite.span_m, fm.kite.height_m));
-    const Frame k{s.kite.x.x() - half, s.kite.x.x() + half, s.kite.x.z() - 0.6 * half, s.kite.x.z() + 0.6 * half,
-                  70, 560, 200, 120};
+    const Frame k{s.kite.x.x() - half,
+                  s.kite.x.x() + half,
+                  s.kite.x.z() - 0.6 * half,
+                  s.kite.x.z() + 0.6 * half,
+                  70,
+                  560,
+                  200,
+                  120};
     axes(o, k, "x (m)", "the kite, side view", 2);
     begin_clip(o, k);
     draw_world(k, side_view);
     end_clip(o);
     const auto bent = bent_spars(fm, s.kite);
     if (!bent.empty()) {
-      const Frame b{-0.6 * fm.kite.span_m, 0.6 * fm.kite.span_m, -0.1 * fm.kite.span_m, 0.3 * fm.kite.span_m, 300, 560,
-                    170, 120};
+      const Frame b{
+          -0.6 * fm.kite.span_m, 0.6 * fm.kite.span_m, -0.1 * fm.kite.span_m, 0.3 * fm.kite.span_m, 300, 560, 170, 120};
       axes(o, b, "", "bowed spar, from above (m)", 2);
       for (const auto& spar : bent) {
         std::vector<Vec2> shape;
-        for (int i = BentSpar::kSamples - 1; i >= 0; --i) shape.emplace_back(-spar.half_shape[i].x(), spar.half_shape[i].y());
+        for (int i = BentSpar::kSamples - 1; i >= 0; --i)
+          shape.emplace_back(-spar.half_shape[i].x(), spar.half_shape[i].y());
         for (int i = 1; i < BentSpar::kSamples; ++i) shape.emplace_back(spar.half_shape[i].x(), spar.half_shape[i].y());
         polyline(o, b, shape, "#a60", 2.0);
       }

@@ -73,8 +73,8 @@ int fly_command(const std::vector<std::string>& argv) {
   bool json = false;
   try {
     Args a(argv,
-           {"kite", "wind", "direction", "line", "segments", "material", "diameter", "seconds", "walk", "walk-after",
-            "reel", "seed", "substeps", "csv", "svg", "assets", "arena", "spinup", "gusts", "turn"},
+           {"kite", "wind", "direction", "line", "segments", "material", "diameter", "seconds", "walk",  "walk-after",
+            "reel", "seed", "substeps",  "csv",  "svg",      "assets",   "arena",    "spinup",  "gusts", "turn"},
            {"json", "no-tails", "help"});
     if (a.has("help")) {
       std::fputs(kHelp, stdout);

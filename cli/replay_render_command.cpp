@@ -63,17 +63,10 @@ int replay_render_command(const std::vector<std::string>& argv) {
     if (path.empty()) throw UsageError("which replay? (kenka replay render FILE --out VIDEO)");
     out = a.str("out", "");
     if (out.empty()) throw UsageError("render needs --out VIDEO (.mp4 or .avi)");
-    if (out.size() < 5 || (out.substr(out.size() - 4) != ".mp4" && out.substr(out.size() - 4) != ".avi"))
-      throw UsageError("--out " + out + ": a video's name ends in .mp4 (H.264) or .avi (Motion JPEG)");
-    require_writable("out", out);
+    check_video_path(out);
     std::string why;
     if (!render::parse_camera(a.str("camera", "orbit"), s.camera, why)) throw UsageError("--camera: " + why);
-    if (a.has("size") && !parse_size(a.str("size", ""), s.width, s.height))
-      throw UsageError("--size wants WxH, e.g. 1280x720");
-    if (s.width < 16 || s.height < 16 || s.width > 7680 || s.height > 4320 || s.width % 2 || s.height % 2)
-      throw UsageError("--size must be even, 16x16 to 7680x4320");
-    s.fps = a.num("fps", 30.0);
-    if (!(s.fps >= 1.0 && s.fps <= 120.0)) throw UsageError("--fps must be 1 to 120");
+    read_frame_options(a, s.width, s.height, s.fps);
     s.from_s = a.num("from", 0.0);
     s.to_s = a.num("to", -1.0);
     if (s.from_s < 0.0 || (a.has("to") && !(s.to_s > s.from_s))) throw UsageError("--from and --to: 0 <= from < to");

@@ -81,19 +81,10 @@ int spectate_command(const std::vector<std::string>& argv) {
     http = a.str("http", "");
     out = a.str("out", "");
     if (http.empty() && out.empty()) throw UsageError("nothing to do: give --http HOST:PORT, --out VIDEO or both");
-    if (!out.empty()) {
-      if (out.size() < 5 || (out.substr(out.size() - 4) != ".mp4" && out.substr(out.size() - 4) != ".avi"))
-        throw UsageError("--out " + out + ": a video's name ends in .mp4 (H.264) or .avi (Motion JPEG)");
-      require_writable("out", out);
-    }
+    if (!out.empty()) check_video_path(out);
     std::string why;
     if (!render::parse_camera(a.str("camera", "orbit"), camera, why)) throw UsageError("--camera: " + why);
-    if (a.has("size") && !parse_size(a.str("size", ""), width, height))
-      throw UsageError("--size wants WxH, e.g. 1280x720");
-    if (width < 16 || height < 16 || width > 7680 || height > 4320 || width % 2 || height % 2)
-      throw UsageError("--size must be even, 16x16 to 7680x4320");
-    fps = a.num("fps", 30.0);
-    if (!(fps >= 1.0 && fps <= 120.0)) throw UsageError("--fps must be 1 to 120");
+    read_frame_options(a, width, height, fps);
     quality = static_cast<int>(a.integer_in("quality", 80, 10, 100));
     seconds = a.num("seconds", 0.0);
     if (seconds < 0.0) throw UsageError("--seconds must be positive");
@@ -159,8 +150,7 @@ int spectate_command(const std::vector<std::string>& argv) {
           // The world as the snapshots have it, the kites interpolated to one snapshot interval
           // behind the host's clock (smooth, as the player clients show them).
           shown = world.state();
-          const double tick = static_cast<double>(client.host_tick_estimate()) -
-                              client.tick_hz() / static_cast<double>(client.snapshot_hz());
+          const double tick = client.display_tick();
           for (int i = 0; i < world.players(); ++i) {
             const net::KiteView k = world.kite_at(i, tick);
             shown.fliers[i].kite.x = k.kite;

@@ -50,8 +50,8 @@ cv::Mat draw(const Slice& s, double vmax, const std::string& title, const std::s
       if (d.norm() < 1e-6) continue;
       const Vec2 u = d.normalized() * (0.45 * every * px);
       const cv::Point a(c * px + px / 2, r * px + px / 2);
-      cv::arrowedLine(colour, a, a + cv::Point(static_cast<int>(u.x()), static_cast<int>(-u.y())), cv::Scalar(255, 255, 255),
-                      1, cv::LINE_AA, 0, 0.3);
+      cv::arrowedLine(colour, a, a + cv::Point(static_cast<int>(u.x()), static_cast<int>(-u.y())),
+                      cv::Scalar(255, 255, 255), 1, cv::LINE_AA, 0, 0.3);
     }
   }
   cv::Mat out(H + 2 * kMargin, W + kMargin + kBar + 20, CV_8UC3, cv::Scalar(255, 255, 255));
@@ -88,8 +88,8 @@ void write_png(const std::string& path, const cv::Mat& image) {
 
 }  // namespace
 
-void write_wind_pictures(const std::string& prefix, const Arena& arena, const WindGridModel& g,
-                         const WindGridState& st, const WindInflow& inflow) {
+void write_wind_pictures(const std::string& prefix, const Arena& arena, const WindGridModel& g, const WindGridState& st,
+                         const WindInflow& inflow) {
   const double dx = g.dx_m;
   const double vmax = std::max(1.0, 1.25 * log_law_speed(inflow, g.nz * dx));
   // Plan: 10 m above the ground, north (+y) up.
@@ -108,9 +108,8 @@ void write_wind_pictures(const std::string& prefix, const Arena& arena, const Wi
       plan.flow.emplace_back(v.x(), v.y());
     }
   }
-  write_png(prefix + "-plan.png",
-            draw(plan, vmax, arena.name + ": wind speed 10 m above the ground", "x: downwind of the grid origin",
-                 "y (m)", dx));
+  write_png(prefix + "-plan.png", draw(plan, vmax, arena.name + ": wind speed 10 m above the ground",
+                                       "x: downwind of the grid origin", "y (m)", dx));
 
   // Section: a vertical cut through the centre along the wind.
   const double a = inflow.direction_deg / kDegPerRad;
@@ -132,9 +131,8 @@ void write_wind_pictures(const std::string& prefix, const Arena& arena, const Wi
       cut.flow.emplace_back(v.x() * dir.x() + v.y() * dir.y(), v.z());
     }
   }
-  write_png(prefix + "-section.png",
-            draw(cut, vmax, arena.name + ": wind speed on a vertical cut along the wind", "along the wind",
-                 "height (m)", dx));
+  write_png(prefix + "-section.png", draw(cut, vmax, arena.name + ": wind speed on a vertical cut along the wind",
+                                          "along the wind", "height (m)", dx));
 }
 
 }  // namespace kenka::cli

@@ -4,19 +4,21 @@
 
 namespace kenka::net {
 
-double LineEndModel::displayed_stiffness_n_m() const {
-  const double k = feel_.force_scale * feel_.world_per_device * std::max(0.0, feed_.stiffness_n_m);
+// The line's stiffness at the stylus in series with the coupling.
+double LineEndModel::shown_stiffness(double line_stiffness_n_m) const {
+  const double k = feel_.force_scale * feel_.world_per_device * std::max(0.0, line_stiffness_n_m);
   const double kc = feel_.coupling_stiffness_n_m;
   return k + kc > 0.0 ? k * kc / (k + kc) : 0.0;
 }
 
+double LineEndModel::displayed_stiffness_n_m() const {
+  return shown_stiffness(feed_.stiffness_n_m);
+}
+
 Vec3 LineEndModel::model_force(const LineFeed& f, const Vec3& stylus_m) const {
-  const double k = feel_.force_scale * feel_.world_per_device * std::max(0.0, f.stiffness_n_m);
-  const double kc = feel_.coupling_stiffness_n_m;
-  const double k_shown = k + kc > 0.0 ? k * kc / (k + kc) : 0.0;
   const double pulled_out_m = -f.direction.dot(stylus_m - f.stylus_ref_m);
   // A line pulls and never pushes.
-  const double t = std::max(0.0, feel_.force_scale * f.tension_n + k_shown * pulled_out_m);
+  const double t = std::max(0.0, feel_.force_scale * f.tension_n + shown_stiffness(f.stiffness_n_m) * pulled_out_m);
   return t * f.direction;
 }
 

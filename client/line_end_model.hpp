@@ -47,6 +47,7 @@ class LineEndModel {
 
  private:
   Vec3 model_force(const LineFeed& f, const Vec3& stylus_m) const;
+  double shown_stiffness(double line_stiffness_n_m) const;
   LineFeel feel_;
   LineFeed feed_;
   Vec3 jump_ = Vec3::Zero();  // what the new feed would have stepped the force by, blended out

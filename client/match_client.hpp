@@ -69,6 +69,11 @@ class MatchClient {
   void send(const PlayerInput& input, std::uint64_t tick);
   // The tick the host is about to step, estimated from the newest snapshot's arrival.
   std::uint64_t host_tick_estimate() const;
+  // The tick to show the world at: one snapshot interval behind the host, so that kites are
+  // interpolated between two snapshots rather than held at the newest.
+  double display_tick() const {
+    return static_cast<double>(host_tick_estimate()) - tick_hz_ / static_cast<double>(snapshot_hz_);
+  }
 
   int player() const { return player_; }
   std::uint64_t token() const { return token_; }

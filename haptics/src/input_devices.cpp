@@ -19,6 +19,22 @@ DeviceLimits no_force_limits() {
   return l;
 }
 
+namespace {
+// A device without force: each 1 kHz tick reads what is waiting and hands the reading to the
+// loop (for its input and its figures; there is no force to display). Normal priority.
+void start_polling(ServoThread& thread, std::function<void()> poll, std::function<DeviceReading()> reading,
+                   ServoCallback servo) {
+  thread.start(
+      [poll = std::move(poll), reading = std::move(reading), servo = std::move(servo)](double t_s) {
+        poll();
+        DeviceReading r = reading();
+        r.t_s = t_s;
+        servo(r);
+      },
+      1e-3, 0);
+}
+}  // namespace
+
 // ---- gamepad ----
 
 GamepadDevice::GamepadDevice(const std::string& path) : path_(path) {
@@ -73,14 +89,8 @@ DeviceReading GamepadDevice::reading() const {
 }
 
 void GamepadDevice::start(ServoCallback servo) {
-  thread_.start(
-      [this, servo = std::move(servo)](double t_s) {
-        poll();
-        DeviceReading r = reading();
-        r.t_s = t_s;
-        servo(r);  // no force to display: the loop runs for its input and its figures
-      },
-      1e-3, 0);
+  start_polling(
+      thread_, [this] { poll(); }, [this] { return reading(); }, std::move(servo));
 }
 
 // ---- keyboard ----
@@ -212,14 +222,8 @@ DeviceReading KeyboardDevice::reading() const {
 }
 
 void KeyboardDevice::start(ServoCallback servo) {
-  thread_.start(
-      [this, servo = std::move(servo)](double t_s) {
-        poll();
-        DeviceReading r = reading();
-        r.t_s = t_s;
-        servo(r);
-      },
-      1e-3, 0);
+  start_polling(
+      thread_, [this] { poll(); }, [this] { return reading(); }, std::move(servo));
 }
 
 }  // namespace kenka::haptics
