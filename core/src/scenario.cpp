@@ -35,6 +35,20 @@ Vec3 wind_direction(const FlyScenario& s) {
   return Vec3(std::cos(a), std::sin(a), 0.0);
 }
 
+// The test rigs' kite: the design without its tails, on the given line.
+FlyScenario tailless(const KiteDesign& kite, double wind_m_s, double line_m, int segments, const std::string& material,
+                     double diameter_m) {
+  FlyScenario sc;
+  sc.design = kite;
+  sc.design.tails.clear();
+  sc.wind_m_s = wind_m_s;
+  sc.line_m = line_m;
+  sc.segments = segments;
+  sc.line_material = material;
+  sc.line_diameter_m = diameter_m;
+  return sc;
+}
+
 }  // namespace
 
 void add_flier(const FlyScenario& s, Flight& f) {
@@ -135,13 +149,7 @@ HangingFlight make_hanging_line(const HangingLine& spec, const KiteDesign& kite,
   require(spec.span_m > 0.0 && spec.span_m <= spec.length_m, "the span must be positive and no longer than the line");
   HangingFlight h;
   FlyScenario& sc = h.scenario;
-  sc.design = kite;
-  sc.design.tails.clear();
-  sc.wind_m_s = 0.0;
-  sc.line_m = spec.length_m;
-  sc.segments = spec.segments;
-  sc.line_material = spec.material;
-  sc.line_diameter_m = spec.diameter_m;
+  sc = tailless(kite, 0.0, spec.length_m, spec.segments, spec.material, spec.diameter_m);
   sc.hand_height_m = spec.height_m;
   sc.launch_elevation_deg = 0.0;
   sc.dt_s = spec.dt_s;
@@ -190,6 +198,65 @@ Flight make_crossed_lines(const CrossedLines& spec, const KiteDesign& kite, cons
   f.model.fliers[0].line_abrasiveness = spec.abrasiveness_a;
   f.model.fliers[1].line_abrasiveness = spec.abrasiveness_b;
   f.model.contacts.enabled = true;
+  return f;
+}
+
+Flight make_sawing_lines(const SawingLines& spec, const KiteDesign& kite, const AeroTable& aero) {
+  require(spec.cross_at_m > 1.0 && spec.cross_at_m < spec.line_b_m - 1.0, "the crossing must be on line b");
+  require(spec.span_a_m > 0.0 && spec.slack_a >= 0.0, "line a needs a span and no negative slack");
+  require(std::isfinite(spec.settle_s) && spec.settle_s >= 0.0 && spec.settle_s <= 600.0, "settle for 0 to 600 s");
+  require(std::isfinite(spec.press_m) && spec.press_m >= 0.0 && spec.press_m < spec.cross_at_m, "press a 0 m or more into b");
+  FlyScenario b = tailless(kite, spec.wind_m_s, spec.line_b_m, spec.segments_b, spec.material, spec.diameter_b_m);
+  b.wind_direction_deg = 90.0;
+  b.seconds = spec.settle_s;
+  Flight f = make_flight(b, aero);
+  for (std::uint64_t k = 0; k < static_cast<std::uint64_t>(std::lround(spec.settle_s / f.model.dt_s)); ++k) {
+    step(f.model, f.state, fly_inputs(b, f, k));
+  }
+  // Where b's line passes the crossing, and which way is up across it.
+  const ChainState& lb = f.state.fliers[0].line;
+  const double s_m = f.state.fliers[0].reel_material_m - spec.cross_at_m;
+  int seg = 0;
+  while (seg + 1 < lb.segments() && lb.material_m[seg + 1] > s_m) ++seg;
+  const double t = (lb.material_m[seg] - s_m) / std::max(lb.material_m[seg] - lb.material_m[seg + 1], 1e-12);
+  const Vec3 at = lb.x[seg] + std::clamp(t, 0.0, 1.0) * (lb.x[seg + 1] - lb.x[seg]);
+  // a lies along x; it is pressed across b, along the normal of both that points up.
+  const Vec3 up = Vec3::UnitX().cross((lb.x[seg + 1] - lb.x[seg]).normalized()).normalized();
+
+  HangingLine a;
+  a.span_m = spec.span_a_m;
+  a.length_m = spec.span_a_m * (1.0 + spec.slack_a);
+  a.segments = spec.segments_a;
+  a.material = spec.material;
+  a.diameter_m = spec.diameter_a_m;
+  a.height_m = 0.0;
+  Flight g = make_hanging_line(a, kite, aero).flight;
+  FlierState fa = g.state.fliers[0];
+  const Vec3 shift =
+      at + Vec3(-0.5 * spec.span_a_m, 0.0, 0.0) + (0.5 * (spec.diameter_a_m + spec.diameter_b_m) + 0.02) * up - fa.hand;
+  for (auto& x : fa.line.x) x += shift;
+  fa.hand += shift;
+  fa.kite.x += shift;
+  // a first, so that its flier index is 0 as in CrossedLines.
+  f.model.fliers.insert(f.model.fliers.begin(), g.model.fliers[0]);
+  f.state.fliers.insert(f.state.fliers.begin(), fa);
+  f.model.contacts.enabled = true;
+  // The press, with both lines plain and the wear it made forgotten.
+  const Vec3 hand_a = f.state.fliers[0].hand, hand_b = f.state.fliers[1].hand;
+  const auto press_ticks = static_cast<int>(std::lround(1.0 / f.model.dt_s));
+  Vec3 moved = Vec3::Zero();
+  for (int k = 0; k < 2 * press_ticks; ++k) {
+    const Vec3 down = -spec.press_m * std::min(1.0, static_cast<double>(k + 1) / press_ticks) * up;
+    f.state.fliers[0].kite.x += down - moved;
+    moved = down;
+    Inputs in;
+    in.fliers.push_back({hand_a + down, 0.0});
+    in.fliers.push_back({hand_b, 0.0});
+    step(f.model, f.state, in);
+  }
+  for (FlierState& fs : f.state.fliers) fs.wear.clear();
+  f.model.fliers[0].line_abrasiveness = spec.abrasiveness_a;
+  f.model.fliers[1].line_abrasiveness = spec.abrasiveness_b;
   return f;
 }
 

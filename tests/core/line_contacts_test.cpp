@@ -5,15 +5,20 @@
 //   lower one carries the upper's weight), and never passes through it, even driven through at
 //   several times the radii per substep (the crossing is tracked: a `Hook` keeps the side);
 // - lifted away, the lines separate;
-// - Archard wear (V = K F_n s / H; Archard, J. Appl. Phys. 24, 1953): a line held still under
-//   a sawing line wears at one spot and is cut first, the sawing line's wear spreads along it
-//   (kite fighters' "let line out through the cut", shared/notes/physics-notes.md); a heavier
-//   sawing line (higher normal force) cuts sooner; an abrasive coating cuts a plain line first.
+// - Archard wear (V = K F_n s / H; Archard, J. Appl. Phys. 24, 1953), on a line held across a
+//   kite's line and pressed into it (SawingLines): between equal lines the one held still wears
+//   at one spot and is cut, the one let out through the contact spreads its wear along what
+//   passed (kite fighters' "let line out through the cut", shared/notes/physics-notes.md); a
+//   harder press (a larger normal force, measured from the held line's statics) cuts sooner; a
+//   glass-coated line cuts a plain one, and a plain one does not cut it.
 #include <fcl/geometry/shape/capsule.h>
 #include <fcl/narrowphase/distance.h>
 #include <gtest/gtest.h>
 
+#include <climits>
 #include <cmath>
+#include <cstdint>
+#include <functional>
 
 #include "fixture.hpp"
 #include "kenka/rng.hpp"
@@ -184,6 +189,142 @@ TEST(LineContacts, AWornStretchBreaksAndTheFreedKiteLandsDownwind) {
   EXPECT_LT(s.kite.x.z(), 1.0);                 // down
   EXPECT_GT(s.kite.x.x(), hand.x() + 20.0);     // downwind (the wind blows along +x)
   EXPECT_LT(s.remnant.tension_n.front(), 1.0);  // the hand's line is slack
+}
+
+// The sawing rig (scenario.hpp): a held across b's flying line, pressed into it.
+struct Saw {
+  Flight f;
+  Vec3 hand_a, hand_b;
+  std::uint64_t cut_tick_a = 0, cut_tick_b = 0;  // 0: not cut
+  double start_s = 0.0;
+};
+Saw saw_rig(const SawingLines& spec) {
+  Saw r;
+  r.f = make_sawing_lines(spec, test::design("rectangle"), test::aero());
+  r.hand_a = r.f.state.fliers[0].hand;
+  r.hand_b = r.f.state.fliers[1].hand;
+  r.start_s = r.f.state.tick * r.f.model.dt_s;
+  return r;
+}
+// b's hand reels at `reel_m_s` and moves by `stroke(t)` along b's line toward the kite; a is held.
+void run_saw(Saw& r, double seconds, double reel_m_s, const std::function<double(double)>& stroke = {}) {
+  const Vec3 along = (r.f.state.fliers[1].line.x[1] - r.f.state.fliers[1].line.x[0]).normalized();
+  const auto ticks = static_cast<int>(std::lround(seconds / r.f.model.dt_s));
+  for (int k = 0; k < ticks; ++k) {
+    const double t = (r.f.state.tick + 1) * r.f.model.dt_s - r.start_s;
+    Inputs in;
+    in.fliers.push_back({r.hand_a, 0.0});
+    in.fliers.push_back({r.hand_b + (stroke ? stroke(t) : 0.0) * along, reel_m_s});
+    const StepReport rep = step(r.f.model, r.f.state, in);
+    ASSERT_TRUE(rep.ok()) << rep.errors.front();
+    ASSERT_LT(rep.max_line_strain, test::kMaxLineStrain) << "at " << t << " s";
+    for (const MatchEvent& e : rep.events) {
+      if (e.kind != EventKind::Cut) continue;
+      (e.player == 0 ? r.cut_tick_a : r.cut_tick_b) = r.f.state.tick;
+    }
+  }
+}
+// The most of one bin of a flier's line worn away, as a fraction of the line's section.
+double worn_fraction(const Flight& f, int flier) {
+  const FlierModel& fm = f.model.fliers[flier];
+  const double bin_volume = kPi * 0.25 * fm.line.width_m * fm.line.width_m * f.model.contacts.wear_bin_m;
+  double most = 0.0;
+  for (const WearSpot& w : f.state.fliers[flier].wear) most = std::max(most, w.worn_m3 / bin_volume);
+  return most;
+}
+double worn_volume(const Flight& f, int flier) {
+  double v = 0.0;
+  for (const WearSpot& w : f.state.fliers[flier].wear) v += w.worn_m3;
+  return v;
+}
+// How long a stretch of a flier's line carries wear of at least `fraction` of the most worn bin.
+double worn_length_m(const Flight& f, int flier, double fraction) {
+  const std::vector<WearSpot>& wear = f.state.fliers[flier].wear;
+  double most = 0.0;
+  for (const WearSpot& w : wear) most = std::max(most, w.worn_m3);
+  if (most <= 0.0) return 0.0;
+  std::int64_t lo = INT64_MAX, hi = INT64_MIN;
+  for (const WearSpot& w : wear) {
+    if (w.worn_m3 < fraction * most) continue;
+    lo = std::min(lo, w.bin);
+    hi = std::max(hi, w.bin);
+  }
+  return (hi - lo + 1) * f.model.contacts.wear_bin_m;
+}
+// The normal force b presses on a with, from a's statics: a carries nothing but its weight, the
+// wind on it and b's push, so b's push is what balances the pulls of a's two held ends.
+double normal_force_on_a(const Flight& f) {
+  const ChainState& a = f.state.fliers[0].line;
+  const int n = a.segments();
+  const Vec3 pull_hand = a.tension_n[0] * (a.x[0] - a.x[1]).normalized();
+  const Vec3 pull_kite = a.tension_n[n - 1] * (a.x[n] - a.x[n - 1]).normalized();
+  const double weight_n = f.model.fliers[0].line.mass_per_m * a.length_m() * f.model.env.gravity_m_s2;
+  return (pull_hand + pull_kite - Vec3(0.0, 0.0, weight_n)).norm();
+}
+
+TEST(Wear, BetweenEqualLinesTheOneLetOutThroughTheContactOutlastsTheOneHeldStill) {
+  // Both lines glass-coated. a is held still: it wears at one spot, b's width. b is let out at
+  // 0.5 m/s: its wear is spread along all the line that passed the contact. Kite fighters let
+  // line out while sawing for this reason (shared/notes/physics-notes.md, "Cutting").
+  SawingLines spec;
+  Saw r = saw_rig(spec);
+  ASSERT_GT(normal_force_on_a(r.f), 1.0) << "the press does not load the contact";
+  run_saw(r, 6.0, 0.5);
+  ASSERT_GT(r.cut_tick_a, 0u) << "a held still was not cut; worn " << worn_fraction(r.f, 0);
+  EXPECT_EQ(r.cut_tick_b, 0u);
+  EXPECT_LT(worn_fraction(r.f, 1), 0.1) << "b's wear should be spread out";
+  EXPECT_LT(worn_length_m(r.f, 0, 0.1), 0.01) << "a's wear is at one spot";
+  EXPECT_GT(worn_length_m(r.f, 1, 0.1), 0.2) << "b's wear is along the line let out";
+}
+
+TEST(Wear, AHarderPressCutsSooner) {
+  // Archard (J. Appl. Phys. 24, 1953): V = K F_n s / H, so at the same sawing a larger normal
+  // force cuts sooner. Plain a held still, glass b's hand sawing +-0.2 m at 1 Hz along its line;
+  // a pressed 0.5 m and 1.5 m into b's line. The normal force is measured from a's statics.
+  auto cut_after = [](double press_m, double& force_n) {
+    SawingLines spec;
+    spec.press_m = press_m;
+    spec.abrasiveness_a = 0.0;
+    Saw r = saw_rig(spec);
+    force_n = normal_force_on_a(r.f);
+    run_saw(r, 20.0, 0.0, [](double t) { return 0.2 * std::sin(2.0 * kPi * t); });
+    EXPECT_GT(r.cut_tick_a, 0u) << "pressed " << press_m << " m: not cut; worn " << worn_fraction(r.f, 0);
+    return r.cut_tick_a * r.f.model.dt_s - r.start_s;
+  };
+  double f_light = 0.0, f_hard = 0.0;
+  const double light_s = cut_after(0.5, f_light);
+  const double hard_s = cut_after(1.5, f_hard);
+  ASSERT_GT(f_hard, 1.5 * f_light) << "the harder press should press harder";
+  EXPECT_LT(hard_s, light_s) << "F_n " << f_light << " and " << f_hard << " N, cut after " << light_s << " and "
+                             << hard_s << " s";
+}
+
+TEST(Wear, TheCoatedLineCutsThePlainOneFirst) {
+  // The same rig, b's hand sawing +-0.2 m along its line, a held still (the line that loses
+  // between equal lines, above). Plain a against glass-coated b is cut within seconds; coated a
+  // against plain b is not cut in five times that,
+  // and plain b is the one that wears (K from the other line's coating: glass grit is a two-body
+  // abrasive, 1e-3 to 1e-1, against polymer-on-polymer adhesive wear, 1e-6 to 1e-4; Hutchings
+  // & Shipway, "Tribology", 2017, ch. 5-6).
+  SawingLines plain_a;
+  plain_a.abrasiveness_a = 0.0;
+  plain_a.abrasiveness_b = 1.0;
+  const auto saw = [](double t) { return 0.2 * std::sin(2.0 * kPi * t); };  // +-0.2 m at 1 Hz
+  Saw r = saw_rig(plain_a);
+  run_saw(r, 6.0, 0.0, saw);
+  ASSERT_GT(r.cut_tick_a, 0u) << "plain a was not cut by glass b";
+  EXPECT_EQ(r.cut_tick_b, 0u);
+  const double cut_after_s = r.cut_tick_a * r.f.model.dt_s - r.start_s;
+
+  SawingLines coated_a;
+  coated_a.abrasiveness_a = 1.0;
+  coated_a.abrasiveness_b = 0.0;
+  Saw q = saw_rig(coated_a);
+  run_saw(q, 5.0 * cut_after_s, 0.0, saw);
+  EXPECT_GT(normal_force_on_a(q.f), 1.0) << "the lines parted";
+  EXPECT_EQ(q.cut_tick_a, 0u) << "coated a was cut by plain b";
+  EXPECT_LT(worn_fraction(q.f, 0), 0.01);
+  EXPECT_GT(worn_volume(q.f, 1), 100.0 * worn_volume(q.f, 0));
 }
 
 }  // namespace

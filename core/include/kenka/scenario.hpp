@@ -125,6 +125,28 @@ struct CrossedLines {
 };
 Flight make_crossed_lines(const CrossedLines& spec, const KiteDesign& kite, const AeroTable& aero);
 
+// A line pressed across a flying line (issue #4's wear tests): line b flies a kite in uniform
+// wind (blowing along +y) from a hand at the origin; line a is hung across it along x between a
+// hand and a held kite, just above b's line where b has `cross_at_m` of line below it, then
+// pressed `press_m` into it across both lines (its two ends moved over a second, and a second more to
+// settle, with wear off), so that b bends under a and presses on it with its kite's pull. The
+// tests then let b out through the contact, saw with b's hand, or hold it. Flier 0 is a, 1 is b.
+struct SawingLines {
+  double wind_m_s = 6.0;
+  double line_b_m = 30.0;
+  int segments_b = 60;
+  double cross_at_m = 12.0;  // along b from its hand
+  double span_a_m = 8.0;
+  double slack_a = 0.0005;   // a's length over its span, less one: nearly taut
+  int segments_a = 40;
+  double press_m = 1.0;
+  std::string material = "polyester";
+  double diameter_a_m = 0.8e-3, diameter_b_m = 0.8e-3;
+  double abrasiveness_a = 1.0, abrasiveness_b = 1.0;
+  double settle_s = 15.0;    // b flies alone this long first
+};
+Flight make_sawing_lines(const SawingLines& spec, const KiteDesign& kite, const AeroTable& aero);
+
 // Runs the scenario to the end. `on_sample`, if given, sees every tick.
 FlightSummary run_flight(const FlyScenario& scenario, Flight& flight,
                          const std::function<void(const FlightSample&)>& on_sample = {});
