@@ -17,6 +17,10 @@
 // correction's multiplier over h^2 and the pull of the lines' tensions where they bend round
 // each other.
 //
+// Kites: a kite's box against another flier's segment or kite, FCL's deepest contact each
+// substep, pushed apart through the kite's effective mass (a held kite does not move: it pushes
+// like a wall) and the segment's barycentric inverse masses, with Coulomb friction as above.
+//
 // Wear (Archard): V = K F_n s / H on each line of a line-line contact, K from the other line's
 // abrasiveness, laid uniformly over the stretch of the line's own material that passed through
 // the contact during the substep, or over the other line's diameter when that is shorter (a
@@ -141,6 +145,107 @@ double bend_force(const ChainState& c, int seg, double t, const Vec3& n) {
 
 double material_at(const ChainState& c, int seg, double t) {
   return c.material_m[seg] + t * (c.material_m[seg + 1] - c.material_m[seg]);
+}
+
+// One side of a kite contact: a kite (immovable when held) or a segment of a line or tail,
+// moved by position corrections through its inverse masses (as in section 2).
+struct Body {
+  // a kite
+  const KiteModel* km = nullptr;
+  KiteBodyState* kite = nullptr;
+  KiteScratch* ks = nullptr;
+  bool held = false;
+  // or a segment, at parameter tt
+  Vec3* a = nullptr;
+  Vec3* b = nullptr;
+  double w0 = 0.0, w1 = 0.0, tt = 0.0;
+  Vec3 a_before = Vec3::Zero(), b_before = Vec3::Zero();
+  // The pose when FCL was asked: its contact points are where the material was then.
+  Vec3 x_asked = Vec3::Zero();
+  Quat q_asked = Quat::Identity();
+  Vec3 a_asked = Vec3::Zero(), b_asked = Vec3::Zero();
+
+  // Where the material point that was at p when asked is now, and where it was at the start of
+  // the substep.
+  Vec3 point(const Vec3& p) const {
+    if (!kite) return (1.0 - tt) * *a + tt * *b;
+    return kite->x + kite->q * (q_asked.conjugate() * (p - x_asked));
+  }
+  Vec3 point_asked(const Vec3& p) const { return kite ? p : (1.0 - tt) * a_asked + tt * b_asked; }
+  Vec3 point_before(const Vec3& p) const {
+    if (!kite) return (1.0 - tt) * a_before + tt * b_before;
+    return ks->x_prev + ks->q_prev * (q_asked.conjugate() * (p - x_asked));
+  }
+};
+
+Body kite_body(const Model& model, State& state, std::vector<FlierScratch>& scratch, int flier) {
+  Body k;
+  k.km = &model.fliers[flier].kite;
+  k.kite = &state.fliers[flier].kite;
+  k.ks = &scratch[flier].kite;
+  k.held = model.fliers[flier].kite_held || k.ks->inv_mass <= 0.0;
+  k.x_asked = k.kite->x;
+  k.q_asked = k.kite->q;
+  return k;
+}
+
+Body segment_body(ChainState& c, const ChainScratch& cs, int seg, const Vec3& p) {
+  Body s;
+  s.a = &c.x[seg];
+  s.b = &c.x[seg + 1];
+  s.w0 = cs.inv_mass[seg];
+  s.w1 = cs.inv_mass[seg + 1];
+  const Vec3 d = *s.b - *s.a;
+  s.tt = std::clamp((p - *s.a).dot(d) / std::max(d.squaredNorm(), 1e-12), 0.0, 1.0);
+  s.a_before = cs.x_prev[seg];
+  s.b_before = cs.x_prev[seg + 1];
+  s.a_asked = *s.a;
+  s.b_asked = *s.b;
+  return s;
+}
+
+// How far a unit push along n at p moves the body there (its generalised inverse mass).
+double weight(const Body& body, const Vec3& p, const Vec3& n) {
+  if (body.kite) {
+    if (body.held) return 0.0;
+    const Vec3 rn = (p - body.kite->x).cross(n);
+    return body.ks->inv_mass + rn.dot(body.ks->inv_inertia_world * rn);
+  }
+  return (1.0 - body.tt) * (1.0 - body.tt) * body.w0 + body.tt * body.tt * body.w1;
+}
+
+// Moves the body at p by the multiplier lambda along n.
+void move(Body& body, const Vec3& p, const Vec3& n, double lambda) {
+  if (body.kite) {
+    if (!body.held) apply_kite_correction(*body.km, *body.kite, *body.ks, p - body.kite->x, lambda * n);
+    return;
+  }
+  *body.a += lambda * (1.0 - body.tt) * body.w0 * n;
+  *body.b += lambda * body.tt * body.w1 * n;
+}
+
+// Pushes two bodies apart at p by what is left of `depth_asked` along n (from `first` toward `second`), then undoes
+// their relative slide there within the friction cone (as in section 2).
+void push_apart(Body& first, Body& second, const Vec3& p, const Vec3& n, double depth_asked, double friction) {
+  // What is left of the depth after the corrections already made at other points.
+  const double depth =
+      depth_asked - ((second.point(p) - second.point_asked(p)) - (first.point(p) - first.point_asked(p))).dot(n);
+  if (depth <= 0.0) return;
+  const double W = weight(first, p, n) + weight(second, p, n);
+  if (W <= 0.0) return;
+  const double lambda = depth / W;
+  move(first, p, n, -lambda);
+  move(second, p, n, lambda);
+  Vec3 slide = (second.point(p) - second.point_before(p)) - (first.point(p) - first.point_before(p));
+  slide -= slide.dot(n) * n;
+  const double slide_m = slide.norm();
+  if (slide_m <= 1e-12) return;
+  const Vec3 t = slide / slide_m;
+  const double Wt = weight(first, p, t) + weight(second, p, t);
+  if (Wt <= 0.0) return;
+  const double lambda_t = std::min(slide_m / Wt, friction * lambda);
+  move(first, p, t, lambda_t);
+  move(second, p, t, -lambda_t);
 }
 
 }  // namespace
@@ -380,58 +485,35 @@ void line_contacts(const Model& model, State& state, std::vector<FlierScratch>& 
     if (A.chain >= 0 && B.chain >= 0) continue;
     const Ref& K = A.chain < 0 ? A : B;
     const Ref& O = A.chain < 0 ? B : A;
-    const KiteModel& km = model.fliers[K.flier].kite;
-    KiteBodyState& kite = state.fliers[K.flier].kite;
-    KiteScratch& ks = scratch[K.flier].kite;
-    if (model.fliers[K.flier].kite_held || ks.inv_mass <= 0.0) continue;
+    Body kite = kite_body(model, state, scratch, K.flier);
     fcl::Transform3d tk;
-    const fcl::Boxd box = kite_shape(km, kite, cm.kite_thickness_m, tk);
-    fcl::CollisionRequestd request(1, true);
+    const fcl::Boxd box = kite_shape(*kite.km, *kite.kite, cm.kite_thickness_m, tk);
+    fcl::CollisionRequestd request(O.chain >= 0 ? 1 : 4, true);
     fcl::CollisionResultd result;
+    Body other;
     if (O.chain >= 0) {
       FlierState& fo = state.fliers[O.flier];
       ChainState& c = *chain_of(fo, O.chain);
-      const ChainScratch& cs = scratch[O.flier].chains[O.chain];
-      Vec3& a = c.x[O.segment];
-      Vec3& b = c.x[O.segment + 1];
+      const Vec3& a = c.x[O.segment];
+      const Vec3& b = c.x[O.segment + 1];
       const fcl::Capsuled cap(radius_of(model, fo, O.flier, O.chain), std::max((b - a).norm(), 1e-6));
       fcl::collide(&box, tk, &cap, capsule_pose(a, b), request, result);
       if (!result.isCollision()) continue;
-      const fcl::Contactd& ct = result.getContact(0);
-      const Vec3 n = ct.normal.normalized();  // from the kite toward the segment
-      const double depth = ct.penetration_depth;
-      const Vec3 p = ct.pos;
-      const double tt = std::clamp((p - a).dot(b - a) / std::max((b - a).squaredNorm(), 1e-12), 0.0, 1.0);
-      const Vec3 r = p - kite.x;
-      const Vec3 rn = r.cross(n);
-      const double w_kite = ks.inv_mass + rn.dot(ks.inv_inertia_world * rn);
-      const double w0 = cs.inv_mass[O.segment], w1 = cs.inv_mass[O.segment + 1];
-      const double W = w_kite + (1 - tt) * (1 - tt) * w0 + tt * tt * w1;
-      if (W <= 0.0 || depth <= 0.0) continue;
-      const double lambda = depth / W;
-      a += lambda * (1 - tt) * w0 * n;
-      b += lambda * tt * w1 * n;
-      apply_kite_correction(km, kite, ks, r, -lambda * n);
+      other = segment_body(c, scratch[O.flier].chains[O.chain], O.segment, result.getContact(0).pos);
     } else {
-      const Ref& K2 = O;
-      const KiteModel& km2 = model.fliers[K2.flier].kite;
-      KiteBodyState& kite2 = state.fliers[K2.flier].kite;
-      KiteScratch& ks2 = scratch[K2.flier].kite;
+      other = kite_body(model, state, scratch, O.flier);
       fcl::Transform3d t2;
-      const fcl::Boxd box2 = kite_shape(km2, kite2, cm.kite_thickness_m, t2);
+      const fcl::Boxd box2 = kite_shape(*other.km, *other.kite, cm.kite_thickness_m, t2);
       fcl::collide(&box, tk, &box2, t2, request, result);
       if (!result.isCollision()) continue;
-      const fcl::Contactd& ct = result.getContact(0);
-      const Vec3 n = ct.normal.normalized();
-      const double depth = ct.penetration_depth;
-      const Vec3 r1 = ct.pos - kite.x, r2 = ct.pos - kite2.x;
-      const Vec3 rn1 = r1.cross(n), rn2 = r2.cross(n);
-      const double w2 = model.fliers[K2.flier].kite_held ? 0.0 : ks2.inv_mass + rn2.dot(ks2.inv_inertia_world * rn2);
-      const double W = ks.inv_mass + rn1.dot(ks.inv_inertia_world * rn1) + w2;
-      if (W <= 0.0 || depth <= 0.0) continue;
-      const double lambda = depth / W;
-      apply_kite_correction(km, kite, ks, r1, -lambda * n);
-      if (w2 > 0.0) apply_kite_correction(km2, kite2, ks2, r2, lambda * n);
+    }
+    // Kite on kite: FCL's contact points of the two boxes (a sail lying on a sail touches at
+    // several; one point alone would let it rock), each corrected in turn.
+    for (std::size_t c = 0; c < result.numContacts(); ++c) {
+      const fcl::Contactd& ct = result.getContact(c);
+      if (!(ct.penetration_depth > 0.0)) continue;
+      ++stats.kite_contacts;
+      push_apart(kite, other, ct.pos, ct.normal.normalized(), ct.penetration_depth, cm.kite_friction);
     }
   }
 

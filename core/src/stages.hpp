@@ -117,6 +117,7 @@ struct WearDeposit {
 };
 struct ContactStats {
   int line_contacts = 0;
+  int kite_contacts = 0;
   double max_penetration_m = 0.0;
   std::vector<MatchEvent> new_contacts;
   std::vector<WearDeposit> wear;  // laid on the lines once the tick is done (a retried tick drops them)

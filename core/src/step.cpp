@@ -156,6 +156,7 @@ StepReport step(const Model& model, State& state, const Inputs& inputs) {
   }
   detail::apply_wear(model, state, contact_stats.wear);
   report.line_contacts = contact_stats.line_contacts;
+  report.kite_contacts = contact_stats.kite_contacts;
   report.max_penetration_m = contact_stats.max_penetration_m;
   report.events = std::move(contact_stats.new_contacts);
 

@@ -327,5 +327,101 @@ TEST(Wear, TheCoatedLineCutsThePlainOneFirst) {
   EXPECT_GT(worn_volume(q.f, 1), 100.0 * worn_volume(q.f, 0));
 }
 
+// A second flier whose kite is held at `centre` with attitude q, its line hanging slack from
+// the bridle to a hand 1.5 m along `hand_dir`: a kite to touch, in any world.
+void add_held_kite(Flight& f, const Vec3& centre, const Quat& q, const Vec3& hand_dir) {
+  HangingLine spec;
+  spec.length_m = 1.6;
+  spec.span_m = 1.5;
+  spec.segments = 8;
+  Flight g = make_hanging_line(spec, test::design("rectangle"), test::aero()).flight;
+  FlierState k = g.state.fliers[0];
+  k.kite.q = q;
+  k.kite.x = centre;
+  const Vec3 bridle = bridle_world(g.model.fliers[0], k.kite);
+  k.hand = bridle + 1.5 * hand_dir.normalized();
+  for (int j = 0; j <= spec.segments; ++j) k.line.x[j] = k.hand + (bridle - k.hand) * (double(j) / spec.segments);
+  f.model.fliers.push_back(g.model.fliers[0]);
+  f.state.fliers.push_back(k);
+}
+
+TEST(KiteContacts, ALineRestsOnAHeldKite) {
+  // A held kite pushes like a wall: a line hung across a kite held flat 0.3 m under its chord
+  // (its free sag is about 0.6 m) lies on the sail, its middle at the box's top plus the line's
+  // radius, not through it.
+  HangingLine spec;
+  spec.length_m = 10.1;
+  spec.span_m = 10.0;
+  spec.segments = 40;
+  Flight f = make_hanging_line(spec, test::design("rectangle"), test::aero()).flight;
+  const Vec3 centre = f.state.fliers[0].hand + Vec3(5.0, 0.0, -0.3);
+  add_held_kite(f, centre, Quat::Identity(), Vec3(0.0, -1.0, -1.0));
+  f.model.contacts.enabled = true;
+  Inputs in;
+  for (const FlierState& fs : f.state.fliers) in.fliers.push_back({fs.hand, 0.0});
+  int kite_contacts = 0;
+  for (int k = 0; k < static_cast<int>(4.0 / f.model.dt_s); ++k) {
+    const StepReport rep = step(f.model, f.state, in);
+    ASSERT_TRUE(rep.ok()) << rep.errors.front();
+    kite_contacts += rep.kite_contacts;
+  }
+  EXPECT_GT(kite_contacts, 0);
+  const ChainState& a = f.state.fliers[0].line;
+  const double top = centre.z() + 0.5 * f.model.contacts.kite_thickness_m + 0.5 * f.model.fliers[0].line.width_m;
+  const double mid_z = a.x[spec.segments / 2].z();
+  EXPECT_GT(mid_z, top - 0.005) << "the line went into the kite";
+  EXPECT_LT(mid_z, top + 0.02) << "the line does not rest on the kite";
+}
+
+// A free kite laid on a held kite tilted by `tilt_deg`, its line slack from a hand kept above it
+// (no wind): how far down the slope it has slid after `seconds`.
+double slide_on_incline(double tilt_deg, double friction, double seconds) {
+  HangingLine spec;  // the held kite's flier: a short line hung beside it
+  spec.length_m = 1.6;
+  spec.span_m = 1.5;
+  spec.segments = 8;
+  Flight f = make_hanging_line(spec, test::design("rectangle"), test::aero()).flight;
+  FlierState& held = f.state.fliers[0];
+  const Quat q0(Eigen::AngleAxisd(tilt_deg / kDegPerRad, Vec3::UnitX()));
+  const Vec3 centre(0.0, 0.0, 5.0);
+  held.kite.q = q0;
+  held.kite.x = centre;
+  const Vec3 bridle0 = bridle_world(f.model.fliers[0], held.kite);
+  held.hand = bridle0 + Vec3(0.0, 0.0, -1.5);
+  for (int j = 0; j <= spec.segments; ++j) {
+    held.line.x[j] = held.hand + (bridle0 - held.hand) * (double(j) / spec.segments);
+  }
+  // The free kite face down on it (its bridle up, away from the held one), just touching.
+  const Vec3 normal = q0 * Vec3::UnitZ();
+  const Quat q1 = q0 * Quat(Eigen::AngleAxisd(kPi, Vec3::UnitY()));
+  add_held_kite(f, centre + (f.model.contacts.kite_thickness_m + 0.001) * normal, q1, Vec3::UnitZ());
+  f.model.fliers[1].kite_held = false;
+  f.model.contacts.enabled = true;
+  f.model.contacts.kite_friction = friction;
+  const Vec3 start = f.state.fliers[1].kite.x;
+  const Vec3 down_slope = (q0 * Vec3::UnitY()).dot(Vec3::UnitZ()) > 0.0 ? -(q0 * Vec3::UnitY()) : q0 * Vec3::UnitY();
+  for (int k = 0; k < static_cast<int>(seconds / f.model.dt_s); ++k) {
+    Inputs in;
+    in.fliers.push_back({held.hand, 0.0});
+    in.fliers.push_back({bridle_world(f.model.fliers[1], f.state.fliers[1].kite) + Vec3(0.0, 0.0, 1.45), 0.0});
+    const StepReport rep = step(f.model, f.state, in);
+    EXPECT_TRUE(rep.ok()) << rep.errors.front();
+    if (!rep.ok()) break;
+  }
+  return (f.state.fliers[1].kite.x - start).dot(down_slope);
+}
+
+TEST(KiteContacts, AKiteOnATiltedKiteHoldsOrSlidesAsCoulombSays) {
+  // A block on an incline: it stays while tan(theta) < mu, else slides at g (sin theta - mu cos
+  // theta). With mu 0.3: at 10 deg (tan 0.18) the kite stays; at 25 deg (tan 0.47) it slides
+  // 0.5 a t^2 within 25 %; without friction at 10 deg it slides.
+  const double g = 9.80665, t = 0.4;
+  EXPECT_LT(std::abs(slide_on_incline(10.0, 0.3, 1.0)), 0.01);
+  const double th = 25.0 / kDegPerRad;
+  const double expected = 0.5 * g * (std::sin(th) - 0.3 * std::cos(th)) * t * t;
+  EXPECT_NEAR(slide_on_incline(25.0, 0.3, t), expected, 0.25 * expected);
+  EXPECT_GT(slide_on_incline(10.0, 0.0, t), 0.5 * 0.5 * g * std::sin(10.0 / kDegPerRad) * t * t);
+}
+
 }  // namespace
 }  // namespace kenka

@@ -19,6 +19,9 @@ struct ContactModel {
   // "Tribology", 2nd ed. 2017, table 3.2: nylon on nylon 0.15-0.25); a glass-coated line grips
   // more.
   double line_friction = 0.25;
+  // A line or kite on a kite's washi and bamboo: no measurement of paper on line was found; taken
+  // as a little above the top of the polymer-on-polymer range of the same table.
+  double kite_friction = 0.3;
   double kite_thickness_m = 0.03;  // a kite as a thin box: sail and spars
   // Archard's law, V = K F_n s / H: worn volume from the normal force F_n and the sliding
   // distance s, for a line of indentation hardness H. Dimensionless K: mild adhesive wear of

@@ -137,7 +137,8 @@ struct StepReport {
   std::vector<std::string> errors;
   double max_line_strain = 0.0;
   std::vector<MatchEvent> events;  // this tick's
-  int line_contacts = 0;           // segment pairs in contact, last substep
+  int line_contacts = 0;           // segment pairs in contact, summed over the tick's substeps
+  int kite_contacts = 0;           // kite-segment and kite-kite contacts, summed likewise
   double max_penetration_m = 0.0;  // deepest overlap of two lines left after the contacts
   bool ok() const { return errors.empty(); }
 };
