@@ -398,11 +398,12 @@ double slide_on_incline(double tilt_deg, double friction, double seconds) {
   f.model.fliers[1].kite_held = false;
   f.model.contacts.enabled = true;
   f.model.contacts.kite_friction = friction;
+  const Vec3 held_hand = f.state.fliers[0].hand;  // add_held_kite moved the fliers: no references
   const Vec3 start = f.state.fliers[1].kite.x;
   const Vec3 down_slope = (q0 * Vec3::UnitY()).dot(Vec3::UnitZ()) > 0.0 ? -(q0 * Vec3::UnitY()) : q0 * Vec3::UnitY();
   for (int k = 0; k < static_cast<int>(seconds / f.model.dt_s); ++k) {
     Inputs in;
-    in.fliers.push_back({held.hand, 0.0});
+    in.fliers.push_back({held_hand, 0.0});
     in.fliers.push_back({bridle_world(f.model.fliers[1], f.state.fliers[1].kite) + Vec3(0.0, 0.0, 1.45), 0.0});
     const StepReport rep = step(f.model, f.state, in);
     EXPECT_TRUE(rep.ok()) << rep.errors.front();
