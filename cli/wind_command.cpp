@@ -41,7 +41,9 @@ const char* kHelp =
     "  --turn DEG@S[:R]   turn the wind toward DEG at S seconds, over R seconds (default 5);\n"
     "                     several: 90@20,180@60\n"
     "  --advection A      semi-lagrangian (default) or maccormack (less numerical diffusion,\n"
-    "                     about twice the cost)\n"
+    "                     about four times the advection's cost: two midpoint traces)\n"
+    "  --trace T          the semi-Lagrangian back-trace: euler (default: one step by each\n"
+    "                     face's own velocity) or midpoint (RK2, three times the reads)\n"
     "  --solver S         pressure solver: multigrid (multigrid-preconditioned conjugate\n"
     "                     gradients, default), diagonal (conjugate gradients, diagonal\n"
     "                     preconditioner) or jacobi (plain Jacobi iteration; slow, a baseline)\n"
@@ -74,7 +76,7 @@ int wind_command(const std::vector<std::string>& argv) {
   try {
     Args a(argv,
            {"arena", "grid", "wind", "direction", "seconds", "step", "png", "assets", "gusts", "seed", "threads",
-            "turn", "advection", "solver"},
+            "turn", "advection", "trace", "solver"},
            {"json", "help"});
     if (a.has("help")) {
       std::fputs(kHelp, stdout);
@@ -96,6 +98,12 @@ int wind_command(const std::vector<std::string>& argv) {
       settings.advection = WindSolverSettings::Advection::MacCormack;
     } else if (advection != "semi-lagrangian") {
       throw UsageError("--advection must be semi-lagrangian or maccormack, got '" + advection + "'");
+    }
+    const std::string trace = a.str("trace", "euler");
+    if (trace == "midpoint") {
+      settings.trace = WindSolverSettings::Trace::Midpoint;
+    } else if (trace != "euler") {
+      throw UsageError("--trace must be euler or midpoint, got '" + trace + "'");
     }
     const std::string solver = a.str("solver", "multigrid");
     if (solver == "diagonal") {

@@ -147,6 +147,12 @@ double material_at(const ChainState& c, int seg, double t) {
   return c.material_m[seg] + t * (c.material_m[seg + 1] - c.material_m[seg]);
 }
 
+// A kite contact found deep (a line lying on the ground under a kite that lies there too, a
+// kite that fell onto a line) is pushed out over several substeps, at most this fast: a
+// position correction is a velocity of depth / h, and a few centimetres in a substep of 0.1 ms
+// would throw the line at hundreds of metres a second. A kite's fastest dive, for the scale.
+constexpr double kMaxPushSpeed_m_s = 10.0;
+
 // One side of a kite contact: a kite (immovable when held) or a segment of a line or tail,
 // moved by position corrections through its inverse masses (as in section 2).
 struct Body {
@@ -226,10 +232,13 @@ void move(Body& body, const Vec3& p, const Vec3& n, double lambda) {
 
 // Pushes two bodies apart at p by what is left of `depth_asked` along n (from `first` toward `second`), then undoes
 // their relative slide there within the friction cone (as in section 2).
-void push_apart(Body& first, Body& second, const Vec3& p, const Vec3& n, double depth_asked, double friction) {
-  // What is left of the depth after the corrections already made at other points.
-  const double depth =
-      depth_asked - ((second.point(p) - second.point_asked(p)) - (first.point(p) - first.point_asked(p))).dot(n);
+void push_apart(Body& first, Body& second, const Vec3& p, const Vec3& n, double depth_asked, double friction,
+                double max_push_m) {
+  // What is left of the depth after the corrections already made at other points, and no more
+  // than max_push_m of it in one substep.
+  const double depth = std::min(
+      max_push_m,
+      depth_asked - ((second.point(p) - second.point_asked(p)) - (first.point(p) - first.point_asked(p))).dot(n));
   if (depth <= 0.0) return;
   const double W = weight(first, p, n) + weight(second, p, n);
   if (W <= 0.0) return;
@@ -513,7 +522,8 @@ void line_contacts(const Model& model, State& state, std::vector<FlierScratch>& 
       const fcl::Contactd& ct = result.getContact(c);
       if (!(ct.penetration_depth > 0.0)) continue;
       ++stats.kite_contacts;
-      push_apart(kite, other, ct.pos, ct.normal.normalized(), ct.penetration_depth, cm.kite_friction);
+      push_apart(kite, other, ct.pos, ct.normal.normalized(), ct.penetration_depth, cm.kite_friction,
+                 kMaxPushSpeed_m_s * h);
     }
   }
 

@@ -1,9 +1,14 @@
 // Semi-Lagrangian advection (Stam, "Stable Fluids", SIGGRAPH 1999): each face velocity takes
-// the value found where the flow came from, traced back over dt with a midpoint (RK2) step and
-// read by trilinear interpolation; unconditionally stable at any time step. The MacCormack
-// option (Selle, Fedkiw, Kim, Liu & Rossignac, J. Sci. Comput. 35, 2008) traces the result
-// forward again, takes half the round trip's error off, and limits the corrected value to the
-// eight values the first interpolation used, so it stays stable.
+// the value found where the flow came from, traced back over dt and read by trilinear
+// interpolation; unconditionally stable at any time step. The trace is a single Euler step with
+// the face's own velocity (its own component, and the mean of the four nearest faces of each
+// other component: the bilinear value there), or, as an option, a midpoint (RK2) step through
+// cell-centred velocities; at the wind's Courant numbers (a third of a cell a step) the two
+// differ by much less than the interpolation's own smoothing (wind_advection_test.cpp), and the
+// Euler trace reads a third as much. The MacCormack option (Selle, Fedkiw, Kim, Liu & Rossignac,
+// J. Sci. Comput. 35, 2008) traces the result forward again, takes half the round trip's error
+// off, and limits the corrected value to the eight values the first interpolation used, so it
+// stays stable.
 #include <algorithm>
 #include <cmath>
 
@@ -57,6 +62,27 @@ inline float sample(const Lattice& L, float px, float py, float pz, float* lo = 
   return c0 + z.t * (c1 - c0);
 }
 
+// sample<false>, with the clamping skipped where the eight corners lie inside the lattice (all
+// but the faces next to its edges): the same value either way.
+inline float sample_fast(const Lattice& L, float px, float py, float pz) {
+  const float gx = px - L.ox, gy = py - L.oy, gz = pz - L.oz;
+  if (!(gx >= 0.0f && gy >= 0.0f && gz >= 0.0f && gx < static_cast<float>(L.sx - 1) &&
+        gy < static_cast<float>(L.sy - 1) && gz < static_cast<float>(L.sz - 1))) {
+    return sample<false>(L, px, py, pz);
+  }
+  const int i = static_cast<int>(gx), j = static_cast<int>(gy), k = static_cast<int>(gz);
+  const float tx = gx - static_cast<float>(i), ty = gy - static_cast<float>(j), tz = gz - static_cast<float>(k);
+  const int sxy = L.sx * L.sy;
+  const float* r00 = L.f + i + L.sx * j + sxy * k;
+  const float* r10 = r00 + L.sx;
+  const float* r01 = r00 + sxy;
+  const float* r11 = r01 + L.sx;
+  const float c00 = r00[0] + tx * (r00[1] - r00[0]), c10 = r10[0] + tx * (r10[1] - r10[0]);
+  const float c01 = r01[0] + tx * (r01[1] - r01[0]), c11 = r11[0] + tx * (r11[1] - r11[0]);
+  const float c0 = c00 + ty * (c10 - c00), c1 = c01 + ty * (c11 - c01);
+  return c0 + tz * (c1 - c0);
+}
+
 // The back-trace reads the velocity from cell centres, all three components at once (one set of
 // weights for the three): the trace needs a velocity, not the staggered detail; the advected
 // component itself is read from its own lattice.
@@ -105,47 +131,111 @@ struct Velocity {
   }
 };
 
-// out = the component `axis` of `from`, carried by `vel` over dt (dt < 0 traces forward).
-// With lo/hi, also the range of the values each result was interpolated from.
-void advect_component(const WindGridModel& g, const Velocity& vel, const Lattice& from, float dt, int threads,
-                      std::vector<float>& out, std::vector<float>* lo, std::vector<float>* hi) {
+// The three face arrays and their sizes, for the Euler trace's face velocities.
+struct Faces {
+  const float *u, *v, *w;
+  int nx, ny, nz;
+  float inv_dx;  // velocities in cells per second
+  int ui(int i, int j, int k) const { return i + (nx + 1) * (j + ny * k); }
+  int vi(int i, int j, int k) const { return i + nx * (j + (ny + 1) * k); }
+  int wi(int i, int j, int k) const { return i + nx * (j + ny * k); }
+};
+
+// The velocity at face (i, j, k) of component `axis`, cells per second: its own component, and
+// for each other one the mean of the four faces around it (clamped at the grid's edge, as the
+// trilinear reads are).
+template <int kAxis>
+inline void face_velocity(const Faces& F, int i, int j, int k, float& vx, float& vy, float& vz) {
+  if constexpr (kAxis == 0) {
+    const int i0 = std::max(i - 1, 0), i1 = std::min(i, F.nx - 1);
+    vx = F.u[F.ui(i, j, k)];
+    vy = 0.25f * ((F.v[F.vi(i0, j, k)] + F.v[F.vi(i1, j, k)]) + (F.v[F.vi(i0, j + 1, k)] + F.v[F.vi(i1, j + 1, k)]));
+    vz = 0.25f * ((F.w[F.wi(i0, j, k)] + F.w[F.wi(i1, j, k)]) + (F.w[F.wi(i0, j, k + 1)] + F.w[F.wi(i1, j, k + 1)]));
+  } else if constexpr (kAxis == 1) {
+    const int j0 = std::max(j - 1, 0), j1 = std::min(j, F.ny - 1);
+    vx = 0.25f * ((F.u[F.ui(i, j0, k)] + F.u[F.ui(i + 1, j0, k)]) + (F.u[F.ui(i, j1, k)] + F.u[F.ui(i + 1, j1, k)]));
+    vy = F.v[F.vi(i, j, k)];
+    vz = 0.25f * ((F.w[F.wi(i, j0, k)] + F.w[F.wi(i, j1, k)]) + (F.w[F.wi(i, j0, k + 1)] + F.w[F.wi(i, j1, k + 1)]));
+  } else {
+    const int k0 = std::max(k - 1, 0), k1 = std::min(k, F.nz - 1);
+    vx = 0.25f * ((F.u[F.ui(i, j, k0)] + F.u[F.ui(i + 1, j, k0)]) + (F.u[F.ui(i, j, k1)] + F.u[F.ui(i + 1, j, k1)]));
+    vy = 0.25f * ((F.v[F.vi(i, j, k0)] + F.v[F.vi(i, j + 1, k0)]) + (F.v[F.vi(i, j, k1)] + F.v[F.vi(i, j + 1, k1)]));
+    vz = F.w[F.wi(i, j, k)];
+  }
+  vx *= F.inv_dx;
+  vy *= F.inv_dx;
+  vz *= F.inv_dx;
+}
+
+// out[q] = value(i, j, k, p, q) for every value of a lattice, p its position in cell units,
+// its rows shared out in fixed chunks.
+template <typename Fn>
+void for_each_value(const Lattice& from, int threads, std::vector<float>& out, Fn&& value) {
   const int rows = from.sy * from.sz;
   const int chunks = std::max(1, rows * from.sx / 4096);
   parallel_chunks_of(threads, static_cast<std::size_t>(rows), chunks, [&](std::size_t r0, std::size_t r1, int) {
     for (std::size_t r = r0; r < r1; ++r) {
       const int j = static_cast<int>(r) % from.sy, k = static_cast<int>(r) / from.sy;
       const float py = j + from.oy, pz = k + from.oz;
-      float* o = out.data() + r * from.sx;
       for (int i = 0; i < from.sx; ++i) {
-        const float px = i + from.ox;
-        float vx, vy, vz;
-        vel.at(px, py, pz, vx, vy, vz);
-        vel.at(px - 0.5f * dt * vx, py - 0.5f * dt * vy, pz - 0.5f * dt * vz, vx, vy, vz);
-        const float qx = px - dt * vx, qy = py - dt * vy, qz = pz - dt * vz;
-        if (lo) {
-          o[i] = sample<true>(from, qx, qy, qz, &(*lo)[r * from.sx + i], &(*hi)[r * from.sx + i]);
-        } else {
-          o[i] = sample<false>(from, qx, qy, qz);
-        }
+        const std::size_t q = r * from.sx + i;
+        out[q] = value(i, j, k, i + from.ox, py, pz, q);
       }
     }
   });
-  (void)g;
+}
+
+// out = the component kAxis of `from`, carried over dt by the faces' own velocities (Euler).
+template <int kAxis>
+void advect_component_euler(const Faces& F, const Lattice& from, float dt, int threads, std::vector<float>& out) {
+  for_each_value(from, threads, out, [&](int i, int j, int k, float px, float py, float pz, std::size_t) {
+    float vx, vy, vz;
+    face_velocity<kAxis>(F, i, j, k, vx, vy, vz);
+    return sample_fast(from, px - dt * vx, py - dt * vy, pz - dt * vz);
+  });
+}
+
+// out = the component `axis` of `from`, carried by `vel` over dt (dt < 0 traces forward) with a
+// midpoint trace. With lo/hi, also the range of the values each result was interpolated from.
+void advect_component(const Velocity& vel, const Lattice& from, float dt, int threads, std::vector<float>& out,
+                      std::vector<float>* lo, std::vector<float>* hi) {
+  for_each_value(from, threads, out, [&](int, int, int, float px, float py, float pz, std::size_t q) {
+    float vx, vy, vz;
+    vel.at(px, py, pz, vx, vy, vz);
+    vel.at(px - 0.5f * dt * vx, py - 0.5f * dt * vy, pz - 0.5f * dt * vz, vx, vy, vz);
+    const float qx = px - dt * vx, qy = py - dt * vy, qz = pz - dt * vz;
+    if (lo) return sample<true>(from, qx, qy, qz, &(*lo)[q], &(*hi)[q]);
+    return sample<false>(from, qx, qy, qz);
+  });
 }
 
 }  // namespace
 
-void advect_wind(const WindGridModel& g, WindGridState& s, double dt, int threads, bool maccormack) {
+void advect_wind(const WindGridModel& g, WindGridState& s, double dt, int threads, bool maccormack, bool midpoint) {
   thread_local WindGridState old, fwd, back;
   thread_local std::vector<float> lo, hi;
   thread_local Velocity vel;
-  old = s;
-  vel.fill(g, old, threads);
+  // The old velocities only (the pressure is not advected), swapped out rather than copied:
+  // every face of the new ones is written below.
+  old.u.swap(s.u);
+  old.v.swap(s.v);
+  old.w.swap(s.w);
+  s.u.resize(old.u.size());
+  s.v.resize(old.v.size());
+  s.w.resize(old.w.size());
   const float step = static_cast<float>(dt);
   std::vector<float>* field[3] = {&s.u, &s.v, &s.w};
+  if (!maccormack && !midpoint) {
+    const Faces F{old.u.data(), old.v.data(), old.w.data(), g.nx, g.ny, g.nz, static_cast<float>(1.0 / g.dx_m)};
+    advect_component_euler<0>(F, lattice(g, old, 0), step, threads, s.u);
+    advect_component_euler<1>(F, lattice(g, old, 1), step, threads, s.v);
+    advect_component_euler<2>(F, lattice(g, old, 2), step, threads, s.w);
+    return;
+  }
+  vel.fill(g, old, threads);
   if (!maccormack) {
     for (int axis = 0; axis < 3; ++axis) {
-      advect_component(g, vel, lattice(g, old, axis), step, threads, *field[axis], nullptr, nullptr);
+      advect_component(vel, lattice(g, old, axis), step, threads, *field[axis], nullptr, nullptr);
     }
     return;
   }
@@ -157,8 +247,8 @@ void advect_wind(const WindGridModel& g, WindGridState& s, double dt, int thread
     std::vector<float>& out = *field[axis];
     lo.resize(out.size());
     hi.resize(out.size());
-    advect_component(g, vel, lattice(g, old, axis), step, threads, *fwd_field[axis], &lo, &hi);
-    advect_component(g, vel, lattice(g, fwd, axis), -step, threads, *back_field[axis], nullptr, nullptr);
+    advect_component(vel, lattice(g, old, axis), step, threads, *fwd_field[axis], &lo, &hi);
+    advect_component(vel, lattice(g, fwd, axis), -step, threads, *back_field[axis], nullptr, nullptr);
     const std::vector<float>& f = *fwd_field[axis];
     const std::vector<float>& b = *back_field[axis];
     const std::vector<float>* old_field[3] = {&old.u, &old.v, &old.w};

@@ -2,6 +2,8 @@
 // along a face (within 5 deg), open outflow on the others and on the top, the ground closed
 // (free slip), no flow through solid cells. A box (WindBoundaries::Kind::Box) is walls all round.
 #include <cmath>
+#include <cstdint>
+#include <vector>
 
 #include "wind_grid_detail.hpp"
 
@@ -45,36 +47,81 @@ bool w_fixed(const WindGridModel& g, int i, int j, int k) {
   return g.is_solid(i, j, k - 1) || g.is_solid(i, j, k);
 }
 
-void apply_wind_boundaries(const WindGridModel& g, const WindInflow& inflow, WindGridState& s) {
-  const InflowFaces in = inflow_faces(g, inflow);
-  const bool gusty = inflow.gustiness > 0.0;
+namespace {
+
+// Which faces the boundaries set, listed once per grid and inflow sides (they change only when
+// the wind turns across a side): the side faces the inflow feeds, and those held at rest.
+struct BoundaryFaces {
+  int nx = -1, ny = -1, nz = -1;
+  std::uint64_t solid = 0;
+  InflowFaces sides;
+  WindBoundaries::Kind kind = WindBoundaries::Kind::OpenAir;
+  std::vector<int> u_in, v_in, u_rest, v_rest, w_rest;
+};
+
+bool same_sides(const InflowFaces& a, const InflowFaces& b) {
+  return a.x_lo == b.x_lo && a.x_hi == b.x_hi && a.y_lo == b.y_lo && a.y_hi == b.y_hi;
+}
+
+const BoundaryFaces& boundary_faces(const WindGridModel& g, const InflowFaces& in) {
+  thread_local BoundaryFaces b;
+  const std::uint64_t solid = solid_key(g);
+  if (b.nx == g.nx && b.ny == g.ny && b.nz == g.nz && b.solid == solid && same_sides(b.sides, in) &&
+      b.kind == g.boundaries.kind) {
+    return b;
+  }
+  b = BoundaryFaces{g.nx, g.ny, g.nz, solid, in, g.boundaries.kind, {}, {}, {}, {}, {}};
   for (int k = 0; k < g.nz; ++k) {
-    const double z = g.origin_m.z() + (k + 0.5) * g.dx_m;
-    const Vec3 vel = inflow_velocity(inflow, z);
     for (int j = 0; j < g.ny; ++j) {
-      const double gust = gusty ? gust_factor(inflow, s.time_s, g.origin_m.y() + (j + 0.5) * g.dx_m, z) : 1.0;
       for (int i = 0; i <= g.nx; ++i) {
         if (!u_fixed(g, in, i, j, k)) continue;
         const bool stop = g.is_solid(i - 1, j, k) || g.is_solid(i, j, k) || is_wall(g, in, 'x', i);
-        s.u[u_index(g, i, j, k)] = stop ? 0.0f : static_cast<float>(gust * vel.x());
+        (stop ? b.u_rest : b.u_in).push_back(u_index(g, i, j, k));
       }
     }
     for (int j = 0; j <= g.ny; ++j) {
       for (int i = 0; i < g.nx; ++i) {
         if (!v_fixed(g, in, i, j, k)) continue;
-        const double gust = gusty ? gust_factor(inflow, s.time_s, g.origin_m.x() + (i + 0.5) * g.dx_m, z) : 1.0;
         const bool stop = g.is_solid(i, j - 1, k) || g.is_solid(i, j, k) || is_wall(g, in, 'y', j);
-        s.v[v_index(g, i, j, k)] = stop ? 0.0f : static_cast<float>(gust * vel.y());
+        (stop ? b.v_rest : b.v_in).push_back(v_index(g, i, j, k));
       }
     }
   }
   for (int k = 0; k <= g.nz; ++k) {
     for (int j = 0; j < g.ny; ++j) {
       for (int i = 0; i < g.nx; ++i) {
-        if (w_fixed(g, i, j, k)) s.w[w_index(g, i, j, k)] = 0.0f;
+        if (w_fixed(g, i, j, k)) b.w_rest.push_back(w_index(g, i, j, k));
       }
     }
   }
+  return b;
+}
+
+}  // namespace
+
+void apply_wind_boundaries(const WindGridModel& g, const WindInflow& inflow, WindGridState& s) {
+  const InflowFaces in = inflow_faces(g, inflow);
+  const BoundaryFaces& b = boundary_faces(g, in);
+  const bool gusty = inflow.gustiness > 0.0;
+  // The profile, a value per layer of cells.
+  thread_local std::vector<Vec3> profile;
+  profile.resize(g.nz);
+  for (int k = 0; k < g.nz; ++k) profile[k] = inflow_velocity(inflow, g.origin_m.z() + (k + 0.5) * g.dx_m);
+  for (int q : b.u_in) {
+    const int j = q / (g.nx + 1) % g.ny, k = q / ((g.nx + 1) * g.ny);
+    const double z = g.origin_m.z() + (k + 0.5) * g.dx_m;
+    const double gust = gusty ? gust_factor(inflow, s.time_s, g.origin_m.y() + (j + 0.5) * g.dx_m, z) : 1.0;
+    s.u[q] = static_cast<float>(gust * profile[k].x());
+  }
+  for (int q : b.v_in) {
+    const int i = q % g.nx, k = q / (g.nx * (g.ny + 1));
+    const double z = g.origin_m.z() + (k + 0.5) * g.dx_m;
+    const double gust = gusty ? gust_factor(inflow, s.time_s, g.origin_m.x() + (i + 0.5) * g.dx_m, z) : 1.0;
+    s.v[q] = static_cast<float>(gust * profile[k].y());
+  }
+  for (int q : b.u_rest) s.u[q] = 0.0f;
+  for (int q : b.v_rest) s.v[q] = 0.0f;
+  for (int q : b.w_rest) s.w[q] = 0.0f;
 }
 
 }  // namespace kenka::detail

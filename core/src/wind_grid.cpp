@@ -172,11 +172,17 @@ double reference_speed(const WindGridModel& g, const WindInflow& inflow) {
 }
 
 void measure_divergence(const WindGridModel& g, const WindGridState& s, double u_ref, double& max_out,
-                        double& rms_out) {
-  double mx = 0.0, sum2 = 0.0;
-  long count = 0;
-  for (int k = 0; k < g.nz; ++k) {
-    for (int j = 0; j < g.ny; ++j) {
+                        double& rms_out, int threads) {
+  // Per chunk of rows, combined in chunk order: the same figures whatever the thread count.
+  const int rows = g.ny * g.nz;
+  const int chunks = std::max(1, rows * g.nx / 4096);
+  std::vector<double> mx(chunks, 0.0), sum2(chunks, 0.0);
+  std::vector<long> count(chunks, 0);
+  detail::parallel_chunks_of(threads, static_cast<std::size_t>(rows), chunks, [&](std::size_t r0, std::size_t r1, int c) {
+    double chunk_max = 0.0, chunk_sum2 = 0.0;  // locals: the partials' vectors share cache lines
+    long chunk_count = 0;
+    for (std::size_t r = r0; r < r1; ++r) {
+      const int j = static_cast<int>(r) % g.ny, k = static_cast<int>(r) / g.ny;
       for (int i = 0; i < g.nx; ++i) {
         if (g.solid[g.cell(i, j, k)]) continue;
         const double div = s.u[detail::u_index(g, i + 1, j, k)] - s.u[detail::u_index(g, i, j, k)] +
@@ -184,14 +190,19 @@ void measure_divergence(const WindGridModel& g, const WindGridState& s, double u
                            s.w[detail::w_index(g, i, j, k + 1)] - s.w[detail::w_index(g, i, j, k)];
         // |div u| dx / U = |sum of face fluxes| / U (dx cancels)
         const double scaled = std::abs(div) / u_ref;
-        mx = std::max(mx, scaled);
-        sum2 += scaled * scaled;
-        ++count;
+        chunk_max = std::max(chunk_max, scaled);
+        chunk_sum2 += scaled * scaled;
+        ++chunk_count;
       }
     }
-  }
-  max_out = mx;
-  rms_out = count > 0 ? std::sqrt(sum2 / count) : 0.0;
+    mx[c] = chunk_max;
+    sum2[c] = chunk_sum2;
+    count[c] = chunk_count;
+  });
+  long n = 0;
+  for (long c : count) n += c;
+  max_out = *std::max_element(mx.begin(), mx.end());
+  rms_out = n > 0 ? std::sqrt(detail::ordered_sum(sum2) / n) : 0.0;
 }
 
 std::uint64_t wind_state_hash(const WindGridState& s) {
@@ -224,7 +235,8 @@ WindStepStats wind_step(const WindGridModel& g, WindGridState& s, const WindInfl
   // 1. the wind arriving now, on the upwind faces
   detail::apply_wind_boundaries(g, inflow, s);
   // 2. the wind carries itself along
-  detail::advect_wind(g, s, dt_s, settings.threads, settings.advection == WindSolverSettings::Advection::MacCormack);
+  detail::advect_wind(g, s, dt_s, settings.threads, settings.advection == WindSolverSettings::Advection::MacCormack,
+                      settings.trace == WindSolverSettings::Trace::Midpoint);
   // 3. trees slow it, viscosity spreads it
   detail::apply_canopy_drag(g, s, dt_s);
   detail::diffuse_wind(g, inflow, s, dt_s);
@@ -232,7 +244,7 @@ WindStepStats wind_step(const WindGridModel& g, WindGridState& s, const WindInfl
   // 4. incompressible again
   stats.iterations = detail::project_wind(g, inflow, s, settings);
   s.time_s += dt_s;
-  measure_divergence(g, s, reference_speed(g, inflow), stats.max_divergence, stats.rms_divergence);
+  measure_divergence(g, s, reference_speed(g, inflow), stats.max_divergence, stats.rms_divergence, settings.threads);
   ++s.steps;
   return stats;
 }

@@ -1,6 +1,9 @@
 // Private layout helpers of the wind grid: face indexing and which faces are held fixed.
 #pragma once
 
+#include <cstdint>
+#include <cstring>
+
 #include "kenka/wind_grid.hpp"
 #include "parallel_chunks.hpp"
 
@@ -39,6 +42,21 @@ void for_each_face(const WindGridModel& g, int threads, Fn&& fn) {
   });
 }
 
+// A key of the grid's solid cells (FNV-1a over them, 8 at a time), for caches of what depends
+// on them.
+inline std::uint64_t solid_key(const WindGridModel& g) {
+  std::uint64_t h = 1469598103934665603ull ^ static_cast<std::uint64_t>(g.solid.size());
+  const std::size_t n = g.solid.size();
+  std::size_t c = 0;
+  for (; c + 8 <= n; c += 8) {
+    std::uint64_t word = 0;
+    std::memcpy(&word, g.solid.data() + c, 8);
+    h = (h ^ word) * 1099511628211ull;
+  }
+  for (; c < n; ++c) h = (h ^ g.solid[c]) * 1099511628211ull;
+  return h;
+}
+
 // What each side face is. In: the wind enters, its normal velocity is the inflow profile's.
 // Wall: the wind runs along it (within 5 deg), no flow through it, so that an old wind does
 // not coast on after the wind turns. Open (outflow): pressure zero outside, the velocity
@@ -60,9 +78,10 @@ double sample_wind_component(const WindGridModel& g, const WindGridState& s, int
 // Puts the prescribed normal velocities on the fixed faces.
 void apply_wind_boundaries(const WindGridModel& g, const WindInflow& inflow, WindGridState& s);
 
-// Semi-Lagrangian advection of all face velocities by themselves over dt (MacCormack-corrected
-// if asked).
-void advect_wind(const WindGridModel& g, WindGridState& s, double dt_s, int threads, bool maccormack);
+// Semi-Lagrangian advection of all face velocities by themselves over dt: an Euler trace with
+// the faces' own velocities, or a midpoint trace through cell-centred ones (which MacCormack,
+// if asked, always uses).
+void advect_wind(const WindGridModel& g, WindGridState& s, double dt_s, int threads, bool maccormack, bool midpoint);
 
 // Implicit viscous diffusion (nothing without a viscosity); returns the iterations used.
 int diffuse_wind(const WindGridModel& g, const WindInflow& inflow, WindGridState& s, double dt_s);

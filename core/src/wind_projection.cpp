@@ -15,15 +15,6 @@ namespace kenka::detail {
 
 namespace {
 
-std::uint64_t hash_solid(const std::vector<std::uint8_t>& solid) {
-  std::uint64_t h = 1469598103934665603ull;
-  for (auto b : solid) {
-    h ^= b;
-    h *= 1099511628211ull;
-  }
-  return h;
-}
-
 // The hierarchy depends only on the grid and on which sides are open: built once and kept (per
 // thread) until either changes.
 struct Cached {
@@ -36,6 +27,7 @@ struct Cached {
   // singular system whose right-hand side has no part along its null space).
   bool closed = false;
   std::vector<std::uint8_t> free_face[3];  // per u, v, w face: 1 where the projection may change it
+  std::vector<float> work[6];               // the solver's b, x, r, z, p, q
 };
 
 const OpenSides open_sides(const WindGridModel& g, const InflowFaces& in) {
@@ -50,7 +42,7 @@ const OpenSides open_sides(const WindGridModel& g, const InflowFaces& in) {
 
 Cached& structure_for(const WindGridModel& g, const InflowFaces& in) {
   thread_local Cached cached;
-  const std::uint64_t h = hash_solid(g.solid);
+  const std::uint64_t h = solid_key(g);
   const OpenSides open = open_sides(g, in);
   if (cached.nx != g.nx || cached.ny != g.ny || cached.nz != g.nz || cached.open != open || cached.solid_hash != h) {
     std::vector<std::uint8_t> fluid(g.solid.size());
@@ -62,6 +54,7 @@ Cached& structure_for(const WindGridModel& g, const InflowFaces& in) {
     cached.nz = g.nz;
     cached.open = open;
     cached.solid_hash = h;
+    for (std::vector<float>& v : cached.work) v.assign(cached.mg.finest().size(), 0.0f);
     cached.free_face[0].assign(static_cast<std::size_t>(g.nx + 1) * g.ny * g.nz, 0);
     cached.free_face[1].assign(static_cast<std::size_t>(g.nx) * (g.ny + 1) * g.nz, 0);
     cached.free_face[2].assign(static_cast<std::size_t>(g.nx) * g.ny * (g.nz + 1), 0);
@@ -88,8 +81,13 @@ struct RowLoop {
   }
   template <typename Fn>
   void run(Fn&& fn) {
+    // Each chunk sums into locals and stores once: neighbouring chunks' partials share a cache
+    // line, and the two threads writing them in turn would pass it back and forth.
     parallel_chunks_of(threads, static_cast<std::size_t>(L.rows()), chunks, [&](std::size_t r0, std::size_t r1, int c) {
-      fn(static_cast<int>(r0), static_cast<int>(r1), a[c], b[c]);
+      double pa = 0.0, pb = 0.0;
+      fn(static_cast<int>(r0), static_cast<int>(r1), pa, pb);
+      a[c] = pa;
+      b[c] = pb;
     });
   }
   double sum_a() const { return ordered_sum(a); }
@@ -107,10 +105,17 @@ int project_wind(const WindGridModel& g, const WindInflow& inflow, WindGridState
   if (L.fluid_cells == 0) return 0;
   const double dx = g.dx_m;
   const std::size_t n = L.size();
-  // b = -dx^2 div u* = -dx * (sum of outward face velocities)
-  std::vector<float> b(n, 0.0f), x(n, 0.0f), r(n, 0.0f), z(n, 0.0f), p(n, 0.0f), q(n, 0.0f);
-  for (int k = 0; k < g.nz; ++k) {
-    for (int j = 0; j < g.ny; ++j) {
+  // The solver's vectors, kept with the structure: zeroed when it is built, and since only the
+  // fluid cells are ever written, the ghosts and solid cells stay zero. Named by reference: the
+  // helper threads' lambdas below must see the caller's.
+  std::vector<float>&b = structure.work[0], &x = structure.work[1], &r = structure.work[2], &z = structure.work[3],
+                     &p = structure.work[4], &q = structure.work[5];
+  const int threads = settings.threads;
+  RowLoop loop(L, threads);
+  // b = -dx^2 div u* = -dx * (sum of outward face velocities); x = the last phi
+  loop.run([&](int r0, int r1, double&, double&) {
+    for (int rr = r0; rr < r1; ++rr) {
+      const int j = rr % g.ny, k = rr / g.ny;
       for (int i = 0; i < g.nx; ++i) {
         const int c = L.at(i, j, k);
         if (L.diag[c] == 0.0f) continue;
@@ -120,7 +125,7 @@ int project_wind(const WindGridModel& g, const WindInflow& inflow, WindGridState
         x[c] = s.pressure[g.cell(i, j, k)];
       }
     }
-  }
+  });
   // The mean over the fluid cells, taken off where the system is singular (in chunk order).
   auto remove_mean = [&](std::vector<float>& v) {
     if (!structure.closed) return;
@@ -134,8 +139,6 @@ int project_wind(const WindGridModel& g, const WindInflow& inflow, WindGridState
   remove_mean(b);  // the net flux into a closed box is zero up to rounding
   // Stop when |div u| dx / U <= tolerance everywhere: |r| = dx^2 |div u|.
   const double r_stop = settings.divergence_tolerance * dx * reference_speed(g, inflow);
-  const int threads = settings.threads;
-  RowLoop loop(L, threads);
   auto row = [&](int r_index) { return L.row_start(r_index); };
   // r = b - A x, and max |r| (in loop.max_b())
   auto residual = [&] {
@@ -220,11 +223,12 @@ int project_wind(const WindGridModel& g, const WindInflow& inflow, WindGridState
     }
   }
   // u <- u - grad(phi) on the open faces; phi = 0 outside the grid (the ghosts).
-  for (int k = 0; k < g.nz; ++k) {
-    for (int j = 0; j < g.ny; ++j) {
+  loop.run([&](int r0, int r1, double&, double&) {
+    for (int rr = r0; rr < r1; ++rr) {
+      const int j = rr % g.ny, k = rr / g.ny;
       for (int i = 0; i < g.nx; ++i) s.pressure[g.cell(i, j, k)] = x[L.at(i, j, k)];
     }
-  }
+  });
   const float inv_dx = static_cast<float>(1.0 / dx);
   std::vector<float>* field[3] = {&s.u, &s.v, &s.w};
   const int stride[3] = {1, L.sx, L.sxy};

@@ -36,6 +36,7 @@ expect_usage_error(wind "--wind must be 0 to 60 m/s" --arena town --wind 100)
 expect_usage_error(wind "--threads must be 1 to 16" --arena town --threads 0)
 expect_usage_error(wind "--advection must be semi-lagrangian or maccormack, got 'bfecc'" --arena town --advection bfecc)
 expect_usage_error(wind "--solver must be multigrid, diagonal or jacobi" --arena town --solver sor)
+expect_usage_error(wind "--trace must be euler or midpoint, got 'rk4'" --arena town --trace rk4)
 
 # The valley: terrain from its height map, an orchard; MacCormack and the diagonal solver run too.
 execute_process(COMMAND ${KENKA} wind --arena valley --seconds 1 --advection maccormack --solver diagonal --json
@@ -44,15 +45,26 @@ if(NOT rc EQUAL 0 OR NOT out MATCHES "\"arena\":\"valley\"")
   message(FATAL_ERROR "kenka wind --arena valley failed (${rc}): ${err}${out}")
 endif()
 
-# The same wind to the last bit with 1 and 2 threads (the state hash in the report).
-foreach(t 1 2)
-  execute_process(COMMAND ${KENKA} wind --arena riverbank --seconds 2 --threads ${t} --json OUTPUT_VARIABLE out RESULT_VARIABLE rc)
+# The state hash of `kenka wind ARGS --json` into OUT_VAR.
+function(wind_hash out_var)
+  execute_process(COMMAND ${KENKA} wind ${ARGN} --json OUTPUT_VARIABLE out RESULT_VARIABLE rc)
   string(REGEX MATCH "\"state_hash\":\"([0-9a-f]+)\"" m "${out}")
   if(NOT rc EQUAL 0 OR CMAKE_MATCH_1 STREQUAL "")
-    message(FATAL_ERROR "kenka wind --threads ${t} gave no hash:\n${out}")
+    message(FATAL_ERROR "kenka wind ${ARGN} gave no hash (${rc}):\n${out}")
   endif()
-  set(hash_${t} ${CMAKE_MATCH_1})
-endforeach()
+  set(${out_var} ${CMAKE_MATCH_1} PARENT_SCOPE)
+endfunction()
+
+# The midpoint trace runs and gives another wind than the default Euler trace.
+wind_hash(trace_euler --arena town --seconds 1 --trace euler)
+wind_hash(trace_midpoint --arena town --seconds 1 --trace midpoint)
+if(trace_euler STREQUAL trace_midpoint)
+  message(FATAL_ERROR "--trace midpoint gave the Euler trace's wind (${trace_euler})")
+endif()
+
+# The same wind to the last bit with 1 and 2 threads (the state hash in the report).
+wind_hash(hash_1 --arena riverbank --seconds 2 --threads 1)
+wind_hash(hash_2 --arena riverbank --seconds 2 --threads 2)
 if(NOT hash_1 STREQUAL hash_2)
   message(FATAL_ERROR "1 thread: ${hash_1}, 2 threads: ${hash_2}")
 endif()

@@ -9,10 +9,10 @@
 // nu_y(x) phi_yy at each face, so the predicted loss is dE/dt = sum phi (nu_x phi_xx + nu_y phi_yy)
 // over both components; for this vortex phi_xx = phi_yy = -phi. The MacCormack correction
 // removes the leading error term and must lose much less.
-// Measured here (32 cells, RK2 trace): at CFL 0.05 the loss is 0.0854/s against 0.0853/s
-// predicted, at 0.25 0.0832 against 0.0731; at larger steps the scheme loses more than the
-// estimate (CFL 0.5: 0.080 against 0.058; 0.95: 0.075 against 0.030), so the check is made
-// where the estimate holds, at small steps.
+// Measured here (32 cells, Euler trace): at CFL 0.05 the loss is 0.0866/s against 0.0853/s
+// predicted, at 0.25 0.0844 against 0.0731; at larger steps the scheme loses more than the
+// estimate (CFL 0.5: 0.082 against 0.058), so the check is made where the estimate holds, at
+// small steps.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -89,16 +89,20 @@ double predicted_loss_rate(double dt) {
   return loss / energy;
 }
 
-double measured_loss_rate(WindSolverSettings::Advection scheme, double dt, int steps) {
+double measured_loss_rate(WindSolverSettings::Advection scheme, double dt, int steps,
+                          WindSolverSettings::Trace trace = WindSolverSettings::Trace::Euler,
+                          WindGridState* end = nullptr) {
   Vortex t = taylor_green();
   WindSolverSettings settings;
   settings.advection = scheme;
+  settings.trace = trace;
   settings.divergence_tolerance = 1e-5;
   const double e0 = kinetic_energy(t.state);
   for (int n = 0; n < steps; ++n) {
     const WindStepStats st = wind_step(t.grid, t.state, t.reference, dt, settings);
     EXPECT_LE(st.max_divergence, 1e-5);
   }
+  if (end) *end = t.state;
   return -std::log(kinetic_energy(t.state) / e0) / (steps * dt);
 }
 
@@ -116,6 +120,31 @@ TEST(WindAdvection, SemiLagrangianLosesTaylorGreenEnergyAsItsNumericalViscosityP
     const double predicted = predicted_loss_rate(dt);
     const double measured = measured_loss_rate(WindSolverSettings::Advection::SemiLagrangian, dt, 5.0 / cfl);
     EXPECT_NEAR(measured, predicted, 0.25 * predicted) << "CFL " << cfl;
+  }
+}
+
+TEST(WindAdvection, TheEulerAndMidpointTracesAgreeAtTheWindsCourantNumbers) {
+  // The Euler trace (the default) against the midpoint (RK2) one, over 5 s of the vortex: their
+  // energy losses and their fields agree at the Courant numbers the wind runs at (a third of a
+  // cell a step), so the cheaper trace costs no accuracy there. Measured: losses 0.0866 and
+  // 0.0864/s at CFL 0.05, 0.0844 and 0.0841 at 0.25, 0.0816 and 0.0812 at 0.5; the fields differ
+  // by 0.04 %, 0.18 % and 0.36 % (RMS of u).
+  using Adv = WindSolverSettings::Advection;
+  using Trace = WindSolverSettings::Trace;
+  const double dx = kPi / kN;
+  for (double cfl : {0.05, 0.25, 0.5}) {
+    const double dt = cfl * dx / kU;
+    const int steps = static_cast<int>(5.0 / cfl);
+    WindGridState euler, midpoint;
+    const double loss_e = measured_loss_rate(Adv::SemiLagrangian, dt, steps, Trace::Euler, &euler);
+    const double loss_m = measured_loss_rate(Adv::SemiLagrangian, dt, steps, Trace::Midpoint, &midpoint);
+    double diff2 = 0.0, norm2 = 0.0;
+    for (std::size_t q = 0; q < euler.u.size(); ++q) {
+      diff2 += (euler.u[q] - midpoint.u[q]) * (euler.u[q] - midpoint.u[q]);
+      norm2 += midpoint.u[q] * midpoint.u[q];
+    }
+    EXPECT_NEAR(loss_e, loss_m, 0.02 * loss_m) << "CFL " << cfl;
+    EXPECT_LT(std::sqrt(diff2 / norm2), 0.01) << "CFL " << cfl;
   }
 }
 

@@ -113,6 +113,9 @@ struct WindSolverSettings {
   // Comput. 35, 2008: one step forward, one back, half the round trip's error taken off, the
   // result limited to the values it was interpolated from), which diffuses much less.
   enum class Advection { SemiLagrangian, MacCormack } advection = Advection::SemiLagrangian;
+  // The semi-Lagrangian back-trace: one Euler step with each face's own velocity, or a midpoint
+  // (RK2) step through cell-centred velocities, three times the reads (MacCormack uses it).
+  enum class Trace { Euler, Midpoint } trace = Trace::Euler;
 };
 
 struct WindStepStats {
@@ -121,7 +124,7 @@ struct WindStepStats {
   double rms_divergence = 0.0;
 };
 
-// One step of dt_s: boundaries, advection (RK2 back-trace), canopy drag, viscosity, boundaries,
+// One step of dt_s: boundaries, advection (semi-Lagrangian), canopy drag, viscosity, boundaries,
 // pressure projection (multigrid-preconditioned conjugate gradients, warm-started).
 WindStepStats wind_step(const WindGridModel& grid, WindGridState& state, const WindInflow& inflow, double dt_s,
                         const WindSolverSettings& settings = {});
@@ -134,9 +137,9 @@ void sample_wind_batch(const WindGridModel& grid, const WindGridState& state, co
 
 // The speed that divergence is measured against: the inflow's speed, or a box's lid speed.
 double reference_speed(const WindGridModel& grid, const WindInflow& inflow);
-// max and RMS of |div u| dx / u_ref over the fluid cells.
+// max and RMS of |div u| dx / u_ref over the fluid cells (the same figures on any thread count).
 void measure_divergence(const WindGridModel& grid, const WindGridState& state, double u_ref, double& max_out,
-                        double& rms_out);
+                        double& rms_out, int threads = 1);
 
 std::uint64_t wind_state_hash(const WindGridState& state);
 
