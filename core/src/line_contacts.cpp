@@ -147,6 +147,14 @@ double material_at(const ChainState& c, int seg, double t) {
   return c.material_m[seg] + t * (c.material_m[seg + 1] - c.material_m[seg]);
 }
 
+constexpr double kOverlap = 0.05;  // a crossing at a node belongs to both segments
+constexpr double kMatch_m = 0.5;   // a crossing within this of a hook, along both lines, is that hook's
+
+bool segments_cross(const Vec3& a0, const Vec3& a1, const Vec3& b0, const Vec3& b1, double& t, double& u) {
+  return line_parameters(a0, a1, b0, b1, t, u) && t >= -kOverlap && t <= 1.0 + kOverlap && u >= -kOverlap &&
+         u <= 1.0 + kOverlap;
+}
+
 // A kite contact found deep (a line lying on the ground under a kite that lies there too, a
 // kite that fell onto a line) is pushed out over several substeps, at most this fast: a
 // position correction is a velocity of depth / h, and a few centimetres in a substep of 0.1 ms
@@ -363,9 +371,7 @@ void line_contacts(const Model& model, State& state, std::vector<FlierScratch>& 
     Vec3& b1 = cb.x[B.segment + 1];
     const double r_sum = radius_of(model, fa, A.flier, A.chain) + radius_of(model, fb, B.flier, B.chain);
     double t = 0.0, u = 0.0;
-    constexpr double kOverlap = 0.05;  // a crossing at a node belongs to both segments
-    const bool crossing = line_parameters(a0, a1, b0, b1, t, u) && t >= -kOverlap && t <= 1.0 + kOverlap &&
-                          u >= -kOverlap && u <= 1.0 + kOverlap;
+    const bool crossing = segments_cross(a0, a1, b0, b1, t, u);
     Vec3 n;
     double gap = 0.0;
     Hook* hook = nullptr;
@@ -376,7 +382,6 @@ void line_contacts(const Model& model, State& state, std::vector<FlierScratch>& 
       n = (a1 - a0).cross(b1 - b0).normalized();
       const double s_a = material_at(ca, A.segment, t), s_b = material_at(cb, B.segment, u);
       // The crossing's hook: the nearest tracked one of these two chains.
-      constexpr double kMatch_m = 0.5;
       for (std::size_t k = 0; k < hooks.size(); ++k) {
         Hook& hk = hooks[k];
         if (hk.flier_a == A.flier && hk.chain_a == A.chain && hk.flier_b == B.flier && hk.chain_b == B.chain &&
@@ -527,20 +532,27 @@ void line_contacts(const Model& model, State& state, std::vector<FlierScratch>& 
     }
   }
 
-  // 4. hooks: keep those met this substep or still close, add the new ones, in a fixed order
-  // A hook not met this substep is kept while its two lines are still within the release
-  // distance of each other where it was (a strong push can part them for a substep or two).
+  // 4. hooks: keep those met this substep or still close, add the new ones, in a fixed order.
+  // A hook not met this substep is kept while its two segments still cross (seen along the
+  // normal) within the release distance of each other (a strong push can part them for a
+  // substep or two); lines that lie side by side no longer cross, and their hooks go. Two hooks
+  // of one crossing (within kMatch_m along both lines) become one, the one met this substep
+  // first: the count stays that of the crossings, however long lines lie tangled.
   auto segment_at = [](const ChainState& c, double s_m) {
     for (int i = 0; i < c.segments(); ++i) {
       if (c.material_m[i] >= s_m && s_m >= c.material_m[i + 1]) return i;
     }
     return -1;
   };
-  std::vector<Hook> kept;
+  struct Kept {
+    Hook hook;
+    int rank;  // 0 met this substep, 1 new, 2 kept unmet
+  };
+  std::vector<Kept> kept;
   for (std::size_t k = 0; k < hooks.size(); ++k) {
     const Hook& hk = hooks[k];
     if (matched[k]) {
-      kept.push_back(hk);
+      kept.push_back({hk, 0});
       continue;
     }
     const ChainState* ca = chain_of(state.fliers[hk.flier_a], hk.chain_a);
@@ -548,16 +560,37 @@ void line_contacts(const Model& model, State& state, std::vector<FlierScratch>& 
     if (!ca || !cb) continue;
     const int ia = segment_at(*ca, hk.s_a_m), ib = segment_at(*cb, hk.s_b_m);
     if (ia < 0 || ib < 0) continue;
-    if (closest_points(ca->x[ia], ca->x[ia + 1], cb->x[ib], cb->x[ib + 1]).distance < cm.hook_release_m) {
-      kept.push_back(hk);
+    const Vec3 &a0 = ca->x[ia], &a1 = ca->x[ia + 1], &b0 = cb->x[ib], &b1 = cb->x[ib + 1];
+    double t = 0.0, u = 0.0;
+    if (segments_cross(a0, a1, b0, b1, t, u) && closest_points(a0, a1, b0, b1).distance < cm.hook_release_m) {
+      kept.push_back({hk, 2});
     }
   }
-  for (const Hook& hk : fresh) kept.push_back(hk);
-  std::sort(kept.begin(), kept.end(), [](const Hook& a, const Hook& b) {
+  for (const Hook& hk : fresh) kept.push_back({hk, 1});
+  auto same_chains = [](const Hook& a, const Hook& b) {
+    return a.flier_a == b.flier_a && a.chain_a == b.chain_a && a.flier_b == b.flier_b && a.chain_b == b.chain_b;
+  };
+  // By chains, then rank, then place: each crossing's best hook comes first and stays.
+  std::sort(kept.begin(), kept.end(), [](const Kept& a, const Kept& b) {
+    return std::make_tuple(a.hook.flier_a, a.hook.chain_a, a.hook.flier_b, a.hook.chain_b, a.rank, a.hook.s_a_m,
+                           a.hook.s_b_m) < std::make_tuple(b.hook.flier_a, b.hook.chain_a, b.hook.flier_b,
+                                                          b.hook.chain_b, b.rank, b.hook.s_a_m, b.hook.s_b_m);
+  });
+  std::vector<Hook> unique;
+  std::size_t pair_start = 0;  // where this chain pair's hooks begin in `unique`
+  for (const Kept& k : kept) {
+    if (pair_start < unique.size() && !same_chains(unique[pair_start], k.hook)) pair_start = unique.size();
+    bool duplicate = false;
+    for (std::size_t q = pair_start; q < unique.size() && !duplicate; ++q) {
+      duplicate = std::abs(unique[q].s_a_m - k.hook.s_a_m) < kMatch_m && std::abs(unique[q].s_b_m - k.hook.s_b_m) < kMatch_m;
+    }
+    if (!duplicate) unique.push_back(k.hook);
+  }
+  std::sort(unique.begin(), unique.end(), [](const Hook& a, const Hook& b) {
     return std::make_tuple(a.flier_a, a.chain_a, a.flier_b, a.chain_b, a.s_a_m) <
            std::make_tuple(b.flier_a, b.chain_a, b.flier_b, b.chain_b, b.s_a_m);
   });
-  hooks = std::move(kept);
+  hooks = std::move(unique);
 }
 
 void apply_wear(const Model& model, State& state, const std::vector<WearDeposit>& deposits) {

@@ -10,10 +10,10 @@ namespace kenka::detail {
 
 namespace {
 
-// Spins before sleeping: a wind step makes about a hundred parallel loops back to back, and
-// waking a sleeping thread through the kernel costs tens of microseconds each time (more in a
-// virtual machine), as much as a small loop's work; so both sides first spin a while on the
-// atomics (about 50 us), and only then wait on the condition variables.
+// A wind step makes about a hundred parallel loops back to back, and waking a sleeping thread
+// through the kernel costs tens of microseconds (more in a virtual machine), as much as a small
+// loop's work: so a helper first spins a while (about 50 us) on the job counter, and sleeps on
+// the condition variable only then.
 constexpr int kSpins = 20000;
 
 inline void relax() {
@@ -22,14 +22,17 @@ inline void relax() {
 #endif
 }
 
-// Helper threads that wait for a job; each job names how many of them take part.
+// Helper threads that take part in the job open when they wake. The caller opens a job, does
+// its own part, closes it and waits only for the helpers inside it: one that wakes after the
+// close finds none and goes back to wait, so a helper the kernel has not run yet (on a busy
+// machine) never holds the caller up.
 class Pool {
  public:
   ~Pool() {
     {
       std::lock_guard<std::mutex> lock(m_);
       stop_ = true;
-      ++generation_;
+      generation_.fetch_add(1);
     }
     start_.notify_all();
     for (auto& t : workers_) t.join();
@@ -43,49 +46,53 @@ class Pool {
         const int index = static_cast<int>(workers_.size()) + 1;
         workers_.emplace_back([this, index, seen = generation_.load()] { serve(index, seen); });
       }
-      job_ = &fn;
-      participants_ = threads;
-      pending_.store(threads - 1);
+      limit_.store(threads);
+      job_.store(&fn);
       generation_.fetch_add(1);
     }
     start_.notify_all();
     fn(0);
-    for (int spin = 0; spin < kSpins && pending_.load() != 0; ++spin) relax();
-    if (pending_.load() != 0) {
-      std::unique_lock<std::mutex> lock(m_);
-      done_.wait(lock, [this] { return pending_.load() == 0; });
+    // Close the job, then wait for whoever is in it. A helper counts itself in before it looks
+    // for the job (both sequentially consistent): either it is counted here, or it finds the
+    // job closed.
+    job_.store(nullptr);
+    for (int spin = 0; active_.load() != 0; ++spin) {
+      if (spin < kSpins) {
+        relax();
+      } else {
+        std::this_thread::yield();
+      }
     }
   }
 
  private:
-  // `seen`: the generation when the thread was made, so a job posted before it first looks is
+  // `seen`: the generation when the thread was made, so a job opened before it first looks is
   // not missed.
   void serve(int index, std::uint64_t seen) {
     for (;;) {
       for (int spin = 0; spin < kSpins && generation_.load() == seen; ++spin) relax();
-      const std::function<void(int)>* job = nullptr;
-      {
+      if (generation_.load() == seen) {
         std::unique_lock<std::mutex> lock(m_);
         start_.wait(lock, [&] { return generation_.load() != seen; });
-        if (stop_) return;
-        seen = generation_.load();
-        if (index >= participants_) continue;
-        job = job_;
       }
-      (*job)(index);
-      if (pending_.fetch_sub(1) == 1) {
+      seen = generation_.load();
+      {
         std::lock_guard<std::mutex> lock(m_);
-        done_.notify_one();
+        if (stop_) return;
       }
+      if (index >= limit_.load()) continue;
+      active_.fetch_add(1);
+      if (const std::function<void(int)>* job = job_.load()) (*job)(index);
+      active_.fetch_sub(1);
     }
   }
 
   std::mutex caller_, m_;
-  std::condition_variable start_, done_;
+  std::condition_variable start_;
   std::vector<std::thread> workers_;
-  const std::function<void(int)>* job_ = nullptr;  // guarded by m_
-  int participants_ = 0;                           // guarded by m_
-  std::atomic<int> pending_{0};
+  std::atomic<const std::function<void(int)>*> job_{nullptr};
+  std::atomic<int> limit_{0};   // threads the open job asked for, the caller included
+  std::atomic<int> active_{0};  // helpers inside a job
   std::atomic<std::uint64_t> generation_{0};
   bool stop_ = false;  // guarded by m_
 };

@@ -7,6 +7,7 @@
 #pragma once
 
 #include <algorithm>
+#include <atomic>
 #include <cstddef>
 #include <functional>
 #include <vector>
@@ -23,27 +24,34 @@ inline void chunk_range(std::size_t items, int chunks, int c, std::size_t& begin
   end = items * static_cast<std::size_t>(c + 1) / static_cast<std::size_t>(chunks);
 }
 
-// Runs fn(t) for t in [0, threads) at once, t = 0 on the calling thread; returns when all are
-// done. The helper threads live in a pool for the life of the program.
+// Runs fn(t) on the calling thread (t = 0) and on up to threads - 1 helper threads of a pool
+// kept for the life of the program, each helper that wakes in time taking part with its own
+// t; returns when fn(0) is done and no helper is still inside fn. A helper may wake too late
+// to take part at all: fn must share its work out itself (see below).
 void run_on_threads(int threads, const std::function<void(int)>& fn);
 
-// Runs fn(begin, end, chunk) over [0, items) cut into `chunks` fixed chunks, on `threads`.
+// Runs fn(begin, end, chunk) over [0, items) cut into `chunks` fixed chunks, on up to `threads`
+// threads. The chunks are claimed one at a time by whichever thread is free (on a busy machine
+// a helper may be descheduled; the caller then does its share), and since each chunk's work
+// and partial results depend only on the chunk, not on who ran it, the results are the same
+// whatever the number of threads and whoever ran what.
 inline void parallel_chunks_of(int threads, std::size_t items, int chunks,
                                const std::function<void(std::size_t, std::size_t, int)>& fn) {
   chunks = std::max(1, chunks);
   const int n = std::max(1, std::min(threads, chunks));
-  auto work = [&](int t) {
-    for (int c = t; c < chunks; c += n) {
-      std::size_t b, e;
-      chunk_range(items, chunks, c, b, e);
-      fn(b, e, c);
-    }
+  auto run = [&](int c) {
+    std::size_t b, e;
+    chunk_range(items, chunks, c, b, e);
+    fn(b, e, c);
   };
   if (n == 1) {
-    work(0);
+    for (int c = 0; c < chunks; ++c) run(c);
     return;
   }
-  run_on_threads(n, work);
+  std::atomic<int> next{0};
+  run_on_threads(n, [&](int) {
+    for (int c = next.fetch_add(1); c < chunks; c = next.fetch_add(1)) run(c);
+  });
 }
 
 // The same with chunks of about 4096 items; small loops stay on one thread.
