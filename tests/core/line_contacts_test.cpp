@@ -118,6 +118,7 @@ TEST(LineContacts, ALineDrapedOverAnotherRestsOnItAtTheSumOfTheRadii) {
   // Resting on it: b above a, touching (within a radius), not floating and not through.
   EXPECT_GT(gap, 0.0);
   EXPECT_NEAR(gap, r_sum, 0.5 * r_sum) << "gap " << gap << " m";
+  EXPECT_EQ(r.f.state.contacts.hooks.size(), 1u) << "one crossing, one hook";
   // b is held up by a: without a, b's middle would hang lower (its own catenary).
   const double b_mid_z = r.f.state.fliers[1].line.x[spec.segments / 2].z();
   Rig alone = rig(spec);
