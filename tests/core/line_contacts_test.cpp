@@ -282,20 +282,27 @@ TEST(Wear, AHarderPressCutsSooner) {
   // Archard (J. Appl. Phys. 24, 1953): V = K F_n s / H, so at the same sawing a larger normal
   // force cuts sooner. Plain a held still, glass b's hand sawing +-0.2 m at 1 Hz along its line;
   // a pressed 0.5 m and 1.5 m into b's line. The normal force is measured from a's statics.
-  auto cut_after = [](double press_m, double& force_n) {
+  // A harder press also pulls a tighter, and a tighter line breaks with less wear; so the worn
+  // volume itself is compared too, after 0.3 s of the same sawing, before either is cut.
+  auto cut_after = [](double press_m, double& force_n, double& worn_early_m3) {
     SawingLines spec;
     spec.press_m = press_m;
     spec.abrasiveness_a = 0.0;
     Saw r = saw_rig(spec);
     force_n = normal_force_on_a(r.f);
-    run_saw(r, 20.0, 0.0, [](double t) { return 0.2 * std::sin(2.0 * kPi * t); });
+    const auto saw = [](double t) { return 0.2 * std::sin(2.0 * kPi * t); };
+    run_saw(r, 0.3, 0.0, saw);
+    EXPECT_EQ(r.cut_tick_a, 0u) << "pressed " << press_m << " m: cut within 0.3 s";
+    worn_early_m3 = worn_volume(r.f, 0);
+    run_saw(r, 19.7, 0.0, saw);
     EXPECT_GT(r.cut_tick_a, 0u) << "pressed " << press_m << " m: not cut; worn " << worn_fraction(r.f, 0);
     return r.cut_tick_a * r.f.model.dt_s - r.start_s;
   };
-  double f_light = 0.0, f_hard = 0.0;
-  const double light_s = cut_after(0.5, f_light);
-  const double hard_s = cut_after(1.5, f_hard);
+  double f_light = 0.0, f_hard = 0.0, worn_light = 0.0, worn_hard = 0.0;
+  const double light_s = cut_after(0.5, f_light, worn_light);
+  const double hard_s = cut_after(1.5, f_hard, worn_hard);
   ASSERT_GT(f_hard, 1.5 * f_light) << "the harder press should press harder";
+  EXPECT_GT(worn_hard, 1.5 * worn_light) << "worn after 0.3 s: " << worn_light << " and " << worn_hard << " m3";
   EXPECT_LT(hard_s, light_s) << "F_n " << f_light << " and " << f_hard << " N, cut after " << light_s << " and "
                              << hard_s << " s";
 }
