@@ -50,6 +50,8 @@ const char* kHelp =
     "                     preconditioner) or jacobi (plain Jacobi iteration; slow, a baseline)\n"
     "  --threads N        threads for the solver, 1..16 (default 2); the wind is the same\n"
     "                     to the last bit whatever the number\n"
+    "  --kernels K        wide (default: the Euler trace's advection in AVX2 where the CPU\n"
+    "                     has it, about twice as fast) or plain; the same wind to the last bit\n"
     "  --json             print the report as one JSON object\n"
     "  --png PREFIX       write PREFIX-plan.png (wind speed 10 m above the ground) and\n"
     "                     PREFIX-section.png (a vertical cut along the wind through the centre)\n"
@@ -77,7 +79,7 @@ int wind_command(const std::vector<std::string>& argv) {
   try {
     Args a(argv,
            {"arena", "grid", "wind", "direction", "seconds", "step", "png", "assets", "gusts", "seed", "threads",
-            "turn", "advection", "trace", "solver"},
+            "turn", "advection", "trace", "solver", "kernels"},
            {"json", "help"});
     if (a.has("help")) {
       std::fputs(kHelp, stdout);
@@ -105,6 +107,12 @@ int wind_command(const std::vector<std::string>& argv) {
       settings.trace = WindSolverSettings::Trace::Midpoint;
     } else if (trace != "euler") {
       throw UsageError("--trace must be euler or midpoint, got '" + trace + "'");
+    }
+    const std::string kernels = a.str("kernels", "wide");
+    if (kernels == "plain") {
+      settings.wide_kernels = false;
+    } else if (kernels != "wide") {
+      throw UsageError("--kernels must be wide or plain, got '" + kernels + "'");
     }
     const std::string solver = a.str("solver", "multigrid");
     if (solver == "diagonal") {
@@ -194,10 +202,11 @@ int wind_command(const std::vector<std::string>& argv) {
         "{\"arena\":\"%s\",\"grid\":[%d,%d,%d],\"cell_m\":%g,\"steps\":%d,\"step_s\":%g,\"step_ms_mean\":%.3f,"
         "\"step_ms_p95\":%.3f,\"cg_iterations_mean\":%.1f,\"divergence_max\":%.3e,\"divergence_rms\":%.3e,"
         "\"divergence_max_over_run\":%.3e,\"speed_at_height_m_s\":{\"2\":%.3f,\"10\":%.3f,\"30\":%.3f,\"50\":%.3f},"
-        "\"direction_at_10m_deg\":%.2f,\"threads\":%d,\"state_hash\":\"%016llx\"}\n",
+        "\"direction_at_10m_deg\":%.2f,\"threads\":%d,\"wide_kernels\":%s,\"state_hash\":\"%016llx\"}\n",
         arena.name.c_str(), grid.nx, grid.ny, grid.nz, grid.dx_m, steps, dt, mean_ms, p95_ms,
         static_cast<double>(iterations) / steps, last.max_divergence, last.rms_divergence, worst_div, speed[0],
-        speed[1], speed[2], speed[3], direction10, settings.threads, static_cast<unsigned long long>(hash));
+        speed[1], speed[2], speed[3], direction10, settings.threads,
+        settings.wide_kernels && wide_kernels_available() ? "true" : "false", static_cast<unsigned long long>(hash));
   } else {
     std::printf("wind over %s: %dx%dx%d cells of %g m, %d steps of %g s, %g m/s at 10 m toward %g deg\n",
                 arena.name.c_str(), grid.nx, grid.ny, grid.nz, grid.dx_m, steps, dt, inflow.speed_m_s,
@@ -209,7 +218,8 @@ int wind_command(const std::vector<std::string>& argv) {
     std::printf("  wind at centre   ");
     for (int h = 0; h < 4; ++h) std::printf("%s%.2f m/s at %g m", h ? ", " : "", speed[h], heights[h]);
     std::printf("\n  wind direction   %8.1f deg at 10 m above the centre\n", direction10);
-    std::printf("  state hash       %016llx (%d threads)\n", static_cast<unsigned long long>(hash), settings.threads);
+    std::printf("  state hash       %016llx (%d threads, %s kernels)\n", static_cast<unsigned long long>(hash),
+                settings.threads, settings.wide_kernels && wide_kernels_available() ? "AVX2" : "plain");
     if (!png.empty()) std::printf("  pictures         %s-plan.png, %s-section.png\n", png.c_str(), png.c_str());
   }
   return 0;

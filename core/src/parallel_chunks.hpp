@@ -14,6 +14,9 @@
 
 namespace kenka::detail {
 
+// The most threads a loop is shared among (the pool's size; the wind takes 1..16).
+constexpr int kMaxThreads = 16;
+
 inline int chunk_count(std::size_t items) {
   constexpr std::size_t kChunk = 4096;
   return static_cast<int>((items + kChunk - 1) / kChunk);
@@ -31,14 +34,17 @@ inline void chunk_range(std::size_t items, int chunks, int c, std::size_t& begin
 void run_on_threads(int threads, const std::function<void(int)>& fn);
 
 // Runs fn(begin, end, chunk) over [0, items) cut into `chunks` fixed chunks, on up to `threads`
-// threads. The chunks are claimed one at a time by whichever thread is free (on a busy machine
-// a helper may be descheduled; the caller then does its share), and since each chunk's work
-// and partial results depend only on the chunk, not on who ran it, the results are the same
-// whatever the number of threads and whoever ran what.
+// threads. Each thread has a run of neighbouring chunks and claims them one at a time from its
+// front; a thread done with its own takes what is left of the others' (on a busy machine a
+// helper may be descheduled, and the caller then does its share). Runs, not chunks dealt out in
+// turn: two threads writing interleaved chunks of a grid keep taking each other's cache lines
+// (a Gauss-Seidel pass reads the planes on either side of its own). Since each chunk's work and
+// partial results depend only on the chunk, not on who ran it, the results are the same whatever
+// the number of threads and whoever ran what.
 inline void parallel_chunks_of(int threads, std::size_t items, int chunks,
                                const std::function<void(std::size_t, std::size_t, int)>& fn) {
   chunks = std::max(1, chunks);
-  const int n = std::max(1, std::min(threads, chunks));
+  const int n = std::max(1, std::min({threads, chunks, kMaxThreads}));
   auto run = [&](int c) {
     std::size_t b, e;
     chunk_range(items, chunks, c, b, e);
@@ -48,9 +54,20 @@ inline void parallel_chunks_of(int threads, std::size_t items, int chunks,
     for (int c = 0; c < chunks; ++c) run(c);
     return;
   }
-  std::atomic<int> next{0};
-  run_on_threads(n, [&](int) {
-    for (int c = next.fetch_add(1); c < chunks; c = next.fetch_add(1)) run(c);
+  struct alignas(64) Run {  // a cache line each: the threads claim from their own
+    std::atomic<int> next;
+    int end;
+  };
+  Run runs[kMaxThreads];
+  for (int t = 0; t < n; ++t) {
+    runs[t].next.store(chunks * t / n, std::memory_order_relaxed);
+    runs[t].end = chunks * (t + 1) / n;
+  }
+  run_on_threads(n, [&](int t) {
+    for (int q = 0; q < n; ++q) {
+      Run& own = runs[(t + q) % n];
+      for (int c = own.next.fetch_add(1); c < own.end; c = own.next.fetch_add(1)) run(c);
+    }
   });
 }
 

@@ -12,6 +12,13 @@
 #include <algorithm>
 #include <cmath>
 
+#if defined(__x86_64__) && defined(__GNUC__)
+#include <immintrin.h>
+#define KENKA_AVX2_KERNELS 1
+#else
+#define KENKA_AVX2_KERNELS 0
+#endif
+
 #include "wind_grid_detail.hpp"
 
 namespace kenka::detail {
@@ -185,13 +192,129 @@ void for_each_value(const Lattice& from, int threads, std::vector<float>& out, F
   });
 }
 
-// out = the component kAxis of `from`, carried over dt by the faces' own velocities (Euler).
+// The face (i, j, k) of component kAxis carried over dt by its own velocity (Euler).
 template <int kAxis>
-void advect_component_euler(const Faces& F, const Lattice& from, float dt, int threads, std::vector<float>& out) {
-  for_each_value(from, threads, out, [&](int i, int j, int k, float px, float py, float pz, std::size_t) {
-    float vx, vy, vz;
-    face_velocity<kAxis>(F, i, j, k, vx, vy, vz);
-    return sample_fast(from, px - dt * vx, py - dt * vy, pz - dt * vz);
+inline void euler_face(const Faces& F, const Lattice& from, float dt, int i, int j, int k, float* row_out) {
+  float vx, vy, vz;
+  face_velocity<kAxis>(F, i, j, k, vx, vy, vz);
+  const float px = i + from.ox, py = j + from.oy, pz = k + from.oz;
+  row_out[i] = sample_fast(from, px - dt * vx, py - dt * vy, pz - dt * vz);
+}
+
+#if KENKA_AVX2_KERNELS
+// The same for a whole row, eight faces at a time in AVX2: the face velocities from plain loads,
+// the eight corners of each trilinear read gathered. Every lane does the scalar path's
+// operations in its order (no fused multiply-add, no reassociation), so the values are the same
+// to the bit; a block with any lane outside sample_fast's interior, and the faces left over, take
+// the scalar path. (Lambdas do not inherit a function's target, so there are none in here.)
+__attribute__((target("avx2"))) inline __m256 lerp8(__m256 a, __m256 b, __m256 t) {
+  return _mm256_add_ps(a, _mm256_mul_ps(t, _mm256_sub_ps(b, a)));
+}
+__attribute__((target("avx2"))) inline __m256 load8(const float* p) { return _mm256_loadu_ps(p); }
+__attribute__((target("avx2"))) inline __m256 mean4(const float* a, const float* b, const float* c, const float* d) {
+  return _mm256_mul_ps(_mm256_set1_ps(0.25f), _mm256_add_ps(_mm256_add_ps(load8(a), load8(b)), _mm256_add_ps(load8(c), load8(d))));
+}
+
+// Writes the eight faces from i0 traced back to cell-unit positions (qx, qy, qz), if all lie in
+// sample_fast's interior; returns whether it did.
+__attribute__((target("avx2"))) inline bool sample8(const Lattice& L, __m256 qx, __m256 qy, __m256 qz, float* out) {
+  const __m256 gx = _mm256_sub_ps(qx, _mm256_set1_ps(L.ox));
+  const __m256 gy = _mm256_sub_ps(qy, _mm256_set1_ps(L.oy));
+  const __m256 gz = _mm256_sub_ps(qz, _mm256_set1_ps(L.oz));
+  const __m256 zero = _mm256_setzero_ps();
+  __m256 inside = _mm256_and_ps(_mm256_cmp_ps(gx, zero, _CMP_GE_OQ),
+                                _mm256_cmp_ps(gx, _mm256_set1_ps(static_cast<float>(L.sx - 1)), _CMP_LT_OQ));
+  inside = _mm256_and_ps(inside, _mm256_cmp_ps(gy, zero, _CMP_GE_OQ));
+  inside = _mm256_and_ps(inside, _mm256_cmp_ps(gy, _mm256_set1_ps(static_cast<float>(L.sy - 1)), _CMP_LT_OQ));
+  inside = _mm256_and_ps(inside, _mm256_cmp_ps(gz, zero, _CMP_GE_OQ));
+  inside = _mm256_and_ps(inside, _mm256_cmp_ps(gz, _mm256_set1_ps(static_cast<float>(L.sz - 1)), _CMP_LT_OQ));
+  if (_mm256_movemask_ps(inside) != 0xFF) return false;
+  const __m256i ix = _mm256_cvttps_epi32(gx), iy = _mm256_cvttps_epi32(gy), iz = _mm256_cvttps_epi32(gz);
+  const __m256 tx = _mm256_sub_ps(gx, _mm256_cvtepi32_ps(ix));
+  const __m256 ty = _mm256_sub_ps(gy, _mm256_cvtepi32_ps(iy));
+  const __m256 tz = _mm256_sub_ps(gz, _mm256_cvtepi32_ps(iz));
+  const int sx = L.sx, sxy = L.sx * L.sy;
+  const __m256i at = _mm256_add_epi32(ix, _mm256_add_epi32(_mm256_mullo_epi32(iy, _mm256_set1_epi32(sx)),
+                                                           _mm256_mullo_epi32(iz, _mm256_set1_epi32(sxy))));
+  const float* f = L.f;
+  const __m256 a = _mm256_i32gather_ps(f, at, 4), b = _mm256_i32gather_ps(f + 1, at, 4);
+  const __m256 c = _mm256_i32gather_ps(f + sx, at, 4), d = _mm256_i32gather_ps(f + sx + 1, at, 4);
+  const __m256 e = _mm256_i32gather_ps(f + sxy, at, 4), ff = _mm256_i32gather_ps(f + sxy + 1, at, 4);
+  const __m256 gg = _mm256_i32gather_ps(f + sxy + sx, at, 4), h = _mm256_i32gather_ps(f + sxy + sx + 1, at, 4);
+  const __m256 c00 = lerp8(a, b, tx), c10 = lerp8(c, d, tx), c01 = lerp8(e, ff, tx), c11 = lerp8(gg, h, tx);
+  const __m256 c0 = lerp8(c00, c10, ty), c1 = lerp8(c01, c11, ty);
+  _mm256_storeu_ps(out, lerp8(c0, c1, tz));
+  return true;
+}
+
+template <int kAxis>
+__attribute__((target("avx2"))) void euler_row_avx2(const Faces& F, const Lattice& from, float dt, int j, int k,
+                                                    float* row_out) {
+  const __m256 inv_dx = _mm256_set1_ps(F.inv_dx), step = _mm256_set1_ps(dt);
+  const __m256 lane = _mm256_setr_ps(0.0f, 1.0f, 2.0f, 3.0f, 4.0f, 5.0f, 6.0f, 7.0f);
+  const __m256 py = _mm256_set1_ps(j + from.oy), pz = _mm256_set1_ps(k + from.oz);
+  // Faces whose neighbours are all inside the row: for u the row's two ends are clamped.
+  const int begin = kAxis == 0 ? 1 : 0, end = F.nx;
+  int i = 0;
+  for (; i < begin; ++i) euler_face<kAxis>(F, from, dt, i, j, k, row_out);
+  for (; i + 8 <= end; i += 8) {
+    __m256 vx, vy, vz;
+    if constexpr (kAxis == 0) {
+      const float *va = F.v + F.vi(0, j, k), *vb = F.v + F.vi(0, j + 1, k);
+      const float *wa = F.w + F.wi(0, j, k), *wb = F.w + F.wi(0, j, k + 1);
+      vx = load8(F.u + F.ui(i, j, k));
+      vy = mean4(va + i - 1, va + i, vb + i - 1, vb + i);
+      vz = mean4(wa + i - 1, wa + i, wb + i - 1, wb + i);
+    } else if constexpr (kAxis == 1) {
+      const int j0 = std::max(j - 1, 0), j1 = std::min(j, F.ny - 1);
+      const float *ua = F.u + F.ui(0, j0, k), *ub = F.u + F.ui(0, j1, k);
+      vx = mean4(ua + i, ua + i + 1, ub + i, ub + i + 1);
+      vy = load8(F.v + F.vi(i, j, k));
+      vz = mean4(F.w + F.wi(i, j0, k), F.w + F.wi(i, j1, k), F.w + F.wi(i, j0, k + 1), F.w + F.wi(i, j1, k + 1));
+    } else {
+      const int k0 = std::max(k - 1, 0), k1 = std::min(k, F.nz - 1);
+      const float *ua = F.u + F.ui(0, j, k0), *ub = F.u + F.ui(0, j, k1);
+      vx = mean4(ua + i, ua + i + 1, ub + i, ub + i + 1);
+      vy = mean4(F.v + F.vi(i, j, k0), F.v + F.vi(i, j + 1, k0), F.v + F.vi(i, j, k1), F.v + F.vi(i, j + 1, k1));
+      vz = load8(F.w + F.wi(i, j, k));
+    }
+    vx = _mm256_mul_ps(vx, inv_dx);
+    vy = _mm256_mul_ps(vy, inv_dx);
+    vz = _mm256_mul_ps(vz, inv_dx);
+    const __m256 px = _mm256_add_ps(_mm256_add_ps(_mm256_set1_ps(static_cast<float>(i)), lane), _mm256_set1_ps(from.ox));
+    if (!sample8(from, _mm256_sub_ps(px, _mm256_mul_ps(step, vx)), _mm256_sub_ps(py, _mm256_mul_ps(step, vy)),
+                 _mm256_sub_ps(pz, _mm256_mul_ps(step, vz)), row_out + i)) {
+      for (int q = i; q < i + 8; ++q) euler_face<kAxis>(F, from, dt, q, j, k, row_out);
+    }
+  }
+  for (; i < from.sx; ++i) euler_face<kAxis>(F, from, dt, i, j, k, row_out);
+}
+
+bool cpu_has_avx2() {
+  static const bool has = __builtin_cpu_supports("avx2");
+  return has;
+}
+#endif
+
+// out = the component kAxis of `from`, carried over dt by the faces' own velocities (Euler), a
+// row at a time; `wide`: by the AVX2 rows (the same values).
+template <int kAxis>
+void advect_component_euler(const Faces& F, const Lattice& from, float dt, int threads, bool wide,
+                            std::vector<float>& out) {
+  const int rows = from.sy * from.sz;
+  const int chunks = std::max(1, rows * from.sx / 4096);
+  parallel_chunks_of(threads, static_cast<std::size_t>(rows), chunks, [&](std::size_t r0, std::size_t r1, int) {
+    for (std::size_t r = r0; r < r1; ++r) {
+      const int j = static_cast<int>(r) % from.sy, k = static_cast<int>(r) / from.sy;
+      float* row_out = out.data() + r * from.sx;
+#if KENKA_AVX2_KERNELS
+      if (wide) {
+        euler_row_avx2<kAxis>(F, from, dt, j, k, row_out);
+        continue;
+      }
+#endif
+      for (int i = 0; i < from.sx; ++i) euler_face<kAxis>(F, from, dt, i, j, k, row_out);
+    }
   });
 }
 
@@ -211,7 +334,11 @@ void advect_component(const Velocity& vel, const Lattice& from, float dt, int th
 
 }  // namespace
 
-void advect_wind(const WindGridModel& g, WindGridState& s, double dt, int threads, bool maccormack, bool midpoint) {
+void advect_wind(const WindGridModel& g, WindGridState& s, double dt, const WindSolverSettings& settings) {
+  const int threads = settings.threads;
+  const bool maccormack = settings.advection == WindSolverSettings::Advection::MacCormack;
+  const bool midpoint = settings.trace == WindSolverSettings::Trace::Midpoint;
+  const bool wide = settings.wide_kernels && kenka::wide_kernels_available();
   thread_local WindGridState old, fwd, back;
   thread_local std::vector<float> lo, hi;
   thread_local Velocity vel;
@@ -227,9 +354,9 @@ void advect_wind(const WindGridModel& g, WindGridState& s, double dt, int thread
   std::vector<float>* field[3] = {&s.u, &s.v, &s.w};
   if (!maccormack && !midpoint) {
     const Faces F{old.u.data(), old.v.data(), old.w.data(), g.nx, g.ny, g.nz, static_cast<float>(1.0 / g.dx_m)};
-    advect_component_euler<0>(F, lattice(g, old, 0), step, threads, s.u);
-    advect_component_euler<1>(F, lattice(g, old, 1), step, threads, s.v);
-    advect_component_euler<2>(F, lattice(g, old, 2), step, threads, s.w);
+    advect_component_euler<0>(F, lattice(g, old, 0), step, threads, wide, s.u);
+    advect_component_euler<1>(F, lattice(g, old, 1), step, threads, wide, s.v);
+    advect_component_euler<2>(F, lattice(g, old, 2), step, threads, wide, s.w);
     return;
   }
   vel.fill(g, old, threads);
@@ -258,3 +385,15 @@ void advect_wind(const WindGridModel& g, WindGridState& s, double dt, int thread
 }
 
 }  // namespace kenka::detail
+
+namespace kenka {
+
+bool wide_kernels_available() {
+#if KENKA_AVX2_KERNELS
+  return detail::cpu_has_avx2();
+#else
+  return false;
+#endif
+}
+
+}  // namespace kenka

@@ -235,8 +235,7 @@ WindStepStats wind_step(const WindGridModel& g, WindGridState& s, const WindInfl
   // 1. the wind arriving now, on the upwind faces
   detail::apply_wind_boundaries(g, inflow, s);
   // 2. the wind carries itself along
-  detail::advect_wind(g, s, dt_s, settings.threads, settings.advection == WindSolverSettings::Advection::MacCormack,
-                      settings.trace == WindSolverSettings::Trace::Midpoint);
+  detail::advect_wind(g, s, dt_s, settings);
   // 3. trees slow it, viscosity spreads it
   detail::apply_canopy_drag(g, s, dt_s);
   detail::diffuse_wind(g, inflow, s, dt_s);

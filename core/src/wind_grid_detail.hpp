@@ -81,7 +81,7 @@ void apply_wind_boundaries(const WindGridModel& g, const WindInflow& inflow, Win
 // Semi-Lagrangian advection of all face velocities by themselves over dt: an Euler trace with
 // the faces' own velocities, or a midpoint trace through cell-centred ones (which MacCormack,
 // if asked, always uses).
-void advect_wind(const WindGridModel& g, WindGridState& s, double dt_s, int threads, bool maccormack, bool midpoint);
+void advect_wind(const WindGridModel& g, WindGridState& s, double dt_s, const WindSolverSettings& settings);
 
 // Implicit viscous diffusion (nothing without a viscosity); returns the iterations used.
 int diffuse_wind(const WindGridModel& g, const WindInflow& inflow, WindGridState& s, double dt_s);

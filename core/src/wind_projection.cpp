@@ -113,16 +113,20 @@ int project_wind(const WindGridModel& g, const WindInflow& inflow, WindGridState
   const int threads = settings.threads;
   RowLoop loop(L, threads);
   // b = -dx^2 div u* = -dx * (sum of outward face velocities); x = the last phi
+  // Solid cells get zeros, which they hold anyway: a loop without branches.
   loop.run([&](int r0, int r1, double&, double&) {
     for (int rr = r0; rr < r1; ++rr) {
       const int j = rr % g.ny, k = rr / g.ny;
+      const float* u = s.u.data() + u_index(g, 0, j, k);
+      const float *v0 = s.v.data() + v_index(g, 0, j, k), *v1 = s.v.data() + v_index(g, 0, j + 1, k);
+      const float *w0 = s.w.data() + w_index(g, 0, j, k), *w1 = s.w.data() + w_index(g, 0, j, k + 1);
+      const float* phi = s.pressure.data() + g.cell(0, j, k);
+      const int c0 = L.at(0, j, k);
       for (int i = 0; i < g.nx; ++i) {
-        const int c = L.at(i, j, k);
-        if (L.diag[c] == 0.0f) continue;
-        const double flux = s.u[u_index(g, i + 1, j, k)] - s.u[u_index(g, i, j, k)] + s.v[v_index(g, i, j + 1, k)] -
-                            s.v[v_index(g, i, j, k)] + s.w[w_index(g, i, j, k + 1)] - s.w[w_index(g, i, j, k)];
-        b[c] = static_cast<float>(-dx * flux);
-        x[c] = s.pressure[g.cell(i, j, k)];
+        const bool fluid = L.diag[c0 + i] != 0.0f;
+        const double flux = u[i + 1] - u[i] + v1[i] - v0[i] + w1[i] - w0[i];
+        b[c0 + i] = fluid ? static_cast<float>(-dx * flux) : 0.0f;
+        x[c0 + i] = fluid ? phi[i] : 0.0f;
       }
     }
   });
@@ -241,10 +245,12 @@ int project_wind(const WindGridModel& g, const WindInflow& inflow, WindGridState
                        [&](std::size_t r0, std::size_t r1, int) {
                          for (std::size_t r = r0; r < r1; ++r) {
                            const int j = static_cast<int>(r) % sy, k = static_cast<int>(r) / sy;
-                           const int c0 = L.at(0, j, k);
+                           const float* phi = x.data() + L.at(0, j, k);
+                           float* row = vel + r * sx;
+                           const std::uint8_t* row_open = open + r * sx;
                            for (int i = 0; i < sx; ++i) {
-                             const std::size_t f = r * sx + i;
-                             if (open[f]) vel[f] -= (x[c0 + i] - x[c0 + i - d]) * inv_dx;
+                             const float change = (phi[i] - phi[i - d]) * inv_dx;
+                             row[i] = row_open[i] ? row[i] - change : row[i];
                            }
                          }
                        });

@@ -33,6 +33,7 @@ expect_usage_error(wind "--arena is required")
 expect_usage_error(wind "for this arena use 30x16x8" --arena town --grid 30x30x30)
 expect_usage_error(wind "cannot open file" --arena /nonexistent.arena)
 expect_usage_error(wind "--wind must be 0 to 60 m/s" --arena town --wind 100)
+expect_usage_error(wind "--kernels must be wide or plain" --arena town --kernels avx9)
 expect_usage_error(wind "--threads must be 1 to 16" --arena town --threads 0)
 expect_usage_error(wind "--advection must be semi-lagrangian or maccormack, got 'bfecc'" --arena town --advection bfecc)
 expect_usage_error(wind "--solver must be multigrid, diagonal or jacobi" --arena town --solver sor)
@@ -67,6 +68,14 @@ wind_hash(hash_1 --arena riverbank --seconds 2 --threads 1)
 wind_hash(hash_2 --arena riverbank --seconds 2 --threads 2)
 if(NOT hash_1 STREQUAL hash_2)
   message(FATAL_ERROR "1 thread: ${hash_1}, 2 threads: ${hash_2}")
+endif()
+
+# The same wind to the last bit with the AVX2 kernels and the plain ones (where the CPU has
+# AVX2; elsewhere both runs are plain).
+wind_hash(hash_wide --arena town --seconds 3 --kernels wide)
+wind_hash(hash_plain --arena town --seconds 3 --kernels plain)
+if(NOT hash_wide STREQUAL hash_plain)
+  message(FATAL_ERROR "wide kernels: ${hash_wide}, plain: ${hash_plain}")
 endif()
 
 # --turn: the paper's Fig. 11, the wind turning from along x to along y mid-run; the flow over

@@ -16,8 +16,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 
+#include "kenka/rng.hpp"
 #include "kenka/wind_grid.hpp"
+#include "wind_grid_detail.hpp"
 
 namespace kenka {
 namespace {
@@ -154,6 +157,39 @@ TEST(WindAdvection, MacCormackLosesMuchLessThanSemiLagrangian) {
   const double corrected = measured_loss_rate(WindSolverSettings::Advection::MacCormack, dt, 20);
   EXPECT_GT(corrected, 0.0);  // it still may not create energy
   EXPECT_LT(corrected, 0.3 * plain) << "semi-Lagrangian " << plain << "/s, MacCormack " << corrected << "/s";
+}
+
+// The AVX2 advection does the plain kernel's operations lane by lane, so it must give its values
+// to the bit: on an odd-sized grid (rows that do not split into eights) with a random field and
+// a few fast faces whose traces leave the interior (their blocks fall back to the plain path).
+TEST(WindAdvection, TheWideKernelsGiveThePlainValuesToTheBit) {
+  if (!wide_kernels_available()) GTEST_SKIP() << "this CPU has no AVX2: only the plain kernels run";
+  const WindGridModel grid = make_wind_grid(37, 21, 13, 2.0);
+  WindGridState start = make_wind_state(grid, WindInflow{});
+  Rng rng(7);
+  for (std::vector<float>* f : {&start.u, &start.v, &start.w}) {
+    for (float& x : *f) x = static_cast<float>(rng.uniform(-6.0, 6.0));
+    for (std::size_t q = 0; q < f->size(); q += 97) (*f)[q] = static_cast<float>(rng.uniform(-80.0, 80.0));
+  }
+  int differing = 0;
+  for (int threads : {1, 2}) {
+    WindSolverSettings wide, plain;
+    wide.threads = plain.threads = threads;
+    plain.wide_kernels = false;
+    WindGridState a = start, b = start;
+    for (int step = 0; step < 3; ++step) {
+      detail::advect_wind(grid, a, 0.1, wide);
+      detail::advect_wind(grid, b, 0.1, plain);
+    }
+    for (int axis = 0; axis < 3; ++axis) {
+      const std::vector<float>& fa = axis == 0 ? a.u : axis == 1 ? a.v : a.w;
+      const std::vector<float>& fb = axis == 0 ? b.u : axis == 1 ? b.v : b.w;
+      ASSERT_EQ(fa.size(), fb.size());
+      for (std::size_t q = 0; q < fa.size(); ++q) differing += std::memcmp(&fa[q], &fb[q], sizeof(float)) != 0;
+    }
+    EXPECT_NE(a.u, start.u);  // it did move the wind
+  }
+  EXPECT_EQ(differing, 0);
 }
 
 }  // namespace

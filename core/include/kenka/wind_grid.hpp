@@ -116,7 +116,12 @@ struct WindSolverSettings {
   // The semi-Lagrangian back-trace: one Euler step with each face's own velocity, or a midpoint
   // (RK2) step through cell-centred velocities, three times the reads (MacCormack uses it).
   enum class Trace { Euler, Midpoint } trace = Trace::Euler;
+  // The AVX2 kernels (the Euler trace's advection) where the CPU has them; they give the plain
+  // kernels' values to the bit, so this changes the speed only.
+  bool wide_kernels = true;
 };
+// Whether this CPU runs the wide kernels (AVX2 on x86-64).
+bool wide_kernels_available();
 
 struct WindStepStats {
   int iterations = 0;
