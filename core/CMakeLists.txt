@@ -30,6 +30,7 @@ add_library(kenka_core
   src/step.cpp
   src/text_file.cpp
   src/wind.cpp
+  src/wide_kernels.cpp
   src/wind_advection.cpp
   src/wind_boundary.cpp
   src/wind_grid.cpp

@@ -12,13 +12,7 @@
 #include <algorithm>
 #include <cmath>
 
-#if defined(__x86_64__) && defined(__GNUC__)
-#include <immintrin.h>
-#define KENKA_AVX2_KERNELS 1
-#else
-#define KENKA_AVX2_KERNELS 0
-#endif
-
+#include "wide_kernels.hpp"
 #include "wind_grid_detail.hpp"
 
 namespace kenka::detail {
@@ -289,11 +283,6 @@ __attribute__((target("avx2"))) void euler_row_avx2(const Faces& F, const Lattic
   }
   for (; i < from.sx; ++i) euler_face<kAxis>(F, from, dt, i, j, k, row_out);
 }
-
-bool cpu_has_avx2() {
-  static const bool has = __builtin_cpu_supports("avx2");
-  return has;
-}
 #endif
 
 // out = the component kAxis of `from`, carried over dt by the faces' own velocities (Euler), a
@@ -385,15 +374,3 @@ void advect_wind(const WindGridModel& g, WindGridState& s, double dt, const Wind
 }
 
 }  // namespace kenka::detail
-
-namespace kenka {
-
-bool wide_kernels_available() {
-#if KENKA_AVX2_KERNELS
-  return detail::cpu_has_avx2();
-#else
-  return false;
-#endif
-}
-
-}  // namespace kenka

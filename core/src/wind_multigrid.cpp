@@ -1,5 +1,4 @@
 #include <algorithm>
-#include <cstring>
 
 #include "parallel_chunks.hpp"
 #include "wind_poisson.hpp"
@@ -99,8 +98,10 @@ Multigrid::Multigrid(int nx, int ny, int nz, const std::vector<std::uint8_t>& fl
   for (;;) {
     Level level;
     level.poisson = make_poisson_level(nx, ny, nz, f, open);
-    level.x.assign(level.poisson.size(), 0.0f);
-    level.b.assign(level.poisson.size(), 0.0f);
+    if (!levels_.empty()) {  // the finest level works in the caller's vectors
+      level.x.assign(level.poisson.size(), 0.0f);
+      level.b.assign(level.poisson.size(), 0.0f);
+    }
     level.r.assign(level.poisson.size(), 0.0f);
     levels_.push_back(std::move(level));
     // Coarsen until the longest side has 4 cells (McAdams et al. stop at a few cells); a side
@@ -122,74 +123,83 @@ Multigrid::Multigrid(int nx, int ny, int nz, const std::vector<std::uint8_t>& fl
   }
 }
 
-void Multigrid::cycle(int l, int threads) {
+void Multigrid::cycle(int l, int threads, const float* b, float* x) {
   Level& L = levels_[l];
   const PoissonLevel& P = L.poisson;
-  std::fill(L.x.begin(), L.x.end(), 0.0f);
+  std::fill(x, x + P.size(), 0.0f);
   if (l + 1 == static_cast<int>(levels_.size())) {
     // The coarsest level (a few cells a side): symmetric Gauss-Seidel sweeps all but solve it.
     constexpr int kSweeps = 8;
     for (int s = 0; s < kSweeps; ++s) {
-      smooth_colour(P, L.x.data(), L.b.data(), 0, 1);
-      smooth_colour(P, L.x.data(), L.b.data(), 1, 1);
+      smooth_colour(P, x, b, 0, 1);
+      smooth_colour(P, x, b, 1, 1);
     }
     for (int s = 0; s < kSweeps; ++s) {
-      smooth_colour(P, L.x.data(), L.b.data(), 1, 1);
-      smooth_colour(P, L.x.data(), L.b.data(), 0, 1);
+      smooth_colour(P, x, b, 1, 1);
+      smooth_colour(P, x, b, 0, 1);
     }
     return;
   }
-  smooth_colour(P, L.x.data(), L.b.data(), 0, threads);
-  smooth_colour(P, L.x.data(), L.b.data(), 1, threads);
+  smooth_colour(P, x, b, 0, threads);
+  smooth_colour(P, x, b, 1, threads);
   // Residual, restricted onto the next level.
   Level& C = levels_[l + 1];
   const PoissonLevel& Q = C.poisson;
   for_rows(P, threads, [&](int r0, int r1) {
-    apply_poisson(P, L.x.data(), L.r.data(), r0, r1);
+    apply_poisson(P, x, L.r.data(), r0, r1);
     for (int r = r0; r < r1; ++r) {
       const int c0 = P.row_start(r);
-      for (int c = c0; c < c0 + P.nx; ++c) L.r[c] = L.b[c] - L.r[c];
+      for (int c = c0; c < c0 + P.nx; ++c) L.r[c] = b[c] - L.r[c];
     }
   });
+  // Each coarse cell sums its (up to) eight children, z then y then x, from 0: the children's
+  // rows found once per coarse row.
   for_rows(Q, threads, [&](int r0, int r1) {
     for (int r = r0; r < r1; ++r) {
       const int J = r % Q.ny, K = r / Q.ny;
-      for (int I = 0; I < Q.nx; ++I) {
-        float sum = 0.0f;
-        for (int dk = 0; dk < 2; ++dk) {
-          for (int dj = 0; dj < 2; ++dj) {
-            for (int di = 0; di < 2; ++di) {
-              const int i = 2 * I + di, j = 2 * J + dj, k = 2 * K + dk;
-              if (i < P.nx && j < P.ny && k < P.nz) sum += L.r[P.at(i, j, k)];
-            }
-          }
+      const float* child[4];
+      int rows = 0;
+      for (int dk = 0; dk < 2; ++dk) {
+        for (int dj = 0; dj < 2; ++dj) {
+          if (2 * J + dj < P.ny && 2 * K + dk < P.nz) child[rows++] = L.r.data() + P.at(0, 2 * J + dj, 2 * K + dk);
         }
-        const int c = Q.at(I, J, K);
-        C.b[c] = Q.diag[c] > 0.0f ? kRestrictScale * sum : 0.0f;
+      }
+      const int c0 = Q.at(0, J, K);
+      const int pairs = rows == 4 ? P.nx / 2 : 0;  // coarse cells with all eight children
+      for (int I = 0; I < pairs; ++I) {
+        const int i = 2 * I;
+        const float sum = 0.0f + child[0][i] + child[0][i + 1] + child[1][i] + child[1][i + 1] + child[2][i] +
+                          child[2][i + 1] + child[3][i] + child[3][i + 1];
+        C.b[c0 + I] = Q.diag[c0 + I] > 0.0f ? kRestrictScale * sum : 0.0f;
+      }
+      for (int I = pairs; I < Q.nx; ++I) {
+        float sum = 0.0f;
+        for (int q = 0; q < rows; ++q) {
+          sum += child[q][2 * I];
+          if (2 * I + 1 < P.nx) sum += child[q][2 * I + 1];
+        }
+        C.b[c0 + I] = Q.diag[c0 + I] > 0.0f ? kRestrictScale * sum : 0.0f;
       }
     }
   });
-  cycle(l + 1, threads);
+  cycle(l + 1, threads, C.b.data(), C.x.data());
   // Coarse correction, then the smoothing in the reverse order.
   for_rows(P, threads, [&](int r0, int r1) {
     for (int r = r0; r < r1; ++r) {
       const int j = r % P.ny, k = r / P.ny;
       const int c0 = P.row_start(r);
       const float* coarse = C.x.data() + Q.at(0, j / 2, k / 2);
-      for (int i = 0; i < P.nx; ++i) {
-        if (P.diag[c0 + i] > 0.0f) L.x[c0 + i] += coarse[i / 2];
-      }
+      const float* diag = P.diag.data() + c0;
+      float* row = x + c0;
+      for (int i = 0; i < P.nx; ++i) row[i] = diag[i] > 0.0f ? row[i] + coarse[i / 2] : row[i];
     }
   });
-  smooth_colour(P, L.x.data(), L.b.data(), 1, threads);
-  smooth_colour(P, L.x.data(), L.b.data(), 0, threads);
+  smooth_colour(P, x, b, 1, threads);
+  smooth_colour(P, x, b, 0, threads);
 }
 
 void Multigrid::precondition(const float* r, float* z, int threads) {
-  Level& top = levels_.front();
-  std::memcpy(top.b.data(), r, top.b.size() * sizeof(float));
-  cycle(0, threads);
-  std::memcpy(z, top.x.data(), top.x.size() * sizeof(float));
+  cycle(0, threads, r, z);
 }
 
 }  // namespace kenka::detail

@@ -54,9 +54,9 @@ class Multigrid {
  private:
   struct Level {
     PoissonLevel poisson;
-    std::vector<float> x, b, r;
+    std::vector<float> x, b, r;  // the finest level's x and b are the caller's z and r
   };
-  void cycle(int l, int threads);
+  void cycle(int l, int threads, const float* b, float* x);
   std::vector<Level> levels_;
 };
 

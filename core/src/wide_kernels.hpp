@@ -1,0 +1,24 @@
+// The wide (AVX2) kernels of the wind: each is a copy of a plain loop doing the same operations in
+// the same order eight values at a time, so it gives the plain loop's values to the bit (no fused
+// multiply-add: -ffp-contract=off; no reassociation: no -ffast-math). They are compiled for the
+// AVX2 target function by function and run only where the CPU has it, so the binary still runs
+// on any x86-64 (and elsewhere the plain loops run).
+#pragma once
+
+#if defined(__x86_64__) && defined(__GNUC__)
+#include <immintrin.h>
+#define KENKA_AVX2_KERNELS 1
+#else
+#define KENKA_AVX2_KERNELS 0
+#endif
+
+namespace kenka::detail {
+
+#if KENKA_AVX2_KERNELS
+inline bool cpu_has_avx2() {
+  static const bool has = __builtin_cpu_supports("avx2");
+  return has;
+}
+#endif
+
+}  // namespace kenka::detail
