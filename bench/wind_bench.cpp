@@ -90,10 +90,13 @@ void BM_WindStep32(benchmark::State& bench) {
 void BM_WindStep32Jacobi(benchmark::State& bench) {
   BM_WindStep(bench, cube32(), 1e-3, kenka::WindSolverSettings::Method::Jacobi);
 }
+// An arena's own grid at the divergence the arenas are run to (kenka wind, kenka fly).
+void BM_WindStepArena(benchmark::State& bench, const char* name) {
+  const std::string path = std::string(KENKA_BENCH_ASSET_DIR) + "/arenas/" + name + ".arena";
+  BM_WindStep(bench, kenka::build_arena_grid(kenka::load_arena(path)), 1e-4);
+}
 void BM_WindStepTown(benchmark::State& bench) {
-  BM_WindStep(bench,
-              kenka::build_arena_grid(kenka::load_arena(std::string(KENKA_BENCH_ASSET_DIR) + "/arenas/town.arena")),
-              1e-4);
+  BM_WindStepArena(bench, "town");
 }
 
 // Measures the triad once, so the wind benchmarks after it can report their bound.
@@ -123,5 +126,9 @@ BENCHMARK(BM_WindStep64DiagonalCG)->Apply([](auto* b) { wind_benchmark(b, {2}, 2
 BENCHMARK(BM_WindStep32)->Apply([](auto* b) { wind_benchmark(b, {2}, 1.0); });
 BENCHMARK(BM_WindStep32Jacobi)->Apply([](auto* b) { wind_benchmark(b, {2}, 1.0); });
 BENCHMARK(BM_WindStepTown)->Apply([](auto* b) { wind_benchmark(b, {1, 2}, 2.0); });
+BENCHMARK_CAPTURE(BM_WindStepArena, riverbank, "riverbank")->Apply([](auto* b) { wind_benchmark(b, {1, 2}, 1.0); });
+BENCHMARK_CAPTURE(BM_WindStepArena, hill, "hill")->Apply([](auto* b) { wind_benchmark(b, {1, 2}, 1.0); });
+BENCHMARK_CAPTURE(BM_WindStepArena, valley, "valley")->Apply([](auto* b) { wind_benchmark(b, {1, 2}, 1.0); });
+BENCHMARK_CAPTURE(BM_WindStepArena, meadow, "meadow")->Apply([](auto* b) { wind_benchmark(b, {1, 2}, 1.0); });
 
 }  // namespace
