@@ -16,6 +16,14 @@ constexpr double kRetryStrain = 1e-3;
 // pressed together leaves a little everywhere, and finer substeps hardly ease it.
 constexpr double kRetryContactStrain = 5e-3;
 constexpr int kMaxSubsteps = 64;
+// A retry that leaves the line within kTolerableStrain, and has not cut the worst excess over
+// the limits by a quarter, is the last: a tangle of lines pressed together stays about as
+// stretched however fine the substeps (measured in a 16-player match: 1.0-2.2e-3 left at 2, 4,
+// 8, 16 and 32 substeps alike), and each doubling costs as much as all the tries before it.
+// Larger strains (a jerk in a gale, a line sawn hard) go on to the finest substeps: there,
+// halving the substep may not help at first and still does later.
+constexpr double kTolerableStrain = 3e-3;
+constexpr double kRetryMinGain = 0.75;
 
 bool chain_finite(const ChainState& c) {
   for (const auto& p : c.x)
@@ -101,8 +109,9 @@ StepReport step(const Model& model, State& state, const Inputs& inputs) {
 
   // A jerk in a strong wind (a line snapping taut, a launch in a gale) can stretch a line more
   // in one substep than the projection can take back; then the tick is run again from its
-  // start with twice the substeps, for every flier since contacts couple them. The retry
-  // depends only on the state, so it is as deterministic as the rest. Kept in reused buffers:
+  // start with twice the substeps, for every flier since contacts couple them, and again while
+  // each doubling helps (kRetryMinGain). The retry depends only on the state, so it is as
+  // deterministic as the rest. Kept in reused buffers:
   // the copy is made every tick and should not allocate.
   // The wear record can be long and changes only once the tick is done: it stays out of the copy.
   thread_local std::vector<FlierState> start;
@@ -114,6 +123,7 @@ StepReport step(const Model& model, State& state, const Inputs& inputs) {
   std::vector<Vec3> hand_start(fliers);
   for (std::size_t i = 0; i < fliers; ++i) hand_start[i] = state.fliers[i].hand;
   detail::ContactStats contact_stats;
+  double last_excess = 0.0;
   for (int n = n_base;; n *= 2) {
     const double h = model.dt_s / n;
     double worst_left = 0.0, worst_contact = 0.0;
@@ -145,7 +155,10 @@ StepReport step(const Model& model, State& state, const Inputs& inputs) {
       for (const FlierState& f : state.fliers) worst_contact = std::max(worst_contact, max_strain(f.line));
       detail::stage_done(Stage::GroundAndFinish);
     }
-    if ((worst_left <= kRetryStrain && worst_contact <= kRetryContactStrain) || n >= kMaxSubsteps) break;
+    const double excess = std::max(worst_left / kRetryStrain, worst_contact / kRetryContactStrain);
+    const bool tolerable = worst_left <= kTolerableStrain && worst_contact <= kRetryContactStrain;
+    if (excess <= 1.0 || n >= kMaxSubsteps || (n > n_base && tolerable && excess > kRetryMinGain * last_excess)) break;
+    last_excess = excess;
     state.fliers = start;
     state.contacts = contacts_start;
     ++report.refined_ticks;
