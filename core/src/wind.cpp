@@ -21,8 +21,10 @@ void wind_at_batch(const Model& model, const WindGridState& wind, const std::vec
 void advance_wind(const Model& model, State& state) {
   const WindModel& w = model.wind;
   if (!w.has_grid || state.tick % static_cast<std::uint64_t>(std::max(1, w.ticks_per_step)) != 0) return;
+  WindSolverSettings settings = w.solver;
+  settings.measure_divergence = false;  // nobody reads it here
   wind_step(w.grid, state.wind, inflow_at(w.inflow, w.schedule, state.wind.time_s),
-            model.dt_s * std::max(1, w.ticks_per_step), w.solver);
+            model.dt_s * std::max(1, w.ticks_per_step), settings);
 }
 
 }  // namespace kenka::detail

@@ -243,7 +243,9 @@ WindStepStats wind_step(const WindGridModel& g, WindGridState& s, const WindInfl
   // 4. incompressible again
   stats.iterations = detail::project_wind(g, inflow, s, settings);
   s.time_s += dt_s;
-  measure_divergence(g, s, reference_speed(g, inflow), stats.max_divergence, stats.rms_divergence, settings.threads);
+  if (settings.measure_divergence) {
+    measure_divergence(g, s, reference_speed(g, inflow), stats.max_divergence, stats.rms_divergence, settings.threads);
+  }
   ++s.steps;
   return stats;
 }

@@ -119,13 +119,16 @@ struct WindSolverSettings {
   // The AVX2 kernels (the Euler trace's advection) where the CPU has them; they give the plain
   // kernels' values to the bit, so this changes the speed only.
   bool wide_kernels = true;
+  // The divergence left after the step, in WindStepStats (a pass over the grid: about 5 % of a
+  // step; the simulation's own steps skip it, as nothing reads it there).
+  bool measure_divergence = true;
 };
 // Whether this CPU runs the wide kernels (AVX2 on x86-64).
 bool wide_kernels_available();
 
 struct WindStepStats {
   int iterations = 0;
-  double max_divergence = 0.0;  // max |div u| dx / U_ref after the step
+  double max_divergence = 0.0;  // max |div u| dx / U_ref after the step (0 unless measured)
   double rms_divergence = 0.0;
 };
 
