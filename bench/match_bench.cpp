@@ -17,13 +17,16 @@ double now_s() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
-void BM_StandardMatch(benchmark::State& bench) {
+// `wind_ahead`: the wind's steps computed ahead on a second core (WindModel::run_ahead), the
+// ticks on the first; the same states.
+void standard_match_benchmark(benchmark::State& bench, bool wind_ahead) {
   const int players = static_cast<int>(bench.range(0));
   const kenka::AeroTable aero = kenka::AeroTable::load(kenka::asset_dir() + "/aero/flat_kite.aero");
   kenka::MatchConfig c = kenka::standard_match(players, 1);
   c.rules.match_s = 3600.0;
   kenka::Match m = kenka::make_match(c, aero);
-  m.model.wind.solver.threads = 1;  // the goal is for one core
+  m.model.wind.solver.threads = wind_ahead ? 2 : 1;  // the goal is for one core
+  m.model.wind.run_ahead = wind_ahead;
   std::vector<kenka::BotKind> kinds;
   for (const auto& p : c.players) {
     kenka::BotKind k;
@@ -51,6 +54,13 @@ void BM_StandardMatch(benchmark::State& bench) {
     bench.counters[std::string("pct_") + kenka::kStageNames[i]] = total > 0 ? 100.0 * profile.seconds[i] / total : 0.0;
   }
 }
+void BM_StandardMatch(benchmark::State& bench) {
+  standard_match_benchmark(bench, false);
+}
+void BM_StandardMatchWindAhead(benchmark::State& bench) {
+  standard_match_benchmark(bench, true);
+}
+BENCHMARK(BM_StandardMatchWindAhead)->ArgName("kites")->Arg(8)->Arg(16)->Unit(benchmark::kMillisecond)->Iterations(3)->UseRealTime();
 BENCHMARK(BM_StandardMatch)
     ->ArgName("kites")
     ->Arg(2)

@@ -40,7 +40,8 @@ const char* kHelp =
     "  --gusts F          gust intensity on the inflow, 0..0.5 (default 0.1)\n"
     "  --seed N           seeds the gusts, the launch and the chaos bots (default 1)\n"
     "  --teams            two teams: odd players against even ones\n"
-    "  --threads N        threads for the wind solver, 1..16 (default 2); same result\n"
+    "  --threads N        threads for the wind, 1..16 (default 2); with 2 or more each wind\n"
+    "                     step runs ahead on N - 1 of them beside the ticks; same result\n"
     "  --record FILE      write the match's replay (inputs, hashes, keyframes; format in\n"
     "                     docs/replay-format.md), a chunk at a time to FILE.part, moved to\n"
     "                     FILE at the end; check it with `kenka replay verify FILE`\n"
@@ -130,6 +131,7 @@ int match_command(const std::vector<std::string>& argv) {
     return 2;
   }
   m.model.wind.solver.threads = threads;
+  m.model.wind.run_ahead = threads >= 2;
   std::unique_ptr<ReplayWriter> writer;
   try {
     if (!record.empty()) writer = std::make_unique<ReplayWriter>(record, c, arena_ref, m.state);

@@ -119,6 +119,7 @@ struct MatchHost::Impl {
     set.config.dt_s = 1.0 / set.tick_hz;
     match = make_match(set.config, aero);
     match.model.wind.solver.threads = set.threads;
+    match.model.wind.run_ahead = set.threads >= 2;  // the wind off the tick, on the other core
     origin = quantisation_origin(set.config.arena.size_m);
     for (const PlayerConfig& p : set.config.players) {
       Slot sl;

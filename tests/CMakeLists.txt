@@ -14,6 +14,7 @@ add_executable(kenka_core_tests
   core/replay_test.cpp
   core/spar_bending_test.cpp
   core/step_test.cpp
+  core/wind_test.cpp
   core/wind_grid_test.cpp
   core/wind_advection_test.cpp
   core/wind_viscosity_test.cpp

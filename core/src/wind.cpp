@@ -1,4 +1,8 @@
 #include <algorithm>
+#include <cstring>
+#include <condition_variable>
+#include <mutex>
+#include <thread>
 
 #include "stages.hpp"
 
@@ -18,13 +22,139 @@ void wind_at_batch(const Model& model, const WindGridState& wind, const std::vec
   }
 }
 
+namespace {
+
+bool same_floats(const std::vector<float>& a, const std::vector<float>& b) {
+  return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(float)) == 0);
+}
+
+bool same_wind(const WindGridState& a, const WindGridState& b) {
+  return a.steps == b.steps && std::memcmp(&a.time_s, &b.time_s, sizeof a.time_s) == 0 && same_floats(a.u, b.u) &&
+         same_floats(a.v, b.v) && same_floats(a.w, b.w) && same_floats(a.pressure, b.pressure);
+}
+
+bool same_grid(const WindGridModel& a, const WindGridModel& b) {
+  return a.nx == b.nx && a.ny == b.ny && a.nz == b.nz && a.dx_m == b.dx_m && a.origin_m == b.origin_m &&
+         a.solid == b.solid && same_floats(a.canopy_drag_per_m, b.canopy_drag_per_m) &&
+         a.viscosity_m2_s == b.viscosity_m2_s && a.boundaries.kind == b.boundaries.kind &&
+         a.boundaries.lid_velocity_m_s == b.boundaries.lid_velocity_m_s && a.boundaries.no_slip == b.boundaries.no_slip;
+}
+
+bool same_inflow(const WindInflow& a, const WindInflow& b) {
+  return a.speed_m_s == b.speed_m_s && a.direction_deg == b.direction_deg && a.roughness_m == b.roughness_m &&
+         a.reference_height_m == b.reference_height_m && a.blending_height_m == b.blending_height_m &&
+         a.gustiness == b.gustiness && a.gust_seed == b.gust_seed;
+}
+
+bool same_solver(const WindSolverSettings& a, const WindSolverSettings& b) {
+  return a.divergence_tolerance == b.divergence_tolerance && a.max_iterations == b.max_iterations &&
+         a.method == b.method && a.advection == b.advection && a.trace == b.trace;
+}
+
+// The next wind step, computed on a thread of its own while the ticks before it run
+// (WindModel::run_ahead). The wind is one-way coupled (nothing in a tick changes it), so the
+// step that will be due is known as soon as the last one is done. It is handed over only if
+// everything it was computed from equals what the due step would start from (the grid, the
+// inflow, the time step, the solver, and the wind itself to the bit): a state rewound, or
+// another state stepped on the same thread, is stepped in place instead. So the result is the
+// same with or without it, to the bit; it only moves the wind off the tick.
+class WindAhead {
+ public:
+  WindAhead() : worker_([this] { serve(); }) {}
+  ~WindAhead() {
+    {
+      std::unique_lock<std::mutex> lock(m_);
+      done_.wait(lock, [&] { return !busy_; });
+      stop_ = true;
+    }
+    wake_.notify_one();
+    worker_.join();
+  }
+
+  void start(const WindModel& w, const WindGridState& from, const WindInflow& inflow, double dt_s) {
+    wait();
+    grid_ = w.grid;
+    from_ = from;  // the worker starts next_ from it
+    inflow_ = inflow;
+    dt_s_ = dt_s;
+    settings_ = w.solver;
+    settings_.threads = std::max(1, w.solver.threads - 1);  // one core is the ticks'
+    settings_.measure_divergence = false;
+    {
+      std::lock_guard<std::mutex> lock(m_);
+      busy_ = true;
+      have_ = true;
+    }
+    wake_.notify_one();
+  }
+
+  // Moves the step computed ahead into `wind` if it is the step of `wind` due now.
+  bool take(const WindModel& w, WindGridState& wind, const WindInflow& inflow, double dt_s) {
+    wait();
+    if (!have_) return false;
+    have_ = false;
+    if (!(dt_s == dt_s_ && same_inflow(inflow, inflow_) && same_solver(w.solver, settings_) && same_grid(w.grid, grid_) &&
+          same_wind(wind, from_))) {
+      return false;
+    }
+    std::swap(wind, next_);
+    return true;
+  }
+
+ private:
+  void wait() {
+    std::unique_lock<std::mutex> lock(m_);
+    done_.wait(lock, [&] { return !busy_; });
+  }
+  // One thread kept for the life of the stepping thread: the solver keeps its multigrid
+  // hierarchy and buffers per thread, and a new thread a step would build them every time.
+  void serve() {
+    std::unique_lock<std::mutex> lock(m_);
+    for (;;) {
+      wake_.wait(lock, [&] { return busy_ || stop_; });
+      if (stop_) return;
+      lock.unlock();
+      next_ = from_;
+      wind_step(grid_, next_, inflow_, dt_s_, settings_);
+      lock.lock();
+      busy_ = false;
+      done_.notify_one();
+    }
+  }
+
+  WindGridModel grid_;
+  WindGridState from_, next_;
+  WindInflow inflow_;
+  double dt_s_ = 0.0;
+  WindSolverSettings settings_;
+  bool have_ = false;  // a step was started (only the stepping thread reads or writes it)
+  std::mutex m_;
+  std::condition_variable wake_, done_;
+  bool busy_ = false, stop_ = false;  // guarded by m_
+  std::thread worker_;                // last: started once the members above exist
+};
+
+}  // namespace
+
 void advance_wind(const Model& model, State& state) {
   const WindModel& w = model.wind;
-  if (!w.has_grid || state.tick % static_cast<std::uint64_t>(std::max(1, w.ticks_per_step)) != 0) return;
-  WindSolverSettings settings = w.solver;
-  settings.measure_divergence = false;  // nobody reads it here
-  wind_step(w.grid, state.wind, inflow_at(w.inflow, w.schedule, state.wind.time_s),
-            model.dt_s * std::max(1, w.ticks_per_step), settings);
+  const int every = std::max(1, w.ticks_per_step);
+  if (!w.has_grid || state.tick % static_cast<std::uint64_t>(every) != 0) return;
+  const double dt_s = model.dt_s * every;
+  const WindInflow inflow = inflow_at(w.inflow, w.schedule, state.wind.time_s);
+  if (!w.run_ahead) {
+    WindSolverSettings settings = w.solver;
+    settings.measure_divergence = false;  // nobody reads it here
+    wind_step(w.grid, state.wind, inflow, dt_s, settings);
+    return;
+  }
+  thread_local WindAhead ahead;
+  if (!ahead.take(w, state.wind, inflow, dt_s)) {
+    WindSolverSettings settings = w.solver;
+    settings.measure_divergence = false;
+    wind_step(w.grid, state.wind, inflow, dt_s, settings);
+  }
+  ahead.start(w, state.wind, inflow_at(w.inflow, w.schedule, state.wind.time_s), dt_s);
 }
 
 }  // namespace kenka::detail

@@ -32,6 +32,11 @@ struct WindModel {
   std::vector<WindChange> schedule;  // changes of the grid's inflow during the match
   int ticks_per_step = 12;           // the grid advances every this many ticks (10 Hz at 120 Hz ticks)
   WindSolverSettings solver;
+  // Compute each wind step on a thread of its own during the ticks before it is due (the wind is
+  // one-way coupled, so it is known then), on solver.threads - 1 threads (at least one), the
+  // ticks keeping the last core. The same state to the bit as without: a step computed ahead is
+  // used only if it started from exactly the wind now due to step (wind.cpp).
+  bool run_ahead = false;
 };
 
 // The ground under the fliers: the plane z = 0, or an arena's terrain (hills) sampled at grid

@@ -1,0 +1,90 @@
+// The wind's own step in the tick (wind.cpp): computed ahead on a thread of its own
+// (WindModel::run_ahead), it must give the state it gives in place, to the bit, whatever is
+// done to the state between the ticks.
+#include <gtest/gtest.h>
+
+#include <vector>
+
+#include "fixture.hpp"
+#include "kenka/bots.hpp"
+#include "kenka/match.hpp"
+
+namespace kenka {
+namespace {
+
+Match gusty_match(std::uint64_t seed, bool ahead) {
+  MatchConfig c;
+  c.arena = load_arena(test::asset("arenas/meadow.arena"));
+  c.seed = seed;
+  c.wind_spinup_s = 2.0;
+  c.gustiness = 0.2;
+  for (const char* bot : {"fighter", "flier"}) {
+    PlayerConfig p;
+    p.line.length_m = 30.0;
+    p.line.segments = 30;
+    p.bot = bot;
+    c.players.push_back(p);
+  }
+  Match m = make_match(c, test::aero());
+  m.model.wind.run_ahead = ahead;
+  return m;
+}
+
+// Steps `ticks` ticks with the bots; every tick must be free of engine errors. Returns the
+// state hash after each.
+std::vector<std::uint64_t> play(Match& m, int ticks) {
+  std::vector<std::uint64_t> hashes;
+  BotSettings settings;
+  settings.seed = m.config.seed;
+  for (int t = 0; t < ticks; ++t) {
+    Inputs in;
+    for (int i = 0; i < static_cast<int>(m.config.players.size()); ++i) {
+      BotKind k;
+      EXPECT_TRUE(parse_bot_kind(m.config.players[i].bot, k));
+      in.players.push_back(bot_input(k, m.model, m.state, i, settings));
+    }
+    const StepReport r = step(m.model, m.state, in);
+    EXPECT_TRUE(r.ok()) << r.errors.front();
+    hashes.push_back(state_hash(m.state));
+  }
+  return hashes;
+}
+
+TEST(WindAhead, TheWindComputedAheadGivesTheStateOfTheWindInPlace) {
+  Match in_place = gusty_match(5, false), ahead = gusty_match(5, true);
+  const int ticks = 25 * in_place.model.wind.ticks_per_step + 5;  // 25 wind steps
+  const std::vector<std::uint64_t> a = play(in_place, ticks), b = play(ahead, ticks);
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t t = 0; t < a.size(); ++t) ASSERT_EQ(a[t], b[t]) << "tick " << t;
+  EXPECT_GT(ahead.state.wind.steps, 20u);
+}
+
+// A state rewound to an earlier tick (a snapshot restored), and two matches stepped in turn on
+// the same thread: the step computed ahead is for another wind and must not be used.
+TEST(WindAhead, ARewoundStateAndTwoMatchesInTurnGetTheirOwnWind) {
+  const int every = gusty_match(1, false).model.wind.ticks_per_step;
+  Match reference_a = gusty_match(1, false), reference_b = gusty_match(2, false);
+  const std::vector<std::uint64_t> ref_a = play(reference_a, 10 * every), ref_b = play(reference_b, 10 * every);
+
+  Match a = gusty_match(1, true), b = gusty_match(2, true);
+  std::vector<std::uint64_t> got_a, got_b;
+  for (int t = 0; t < 10 * every; t += every / 2) {  // half a wind period each in turn
+    for (std::uint64_t h : play(a, every / 2)) got_a.push_back(h);
+    for (std::uint64_t h : play(b, every / 2)) got_b.push_back(h);
+  }
+  EXPECT_EQ(got_a, ref_a);
+  EXPECT_EQ(got_b, ref_b);
+
+  // Rewind a to tick 3 wind periods + 1 and play it on again.
+  Match rewound = gusty_match(1, true);
+  play(rewound, 3 * every + 1);
+  const State saved = rewound.state;
+  play(rewound, 4 * every);
+  rewound.state = saved;
+  const std::vector<std::uint64_t> again = play(rewound, 7 * every - 1);
+  const std::vector<std::uint64_t> expected(ref_a.begin() + 3 * every + 1, ref_a.end());
+  EXPECT_EQ(again, expected);
+}
+
+}  // namespace
+}  // namespace kenka
