@@ -142,18 +142,18 @@ void advance_wind(const Model& model, State& state) {
   if (!w.has_grid || state.tick % static_cast<std::uint64_t>(every) != 0) return;
   const double dt_s = model.dt_s * every;
   const WindInflow inflow = inflow_at(w.inflow, w.schedule, state.wind.time_s);
-  if (!w.run_ahead) {
+  auto in_place = [&] {
     WindSolverSettings settings = w.solver;
     settings.measure_divergence = false;  // nobody reads it here
     wind_step(w.grid, state.wind, inflow, dt_s, settings);
+  };
+  if (!w.run_ahead) {
+    in_place();
     return;
   }
   thread_local WindAhead ahead;
-  if (!ahead.take(w, state.wind, inflow, dt_s)) {
-    WindSolverSettings settings = w.solver;
-    settings.measure_divergence = false;
-    wind_step(w.grid, state.wind, inflow, dt_s, settings);
-  }
+  if (!ahead.take(w, state.wind, inflow, dt_s)) in_place();
+  // The step due next, from the wind just made and the inflow at its time.
   ahead.start(w, state.wind, inflow_at(w.inflow, w.schedule, state.wind.time_s), dt_s);
 }
 
