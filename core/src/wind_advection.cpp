@@ -249,28 +249,38 @@ __attribute__((target("avx2"))) void euler_row_avx2(const Faces& F, const Lattic
   const __m256 py = _mm256_set1_ps(j + from.oy), pz = _mm256_set1_ps(k + from.oz);
   // Faces whose neighbours are all inside the row: for u the row's two ends are clamped.
   const int begin = kAxis == 0 ? 1 : 0, end = F.nx;
+  // The rows the face velocities are read from: the own component's, and the two rows of each
+  // other component whose four faces around the face are averaged.
+  const float* own = kAxis == 0 ? F.u + F.ui(0, j, k) : kAxis == 1 ? F.v + F.vi(0, j, k) : F.w + F.wi(0, j, k);
+  const float *a0, *a1, *b0, *b1, *b2, *b3;
+  if constexpr (kAxis == 0) {
+    a0 = F.v + F.vi(0, j, k), a1 = F.v + F.vi(0, j + 1, k);
+    b0 = F.w + F.wi(0, j, k), b1 = F.w + F.wi(0, j, k + 1), b2 = b3 = nullptr;
+  } else if constexpr (kAxis == 1) {
+    const int j0 = std::max(j - 1, 0), j1 = std::min(j, F.ny - 1);
+    a0 = F.u + F.ui(0, j0, k), a1 = F.u + F.ui(0, j1, k);
+    b0 = F.w + F.wi(0, j0, k), b1 = F.w + F.wi(0, j1, k), b2 = F.w + F.wi(0, j0, k + 1), b3 = F.w + F.wi(0, j1, k + 1);
+  } else {
+    const int k0 = std::max(k - 1, 0), k1 = std::min(k, F.nz - 1);
+    a0 = F.u + F.ui(0, j, k0), a1 = F.u + F.ui(0, j, k1);
+    b0 = F.v + F.vi(0, j, k0), b1 = F.v + F.vi(0, j + 1, k0), b2 = F.v + F.vi(0, j, k1), b3 = F.v + F.vi(0, j + 1, k1);
+  }
   int i = 0;
   for (; i < begin; ++i) euler_face<kAxis>(F, from, dt, i, j, k, row_out);
   for (; i + 8 <= end; i += 8) {
     __m256 vx, vy, vz;
     if constexpr (kAxis == 0) {
-      const float *va = F.v + F.vi(0, j, k), *vb = F.v + F.vi(0, j + 1, k);
-      const float *wa = F.w + F.wi(0, j, k), *wb = F.w + F.wi(0, j, k + 1);
-      vx = load8(F.u + F.ui(i, j, k));
-      vy = mean4(va + i - 1, va + i, vb + i - 1, vb + i);
-      vz = mean4(wa + i - 1, wa + i, wb + i - 1, wb + i);
+      vx = load8(own + i);
+      vy = mean4(a0 + i - 1, a0 + i, a1 + i - 1, a1 + i);
+      vz = mean4(b0 + i - 1, b0 + i, b1 + i - 1, b1 + i);
     } else if constexpr (kAxis == 1) {
-      const int j0 = std::max(j - 1, 0), j1 = std::min(j, F.ny - 1);
-      const float *ua = F.u + F.ui(0, j0, k), *ub = F.u + F.ui(0, j1, k);
-      vx = mean4(ua + i, ua + i + 1, ub + i, ub + i + 1);
-      vy = load8(F.v + F.vi(i, j, k));
-      vz = mean4(F.w + F.wi(i, j0, k), F.w + F.wi(i, j1, k), F.w + F.wi(i, j0, k + 1), F.w + F.wi(i, j1, k + 1));
+      vx = mean4(a0 + i, a0 + i + 1, a1 + i, a1 + i + 1);
+      vy = load8(own + i);
+      vz = mean4(b0 + i, b1 + i, b2 + i, b3 + i);
     } else {
-      const int k0 = std::max(k - 1, 0), k1 = std::min(k, F.nz - 1);
-      const float *ua = F.u + F.ui(0, j, k0), *ub = F.u + F.ui(0, j, k1);
-      vx = mean4(ua + i, ua + i + 1, ub + i, ub + i + 1);
-      vy = mean4(F.v + F.vi(i, j, k0), F.v + F.vi(i, j + 1, k0), F.v + F.vi(i, j, k1), F.v + F.vi(i, j + 1, k1));
-      vz = load8(F.w + F.wi(i, j, k));
+      vx = mean4(a0 + i, a0 + i + 1, a1 + i, a1 + i + 1);
+      vy = mean4(b0 + i, b1 + i, b2 + i, b3 + i);
+      vz = load8(own + i);
     }
     vx = _mm256_mul_ps(vx, inv_dx);
     vy = _mm256_mul_ps(vy, inv_dx);
