@@ -25,7 +25,8 @@ void standard_match_benchmark(benchmark::State& bench, bool wind_ahead) {
   kenka::MatchConfig c = kenka::standard_match(players, 1);
   c.rules.match_s = 3600.0;
   kenka::Match m = kenka::make_match(c, aero);
-  m.model.wind.solver.threads = wind_ahead ? 2 : 1;  // the goal is for one core
+  // The goal is for one core: the ticks get one either way; ahead, the wind takes a second.
+  m.model.wind.solver.threads = wind_ahead ? 2 : 1;
   m.model.wind.run_ahead = wind_ahead;
   std::vector<kenka::BotKind> kinds;
   for (const auto& p : c.players) {

@@ -74,7 +74,7 @@ void reel_line(const FlierModel& flier, FlierState& s, double rate_m_s, double h
 Vec3 wind_at(const Model& model, const WindGridState& wind, const Vec3& p);
 void wind_at_batch(const Model& model, const WindGridState& wind, const std::vector<Vec3>& points,
                    std::vector<Vec3>& out);
-void advance_wind(const Model& model, State& state);
+void advance_wind(const Model& model, State& state, bool& from_ahead);
 
 // bend_spars.cpp: span ratio l'/l from the line tension (3.5).
 void bend_spars(const FlierModel& flier, KiteBodyState& kite);

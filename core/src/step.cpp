@@ -85,7 +85,7 @@ StepReport step(const Model& model, State& state, const Inputs& inputs) {
   const int n_base = std::clamp(model.substeps, 1, kMaxSubsteps);
   detail::stage_start();
   // 0. the shared wind moves on (its own, slower rate); the fliers read it during the tick
-  detail::advance_wind(model, state);
+  detail::advance_wind(model, state, report.wind_from_ahead);
   detail::stage_done(Stage::Wind);
 
   // 1. inputs: validated; with ground players, their bodies walk (Box2D) and carry the hands

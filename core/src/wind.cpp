@@ -73,7 +73,7 @@ class WindAhead {
 
   void start(const WindModel& w, const WindGridState& from, const WindInflow& inflow, double dt_s) {
     wait();
-    grid_ = w.grid;
+    if (!same_grid(w.grid, grid_)) grid_ = w.grid;  // a match keeps its grid: copied once
     from_ = from;  // the worker starts next_ from it
     inflow_ = inflow;
     dt_s_ = dt_s;
@@ -136,7 +136,7 @@ class WindAhead {
 
 }  // namespace
 
-void advance_wind(const Model& model, State& state) {
+void advance_wind(const Model& model, State& state, bool& from_ahead) {
   const WindModel& w = model.wind;
   const int every = std::max(1, w.ticks_per_step);
   if (!w.has_grid || state.tick % static_cast<std::uint64_t>(every) != 0) return;
@@ -152,7 +152,8 @@ void advance_wind(const Model& model, State& state) {
     return;
   }
   thread_local WindAhead ahead;
-  if (!ahead.take(w, state.wind, inflow, dt_s)) in_place();
+  from_ahead = ahead.take(w, state.wind, inflow, dt_s);
+  if (!from_ahead) in_place();
   // The step due next, from the wind just made and the inflow at its time.
   ahead.start(w, state.wind, inflow_at(w.inflow, w.schedule, state.wind.time_s), dt_s);
 }

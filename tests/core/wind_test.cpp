@@ -31,8 +31,8 @@ Match gusty_match(std::uint64_t seed, bool ahead) {
 }
 
 // Steps `ticks` ticks with the bots; every tick must be free of engine errors. Returns the
-// state hash after each.
-std::vector<std::uint64_t> play(Match& m, int ticks) {
+// state hash after each; `from_ahead` counts the wind steps taken from the step computed ahead.
+std::vector<std::uint64_t> play(Match& m, int ticks, int* from_ahead = nullptr) {
   std::vector<std::uint64_t> hashes;
   BotSettings settings;
   settings.seed = m.config.seed;
@@ -45,6 +45,7 @@ std::vector<std::uint64_t> play(Match& m, int ticks) {
     }
     const StepReport r = step(m.model, m.state, in);
     EXPECT_TRUE(r.ok()) << r.errors.front();
+    if (from_ahead) *from_ahead += r.wind_from_ahead;
     hashes.push_back(state_hash(m.state));
   }
   return hashes;
@@ -53,10 +54,14 @@ std::vector<std::uint64_t> play(Match& m, int ticks) {
 TEST(WindAhead, TheWindComputedAheadGivesTheStateOfTheWindInPlace) {
   Match in_place = gusty_match(5, false), ahead = gusty_match(5, true);
   const int ticks = 25 * in_place.model.wind.ticks_per_step + 5;  // 25 wind steps
-  const std::vector<std::uint64_t> a = play(in_place, ticks), b = play(ahead, ticks);
+  int used_in_place = 0, used_ahead = 0;
+  const std::vector<std::uint64_t> a = play(in_place, ticks, &used_in_place), b = play(ahead, ticks, &used_ahead);
   ASSERT_EQ(a.size(), b.size());
   for (std::size_t t = 0; t < a.size(); ++t) ASSERT_EQ(a[t], b[t]) << "tick " << t;
   EXPECT_GT(ahead.state.wind.steps, 20u);
+  // Every wind step but the first (nothing was computed ahead of it) came from the worker.
+  EXPECT_EQ(used_in_place, 0);
+  EXPECT_EQ(used_ahead, 25);
 }
 
 // A state rewound to an earlier tick (a snapshot restored), and two matches stepped in turn on
@@ -81,7 +86,15 @@ TEST(WindAhead, ARewoundStateAndTwoMatchesInTurnGetTheirOwnWind) {
   const State saved = rewound.state;
   play(rewound, 4 * every);
   rewound.state = saved;
-  const std::vector<std::uint64_t> again = play(rewound, 7 * every - 1);
+  // The first wind step after the rewind is stepped in place (the one ahead was for tick 7
+  // wind periods), the rest come from the worker again.
+  int used_ahead = 0;
+  const std::vector<std::uint64_t> first = play(rewound, every, &used_ahead);
+  EXPECT_EQ(used_ahead, 0);
+  const std::vector<std::uint64_t> rest = play(rewound, 6 * every - 1, &used_ahead);
+  EXPECT_EQ(used_ahead, 5);
+  std::vector<std::uint64_t> again = first;
+  again.insert(again.end(), rest.begin(), rest.end());
   const std::vector<std::uint64_t> expected(ref_a.begin() + 3 * every + 1, ref_a.end());
   EXPECT_EQ(again, expected);
 }

@@ -145,6 +145,7 @@ struct StepReport {
   int line_contacts = 0;           // segment pairs in contact, summed over the tick's substeps
   int kite_contacts = 0;           // kite-segment and kite-kite contacts, summed likewise
   double max_penetration_m = 0.0;  // deepest overlap of two lines left after the contacts
+  bool wind_from_ahead = false;    // this tick's wind step was the one computed ahead (WindModel::run_ahead)
   bool ok() const { return errors.empty(); }
 };
 
