@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # The network benchmark (issue #5): a host and N `kenka bot` processes on loopback DDS play a
-# match; prints the host's tick-time distribution, each client's input-to-snapshot latency and
-# snapshot payload, and the loopback interface's bytes per client (every packet of the match:
-# snapshots, inputs, haptic feeds, discovery) measured from /proc/net/dev.
+# match; prints the host's tick-time distribution, each client's input-to-snapshot latency, its
+# payload received (snapshots and haptic feed: what `--budget` bounds), and the loopback
+# interface's bytes per client (every packet of the match: RTPS headers, inputs, acknowledgements,
+# discovery, both ways) measured from /proc/net/dev.
 # usage: bench/net_bench.sh [PLAYERS] [SECONDS] [SNAPSHOT_HZ]   (after scripts/test.sh built it)
 set -eu
 N=${1:-8}; S=${2:-20}; SNAP=${3:-60}; D=${KENKA_BENCH_DOMAIN:-40}
@@ -27,13 +28,17 @@ secs = host["seconds"]
 p50 = sorted(b["latency_p50_ms"] for b in bots)
 p99 = sorted(b["latency_p99_ms"] for b in bots)
 pay = sum(b["snapshot_bytes_per_s"] for b in bots) / len(bots)
+hap = sum(b.get("haptic_bytes_per_s", 0) for b in bots) / len(bots)
+most = max(b["snapshot_bytes_per_s"] + b.get("haptic_bytes_per_s", 0) for b in bots)
 print(f"players {n}, snapshots {snap} Hz, {secs:.1f} s of match")
 print(f"host tick period mean {host['tick_period_mean_ms']:.3f} ms, p99 {host['tick_period_p99_ms']:.2f} ms, "
       f"late ticks {host['late_ticks']} of {host['ticks']}, ticks run again with finer substeps {host['refined_ticks']}")
 print(f"host step mean {host['step_mean_ms']:.2f} ms, p99 {host['step_p99_ms']:.2f} ms")
 print(f"input to snapshot: p50 {p50[len(p50)//2]:.1f} ms (median client), p99 {p99[len(p99)//2]:.1f} ms "
       f"(median client), worst client p99 {p99[-1]:.1f} ms")
-print(f"snapshot payload per client {pay * 8 / 1000:.0f} kbit/s; loopback bytes per client "
+print(f"payload per client: snapshots {pay * 8 / 1000:.0f} kbit/s, with the haptic feed {(pay + hap) * 8 / 1000:.0f} "
+      f"kbit/s (most {most * 8 / 1000:.0f})")
+print(f"loopback bytes per client "
       f"{lo_bytes / n / secs * 8 / 1000:.0f} kbit/s (everything, both ways)")
 PY
 rm -rf "$W"

@@ -45,7 +45,9 @@ const char* kHelp =
     "  --wind M/S          wind at 10 m (default 6)     --gusts F  gust intensity (default 0.1)\n"
     "  --seed N            seeds the gusts, the launch and chaos bots (default 1)\n"
     "  --teams             two teams: odd slots against even ones\n"
-    "  --chains N          chain shapes per snapshot, 1..16 (default 2): bandwidth against detail\n"
+    "  --budget KBIT/S     each client's snapshots and haptic feed, 32..100000 (default 256):\n"
+    "                      a player's own kite goes in every snapshot, the others' kites and\n"
+    "                      the lines' shapes as the budget allows (docs/protocol.md)\n"
     "  --threads N         wind threads (default 2); with 2 or more each wind step runs\n"
     "                      ahead on N - 1 of them, off the tick; the same match either way\n"
     "  --json              the log as JSON lines\n"
@@ -68,7 +70,7 @@ int host_command(const std::vector<std::string>& argv) {
   try {
     Args a(argv,
            {"arena", "slots", "bots", "id", "tick", "snapshot", "start-after", "seconds", "record", "domain", "kites",
-            "line", "manja", "wind", "gusts", "seed", "chains", "threads", "assets"},
+            "line", "manja", "wind", "gusts", "seed", "budget", "threads", "assets"},
            {"start-when-full", "teams", "json", "help"});
     if (a.has("help")) {
       std::fputs(kHelp, stdout);
@@ -135,7 +137,7 @@ int host_command(const std::vector<std::string>& argv) {
     if (!(c.gustiness >= 0.0 && c.gustiness <= 0.5)) throw UsageError("--gusts must be 0 to 0.5");
     c.seed = static_cast<std::uint64_t>(a.integer_at_least("seed", 1, 0));
     c.wind_hz = std::max(1, std::min(c.wind_hz, hs.tick_hz));
-    hs.chains_per_snapshot = static_cast<int>(a.integer_in("chains", 2, 1, 16));
+    hs.budget_kbit_s = static_cast<double>(a.integer_in("budget", 256, 32, 100000));
     hs.threads = static_cast<int>(a.integer_in("threads", 2, 1, 16));
     hs.match_id = a.str("id", "");
     if (hs.match_id.empty()) {

@@ -163,12 +163,19 @@ void MatchClient::join() {
   if (!why_.empty()) throw NetError("match " + match_id_ + " refused to let us join: " + why_);
   if (player_ >= 0) {
     input_w_ = make_writer(participant_.get(), topics_.input, QosKind::InputWriter);
-    const std::string part = haptic_partition(match_id_, player_);
+    const std::string part = player_partition(match_id_, player_);
     dds_qos_t* q = dds_create_qos();
     dds_qset_partition1(q, part.c_str());
     const dds_entity_t sub = check(dds_create_subscriber(participant_.get(), q, nullptr), "creating a subscriber");
     dds_delete_qos(q);
     haptic_r_ = make_reader(sub, topics_.haptic, QosKind::Haptic);
+    // A player's snapshots come in its own stream, within its budget (docs/protocol.md): the
+    // public one is not needed any more.
+    const dds_entity_t own = make_reader(sub, topics_.snapshot, QosKind::Snapshot);
+    const dds_entity_t cond = check(dds_create_readcondition(own, DDS_ANY_STATE), "creating a read condition");
+    check(dds_waitset_attach(waitset_, cond, own), "attaching a read condition");
+    dds_delete(snap_r_);
+    snap_r_ = own;
   }
   last_snapshot_at_ = Clock::now();
 }
@@ -192,9 +199,10 @@ bool MatchClient::poll() {
       last_snapshot_tick_ = s.tick;
       last_snapshot_at_ = Clock::now();
     }
-    if (player_ >= 0 && player_ < static_cast<int>(s.kites._length)) {
-      const int age = s.kites._buffer[player_].input_age;
-      if (age != 255 && s.tick >= 1u + age) {
+    const KiteView* own = player_ >= 0 ? world_->last().kite_of(player_) : nullptr;
+    if (own && world_->last().tick == s.tick) {
+      const int age = own->input_age;
+      if (age >= 0 && s.tick >= 1u + age) {
         const std::uint64_t applied = s.tick - 1 - age;
         const auto now = Clock::now();
         while (!pending_.empty() && pending_.front().first <= applied) {
@@ -221,10 +229,11 @@ bool MatchClient::poll() {
     take_all<kenka_net_HapticFeed>(haptic_r_, [&](const kenka_net_HapticFeed& h, const dds_sample_info_t& info) {
       if (h.player != player_ || (haptic_.valid && h.tick <= haptic_.tick)) return;
       haptic_ = {h.tick, h.tension_n, h.stiffness_n_m, Vec3(h.direction[0], h.direction[1], h.direction[2]),
-                 Vec3(h.hand_m[0], h.hand_m[1], h.hand_m[2]), true, h.input_tick,
+                 true, h.input_tick,
                  // Writer's clock to ours: meaningful where both run on one machine (the bench).
                  1e-6 * static_cast<double>(dds_time() - info.source_timestamp)};
       ++haptic_feeds_;
+      haptic_bytes_ += haptic_feed_bytes(strnlen(h.match_id, sizeof h.match_id));
     });
   }
   if (restarted) {

@@ -39,7 +39,7 @@ struct ClientEvent {
 struct HapticSample {
   std::uint64_t tick = 0;
   double tension_n = 0.0, stiffness_n_m = 0.0;
-  Vec3 direction = Vec3::UnitZ(), hand_m = Vec3::Zero();
+  Vec3 direction = Vec3::UnitZ();
   bool valid = false;
   std::uint64_t input_tick = 0;  // the newest of this player's inputs the host had applied
   double transit_ms = 0.0;       // from the host's write to this client's take
@@ -97,6 +97,8 @@ class MatchClient {
   const std::vector<double>& latencies_ms() const { return latencies_ms_; }
   // Bytes of snapshot payload received, and how many.
   std::uint64_t snapshot_bytes() const { return snapshot_bytes_; }
+  // Bytes of haptic feed payload received (a player's stream has both within its budget).
+  std::uint64_t haptic_bytes() const { return haptic_bytes_; }
 
  private:
   using Clock = std::chrono::steady_clock;
@@ -123,7 +125,7 @@ class MatchClient {
   std::uint64_t last_snapshot_tick_ = 0;
   Clock::time_point last_snapshot_at_;
   std::vector<double> latencies_ms_;
-  std::uint64_t snapshot_bytes_ = 0, rejected_snapshots_ = 0;
+  std::uint64_t snapshot_bytes_ = 0, haptic_bytes_ = 0, rejected_snapshots_ = 0;
 };
 
 }  // namespace kenka::net

@@ -70,6 +70,7 @@ PlaySummary play(MatchClient& c, const Controller& controller, const std::atomic
   out.latency_max_ms =
       c.latencies_ms().empty() ? 0.0 : *std::max_element(c.latencies_ms().begin(), c.latencies_ms().end());
   out.snapshot_bytes_per_s = out.seconds > 0 ? c.snapshot_bytes() / out.seconds : 0.0;
+  out.haptic_bytes_per_s = out.seconds > 0 ? c.haptic_bytes() / out.seconds : 0.0;
   const State& s = c.world().state();
   if (c.player() >= 0 && c.player() < static_cast<int>(s.progress.score.size())) {
     out.final_score = s.progress.score[c.player()];

@@ -21,6 +21,7 @@ struct PlaySummary {
   double seconds = 0.0;
   double latency_p50_ms = 0.0, latency_p99_ms = 0.0, latency_max_ms = 0.0;
   double snapshot_bytes_per_s = 0.0;
+  double haptic_bytes_per_s = 0.0;
   double final_score = 0.0;
   bool kite_down = false;
 };

@@ -12,6 +12,7 @@ WorldView::WorldView(const std::string& config_text, const AeroTable& aero) {
   c.wind_spinup_s = 0.0;
   match_ = make_match(c, aero);
   origin_ = quantisation_origin(c.arena.size_m);
+  tracks_.resize(players());
 }
 
 namespace {
@@ -45,8 +46,9 @@ std::string WorldView::apply(const kenka_net_Snapshot& s) {
     return e.what();
   }
   State& st = match_.state;
-  for (int i = 0; i < players(); ++i) {
-    const KiteView& k = v.kites[i];
+  for (const KiteView& k : v.kites) {
+    const int i = k.player;
+    Track& tr = tracks_[i];
     FlierState& f = st.fliers[i];
     if (i < static_cast<int>(st.players.size())) st.players[i].x = k.body;
     f.hand = k.hand;
@@ -55,9 +57,8 @@ std::string WorldView::apply(const kenka_net_Snapshot& s) {
     f.kite.q = k.attitude;
     f.line_cut = k.cut;
     if (i < static_cast<int>(st.progress.down.size())) st.progress.down[i] = k.down;
-    if (i < static_cast<int>(st.progress.score.size())) st.progress.score[i] = v.score[i];
     // Until its shape arrives, a line runs straight from the hand to the kite.
-    if (f.line.x.size() < 2 || snapshots_ == 0) fill_chain(f.line, {k.hand, k.kite}, k.line_m);
+    if (f.line.x.size() < 2 || !tr.have) fill_chain(f.line, {k.hand, k.kite}, k.line_m);
     // The line keeps its last shape; its rest lengths follow the line paid out.
     double sum = 0.0;
     for (double r : f.line.rest_m) sum += r;
@@ -65,13 +66,20 @@ std::string WorldView::apply(const kenka_net_Snapshot& s) {
       for (double& r : f.line.rest_m) r *= k.line_m / sum;
     }
     if (!f.line.tension_n.empty()) f.line.tension_n.front() = k.tension_n;
+    tr.prev = tr.have ? tr.last : k;
+    tr.prev_tick = tr.have ? tr.last_tick : v.tick;
+    tr.last = k;
+    tr.last_tick = v.tick;
+    tr.have = true;
   }
+  for (int i = 0; i < static_cast<int>(v.score.size()) && i < static_cast<int>(st.progress.score.size()); ++i)
+    st.progress.score[i] = v.score[i];
   for (const ChainView& c : v.chains) {
     FlierState& f = st.fliers[c.player];
+    const Track& tr = tracks_[c.player];
     if (c.chain == 0) {
-      fill_chain(f.line, c.points, v.kites[c.player].line_m);
-      // The ends are the newest known: the hand and the kite of this snapshot.
-      if (!f.line.tension_n.empty()) f.line.tension_n.front() = v.kites[c.player].tension_n;
+      fill_chain(f.line, c.points, tr.have ? tr.last.line_m : 0.0);
+      if (!f.line.tension_n.empty() && tr.have) f.line.tension_n.front() = tr.last.tension_n;
     } else if (c.chain == 1) {
       fill_chain(f.remnant, c.points, 0.0);
     } else if (c.chain - 2 < static_cast<int>(f.tails.size())) {
@@ -79,18 +87,24 @@ std::string WorldView::apply(const kenka_net_Snapshot& s) {
     }
   }
   st.tick = v.tick;
-  prev_ = snapshots_ > 0 ? last_ : v;
   last_ = std::move(v);
   ++snapshots_;
   return "";
 }
 
 KiteView WorldView::kite_at(int player, double tick) const {
-  const KiteView& b = last_.kites.at(player);
-  if (prev_.kites.empty() || last_.tick == prev_.tick) return b;
-  const KiteView& a = prev_.kites.at(player);
-  const double u =
-      std::clamp((tick - static_cast<double>(prev_.tick)) / static_cast<double>(last_.tick - prev_.tick), 0.0, 1.0);
+  if (player < 0 || player >= static_cast<int>(tracks_.size()) || !tracks_[player].have) {
+    KiteView k;
+    k.player = player;
+    return k;
+  }
+  const Track& tr = tracks_[player];
+  const KiteView& a = tr.prev;
+  const KiteView& b = tr.last;
+  if (tr.last_tick == tr.prev_tick) return b;
+  const double u = std::clamp((tick - static_cast<double>(tr.prev_tick)) /
+                                  static_cast<double>(tr.last_tick - tr.prev_tick),
+                              0.0, 1.0);
   KiteView k = u < 0.5 ? a : b;
   k.body = a.body + u * (b.body - a.body);
   k.hand = a.hand + u * (b.hand - a.hand);

@@ -1,7 +1,7 @@
 // A client's copy of the world (issue #5): the host's Model rebuilt from the announced config,
-// and a State filled in from the snapshots (kites every snapshot, the chains' shapes as they
-// come), enough for a bot to decide or a person to see. Between two snapshots the kites are
-// interpolated for display.
+// and a State filled in from the snapshots (each kite and chain as it comes: a player's stream
+// has its own kite in every snapshot, the rest in turn), enough for a bot to decide or a person
+// to see. Between two of its samples a kite is interpolated for display.
 #pragma once
 
 #include <cstdint>
@@ -29,8 +29,11 @@ class WorldView {
   bool has_snapshot() const { return snapshots_ > 0; }
   std::uint64_t snapshots() const { return snapshots_; }
   const SnapshotView& last() const { return last_; }
+  // Player i's kite as last sent (a default KiteView until one came), and the tick it is of.
+  const KiteView& kite(int player) const { return tracks_.at(player).last; }
+  std::uint64_t kite_tick(int player) const { return tracks_.at(player).last_tick; }
 
-  // Player i's kite at `tick` (fractional), interpolated between the last two snapshots
+  // Player i's kite at `tick` (fractional), interpolated between its last two samples
   // (position and velocity linearly, attitude by slerp), held at the ends.
   KiteView kite_at(int player, double tick) const;
 
@@ -38,7 +41,13 @@ class WorldView {
   Match match_;
   std::string arena_ref_;
   Vec3 origin_;
-  SnapshotView prev_, last_;
+  struct Track {
+    KiteView prev, last;
+    std::uint64_t prev_tick = 0, last_tick = 0;
+    bool have = false;
+  };
+  std::vector<Track> tracks_;
+  SnapshotView last_;
   std::uint64_t snapshots_ = 0;
 };
 

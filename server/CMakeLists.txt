@@ -5,6 +5,7 @@ idlc_generate(TARGET kenka_idl FILES idl/kenka.idl WARNINGS no-implicit-extensib
 add_library(kenka_protocol
   protocol/dds_util.cpp
   protocol/snapshot_codec.cpp
+  protocol/snapshot_planner.cpp
   protocol/topics.cpp
 )
 target_include_directories(kenka_protocol PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/protocol)

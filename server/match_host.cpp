@@ -9,6 +9,7 @@
 #include <mutex>
 #include <random>
 #include <set>
+#include <stdexcept>
 #include <sstream>
 #include <thread>
 
@@ -17,6 +18,7 @@
 #include "kenka/bots.hpp"
 #include "kenka/replay.hpp"
 #include "snapshot_codec.hpp"
+#include "snapshot_planner.hpp"
 #include "topics.hpp"
 
 namespace kenka::net {
@@ -93,7 +95,7 @@ struct MatchHost::Impl {
   Owned participant;
   Topics topics;
   dds_entity_t ann_w = 0, reply_w = 0, snap_w = 0, event_w = 0, join_r = 0, input_r = 0;
-  std::vector<dds_entity_t> haptic_w;
+  std::vector<dds_entity_t> haptic_w, player_snap_w;
   dds_listener_t* listener = nullptr;
 
   std::mutex lost_mutex;
@@ -107,7 +109,8 @@ struct MatchHost::Impl {
   Clock::time_point t0;
   std::unique_ptr<ReplayWriter> writer;
   SnapshotBuffers snap;
-  std::size_t chain_cursor = 0;
+  SnapshotPlanner public_plan{-1, 60};
+  std::vector<SnapshotPlanner> player_plan;
   std::vector<int> input_age;
   std::map<std::pair<int, int>, std::uint64_t> last_contact;
 
@@ -117,6 +120,7 @@ struct MatchHost::Impl {
         gate(static_cast<int>(set.config.players.size()), set.tick_hz),
         token_rng(std::random_device{}()) {
     set.config.dt_s = 1.0 / set.tick_hz;
+    check_budget();
     match = make_match(set.config, aero);
     match.model.wind.solver.threads = set.threads;
     match.model.wind.run_ahead = set.threads >= 2;  // the wind off the tick, on the other core
@@ -132,8 +136,35 @@ struct MatchHost::Impl {
       slots.push_back(sl);
     }
     input_age.assign(slots.size(), -1);
+    for (std::size_t i = 0; i < slots.size(); ++i) player_plan.emplace_back(static_cast<int>(i), set.snapshot_hz);
+    public_plan = SnapshotPlanner(-1, public_hz());
     incarnation = token_rng();
     config_text = config_to_text(set.config, set.arena_ref);
+  }
+
+  // Spectators and other tools read the public stream, every kite in every snapshot: at most
+  // 60 Hz, enough to watch.
+  int public_hz() const { return std::min(set.snapshot_hz, 60); }
+
+  // Bytes a snapshot may take in a player's stream: the budget less the haptic feed beside it.
+  std::size_t player_budget_bytes() const {
+    const double b = set.budget_kbit_s * 1000.0 / 8.0 / set.snapshot_hz - haptic_feed_bytes(set.match_id.size());
+    return static_cast<std::size_t>(std::max(0.0, b));
+  }
+  std::size_t public_budget_bytes() const {
+    return static_cast<std::size_t>(set.budget_kbit_s * 1000.0 / 8.0 / public_hz());
+  }
+
+  void check_budget() const {
+    const auto need = [&](int viewer, int hz, std::size_t have, const char* what) {
+      const std::size_t min = SnapshotPlanner::min_budget_bytes(static_cast<int>(set.config.players.size()), viewer, set.match_id.size());
+      if (have >= min) return;
+      throw std::invalid_argument("--budget " + std::to_string(static_cast<int>(set.budget_kbit_s)) + " kbit/s leaves " +
+                           std::to_string(have) + " bytes for each of " + what + " at " + std::to_string(hz) +
+                           " Hz; it needs " + std::to_string(min) + " (raise --budget or lower --snapshot)");
+    };
+    need(0, set.snapshot_hz, player_budget_bytes(), "a player's snapshots");
+    need(-1, public_hz(), public_budget_bytes(), "the public snapshots");
   }
 
   double now_s() const { return std::chrono::duration<double>(Clock::now() - t0).count(); }
@@ -175,12 +206,13 @@ struct MatchHost::Impl {
     dds_lset_subscription_matched(listener, on_matched);
     input_r = make_reader(participant.get(), topics.input, QosKind::InputReader, listener);
     for (std::size_t i = 0; i < slots.size(); ++i) {
-      const std::string part = haptic_partition(set.match_id, static_cast<int>(i));
+      const std::string part = player_partition(set.match_id, static_cast<int>(i));
       dds_qos_t* q = dds_create_qos();
       dds_qset_partition1(q, part.c_str());
       const dds_entity_t pub = check(dds_create_publisher(participant.get(), q, nullptr), "creating a publisher");
       dds_delete_qos(q);
       haptic_w.push_back(make_writer(pub, topics.haptic, QosKind::Haptic));
+      player_snap_w.push_back(make_writer(pub, topics.snapshot, QosKind::Snapshot));
     }
   }
 
@@ -454,23 +486,28 @@ struct MatchHost::Impl {
   }
 
   void send_world() {
-    const int every = std::max(1, set.tick_hz / std::max(1, set.snapshot_hz));
     const State& st = match.state;
-    if (st.tick % static_cast<std::uint64_t>(every) == 0) {
-      std::vector<bool> connected(slots.size());
-      for (std::size_t i = 0; i < slots.size(); ++i) connected[i] = slots[i].connected;
-      const Vec3 centre(0.5 * set.config.arena.size_m.x(), 0.5 * set.config.arena.size_m.y(), 10.0);
-      const Vec3 wind = match.model.wind.has_grid ? sample_wind(match.model.wind.grid, st.wind, centre)
-                                                  : match.model.wind.velocity_m_s;
-      const double left_s = std::max(0.0, set.config.rules.match_s - st.tick * match.model.dt_s);
-      SnapshotSettings ss;
-      ss.chains_per_snapshot = set.chains_per_snapshot;
-      encode_snapshot(set.match_id, origin, st, input_age, connected, wind, left_s, ss, chain_cursor, snap);
-      check(dds_write(snap_w, &snap.sample), "writing a snapshot");
+    const bool players_due = st.tick % static_cast<std::uint64_t>(std::max(1, set.tick_hz / set.snapshot_hz)) == 0;
+    const bool public_due = st.tick % static_cast<std::uint64_t>(std::max(1, set.tick_hz / public_hz())) == 0;
+    if (!players_due && !public_due) return;
+    std::vector<bool> connected(slots.size());
+    for (std::size_t i = 0; i < slots.size(); ++i) connected[i] = slots[i].connected;
+    const Vec3 centre(0.5 * set.config.arena.size_m.x(), 0.5 * set.config.arena.size_m.y(), 10.0);
+    const Vec3 wind = match.model.wind.has_grid ? sample_wind(match.model.wind.grid, st.wind, centre)
+                                                : match.model.wind.velocity_m_s;
+    const double left_s = std::max(0.0, set.config.rules.match_s - st.tick * match.model.dt_s);
+    const auto send = [&](SnapshotPlanner& planner, std::size_t budget, dds_entity_t w) {
+      const SnapshotPlan plan = planner.next(st, set.match_id.size(), budget);
+      encode_snapshot(set.match_id, origin, st, input_age, connected, wind, left_s, plan, snap);
+      check(dds_write(w, &snap.sample), "writing a snapshot");
       ++stats.snapshots;
       stats.snapshot_payload_bytes += snapshot_payload_bytes(snap.sample);
-    } else {
-      return;
+    };
+    if (public_due) send(public_plan, public_budget_bytes(), snap_w);
+    if (!players_due) return;
+    for (std::size_t i = 0; i < slots.size(); ++i) {
+      if (slots[i].bot || !slots[i].connected) continue;
+      send(player_plan[i], player_budget_bytes(), player_snap_w[i]);
     }
     // Each player's haptic feed goes with the snapshot: the client's force loop runs its own
     // model of the line's end between feeds (issue #6).
@@ -489,7 +526,6 @@ struct MatchHost::Impl {
       d = d.norm() > 1e-9 ? Vec3(d.normalized()) : Vec3(0, 0, 1);
       for (int a = 0; a < 3; ++a) {
         h.direction[a] = static_cast<float>(d[a]);
-        h.hand_m[a] = static_cast<float>(f.hand[a]);
       }
       h.input_tick = gate.newest_tick(static_cast<int>(i));
       check(dds_write(haptic_w[i], &h), "writing a haptic feed");

@@ -24,7 +24,7 @@ struct HostSettings {
   std::string record;  // replay file, or empty
   int domain = 0;
   int threads = 2;
-  int chains_per_snapshot = 2;
+  double budget_kbit_s = 256.0;  // per client: its snapshots and haptic feed (docs/protocol.md)
   double linger_s = 1.0;  // after the end, so that the last reliable samples get out
 };
 

@@ -4,7 +4,7 @@
 
 namespace kenka::net {
 
-std::string haptic_partition(const std::string& match_id, int player) {
+std::string player_partition(const std::string& match_id, int player) {
   return "kenka." + match_id + ".player" + std::to_string(player);
 }
 

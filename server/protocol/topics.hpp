@@ -18,8 +18,9 @@ constexpr const char* kSnapshotTopic = "kenka_snapshot";
 constexpr const char* kEventTopic = "kenka_event";
 constexpr const char* kHapticTopic = "kenka_haptic";
 
-// The partition that carries one player's haptic feed (only that player's client reads it).
-std::string haptic_partition(const std::string& match_id, int player);
+// The partition that carries one player's own stream, its snapshots and haptic feed (only that
+// player's client reads it).
+std::string player_partition(const std::string& match_id, int player);
 
 // How long an input writer may go quiet before the host counts its player as gone.
 constexpr double kInputLivelinessLease_s = 1.0;

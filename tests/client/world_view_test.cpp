@@ -12,11 +12,12 @@
 namespace kenka::net {
 namespace {
 
-TEST(WorldView, FollowsTheSnapshotsAndInterpolatesBetweenThem) {
+// Two players on the pocket arena with 20 m lines; an empty bot name is a person.
+MatchConfig two_players(const char* first, const char* second) {
   MatchConfig c;
   c.arena = load_arena(resolve_arena_path("pocket"));
   c.wind_spinup_s = 2.0;
-  for (const char* bot : {"flier", ""}) {
+  for (const char* bot : {first, second}) {
     PlayerConfig p;
     p.bot = bot;
     p.name = *bot ? "bot" : "a person";
@@ -24,24 +25,29 @@ TEST(WorldView, FollowsTheSnapshotsAndInterpolatesBetweenThem) {
     p.line.segments = 20;
     c.players.push_back(p);
   }
+  return c;
+}
+
+TEST(WorldView, FollowsTheSnapshotsAndInterpolatesBetweenThem) {
+  const MatchConfig c = two_players("flier", "");
   Match host = make_match(c, test::aero());
   WorldView view(config_to_text(c, "pocket"), test::aero());
   ASSERT_EQ(view.players(), 2);
   const Vec3 origin = quantisation_origin(c.arena.size_m);
   SnapshotBuffers b;
-  std::size_t cursor = 0;
-  SnapshotSettings ss;
-  ss.chains_per_snapshot = 16;  // every chain each time
+  SnapshotPlan ss;  // every kite and chain each time
+  ss.kites = {0, 1};
   Inputs none;
   none.players.resize(2);
   for (int t = 0; t < 120; ++t) step(host.model, host.state, none);
-  encode_snapshot("m", origin, host.state, {}, {}, Vec3::Zero(), 0.0, ss, cursor, b);
+  ss.chains = chain_order(host.state);
+  encode_snapshot("m", origin, host.state, {}, {}, Vec3::Zero(), 0.0, ss, b);
   EXPECT_EQ(view.apply(b.sample), "");
   const Vec3 a = host.state.fliers[0].kite.x;
   const std::uint64_t ta = host.state.tick;
   kenka_net_Snapshot old = b.sample;
   for (int t = 0; t < 12; ++t) step(host.model, host.state, none);
-  encode_snapshot("m", origin, host.state, {}, {}, Vec3::Zero(), 0.0, ss, cursor, b);
+  encode_snapshot("m", origin, host.state, {}, {}, Vec3::Zero(), 0.0, ss, b);
   EXPECT_EQ(view.apply(b.sample), "");
   const Vec3 bpos = host.state.fliers[0].kite.x;
   EXPECT_EQ(view.state().tick, host.state.tick);
@@ -56,9 +62,45 @@ TEST(WorldView, FollowsTheSnapshotsAndInterpolatesBetweenThem) {
   EXPECT_EQ(view.apply(b.sample), "");
   EXPECT_EQ(view.state().tick, host.state.tick);
   b.sample.tick += 20;
-  b.sample.kites._length = 1;
-  EXPECT_NE(view.apply(b.sample).find("1 kites for a match of 2 players"), std::string::npos);
+  b.kites[1].player = 0;
+  EXPECT_NE(view.apply(b.sample).find("kites out of order"), std::string::npos);
   EXPECT_EQ(view.state().tick, host.state.tick);
+}
+
+TEST(WorldView, AKiteMissingFromASnapshotKeepsItsLastAndInterpolatesBetweenItsOwnSamples) {
+  // A player's stream (docs/protocol.md) has its own kite in every snapshot, another's now and
+  // then: that one is drawn from its own last two samples, not from snapshots it was not in.
+  const MatchConfig c = two_players("flier", "flier");
+  Match host = make_match(c, test::aero());
+  WorldView view(config_to_text(c, "pocket"), test::aero());
+  const Vec3 origin = quantisation_origin(c.arena.size_m);
+  SnapshotBuffers b;
+  Inputs none;
+  none.players.resize(2);
+  auto send = [&](std::vector<int> kites) {
+    SnapshotPlan p;
+    p.kites = std::move(kites);
+    p.score = false;
+    encode_snapshot("m", origin, host.state, {}, {}, Vec3::Zero(), 0.0, p, b);
+    EXPECT_EQ(view.apply(b.sample), "");
+  };
+  for (int t = 0; t < 120; ++t) step(host.model, host.state, none);
+  send({0, 1});
+  const std::uint64_t t1 = host.state.tick;
+  const Vec3 k1a = host.state.fliers[1].kite.x;
+  for (int round = 0; round < 3; ++round) {
+    for (int t = 0; t < 2; ++t) step(host.model, host.state, none);
+    send({0});
+  }
+  EXPECT_EQ(view.kite_tick(1), t1);
+  EXPECT_LE((view.state().fliers[1].kite.x - k1a).norm(), 0.02);  // held where it was last sent
+  EXPECT_LE((view.state().fliers[0].kite.x - host.state.fliers[0].kite.x).norm(), 0.02);
+  for (int t = 0; t < 2; ++t) step(host.model, host.state, none);
+  send({0, 1});
+  const Vec3 k1b = host.state.fliers[1].kite.x;
+  const double mid = 0.5 * static_cast<double>(t1 + host.state.tick);
+  EXPECT_LE((view.kite_at(1, mid).kite - 0.5 * (k1a + k1b)).norm(), 0.02);
+  EXPECT_EQ(view.kite(1).player, 1);
 }
 
 }  // namespace

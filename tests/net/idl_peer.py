@@ -102,7 +102,7 @@ def main():
         "ticks_rise": all(b.tick > a.tick for a, b in zip(snaps, snaps[1:])),
         "kites": len(snaps[-1].kites) if snaps else 0,
         "kite_heights_m": [k.kite[2] * unit for k in snaps[-1].kites] if snaps else [],
-        "chains_with_points": sum(1 for s in snaps for c in s.chains if len(c.points) >= 6),
+        "chains_with_shapes": sum(1 for s in snaps for c in s.chains if len(c.bend) >= 3 and c.nodes >= 2),
     }))
 
 

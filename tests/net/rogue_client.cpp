@@ -77,7 +77,7 @@ int main(int argc, char** argv) {
     std::this_thread::sleep_for(std::chrono::milliseconds(500));  // let the host's reader match
     while (!c.running() || !c.world().has_snapshot()) pump(c, 0.05);
     pump(c, 1.0);
-    const double victim_line_before = c.world().last().kites.at(victim).line_m;
+    const double victim_line_before = c.world().kite(victim).line_m;
     long sent = 0;
     const float nan = std::nanf("");
     auto burst = [&](dds_entity_t writer, int player, std::uint64_t tok, float reel, float ws, std::int64_t dtick,
@@ -106,7 +106,7 @@ int main(int argc, char** argv) {
     burst(w, me, token, 1.0f, 0.0f, 100000, 1.0, 240.0);       // ticks far ahead
     burst(w, me, token, 0.0f, 0.0f, 1, 3.0, 10000.0);          // a 10 kHz flood
     pump(c, 1.0);
-    const double victim_line_after = c.world().last().kites.at(victim).line_m;
+    const double victim_line_after = c.world().kite(victim).line_m;
     std::printf(
         "{\"player\":%d,\"victim\":%d,\"sent\":%ld,\"victim_line_before_m\":%.2f,\"victim_line_after_m\":%.2f}\n", me,
         victim, sent, victim_line_before, victim_line_after);
