@@ -615,14 +615,16 @@ struct MatchHost::Impl {
       const auto s0 = Clock::now();
       Inputs in = gather_inputs();
       const StepReport r = step(match.model, match.state, in);
-      if (writer) writer->record(in, match.state);
       const auto s1 = Clock::now();
       stats.refined_ticks += r.refined_ticks > 0 ? 1 : 0;
+      // The world goes out first: the replay's chunk (an fsync now and then) and the log can
+      // wait, a player's input-to-snapshot latency cannot.
+      send_world();
+      if (writer) writer->record(in, match.state);
       if (!r.ok())
         note("engine: " + r.errors.front(),
              "{\"event\":\"engine_error\",\"what\":\"" + json_escape(r.errors.front()) + "\"}");
       report_events(r);
-      send_world();
       steps.push_back(std::chrono::duration<double, std::milli>(s1 - s0).count());
       periods.push_back(std::chrono::duration<double, std::milli>(s0 - last_tick).count());
       last_tick = s0;

@@ -1,7 +1,7 @@
 // Contacts between fliers (issue #4): every line, tail and remnant segment is a capsule and
 // every kite a thin box, in one FCL broad-phase manager (a dynamic AABB tree) updated each
 // substep; FCL's narrow phase gives the kites' contacts, the segments' closest points come from
-// segment_distance.hpp (checked against FCL's capsule distance in the tests).
+// kenka/segment_distance.hpp (checked against FCL's capsule distance in the tests).
 //
 // Line on line: where two segments cross (the closest points of their infinite lines lie on
 // both), the signed distance along the common normal t_a x t_b must keep the side the lines
@@ -35,7 +35,7 @@
 #include <memory>
 #include <tuple>
 
-#include "segment_distance.hpp"
+#include "kenka/segment_distance.hpp"
 #include "stages.hpp"
 
 namespace kenka::detail {

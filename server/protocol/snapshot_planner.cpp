@@ -1,6 +1,9 @@
 #include "snapshot_planner.hpp"
 
 #include <algorithm>
+#include <cmath>
+
+#include "kenka/segment_distance.hpp"
 
 namespace kenka::net {
 
@@ -13,6 +16,17 @@ int chain_nodes(const State& state, const ChainRef& r) {
   const FlierState& f = state.fliers[r.player];
   const ChainState& c = r.chain == 0 ? f.line : r.chain == 1 ? f.remnant : f.tails[r.chain - 2];
   return static_cast<int>(c.x.size());
+}
+
+// How much player i's things matter to `viewer`: 1 far away, up to 1 + near_gain when the two
+// lines, taken as straight from hand to kite, touch.
+double nearness(const State& state, int viewer, int i, const PlannerWeights& w) {
+  if (viewer < 0 || i == viewer || w.near_gain <= 0.0) return 1.0;
+  const FlierState& a = state.fliers[viewer];
+  const FlierState& b = state.fliers[i];
+  const double d = closest_points(a.hand, a.kite.x, b.hand, b.kite.x).distance;
+  if (!std::isfinite(d)) return 1.0;
+  return 1.0 + w.near_gain * std::exp(-d / std::max(w.near_m, 1e-3));
 }
 
 }  // namespace
@@ -44,19 +58,23 @@ SnapshotPlan SnapshotPlanner::next(const State& state, std::size_t match_id_char
   };
   std::vector<Candidate> others;
   std::vector<int> kites;
+  std::vector<double> near(n, 1.0);
+  for (int i = 0; i < n; ++i) near[i] = nearness(state, viewer_, i, w_);
+  // The player's own line matters as much as the nearest line to it: where they fight.
+  if (viewer_ >= 0 && viewer_ < n) near[viewer_] = *std::max_element(near.begin(), near.end());
   for (int i = 0; i < n; ++i) {
     if (viewer_ < 0 || i == viewer_) {
       kites.push_back(i);
       used += kKiteSnapBytes;
       kite_sum_[i] = 0.0;
     } else {
-      kite_sum_[i] += w_.kite;
+      kite_sum_[i] += w_.kite * near[i];
       others.push_back({kite_sum_[i], 0, {i, 0}});
     }
   }
   std::map<ChainRef, double> sums;
   for (const ChainRef& r : chain_order(state)) {
-    const double w = (r.chain == 0 ? w_.line : r.chain == 1 ? w_.remnant : w_.tail);
+    const double w = (r.chain == 0 ? w_.line : r.chain == 1 ? w_.remnant : w_.tail) * near[r.player];
     const auto it = chain_sum_.find(r);
     const double s = (it == chain_sum_.end() ? 0.0 : it->second) + w;
     sums[r] = s;

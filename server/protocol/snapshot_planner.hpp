@@ -3,7 +3,8 @@
 // every snapshot adds the thing's weight to it; what must go goes first (the viewer's own kite;
 // in the public stream every kite), then the others, the largest sum first, each that still
 // fits; what went starts again from zero. Nothing waits forever: the longest-waiting always
-// fits in a snapshot of the smallest budget the host accepts (min_budget_bytes).
+// fits in a snapshot of the smallest budget the host accepts (min_budget_bytes). In a player's
+// stream the others near its line weigh more (the relevance of Tribes' and Fiedler's models).
 #pragma once
 
 #include <cstddef>
@@ -19,6 +20,12 @@ struct PlannerWeights {
   double line = 1.0;     // a line: what the fight is about
   double remnant = 0.5;  // what is left at a hand after a cut
   double tail = 0.25;    // tails only show how the kite flies
+  // In a player's stream what is near its own line matters most (a line that may cut it): the
+  // weights of another player's kite and chains are raised by up to `near_gain` times when the
+  // two lines (hand to kite) come within a few `near_m` of each other; the player's own line
+  // weighs as much as the nearest other.
+  double near_gain = 3.0;
+  double near_m = 10.0;
 };
 
 class SnapshotPlanner {

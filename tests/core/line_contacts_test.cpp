@@ -24,7 +24,7 @@
 
 #include "fixture.hpp"
 #include "kenka/rng.hpp"
-#include "segment_distance.hpp"
+#include "kenka/segment_distance.hpp"
 
 namespace kenka {
 namespace {
@@ -42,7 +42,7 @@ TEST(LineContacts, ClosestPointsAgreeWithFclCapsuleDistance) {
   const double r = 0.01;
   for (int i = 0; i < 200; ++i) {
     const Vec3 a0 = point(), a1 = point(), b0 = point(), b1 = point();
-    const detail::SegmentPair mine = detail::closest_points(a0, a1, b0, b1);
+    const SegmentPair mine = closest_points(a0, a1, b0, b1);
     fcl::Capsuled ca(r, (a1 - a0).norm()), cb(r, (b1 - b0).norm());
     fcl::DistanceRequestd request;
     fcl::DistanceResultd result;
@@ -86,7 +86,7 @@ double gap_over(const Flight& f) {
   double best = 1e30, signed_gap = 0.0;
   for (int i = 0; i < a.segments(); ++i) {
     for (int j = 0; j < b.segments(); ++j) {
-      const auto p = detail::closest_points(a.x[i], a.x[i + 1], b.x[j], b.x[j + 1]);
+      const auto p = closest_points(a.x[i], a.x[i + 1], b.x[j], b.x[j + 1]);
       if (p.distance < best) {
         best = p.distance;
         const Vec3 pa = a.x[i] + p.t * (a.x[i + 1] - a.x[i]), pb = b.x[j] + p.u * (b.x[j + 1] - b.x[j]);

@@ -11,6 +11,7 @@
 
 #include "fixture.hpp"
 #include "kenka/match.hpp"
+#include "kenka/segment_distance.hpp"
 
 namespace kenka::net {
 namespace {
@@ -85,17 +86,18 @@ TEST(SnapshotPlanner, APlayersStreamAt120HzStaysWithin256KbitPerSecond) {
   EXPECT_GT(w.mean_bytes, 0.85 * budget);  // the budget is used, not wasted
   EXPECT_TRUE(w.own_kite_always);
   // 198 bytes a snapshot: the head and the own kite take 98, about one more kite, or two, or a
-  // line. Measured: the others' kites within 8 snapshots (67 ms), each line within 14, a tail
-  // within 53 (the weights: 1, 1, 1/4).
-  EXPECT_LE(w.longest_kite, 8);
-  EXPECT_LE(w.longest_line, 14);
-  EXPECT_LE(w.longest_chain, 53);
-  // At 60 Hz (465 bytes), measured: each other kite and each line within 3 snapshots (50 ms),
-  // a tail within 9.
+  // line. In the meadow's line-up (players 7.5 m apart, player 3 fourth) the others weigh 2.4
+  // (7.5 m off) down to 1.05 (30 m). Measured: each kite within 12 snapshots (100 ms: the
+  // farthest), each line within 18, a tail within 58.
+  EXPECT_LE(w.longest_kite, 12);
+  EXPECT_LE(w.longest_line, 18);
+  EXPECT_LE(w.longest_chain, 58);
+  // At 60 Hz (465 bytes), measured: each other kite within 4 snapshots (67 ms), each line
+  // within 5, a tail within 12.
   const Waits w60 = run(m, 3, 256000 / 8 / 60 - haptic_feed_bytes(11), 600);
-  EXPECT_LE(w60.longest_kite, 3);
-  EXPECT_LE(w60.longest_line, 3);
-  EXPECT_LE(w60.longest_chain, 9);
+  EXPECT_LE(w60.longest_kite, 4);
+  EXPECT_LE(w60.longest_line, 5);
+  EXPECT_LE(w60.longest_chain, 12);
   std::printf("at 60 Hz: %.0f B mean; kites every %d, lines every %d, tails every %d\n", w60.mean_bytes,
               w60.longest_kite, w60.longest_line, w60.longest_chain);
   std::printf("player stream: %.0f B mean, %zu B most of %zu; kites every %d, lines every %d, tails every %d snapshots at most\n",
@@ -122,6 +124,44 @@ TEST(SnapshotPlanner, AtTheSmallestBudgetNothingWaitsForever) {
     EXPECT_LE(w.longest_line, 80) << "viewer " << viewer;
     EXPECT_LE(w.longest_chain, 200) << "viewer " << viewer;
   }
+}
+
+TEST(SnapshotPlanner, ALineNearThePlayersOwnComesMoreOften) {
+  // Player 5's line crosses player 3's; the others fly 200 m away. In 3's stream 5's kite and
+  // line weigh 1 + 3 = 4 times what a far one does, so they come about 4 times as often.
+  Match m = eight_players();
+  for (int i = 0; i < 8; ++i) {
+    FlierState& f = m.state.fliers[i];
+    const Vec3 shift = i == 3 || i == 5 ? Vec3::Zero() : Vec3(0, 200, 0);
+    f.hand += shift;
+    f.kite.x += shift;
+  }
+  FlierState& five = m.state.fliers[5];
+  const FlierState& three = m.state.fliers[3];
+  five.hand = three.hand + Vec3(10, 0, 0);
+  five.kite.x = three.kite.x + Vec3(-10, 0, 0);
+  ASSERT_LT(closest_points(three.hand, three.kite.x, five.hand, five.kite.x).distance, 1.0);
+  SnapshotPlanner planner(3, 120);
+  const std::size_t budget = 256000 / 8 / 120 - haptic_feed_bytes(11);
+  std::map<ChainRef, int> sent;
+  std::vector<int> kites(8, 0);
+  for (int s = 0; s < 1200; ++s) {
+    const SnapshotPlan p = planner.next(m.state, 11, budget);
+    for (int k : p.kites) ++kites[k];
+    for (const ChainRef& r : p.chains) ++sent[r];
+  }
+  const int near_line = sent[ChainRef{5, 0}], far_line = sent[ChainRef{6, 0}], own_line = sent[ChainRef{3, 0}];
+  const double line_ratio = static_cast<double>(near_line) / far_line;
+  const double kite_ratio = static_cast<double>(kites[5]) / kites[6];
+  std::printf("near against far: line %d against %d snapshots, kite %d against %d; own line %d\n", near_line, far_line,
+              kites[5], kites[6], own_line);
+  EXPECT_GT(line_ratio, 2.5);
+  EXPECT_LT(line_ratio, 5.0);
+  EXPECT_GT(kite_ratio, 2.5);
+  EXPECT_LT(kite_ratio, 5.0);
+  EXPECT_EQ(kites[3], 1200);
+  // The player's own line weighs as much as the nearest other: here one that touches it.
+  EXPECT_GT(static_cast<double>(own_line) / far_line, 2.5);
 }
 
 TEST(SnapshotPlanner, TheScoreGoesWhenItChangesAndNowAndThen) {

@@ -1,5 +1,6 @@
 // Closest points of two segments (Ericson, "Real-Time Collision Detection", 2005, section
-// 5.1.9), and of the two infinite lines through them, for the line-on-line contacts.
+// 5.1.9), and of the two infinite lines through them: for the line-on-line contacts, and for
+// the host's sense of which lines are near a player's (server/protocol/snapshot_planner).
 #pragma once
 
 #include <algorithm>
@@ -7,7 +8,7 @@
 
 #include "kenka/math.hpp"
 
-namespace kenka::detail {
+namespace kenka {
 
 struct SegmentPair {
   double t = 0.0, u = 0.0;  // closest points a0 + t (a1 - a0), b0 + u (b1 - b0), both in [0, 1]
@@ -61,4 +62,4 @@ inline bool line_parameters(const Vec3& a0, const Vec3& a1, const Vec3& b0, cons
   return true;
 }
 
-}  // namespace kenka::detail
+}  // namespace kenka
