@@ -143,8 +143,10 @@ struct MatchHost::Impl {
   }
 
   // Spectators and other tools read the public stream, every kite in every snapshot: at most
-  // 60 Hz, enough to watch.
-  int public_hz() const { return std::min(set.snapshot_hz, 60); }
+  // 60 Hz, enough to watch, and less where every kite would not fit the budget (set by
+  // check_budget).
+  int public_hz_ = 60;
+  int public_hz() const { return public_hz_; }
 
   // Bytes a snapshot may take in a player's stream: the budget less the haptic feed beside it.
   std::size_t player_budget_bytes() const {
@@ -155,7 +157,7 @@ struct MatchHost::Impl {
     return static_cast<std::size_t>(set.budget_kbit_s * 1000.0 / 8.0 / public_hz());
   }
 
-  void check_budget() const {
+  void check_budget() {
     const auto need = [&](int viewer, int hz, std::size_t have, const char* what) {
       const std::size_t min = SnapshotPlanner::min_budget_bytes(static_cast<int>(set.config.players.size()), viewer, set.match_id.size());
       if (have >= min) return;
@@ -164,7 +166,17 @@ struct MatchHost::Impl {
                            " Hz; it needs " + std::to_string(min) + " (raise --budget or lower --snapshot)");
     };
     need(0, set.snapshot_hz, player_budget_bytes(), "a player's snapshots");
-    need(-1, public_hz(), public_budget_bytes(), "the public snapshots");
+    const int players = static_cast<int>(set.config.players.size());
+    const std::size_t public_min = SnapshotPlanner::min_budget_bytes(players, -1, set.match_id.size());
+    public_hz_ = 0;
+    for (int hz = std::min(set.snapshot_hz, 60); hz >= 1 && public_hz_ == 0; --hz) {
+      if (set.tick_hz % hz == 0 && set.budget_kbit_s * 1000.0 / 8.0 / hz >= static_cast<double>(public_min)) public_hz_ = hz;
+    }
+    if (public_hz_ == 0) {
+      throw std::invalid_argument("--budget " + std::to_string(static_cast<int>(set.budget_kbit_s)) +
+                                  " kbit/s cannot carry every kite of " + std::to_string(players) +
+                                  " players even once a second (raise --budget)");
+    }
   }
 
   double now_s() const { return std::chrono::duration<double>(Clock::now() - t0).count(); }
@@ -458,8 +470,11 @@ struct MatchHost::Impl {
     if (!set.record.empty())
       writer = std::make_unique<ReplayWriter>(set.record, set.config, set.arena_ref, match.state);
     note("started: " + std::to_string(slots.size()) + " players, " + std::to_string(set.tick_hz) + " Hz ticks, " +
-             std::to_string(set.snapshot_hz) + " Hz snapshots",
-         "{\"event\":\"started\",\"players\":" + std::to_string(slots.size()) + "}");
+             std::to_string(set.snapshot_hz) + " Hz snapshots to players, " + std::to_string(public_hz()) +
+             " Hz to spectators, within " + std::to_string(static_cast<int>(set.budget_kbit_s)) + " kbit/s a client",
+         "{\"event\":\"started\",\"players\":" + std::to_string(slots.size()) +
+             ",\"snapshot_hz\":" + std::to_string(set.snapshot_hz) + ",\"public_hz\":" + std::to_string(public_hz()) +
+             ",\"budget_kbit_s\":" + std::to_string(static_cast<int>(set.budget_kbit_s)) + "}");
     announce();
   }
 

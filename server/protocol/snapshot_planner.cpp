@@ -33,8 +33,11 @@ double nearness(const State& state, int viewer, int i, const PlannerWeights& w) 
 
 std::size_t SnapshotPlanner::min_budget_bytes(int players, int viewer, std::size_t match_id_chars) {
   const std::size_t n = static_cast<std::size_t>(std::max(players, 1));
-  const std::size_t biggest = std::max(chain_snap_bytes(kMaxChainPoints), kKiteSnapBytes);
-  return snapshot_head_bytes(match_id_chars, n) + (viewer >= 0 ? 1 : n) * kKiteSnapBytes + biggest;
+  // The score goes once a second and when it changes: in its snapshot the longest-waiting may
+  // have to wait one more, so it needs room beside the rest only as much as a chain does.
+  std::size_t biggest = std::max(chain_snap_bytes(kMaxChainPoints), 2 * n);
+  if (viewer >= 0 && n > 1) biggest = std::max(biggest, kKiteSnapBytes);
+  return snapshot_head_bytes(match_id_chars, 0) + (viewer >= 0 ? 1 : n) * kKiteSnapBytes + biggest;
 }
 
 SnapshotPlan SnapshotPlanner::next(const State& state, std::size_t match_id_chars, std::size_t budget_bytes) {

@@ -36,8 +36,8 @@ class SnapshotPlanner {
 
   SnapshotPlan next(const State& state, std::size_t match_id_chars, std::size_t budget_bytes);
 
-  // The smallest budget with which nothing waits forever: the part that must go and the
-  // largest chain (kMaxChainPoints nodes sent).
+  // The smallest budget with which nothing waits forever: the part that must go and beside it
+  // the largest chain (kMaxChainPoints nodes sent) or the score.
   static std::size_t min_budget_bytes(int players, int viewer, std::size_t match_id_chars);
 
  private:
