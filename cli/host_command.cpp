@@ -48,6 +48,8 @@ const char* kHelp =
     "  --budget KBIT/S     each client's snapshots and haptic feed, 32..100000 (default 256):\n"
     "                      a player's own kite goes in every snapshot, the others' kites and\n"
     "                      the lines' shapes as the budget allows (docs/protocol.md)\n"
+    "  --pace on|off       send snapshots at a steady point of each tick, late enough for 99\n"
+    "                      steps in 100 (default on): an input's answer comes a tick after it\n"
     "  --threads N         wind threads (default 2); with 2 or more each wind step runs\n"
     "                      ahead on N - 1 of them, off the tick; the same match either way\n"
     "  --json              the log as JSON lines\n"
@@ -70,7 +72,7 @@ int host_command(const std::vector<std::string>& argv) {
   try {
     Args a(argv,
            {"arena", "slots", "bots", "id", "tick", "snapshot", "start-after", "seconds", "record", "domain", "kites",
-            "line", "manja", "wind", "gusts", "seed", "budget", "threads", "assets"},
+            "line", "manja", "wind", "gusts", "seed", "budget", "pace", "threads", "assets"},
            {"start-when-full", "teams", "json", "help"});
     if (a.has("help")) {
       std::fputs(kHelp, stdout);
@@ -138,6 +140,9 @@ int host_command(const std::vector<std::string>& argv) {
     c.seed = static_cast<std::uint64_t>(a.integer_at_least("seed", 1, 0));
     c.wind_hz = std::max(1, std::min(c.wind_hz, hs.tick_hz));
     hs.budget_kbit_s = static_cast<double>(a.integer_in("budget", 256, 32, 100000));
+    const std::string pace = a.str("pace", "on");
+    if (pace != "on" && pace != "off") throw UsageError("--pace: on or off, not '" + pace + "'");
+    hs.pace_snapshots = pace == "on";
     hs.threads = static_cast<int>(a.integer_in("threads", 2, 1, 16));
     hs.match_id = a.str("id", "");
     if (hs.match_id.empty()) {

@@ -13,6 +13,7 @@ target_link_libraries(kenka_protocol PUBLIC kenka_core kenka_idl CycloneDDS::dds
 
 add_library(kenka_server
   input_gate.cpp
+  send_pacer.cpp
   match_host.cpp
 )
 target_include_directories(kenka_server PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -18,6 +18,7 @@
 #include "kenka/bots.hpp"
 #include "kenka/replay.hpp"
 #include "snapshot_codec.hpp"
+#include "send_pacer.hpp"
 #include "snapshot_planner.hpp"
 #include "topics.hpp"
 
@@ -111,6 +112,7 @@ struct MatchHost::Impl {
   SnapshotBuffers snap;
   SnapshotPlanner public_plan{-1, 60};
   std::vector<SnapshotPlanner> player_plan;
+  SendPacer pacer{1.0 / 120};
   std::vector<int> input_age;
   std::map<std::pair<int, int>, std::uint64_t> last_contact;
 
@@ -137,6 +139,7 @@ struct MatchHost::Impl {
     }
     input_age.assign(slots.size(), -1);
     for (std::size_t i = 0; i < slots.size(); ++i) player_plan.emplace_back(static_cast<int>(i), set.snapshot_hz);
+    pacer = SendPacer(1.0 / set.tick_hz);
     public_plan = SnapshotPlanner(-1, public_hz());
     incarnation = token_rng();
     config_text = config_to_text(set.config, set.arena_ref);
@@ -500,7 +503,7 @@ struct MatchHost::Impl {
     return in;
   }
 
-  void send_world() {
+  void send_snapshots() {
     const State& st = match.state;
     const bool players_due = st.tick % static_cast<std::uint64_t>(std::max(1, set.tick_hz / set.snapshot_hz)) == 0;
     const bool public_due = st.tick % static_cast<std::uint64_t>(std::max(1, set.tick_hz / public_hz())) == 0;
@@ -524,8 +527,13 @@ struct MatchHost::Impl {
       if (slots[i].bot || !slots[i].connected) continue;
       send(player_plan[i], player_budget_bytes(), player_snap_w[i]);
     }
-    // Each player's haptic feed goes with the snapshot: the client's force loop runs its own
-    // model of the line's end between feeds (issue #6).
+  }
+
+  // Each player's haptic feed goes with its snapshots, but at once, not at their steady phase:
+  // the client's force loop runs its own model of the line's end between feeds (issue #6).
+  void send_feeds() {
+    const State& st = match.state;
+    if (st.tick % static_cast<std::uint64_t>(std::max(1, set.tick_hz / set.snapshot_hz)) != 0) return;
     for (std::size_t i = 0; i < slots.size(); ++i) {
       if (slots[i].bot || !slots[i].connected) continue;
       const FlierState& f = st.fliers[i];
@@ -633,8 +641,15 @@ struct MatchHost::Impl {
       const auto s1 = Clock::now();
       stats.refined_ticks += r.refined_ticks > 0 ? 1 : 0;
       // The world goes out first: the replay's chunk (an fsync now and then) and the log can
-      // wait, a player's input-to-snapshot latency cannot.
-      send_world();
+      // wait, a player's input-to-snapshot latency cannot. The snapshots leave at a steady
+      // point of the tick (send_pacer.hpp), so that a slow step does not make one input's
+      // answer later than the one before.
+      send_feeds();
+      const auto ready = Clock::now();
+      pacer.add(std::chrono::duration<double>(ready - s0).count());
+      if (set.pace_snapshots) std::this_thread::sleep_until(s0 + std::chrono::duration_cast<Clock::duration>(
+                                                              std::chrono::duration<double>(pacer.phase_s())));
+      send_snapshots();
       if (writer) writer->record(in, match.state);
       if (!r.ok())
         note("engine: " + r.errors.front(),
@@ -687,7 +702,8 @@ struct MatchHost::Impl {
        << state_hash(match.state) << std::dec << "\",\"tick_period_mean_ms\":" << stats.tick_period_mean_ms
        << ",\"tick_period_p99_ms\":" << stats.tick_period_p99_ms << ",\"late_ticks\":" << stats.late_ticks
        << ",\"refined_ticks\":" << stats.refined_ticks << ",\"step_mean_ms\":" << stats.step_mean_ms
-       << ",\"step_p99_ms\":" << stats.step_p99_ms << ",\"snapshots\":" << stats.snapshots
+       << ",\"step_p99_ms\":" << stats.step_p99_ms << ",\"snapshot_phase_ms\":" << 1e3 * pacer.phase_s()
+       << ",\"snapshots\":" << stats.snapshots
        << ",\"snapshot_payload_bytes\":" << stats.snapshot_payload_bytes
        << ",\"inputs\":{\"accepted\":" << c.accepted_samples << ",\"unknown_player\":" << c.unknown_player
        << ",\"wrong_participant\":" << c.wrong_participant << ",\"bad_token\":" << c.bad_token

@@ -13,6 +13,7 @@ expect_usage_error(host "--start-when-full and --start-after: choose one" --star
 expect_usage_error(host "--domain must be 0 to 230" --domain 231)
 expect_usage_error(host "unknown bot 'pilot'" --bots pilot)
 expect_usage_error(host "--id is at most 32 characters" --id aaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaa)
+expect_usage_error(host "--pace: on or off, not 'sometimes'" --pace sometimes)
 expect_usage_error(host "--budget 64 kbit/s leaves 14 bytes for each of a player's snapshots at 120 Hz; it needs"
   --budget 64 --snapshot 120 --bots flier --id t --domain 229)
 expect_usage_error(join "--device: unknown device 'wiimote'" --device wiimote)
