@@ -322,8 +322,7 @@ int run_client(const char* who, net::ClientSettings cs, BotKind bot, const BotSe
           static_cast<unsigned long long>(s.snapshots), static_cast<unsigned long long>(s.rejected_snapshots),
           static_cast<unsigned long long>(s.inputs_sent), static_cast<unsigned long long>(s.events), s.latency_p50_ms,
           s.latency_p99_ms, s.latency_max_ms, s.snapshot_bytes_per_s, s.haptic_bytes_per_s, s.final_score,
-          s.kite_down ? "true" : "false",
-          haptic_json.empty() ? "" : ",\"force_loop\":", haptic_json.c_str());
+          s.kite_down ? "true" : "false", haptic_json.empty() ? "" : ",\"force_loop\":", haptic_json.c_str());
     } else {
       std::printf(
           "%s: %s after %.1f s; %llu snapshots (%.1f kB/s, %.1f kB/s with the haptic feed), input to snapshot "
@@ -331,8 +330,7 @@ int run_client(const char* who, net::ClientSettings cs, BotKind bot, const BotSe
           "score %.1f%s\n",
           who, s.why_over.c_str(), s.seconds, static_cast<unsigned long long>(s.snapshots),
           s.snapshot_bytes_per_s / 1000.0, (s.snapshot_bytes_per_s + s.haptic_bytes_per_s) / 1000.0, s.latency_p50_ms,
-          s.latency_p99_ms, s.final_score,
-          s.kite_down ? " (kite down)" : "");
+          s.latency_p99_ms, s.final_score, s.kite_down ? " (kite down)" : "");
     }
     return 0;
   } catch (const haptics::DeviceError& e) {

@@ -71,8 +71,8 @@ int host_command(const std::vector<std::string>& argv) {
   bool json = false;
   try {
     Args a(argv,
-           {"arena", "slots", "bots", "id", "tick", "snapshot", "start-after", "seconds", "record", "domain", "kites",
-            "line", "manja", "wind", "gusts", "seed", "budget", "pace", "threads", "assets"},
+           {"arena", "slots", "bots",  "id",   "tick",  "snapshot", "start-after", "seconds", "record",  "domain",
+            "kites", "line",  "manja", "wind", "gusts", "seed",     "budget",      "pace",    "threads", "assets"},
            {"start-when-full", "teams", "json", "help"});
     if (a.has("help")) {
       std::fputs(kHelp, stdout);

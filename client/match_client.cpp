@@ -228,8 +228,8 @@ bool MatchClient::poll() {
   if (haptic_r_) {
     take_all<kenka_net_HapticFeed>(haptic_r_, [&](const kenka_net_HapticFeed& h, const dds_sample_info_t& info) {
       if (h.player != player_ || (haptic_.valid && h.tick <= haptic_.tick)) return;
-      haptic_ = {h.tick, h.tension_n, h.stiffness_n_m, Vec3(h.direction[0], h.direction[1], h.direction[2]),
-                 true, h.input_tick,
+      haptic_ = {h.tick, h.tension_n, h.stiffness_n_m, Vec3(h.direction[0], h.direction[1], h.direction[2]), true,
+                 h.input_tick,
                  // Writer's clock to ours: meaningful where both run on one machine (the bench).
                  1e-6 * static_cast<double>(dds_time() - info.source_timestamp)};
       ++haptic_feeds_;

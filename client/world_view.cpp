@@ -102,9 +102,8 @@ KiteView WorldView::kite_at(int player, double tick) const {
   const KiteView& a = tr.prev;
   const KiteView& b = tr.last;
   if (tr.last_tick == tr.prev_tick) return b;
-  const double u = std::clamp((tick - static_cast<double>(tr.prev_tick)) /
-                                  static_cast<double>(tr.last_tick - tr.prev_tick),
-                              0.0, 1.0);
+  const double u = std::clamp(
+      (tick - static_cast<double>(tr.prev_tick)) / static_cast<double>(tr.last_tick - tr.prev_tick), 0.0, 1.0);
   KiteView k = u < 0.5 ? a : b;
   k.body = a.body + u * (b.body - a.body);
   k.hand = a.hand + u * (b.hand - a.hand);

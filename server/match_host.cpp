@@ -9,16 +9,16 @@
 #include <mutex>
 #include <random>
 #include <set>
-#include <stdexcept>
 #include <sstream>
+#include <stdexcept>
 #include <thread>
 
 #include "dds_util.hpp"
 #include "input_gate.hpp"
 #include "kenka/bots.hpp"
 #include "kenka/replay.hpp"
-#include "snapshot_codec.hpp"
 #include "send_pacer.hpp"
+#include "snapshot_codec.hpp"
 #include "snapshot_planner.hpp"
 #include "topics.hpp"
 
@@ -162,18 +162,21 @@ struct MatchHost::Impl {
 
   void check_budget() {
     const auto need = [&](int viewer, int hz, std::size_t have, const char* what) {
-      const std::size_t min = SnapshotPlanner::min_budget_bytes(static_cast<int>(set.config.players.size()), viewer, set.match_id.size());
+      const std::size_t min =
+          SnapshotPlanner::min_budget_bytes(static_cast<int>(set.config.players.size()), viewer, set.match_id.size());
       if (have >= min) return;
-      throw std::invalid_argument("--budget " + std::to_string(static_cast<int>(set.budget_kbit_s)) + " kbit/s leaves " +
-                           std::to_string(have) + " bytes for each of " + what + " at " + std::to_string(hz) +
-                           " Hz; it needs " + std::to_string(min) + " (raise --budget or lower --snapshot)");
+      throw std::invalid_argument("--budget " + std::to_string(static_cast<int>(set.budget_kbit_s)) +
+                                  " kbit/s leaves " + std::to_string(have) + " bytes for each of " + what + " at " +
+                                  std::to_string(hz) + " Hz; it needs " + std::to_string(min) +
+                                  " (raise --budget or lower --snapshot)");
     };
     need(0, set.snapshot_hz, player_budget_bytes(), "a player's snapshots");
     const int players = static_cast<int>(set.config.players.size());
     const std::size_t public_min = SnapshotPlanner::min_budget_bytes(players, -1, set.match_id.size());
     public_hz_ = 0;
     for (int hz = std::min(set.snapshot_hz, 60); hz >= 1 && public_hz_ == 0; --hz) {
-      if (set.tick_hz % hz == 0 && set.budget_kbit_s * 1000.0 / 8.0 / hz >= static_cast<double>(public_min)) public_hz_ = hz;
+      if (set.tick_hz % hz == 0 && set.budget_kbit_s * 1000.0 / 8.0 / hz >= static_cast<double>(public_min))
+        public_hz_ = hz;
     }
     if (public_hz_ == 0) {
       throw std::invalid_argument("--budget " + std::to_string(static_cast<int>(set.budget_kbit_s)) +
@@ -511,8 +514,8 @@ struct MatchHost::Impl {
     std::vector<bool> connected(slots.size());
     for (std::size_t i = 0; i < slots.size(); ++i) connected[i] = slots[i].connected;
     const Vec3 centre(0.5 * set.config.arena.size_m.x(), 0.5 * set.config.arena.size_m.y(), 10.0);
-    const Vec3 wind = match.model.wind.has_grid ? sample_wind(match.model.wind.grid, st.wind, centre)
-                                                : match.model.wind.velocity_m_s;
+    const Vec3 wind =
+        match.model.wind.has_grid ? sample_wind(match.model.wind.grid, st.wind, centre) : match.model.wind.velocity_m_s;
     const double left_s = std::max(0.0, set.config.rules.match_s - st.tick * match.model.dt_s);
     const auto send = [&](SnapshotPlanner& planner, std::size_t budget, dds_entity_t w) {
       const SnapshotPlan plan = planner.next(st, set.match_id.size(), budget);
@@ -647,8 +650,9 @@ struct MatchHost::Impl {
       send_feeds();
       const auto ready = Clock::now();
       pacer.add(std::chrono::duration<double>(ready - s0).count());
-      if (set.pace_snapshots) std::this_thread::sleep_until(s0 + std::chrono::duration_cast<Clock::duration>(
-                                                              std::chrono::duration<double>(pacer.phase_s())));
+      if (set.pace_snapshots)
+        std::this_thread::sleep_until(
+            s0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(pacer.phase_s())));
       send_snapshots();
       if (writer) writer->record(in, match.state);
       if (!r.ok())
@@ -703,8 +707,7 @@ struct MatchHost::Impl {
        << ",\"tick_period_p99_ms\":" << stats.tick_period_p99_ms << ",\"late_ticks\":" << stats.late_ticks
        << ",\"refined_ticks\":" << stats.refined_ticks << ",\"step_mean_ms\":" << stats.step_mean_ms
        << ",\"step_p99_ms\":" << stats.step_p99_ms << ",\"snapshot_phase_ms\":" << 1e3 * pacer.phase_s()
-       << ",\"snapshots\":" << stats.snapshots
-       << ",\"snapshot_payload_bytes\":" << stats.snapshot_payload_bytes
+       << ",\"snapshots\":" << stats.snapshots << ",\"snapshot_payload_bytes\":" << stats.snapshot_payload_bytes
        << ",\"inputs\":{\"accepted\":" << c.accepted_samples << ",\"unknown_player\":" << c.unknown_player
        << ",\"wrong_participant\":" << c.wrong_participant << ",\"bad_token\":" << c.bad_token
        << ",\"not_finite\":" << c.not_finite << ",\"out_of_range\":" << c.out_of_range << ",\"stale\":" << c.stale

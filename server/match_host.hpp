@@ -26,7 +26,7 @@ struct HostSettings {
   int threads = 2;
   double budget_kbit_s = 256.0;  // per client: its snapshots and haptic feed (docs/protocol.md)
   bool pace_snapshots = true;    // send them at a steady point of the tick (send_pacer.hpp)
-  double linger_s = 1.0;  // after the end, so that the last reliable samples get out
+  double linger_s = 1.0;         // after the end, so that the last reliable samples get out
 };
 
 // One line of the host's log: `text` for a person, `json` (an object) for --json.

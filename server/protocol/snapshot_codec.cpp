@@ -208,7 +208,8 @@ SnapshotView decode_snapshot(const kenka_net_Snapshot& s, const Vec3& origin, in
       throw NetError("snapshot: a kite of player " + std::to_string(kv.player) + " in a match of " +
                      std::to_string(players) + " players");
     }
-    if (kv.player <= last_player) throw NetError("snapshot: kites out of order (player " + std::to_string(kv.player) + ")");
+    if (kv.player <= last_player)
+      throw NetError("snapshot: kites out of order (player " + std::to_string(kv.player) + ")");
     last_player = kv.player;
     kv.body = origin.head<2>() + Vec2(k.body[0], k.body[1]) * kenka_net_kPositionUnit_m;
     kv.hand = get_pos(k.hand, origin);
@@ -282,8 +283,8 @@ struct CdrCount {
 std::size_t snapshot_payload_bytes(const kenka_net_Snapshot& s) {
   CdrCount c;
   c.add(4 + std::char_traits<char>::length(s.match_id) + 1, 4);  // match_id: length, chars, NUL
-  c.add(8, 8);                                                    // tick
-  c.add(16, 4);                                                   // wind, clock
+  c.add(8, 8);                                                   // tick
+  c.add(16, 4);                                                  // wind, clock
   c.add(4, 4);
   c.add(2 * s.score._length, 2);
   c.add(4, 4);

@@ -26,9 +26,9 @@ std::vector<ChainRef> chain_order(const State& state);
 
 // What one snapshot carries.
 struct SnapshotPlan {
-  std::vector<int> kites;         // players, ascending
+  std::vector<int> kites;  // players, ascending
   std::vector<ChainRef> chains;
-  bool score = true;              // every player's points (else the sequence is empty)
+  bool score = true;  // every player's points (else the sequence is empty)
 };
 
 constexpr int kMaxChainPoints = 17;  // nodes sent per chain at most (every k-th and the last)
@@ -65,8 +65,8 @@ struct SnapshotView {
   std::uint64_t tick = 0;
   Vec3 wind_m_s = Vec3::Zero();
   double clock_s = 0.0;
-  std::vector<double> score;     // empty: unchanged
-  std::vector<KiteView> kites;   // by player, ascending; not every player's
+  std::vector<double> score;    // empty: unchanged
+  std::vector<KiteView> kites;  // by player, ascending; not every player's
   std::vector<ChainView> chains;
   const KiteView* kite_of(int player) const;  // nullptr when this snapshot has none
 };

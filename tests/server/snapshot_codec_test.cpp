@@ -145,16 +145,16 @@ TEST(SnapshotCodec, ThePayloadIsCountedAsDdsSerialisesIt) {
       if (variant == 2) plan.kites = {1};
       encode_snapshot(id, origin, m.state, {}, {}, Vec3::Zero(), 0.0, plan, b);
       EXPECT_EQ(snapshot_payload_bytes(b.sample), cdr_size(b.sample)) << id << " variant " << variant;
-      EXPECT_LE(snapshot_payload_bytes(b.sample),
-                snapshot_head_bytes(std::strlen(id), b.sample.score._length) +
-                    b.sample.kites._length * kKiteSnapBytes + [&] {
-                      std::size_t c = 0;
-                      for (const ChainRef& r : plan.chains) {
-                        const FlierState& f = m.state.fliers[r.player];
-                        c += chain_snap_bytes(static_cast<int>((r.chain == 0 ? f.line : f.tails[r.chain - 2]).x.size()));
-                      }
-                      return c;
-                    }());
+      EXPECT_LE(
+          snapshot_payload_bytes(b.sample),
+          snapshot_head_bytes(std::strlen(id), b.sample.score._length) + b.sample.kites._length * kKiteSnapBytes + [&] {
+            std::size_t c = 0;
+            for (const ChainRef& r : plan.chains) {
+              const FlierState& f = m.state.fliers[r.player];
+              c += chain_snap_bytes(static_cast<int>((r.chain == 0 ? f.line : f.tails[r.chain - 2]).x.size()));
+            }
+            return c;
+          }());
     }
   }
 }

@@ -63,15 +63,18 @@ Waits run(const Match& m, int viewer, std::size_t budget, int n) {
     for (const ChainRef& r : plan.chains) {
       const auto it = chain_last.find(r);
       const int since = s - (it == chain_last.end() ? -1 : it->second);
-      (r.chain == 0 ? w.longest_line : w.longest_chain) = std::max(r.chain == 0 ? w.longest_line : w.longest_chain, since);
+      (r.chain == 0 ? w.longest_line : w.longest_chain) =
+          std::max(r.chain == 0 ? w.longest_line : w.longest_chain, since);
       chain_last[r] = s;
     }
   }
-  for (int k = 0; k < static_cast<int>(kite_last.size()); ++k) w.longest_kite = std::max(w.longest_kite, n - kite_last[k]);
+  for (int k = 0; k < static_cast<int>(kite_last.size()); ++k)
+    w.longest_kite = std::max(w.longest_kite, n - kite_last[k]);
   for (const ChainRef& r : chain_order(m.state)) {
     EXPECT_TRUE(chain_last.count(r)) << "chain " << r.player << "." << r.chain << " never went";
     const int since = n - (chain_last.count(r) ? chain_last[r] : -1);
-    (r.chain == 0 ? w.longest_line : w.longest_chain) = std::max(r.chain == 0 ? w.longest_line : w.longest_chain, since);
+    (r.chain == 0 ? w.longest_line : w.longest_chain) =
+        std::max(r.chain == 0 ? w.longest_line : w.longest_chain, since);
   }
   return w;
 }
@@ -100,8 +103,10 @@ TEST(SnapshotPlanner, APlayersStreamAt120HzStaysWithin256KbitPerSecond) {
   EXPECT_LE(w60.longest_chain, 12);
   std::printf("at 60 Hz: %.0f B mean; kites every %d, lines every %d, tails every %d\n", w60.mean_bytes,
               w60.longest_kite, w60.longest_line, w60.longest_chain);
-  std::printf("player stream: %.0f B mean, %zu B most of %zu; kites every %d, lines every %d, tails every %d snapshots at most\n",
-              w.mean_bytes, w.most_bytes, budget, w.longest_kite, w.longest_line, w.longest_chain);
+  std::printf(
+      "player stream: %.0f B mean, %zu B most of %zu; kites every %d, lines every %d, tails every %d snapshots at "
+      "most\n",
+      w.mean_bytes, w.most_bytes, budget, w.longest_kite, w.longest_line, w.longest_chain);
 }
 
 TEST(SnapshotPlanner, ThePublicStreamHasEveryKiteInEverySnapshot) {
