@@ -49,6 +49,11 @@ std::vector<ChainRef> chain_order(const State& state) {
   return out;
 }
 
+const ChainState& chain_of(const State& state, const ChainRef& ref) {
+  const FlierState& f = state.fliers[ref.player];
+  return ref.chain == 0 ? f.line : ref.chain == 1 ? f.remnant : f.tails[ref.chain - 2];
+}
+
 namespace {
 
 int stride_for(int nodes, int max_points) {
@@ -59,11 +64,6 @@ int sent_points(int nodes, int max_points) {
   if (nodes < 2) return nodes;
   const int stride = stride_for(nodes, max_points);
   return (nodes - 1) / stride + 1 + ((nodes - 1) % stride != 0 ? 1 : 0);
-}
-
-const ChainState& chain_of(const State& state, const ChainRef& ref) {
-  const FlierState& f = state.fliers[ref.player];
-  return ref.chain == 0 ? f.line : ref.chain == 1 ? f.remnant : f.tails[ref.chain - 2];
 }
 
 // The reference point of sent point i of k: on the straight line between the (decoded) ends.

@@ -23,6 +23,7 @@ struct ChainRef {
   auto operator<=>(const ChainRef&) const = default;
 };
 std::vector<ChainRef> chain_order(const State& state);
+const ChainState& chain_of(const State& state, const ChainRef& ref);
 
 // What one snapshot carries.
 struct SnapshotPlan {

@@ -13,9 +13,7 @@ SnapshotPlanner::SnapshotPlanner(int viewer, int score_every, PlannerWeights wei
 namespace {
 
 int chain_nodes(const State& state, const ChainRef& r) {
-  const FlierState& f = state.fliers[r.player];
-  const ChainState& c = r.chain == 0 ? f.line : r.chain == 1 ? f.remnant : f.tails[r.chain - 2];
-  return static_cast<int>(c.x.size());
+  return static_cast<int>(chain_of(state, r).x.size());
 }
 
 // How much player i's things matter to `viewer`: 1 far away, up to 1 + near_gain when the two

@@ -110,9 +110,7 @@ TEST(SnapshotCodec, TheDecodedWorldIsTheHostsWithinTheQuantisation) {
   const SnapshotView all = decode_snapshot(b.sample, origin, 3);
   ASSERT_EQ(all.chains.size(), chain_order(m.state).size());
   for (std::size_t c = 0; c < all.chains.size(); ++c) {
-    const ChainRef r = chain_order(m.state)[c];
-    const FlierState& f = m.state.fliers[r.player];
-    const ChainState& ch = r.chain == 0 ? f.line : f.tails[r.chain - 2];
+    const ChainState& ch = chain_of(m.state, chain_order(m.state)[c]);
     EXPECT_LE((all.chains[c].points.back() - ch.x.back()).cwiseAbs().maxCoeff(), 0.01 + 1e-9);
     if (b.chains[c].scale > 0) {
       // A finer unit would not have held the largest offset.
@@ -149,10 +147,8 @@ TEST(SnapshotCodec, ThePayloadIsCountedAsDdsSerialisesIt) {
           snapshot_payload_bytes(b.sample),
           snapshot_head_bytes(std::strlen(id), b.sample.score._length) + b.sample.kites._length * kKiteSnapBytes + [&] {
             std::size_t c = 0;
-            for (const ChainRef& r : plan.chains) {
-              const FlierState& f = m.state.fliers[r.player];
-              c += chain_snap_bytes(static_cast<int>((r.chain == 0 ? f.line : f.tails[r.chain - 2]).x.size()));
-            }
+            for (const ChainRef& r : plan.chains)
+              c += chain_snap_bytes(static_cast<int>(chain_of(m.state, r).x.size()));
             return c;
           }());
     }
