@@ -30,6 +30,7 @@ add_library(kenka_core
   src/state_hash.cpp
   src/step.cpp
   src/text_file.cpp
+  src/tridiagonal.cpp
   src/wind.cpp
   src/wide_kernels.cpp
   src/wind_advection.cpp

@@ -4,6 +4,7 @@ include(GoogleTest)
 add_executable(kenka_core_tests
   core/aero_table_test.cpp
   core/arena_test.cpp
+  core/chain_drag_test.cpp
   core/chain_test.cpp
   core/flight_test.cpp
   core/height_map_test.cpp
@@ -14,6 +15,7 @@ add_executable(kenka_core_tests
   core/replay_test.cpp
   core/spar_bending_test.cpp
   core/step_test.cpp
+  core/tridiagonal_test.cpp
   core/wind_test.cpp
   core/wind_grid_test.cpp
   core/wind_advection_test.cpp

@@ -1,6 +1,7 @@
 #include "kenka/chain.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 namespace kenka {
 
@@ -24,9 +25,14 @@ ChainState make_straight_chain(const Vec3& a, const Vec3& b, double rest_length_
 }
 
 double max_strain(const ChainState& c) {
+  // Called every substep on every line: the division only where the strain may be the
+  // largest so far.
   double worst = 0.0;
+  const Vec3* x = c.x.data();
+  const double* rest = c.rest_m.data();
   for (std::size_t i = 0; i < c.rest_m.size(); ++i) {
-    worst = std::max(worst, (c.x[i + 1] - c.x[i]).norm() / c.rest_m[i] - 1.0);
+    const double len = std::sqrt((x[i + 1] - x[i]).squaredNorm());
+    if (len - rest[i] > worst * rest[i]) worst = std::max(worst, len / rest[i] - 1.0);
   }
   return worst;
 }

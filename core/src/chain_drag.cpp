@@ -7,7 +7,9 @@
 // term, C_N = C_d90 [1/(0.56 + 0.44 sin a) - 0.41 (1 - exp(-17/AR))] sin a, C_d90 = 2.0
 // (the 2-D plate), plus skin friction on both faces, C_f = 0.455 / (log10 Re)^2.58.
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 
 #include "stages.hpp"
 
@@ -15,14 +17,36 @@ namespace kenka::detail {
 
 namespace {
 
+// log10 of a normal positive x to about 1e-13, inline: the line's drag takes one per node and
+// substep, and the library's log10 was a tenth of a flight's time. x = m 2^e with m in
+// [1/sqrt 2, sqrt 2), ln m = 2 atanh s = 2 (s + s^3/3 + s^5/5 + ...) with s = (m - 1)/(m + 1),
+// |s| <= 0.1716: the terms to s^13 leave less than 5e-13.
+double log10_inline(double x) {
+  const auto bits = std::bit_cast<std::uint64_t>(x);
+  int e = static_cast<int>((bits >> 52) & 0x7ff) - 1023;
+  double m = std::bit_cast<double>((bits & 0x000fffffffffffffull) | 0x3ff0000000000000ull);  // [1, 2)
+  if (m > 1.4142135623730951) {
+    m *= 0.5;
+    ++e;
+  }
+  const double s = (m - 1.0) / (m + 1.0);
+  const double s2 = s * s;
+  const double series =
+      s * (1.0 + s2 * (1.0 / 3 + s2 * (1.0 / 5 + s2 * (1.0 / 7 + s2 * (1.0 / 9 + s2 * (1.0 / 11 + s2 / 13))))));
+  constexpr double kLn2 = 0.6931471805599453, kInvLn10 = 0.4342944819032518;
+  return (2.0 * series + e * kLn2) * kInvLn10;
+}
+
 double cylinder_cd(double re) {
-  // Points of White (1991) tabulated against log10(Re) so the lookup needs no logarithm per
-  // node: log10 100 = 2, log10 300 = 2.477, log10 1000 = 3.
+  // Points of White (1991), linear in log10(Re) between them: log10 100 = 2, log10 300 = 2.477,
+  // log10 1000 = 3.
   if (re <= 100.0) return 1.45;
   if (re >= 1000.0) return 1.0;
-  const double lg = std::log10(re);
-  if (lg < 2.4771212547) return 1.45 + (lg - 2.0) / 0.4771212547 * (1.2 - 1.45);
-  return 1.2 + (lg - 2.4771212547) / 0.5228787453 * (1.0 - 1.2);
+  constexpr double kLg300 = 2.4771212547196624;
+  constexpr double kSlopeLow = (1.2 - 1.45) / (kLg300 - 2.0), kSlopeHigh = (1.0 - 1.2) / (3.0 - kLg300);
+  const double lg = log10_inline(re);
+  if (lg < kLg300) return 1.45 + (lg - 2.0) * kSlopeLow;
+  return 1.2 + (lg - kLg300) * kSlopeHigh;
 }
 
 }  // namespace

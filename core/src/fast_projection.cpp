@@ -14,10 +14,9 @@
 // share the kite, so they are projected in turn (block Gauss-Seidel) inside each iteration.
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 
 #include "stages.hpp"
+#include "tridiagonal.hpp"
 
 namespace kenka::detail {
 
@@ -51,14 +50,6 @@ struct ProjectionWork {
   std::vector<Vec3> x_saved;
 };
 
-// W_j v for node j of a chain (0 for the hand and the nodes on the kite).
-[[gnu::always_inline]] inline Vec3 node_w(const ChainScratch& cs, int j, const Vec3& v) {
-  const double wn = cs.w_normal[j];
-  if (wn == 0.0) return Vec3::Zero();
-  const Vec3& t = cs.tangent[j];
-  return wn * v + (cs.w_tangent[j] - wn) * t.dot(v) * t;
-}
-
 // One Newton step of the chain's constraints. Returns the largest strain before the step.
 double project_chain_once(const KiteModel& km, const ChainEnds& ends, ChainState& chain, ChainScratch& cs,
                           KiteBodyState& kite, KiteScratch& ks, double tolerance, ProjectionWork& wk) {
@@ -71,18 +62,24 @@ double project_chain_once(const KiteModel& km, const ChainEnds& ends, ChainState
   wk.rhs.resize(n);
   wk.mu.resize(n);
   wk.active.resize(n);
+  // Raw pointers: through the vectors the compiler reloads each one's data after every store.
+  const Vec3* x = chain.x.data();
+  const double* rest = chain.rest_m.data();
+  double* c = wk.c.data();
+  Vec3* grad = wk.grad.data();
+  char* active = wk.active.data();
   double worst = 0.0;
   bool any = false;
   for (int i = 0; i < n; ++i) {
-    const Vec3 e = chain.x[i + 1] - chain.x[i];
-    const double l = chain.rest_m[i];
-    const double len = e.norm();
-    wk.c[i] = len - l;
-    wk.grad[i] = len > 0.0 ? Vec3(e / len) : Vec3::Zero();
-    const double strain = len / l - 1.0;
-    wk.active[i] = strain > -kSlackStrain;
-    any = any || wk.active[i];
-    worst = std::max(worst, strain);
+    const Vec3 e = x[i + 1] - x[i];
+    const double l = rest[i];
+    const double len = std::sqrt(e.squaredNorm());
+    c[i] = len - l;
+    grad[i] = len > 0.0 ? Vec3(e * (1.0 / len)) : Vec3::Zero();
+    active[i] = len > l * (1.0 - kSlackStrain);
+    any = any || active[i];
+    // The strain's division only where it may be the largest so far.
+    if (c[i] > worst * l) worst = std::max(worst, len / l - 1.0);
   }
   if (!any || worst <= tolerance) return worst;
 
@@ -95,60 +92,65 @@ double project_chain_once(const KiteModel& km, const ChainEnds& ends, ChainState
 
   // W_j = w_n I + (w_t - w_n) t t^T, so g.W_j g' = w_n g.g' + (w_t - w_n)(t.g)(t.g'): with the
   // tangent's dot products against the two neighbouring gradients the system needs no
-  // matrix-vector products. diag_base and couple do not change between passes.
+  // matrix-vector products. diag_base and couple do not change between passes. A node with
+  // w_n = 0 (the hand, a node on the kite) has w_t = 0 too and adds nothing.
   wk.diag_base.resize(n);
   wk.couple.resize(n);
+  const double* wn = cs.w_normal.data();
+  const double* wt = cs.w_tangent.data();
+  const Vec3* tangent = cs.tangent.data();
+  double* diag_base = wk.diag_base.data();
+  double* couple = wk.couple.data();
+  // g_i.W_i g_i, node i's share of row i, computed with row i - 1's coupling.
+  double before = 0.0;
+  {
+    const double tg = tangent[0].dot(grad[0]);
+    before = wn[0] + (wt[0] - wn[0]) * tg * tg;
+  }
   for (int i = 0; i < n; ++i) {
-    const Vec3& g = wk.grad[i];
-    double d = 0.0;
-    for (int j : {i, i + 1}) {
-      const double wn = cs.w_normal[j];
-      if (wn == 0.0) continue;
-      const double tg = cs.tangent[j].dot(g);
-      d += wn + (cs.w_tangent[j] - wn) * tg * tg;
-    }
+    const Vec3& g = grad[i];
+    const int j = i + 1;
+    const double tg = tangent[j].dot(g);
+    double d = before + wn[j] + (wt[j] - wn[j]) * tg * tg;
     if (i == 0 && ends.first_on_kite) d += kite_term(g);
     if (i == n - 1 && ends.last_on_kite) d += kite_term(g);
-    wk.diag_base[i] = d;
-    wk.couple[i] = 0.0;
+    diag_base[i] = d;
     if (i + 1 < n) {
-      const double wn = cs.w_normal[i + 1];
-      if (wn != 0.0) {
-        const Vec3& t = cs.tangent[i + 1];
-        wk.couple[i] = -(wn * g.dot(wk.grad[i + 1]) + (cs.w_tangent[i + 1] - wn) * t.dot(g) * t.dot(wk.grad[i + 1]));
-      }
+      const Vec3& g_next = grad[i + 1];
+      const double tg_next = tangent[j].dot(g_next);
+      couple[i] = -(wn[j] * g.dot(g_next) + (wt[j] - wn[j]) * tg * tg_next);
+      before = wn[j] + (wt[j] - wn[j]) * tg_next * tg_next;
+    } else {
+      couple[i] = 0.0;
     }
   }
+  double* diag = wk.diag.data();
+  double* off = wk.off.data();
+  double* rhs = wk.rhs.data();
+  double* mu = wk.mu.data();
   for (int pass = 0; pass < 4; ++pass) {
     for (int i = 0; i < n; ++i) {
-      if (!wk.active[i]) {
-        wk.diag[i] = 1.0;
-        wk.off[i] = 0.0;
-        wk.rhs[i] = 0.0;
+      if (!active[i]) {
+        diag[i] = 1.0;
+        off[i] = 0.0;
+        rhs[i] = 0.0;
         continue;
       }
-      wk.diag[i] = wk.diag_base[i];
-      wk.rhs[i] = wk.c[i];
-      wk.off[i] = (i + 1 < n && wk.active[i + 1]) ? wk.couple[i] : 0.0;
+      diag[i] = diag_base[i];
+      rhs[i] = c[i];
+      off[i] = (i + 1 < n && active[i + 1]) ? couple[i] : 0.0;
     }
-    // Thomas algorithm on the symmetric tridiagonal system (diag, off) mu = rhs.
-    for (int i = 1; i < n; ++i) {
-      const double m = wk.off[i - 1] / wk.diag[i - 1];
-      wk.diag[i] -= m * wk.off[i - 1];
-      wk.rhs[i] -= m * wk.rhs[i - 1];
-    }
-    wk.mu[n - 1] = wk.rhs[n - 1] / wk.diag[n - 1];
-    for (int i = n - 2; i >= 0; --i) wk.mu[i] = (wk.rhs[i] - wk.off[i] * wk.mu[i + 1]) / wk.diag[i];
+    solve_tridiagonal_twisted(n, wk.diag, wk.off, wk.rhs, wk.mu);
     bool pushed = false;
     for (int i = 0; i < n; ++i) {
-      if (wk.active[i] && wk.mu[i] < 0.0) {
-        wk.active[i] = 0;
+      if (active[i] && mu[i] < 0.0) {
+        active[i] = 0;
         pushed = true;
       }
     }
     if (!pushed) break;
     if (pass == 3) {
-      for (int i = 0; i < n; ++i) wk.mu[i] = std::max(0.0, wk.mu[i]);
+      for (int i = 0; i < n; ++i) mu[i] = std::max(0.0, mu[i]);
     }
   }
 
@@ -161,14 +163,18 @@ double project_chain_once(const KiteModel& km, const ChainEnds& ends, ChainState
   if (search) wk.x_saved = chain.x;
   const KiteBodyState kite_saved = kite;
   const Vec3 dx_saved = ks.dx_correction, dtheta_saved = ks.dtheta_correction;
+  Vec3* xm = chain.x.data();
+  const Vec3* x_from = search ? wk.x_saved.data() : xm;
   double step = 1.0;
   for (int trial = 0; trial < 4; ++trial, step *= 0.5) {
     for (int j = 0; j <= n; ++j) {
-      if (cs.w_normal[j] == 0.0) continue;
+      if (wn[j] == 0.0) continue;
       Vec3 d = Vec3::Zero();
-      if (j < n) d += wk.grad[j] * wk.mu[j];
-      if (j > 0) d -= wk.grad[j - 1] * wk.mu[j - 1];
-      chain.x[j] = (search ? wk.x_saved[j] : chain.x[j]) + node_w(cs, j, step * d);
+      if (j < n) d += grad[j] * mu[j];
+      if (j > 0) d -= grad[j - 1] * mu[j - 1];
+      d *= step;
+      const Vec3& t = tangent[j];
+      xm[j] = x_from[j] + (wn[j] * d + (wt[j] - wn[j]) * t.dot(d) * t);
     }
     if (ends.first_on_kite && wk.mu[0] != 0.0 && ks.inv_mass > 0.0) {
       apply_kite_correction(km, kite, ks, lever, step * wk.grad[0] * wk.mu[0]);
@@ -182,8 +188,7 @@ double project_chain_once(const KiteModel& km, const ChainEnds& ends, ChainState
     ks.dx_correction = dx_saved;
     ks.dtheta_correction = dtheta_saved;
   }
-  for (int i = 0; i < n; ++i) cs.impulse_sum[i] += step * wk.mu[i];
-  attach_to_kite(ends, kite, chain);
+  for (int i = 0; i < n; ++i) cs.impulse_sum[i] += step * mu[i];
   return worst;
 }
 
@@ -205,7 +210,9 @@ double fast_projection(const Model& model, const FlierModel& flier, FlierState& 
                                                  s.kite, scratch.kite, tol, wk));
     }
 
-    if (worst <= settings.strain_tolerance) break;
+    // Nothing moved in a round that found every chain within tolerance, so its strains are
+    // the chains' now.
+    if (worst <= settings.strain_tolerance) return worst;
   }
   double left = max_strain(s.line);
   for (const auto& t : s.tails) left = std::max(left, max_strain(t));

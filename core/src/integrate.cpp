@@ -77,11 +77,11 @@ void integrate_chain(const Model& model, const WindGridState& wind_state, const 
     const Vec3 rhs_n = rhs + h * d.normal_coef * wind;
     const Vec3 rhs_t = rhs + h * d.tangent_coef * wind;
     const Vec3& t = d.tangent;
-    const Vec3 vn = (rhs_n - rhs_n.dot(t) * t) / (m + h * d.normal_coef);
-    const Vec3 vt = (rhs_t.dot(t) / (m + h * d.tangent_coef)) * t;
-    c.v[j] = vn + vt;
-    cs.w_normal[j] = 1.0 / (m + h * d.normal_coef);
-    cs.w_tangent[j] = 1.0 / (m + h * d.tangent_coef);
+    const double w_n = 1.0 / (m + h * d.normal_coef);
+    const double w_t = 1.0 / (m + h * d.tangent_coef);
+    c.v[j] = (rhs_n - rhs_n.dot(t) * t) * w_n + (rhs_t.dot(t) * w_t) * t;
+    cs.w_normal[j] = w_n;
+    cs.w_tangent[j] = w_t;
     cs.tangent[j] = t;
   }
   for (int j = 0; j < nodes; ++j) {

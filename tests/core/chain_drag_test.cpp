@@ -1,0 +1,56 @@
+// The line's air drag per node against the cross-flow principle (Hoerner, "Fluid-Dynamic
+// Drag", 1965, ch. 3: only the flow normal to a cylinder drags, F = 1/2 rho C_D d l |U_n| U_n)
+// with White's circular-cylinder C_D (White, "Viscous Fluid Flow", 1991, fig. 1-5: 1.45 at
+// Re 100, 1.2 at 300, 1.0 at 1000), linear in log10 Re between those points, evaluated here
+// with the library's log10 as a second method beside the drag's own logarithm.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "kenka/chain.hpp"
+#include "kenka/world.hpp"
+#include "stages.hpp"
+
+namespace kenka::detail {
+namespace {
+
+double white_cd(double re) {
+  if (re <= 100.0) return 1.45;
+  if (re >= 1000.0) return 1.0;
+  const double lg = std::log10(re);
+  if (lg < std::log10(300.0)) return 1.45 + (lg - 2.0) / (std::log10(300.0) - 2.0) * (1.2 - 1.45);
+  return 1.2 + (lg - std::log10(300.0)) / (3.0 - std::log10(300.0)) * (1.0 - 1.2);
+}
+
+TEST(ChainDrag, CylinderNodeDragsByTheCrossFlowAtWhitesDragCoefficient) {
+  Model model;
+  ChainMaterial line;
+  line.drag = ChainDrag::Cylinder;
+  line.width_m = 0.8e-3;
+  line.mass_per_m = 0.5e-3;
+  // Three nodes along x, 0.5 m apart: node 1's tangent is x and it stands for 0.5 m of line.
+  const ChainState c = make_straight_chain(Vec3::Zero(), Vec3(1.0, 0.0, 0.0), 1.0, 2);
+  const double rho = model.env.air_density_kg_m3, nu = model.env.air_kinematic_viscosity_m2_s;
+  int checked = 0;
+  // Normal speeds from Re 50 to 2000, each with a component along the line that must not count.
+  for (double re = 50.0; re <= 2000.0; re *= 1.07) {
+    const double un = re * nu / line.width_m;
+    const Vec3 wind(0.7 * un, 0.6 * un, 0.8 * un);  // |(y, z)| = un
+    const NodeDrag d = chain_node_drag(model, line, c, 1, wind);
+    const double expected = 0.5 * rho * white_cd(re) * line.width_m * 0.5 * un;
+    EXPECT_NEAR(d.normal_coef, expected, 1e-12 * expected) << "Re " << re;
+    EXPECT_EQ(d.tangent_coef, 0.0);
+    EXPECT_NEAR(std::abs(d.tangent.x()), 1.0, 1e-15);
+    ++checked;
+  }
+  EXPECT_GT(checked, 50);
+  // White's points themselves.
+  for (double re : {100.0, 300.0, 1000.0}) {
+    const double un = re * nu / line.width_m;
+    const NodeDrag d = chain_node_drag(model, line, c, 1, Vec3(0.0, 0.0, un));
+    EXPECT_NEAR(d.normal_coef / (0.5 * rho * line.width_m * 0.5 * un), white_cd(re), 1e-12);
+  }
+}
+
+}  // namespace
+}  // namespace kenka::detail
