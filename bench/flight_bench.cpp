@@ -17,9 +17,10 @@ kenka::FlyScenario scenario(int segments) {
   return sc;
 }
 
-void BM_FlyOneSimulatedSecond(benchmark::State& bench) {
+void fly_one_simulated_second(benchmark::State& bench, int substeps) {
   const int segments = static_cast<int>(bench.range(0));
-  const kenka::FlyScenario sc = scenario(segments);
+  kenka::FlyScenario sc = scenario(segments);
+  sc.substeps = substeps;
   const kenka::AeroTable aero = kenka::AeroTable::load(std::string(KENKA_BENCH_ASSET_DIR) + "/aero/flat_kite.aero");
   kenka::Flight f = kenka::make_flight(sc, aero);
   const int ticks_per_s = static_cast<int>(1.0 / f.model.dt_s + 0.5);
@@ -40,6 +41,14 @@ void BM_FlyOneSimulatedSecond(benchmark::State& bench) {
   bench.counters["refined_ticks"] = refined;
   bench.counters["nodes"] = static_cast<double>(f.state.fliers[0].line.x.size() + 20);
 }
+void BM_FlyOneSimulatedSecond(benchmark::State& bench) {
+  fly_one_simulated_second(bench, 2);
+}
 BENCHMARK(BM_FlyOneSimulatedSecond)->Arg(100)->Arg(200)->Unit(benchmark::kMillisecond);
+// The same at one substep a tick, which flies as eight do since the tension predictor.
+void BM_FlyOneSubstep(benchmark::State& bench) {
+  fly_one_simulated_second(bench, 1);
+}
+BENCHMARK(BM_FlyOneSubstep)->Arg(100)->Arg(200)->Unit(benchmark::kMillisecond);
 
 }  // namespace

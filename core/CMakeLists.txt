@@ -29,6 +29,7 @@ add_library(kenka_core
   src/stage_profile.cpp
   src/state_hash.cpp
   src/step.cpp
+  src/tension_predictor.cpp
   src/text_file.cpp
   src/tridiagonal.cpp
   src/wind.cpp

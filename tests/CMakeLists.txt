@@ -15,6 +15,7 @@ add_executable(kenka_core_tests
   core/replay_test.cpp
   core/spar_bending_test.cpp
   core/step_test.cpp
+  core/tension_predictor_test.cpp
   core/tridiagonal_test.cpp
   core/wind_test.cpp
   core/wind_grid_test.cpp

@@ -14,6 +14,7 @@ void chain_springs(const Model& model, const ChainMaterial& mat, const ChainEnds
   cs.force.assign(nodes, Vec3::Zero());
   cs.inv_mass.assign(nodes, 0.0);
   cs.spring_n.assign(n, 0.0);
+  cs.must_project = false;
   cs.impulse_sum.assign(n, 0.0);
   cs.x_prev = c.x;
 

@@ -9,7 +9,8 @@
 // the steady state would depend on the time step, since the implicit drag and damping also
 // resist the projection's correction.
 // Two deviations, both needed for kites: constraints are one-sided (a slack line may be
-// shorter; a multiplier that would push is dropped), and a chain end fixed on the kite moves
+// shorter: a segment's multipliers summed over the substep, with what the tension predictor
+// pulled, may not push; a row that would is held at that bound), and a chain end fixed on the kite moves
 // the kite as a rigid body through its effective mass at that point. The line and the tails
 // share the kite, so they are projected in turn (block Gauss-Seidel) inside each iteration.
 #include <algorithm>
@@ -76,12 +77,14 @@ double project_chain_once(const KiteModel& km, const ChainEnds& ends, ChainState
     const double len = std::sqrt(e.squaredNorm());
     c[i] = len - l;
     grad[i] = len > 0.0 ? Vec3(e * (1.0 / len)) : Vec3::Zero();
-    active[i] = len > l * (1.0 - kSlackStrain);
+    // A slack segment that has pulled this substep joins too: it may give that back.
+    active[i] = len > l * (1.0 - kSlackStrain) || cs.impulse_sum[i] > 0.0;
     any = any || active[i];
     // The strain's division only where it may be the largest so far.
     if (c[i] > worst * l) worst = std::max(worst, len / l - 1.0);
   }
-  if (!any || worst <= tolerance) return worst;
+  if (!any || (worst <= tolerance && !cs.must_project)) return worst;
+  cs.must_project = false;
 
   // Effective inverse mass of the kite point along a gradient.
   const Vec3 lever = kite.q * ends.kite_point_body;
@@ -129,28 +132,32 @@ double project_chain_once(const KiteModel& km, const ChainEnds& ends, ChainState
   double* rhs = wk.rhs.data();
   double* mu = wk.mu.data();
   for (int pass = 0; pass < 4; ++pass) {
+    // A row left out holds its multiplier at its bound: minus what the segment has pulled so
+    // far this substep (the total may not push), 0 for a slack segment.
     for (int i = 0; i < n; ++i) {
       if (!active[i]) {
         diag[i] = 1.0;
         off[i] = 0.0;
-        rhs[i] = 0.0;
+        rhs[i] = -cs.impulse_sum[i];
         continue;
       }
       diag[i] = diag_base[i];
       rhs[i] = c[i];
       off[i] = (i + 1 < n && active[i + 1]) ? couple[i] : 0.0;
+      if (i > 0 && !active[i - 1]) rhs[i] -= couple[i - 1] * -cs.impulse_sum[i - 1];
+      if (i + 1 < n && !active[i + 1]) rhs[i] -= couple[i] * -cs.impulse_sum[i + 1];
     }
     solve_tridiagonal_twisted(n, wk.diag, wk.off, wk.rhs, wk.mu);
     bool pushed = false;
     for (int i = 0; i < n; ++i) {
-      if (active[i] && mu[i] < 0.0) {
+      if (active[i] && mu[i] < -cs.impulse_sum[i]) {
         active[i] = 0;
         pushed = true;
       }
     }
     if (!pushed) break;
     if (pass == 3) {
-      for (int i = 0; i < n; ++i) mu[i] = std::max(0.0, mu[i]);
+      for (int i = 0; i < n; ++i) mu[i] = std::max(-cs.impulse_sum[i], mu[i]);
     }
   }
 

@@ -32,6 +32,7 @@ struct ChainScratch {
   std::vector<Vec3> x_prev;
   std::vector<double> impulse_sum;  // per segment: sum of projection multipliers this substep
   std::vector<double> spring_n;     // per segment: eq. (3) force this substep
+  bool must_project = false;        // take a projection step even within tolerance (tension_predictor.cpp)
 };
 
 // Which chain ends sit on the kite. A line runs hand -> bridle; a tail runs anchor -> free.
@@ -105,6 +106,9 @@ struct NodeDrag {
 };
 NodeDrag chain_node_drag(const Model& model, const ChainMaterial& mat, const ChainState& c, int j, const Vec3& wind);
 
+// tension_predictor.cpp: the line's last tension, applied implicitly before the projection;
+// sets the line's impulse_sum to what it pulled.
+void predict_line_tension(const FlierModel& flier, FlierState& s, FlierScratch& scratch, double h);
 // fast_projection.cpp: inextensibility for the line and tails together with the kite.
 // Returns the largest strain left.
 double fast_projection(const Model& model, const FlierModel& flier, FlierState& s, FlierScratch& scratch, double h);

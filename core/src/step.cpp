@@ -67,6 +67,8 @@ void advance_flier(const Model& model, const State& state, const FlierModel& fm,
   if (fs.line_cut && fs.remnant.segments() > 0) {
     detail::integrate_chain(model, state.wind, fm.line, detail::remnant_ends(), fs.remnant, sc.chains[rest], h);
   }
+  // 4b. the line's tension of the last substep, implicitly: the projection starts from it
+  detail::predict_line_tension(fm, fs, sc, h);
 }
 
 // Stage 6: the fliers touch. Contacts that leave a line stretched (lines pressed into each

@@ -4,8 +4,8 @@
 
 namespace kenka::detail {
 
-void solve_tridiagonal_twisted(int n, std::vector<double>& diag, const std::vector<double>& off,
-                               std::vector<double>& rhs, std::vector<double>& mu) {
+template <class T>
+void solve_tridiagonal_twisted(int n, double* diag, const double* off, T* rhs, T* mu) {
   const int k = n / 2;  // the row where the two eliminations meet
   // Top rows 0..k-1 eliminate downward, bottom rows k+1..n-1 upward; diag becomes 1 / pivot.
   double top_inv = 0.0, bottom_inv = 0.0;
@@ -34,7 +34,8 @@ void solve_tridiagonal_twisted(int n, std::vector<double>& diag, const std::vect
       diag[j] = bottom_inv;
     }
   }
-  double pivot = diag[k], r = rhs[k];
+  double pivot = diag[k];
+  T r = rhs[k];
   if (k > 0) {
     const double m = off[k - 1] * diag[k - 1];
     pivot -= m * off[k - 1];
@@ -45,7 +46,7 @@ void solve_tridiagonal_twisted(int n, std::vector<double>& diag, const std::vect
     pivot -= m * off[k];
     r -= m * rhs[k + 1];
   }
-  mu[k] = r / pivot;
+  mu[k] = r * (1.0 / pivot);
   for (int step = 1; step <= std::max(k, n - 1 - k); ++step) {
     if (step <= k) {
       i = k - step;
@@ -57,5 +58,8 @@ void solve_tridiagonal_twisted(int n, std::vector<double>& diag, const std::vect
     }
   }
 }
+
+template void solve_tridiagonal_twisted<double>(int, double*, const double*, double*, double*);
+template void solve_tridiagonal_twisted<Vec3>(int, double*, const double*, Vec3*, Vec3*);
 
 }  // namespace kenka::detail
