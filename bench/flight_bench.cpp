@@ -41,14 +41,15 @@ void fly_one_simulated_second(benchmark::State& bench, int substeps) {
   bench.counters["refined_ticks"] = refined;
   bench.counters["nodes"] = static_cast<double>(f.state.fliers[0].line.x.size() + 20);
 }
+// `kenka fly`'s default: one substep a tick (it flies as eight do since the tension predictor).
 void BM_FlyOneSimulatedSecond(benchmark::State& bench) {
-  fly_one_simulated_second(bench, 2);
-}
-BENCHMARK(BM_FlyOneSimulatedSecond)->Arg(100)->Arg(200)->Unit(benchmark::kMillisecond);
-// The same at one substep a tick, which flies as eight do since the tension predictor.
-void BM_FlyOneSubstep(benchmark::State& bench) {
   fly_one_simulated_second(bench, 1);
 }
-BENCHMARK(BM_FlyOneSubstep)->Arg(100)->Arg(200)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FlyOneSimulatedSecond)->Arg(100)->Arg(200)->Unit(benchmark::kMillisecond);
+// Two substeps, the default before the predictor and still a match's.
+void BM_FlyTwoSubsteps(benchmark::State& bench) {
+  fly_one_simulated_second(bench, 2);
+}
+BENCHMARK(BM_FlyTwoSubsteps)->Arg(100)->Arg(200)->Unit(benchmark::kMillisecond);
 
 }  // namespace

@@ -50,7 +50,7 @@ const char* kHelp =
     "  --seed N           tilts the kite at launch by a seeded angle up to 3 deg; 0: none\n"
     "                     (default 1)\n"
     "  --no-tails         fly the design without its tails\n"
-    "  --substeps N       physics substeps per 1/120 s tick (default 2)\n"
+    "  --substeps N       physics substeps per 1/120 s tick (default 1)\n"
     "  --json             print the summary as one JSON object\n"
     "  --csv FILE         write the trajectory, one row per tick (written atomically)\n"
     "  --svg FILE         draw the flight: side and top views of the line, kite and tails at\n"
@@ -98,7 +98,7 @@ int fly_command(const std::vector<std::string>& argv) {
     sc.walk_after_s = a.num("walk-after", 0.0);
     sc.reel_m_s = a.num("reel", 0.0);
     sc.seed = static_cast<std::uint64_t>(a.integer_at_least("seed", 1, 0));
-    sc.substeps = static_cast<int>(a.integer_in("substeps", 2, 1, 64));
+    sc.substeps = static_cast<int>(a.integer_in("substeps", 1, 1, 64));
     csv_path = a.str("csv", "");
     svg_path = a.str("svg", "");
     if (!csv_path.empty()) require_writable("csv", csv_path);

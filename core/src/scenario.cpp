@@ -205,10 +205,12 @@ Flight make_sawing_lines(const SawingLines& spec, const KiteDesign& kite, const 
   require(spec.cross_at_m > 1.0 && spec.cross_at_m < spec.line_b_m - 1.0, "the crossing must be on line b");
   require(spec.span_a_m > 0.0 && spec.slack_a >= 0.0, "line a needs a span and no negative slack");
   require(std::isfinite(spec.settle_s) && spec.settle_s >= 0.0 && spec.settle_s <= 600.0, "settle for 0 to 600 s");
-  require(std::isfinite(spec.press_m) && spec.press_m >= 0.0 && spec.press_m < spec.cross_at_m, "press a 0 m or more into b");
+  require(std::isfinite(spec.press_m) && spec.press_m >= 0.0 && spec.press_m < spec.cross_at_m,
+          "press a 0 m or more into b");
   FlyScenario b = tailless(kite, spec.wind_m_s, spec.line_b_m, spec.segments_b, spec.material, spec.diameter_b_m);
   b.wind_direction_deg = 90.0;
   b.seconds = spec.settle_s;
+  b.substeps = spec.substeps;
   Flight f = make_flight(b, aero);
   for (std::uint64_t k = 0; k < static_cast<std::uint64_t>(std::lround(spec.settle_s / f.model.dt_s)); ++k) {
     step(f.model, f.state, fly_inputs(b, f, k));

@@ -220,7 +220,6 @@ TEST(Flight, AGaleAndAJerkingHandBreakNothing) {
   }
 }
 
-
 TEST(Flight, StrongerWindBowsTheSparsAndShrinksTheSail) {
   // Section 3.5: the line's pull bends the cross spar; its ends draw in, S = S_init l'/l.
   double last_ratio = 1.0, last_bow = 0.0;
@@ -241,25 +240,33 @@ TEST(Flight, StrongerWindBowsTheSparsAndShrinksTheSail) {
   }
 }
 
-
 TEST(Flight, SteadyFlightDoesNotDependOnTheSubstep) {
   // The projection moves each body through the matrix its implicit step used (M + h D); with
   // M alone the implicit drag would resist the correction and the equilibrium would shift
-  // with h.
-  FlightSummary result[2];
-  for (int i = 0; i < 2; ++i) {
+  // with h. What is left is the stepping's first-order error: against 32 substeps, measured
+  // elevation +0.065 / +0.016 deg, angle of attack -0.087 / -0.043 deg, tension -0.34 /
+  // -0.13 % at 1 (the default) / 2 substeps.
+  const auto fly = [](int substeps) {
     FlyScenario sc;
     sc.design = test::design("rectangle");
-    sc.substeps = i == 0 ? 2 : 8;
+    sc.substeps = substeps;
     Flight f = make_flight(sc, test::aero());
-    result[i] = run_flight(sc, f);
-    ASSERT_TRUE(result[i].settled);
+    const FlightSummary s = run_flight(sc, f);
+    EXPECT_TRUE(s.settled) << substeps << " substeps";
+    return s;
+  };
+  const FlightSummary fine = fly(32);
+  struct Bound {
+    int substeps;
+    double elevation_deg, alpha_deg, tension;
+  };
+  for (const Bound& b : {Bound{1, 0.1, 0.15, 0.005}, Bound{2, 0.05, 0.1, 0.005}}) {
+    const FlightSummary s = fly(b.substeps);
+    EXPECT_NEAR(s.elevation_deg, fine.elevation_deg, b.elevation_deg) << b.substeps << " substeps";
+    EXPECT_NEAR(s.angle_of_attack_deg, fine.angle_of_attack_deg, b.alpha_deg) << b.substeps << " substeps";
+    EXPECT_NEAR(s.hand_tension_n, fine.hand_tension_n, b.tension * fine.hand_tension_n) << b.substeps << " substeps";
   }
-  EXPECT_NEAR(result[0].elevation_deg, result[1].elevation_deg, 0.05);
-  EXPECT_NEAR(result[0].angle_of_attack_deg, result[1].angle_of_attack_deg, 0.1);
-  EXPECT_NEAR(result[0].hand_tension_n, result[1].hand_tension_n, 0.005 * result[1].hand_tension_n);
 }
-
 
 TEST(Flight, AnyUserDesignFliesWithoutBreaking) {
   // Random star-shaped outlines with a spine, a bowed cross spar and sometimes a tail: whatever

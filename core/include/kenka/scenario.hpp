@@ -35,7 +35,9 @@ struct FlyScenario {
   double launch_pitch_deg = 30.0;  // the sail's angle to the wind at launch
   double hand_height_m = 1.0;
   double reel_m_s = 0.0;
-  int substeps = 2;
+  // One substep a tick flies as eight do (tests/core/tension_predictor_test.cpp); matches keep
+  // two for their contacts (MatchConfig).
+  int substeps = 1;
   double dt_s = 1.0 / 120.0;
   // Over an arena the wind is the grid's (`wind_m_s` then blows at 10 m, the log law below and
   // above), the hand stands at the arena's spawn centre, and the wind runs alone for
@@ -137,13 +139,16 @@ struct SawingLines {
   int segments_b = 60;
   double cross_at_m = 12.0;  // along b from its hand
   double span_a_m = 8.0;
-  double slack_a = 0.0005;   // a's length over its span, less one: nearly taut
+  double slack_a = 0.0005;  // a's length over its span, less one: nearly taut
   int segments_a = 40;
   double press_m = 1.0;
   std::string material = "polyester";
   double diameter_a_m = 0.8e-3, diameter_b_m = 0.8e-3;
   double abrasiveness_a = 1.0, abrasiveness_b = 1.0;
-  double settle_s = 15.0;    // b flies alone this long first
+  double settle_s = 15.0;  // b flies alone this long first
+  // A match's: wear needs finer steps than flight (a's worn fraction after 3 s of this rig's
+  // sawing: 0.74, 0.92, 0.95, 0.96 at 1, 2, 4, 8 substeps).
+  int substeps = 2;
 };
 Flight make_sawing_lines(const SawingLines& spec, const KiteDesign& kite, const AeroTable& aero);
 
