@@ -88,9 +88,12 @@ void cut_lines(const Model& model, State& state, std::vector<MatchEvent>& events
     double most_n = 0.0;
     for (double t : c.tension_n) most_n = std::max(most_n, t);
     const double could_break = 1.0 - most_n / fm.line.breaking_load_n;
+    // The same test on the volume, without two divisions a spot: a line's record holds up to a
+    // spot a millimetre.
+    const double could_break_m3 = could_break * bin * area;
     for (const WearSpot& w : s.wear) {
+      if (w.worn_m3 < could_break_m3) continue;
       const double worn = w.worn_m3 / bin / area;
-      if (worn < could_break) continue;
       const double left = std::max(0.0, 1.0 - worn);
       const double strength_n = fm.line.breaking_load_n * left;
       const double m = (static_cast<double>(w.bin) + 0.5) * bin;

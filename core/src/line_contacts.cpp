@@ -272,25 +272,35 @@ void line_contacts(const Model& model, State& state, std::vector<FlierScratch>& 
   const bool first_pass = pass == ContactPass::First;
   const ContactModel& cm = model.contacts;
   thread_local Broadphase bp;
-  // 1. this substep's objects: how far anything moved sets the margin, so that pairs that
-  // could meet before the next substep are found.
-  double moved = 0.0;
+  // 1. this substep's objects: how far each chain moved sets its margin, so that pairs that
+  // could meet before the next substep are found (a pair's margins add up to twice what its
+  // two chains moved). Each chain its own: one jerked line's margin, up to 2 m, given to every
+  // segment had made most of them overlap their neighbours'. A kite takes its flier's largest.
   std::vector<Ref> refs;
+  thread_local std::vector<double> margins;  // per ref
+  margins.clear();
+  const auto margin_of = [](double moved_m) { return std::min(2.0 * moved_m, 2.0) + 0.01; };
   for (std::size_t i = 0; i < state.fliers.size(); ++i) {
     const FlierState& f = state.fliers[i];
     // A flier gone non-finite touches nothing: the step puts it back after the substeps.
     if (!flier_finite(f)) continue;
     const int slots = static_cast<int>(2 + f.tails.size());
+    double flier_moved = 0.0;
     for (int slot = 0; slot < slots; ++slot) {
       const ChainState* c = chain_of(f, slot);
       if (!c) continue;
       const ChainScratch& cs = scratch[i].chains[slot];
+      double moved = 0.0;
       for (std::size_t j = 0; j < c->x.size(); ++j) moved = std::max(moved, (c->x[j] - cs.x_prev[j]).norm());
-      for (int s = 0; s < c->segments(); ++s) refs.push_back({static_cast<int>(i), slot, s});
+      flier_moved = std::max(flier_moved, moved);
+      for (int s = 0; s < c->segments(); ++s) {
+        refs.push_back({static_cast<int>(i), slot, s});
+        margins.push_back(margin_of(moved));
+      }
     }
     refs.push_back({static_cast<int>(i), -1, 0});
+    margins.push_back(margin_of(flier_moved));
   }
-  const double margin = std::min(2.0 * moved, 2.0) + 0.01;
   const bool same = refs.size() == bp.refs.size() &&
                     std::equal(refs.begin(), refs.end(), bp.refs.begin(), [](const Ref& a, const Ref& b) {
                       return a.flier == b.flier && a.chain == b.chain && a.segment == b.segment;
@@ -302,11 +312,7 @@ void line_contacts(const Model& model, State& state, std::vector<FlierScratch>& 
     bp.refs = refs;
     for (std::size_t r = 0; r < refs.size(); ++r) {
       std::shared_ptr<fcl::CollisionGeometryd> g;
-      if (refs[r].chain < 0) {
-        g = std::make_shared<fcl::Boxd>(1.0, 1.0, 1.0);
-      } else {
-        g = std::make_shared<fcl::Capsuled>(0.01, 1.0);
-      }
+      g = std::make_shared<fcl::Boxd>(1.0, 1.0, 1.0);  // each object's world bounding box (below)
       bp.shapes.push_back(g);
       bp.objects.push_back(std::make_unique<fcl::CollisionObjectd>(g));
       bp.objects.back()->setUserData(reinterpret_cast<void*>(static_cast<std::intptr_t>(r)));
@@ -316,29 +322,37 @@ void line_contacts(const Model& model, State& state, std::vector<FlierScratch>& 
     bp.manager.registerObjects(raw);
     bp.manager.setup();
   }
+  // The tree holds each capsule's and each kite box's world bounding box, grown by the margin,
+  // as an axis-aligned box: FCL bounds a rotated shape by its bounding sphere's cube (for a
+  // segment along a diagonal several times the volume, so several times the candidate pairs),
+  // and finding the capsule's rotation cost as much as the rest of the update. The narrow phase
+  // still meets the capsules and boxes themselves.
   for (std::size_t r = 0; r < bp.refs.size(); ++r) {
     const Ref& ref = bp.refs[r];
     const FlierState& f = state.fliers[ref.flier];
+    Vec3 lo, hi;
     if (ref.chain < 0) {
       Vec3 centre, size;
       kite_box(model.fliers[ref.flier].kite, cm.kite_thickness_m, centre, size);
-      auto* box = static_cast<fcl::Boxd*>(bp.shapes[r].get());
-      box->side = size + Vec3::Constant(2.0 * margin);
-      box->computeLocalAABB();
-      fcl::Transform3d tf = fcl::Transform3d::Identity();
-      tf.linear() = f.kite.q.toRotationMatrix();
-      tf.translation() = f.kite.x + f.kite.q * centre;
-      bp.objects[r]->setTransform(tf);
+      const Mat3 rot = f.kite.q.toRotationMatrix();
+      const Vec3 mid = f.kite.x + rot * centre;
+      const Vec3 half = rot.cwiseAbs() * (0.5 * size) + Vec3::Constant(margins[r]);
+      lo = mid - half;
+      hi = mid + half;
     } else {
       const ChainState& c = *chain_of(f, ref.chain);
       const Vec3& a = c.x[ref.segment];
       const Vec3& b = c.x[ref.segment + 1];
-      auto* cap = static_cast<fcl::Capsuled*>(bp.shapes[r].get());
-      cap->radius = radius_of(model, f, ref.flier, ref.chain) + margin;
-      cap->lz = std::max((b - a).norm(), 1e-6);
-      cap->computeLocalAABB();
-      bp.objects[r]->setTransform(capsule_pose(a, b));
+      const Vec3 grow = Vec3::Constant(radius_of(model, f, ref.flier, ref.chain) + margins[r]);
+      lo = a.cwiseMin(b) - grow;
+      hi = a.cwiseMax(b) + grow;
     }
+    auto* box = static_cast<fcl::Boxd*>(bp.shapes[r].get());
+    box->side = hi - lo;
+    box->computeLocalAABB();
+    fcl::Transform3d tf = fcl::Transform3d::Identity();
+    tf.translation() = 0.5 * (lo + hi);
+    bp.objects[r]->setTransform(tf);
     bp.objects[r]->computeAABB();
   }
   bp.manager.update();
@@ -604,17 +618,30 @@ void apply_wear(const Model& model, State& state, const std::vector<WearDeposit>
     const auto b0 = static_cast<std::int64_t>(std::floor(d.lo_m / bin_m));
     const auto b1 = static_cast<std::int64_t>(std::floor(d.hi_m / bin_m));
     const double span = std::max(d.hi_m - d.lo_m, 1e-12);
-    auto it =
-        std::lower_bound(wear.begin(), wear.end(), b0, [](const WearSpot& w, std::int64_t key) { return w.bin < key; });
+    const auto by_bin = [](const WearSpot& w, std::int64_t key) { return w.bin < key; };
+    const auto lo = std::lower_bound(wear.begin(), wear.end(), b0, by_bin);
+    const auto hi = std::lower_bound(lo, wear.end(), b1 + 1, by_bin);
+    // The deposit's stretch rebuilt beside the record and spliced in once: inserting its new
+    // spots one by one moved the record's tail each time (a line let out through a contact
+    // lays hundreds of millimetre spots a substep on a record of tens of thousands).
+    thread_local std::vector<WearSpot> stretch;
+    stretch.clear();
+    auto old_spot = lo;
     for (std::int64_t b = b0; b <= b1; ++b) {
+      const bool present = old_spot != hi && old_spot->bin == b;
       const double overlap = std::min(d.hi_m, (b + 1) * bin_m) - std::max(d.lo_m, b * bin_m);
-      if (overlap <= 0.0 && b0 != b1) continue;
+      if (overlap <= 0.0 && b0 != b1) {
+        if (present) stretch.push_back(*old_spot++);
+        continue;
+      }
       const double share = b0 == b1 ? d.volume_m3 : d.volume_m3 * overlap / span;
-      while (it != wear.end() && it->bin < b) ++it;
-      if (it == wear.end() || it->bin != b) it = wear.insert(it, WearSpot{b, 0.0, d.cutter});
-      it->worn_m3 += share;
-      it->last_cutter = d.cutter;
+      WearSpot spot = present ? *old_spot++ : WearSpot{b, 0.0, d.cutter};
+      spot.worn_m3 += share;
+      spot.last_cutter = d.cutter;
+      stretch.push_back(spot);
     }
+    const auto at = wear.erase(lo, hi);
+    wear.insert(at, stretch.begin(), stretch.end());
   }
 }
 
