@@ -31,24 +31,31 @@ void chain_springs(const Model& model, const ChainMaterial& mat, const ChainEnds
 
   const Mat3 R = kite.q.toRotationMatrix();
   const Vec3 lever = R * ends.kite_point_body;
+  // Raw pointers: through the vectors the compiler reloads each one's data after every store.
+  const Vec3* x = c.x.data();
+  const Vec3* v = c.v.data();
+  const double* rest = c.rest_m.data();
+  const double* inv_mass = cs.inv_mass.data();
+  Vec3* force = cs.force.data();
+  double* spring_n = cs.spring_n.data();
   for (int i = 0; i < n; ++i) {
-    const Vec3 e = c.x[i + 1] - c.x[i];
+    const Vec3 e = x[i + 1] - x[i];
     const double len = e.norm();
-    const double stretch = len - c.rest_m[i];
+    const double stretch = len - rest[i];
     if (stretch <= 0.0 || len <= 0.0) continue;
     const Vec3 dir = e / len;
     // Spring and damper of eq. (3). k_s is the material's E A / l, capped so the explicit
     // spring stays stable at this substep; the projection does the rest.
-    const double w_sum = cs.inv_mass[i] + cs.inv_mass[i + 1];
+    const double w_sum = inv_mass[i] + inv_mass[i + 1];
     const double m_eff = w_sum > 0.0 ? 1.0 / w_sum : 0.0;
     const double k_cap = 0.2 * m_eff / (h * h);
-    const double k_s = std::min(mat.axial_stiffness_n / c.rest_m[i], k_cap);
+    const double k_s = std::min(mat.axial_stiffness_n / rest[i], k_cap);
     const double kd = 2.0 * mat.damping_ratio * std::sqrt(k_s * m_eff);
-    const double rate = (c.v[i + 1] - c.v[i]).dot(dir);
+    const double rate = (v[i + 1] - v[i]).dot(dir);
     const double f = std::max(0.0, k_s * stretch + kd * rate);
-    cs.spring_n[i] = f;
-    cs.force[i] += f * dir;
-    cs.force[i + 1] -= f * dir;
+    spring_n[i] = f;
+    force[i] += f * dir;
+    force[i + 1] -= f * dir;
     // The kite feels the spring at its attachment point.
     if (i == 0 && ends.first_on_kite) {
       ks.force_world += f * dir;

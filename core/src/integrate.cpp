@@ -65,27 +65,36 @@ void integrate_chain(const Model& model, const WindGridState& wind_state, const 
   cs.tangent.assign(nodes, Vec3::Zero());
   // The wind at every node in one call (the grid samples them together).
   wind_at_batch(model, wind_state, c.x, cs.wind);
+  // Raw pointers: through the vectors the compiler reloads each one's data after every store.
+  const double* inv_mass = cs.inv_mass.data();
+  const Vec3* wind_at = cs.wind.data();
+  const Vec3* force = cs.force.data();
+  Vec3* v = c.v.data();
+  double* w_normal = cs.w_normal.data();
+  double* w_tangent = cs.w_tangent.data();
+  Vec3* tangent = cs.tangent.data();
   for (int j = 0; j < nodes; ++j) {
-    const double w = cs.inv_mass[j];
+    const double w = inv_mass[j];
     if (w == 0.0) continue;
     const double m = 1.0 / w;
-    const Vec3& wind = cs.wind[j];
+    const Vec3& wind = wind_at[j];
     const NodeDrag d = chain_node_drag(model, mat, c, j, wind);
     // m (v' - v) / h = F + a P_n (wind - v') + b P_t (wind - v'), solved for v' on the
     // normal plane and the tangent separately.
-    const Vec3 rhs = m * c.v[j] + h * cs.force[j];
+    const Vec3 rhs = m * v[j] + h * force[j];
     const Vec3 rhs_n = rhs + h * d.normal_coef * wind;
     const Vec3 rhs_t = rhs + h * d.tangent_coef * wind;
     const Vec3& t = d.tangent;
     const double w_n = 1.0 / (m + h * d.normal_coef);
     const double w_t = 1.0 / (m + h * d.tangent_coef);
-    c.v[j] = (rhs_n - rhs_n.dot(t) * t) * w_n + (rhs_t.dot(t) * w_t) * t;
-    cs.w_normal[j] = w_n;
-    cs.w_tangent[j] = w_t;
-    cs.tangent[j] = t;
+    v[j] = (rhs_n - rhs_n.dot(t) * t) * w_n + (rhs_t.dot(t) * w_t) * t;
+    w_normal[j] = w_n;
+    w_tangent[j] = w_t;
+    tangent[j] = t;
   }
+  Vec3* x = c.x.data();
   for (int j = 0; j < nodes; ++j) {
-    if (cs.inv_mass[j] != 0.0) c.x[j] += h * c.v[j];
+    if (inv_mass[j] != 0.0) x[j] += h * v[j];
   }
   (void)ends;
 }
