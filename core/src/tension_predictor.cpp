@@ -6,19 +6,21 @@
 // equation, y' = y + (h^2 T / m l) D2 y: with h^2 T / (m l) about 2.6 for the benchmark's
 // 100 m line at two substeps of 1/120 s (T 29 N, 0.25 g nodes 0.5 m apart) it is far past the
 // explicit limit of 1/2, and a zigzag grew near the kite until the projection's nonlinearity
-// held it (nodes at 0.46 m/s in steady flight, 4.7 Newton steps a substep; at one substep 1.4
-// m/s, 26 steps, and the tension 40 % low).
+// held it (nodes at 0.46 m/s in steady flight, 4.7 Newton steps a substep; at one substep
+// 1.4-1.8 m/s, 24-26 steps, and the tension 40 % low).
 //
 // Here the tension T_i of each segment acts as a spring of zero rest length and stiffness
 // T_i / len_i, which is the tension force exactly at the current shape, integrated by
-// backward Euler in the projection's metric: (W^-1 + h^2 L) dx = -h^2 L x, with L the chain's
-// Laplacian of those stiffnesses, the hand fixed and the kite a node of its effective inverse
-// mass along the line. Backward Euler is stable at any step and damps the zigzag. What this
-// pulls is the segment's multiplier to start from (impulse_sum); the projection then corrects
-// it either way, down to zero but never below (fast_projection.cpp), so a line that goes slack
-// loses the tension it had. It is the geometric stiffness of Tournier et al. ("Stable
-// Constrained Dynamics", SIGGRAPH 2015) applied once, in the predictor, at the last
-// substep's tension, which keeps the projection's system tridiagonal.
+// backward Euler: (W^-1 + h^2 L) dx = -h^2 L x, with L the chain's Laplacian of those
+// stiffnesses, W each node's inverse mass across the line from the projection's metric (w_n,
+// the same in every direction here, which keeps the three coordinates one tridiagonal system),
+// the hand fixed and the kite a node of its effective inverse mass along the line. Backward
+// Euler is stable at any step and damps the zigzag. What this pulls is the segment's
+// multiplier to start from (impulse_sum); the projection then corrects it either way, down
+// to zero but never below (fast_projection.cpp), so a line that goes slack loses the tension
+// it had. It is the geometric stiffness of Tournier et al. ("Stable Constrained Dynamics",
+// SIGGRAPH 2015) applied once, in the predictor, at the last substep's tension, which keeps
+// the projection's system tridiagonal.
 // Measured on the benchmark's flight (200 segments, 1/240 s substeps): 2.0 Newton steps a
 // substep instead of 4.7, nodes near the kite at 0.010 m/s; at 1/120 s 2.3 steps.
 #include <algorithm>
