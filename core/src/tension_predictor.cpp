@@ -80,15 +80,14 @@ void predict_line_tension(const FlierModel& flier, FlierState& s, FlierScratch& 
   solve_tridiagonal_twisted<Vec3>(n, diag.data(), off.data(), rhs.data(), dx.data());
   for (int j = 1; j < n; ++j) line.x[j] += dx[j - 1];
   apply_kite_correction(flier.kite, s.kite, ks, lever, dx[n - 1] * (1.0 / w_kite));
-  attach_to_kite(ends, s.kite, line);
-  for (std::size_t t = 0; t < s.tails.size(); ++t) attach_to_kite(tail_ends(flier, t), s.kite, s.tails[t]);
+  attach_to_kite(ends, s.kite, line);  // the tails follow the kite in the projection, which attaches each chain first
   // What each spring pulled, in the projection's units (mu = T h^2).
   for (int i = 0; i < n; ++i) cs.impulse_sum[i] = k[i] * std::sqrt((line.x[i + 1] - line.x[i]).squaredNorm());
   // The prediction may already leave every segment within the tolerance (at small substeps it
   // does): the projection still takes a step, so that the tension is what holds the line at
   // its length and not the last one carried on. Skipped, the tension wandered by 10 % a tick
-  // at 8 substeps: a stretch within tolerance, e tol l, left uncorrected is an error of
-  // e tol l / (w h^2) in it, which grows as the substep shrinks.
+  // at 8 substeps: a stretch left within the tolerance (up to tol l) is an error of up to
+  // tol l / (w h^2) in the tension, which grows as the substep shrinks.
   cs.must_project = true;
 }
 

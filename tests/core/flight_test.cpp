@@ -244,7 +244,7 @@ TEST(Flight, SteadyFlightDoesNotDependOnTheSubstep) {
   // The projection moves each body through the matrix its implicit step used (M + h D); with
   // M alone the implicit drag would resist the correction and the equilibrium would shift
   // with h. What is left is the stepping's first-order error: against 32 substeps, measured
-  // elevation +0.065 / +0.016 deg, angle of attack -0.087 / -0.043 deg, tension -0.34 /
+  // elevation +0.065 / +0.016 deg, angle of attack -0.089 / -0.043 deg, tension -0.34 /
   // -0.13 % at 1 (the default) / 2 substeps.
   const auto fly = [](int substeps) {
     FlyScenario sc;
