@@ -268,10 +268,14 @@ void push_apart(Body& first, Body& second, const Vec3& p, const Vec3& n, double 
 }  // namespace
 
 void line_contacts(const Model& model, State& state, std::vector<FlierScratch>& scratch, double h,
-                   ContactStats& stats, ContactPass pass) {
+                   ContactStats& stats, ContactPass pass, const std::vector<std::uint8_t>* active) {
   const bool first_pass = pass == ContactPass::First;
   const ContactModel& cm = model.contacts;
-  thread_local Broadphase bp;
+  const std::size_t fliers = state.fliers.size();
+  const auto is_active = [&](int i) { return !active || (*active)[i]; };
+  // A retry of some fliers has its own tree: the whole world's stays as it was for the next tick.
+  thread_local Broadphase bp_all, bp_some;
+  Broadphase& bp = active ? bp_some : bp_all;
   // 1. this substep's objects: how far each chain moved sets its margin, so that pairs that
   // could meet before the next substep are found (a pair's margins add up to twice what its
   // two chains moved). Each chain its own: one jerked line's margin, up to 2 m, given to every
@@ -283,7 +287,7 @@ void line_contacts(const Model& model, State& state, std::vector<FlierScratch>& 
   for (std::size_t i = 0; i < state.fliers.size(); ++i) {
     const FlierState& f = state.fliers[i];
     // A flier gone non-finite touches nothing: the step puts it back after the substeps.
-    if (!flier_finite(f)) continue;
+    if (!is_active(static_cast<int>(i)) || !flier_finite(f)) continue;
     const int slots = static_cast<int>(2 + f.tails.size());
     double flier_moved = 0.0;
     for (int slot = 0; slot < slots; ++slot) {
@@ -347,6 +351,12 @@ void line_contacts(const Model& model, State& state, std::vector<FlierScratch>& 
       lo = a.cwiseMin(b) - grow;
       hi = a.cwiseMax(b) + grow;
     }
+    std::vector<std::vector<SweptBox>>& swept = stats.swept[ref.flier];
+    const std::size_t slot = static_cast<std::size_t>(ref.chain + 1);
+    const std::size_t block = ref.chain < 0 ? 0 : static_cast<std::size_t>(ref.segment / kSweptSegments);
+    if (swept.size() <= slot) swept.resize(slot + 1);
+    if (swept[slot].size() <= block) swept[slot].resize(block + 1);
+    swept[slot][block].grow(lo, hi);
     auto* box = static_cast<fcl::Boxd*>(bp.shapes[r].get());
     box->side = hi - lo;
     box->computeLocalAABB();
@@ -365,6 +375,10 @@ void line_contacts(const Model& model, State& state, std::vector<FlierScratch>& 
     return std::make_tuple(key(std::get<0>(p)), key(std::get<1>(p))) <
            std::make_tuple(key(std::get<0>(q)), key(std::get<1>(q)));
   });
+  for (const auto& [ra, rb] : bp.pairs) {
+    const auto a = static_cast<std::size_t>(bp.refs[ra].flier), b = static_cast<std::size_t>(bp.refs[rb].flier);
+    stats.near[a * fliers + b] = stats.near[b * fliers + a] = 1;
+  }
 
   std::vector<Hook>& hooks = state.contacts.hooks;
   // Where each crossing was at the start of the substep: the wear of this substep is laid
@@ -449,7 +463,7 @@ void line_contacts(const Model& model, State& state, std::vector<FlierScratch>& 
       }
       continue;
     }
-    if (first_pass) ++stats.line_contacts;
+    if (first_pass) ++stats.line_contacts[A.flier];
     Contact4 q{{&a0, &a1, &b0, &b1},
                {sa.inv_mass[A.segment], sa.inv_mass[A.segment + 1], sb.inv_mass[B.segment], sb.inv_mass[B.segment + 1]},
                {1.0 - t, t, 1.0 - u, u}};
@@ -507,7 +521,7 @@ void line_contacts(const Model& model, State& state, std::vector<FlierScratch>& 
     } else {
       left = r_sum - closest_points(a0, a1, b0, b1).distance;
     }
-    stats.max_penetration_m = std::max(stats.max_penetration_m, left);
+    stats.max_penetration_m[A.flier] = std::max(stats.max_penetration_m[A.flier], left);
   }
 
   // 3. kites: against the other fliers' segments and kites (FCL's narrow phase)
@@ -543,7 +557,7 @@ void line_contacts(const Model& model, State& state, std::vector<FlierScratch>& 
     for (std::size_t c = 0; c < result.numContacts(); ++c) {
       const fcl::Contactd& ct = result.getContact(c);
       if (!(ct.penetration_depth > 0.0)) continue;
-      if (first_pass) ++stats.kite_contacts;
+      if (first_pass) ++stats.kite_contacts[K.flier];
       push_apart(kite, other, ct.pos, ct.normal.normalized(), ct.penetration_depth, cm.kite_friction,
                  kMaxPushSpeed_m_s * h);
     }
@@ -563,12 +577,12 @@ void line_contacts(const Model& model, State& state, std::vector<FlierScratch>& 
   };
   struct Kept {
     Hook hook;
-    int rank;  // 0 met this substep, 1 new, 2 kept unmet
+    int rank;  // 0 met this substep (or not this retry's to touch), 1 new, 2 kept unmet
   };
   std::vector<Kept> kept;
   for (std::size_t k = 0; k < hooks.size(); ++k) {
     const Hook& hk = hooks[k];
-    if (matched[k]) {
+    if (matched[k] || !is_active(hk.flier_a) || !is_active(hk.flier_b)) {
       kept.push_back({hk, 0});
       continue;
     }

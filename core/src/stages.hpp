@@ -1,6 +1,8 @@
 // The stages of step(), one file each, in the order step.cpp calls them. Private to core.
 #pragma once
 
+#include <cstdint>
+#include <limits>
 #include <vector>
 
 #include "kenka/world.hpp"
@@ -122,20 +124,48 @@ struct WearDeposit {
   double volume_m3;
   int cutter;
 };
+// A box in the world (the broad phase's, margins included), grown over a tick's substeps.
+struct SweptBox {
+  Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity());
+  Vec3 hi = Vec3::Constant(-std::numeric_limits<double>::infinity());
+  void grow(const Vec3& a, const Vec3& b) {
+    lo = lo.cwiseMin(a);
+    hi = hi.cwiseMax(b);
+  }
+  bool overlaps(const SweptBox& o) const {
+    return (lo.array() <= o.hi.array()).all() && (o.lo.array() <= hi.array()).all();
+  }
+};
+// Segments a swept box covers: 4 m of a line of 1 m segments, coarse enough to be tested all
+// against all, fine enough that a line's box is not the whole sky.
+constexpr int kSweptSegments = 4;
+
+// What the contacts found in one try of a tick, by flier (a segment pair's first flier, a kite
+// contact's kite), so that a tick run again for some fliers keeps what it found for the
+// others (step.cpp).
 struct ContactStats {
-  int line_contacts = 0;
-  int kite_contacts = 0;
-  double max_penetration_m = 0.0;
+  std::vector<int> line_contacts, kite_contacts;
+  std::vector<double> max_penetration_m;
   std::vector<MatchEvent> new_contacts;
   std::vector<WearDeposit> wear;  // laid on the lines once the tick is done (a retried tick drops them)
+  // near[a * fliers + b]: some object of a and some object of b were broad-phase candidates
+  // in some substep (their margins overlapped).
+  std::vector<std::uint8_t> near;
+  // swept[flier][1 + slot][block]: the broad phase's boxes of each kSweptSegments segments of
+  // a chain over the substeps; [flier][0][0] the kite's.
+  std::vector<std::vector<std::vector<SweptBox>>> swept;
+  explicit ContactStats(std::size_t fliers = 0)
+      : line_contacts(fliers), kite_contacts(fliers), max_penetration_m(fliers), near(fliers * fliers), swept(fliers) {}
 };
 // Lays the tick's wear on the lines.
 void apply_wear(const Model& model, State& state, const std::vector<WearDeposit>& wear);
 // `Again`: a second round in the same substep, after the lines were projected once more; it
 // lays no wear (the first round counted the substep's slide) and counts no contacts.
 enum class ContactPass { First, Again };
+// `active` (one flag a flier), when given: only those fliers touch, each other alone (a retry of
+// some fliers, step.cpp); the hooks between the others are left as they are.
 void line_contacts(const Model& model, State& state, std::vector<FlierScratch>& scratch, double h, ContactStats& stats,
-                   ContactPass pass = ContactPass::First);
+                   ContactPass pass = ContactPass::First, const std::vector<std::uint8_t>* active = nullptr);
 
 // cut_lines.cpp: a line breaks where its worn cross-section can no longer carry its tension.
 void cut_lines(const Model& model, State& state, std::vector<MatchEvent>& events);

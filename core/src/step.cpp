@@ -1,6 +1,8 @@
 // step(): the table of contents of one tick. Each stage lives in the file named after it.
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <tuple>
 
 #include "kenka/stage_profile.hpp"
 #include "kenka/world.hpp"
@@ -76,18 +78,128 @@ void advance_flier(const Model& model, const State& state, const FlierModel& fm,
 // block Gauss-Seidel sweeps between the two kinds of constraint: much cheaper than running the
 // tick again with finer substeps. One round is mostly enough; in a replay of 8 remote bots
 // (30 s) 48 substeps needed a second, 21 a third, 13 a fourth and 8 more than four.
+// `mask`: the fliers of a retry (null: all).
 void touch(const Model& model, State& state, std::vector<detail::FlierScratch>& scratch, double h,
-           detail::ContactStats& stats) {
-  detail::line_contacts(model, state, scratch, h, stats);
+           detail::ContactStats& stats, const std::vector<std::uint8_t>& active,
+           const std::vector<std::uint8_t>* mask) {
+  detail::line_contacts(model, state, scratch, h, stats, detail::ContactPass::First, mask);
   for (int round = 0; round < kContactRounds; ++round) {
     double strain = 0.0;
-    for (const FlierState& f : state.fliers) strain = std::max(strain, max_strain(f.line));
+    for (std::size_t i = 0; i < state.fliers.size(); ++i) {
+      if (active[i]) strain = std::max(strain, max_strain(state.fliers[i].line));
+    }
     if (strain <= kRetryContactStrain) return;
     for (std::size_t i = 0; i < state.fliers.size(); ++i) {
-      detail::fast_projection(model, model.fliers[i], state.fliers[i], scratch[i], h);
+      if (active[i]) detail::fast_projection(model, model.fliers[i], state.fliers[i], scratch[i], h);
     }
-    detail::line_contacts(model, state, scratch, h, stats, detail::ContactPass::Again);
+    detail::line_contacts(model, state, scratch, h, stats, detail::ContactPass::Again, mask);
   }
+}
+
+// The fliers a tick is run again for: the islands (fliers whose objects came within their
+// margins of each other in some substep, or hooked at the tick's start, and so on) of those
+// that left a line stretched. The others' substeps could not have gone otherwise.
+std::vector<int> islands(const detail::ContactStats& tried, const ContactState& at_start, std::size_t fliers) {
+  std::vector<int> root(fliers);
+  for (std::size_t i = 0; i < fliers; ++i) root[i] = static_cast<int>(i);
+  const auto find = [&](int i) {
+    while (root[i] != i) i = root[i] = root[root[i]];
+    return i;
+  };
+  const auto unite = [&](int a, int b) {
+    a = find(a);
+    b = find(b);
+    if (a != b) root[std::max(a, b)] = std::min(a, b);
+  };
+  for (std::size_t a = 0; a < fliers; ++a) {
+    for (std::size_t b = a + 1; b < fliers; ++b) {
+      if (tried.near[a * fliers + b]) unite(static_cast<int>(a), static_cast<int>(b));
+    }
+  }
+  for (const Hook& hk : at_start.hooks) unite(hk.flier_a, hk.flier_b);
+  std::vector<int> island(fliers);
+  for (std::size_t i = 0; i < fliers; ++i) island[i] = find(static_cast<int>(i));
+  return island;
+}
+
+void activate_island(const std::vector<int>& island, int which, std::vector<std::uint8_t>& active) {
+  for (std::size_t i = 0; i < island.size(); ++i) {
+    if (island[i] == which) active[i] = 1;
+  }
+}
+
+// A retry's fliers must not have come near the others: their boxes over the retry's substeps
+// against the others' over the first try's (whose substeps stand). Those they met join the
+// retry, with their islands. Returns whether any did.
+bool grow_retry(const detail::ContactStats& retry, const detail::ContactStats& first, const std::vector<int>& island,
+                std::vector<std::uint8_t>& active) {
+  const std::size_t fliers = active.size();
+  std::vector<std::uint8_t> joining(fliers, 0);
+  for (std::size_t a = 0; a < fliers; ++a) {
+    if (!active[a]) continue;
+    for (std::size_t b = 0; b < fliers; ++b) {
+      if (active[b] || joining[b]) continue;
+      bool met = false;
+      for (const auto& chain_a : retry.swept[a]) {
+        for (const detail::SweptBox& box_a : chain_a) {
+          for (const auto& chain_b : first.swept[b]) {
+            for (const detail::SweptBox& box_b : chain_b) met = met || box_a.overlaps(box_b);
+          }
+        }
+      }
+      joining[b] = met ? 1 : 0;
+    }
+  }
+  bool grew = false;
+  for (std::size_t b = 0; b < fliers; ++b) {
+    if (joining[b]) {
+      activate_island(island, island[b], active);
+      grew = true;
+    }
+  }
+  return grew;
+}
+
+// The hooks for a retry: the retried fliers' as they were at the tick's start, the others' as
+// the first try left them.
+void restore_hooks(ContactState& now, const ContactState& at_start, const std::vector<std::uint8_t>& active) {
+  std::vector<Hook> hooks;
+  for (const Hook& hk : now.hooks) {
+    if (!active[hk.flier_a] && !active[hk.flier_b]) hooks.push_back(hk);
+  }
+  for (const Hook& hk : at_start.hooks) {
+    if (active[hk.flier_a] || active[hk.flier_b]) hooks.push_back(hk);
+  }
+  std::stable_sort(hooks.begin(), hooks.end(), [](const Hook& a, const Hook& b) {
+    return std::make_tuple(a.flier_a, a.chain_a, a.flier_b, a.chain_b, a.s_a_m) <
+           std::make_tuple(b.flier_a, b.chain_a, b.flier_b, b.chain_b, b.s_a_m);
+  });
+  now.hooks = std::move(hooks);
+}
+
+// What the tick's contacts found: the retry's for its fliers, the first try's for the others.
+detail::ContactStats merge(detail::ContactStats first, detail::ContactStats retry,
+                           const std::vector<std::uint8_t>& active) {
+  detail::ContactStats out = std::move(retry);
+  for (std::size_t i = 0; i < active.size(); ++i) {
+    if (active[i]) continue;
+    out.line_contacts[i] = first.line_contacts[i];
+    out.kite_contacts[i] = first.kite_contacts[i];
+    out.max_penetration_m[i] = first.max_penetration_m[i];
+  }
+  std::vector<MatchEvent> events;
+  for (const MatchEvent& e : first.new_contacts) {
+    if (!active[e.player]) events.push_back(e);
+  }
+  events.insert(events.end(), out.new_contacts.begin(), out.new_contacts.end());
+  out.new_contacts = std::move(events);
+  std::vector<detail::WearDeposit> wear;
+  for (const detail::WearDeposit& d : first.wear) {
+    if (!active[d.flier]) wear.push_back(d);
+  }
+  wear.insert(wear.end(), out.wear.begin(), out.wear.end());
+  out.wear = std::move(wear);
+  return out;
 }
 
 }  // namespace
@@ -124,9 +236,11 @@ StepReport step(const Model& model, State& state, const Inputs& inputs) {
 
   // A jerk in a strong wind (a line snapping taut, a launch in a gale) can stretch a line more
   // in one substep than the projection can take back; then the tick is run again from its
-  // start with twice the substeps, for every flier since contacts couple them, and again while
-  // each doubling helps (kRetryMinGain). The retry depends only on the state, so it is as
-  // deterministic as the rest. Kept in reused buffers:
+  // start with twice the substeps, and again while each doubling helps (kRetryMinGain): for
+  // the fliers that left a line stretched and those that contacts couple them with this tick
+  // (`islands`), the others' substeps standing as they were. A retry that comes near a flier
+  // outside it takes that flier's island in and runs again. The retry depends only on the
+  // state, so it is as deterministic as the rest. Kept in reused buffers:
   // the copy is made every tick and should not allocate.
   // The wear record can be long and changes only once the tick is done: it stays out of the copy.
   thread_local std::vector<FlierState> start;
@@ -137,55 +251,90 @@ StepReport step(const Model& model, State& state, const Inputs& inputs) {
   contacts_start = state.contacts;
   std::vector<Vec3> hand_start(fliers);
   for (std::size_t i = 0; i < fliers; ++i) hand_start[i] = state.fliers[i].hand;
-  detail::ContactStats contact_stats;
+  std::vector<std::uint8_t> active(fliers, 1);
+  std::vector<int> island;  // set after the first try, when it is run again
+  detail::ContactStats first(fliers), contact_stats(fliers);
   double last_excess = 0.0;
-  for (int n = n_base;; n *= 2) {
+  for (int n = n_base;;) {
     const double h = model.dt_s / n;
-    double worst_left = 0.0, worst_contact = 0.0;
-    contact_stats = {};
+    const bool all = std::find(active.begin(), active.end(), 0) == active.end();
+    std::vector<double> worst_left(fliers, 0.0), worst_contact(fliers, 0.0);
+    contact_stats = detail::ContactStats(fliers);
     for (int k = 0; k < n; ++k) {
       // 1-5. each flier on its own: inputs, spars, forces, integration, inextensibility
       for (std::size_t i = 0; i < fliers; ++i) {
+        if (!active[i]) continue;
         advance_flier(model, state, model.fliers[i], state.fliers[i], scratch[i], in[i], hand_start[i], k, n);
-        worst_left =
-            std::max(worst_left, detail::fast_projection(model, model.fliers[i], state.fliers[i], scratch[i], h));
+        worst_left[i] =
+            std::max(worst_left[i], detail::fast_projection(model, model.fliers[i], state.fliers[i], scratch[i], h));
       }
       detail::stage_done(Stage::Fliers);
       // 6. fliers touch: lines, tails and kites, with friction and wear; after the projection,
       // so that no line is left through another (the projection restores the lengths next
       // substep)
-      if (model.contacts.enabled) touch(model, state, scratch, h, contact_stats);
+      if (model.contacts.enabled) touch(model, state, scratch, h, contact_stats, active, all ? nullptr : &active);
       detail::stage_done(Stage::Contacts);
       // 7. ground, then velocities and tensions
       // What lies on the ground is projected once more: the ground's friction holds nodes
       // that the line's other end drags (a cut line behind its falling kite).
       for (std::size_t i = 0; i < fliers; ++i) {
+        if (!active[i]) continue;
         if (detail::ground_contact(model, model.fliers[i], state.fliers[i], scratch[i])) {
           detail::fast_projection(model, model.fliers[i], state.fliers[i], scratch[i], h);
         }
         detail::finish_substep(model.fliers[i], state.fliers[i], scratch[i], h);
+        // What the contacts and the ground left stretched counts for the retry too (a cut line
+        // dragged over the ground by its kite).
+        worst_contact[i] = std::max(worst_contact[i], max_strain(state.fliers[i].line));
       }
-      // What the contacts and the ground left stretched counts for the retry too (a cut line
-      // dragged over the ground by its kite).
-      for (const FlierState& f : state.fliers) worst_contact = std::max(worst_contact, max_strain(f.line));
       detail::stage_done(Stage::GroundAndFinish);
     }
-    const double excess = std::max(worst_left / kRetryStrain, worst_contact / kRetryContactStrain);
-    const bool tolerable = worst_left <= kTolerableStrain && worst_contact <= kTolerableContactStrain;
+    const bool retried = !island.empty();
+    if (retried && grow_retry(contact_stats, first, island, active)) {
+      // It met a flier it had left out: all of them again, at the same substep.
+      for (std::size_t i = 0; i < fliers; ++i) {
+        if (active[i]) state.fliers[i] = start[i];
+      }
+      restore_hooks(state.contacts, contacts_start, active);
+      continue;
+    }
+    double excess = 0.0;
+    bool tolerable = true;
+    std::vector<double> excess_of(fliers, 0.0);
+    for (std::size_t i = 0; i < fliers; ++i) {
+      if (!active[i]) continue;
+      excess_of[i] = std::max(worst_left[i] / kRetryStrain, worst_contact[i] / kRetryContactStrain);
+      excess = std::max(excess, excess_of[i]);
+      tolerable = tolerable && worst_left[i] <= kTolerableStrain && worst_contact[i] <= kTolerableContactStrain;
+    }
     if (excess <= 1.0 || n >= kMaxSubsteps || (n > n_base && tolerable && excess > kRetryMinGain * last_excess)) break;
+    if (!retried) {
+      island = islands(contact_stats, contacts_start, fliers);
+      std::fill(active.begin(), active.end(), 0);
+      for (std::size_t i = 0; i < fliers; ++i) {
+        if (excess_of[i] > 1.0) activate_island(island, island[i], active);
+      }
+      first = std::move(contact_stats);
+    }
     last_excess = excess;
-    state.fliers = start;
-    state.contacts = contacts_start;
+    for (std::size_t i = 0; i < fliers; ++i) {
+      if (active[i]) state.fliers[i] = start[i];
+    }
+    restore_hooks(state.contacts, contacts_start, active);
     ++report.refined_ticks;
+    n *= 2;
   }
+  if (!island.empty()) contact_stats = merge(std::move(first), std::move(contact_stats), active);
   for (std::size_t i = 0; i < fliers; ++i) {
     state.fliers[i].wear.swap(wear[i]);
     start[i].wear = {};
   }
   detail::apply_wear(model, state, contact_stats.wear);
-  report.line_contacts = contact_stats.line_contacts;
-  report.kite_contacts = contact_stats.kite_contacts;
-  report.max_penetration_m = contact_stats.max_penetration_m;
+  for (std::size_t i = 0; i < fliers; ++i) {
+    report.line_contacts += contact_stats.line_contacts[i];
+    report.kite_contacts += contact_stats.kite_contacts[i];
+    report.max_penetration_m = std::max(report.max_penetration_m, contact_stats.max_penetration_m[i]);
+  }
   report.events = std::move(contact_stats.new_contacts);
 
   for (std::size_t i = 0; i < fliers; ++i) {

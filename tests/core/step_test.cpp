@@ -31,6 +31,60 @@ TEST(Step, TwoRunsGiveTheSameStateHash) {
   EXPECT_NE(state_hash(a.state), state_hash(c.state));
 }
 
+// Each hand held where it is.
+Inputs hold(const Flight& f) {
+  Inputs in;
+  for (const FlierState& fs : f.state.fliers) in.fliers.push_back({fs.hand, 0.0});
+  return in;
+}
+
+void expect_same_bits(const ChainState& a, const ChainState& b, const char* what) {
+  ASSERT_EQ(a.x.size(), b.x.size()) << what;
+  for (std::size_t j = 0; j < a.x.size(); ++j) {
+    ASSERT_EQ(a.x[j], b.x[j]) << what << " node " << j;
+    ASSERT_EQ(a.v[j], b.v[j]) << what << " node " << j;
+  }
+}
+
+// A tick is run again with finer substeps only for the fliers that needed it and those that
+// touch them (step.cpp): a kite flying 200 m away from a launch in a gale (which calls for a
+// retry in its first tick) flies bit for bit as it does alone. Before, every flier was run
+// again, and its substeps' rounding made it differ.
+TEST(Step, ATickRunAgainForOneFlierLeavesTheOthersAsTheyWere) {
+  FlyScenario sc = standard();
+  sc.wind_m_s = 20.0;  // a gale: the straight line's launch jerks
+  sc.seed = 0;
+  Flight alone = make_flight(sc, test::aero());
+  for (int k = 0; k < 600; ++k) ASSERT_TRUE(step(alone.model, alone.state, hold(alone)).ok());
+  Flight both = alone;
+  add_flier(sc, both);  // launched now, beside the one that flies
+  FlierState& launched = both.state.fliers[1];
+  const Vec3 aside(0.0, 200.0, 0.0);  // across the wind
+  launched.hand += aside;
+  launched.kite.x += aside;
+  for (Vec3& x : launched.line.x) x += aside;
+  for (ChainState& t : launched.tails) {
+    for (Vec3& x : t.x) x += aside;
+  }
+  int refined_alone = 0, refined_both = 0;
+  for (int k = 0; k < 120; ++k) {
+    const StepReport ra = step(alone.model, alone.state, hold(alone));
+    const StepReport rb = step(both.model, both.state, hold(both));
+    ASSERT_TRUE(ra.ok() && rb.ok());
+    refined_alone += ra.refined_ticks;
+    refined_both += rb.refined_ticks;
+    const FlierState &a = alone.state.fliers[0], &b = both.state.fliers[0];
+    expect_same_bits(a.line, b.line, "line");
+    for (std::size_t t = 0; t < a.tails.size(); ++t) expect_same_bits(a.tails[t], b.tails[t], "tail");
+    ASSERT_EQ(a.kite.x, b.kite.x) << "tick " << k;
+    ASSERT_EQ(a.kite.v, b.kite.v) << "tick " << k;
+    ASSERT_EQ(a.kite.q.coeffs(), b.kite.q.coeffs()) << "tick " << k;
+    ASSERT_EQ(a.kite.w_body, b.kite.w_body) << "tick " << k;
+  }
+  EXPECT_EQ(refined_alone, 0);
+  EXPECT_GT(refined_both, 0) << "the launch in a gale should call for a retry";
+}
+
 TEST(Step, ASnapshotIsACopy) {
   const FlyScenario sc = standard();
   Flight f = make_flight(sc, test::aero());
