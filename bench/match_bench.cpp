@@ -5,10 +5,13 @@
 // the share of each stage of the step (stage_profile.hpp).
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cstdlib>
 
 #include "kenka/bots.hpp"
 #include "kenka/match.hpp"
+#include "kenka/replay.hpp"
 #include "kenka/stage_profile.hpp"
 
 namespace {
@@ -61,7 +64,65 @@ void BM_StandardMatch(benchmark::State& bench) {
 void BM_StandardMatchWindAhead(benchmark::State& bench) {
   standard_match_benchmark(bench, true);
 }
-BENCHMARK(BM_StandardMatchWindAhead)->ArgName("kites")->Arg(8)->Arg(16)->Unit(benchmark::kMillisecond)->Iterations(3)->UseRealTime();
+// A recorded match re-simulated from its start with its recorded inputs, on one core, the
+// wind in place: for matches whose tangles the bots of BM_StandardMatch do not make (remote
+// `kenka bot` processes: `KENKA_HOST_ARGS="--record FILE" bench/net_bench.sh 16 30 120`). The
+// file is named by $KENKA_BENCH_REPLAY; without it the benchmark is skipped. Once this build's
+// physics differs from the recording's the inputs are played open loop, as a workload.
+// Reported beside the time per simulated second: the slowest ticks (p99, max, how many over
+// the 120 Hz budget), which are what a host misses its tick rate by.
+void BM_ReplayedMatch(benchmark::State& bench) {
+  const char* path = std::getenv("KENKA_BENCH_REPLAY");
+  if (!path || !*path) {
+    bench.SkipWithError("set KENKA_BENCH_REPLAY to a recorded match (see bench/match_bench.cpp)");
+    return;
+  }
+  const kenka::AeroTable aero = kenka::AeroTable::load(kenka::asset_dir() + "/aero/flat_kite.aero");
+  const kenka::Replay replay = kenka::read_replay(path);
+  std::int64_t refined = 0;
+  std::vector<double> tick_ms;
+  kenka::StageProfile profile;
+  profile.now_s = now_s;
+  for (auto _ : bench) {
+    bench.PauseTiming();
+    kenka::Match m = kenka::seek_replay(replay, aero, 0);
+    m.model.wind.solver.threads = 1;
+    m.model.wind.run_ahead = false;
+    kenka::set_stage_profile(&profile);
+    bench.ResumeTiming();
+    for (const kenka::Inputs& in : replay.inputs) {
+      const double t0 = now_s();
+      refined += kenka::step(m.model, m.state, in).refined_ticks > 0 ? 1 : 0;
+      tick_ms.push_back(1e3 * (now_s() - t0));
+    }
+    kenka::set_stage_profile(nullptr);
+  }
+  // The host's tick budget is 8.33 ms at 120 Hz: the slow ticks are what it misses.
+  std::sort(tick_ms.begin(), tick_ms.end());
+  bench.counters["tick_p99_ms"] = tick_ms[tick_ms.size() * 99 / 100];
+  bench.counters["tick_max_ms"] = tick_ms.back();
+  bench.counters["ticks_over_8ms"] =
+      static_cast<double>(tick_ms.end() - std::upper_bound(tick_ms.begin(), tick_ms.end(), 1e3 / 120.0));
+  const double seconds = static_cast<double>(replay.inputs.size()) * kenka::seek_replay(replay, aero, 0).model.dt_s;
+  bench.counters["sim_s"] = seconds;
+  bench.counters["ms_per_sim_s"] =
+      benchmark::Counter(seconds / 1e3, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  bench.counters["refined_ticks"] = static_cast<double>(refined) / static_cast<double>(bench.iterations());
+  double total = 0.0;
+  for (double s : profile.seconds) total += s;
+  for (int i = 0; i < static_cast<int>(kenka::Stage::Count); ++i) {
+    bench.counters[std::string("pct_") + kenka::kStageNames[i]] = total > 0 ? 100.0 * profile.seconds[i] / total : 0.0;
+  }
+}
+BENCHMARK(BM_ReplayedMatch)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
+
+BENCHMARK(BM_StandardMatchWindAhead)
+    ->ArgName("kites")
+    ->Arg(8)
+    ->Arg(16)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(3)
+    ->UseRealTime();
 BENCHMARK(BM_StandardMatch)
     ->ArgName("kites")
     ->Arg(2)

@@ -31,6 +31,7 @@
 #include <fcl/narrowphase/collision.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <memory>
 #include <tuple>
@@ -273,9 +274,29 @@ void line_contacts(const Model& model, State& state, std::vector<FlierScratch>& 
   const ContactModel& cm = model.contacts;
   const std::size_t fliers = state.fliers.size();
   const auto is_active = [&](int i) { return !active || (*active)[i]; };
-  // A retry of some fliers has its own tree: the whole world's stays as it was for the next tick.
-  thread_local Broadphase bp_all, bp_some;
-  Broadphase& bp = active ? bp_some : bp_all;
+  // Some fliers alone (a retry, the contacts' extra rounds) have trees of their own, the most
+  // recently used kept: the whole world's stays as it was for the next substep, and a tree
+  // rebuilt for every change of fliers cost more than the pairs it found.
+  thread_local Broadphase bp_all;
+  thread_local std::array<Broadphase, 3> bp_some;
+  thread_local std::array<std::vector<std::uint8_t>, 3> bp_some_fliers;
+  thread_local std::array<std::uint64_t, 3> bp_some_used{};
+  thread_local std::uint64_t uses = 0;
+  Broadphase* chosen = &bp_all;
+  if (active) {
+    std::size_t slot = 0;
+    for (std::size_t k = 0; k < bp_some.size(); ++k) {
+      if (bp_some_fliers[k] == *active) {
+        slot = k;
+        break;
+      }
+      if (bp_some_used[k] < bp_some_used[slot]) slot = k;
+    }
+    bp_some_fliers[slot] = *active;
+    bp_some_used[slot] = ++uses;
+    chosen = &bp_some[slot];
+  }
+  Broadphase& bp = *chosen;
   // 1. this substep's objects: how far each chain moved sets its margin, so that pairs that
   // could meet before the next substep are found (a pair's margins add up to twice what its
   // two chains moved). Each chain its own: one jerked line's margin, up to 2 m, given to every

@@ -37,6 +37,11 @@ constexpr double kTolerableStrain = 3e-3;
 // substeps), 3.7 s at 1 % (158, 12).
 constexpr double kTolerableContactStrain = 1e-2;
 constexpr double kRetryMinGain = 0.75;
+// A retry that leaves the lines within the 1 % they are held to (issue #2) but more excess than
+// an earlier try of the tick is the last too: tangles that finer substeps made worse (in a
+// 16-player match of remote bots, 0.1 % left at 8 substeps and 0.43 % at 16; 0.28 % at 2 and
+// 0.34 % at 4) went on to 64 substeps while no try was tolerable, the slowest ticks (50 ms).
+constexpr double kLineBoundStrain = 1e-2;
 
 // Stages 1-4 of one substep for one flier: its hand and reel, spars, forces, integration.
 void advance_flier(const Model& model, const State& state, const FlierModel& fm, FlierState& fs,
@@ -73,33 +78,11 @@ void advance_flier(const Model& model, const State& state, const FlierModel& fm,
   detail::predict_line_tension(fm, fs, sc, h);
 }
 
-// Stage 6: the fliers touch. Contacts that leave a line stretched (lines pressed into each
-// other, a fast line stopped by another) get more rounds of the projection and the contacts,
-// block Gauss-Seidel sweeps between the two kinds of constraint: much cheaper than running the
-// tick again with finer substeps. One round is mostly enough; in a replay of 8 remote bots
-// (30 s) 48 substeps needed a second, 21 a third, 13 a fourth and 8 more than four.
-// `mask`: the fliers of a retry (null: all).
-void touch(const Model& model, State& state, std::vector<detail::FlierScratch>& scratch, double h,
-           detail::ContactStats& stats, const std::vector<std::uint8_t>& active,
-           const std::vector<std::uint8_t>* mask) {
-  detail::line_contacts(model, state, scratch, h, stats, detail::ContactPass::First, mask);
-  for (int round = 0; round < kContactRounds; ++round) {
-    double strain = 0.0;
-    for (std::size_t i = 0; i < state.fliers.size(); ++i) {
-      if (active[i]) strain = std::max(strain, max_strain(state.fliers[i].line));
-    }
-    if (strain <= kRetryContactStrain) return;
-    for (std::size_t i = 0; i < state.fliers.size(); ++i) {
-      if (active[i]) detail::fast_projection(model, model.fliers[i], state.fliers[i], scratch[i], h);
-    }
-    detail::line_contacts(model, state, scratch, h, stats, detail::ContactPass::Again, mask);
-  }
-}
-
-// The fliers a tick is run again for: the islands (fliers whose objects came within their
-// margins of each other in some substep, or hooked at the tick's start, and so on) of those
-// that left a line stretched. The others' substeps could not have gone otherwise.
-std::vector<int> islands(const detail::ContactStats& tried, const ContactState& at_start, std::size_t fliers) {
+// Islands of fliers (each flier's island by its lowest member): fliers whose objects came
+// within their margins of each other in some substep of this try, or that were hooked (at the
+// tick's start, or now), and so on. What one island does within a tick cannot change another;
+// a retry, and the contacts' extra rounds, are for the islands of the stretched fliers alone.
+std::vector<int> islands(const detail::ContactStats& tried, const ContactState& hooked, std::size_t fliers) {
   std::vector<int> root(fliers);
   for (std::size_t i = 0; i < fliers; ++i) root[i] = static_cast<int>(i);
   const auto find = [&](int i) {
@@ -116,10 +99,46 @@ std::vector<int> islands(const detail::ContactStats& tried, const ContactState& 
       if (tried.near[a * fliers + b]) unite(static_cast<int>(a), static_cast<int>(b));
     }
   }
-  for (const Hook& hk : at_start.hooks) unite(hk.flier_a, hk.flier_b);
+  for (const Hook& hk : hooked.hooks) unite(hk.flier_a, hk.flier_b);
   std::vector<int> island(fliers);
   for (std::size_t i = 0; i < fliers; ++i) island[i] = find(static_cast<int>(i));
   return island;
+}
+
+// Stage 6: the fliers touch. Contacts that leave a line stretched (lines pressed into each
+// other, a fast line stopped by another) get more rounds of the projection and the contacts,
+// block Gauss-Seidel sweeps between the two kinds of constraint: much cheaper than running the
+// tick again with finer substeps. One round is mostly enough; in a replay of 8 remote bots
+// (30 s) 48 substeps needed a second, 21 a third, 13 a fourth and 8 more than four. The rounds
+// are for the stretched fliers' islands alone: the others' contacts are done (in a 16-player
+// match of remote bots, rounds for all sixteen had been most of the step).
+// `mask`: the fliers of a retry (null: all).
+void touch(const Model& model, State& state, std::vector<detail::FlierScratch>& scratch, double h,
+           detail::ContactStats& stats, const std::vector<std::uint8_t>& active,
+           const std::vector<std::uint8_t>* mask) {
+  detail::line_contacts(model, state, scratch, h, stats, detail::ContactPass::First, mask);
+  const std::size_t fliers = state.fliers.size();
+  std::vector<std::uint8_t> rounds(active);  // the fliers the rounds are for
+  for (int round = 0; round < kContactRounds; ++round) {
+    double strain = 0.0;
+    for (std::size_t i = 0; i < fliers; ++i) {
+      if (rounds[i]) strain = std::max(strain, max_strain(state.fliers[i].line));
+    }
+    if (strain <= kRetryContactStrain) return;
+    if (round == 0) {
+      const std::vector<int> island = islands(stats, state.contacts, fliers);
+      std::vector<std::uint8_t> stretched_island(fliers, 0);
+      for (std::size_t i = 0; i < fliers; ++i) {
+        if (active[i] && max_strain(state.fliers[i].line) > kRetryContactStrain) stretched_island[island[i]] = 1;
+      }
+      for (std::size_t i = 0; i < fliers; ++i) rounds[i] = active[i] && stretched_island[island[i]];
+    }
+    for (std::size_t i = 0; i < fliers; ++i) {
+      if (rounds[i]) detail::fast_projection(model, model.fliers[i], state.fliers[i], scratch[i], h);
+    }
+    const bool all = std::find(rounds.begin(), rounds.end(), 0) == rounds.end();
+    detail::line_contacts(model, state, scratch, h, stats, detail::ContactPass::Again, all ? nullptr : &rounds);
+  }
 }
 
 void activate_island(const std::vector<int>& island, int which, std::vector<std::uint8_t>& active) {
@@ -254,7 +273,7 @@ StepReport step(const Model& model, State& state, const Inputs& inputs) {
   std::vector<std::uint8_t> active(fliers, 1);
   std::vector<int> island;  // set after the first try, when it is run again
   detail::ContactStats first(fliers), contact_stats(fliers);
-  double last_excess = 0.0;
+  double last_excess = 0.0, best_excess = 0.0;
   for (int n = n_base;;) {
     const double h = model.dt_s / n;
     const bool all = std::find(active.begin(), active.end(), 0) == active.end();
@@ -299,15 +318,19 @@ StepReport step(const Model& model, State& state, const Inputs& inputs) {
       continue;
     }
     double excess = 0.0;
-    bool tolerable = true;
+    bool tolerable = true, within_bound = true;
     std::vector<double> excess_of(fliers, 0.0);
     for (std::size_t i = 0; i < fliers; ++i) {
       if (!active[i]) continue;
       excess_of[i] = std::max(worst_left[i] / kRetryStrain, worst_contact[i] / kRetryContactStrain);
       excess = std::max(excess, excess_of[i]);
       tolerable = tolerable && worst_left[i] <= kTolerableStrain && worst_contact[i] <= kTolerableContactStrain;
+      within_bound = within_bound && worst_left[i] <= kLineBoundStrain && worst_contact[i] <= kLineBoundStrain;
     }
-    if (excess <= 1.0 || n >= kMaxSubsteps || (n > n_base && tolerable && excess > kRetryMinGain * last_excess)) break;
+    if (excess <= 1.0 || n >= kMaxSubsteps || (n > n_base && tolerable && excess > kRetryMinGain * last_excess) ||
+        (n > n_base && within_bound && excess > best_excess)) {
+      break;
+    }
     if (!retried) {
       island = islands(contact_stats, contacts_start, fliers);
       std::fill(active.begin(), active.end(), 0);
@@ -317,6 +340,7 @@ StepReport step(const Model& model, State& state, const Inputs& inputs) {
       first = std::move(contact_stats);
     }
     last_excess = excess;
+    best_excess = n == n_base ? excess : std::min(best_excess, excess);
     for (std::size_t i = 0; i < fliers; ++i) {
       if (active[i]) state.fliers[i] = start[i];
     }
