@@ -28,6 +28,7 @@ add_library(kenka_core
   src/spar_bending.cpp
   src/stage_profile.cpp
   src/state_hash.cpp
+  src/retry_islands.cpp
   src/step.cpp
   src/tension_predictor.cpp
   src/text_file.cpp

@@ -6,6 +6,7 @@
 
 #include "kenka/stage_profile.hpp"
 #include "kenka/world.hpp"
+#include "retry_islands.hpp"
 #include "stages.hpp"
 
 namespace kenka {
@@ -78,33 +79,6 @@ void advance_flier(const Model& model, const State& state, const FlierModel& fm,
   detail::predict_line_tension(fm, fs, sc, h);
 }
 
-// Islands of fliers (each flier's island by its lowest member): fliers whose objects came
-// within their margins of each other in some substep of this try, or that were hooked (at the
-// tick's start, or now), and so on. What one island does within a tick cannot change another;
-// a retry, and the contacts' extra rounds, are for the islands of the stretched fliers alone.
-std::vector<int> islands(const detail::ContactStats& tried, const ContactState& hooked, std::size_t fliers) {
-  std::vector<int> root(fliers);
-  for (std::size_t i = 0; i < fliers; ++i) root[i] = static_cast<int>(i);
-  const auto find = [&](int i) {
-    while (root[i] != i) i = root[i] = root[root[i]];
-    return i;
-  };
-  const auto unite = [&](int a, int b) {
-    a = find(a);
-    b = find(b);
-    if (a != b) root[std::max(a, b)] = std::min(a, b);
-  };
-  for (std::size_t a = 0; a < fliers; ++a) {
-    for (std::size_t b = a + 1; b < fliers; ++b) {
-      if (tried.near[a * fliers + b]) unite(static_cast<int>(a), static_cast<int>(b));
-    }
-  }
-  for (const Hook& hk : hooked.hooks) unite(hk.flier_a, hk.flier_b);
-  std::vector<int> island(fliers);
-  for (std::size_t i = 0; i < fliers; ++i) island[i] = find(static_cast<int>(i));
-  return island;
-}
-
 // Stage 6: the fliers touch. Contacts that leave a line stretched (lines pressed into each
 // other, a fast line stopped by another) get more rounds of the projection and the contacts,
 // block Gauss-Seidel sweeps between the two kinds of constraint: much cheaper than running the
@@ -126,7 +100,7 @@ void touch(const Model& model, State& state, std::vector<detail::FlierScratch>& 
     }
     if (strain <= kRetryContactStrain) return;
     if (round == 0) {
-      const std::vector<int> island = islands(stats, state.contacts, fliers);
+      const std::vector<int> island = detail::islands(stats, state.contacts, fliers);
       std::vector<std::uint8_t> stretched_island(fliers, 0);
       for (std::size_t i = 0; i < fliers; ++i) {
         if (active[i] && max_strain(state.fliers[i].line) > kRetryContactStrain) stretched_island[island[i]] = 1;
@@ -139,86 +113,6 @@ void touch(const Model& model, State& state, std::vector<detail::FlierScratch>& 
     const bool all = std::find(rounds.begin(), rounds.end(), 0) == rounds.end();
     detail::line_contacts(model, state, scratch, h, stats, detail::ContactPass::Again, all ? nullptr : &rounds);
   }
-}
-
-void activate_island(const std::vector<int>& island, int which, std::vector<std::uint8_t>& active) {
-  for (std::size_t i = 0; i < island.size(); ++i) {
-    if (island[i] == which) active[i] = 1;
-  }
-}
-
-// A retry's fliers must not have come near the others: their boxes over the retry's substeps
-// against the others' over the first try's (whose substeps stand). Those they met join the
-// retry, with their islands. Returns whether any did.
-bool grow_retry(const detail::ContactStats& retry, const detail::ContactStats& first, const std::vector<int>& island,
-                std::vector<std::uint8_t>& active) {
-  const std::size_t fliers = active.size();
-  std::vector<std::uint8_t> joining(fliers, 0);
-  for (std::size_t a = 0; a < fliers; ++a) {
-    if (!active[a]) continue;
-    for (std::size_t b = 0; b < fliers; ++b) {
-      if (active[b] || joining[b]) continue;
-      bool met = false;
-      for (const auto& chain_a : retry.swept[a]) {
-        for (const detail::SweptBox& box_a : chain_a) {
-          for (const auto& chain_b : first.swept[b]) {
-            for (const detail::SweptBox& box_b : chain_b) met = met || box_a.overlaps(box_b);
-          }
-        }
-      }
-      joining[b] = met ? 1 : 0;
-    }
-  }
-  bool grew = false;
-  for (std::size_t b = 0; b < fliers; ++b) {
-    if (joining[b]) {
-      activate_island(island, island[b], active);
-      grew = true;
-    }
-  }
-  return grew;
-}
-
-// The hooks for a retry: the retried fliers' as they were at the tick's start, the others' as
-// the first try left them.
-void restore_hooks(ContactState& now, const ContactState& at_start, const std::vector<std::uint8_t>& active) {
-  std::vector<Hook> hooks;
-  for (const Hook& hk : now.hooks) {
-    if (!active[hk.flier_a] && !active[hk.flier_b]) hooks.push_back(hk);
-  }
-  for (const Hook& hk : at_start.hooks) {
-    if (active[hk.flier_a] || active[hk.flier_b]) hooks.push_back(hk);
-  }
-  std::stable_sort(hooks.begin(), hooks.end(), [](const Hook& a, const Hook& b) {
-    return std::make_tuple(a.flier_a, a.chain_a, a.flier_b, a.chain_b, a.s_a_m) <
-           std::make_tuple(b.flier_a, b.chain_a, b.flier_b, b.chain_b, b.s_a_m);
-  });
-  now.hooks = std::move(hooks);
-}
-
-// What the tick's contacts found: the retry's for its fliers, the first try's for the others.
-detail::ContactStats merge(detail::ContactStats first, detail::ContactStats retry,
-                           const std::vector<std::uint8_t>& active) {
-  detail::ContactStats out = std::move(retry);
-  for (std::size_t i = 0; i < active.size(); ++i) {
-    if (active[i]) continue;
-    out.line_contacts[i] = first.line_contacts[i];
-    out.kite_contacts[i] = first.kite_contacts[i];
-    out.max_penetration_m[i] = first.max_penetration_m[i];
-  }
-  std::vector<MatchEvent> events;
-  for (const MatchEvent& e : first.new_contacts) {
-    if (!active[e.player]) events.push_back(e);
-  }
-  events.insert(events.end(), out.new_contacts.begin(), out.new_contacts.end());
-  out.new_contacts = std::move(events);
-  std::vector<detail::WearDeposit> wear;
-  for (const detail::WearDeposit& d : first.wear) {
-    if (!active[d.flier]) wear.push_back(d);
-  }
-  wear.insert(wear.end(), out.wear.begin(), out.wear.end());
-  out.wear = std::move(wear);
-  return out;
 }
 
 }  // namespace
@@ -309,12 +203,12 @@ StepReport step(const Model& model, State& state, const Inputs& inputs) {
       detail::stage_done(Stage::GroundAndFinish);
     }
     const bool retried = !island.empty();
-    if (retried && grow_retry(contact_stats, first, island, active)) {
+    if (retried && detail::grow_retry(contact_stats, first, island, active)) {
       // It met a flier it had left out: all of them again, at the same substep.
       for (std::size_t i = 0; i < fliers; ++i) {
         if (active[i]) state.fliers[i] = start[i];
       }
-      restore_hooks(state.contacts, contacts_start, active);
+      detail::restore_hooks(state.contacts, contacts_start, active);
       continue;
     }
     double excess = 0.0;
@@ -332,10 +226,10 @@ StepReport step(const Model& model, State& state, const Inputs& inputs) {
       break;
     }
     if (!retried) {
-      island = islands(contact_stats, contacts_start, fliers);
+      island = detail::islands(contact_stats, contacts_start, fliers);
       std::fill(active.begin(), active.end(), 0);
       for (std::size_t i = 0; i < fliers; ++i) {
-        if (excess_of[i] > 1.0) activate_island(island, island[i], active);
+        if (excess_of[i] > 1.0) detail::activate_island(island, island[i], active);
       }
       first = std::move(contact_stats);
     }
@@ -344,11 +238,11 @@ StepReport step(const Model& model, State& state, const Inputs& inputs) {
     for (std::size_t i = 0; i < fliers; ++i) {
       if (active[i]) state.fliers[i] = start[i];
     }
-    restore_hooks(state.contacts, contacts_start, active);
+    detail::restore_hooks(state.contacts, contacts_start, active);
     ++report.refined_ticks;
     n *= 2;
   }
-  if (!island.empty()) contact_stats = merge(std::move(first), std::move(contact_stats), active);
+  if (!island.empty()) contact_stats = detail::merge(std::move(first), std::move(contact_stats), active);
   for (std::size_t i = 0; i < fliers; ++i) {
     state.fliers[i].wear.swap(wear[i]);
     start[i].wear = {};
