@@ -165,8 +165,8 @@ StepReport step(const Model& model, State& state, const Inputs& inputs) {
   std::vector<Vec3> hand_start(fliers);
   for (std::size_t i = 0; i < fliers; ++i) hand_start[i] = state.fliers[i].hand;
   std::vector<std::uint8_t> active(fliers, 1);
-  std::vector<int> island;  // set after the first try, when it is run again
-  detail::ContactStats first(fliers), contact_stats(fliers);
+  std::vector<int> island;                    // set after the first try, when it is run again
+  detail::ContactStats first, contact_stats;  // first: the first try's, kept only when it is run again
   double last_excess = 0.0, best_excess = 0.0;
   for (int n = n_base;;) {
     const double h = model.dt_s / n;
