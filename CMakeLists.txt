@@ -11,8 +11,10 @@ option(KENKA_WERROR "Treat warnings as errors" ON)
 option(KENKA_BUILD_TESTS "Build the tests" ON)
 option(KENKA_BUILD_BENCH "Build the benchmarks" ON)
 
-# Determinism: no fused multiply-add contraction, no fast-math, anywhere.
-add_compile_options(-ffp-contract=off -fno-fast-math -Wall -Wextra)
+# Determinism: no fused multiply-add contraction, no fast-math, anywhere. -fno-math-errno
+# changes no value: sqrt of a negative is NaN either way, it only need not set errno, which lets
+# the compiler pack square roots two at a time (the line's passes, chain_drag.cpp).
+add_compile_options(-ffp-contract=off -fno-fast-math -fno-math-errno -Wall -Wextra)
 if(KENKA_WERROR)
   add_compile_options(-Werror)
 endif()

@@ -25,14 +25,22 @@ ChainState make_straight_chain(const Vec3& a, const Vec3& b, double rest_length_
 }
 
 double max_strain(const ChainState& c) {
-  // Called every substep on every line: the division only where the strain may be the
-  // largest so far.
+  // Called every substep on every line: the square root and the division only where the
+  // strain may be the largest so far. The squared test lets through every segment the exact
+  // one would take, and a few more (its margin, 1e-12 of the squared length, is far above the
+  // rounding of either), so the result is that of the exact test on every segment.
   double worst = 0.0;
+  double bound = 1.0 - 1e-12;  // (1 + worst)^2 (1 - 1e-12)
   const Vec3* x = c.x.data();
   const double* rest = c.rest_m.data();
   for (std::size_t i = 0; i < c.rest_m.size(); ++i) {
-    const double len = std::sqrt((x[i + 1] - x[i]).squaredNorm());
-    if (len - rest[i] > worst * rest[i]) worst = std::max(worst, len / rest[i] - 1.0);
+    const double len2 = (x[i + 1] - x[i]).squaredNorm();
+    if (!(len2 > bound * (rest[i] * rest[i]))) continue;
+    const double len = std::sqrt(len2);
+    if (len - rest[i] > worst * rest[i]) {
+      worst = std::max(worst, len / rest[i] - 1.0);
+      bound = (1.0 + worst) * (1.0 + worst) * (1.0 - 1e-12);
+    }
   }
   return worst;
 }

@@ -1,89 +1,97 @@
-// Air drag on the nodes of lines and tails, as coefficients for an implicit update.
-// Line (cylinder): Hoerner's cross-flow principle, only the flow normal to the line drags,
-// F = 1/2 rho C_D d l |U_n| U_n, with C_D(Re) for a circular cylinder from White (1991):
-// 1.45 at Re 100, 1.2 at Re 300, 1.0 at Re 1000 (linear in log10 Re, held outside).
-// Tail (ribbon): no published tail drag data was found, so a ribbon segment is a small flat
-// plate: normal force 1/2 rho C_N(a) S |U|^2 with Hoerner's C_N and Lindenburg's aspect-ratio
-// term, C_N = C_d90 [1/(0.56 + 0.44 sin a) - 0.41 (1 - exp(-17/AR))] sin a, C_d90 = 2.0
-// (the 2-D plate), plus skin friction on both faces, C_f = 0.455 / (log10 Re)^2.58.
-#include <algorithm>
-#include <bit>
-#include <cmath>
-#include <cstdint>
-
-#include "stages.hpp"
+// The drag of every node of a chain (chain_drag.hpp has the models and their sources).
+//
+// A line's nodes are worked in passes over the chain, each a few operations a node: the tangent,
+// its length, the flow across the line, its speed, C_D(Re), the coefficient. Done node by node,
+// each node's chain of two square roots and two divisions waited on the one before, and the
+// processor could overlap little of one node with the next (the line's drag and update were a
+// third of a flight); in passes, every node of a pass is independent of the others, and the
+// square roots and divisions go two at a time (SSE2, baseline x86-64: the same bits anywhere).
+#include "chain_drag.hpp"
 
 namespace kenka::detail {
 
 namespace {
 
-// log10 of a normal positive x to about 1e-13, inline: the line's drag takes one per node and
-// substep, and the library's log10 was a tenth of a flight's time. x = m 2^e with m in
-// [1/sqrt 2, sqrt 2), ln m = 2 atanh s = 2 (s + s^3/3 + s^5/5 + ...) with s = (m - 1)/(m + 1),
-// |s| <= 0.1716: the terms to s^13 leave less than 5e-13.
-double log10_inline(double x) {
-  const auto bits = std::bit_cast<std::uint64_t>(x);
-  int e = static_cast<int>((bits >> 52) & 0x7ff) - 1023;
-  double m = std::bit_cast<double>((bits & 0x000fffffffffffffull) | 0x3ff0000000000000ull);  // [1, 2)
-  if (m > 1.4142135623730951) {
-    m *= 0.5;
-    ++e;
+struct DragWork {
+  std::vector<double> len2, inv_len, speed;
+};
+
+void line_drag(const ChainDragConstants& k, const ChainState& c, const Vec3* wind, ChainScratch& cs) {
+  const int nodes = static_cast<int>(c.x.size());
+  const int last = nodes - 1;
+  thread_local DragWork wk;
+  wk.len2.resize(nodes);
+  wk.inv_len.resize(nodes);
+  wk.speed.resize(nodes);
+  const Vec3* x = c.x.data();
+  const Vec3* v = c.v.data();
+  const double* rest = c.rest_m.data();
+  Vec3* tangent = cs.tangent.data();
+  double* normal_coef = cs.drag_normal.data();
+  double* len2 = wk.len2.data();
+  double* inv_len = wk.inv_len.data();
+  double* speed = wk.speed.data();
+  // The tangent at a node: along the chord of its two neighbours.
+  for (int j = 0; j < nodes; ++j) {
+    const Vec3 t = x[std::min(last, j + 1)] - x[std::max(0, j - 1)];
+    tangent[j] = t;
+    len2[j] = t.squaredNorm();
   }
-  const double s = (m - 1.0) / (m + 1.0);
-  const double s2 = s * s;
-  const double series =
-      s * (1.0 + s2 * (1.0 / 3 + s2 * (1.0 / 5 + s2 * (1.0 / 7 + s2 * (1.0 / 9 + s2 * (1.0 / 11 + s2 / 13))))));
-  constexpr double kLn2 = 0.6931471805599453, kInvLn10 = 0.4342944819032518;
-  return (2.0 * series + e * kLn2) * kInvLn10;
+  for (int j = 0; j < nodes; ++j) {
+    // + 1e-300 leaves any length of a real chain as it is and keeps 0 from being divided by,
+    // without a branch in the packed loop; a node whose neighbours coincide takes z as its
+    // tangent below.
+    inv_len[j] = 1.0 / (std::sqrt(len2[j]) + 1e-300);
+  }
+  // The flow across the line: U_n = U - (U.t) t, with U the air's velocity past the node.
+  for (int j = 0; j < nodes; ++j) {
+    const Vec3 t = len2[j] > 0.0 ? Vec3(tangent[j] * inv_len[j]) : Vec3(0.0, 0.0, 1.0);
+    tangent[j] = t;
+    const Vec3 u = wind[j] - v[j];
+    const Vec3 un = u - u.dot(t) * t;
+    len2[j] = un.squaredNorm();
+  }
+  for (int j = 0; j < nodes; ++j) speed[j] = std::sqrt(len2[j]);
+  // F = 1/2 rho C_D(Re) d l |U_n| U_n: as a coefficient on U_n.
+  for (int j = 0; j < nodes; ++j) {
+    const double len = 0.5 * ((j > 0 ? rest[j - 1] : 0.0) + (j < last ? rest[j] : 0.0));
+    normal_coef[j] = k.half_rho_width * cylinder_cd(speed[j] * k.re_per_speed) * len * speed[j];
+  }
+  cs.drag_tangent.assign(nodes, 0.0);  // a cylinder has no drag along itself (Hoerner)
 }
 
-double cylinder_cd(double re) {
-  // Points of White (1991), linear in log10(Re) between them: log10 100 = 2, log10 300 = 2.477,
-  // log10 1000 = 3.
-  if (re <= 100.0) return 1.45;
-  if (re >= 1000.0) return 1.0;
-  constexpr double kLg300 = 2.4771212547196624;
-  constexpr double kSlopeLow = (1.2 - 1.45) / (kLg300 - 2.0), kSlopeHigh = (1.0 - 1.2) / (3.0 - kLg300);
-  const double lg = log10_inline(re);
-  if (lg < kLg300) return 1.45 + (lg - 2.0) * kSlopeLow;
-  return 1.2 + (lg - kLg300) * kSlopeHigh;
+void ribbon_drag(const ChainDragConstants& k, const ChainState& c, const Vec3* wind, ChainScratch& cs) {
+  const int nodes = static_cast<int>(c.x.size());
+  const int last = nodes - 1;
+  for (int j = 0; j < nodes; ++j) {
+    const double len = 0.5 * ((j > 0 ? c.rest_m[j - 1] : 0.0) + (j < last ? c.rest_m[j] : 0.0));
+    const NodeDrag d = ribbon_node_drag(k, c.x.data(), j, last, len, c.v[j], wind[j]);
+    cs.tangent[j] = d.tangent;
+    cs.drag_normal[j] = d.normal_coef;
+    cs.drag_tangent[j] = d.tangent_coef;
+  }
 }
 
 }  // namespace
 
-NodeDrag chain_node_drag(const Model& model, const ChainMaterial& mat, const ChainState& c, int j, const Vec3& wind) {
-  const int last = static_cast<int>(c.x.size()) - 1;
-  const Vec3 a = c.x[std::max(0, j - 1)];
-  const Vec3 b = c.x[std::min(last, j + 1)];
-  Vec3 t = b - a;
-  const double tn = t.norm();
-  t = tn > 0.0 ? Vec3(t / tn) : Vec3(0.0, 0.0, 1.0);
-  const double len = 0.5 * ((j > 0 ? c.rest_m[j - 1] : 0.0) + (j < last ? c.rest_m[j] : 0.0));
-  const Vec3 u = wind - c.v[j];
-  const double ut = u.dot(t);
-  const Vec3 un = u - ut * t;
-  const double un_norm = un.norm();
-  const double rho = model.env.air_density_kg_m3;
-  const double nu = model.env.air_kinematic_viscosity_m2_s;
-  NodeDrag d{t, 0.0, 0.0};
-  if (mat.drag == ChainDrag::Cylinder) {
-    const double re = un_norm * mat.width_m / nu;
-    d.normal_coef = 0.5 * rho * cylinder_cd(re) * mat.width_m * len * un_norm;
-    return d;
+void chain_drag(const Model& model, const ChainMaterial& mat, const ChainState& c, const Vec3* wind, ChainScratch& cs) {
+  const std::size_t nodes = c.x.size();
+  cs.tangent.resize(nodes);
+  cs.drag_normal.resize(nodes);
+  cs.drag_tangent.resize(nodes);
+  const ChainDragConstants k(model, mat);
+  if (k.cylinder) {
+    line_drag(k, c, wind, cs);
+  } else {
+    ribbon_drag(k, c, wind, cs);
   }
-  const double speed = u.norm();
-  if (speed < 1e-9 || len <= 0.0) return d;
-  const double sin_a = un_norm / speed;
-  const double ar = mat.width_m / len;
-  const double cn = 2.0 * (1.0 / (0.56 + 0.44 * sin_a) - 0.41 * (1.0 - std::exp(-17.0 / ar))) * sin_a;
-  const double area = mat.width_m * len;
-  // Normal force 1/2 rho C_N S |U|^2 along U_n: as a coefficient on U_n.
-  if (un_norm > 1e-9) d.normal_coef = 0.5 * rho * cn * area * speed * speed / un_norm;
-  const double re = std::max(speed * len / nu, 10.0);
-  const double lg = std::log10(re);
-  const double cf = 0.455 / std::pow(lg, 2.58);
-  d.tangent_coef = 0.5 * rho * cf * 2.0 * area * speed;
-  return d;
+}
+
+NodeDrag chain_node_drag(const Model& model, const ChainMaterial& mat, const ChainState& c, int j, const Vec3& wind) {
+  ChainScratch cs;
+  const std::vector<Vec3> winds(c.x.size(), wind);
+  chain_drag(model, mat, c, winds.data(), cs);
+  return {cs.tangent[j], cs.drag_normal[j], cs.drag_tangent[j]};
 }
 
 }  // namespace kenka::detail

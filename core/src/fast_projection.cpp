@@ -49,6 +49,7 @@ struct ProjectionWork {
   std::vector<char> active;
   std::vector<double> diag_base, couple;  // the system before rows are dropped
   std::vector<Vec3> x_saved;
+  std::vector<double> len, inv_len;  // per segment, this step
 };
 
 // One Newton step of the chain's constraints. Returns the largest strain before the step.
@@ -71,12 +72,24 @@ double project_chain_once(const KiteModel& km, const ChainEnds& ends, ChainState
   char* active = wk.active.data();
   double worst = 0.0;
   bool any = false;
+  // In passes (see chain_drag.cpp): the segments, their lengths and inverses packed, the rest.
+  wk.len.resize(n);
+  wk.inv_len.resize(n);
+  double* seg_len = wk.len.data();
+  double* inv_len = wk.inv_len.data();
   for (int i = 0; i < n; ++i) {
-    const Vec3 e = x[i + 1] - x[i];
+    grad[i] = x[i + 1] - x[i];
+    seg_len[i] = grad[i].squaredNorm();
+  }
+  for (int i = 0; i < n; ++i) {
+    seg_len[i] = std::sqrt(seg_len[i]);
+    inv_len[i] = 1.0 / (seg_len[i] + 1e-300);  // + 1e-300: 0 is not divided by; a real length is as it was
+  }
+  for (int i = 0; i < n; ++i) {
     const double l = rest[i];
-    const double len = std::sqrt(e.squaredNorm());
+    const double len = seg_len[i];
     c[i] = len - l;
-    grad[i] = len > 0.0 ? Vec3(e * (1.0 / len)) : Vec3::Zero();
+    grad[i] = len > 0.0 ? Vec3(grad[i] * inv_len[i]) : Vec3::Zero();
     // A slack segment that has pulled this substep joins too: it may give that back.
     active[i] = len > l * (1.0 - kSlackStrain) || cs.impulse_sum[i] > 0.0;
     any = any || active[i];
@@ -199,27 +212,64 @@ double project_chain_once(const KiteModel& km, const ChainEnds& ends, ChainState
   return worst;
 }
 
+// The tails brought to their lengths in turn, each fully, until a sweep moves none of them.
+// Returns the tails' worst strain of that last sweep (their strains now) and sets `moved` when
+// any of them moved.
+double project_tails(const Model& model, const FlierModel& flier, FlierState& s, FlierScratch& scratch,
+                     ProjectionWork& wk, bool& moved) {
+  const double tol = model.projection.strain_tolerance;
+  const int max_iterations = model.projection.max_iterations;
+  double worst = 0.0;
+  for (int sweep = 0; sweep < max_iterations; ++sweep) {
+    bool swept_still = true;
+    worst = 0.0;
+    for (std::size_t t = 0; t < s.tails.size(); ++t) {
+      for (int it = 0; it < max_iterations; ++it) {
+        const double w = project_chain_once(flier.kite, tail_ends(flier, t), s.tails[t], scratch.chains[1 + t], s.kite,
+                                            scratch.kite, tol, wk);
+        if (w <= tol) {
+          worst = std::max(worst, w);
+          break;
+        }
+        swept_still = false;
+        moved = true;
+        if (it + 1 == max_iterations) worst = std::max(worst, max_strain(s.tails[t]));
+      }
+    }
+    if (swept_still) break;
+  }
+  return worst;
+}
+
 }  // namespace
 
+// The tails come first and are taken to their lengths before the line: their unconstrained step
+// leaves them stretched far more than the line (measured on the benchmark's 200-segment flight:
+// 7-14 % against 0.09 %, the ribbons' drag on nodes of 8 mm), and each of their corrections
+// moves the kite. Projected after the line, they moved it enough to stretch the line's last
+// segment to 2e-5 again, and the line took two Newton steps and two more checks a substep;
+// after them, the line's one step leaves it within 1e-7 and one check ends the substep.
 double fast_projection(const Model& model, const FlierModel& flier, FlierState& s, FlierScratch& scratch, double) {
   thread_local ProjectionWork wk;
   const auto& settings = model.projection;
+  const double tol = settings.strain_tolerance;
   const ChainEnds line = line_ends(flier, s);
   for (int it = 0; it < settings.max_iterations; ++it) {
-    const double tol = settings.strain_tolerance;
-    double worst = project_chain_once(flier.kite, line, s.line, scratch.chains[0], s.kite, scratch.kite, tol, wk);
-    for (std::size_t t = 0; t < s.tails.size(); ++t) {
-      worst = std::max(worst, project_chain_once(flier.kite, tail_ends(flier, t), s.tails[t], scratch.chains[1 + t],
-                                                 s.kite, scratch.kite, tol, wk));
-    }
+    bool tails_moved = false;
+    double worst = project_tails(model, flier, s, scratch, wk, tails_moved);
+    const double line_worst =
+        project_chain_once(flier.kite, line, s.line, scratch.chains[0], s.kite, scratch.kite, tol, wk);
+    worst = std::max(worst, line_worst);
+    bool moved = line_worst > tol;
     if (s.line_cut && s.remnant.segments() > 0) {
-      worst = std::max(worst, project_chain_once(flier.kite, remnant_ends(), s.remnant, scratch.chains[remnant_slot(s)],
-                                                 s.kite, scratch.kite, tol, wk));
+      const double w = project_chain_once(flier.kite, remnant_ends(), s.remnant, scratch.chains[remnant_slot(s)],
+                                          s.kite, scratch.kite, tol, wk);
+      worst = std::max(worst, w);
+      moved = moved || w > tol;
     }
-
-    // Nothing moved in a round that found every chain within tolerance, so its strains are
-    // the chains' now.
-    if (worst <= settings.strain_tolerance) return worst;
+    // The tails ended on a sweep that moved nothing, and neither line moved after it: every
+    // strain found is the chain's now.
+    if (!moved) return worst;
   }
   double left = max_strain(s.line);
   for (const auto& t : s.tails) left = std::max(left, max_strain(t));

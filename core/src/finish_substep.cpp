@@ -9,14 +9,15 @@ namespace kenka::detail {
 namespace {
 
 void chain_finish(ChainState& c, const ChainScratch& cs, double h) {
+  const double inv_h = 1.0 / h;
   for (std::size_t j = 0; j < c.x.size(); ++j) {
-    if (cs.inv_mass[j] != 0.0) c.v[j] = (c.x[j] - cs.x_prev[j]) / h;
+    if (cs.inv_mass[j] != 0.0) c.v[j] = (c.x[j] - cs.x_prev[j]) * inv_h;
   }
   // Constraint force of segment i: |grad C_i| sum(mu_i) / h^2, with |grad C_i| = 1 for
   // C_i = |e_i| - l_i.
   c.tension_n.resize(c.rest_m.size());
   for (std::size_t i = 0; i < c.rest_m.size(); ++i) {
-    c.tension_n[i] = cs.spring_n[i] + cs.impulse_sum[i] / (h * h);
+    c.tension_n[i] = cs.spring_n[i] + cs.impulse_sum[i] * (inv_h * inv_h);
   }
 }
 

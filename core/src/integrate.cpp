@@ -2,6 +2,7 @@
 // Linearly implicit in the stiff terms, so a light kite or tail in a gale stays stable: node
 // drag, the kite's aerodynamic damping of rotation, and its translational drag (Jacobian
 // 2|F|/|U|). The projection then moves each body through the same implicit mass.
+#include <algorithm>
 #include <cmath>
 
 #include "stages.hpp"
@@ -57,40 +58,53 @@ void attach_to_kite(const ChainEnds& ends, const KiteBodyState& kite, ChainState
   c.v[j] = v;
 }
 
-void integrate_chain(const Model& model, const WindGridState& wind_state, const ChainMaterial& mat, const ChainEnds& ends, ChainState& c,
-                     ChainScratch& cs, double h) {
+void integrate_chain(const Model& model, const WindGridState& wind_state, const ChainMaterial& mat,
+                     const ChainEnds& ends, ChainState& c, ChainScratch& cs, double h) {
   const int nodes = static_cast<int>(c.x.size());
   cs.w_normal.assign(nodes, 0.0);
   cs.w_tangent.assign(nodes, 0.0);
-  cs.tangent.assign(nodes, Vec3::Zero());
-  // The wind at every node in one call (the grid samples them together).
+  cs.m_normal.assign(nodes, 0.0);
+  // The wind at every node in one call (the grid samples them together), then the drag.
   wind_at_batch(model, wind_state, c.x, cs.wind);
+  chain_drag(model, mat, c, cs.wind.data(), cs);
   // Raw pointers: through the vectors the compiler reloads each one's data after every store.
   const double* inv_mass = cs.inv_mass.data();
+  const double* mass = cs.mass.data();
+  const double* drag_n = cs.drag_normal.data();
+  const double* drag_t = cs.drag_tangent.data();
   const Vec3* wind_at = cs.wind.data();
   const Vec3* force = cs.force.data();
   Vec3* v = c.v.data();
   double* w_normal = cs.w_normal.data();
   double* w_tangent = cs.w_tangent.data();
+  double* m_normal = cs.m_normal.data();
   Vec3* tangent = cs.tangent.data();
+  // The implicit masses first, in a pass of their own (its divisions are independent).
   for (int j = 0; j < nodes; ++j) {
-    const double w = inv_mass[j];
-    if (w == 0.0) continue;
-    const double m = 1.0 / w;
+    const double m_n = mass[j] + h * drag_n[j];
+    m_normal[j] = m_n;
+    w_normal[j] = 1.0 / (m_n + 1e-300);  // + 1e-300: see chain_drag.cpp; nodes that do not move are set below
+  }
+  for (int j = 0; j < nodes; ++j) {
+    if (inv_mass[j] == 0.0) {
+      tangent[j] = Vec3::Zero();
+      m_normal[j] = 0.0;
+      w_normal[j] = 0.0;
+      continue;
+    }
+    const double m = mass[j];
     const Vec3& wind = wind_at[j];
-    const NodeDrag d = chain_node_drag(model, mat, c, j, wind);
     // m (v' - v) / h = F + a P_n (wind - v') + b P_t (wind - v'), solved for v' on the
     // normal plane and the tangent separately.
     const Vec3 rhs = m * v[j] + h * force[j];
-    const Vec3 rhs_n = rhs + h * d.normal_coef * wind;
-    const Vec3 rhs_t = rhs + h * d.tangent_coef * wind;
-    const Vec3& t = d.tangent;
-    const double w_n = 1.0 / (m + h * d.normal_coef);
-    const double w_t = 1.0 / (m + h * d.tangent_coef);
-    v[j] = (rhs_n - rhs_n.dot(t) * t) * w_n + (rhs_t.dot(t) * w_t) * t;
-    w_normal[j] = w_n;
+    const Vec3 rhs_n = rhs + h * drag_n[j] * wind;
+    const Vec3& t = tangent[j];
+    // A line has no drag along itself: there 1 / (m + 0) is the node's inverse mass.
+    const bool along = drag_t[j] != 0.0;
+    const Vec3 rhs_t = along ? Vec3(rhs + h * drag_t[j] * wind) : rhs;
+    const double w_t = along ? 1.0 / (m + h * drag_t[j]) : inv_mass[j];
+    v[j] = (rhs_n - rhs_n.dot(t) * t) * w_normal[j] + (rhs_t.dot(t) * w_t) * t;
     w_tangent[j] = w_t;
-    tangent[j] = t;
   }
   Vec3* x = c.x.data();
   for (int j = 0; j < nodes; ++j) {

@@ -25,12 +25,15 @@ struct KiteScratch {
 
 struct ChainScratch {
   std::vector<Vec3> force;       // per node: springs and gravity
+  std::vector<double> mass;      // per node, kg; 0 where inv_mass is 0
   std::vector<double> inv_mass;  // per node; 0 for the hand and for nodes on the kite
   // Per node, the inverse of M + h D from the implicit drag: 1/(m + h a) across the chain,
   // 1/(m + h b) along its tangent. Zero where inv_mass is zero.
   std::vector<double> w_normal, w_tangent;
-  std::vector<Vec3> tangent;
-  std::vector<Vec3> wind;  // per node, this substep
+  std::vector<double> m_normal;                   // m + h a: 1 / w_normal
+  std::vector<Vec3> tangent;                      // per node: the chain's direction there
+  std::vector<double> drag_normal, drag_tangent;  // per node: drag coefficients (chain_drag.cpp), N s/m
+  std::vector<Vec3> wind;                         // per node, this substep
   std::vector<Vec3> x_prev;
   std::vector<double> impulse_sum;  // per segment: sum of projection multipliers this substep
   std::vector<double> spring_n;     // per segment: eq. (3) force this substep
@@ -100,7 +103,9 @@ void integrate_chain(const Model& model, const WindGridState& wind, const ChainM
 // Puts the chain's kite-attached node where the kite now is.
 void attach_to_kite(const ChainEnds& ends, const KiteBodyState& kite, ChainState& c);
 
-// chain_drag.cpp: the drag coefficients of a node, for the implicit update.
+// chain_drag.cpp: the drag coefficients of every node (cs.tangent, drag_normal, drag_tangent),
+// for the implicit update; one node's, for tests.
+void chain_drag(const Model& model, const ChainMaterial& mat, const ChainState& c, const Vec3* wind, ChainScratch& cs);
 struct NodeDrag {
   Vec3 tangent;
   double normal_coef;   // F_n = normal_coef * (wind - v)_n, N s/m

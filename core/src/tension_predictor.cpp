@@ -40,21 +40,28 @@ void predict_line_tension(const FlierModel& flier, FlierState& s, FlierScratch& 
   if (n < 2 || static_cast<int>(line.tension_n.size()) != n || ks.inv_mass <= 0.0) return;
   const ChainEnds ends = line_ends(flier, s);
 
-  thread_local std::vector<double> k, diag, off;
+  thread_local std::vector<double> k, diag, off, len;
   thread_local std::vector<Vec3> rhs, dx;
   k.resize(n);
   diag.resize(n);
   off.resize(n);
+  len.resize(n);
   rhs.resize(n);
   dx.resize(n);
   const Vec3* x = line.x.data();
   bool any = false;
+  // In passes (see chain_drag.cpp): the lengths, the stiffnesses packed, then which may pull.
+  for (int i = 0; i < n; ++i) len[i] = (x[i + 1] - x[i]).squaredNorm();
+  const double h2 = h * h;
   for (int i = 0; i < n; ++i) {
+    len[i] = std::sqrt(len[i]);
     // The spring of eq. (3) is already among this substep's forces: only the rest is the
-    // constraint's.
+    // constraint's. + 1e-300: a length of 0 is not divided by (it is left out below).
+    k[i] = h2 * (line.tension_n[i] - cs.spring_n[i]) / (len[i] + 1e-300);
+  }
+  for (int i = 0; i < n; ++i) {
     const double t_n = line.tension_n[i] - cs.spring_n[i];
-    const double len = std::sqrt((x[i + 1] - x[i]).squaredNorm());
-    k[i] = (std::isfinite(t_n) && t_n > 0.0 && len > 0.0) ? h * h * t_n / len : 0.0;
+    if (!(std::isfinite(t_n) && t_n > 0.0 && len[i] > 0.0)) k[i] = 0.0;
     any = any || k[i] > 0.0;
   }
   if (!any) return;
@@ -71,7 +78,7 @@ void predict_line_tension(const FlierModel& flier, FlierState& s, FlierScratch& 
     const double k_right = j < n ? k[j] : 0.0;
     const double w = j < n ? cs.w_normal[j] : w_kite;
     if (!(w > 0.0)) return;  // a node that cannot move: nothing to predict with
-    diag[r] = 1.0 / w + k_left + k_right;
+    diag[r] = (j < n ? cs.m_normal[j] : 1.0 / w_kite) + k_left + k_right;
     off[r] = -k_right;
     Vec3 f = k_left * (x[j - 1] - x[j]);
     if (j < n) f += k_right * (x[j + 1] - x[j]);
@@ -82,7 +89,8 @@ void predict_line_tension(const FlierModel& flier, FlierState& s, FlierScratch& 
   apply_kite_correction(flier.kite, s.kite, ks, lever, dx[n - 1] * (1.0 / w_kite));
   attach_to_kite(ends, s.kite, line);  // the tails follow the kite in the projection, which attaches each chain first
   // What each spring pulled, in the projection's units (mu = T h^2).
-  for (int i = 0; i < n; ++i) cs.impulse_sum[i] = k[i] * std::sqrt((line.x[i + 1] - line.x[i]).squaredNorm());
+  for (int i = 0; i < n; ++i) len[i] = (line.x[i + 1] - line.x[i]).squaredNorm();
+  for (int i = 0; i < n; ++i) cs.impulse_sum[i] = k[i] * std::sqrt(len[i]);
   // The prediction may already leave every segment within the tolerance (at small substeps it
   // does): the projection still takes a step, so that the tension is what holds the line at
   // its length and not the last one carried on. Skipped, the tension wandered by 10 % a tick

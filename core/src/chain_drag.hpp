@@ -1,0 +1,102 @@
+// Air drag on the nodes of lines and tails, as coefficients for an implicit update.
+// Line (cylinder): Hoerner's cross-flow principle, only the flow normal to the line drags,
+// F = 1/2 rho C_D d l |U_n| U_n, with C_D(Re) for a circular cylinder from White (1991):
+// 1.45 at Re 100, 1.2 at Re 300, 1.0 at Re 1000 (linear in log10 Re, held outside).
+// Tail (ribbon): no published tail drag data was found, so a ribbon segment is a small flat
+// plate: normal force 1/2 rho C_N(a) S |U|^2 with Hoerner's C_N and Lindenburg's aspect-ratio
+// term, C_N = C_d90 [1/(0.56 + 0.44 sin a) - 0.41 (1 - exp(-17/AR))] sin a, C_d90 = 2.0
+// (the 2-D plate), plus skin friction on both faces, C_f = 0.455 / (log10 Re)^2.58.
+// Private to chain_drag.cpp and its tests.
+#pragma once
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <cstdint>
+
+#include "stages.hpp"
+
+namespace kenka::detail {
+
+// log10 of a normal positive x to about 1e-13. x = m 2^e with m in [1/sqrt 2, sqrt 2),
+// ln m = 2 atanh s = 2 (s + s^3/3 + s^5/5 + ...) with s = (m - 1)/(m + 1), |s| <= 0.1716:
+// the terms to s^13 leave less than 5e-13. The polynomial in s^2 is summed in pairs (Estrin's
+// scheme), so its multiplications do not wait on each other one by one.
+inline double log10_inline(double x) {
+  const auto bits = std::bit_cast<std::uint64_t>(x);
+  int e = static_cast<int>((bits >> 52) & 0x7ff) - 1023;
+  double m = std::bit_cast<double>((bits & 0x000fffffffffffffull) | 0x3ff0000000000000ull);  // [1, 2)
+  if (m > 1.4142135623730951) {
+    m *= 0.5;
+    ++e;
+  }
+  const double s = (m - 1.0) / (m + 1.0);
+  const double s2 = s * s;
+  const double s4 = s2 * s2;
+  const double s8 = s4 * s4;
+  const double low = (1.0 + s2 * (1.0 / 3)) + s4 * (1.0 / 5 + s2 * (1.0 / 7));
+  const double high = (1.0 / 9 + s2 * (1.0 / 11)) + s4 * (1.0 / 13);
+  const double series = s * (low + s8 * high);
+  constexpr double kLn2 = 0.6931471805599453, kInvLn10 = 0.4342944819032518;
+  return (2.0 * series + e * kLn2) * kInvLn10;
+}
+
+inline double cylinder_cd(double re) {
+  // Points of White (1991), linear in log10(Re) between them: log10 100 = 2, log10 300 = 2.477,
+  // log10 1000 = 3.
+  if (re <= 100.0) return 1.45;
+  if (re >= 1000.0) return 1.0;
+  constexpr double kLg300 = 2.4771212547196624;
+  constexpr double kSlopeLow = (1.2 - 1.45) / (kLg300 - 2.0), kSlopeHigh = (1.0 - 1.2) / (3.0 - kLg300);
+  const double lg = log10_inline(re);
+  if (lg < kLg300) return 1.45 + (lg - 2.0) * kSlopeLow;
+  return 1.2 + (lg - kLg300) * kSlopeHigh;
+}
+
+// What a chain's drag needs that is the same at every node.
+struct ChainDragConstants {
+  bool cylinder = true;
+  double half_rho = 0.0;        // 1/2 rho, kg/m^3
+  double width_m = 0.0;         // diameter of a line, width of a ribbon
+  double re_per_speed = 0.0;    // width / nu, s/m: Re of a line at 1 m/s across it
+  double inv_nu = 0.0;          // 1 / nu, s/m^2
+  double half_rho_width = 0.0;  // 1/2 rho width
+  ChainDragConstants(const Model& model, const ChainMaterial& mat)
+      : cylinder(mat.drag == ChainDrag::Cylinder),
+        half_rho(0.5 * model.env.air_density_kg_m3),
+        width_m(mat.width_m),
+        re_per_speed(mat.width_m / model.env.air_kinematic_viscosity_m2_s),
+        inv_nu(1.0 / model.env.air_kinematic_viscosity_m2_s),
+        half_rho_width(0.5 * model.env.air_density_kg_m3 * mat.width_m) {}
+};
+
+// The drag of ribbon node j with the air moving at `wind` past it; `len` is the length of chain
+// it stands for (half of each segment beside it). A line's nodes go through chain_drag's passes.
+inline NodeDrag ribbon_node_drag(const ChainDragConstants& k, const Vec3* x, int j, int last, double len, const Vec3& v,
+                                 const Vec3& wind) {
+  const Vec3 a = x[std::max(0, j - 1)];
+  const Vec3 b = x[std::min(last, j + 1)];
+  Vec3 t = b - a;
+  const double tn = std::sqrt(t.squaredNorm());
+  t = tn > 0.0 ? Vec3(t * (1.0 / tn)) : Vec3(0.0, 0.0, 1.0);
+  const Vec3 u = wind - v;
+  const double ut = u.dot(t);
+  const Vec3 un = u - ut * t;
+  const double un_norm = std::sqrt(un.squaredNorm());
+  NodeDrag d{t, 0.0, 0.0};
+  const double speed = std::sqrt(u.squaredNorm());
+  if (speed < 1e-9 || len <= 0.0) return d;
+  const double sin_a = un_norm / speed;
+  const double ar = k.width_m / len;
+  const double cn = 2.0 * (1.0 / (0.56 + 0.44 * sin_a) - 0.41 * (1.0 - std::exp(-17.0 / ar))) * sin_a;
+  const double area = k.width_m * len;
+  // Normal force 1/2 rho C_N S |U|^2 along U_n: as a coefficient on U_n.
+  if (un_norm > 1e-9) d.normal_coef = k.half_rho * cn * area * speed * speed / un_norm;
+  const double re = std::max(speed * len * k.inv_nu, 10.0);
+  const double lg = log10_inline(re);
+  const double cf = 0.455 / std::pow(lg, 2.58);
+  d.tangent_coef = k.half_rho * cf * 2.0 * area * speed;
+  return d;
+}
+
+}  // namespace kenka::detail
