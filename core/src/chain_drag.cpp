@@ -63,9 +63,16 @@ void line_drag(const ChainDragConstants& k, const ChainState& c, const Vec3* win
 void ribbon_drag(const ChainDragConstants& k, const ChainState& c, const Vec3* wind, ChainScratch& cs) {
   const int nodes = static_cast<int>(c.x.size());
   const int last = nodes - 1;
+  // The aspect ratio's exponential once for each length of ribbon a node stands for (a tail's
+  // segments are mostly of one length), not once a node and substep.
+  double memo_len = -1.0, memo_term = 0.0;
   for (int j = 0; j < nodes; ++j) {
     const double len = 0.5 * ((j > 0 ? c.rest_m[j - 1] : 0.0) + (j < last ? c.rest_m[j] : 0.0));
-    const NodeDrag d = ribbon_node_drag(k, c.x.data(), j, last, len, c.v[j], wind[j]);
+    if (len != memo_len && len > 0.0) {
+      memo_len = len;
+      memo_term = ribbon_aspect_term(k, len);
+    }
+    const NodeDrag d = ribbon_node_drag(k, c.x.data(), j, last, len, memo_term, c.v[j], wind[j]);
     cs.tangent[j] = d.tangent;
     cs.drag_normal[j] = d.normal_coef;
     cs.drag_tangent[j] = d.tangent_coef;

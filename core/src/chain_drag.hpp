@@ -72,8 +72,13 @@ struct ChainDragConstants {
 
 // The drag of ribbon node j with the air moving at `wind` past it; `len` is the length of chain
 // it stands for (half of each segment beside it). A line's nodes go through chain_drag's passes.
-inline NodeDrag ribbon_node_drag(const ChainDragConstants& k, const Vec3* x, int j, int last, double len, const Vec3& v,
-                                 const Vec3& wind) {
+// `ar_term`: Lindenburg's 0.41 (1 - exp(-17 / AR)) for this node's aspect ratio AR = width / len
+// (ribbon_aspect_term).
+inline double ribbon_aspect_term(const ChainDragConstants& k, double len) {
+  return 0.41 * (1.0 - std::exp(-17.0 / (k.width_m / len)));
+}
+inline NodeDrag ribbon_node_drag(const ChainDragConstants& k, const Vec3* x, int j, int last, double len,
+                                 double ar_term, const Vec3& v, const Vec3& wind) {
   const Vec3 a = x[std::max(0, j - 1)];
   const Vec3 b = x[std::min(last, j + 1)];
   Vec3 t = b - a;
@@ -87,8 +92,7 @@ inline NodeDrag ribbon_node_drag(const ChainDragConstants& k, const Vec3* x, int
   const double speed = std::sqrt(u.squaredNorm());
   if (speed < 1e-9 || len <= 0.0) return d;
   const double sin_a = un_norm / speed;
-  const double ar = k.width_m / len;
-  const double cn = 2.0 * (1.0 / (0.56 + 0.44 * sin_a) - 0.41 * (1.0 - std::exp(-17.0 / ar))) * sin_a;
+  const double cn = 2.0 * (1.0 / (0.56 + 0.44 * sin_a) - ar_term) * sin_a;
   const double area = k.width_m * len;
   // Normal force 1/2 rho C_N S |U|^2 along U_n: as a coefficient on U_n.
   if (un_norm > 1e-9) d.normal_coef = k.half_rho * cn * area * speed * speed / un_norm;

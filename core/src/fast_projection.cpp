@@ -53,10 +53,19 @@ struct ProjectionWork {
 };
 
 // One Newton step of the chain's constraints. Returns the largest strain before the step.
+// `expect_within`: the chain is likely within the tolerance already (a step just took it there
+// from near), so its strain is checked first by max_strain, which takes no square root or
+// division where a segment is within the strain found so far; the same value as the step's own
+// evaluation, which follows only when a step is due.
 double project_chain_once(const KiteModel& km, const ChainEnds& ends, ChainState& chain, ChainScratch& cs,
-                          KiteBodyState& kite, KiteScratch& ks, double tolerance, ProjectionWork& wk) {
+                          KiteBodyState& kite, KiteScratch& ks, double tolerance, ProjectionWork& wk,
+                          bool expect_within) {
   const int n = chain.segments();
   attach_to_kite(ends, kite, chain);
+  if (expect_within && !cs.must_project) {
+    const double strain = max_strain(chain);
+    if (strain <= tolerance) return strain;
+  }
   wk.grad.resize(n);
   wk.c.resize(n);
   wk.diag.resize(n);
@@ -212,21 +221,27 @@ double project_chain_once(const KiteModel& km, const ChainEnds& ends, ChainState
   return worst;
 }
 
+// A Newton step from a strain below this leaves a chain well within the tolerance (the
+// convergence is quadratic: a tail at 2e-6 before its step is at 1e-12 after it).
+constexpr double kExpectWithin = 1e-4;
+
 // The tails brought to their lengths in turn, each fully, until a sweep moves none of them.
 // Returns the tails' worst strain of that last sweep (their strains now) and sets `moved` when
 // any of them moved.
 double project_tails(const Model& model, const FlierModel& flier, FlierState& s, FlierScratch& scratch,
                      ProjectionWork& wk, bool& moved) {
-  const double tol = model.projection.strain_tolerance;
+  const double tol = model.projection.tail_strain_tolerance;
   const int max_iterations = model.projection.max_iterations;
   double worst = 0.0;
   for (int sweep = 0; sweep < max_iterations; ++sweep) {
     bool swept_still = true;
     worst = 0.0;
     for (std::size_t t = 0; t < s.tails.size(); ++t) {
+      double last = 1.0;  // the tail's strain before its last step in this sweep
       for (int it = 0; it < max_iterations; ++it) {
         const double w = project_chain_once(flier.kite, tail_ends(flier, t), s.tails[t], scratch.chains[1 + t], s.kite,
-                                            scratch.kite, tol, wk);
+                                            scratch.kite, tol, wk, sweep > 0 || last < kExpectWithin);
+        last = w;
         if (w <= tol) {
           worst = std::max(worst, w);
           break;
@@ -258,12 +273,12 @@ double fast_projection(const Model& model, const FlierModel& flier, FlierState& 
     bool tails_moved = false;
     double worst = project_tails(model, flier, s, scratch, wk, tails_moved);
     const double line_worst =
-        project_chain_once(flier.kite, line, s.line, scratch.chains[0], s.kite, scratch.kite, tol, wk);
+        project_chain_once(flier.kite, line, s.line, scratch.chains[0], s.kite, scratch.kite, tol, wk, it > 0);
     worst = std::max(worst, line_worst);
     bool moved = line_worst > tol;
     if (s.line_cut && s.remnant.segments() > 0) {
       const double w = project_chain_once(flier.kite, remnant_ends(), s.remnant, scratch.chains[remnant_slot(s)],
-                                          s.kite, scratch.kite, tol, wk);
+                                          s.kite, scratch.kite, tol, wk, it > 0);
       worst = std::max(worst, w);
       moved = moved || w > tol;
     }

@@ -61,9 +61,9 @@ void attach_to_kite(const ChainEnds& ends, const KiteBodyState& kite, ChainState
 void integrate_chain(const Model& model, const WindGridState& wind_state, const ChainMaterial& mat,
                      const ChainEnds& ends, ChainState& c, ChainScratch& cs, double h) {
   const int nodes = static_cast<int>(c.x.size());
-  cs.w_normal.assign(nodes, 0.0);
-  cs.w_tangent.assign(nodes, 0.0);
-  cs.m_normal.assign(nodes, 0.0);
+  cs.w_normal.resize(nodes);
+  cs.w_tangent.resize(nodes);
+  cs.m_normal.resize(nodes);
   // The wind at every node in one call (the grid samples them together), then the drag.
   wind_at_batch(model, wind_state, c.x, cs.wind);
   chain_drag(model, mat, c, cs.wind.data(), cs);
@@ -79,6 +79,7 @@ void integrate_chain(const Model& model, const WindGridState& wind_state, const 
   double* w_tangent = cs.w_tangent.data();
   double* m_normal = cs.m_normal.data();
   Vec3* tangent = cs.tangent.data();
+  Vec3* x = c.x.data();
   // The implicit masses first, in a pass of their own (its divisions are independent).
   for (int j = 0; j < nodes; ++j) {
     const double m_n = mass[j] + h * drag_n[j];
@@ -90,6 +91,7 @@ void integrate_chain(const Model& model, const WindGridState& wind_state, const 
       tangent[j] = Vec3::Zero();
       m_normal[j] = 0.0;
       w_normal[j] = 0.0;
+      w_tangent[j] = 0.0;
       continue;
     }
     const double m = mass[j];
@@ -105,10 +107,7 @@ void integrate_chain(const Model& model, const WindGridState& wind_state, const 
     const double w_t = along ? 1.0 / (m + h * drag_t[j]) : inv_mass[j];
     v[j] = (rhs_n - rhs_n.dot(t) * t) * w_normal[j] + (rhs_t.dot(t) * w_t) * t;
     w_tangent[j] = w_t;
-  }
-  Vec3* x = c.x.data();
-  for (int j = 0; j < nodes; ++j) {
-    if (inv_mass[j] != 0.0) x[j] += h * v[j];
+    x[j] += h * v[j];  // the drag has read every position already
   }
   (void)ends;
 }

@@ -27,6 +27,12 @@ struct ChainScratch {
   std::vector<Vec3> force;       // per node: springs and gravity
   std::vector<double> mass;      // per node, kg; 0 where inv_mass is 0
   std::vector<double> inv_mass;  // per node; 0 for the hand and for nodes on the kite
+  std::vector<double> m_eff;     // per segment: 1 / (w_i + w_(i+1)), 0 between held nodes
+  struct MassesFor {             // what mass, inv_mass and m_eff were worked out for (chain_springs.cpp)
+    std::vector<double> rest_m;
+    double mass_per_m = -1.0;
+    int ends = -1;
+  } masses_for;
   // Per node, the inverse of M + h D from the implicit drag: 1/(m + h a) across the chain,
   // 1/(m + h b) along its tangent. Zero where inv_mass is zero.
   std::vector<double> w_normal, w_tangent;

@@ -59,12 +59,14 @@ void predict_line_tension(const FlierModel& flier, FlierState& s, FlierScratch& 
     // constraint's. + 1e-300: a length of 0 is not divided by (it is left out below).
     k[i] = h2 * (line.tension_n[i] - cs.spring_n[i]) / (len[i] + 1e-300);
   }
-  for (int i = 0; i < n; ++i) {
+  // Which springs may pull: a segment with a tension to pull with and a length (checked as the
+  // rows below first take each one).
+  auto pulls = [&](int i) {
     const double t_n = line.tension_n[i] - cs.spring_n[i];
     if (!(std::isfinite(t_n) && t_n > 0.0 && len[i] > 0.0)) k[i] = 0.0;
     any = any || k[i] > 0.0;
-  }
-  if (!any) return;
+  };
+  pulls(0);
 
   // Unknowns: nodes 1..n (row r is node r + 1); node 0 is the hand. The kite's node n moves
   // as the kite does under a pull along the last segment.
@@ -74,6 +76,7 @@ void predict_line_tension(const FlierModel& flier, FlierState& s, FlierScratch& 
   const double w_kite = ks.inv_mass + rg.dot(ks.inv_inertia_world * rg);
   for (int r = 0; r < n; ++r) {
     const int j = r + 1;
+    if (j < n) pulls(j);
     const double k_left = k[j - 1];
     const double k_right = j < n ? k[j] : 0.0;
     const double w = j < n ? cs.w_normal[j] : w_kite;
@@ -84,12 +87,18 @@ void predict_line_tension(const FlierModel& flier, FlierState& s, FlierScratch& 
     if (j < n) f += k_right * (x[j + 1] - x[j]);
     rhs[r] = f;
   }
+  if (!any) return;
   solve_tridiagonal_twisted<Vec3>(n, diag.data(), off.data(), rhs.data(), dx.data());
-  for (int j = 1; j < n; ++j) line.x[j] += dx[j - 1];
+  // The nodes move, and each segment behind a moved node is measured as it goes.
+  Vec3* xm = line.x.data();
+  for (int j = 1; j < n; ++j) {
+    xm[j] += dx[j - 1];
+    len[j - 1] = (xm[j] - xm[j - 1]).squaredNorm();
+  }
   apply_kite_correction(flier.kite, s.kite, ks, lever, dx[n - 1] * (1.0 / w_kite));
   attach_to_kite(ends, s.kite, line);  // the tails follow the kite in the projection, which attaches each chain first
+  len[n - 1] = (xm[n] - xm[n - 1]).squaredNorm();
   // What each spring pulled, in the projection's units (mu = T h^2).
-  for (int i = 0; i < n; ++i) len[i] = (line.x[i + 1] - line.x[i]).squaredNorm();
   for (int i = 0; i < n; ++i) cs.impulse_sum[i] = k[i] * std::sqrt(len[i]);
   // The prediction may already leave every segment within the tolerance (at small substeps it
   // does): the projection still takes a step, so that the tension is what holds the line at

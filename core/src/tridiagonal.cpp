@@ -6,55 +6,61 @@ namespace kenka::detail {
 
 template <class T>
 void solve_tridiagonal_twisted(int n, double* diag, const double* off, T* rhs, T* mu) {
-  const int k = n / 2;  // the row where the two eliminations meet
-  // Top rows 0..k-1 eliminate downward, bottom rows k+1..n-1 upward; diag becomes 1 / pivot.
-  double top_inv = 0.0, bottom_inv = 0.0;
-  int i = 0, j = n - 1;
-  if (k > 0) {
-    top_inv = 1.0 / diag[0];
-    diag[0] = top_inv;
+  if (n <= 0) return;
+  const int k = n / 2;                // the row where the two eliminations meet
+  const int top_rows = k;             // rows 0..k-1, eliminated downward
+  const int bottom_rows = n - 1 - k;  // rows k+1..n-1, upward
+  // The pivots d_i = diag_i - off^2 / d_(i-1) are the chain each elimination waits on: a
+  // division and a subtraction a row. Their reciprocals (kept in diag) and the multipliers
+  // off / d hang off that chain, and so do the back-substitution's rhs_i / d_i and off_i / d_i,
+  // which leave it a multiplication and a subtraction a row (on the 200-segment flight: 2.45k
+  // cycles a solve against 2.9k with 1 / (diag - m off) as the chain).
+  double top_d = 0.0, bottom_d = 0.0;
+  if (top_rows > 0) {
+    top_d = diag[0];
+    diag[0] = 1.0 / top_d;
   }
-  if (k < n - 1) {
-    bottom_inv = 1.0 / diag[n - 1];
-    diag[n - 1] = bottom_inv;
+  if (bottom_rows > 0) {
+    bottom_d = diag[n - 1];
+    diag[n - 1] = 1.0 / bottom_d;
   }
-  for (int step = 1; step < std::max(k, n - 1 - k); ++step) {
-    if (step < k) {
-      i = step;
-      const double m = off[i - 1] * top_inv;
-      rhs[i] -= m * rhs[i - 1];
-      top_inv = 1.0 / (diag[i] - m * off[i - 1]);
-      diag[i] = top_inv;
+  for (int step = 1; step < std::max(top_rows, bottom_rows); ++step) {
+    if (step < top_rows) {
+      const int i = step;
+      const double o = off[i - 1];
+      rhs[i] -= (o * diag[i - 1]) * rhs[i - 1];
+      top_d = diag[i] - (o * o) / top_d;
+      diag[i] = 1.0 / top_d;
     }
-    if (step < n - 1 - k) {
-      j = n - 1 - step;
-      const double m = off[j] * bottom_inv;
-      rhs[j] -= m * rhs[j + 1];
-      bottom_inv = 1.0 / (diag[j] - m * off[j]);
-      diag[j] = bottom_inv;
+    if (step < bottom_rows) {
+      const int j = n - 1 - step;
+      const double o = off[j];
+      rhs[j] -= (o * diag[j + 1]) * rhs[j + 1];
+      bottom_d = diag[j] - (o * o) / bottom_d;
+      diag[j] = 1.0 / bottom_d;
     }
   }
   double pivot = diag[k];
   T r = rhs[k];
-  if (k > 0) {
-    const double m = off[k - 1] * diag[k - 1];
-    pivot -= m * off[k - 1];
-    r -= m * rhs[k - 1];
+  if (top_rows > 0) {
+    const double o = off[k - 1];
+    pivot -= (o * o) / top_d;
+    r -= (o * diag[k - 1]) * rhs[k - 1];
   }
-  if (k < n - 1) {
-    const double m = off[k] * diag[k + 1];
-    pivot -= m * off[k];
-    r -= m * rhs[k + 1];
+  if (bottom_rows > 0) {
+    const double o = off[k];
+    pivot -= (o * o) / bottom_d;
+    r -= (o * diag[k + 1]) * rhs[k + 1];
   }
   mu[k] = r * (1.0 / pivot);
-  for (int step = 1; step <= std::max(k, n - 1 - k); ++step) {
-    if (step <= k) {
-      i = k - step;
-      mu[i] = (rhs[i] - off[i] * mu[i + 1]) * diag[i];
+  for (int step = 1; step <= std::max(top_rows, bottom_rows); ++step) {
+    if (step <= top_rows) {
+      const int i = k - step;
+      mu[i] = rhs[i] * diag[i] - (off[i] * diag[i]) * mu[i + 1];
     }
-    if (step <= n - 1 - k) {
-      j = k + step;
-      mu[j] = (rhs[j] - off[j - 1] * mu[j - 1]) * diag[j];
+    if (step <= bottom_rows) {
+      const int j = k + step;
+      mu[j] = rhs[j] * diag[j] - (off[j - 1] * diag[j]) * mu[j - 1];
     }
   }
 }

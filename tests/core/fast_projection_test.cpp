@@ -1,8 +1,9 @@
 // The fast projection (fast_projection.cpp) through the shared kite: the tails are brought to
 // length first, then the line, until a round moves nothing. Whatever order the chains take, what
 // it promises is Goldenthal et al.'s stopping rule ("Efficient Simulation of Inextensible Cloth",
-// SIGGRAPH 2007, Algorithm 1): every constraint within the tolerance when it stops, for every
-// chain, since each correction of one chain moves the kite the others hang from.
+// SIGGRAPH 2007, Algorithm 1): every constraint within its tolerance when it stops (the line's,
+// and the looser one of the tails), for every chain, since each correction of one chain moves
+// the kite the others hang from.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -24,6 +25,7 @@ TEST(FastProjection, EveryChainOfTheKiteEndsEachTickWithinTheTolerance) {
     ASSERT_EQ(f.state.fliers[0].tails.size(), 2u);
     test::fly_ticks(sc, f, 20 * 120);
     const double tol = f.model.projection.strain_tolerance;
+    const double tail_tol = f.model.projection.tail_strain_tolerance;
     double line_worst = 0.0, tail_worst = 0.0;
     for (int tick = 0; tick < 2 * 120; ++tick) {
       test::fly_ticks(sc, f, 1);
@@ -34,7 +36,7 @@ TEST(FastProjection, EveryChainOfTheKiteEndsEachTickWithinTheTolerance) {
     // Aloft, with the line and tails taut: a kite down on the ground has slack chains.
     EXPECT_GT(f.state.fliers[0].kite.x.z(), 50.0) << wind << " m/s";
     EXPECT_LE(line_worst, tol) << wind << " m/s";
-    EXPECT_LE(tail_worst, tol) << wind << " m/s";
+    EXPECT_LE(tail_worst, tail_tol) << wind << " m/s";
   }
 }
 
