@@ -60,9 +60,25 @@ void line_drag(const ChainDragConstants& k, const ChainState& c, const Vec3* win
   cs.drag_tangent.assign(nodes, 0.0);  // a cylinder has no drag along itself (Hoerner)
 }
 
+// In two passes, as a line's (line_drag): the flow past each node, then its coefficients.
 void ribbon_drag(const ChainDragConstants& k, const ChainState& c, const Vec3* wind, ChainScratch& cs) {
   const int nodes = static_cast<int>(c.x.size());
   const int last = nodes - 1;
+  thread_local std::vector<double> speed_of, across_of;
+  speed_of.resize(nodes);
+  across_of.resize(nodes);
+  const Vec3* x = c.x.data();
+  const Vec3* v = c.v.data();
+  for (int j = 0; j < nodes; ++j) {
+    Vec3 t = x[std::min(last, j + 1)] - x[std::max(0, j - 1)];
+    const double tn = std::sqrt(t.squaredNorm());
+    t = tn > 0.0 ? Vec3(t * (1.0 / tn)) : Vec3(0.0, 0.0, 1.0);
+    cs.tangent[j] = t;
+    const Vec3 u = wind[j] - v[j];
+    const Vec3 un = u - u.dot(t) * t;
+    across_of[j] = std::sqrt(un.squaredNorm());
+    speed_of[j] = std::sqrt(u.squaredNorm());
+  }
   // The aspect ratio's exponential once for each length of ribbon a node stands for (a tail's
   // segments are mostly of one length), not once a node and substep.
   double memo_len = -1.0, memo_term = 0.0;
@@ -72,10 +88,7 @@ void ribbon_drag(const ChainDragConstants& k, const ChainState& c, const Vec3* w
       memo_len = len;
       memo_term = ribbon_aspect_term(k, len);
     }
-    const NodeDrag d = ribbon_node_drag(k, c.x.data(), j, last, len, memo_term, c.v[j], wind[j]);
-    cs.tangent[j] = d.tangent;
-    cs.drag_normal[j] = d.normal_coef;
-    cs.drag_tangent[j] = d.tangent_coef;
+    ribbon_coefficients(k, speed_of[j], across_of[j], len, memo_term, cs.drag_normal[j], cs.drag_tangent[j]);
   }
 }
 

@@ -70,37 +70,27 @@ struct ChainDragConstants {
         half_rho_width(0.5 * model.env.air_density_kg_m3 * mat.width_m) {}
 };
 
-// The drag of ribbon node j with the air moving at `wind` past it; `len` is the length of chain
-// it stands for (half of each segment beside it). A line's nodes go through chain_drag's passes.
-// `ar_term`: Lindenburg's 0.41 (1 - exp(-17 / AR)) for this node's aspect ratio AR = width / len
-// (ribbon_aspect_term).
+// Lindenburg's 0.41 (1 - exp(-17 / AR)) for a ribbon node's aspect ratio AR = width / len.
 inline double ribbon_aspect_term(const ChainDragConstants& k, double len) {
   return 0.41 * (1.0 - std::exp(-17.0 / (k.width_m / len)));
 }
-inline NodeDrag ribbon_node_drag(const ChainDragConstants& k, const Vec3* x, int j, int last, double len,
-                                 double ar_term, const Vec3& v, const Vec3& wind) {
-  const Vec3 a = x[std::max(0, j - 1)];
-  const Vec3 b = x[std::min(last, j + 1)];
-  Vec3 t = b - a;
-  const double tn = std::sqrt(t.squaredNorm());
-  t = tn > 0.0 ? Vec3(t * (1.0 / tn)) : Vec3(0.0, 0.0, 1.0);
-  const Vec3 u = wind - v;
-  const double ut = u.dot(t);
-  const Vec3 un = u - ut * t;
-  const double un_norm = std::sqrt(un.squaredNorm());
-  NodeDrag d{t, 0.0, 0.0};
-  const double speed = std::sqrt(u.squaredNorm());
-  if (speed < 1e-9 || len <= 0.0) return d;
+
+// A ribbon node's coefficients from the flow past it: `speed` |U|, `un_norm` |U_n| across the
+// ribbon, `len` the length of ribbon it stands for, `ar_term` ribbon_aspect_term of it.
+inline void ribbon_coefficients(const ChainDragConstants& k, double speed, double un_norm, double len, double ar_term,
+                                double& normal_coef, double& tangent_coef) {
+  normal_coef = 0.0;
+  tangent_coef = 0.0;
+  if (speed < 1e-9 || len <= 0.0) return;
   const double sin_a = un_norm / speed;
   const double cn = 2.0 * (1.0 / (0.56 + 0.44 * sin_a) - ar_term) * sin_a;
   const double area = k.width_m * len;
   // Normal force 1/2 rho C_N S |U|^2 along U_n: as a coefficient on U_n.
-  if (un_norm > 1e-9) d.normal_coef = k.half_rho * cn * area * speed * speed / un_norm;
+  if (un_norm > 1e-9) normal_coef = k.half_rho * cn * area * speed * speed / un_norm;
   const double re = std::max(speed * len * k.inv_nu, 10.0);
   const double lg = log10_inline(re);
   const double cf = 0.455 / std::pow(lg, 2.58);
-  d.tangent_coef = k.half_rho * cf * 2.0 * area * speed;
-  return d;
+  tangent_coef = k.half_rho * cf * 2.0 * area * speed;
 }
 
 }  // namespace kenka::detail

@@ -2,6 +2,8 @@
 // contacts' entry check (FCL's tree build recursed without end on a NaN box, and a NaN line
 // pressed on another spread its NaN to it).
 #include <Eigen/Core>
+#include <bit>
+#include <cstdint>
 
 #include "stages.hpp"
 
@@ -9,12 +11,23 @@ namespace kenka::detail {
 
 namespace {
 
+// Every number of the chain's positions and velocities at once: a number is not finite when
+// its exponent field is all ones (IEEE 754), which adding one carries into bit 11. Integer
+// operations without a branch, so the compiler packs them (a check of each node's coordinates
+// in turn, leaving at the first bad one, was 2 % of a flight's time).
+bool all_finite(const Vec3* p, std::size_t n) {
+  static_assert(sizeof(Vec3) == 3 * sizeof(double), "Vec3 is three doubles, packed");
+  const double* d = n > 0 ? p->data() : nullptr;
+  std::uint64_t bad = 0;
+  for (std::size_t i = 0; i < 3 * n; ++i) {
+    const auto bits = std::bit_cast<std::uint64_t>(d[i]);
+    bad |= (((bits >> 52) & 0x7ff) + 1) >> 11;
+  }
+  return bad == 0;
+}
+
 bool chain_finite(const ChainState& c) {
-  for (const auto& p : c.x)
-    if (!p.allFinite()) return false;
-  for (const auto& p : c.v)
-    if (!p.allFinite()) return false;
-  return true;
+  return all_finite(c.x.data(), c.x.size()) && all_finite(c.v.data(), c.v.size());
 }
 
 }  // namespace

@@ -168,6 +168,9 @@ StepReport step(const Model& model, State& state, const Inputs& inputs) {
   std::vector<int> island;                    // set after the first try, when it is run again
   detail::ContactStats first, contact_stats;  // first: the first try's, kept only when it is run again
   double last_excess = 0.0, best_excess = 0.0;
+  // Each flier's line strain at the end of its last substep: what the report gives, unless the
+  // state is put back below.
+  std::vector<double> strain_now(fliers, 0.0);
   for (int n = n_base;;) {
     const double h = model.dt_s / n;
     const bool all = std::find(active.begin(), active.end(), 0) == active.end();
@@ -198,7 +201,8 @@ StepReport step(const Model& model, State& state, const Inputs& inputs) {
         detail::finish_substep(model.fliers[i], state.fliers[i], scratch[i], h);
         // What the contacts and the ground left stretched counts for the retry too (a cut line
         // dragged over the ground by its kite).
-        worst_contact[i] = std::max(worst_contact[i], max_strain(state.fliers[i].line));
+        strain_now[i] = max_strain(state.fliers[i].line);
+        worst_contact[i] = std::max(worst_contact[i], strain_now[i]);
       }
       detail::stage_done(Stage::GroundAndFinish);
     }
@@ -265,8 +269,9 @@ StepReport step(const Model& model, State& state, const Inputs& inputs) {
       fs.wear.swap(kept);
       report.errors.push_back("flier " + std::to_string(i) + ": state is not finite at tick " +
                               std::to_string(state.tick) + "; kept the state of the tick before");
+      strain_now[i] = max_strain(fs.line);
     }
-    report.max_line_strain = std::max(report.max_line_strain, max_strain(fs.line));
+    report.max_line_strain = std::max(report.max_line_strain, strain_now[i]);
   }
   // 8. worn lines break
   if (model.contacts.enabled) detail::cut_lines(model, state, report.events);

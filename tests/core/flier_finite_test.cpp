@@ -1,0 +1,49 @@
+// The step's last line of defence (flier_finite.cpp): a flier is finite when every number of its
+// kite and chains is, by IEEE 754 (an exponent field of all ones is an infinity or a NaN).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "fixture.hpp"
+#include "stages.hpp"
+
+namespace kenka::detail {
+namespace {
+
+TEST(FlierFinite, FindsAnyInfinityOrNaNInAnyChainAndNothingElse) {
+  FlyScenario sc;
+  sc.design = test::design("rectangle");  // a line and two tails
+  const Flight f = make_flight(sc, test::aero());
+  const FlierState& good = f.state.fliers[0];
+  ASSERT_TRUE(flier_finite(good));
+  // Extreme finite numbers are finite: the largest, the smallest subnormal, negative zero.
+  for (double finite : {std::numeric_limits<double>::max(), -std::numeric_limits<double>::max(),
+                        std::numeric_limits<double>::denorm_min(), -0.0}) {
+    FlierState s = good;
+    s.line.x[3].y() = finite;
+    s.tails[1].v[2].z() = finite;
+    EXPECT_TRUE(flier_finite(s)) << finite;
+  }
+  const double bad_numbers[] = {std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
+                                std::numeric_limits<double>::quiet_NaN(), -std::numeric_limits<double>::quiet_NaN()};
+  for (double bad : bad_numbers) {
+    for (int coordinate = 0; coordinate < 3; ++coordinate) {
+      FlierState s = good;
+      s.line.x.back()[coordinate] = bad;  // the last coordinate of the last node too
+      EXPECT_FALSE(flier_finite(s)) << bad << " in the line's positions";
+      s = good;
+      s.line.v[0][coordinate] = bad;
+      EXPECT_FALSE(flier_finite(s)) << bad << " in the line's velocities";
+      s = good;
+      s.tails[1].x[5][coordinate] = bad;
+      EXPECT_FALSE(flier_finite(s)) << bad << " in a tail";
+      s = good;
+      s.kite.w_body[coordinate] = bad;
+      EXPECT_FALSE(flier_finite(s)) << bad << " in the kite";
+    }
+  }
+}
+
+}  // namespace
+}  // namespace kenka::detail
