@@ -225,33 +225,35 @@ double project_chain_once(const KiteModel& km, const ChainEnds& ends, ChainState
 // convergence is quadratic: a tail at 2e-6 before its step is at 1e-12 after it).
 constexpr double kExpectWithin = 1e-4;
 
-// The tails brought to their lengths in turn, each fully, until a sweep moves none of them.
-// Returns the tails' worst strain of that last sweep (their strains now) and sets `moved` when
-// any of them moved.
+// The tails brought to their lengths in turn, each by up to kTailSteps Newton steps, in up to
+// kTailSweeps sweeps: a free tail needs two steps, and a sweep more finds it still. The bounds
+// are for tails that do not converge soon (crumpled or stretched far by the contacts), which
+// would otherwise take up to 12 steps in each of 12 sweeps every round; bounded, an unsettled
+// tail takes its further steps in the next rounds, with the line's between. Returns the tails'
+// worst strain of the last sweep and whether that sweep moved none of them (`still`): then
+// the strains found are the tails' now.
+constexpr int kTailSteps = 3, kTailSweeps = 2;
+
 double project_tails(const Model& model, const FlierModel& flier, FlierState& s, FlierScratch& scratch,
-                     ProjectionWork& wk, bool& moved) {
+                     ProjectionWork& wk, bool& still) {
   const double tol = model.projection.tail_strain_tolerance;
-  const int max_iterations = model.projection.max_iterations;
   double worst = 0.0;
-  for (int sweep = 0; sweep < max_iterations; ++sweep) {
-    bool swept_still = true;
+  still = true;
+  for (int sweep = 0; sweep < kTailSweeps; ++sweep) {
+    still = true;
     worst = 0.0;
     for (std::size_t t = 0; t < s.tails.size(); ++t) {
       double last = 1.0;  // the tail's strain before its last step in this sweep
-      for (int it = 0; it < max_iterations; ++it) {
+      for (int it = 0; it < kTailSteps; ++it) {
         const double w = project_chain_once(flier.kite, tail_ends(flier, t), s.tails[t], scratch.chains[1 + t], s.kite,
                                             scratch.kite, tol, wk, sweep > 0 || last < kExpectWithin);
         last = w;
-        if (w <= tol) {
-          worst = std::max(worst, w);
-          break;
-        }
-        swept_still = false;
-        moved = true;
-        if (it + 1 == max_iterations) worst = std::max(worst, max_strain(s.tails[t]));
+        worst = std::max(worst, w);
+        if (w <= tol) break;
+        still = false;
       }
     }
-    if (swept_still) break;
+    if (still) break;
   }
   return worst;
 }
@@ -270,20 +272,20 @@ double fast_projection(const Model& model, const FlierModel& flier, FlierState& 
   const double tol = settings.strain_tolerance;
   const ChainEnds line = line_ends(flier, s);
   for (int it = 0; it < settings.max_iterations; ++it) {
-    bool tails_moved = false;
-    double worst = project_tails(model, flier, s, scratch, wk, tails_moved);
+    bool tails_still = true;
+    double worst = project_tails(model, flier, s, scratch, wk, tails_still);
     const double line_worst =
         project_chain_once(flier.kite, line, s.line, scratch.chains[0], s.kite, scratch.kite, tol, wk, it > 0);
     worst = std::max(worst, line_worst);
-    bool moved = line_worst > tol;
+    bool moved = line_worst > tol || !tails_still;
     if (s.line_cut && s.remnant.segments() > 0) {
       const double w = project_chain_once(flier.kite, remnant_ends(), s.remnant, scratch.chains[remnant_slot(s)],
                                           s.kite, scratch.kite, tol, wk, it > 0);
       worst = std::max(worst, w);
       moved = moved || w > tol;
     }
-    // The tails ended on a sweep that moved nothing, and neither line moved after it: every
-    // strain found is the chain's now.
+    // The tails' last sweep moved none of them, and neither line moved after it: every strain
+    // found is the chain's now.
     if (!moved) return worst;
   }
   double left = max_strain(s.line);
