@@ -52,11 +52,24 @@ void line_drag(const ChainDragConstants& k, const ChainState& c, const Vec3* win
     len2[j] = un.squaredNorm();
   }
   for (int j = 0; j < nodes; ++j) speed[j] = std::sqrt(len2[j]);
-  // F = 1/2 rho C_D(Re) d l |U_n| U_n: as a coefficient on U_n.
-  for (int j = 0; j < nodes; ++j) {
+  // F = 1/2 rho C_D(Re) d l |U_n| U_n: as a coefficient on U_n. Two inner nodes at a time where
+  // SSE2 is (C_D's logarithm was a third of a line's drag), the same bits as one at a time.
+  auto one_node = [&](int j) {
     const double len = 0.5 * ((j > 0 ? rest[j - 1] : 0.0) + (j < last ? rest[j] : 0.0));
     normal_coef[j] = k.half_rho_width * cylinder_cd(speed[j] * k.re_per_speed) * len * speed[j];
+  };
+  int j = 0;
+  if (nodes > 0) one_node(j++);
+#if defined(__SSE2__)
+  const __m128d half = _mm_set1_pd(0.5), hrw = _mm_set1_pd(k.half_rho_width), rps = _mm_set1_pd(k.re_per_speed);
+  for (; j + 1 < last; j += 2) {
+    const __m128d sp = _mm_loadu_pd(speed + j);
+    const __m128d cd = cylinder_cd2(_mm_mul_pd(sp, rps));
+    const __m128d len = _mm_mul_pd(half, _mm_add_pd(_mm_loadu_pd(rest + j - 1), _mm_loadu_pd(rest + j)));
+    _mm_storeu_pd(normal_coef + j, _mm_mul_pd(_mm_mul_pd(_mm_mul_pd(hrw, cd), len), sp));
   }
+#endif
+  for (; j < nodes; ++j) one_node(j);
   cs.drag_tangent.assign(nodes, 0.0);  // a cylinder has no drag along itself (Hoerner)
 }
 

@@ -13,6 +13,9 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include "stages.hpp"
 
@@ -52,6 +55,54 @@ inline double cylinder_cd(double re) {
   if (lg < kLg300) return 1.45 + (lg - 2.0) * kSlopeLow;
   return 1.2 + (lg - kLg300) * kSlopeHigh;
 }
+
+#if defined(__SSE2__)
+// log10_inline and cylinder_cd for two values at once (SSE2, baseline on x86-64), each operation
+// the scalar one's in the same order, so the same bits: the exponent field is read as a double
+// through 2^52 + e (exact), and the branches are masks.
+inline __m128d log10_inline2(__m128d x) {
+  const __m128i bits = _mm_castpd_si128(x);
+  const __m128i mantissa = _mm_and_si128(bits, _mm_set1_epi64x(0x000fffffffffffffll));
+  __m128d m = _mm_castsi128_pd(_mm_or_si128(mantissa, _mm_set1_epi64x(0x3ff0000000000000ll)));  // [1, 2)
+  const __m128i field = _mm_and_si128(_mm_srli_epi64(bits, 52), _mm_set1_epi64x(0x7ff));
+  const __m128d two52 = _mm_set1_pd(4503599627370496.0);
+  const __m128d field_d = _mm_sub_pd(_mm_castsi128_pd(_mm_or_si128(field, _mm_castpd_si128(two52))), two52);
+  const __m128d above = _mm_cmpgt_pd(m, _mm_set1_pd(1.4142135623730951));
+  m = _mm_or_pd(_mm_and_pd(above, _mm_mul_pd(m, _mm_set1_pd(0.5))), _mm_andnot_pd(above, m));
+  const __m128d e = _mm_add_pd(_mm_sub_pd(field_d, _mm_set1_pd(1023.0)), _mm_and_pd(above, _mm_set1_pd(1.0)));
+  const __m128d one = _mm_set1_pd(1.0);
+  const __m128d s = _mm_div_pd(_mm_sub_pd(m, one), _mm_add_pd(m, one));
+  const __m128d s2 = _mm_mul_pd(s, s);
+  const __m128d s4 = _mm_mul_pd(s2, s2);
+  const __m128d s8 = _mm_mul_pd(s4, s4);
+  const __m128d low =
+      _mm_add_pd(_mm_add_pd(one, _mm_mul_pd(s2, _mm_set1_pd(1.0 / 3))),
+                 _mm_mul_pd(s4, _mm_add_pd(_mm_set1_pd(1.0 / 5), _mm_mul_pd(s2, _mm_set1_pd(1.0 / 7)))));
+  const __m128d high = _mm_add_pd(_mm_add_pd(_mm_set1_pd(1.0 / 9), _mm_mul_pd(s2, _mm_set1_pd(1.0 / 11))),
+                                  _mm_mul_pd(s4, _mm_set1_pd(1.0 / 13)));
+  const __m128d series = _mm_mul_pd(s, _mm_add_pd(low, _mm_mul_pd(s8, high)));
+  constexpr double kLn2 = 0.6931471805599453, kInvLn10 = 0.4342944819032518;
+  return _mm_mul_pd(_mm_add_pd(_mm_mul_pd(_mm_set1_pd(2.0), series), _mm_mul_pd(e, _mm_set1_pd(kLn2))),
+                    _mm_set1_pd(kInvLn10));
+}
+
+inline __m128d select2(__m128d mask, __m128d yes, __m128d no) {
+  return _mm_or_pd(_mm_and_pd(mask, yes), _mm_andnot_pd(mask, no));
+}
+
+inline __m128d cylinder_cd2(__m128d re) {
+  constexpr double kLg300 = 2.4771212547196624;
+  constexpr double kSlopeLow = (1.2 - 1.45) / (kLg300 - 2.0), kSlopeHigh = (1.0 - 1.2) / (3.0 - kLg300);
+  const __m128d lg = log10_inline2(re);
+  const __m128d low =
+      _mm_add_pd(_mm_set1_pd(1.45), _mm_mul_pd(_mm_sub_pd(lg, _mm_set1_pd(2.0)), _mm_set1_pd(kSlopeLow)));
+  const __m128d high =
+      _mm_add_pd(_mm_set1_pd(1.2), _mm_mul_pd(_mm_sub_pd(lg, _mm_set1_pd(kLg300)), _mm_set1_pd(kSlopeHigh)));
+  __m128d cd = select2(_mm_cmplt_pd(lg, _mm_set1_pd(kLg300)), low, high);
+  cd = select2(_mm_cmple_pd(re, _mm_set1_pd(100.0)), _mm_set1_pd(1.45), cd);
+  return select2(_mm_cmpge_pd(re, _mm_set1_pd(1000.0)), _mm_set1_pd(1.0), cd);
+}
+#endif
 
 // What a chain's drag needs that is the same at every node.
 struct ChainDragConstants {

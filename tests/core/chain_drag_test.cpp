@@ -3,9 +3,12 @@
 // with White's circular-cylinder C_D (White, "Viscous Fluid Flow", 1991, fig. 1-5: 1.45 at
 // Re 100, 1.2 at 300, 1.0 at 1000), linear in log10 Re between those points, evaluated here
 // with the library's log10 as a second method beside the drag's own logarithm.
+#include "chain_drag.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <vector>
 
 #include "kenka/chain.hpp"
 #include "kenka/world.hpp"
@@ -49,6 +52,41 @@ TEST(ChainDrag, CylinderNodeDragsByTheCrossFlowAtWhitesDragCoefficient) {
     const double un = re * nu / line.width_m;
     const NodeDrag d = chain_node_drag(model, line, c, 1, Vec3(0.0, 0.0, un));
     EXPECT_NEAR(d.normal_coef / (0.5 * rho * line.width_m * 0.5 * un), white_cd(re), 1e-12);
+  }
+}
+
+// The line's drag coefficients are worked two nodes at a time where the processor allows
+// (chain_drag.cpp): each must be the one-at-a-time formula's to the bit, over Re from 0 to past
+// White's range, White's points themselves included.
+TEST(ChainDrag, EveryNodeOfALineGetsTheOneNodeFormulasBits) {
+  Model model;
+  ChainMaterial line;
+  line.drag = ChainDrag::Cylinder;
+  line.width_m = 0.8e-3;
+  line.mass_per_m = 0.5e-3;
+  const int segments = 60;
+  // Along x, so that each node's tangent is x exactly and the flow across it is (0, wy, wz).
+  const ChainState c = make_straight_chain(Vec3::Zero(), Vec3(30.0, 0.0, 0.0), 30.0, segments);
+  const double nu = model.env.air_kinematic_viscosity_m2_s;
+  std::vector<Vec3> wind(c.x.size());
+  for (std::size_t j = 0; j < wind.size(); ++j) {
+    double re = 50.0 * std::pow(1.07, static_cast<double>(j));  // 50 .. about 2900
+    if (j == 7) re = 100.0;
+    if (j == 20) re = 300.0;
+    if (j == 31) re = 1000.0;
+    if (j == 40) re = 0.0;
+    const double un = re * nu / line.width_m;
+    wind[j] = Vec3(0.3 * un, 0.6 * un, 0.8 * un);  // |(y, z)| = un
+  }
+  ChainScratch cs;
+  chain_drag(model, line, c, wind.data(), cs);
+  const double half_rho_width = 0.5 * model.env.air_density_kg_m3 * line.width_m;
+  const double re_per_speed = line.width_m / nu;
+  for (std::size_t j = 0; j < wind.size(); ++j) {
+    const double speed = std::sqrt(wind[j].y() * wind[j].y() + wind[j].z() * wind[j].z());
+    const double len = 0.5 * ((j > 0 ? c.rest_m[j - 1] : 0.0) + (j + 1 < wind.size() ? c.rest_m[j] : 0.0));
+    const double expected = half_rho_width * cylinder_cd(speed * re_per_speed) * len * speed;
+    EXPECT_EQ(cs.drag_normal[j], expected) << "node " << j;
   }
 }
 
