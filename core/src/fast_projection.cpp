@@ -264,8 +264,8 @@ double project_tails(const Model& model, const FlierModel& flier, FlierState& s,
 // leaves them stretched far more than the line (measured on the benchmark's 200-segment flight:
 // 7-14 % against 0.09 %, the ribbons' drag on nodes of 8 mm), and each of their corrections
 // moves the kite. Projected after the line, they moved it enough to stretch the line's last
-// segment to 2e-5 again, and the line took two Newton steps and two more checks a substep;
-// after them, the line's one step leaves it within 1e-7 and one check ends the substep.
+// segment to 2e-5 again, and the line took 2.27 Newton steps and 1.65 checks a substep; after
+// them, the line's one step leaves it at 2e-8, and it takes 1.00 steps and 1.00 checks.
 double fast_projection(const Model& model, const FlierModel& flier, FlierState& s, FlierScratch& scratch, double) {
   thread_local ProjectionWork wk;
   const auto& settings = model.projection;
