@@ -16,22 +16,21 @@ struct DragWork {
   std::vector<double> len2, inv_len, speed;
 };
 
-void line_drag(const ChainDragConstants& k, const ChainState& c, const Vec3* wind, ChainScratch& cs) {
+// The length of chain node j stands for: half of each segment beside it.
+double node_length(const double* rest, int j, int last) {
+  return 0.5 * ((j > 0 ? rest[j - 1] : 0.0) + (j < last ? rest[j] : 0.0));
+}
+
+// cs.tangent: at each node the unit chord of its two neighbours (one at the ends), in passes.
+void unit_tangents(const ChainState& c, ChainScratch& cs, DragWork& wk) {
   const int nodes = static_cast<int>(c.x.size());
   const int last = nodes - 1;
-  thread_local DragWork wk;
   wk.len2.resize(nodes);
   wk.inv_len.resize(nodes);
-  wk.speed.resize(nodes);
   const Vec3* x = c.x.data();
-  const Vec3* v = c.v.data();
-  const double* rest = c.rest_m.data();
   Vec3* tangent = cs.tangent.data();
-  double* normal_coef = cs.drag_normal.data();
   double* len2 = wk.len2.data();
   double* inv_len = wk.inv_len.data();
-  double* speed = wk.speed.data();
-  // The tangent at a node: along the chord of its two neighbours.
   for (int j = 0; j < nodes; ++j) {
     const Vec3 t = x[std::min(last, j + 1)] - x[std::max(0, j - 1)];
     tangent[j] = t;
@@ -39,14 +38,27 @@ void line_drag(const ChainDragConstants& k, const ChainState& c, const Vec3* win
   }
   for (int j = 0; j < nodes; ++j) {
     // + 1e-300 leaves any length of a real chain as it is and keeps 0 from being divided by,
-    // without a branch in the packed loop; a node whose neighbours coincide takes z as its
-    // tangent below.
+    // without a branch in the packed loop; a node whose neighbours coincide takes z.
     inv_len[j] = 1.0 / (std::sqrt(len2[j]) + 1e-300);
   }
+  for (int j = 0; j < nodes; ++j) tangent[j] = len2[j] > 0.0 ? Vec3(tangent[j] * inv_len[j]) : Vec3(0.0, 0.0, 1.0);
+}
+
+void line_drag(const ChainDragConstants& k, const ChainState& c, const Vec3* wind, ChainScratch& cs) {
+  const int nodes = static_cast<int>(c.x.size());
+  const int last = nodes - 1;
+  thread_local DragWork wk;
+  unit_tangents(c, cs, wk);
+  wk.speed.resize(nodes);
+  const Vec3* v = c.v.data();
+  const double* rest = c.rest_m.data();
+  const Vec3* tangent = cs.tangent.data();
+  double* normal_coef = cs.drag_normal.data();
+  double* len2 = wk.len2.data();
+  double* speed = wk.speed.data();
   // The flow across the line: U_n = U - (U.t) t, with U the air's velocity past the node.
   for (int j = 0; j < nodes; ++j) {
-    const Vec3 t = len2[j] > 0.0 ? Vec3(tangent[j] * inv_len[j]) : Vec3(0.0, 0.0, 1.0);
-    tangent[j] = t;
+    const Vec3& t = tangent[j];
     const Vec3 u = wind[j] - v[j];
     const Vec3 un = u - u.dot(t) * t;
     len2[j] = un.squaredNorm();
@@ -55,8 +67,7 @@ void line_drag(const ChainDragConstants& k, const ChainState& c, const Vec3* win
   // F = 1/2 rho C_D(Re) d l |U_n| U_n: as a coefficient on U_n. Two inner nodes at a time where
   // SSE2 is (C_D's logarithm was a third of a line's drag), the same bits as one at a time.
   auto one_node = [&](int j) {
-    const double len = 0.5 * ((j > 0 ? rest[j - 1] : 0.0) + (j < last ? rest[j] : 0.0));
-    normal_coef[j] = k.half_rho_width * cylinder_cd(speed[j] * k.re_per_speed) * len * speed[j];
+    normal_coef[j] = k.half_rho_width * cylinder_cd(speed[j] * k.re_per_speed) * node_length(rest, j, last) * speed[j];
   };
   int j = 0;
   if (nodes > 0) one_node(j++);
@@ -73,20 +84,18 @@ void line_drag(const ChainDragConstants& k, const ChainState& c, const Vec3* win
   cs.drag_tangent.assign(nodes, 0.0);  // a cylinder has no drag along itself (Hoerner)
 }
 
-// In two passes, as a line's (line_drag): the flow past each node, then its coefficients.
+// In passes, as a line's (line_drag): the tangents, the flow past each node, its coefficients.
 void ribbon_drag(const ChainDragConstants& k, const ChainState& c, const Vec3* wind, ChainScratch& cs) {
   const int nodes = static_cast<int>(c.x.size());
   const int last = nodes - 1;
+  thread_local DragWork wk;
+  unit_tangents(c, cs, wk);
   thread_local std::vector<double> speed_of, across_of;
   speed_of.resize(nodes);
   across_of.resize(nodes);
-  const Vec3* x = c.x.data();
   const Vec3* v = c.v.data();
   for (int j = 0; j < nodes; ++j) {
-    Vec3 t = x[std::min(last, j + 1)] - x[std::max(0, j - 1)];
-    const double tn = std::sqrt(t.squaredNorm());
-    t = tn > 0.0 ? Vec3(t * (1.0 / tn)) : Vec3(0.0, 0.0, 1.0);
-    cs.tangent[j] = t;
+    const Vec3& t = cs.tangent[j];
     const Vec3 u = wind[j] - v[j];
     const Vec3 un = u - u.dot(t) * t;
     across_of[j] = std::sqrt(un.squaredNorm());
@@ -96,7 +105,7 @@ void ribbon_drag(const ChainDragConstants& k, const ChainState& c, const Vec3* w
   // segments are mostly of one length), not once a node and substep.
   double memo_len = -1.0, memo_term = 0.0;
   for (int j = 0; j < nodes; ++j) {
-    const double len = 0.5 * ((j > 0 ? c.rest_m[j - 1] : 0.0) + (j < last ? c.rest_m[j] : 0.0));
+    const double len = node_length(c.rest_m.data(), j, last);
     if (len != memo_len && len > 0.0) {
       memo_len = len;
       memo_term = ribbon_aspect_term(k, len);

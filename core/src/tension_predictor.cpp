@@ -59,14 +59,13 @@ void predict_line_tension(const FlierModel& flier, FlierState& s, FlierScratch& 
     // constraint's. + 1e-300: a length of 0 is not divided by (it is left out below).
     k[i] = h2 * (line.tension_n[i] - cs.spring_n[i]) / (len[i] + 1e-300);
   }
-  // Which springs may pull: a segment with a tension to pull with and a length (checked as the
-  // rows below first take each one).
-  auto pulls = [&](int i) {
+  // Which springs may pull: a segment with a tension to pull with and a length.
+  for (int i = 0; i < n; ++i) {
     const double t_n = line.tension_n[i] - cs.spring_n[i];
     if (!(std::isfinite(t_n) && t_n > 0.0 && len[i] > 0.0)) k[i] = 0.0;
     any = any || k[i] > 0.0;
-  };
-  pulls(0);
+  }
+  if (!any) return;
 
   // Unknowns: nodes 1..n (row r is node r + 1); node 0 is the hand. The kite's node n moves
   // as the kite does under a pull along the last segment.
@@ -76,7 +75,6 @@ void predict_line_tension(const FlierModel& flier, FlierState& s, FlierScratch& 
   const double w_kite = ks.inv_mass + rg.dot(ks.inv_inertia_world * rg);
   for (int r = 0; r < n; ++r) {
     const int j = r + 1;
-    if (j < n) pulls(j);
     const double k_left = k[j - 1];
     const double k_right = j < n ? k[j] : 0.0;
     const double w = j < n ? cs.w_normal[j] : w_kite;
@@ -87,7 +85,6 @@ void predict_line_tension(const FlierModel& flier, FlierState& s, FlierScratch& 
     if (j < n) f += k_right * (x[j + 1] - x[j]);
     rhs[r] = f;
   }
-  if (!any) return;
   solve_tridiagonal_twisted<Vec3>(n, diag.data(), off.data(), rhs.data(), dx.data());
   // The nodes move, and each segment behind a moved node is measured as it goes.
   Vec3* xm = line.x.data();

@@ -25,12 +25,17 @@ double white_cd(double re) {
   return 1.2 + (lg - std::log10(300.0)) / (3.0 - std::log10(300.0)) * (1.0 - 1.2);
 }
 
-TEST(ChainDrag, CylinderNodeDragsByTheCrossFlowAtWhitesDragCoefficient) {
-  Model model;
+ChainMaterial line_of_08mm() {
   ChainMaterial line;
   line.drag = ChainDrag::Cylinder;
   line.width_m = 0.8e-3;
   line.mass_per_m = 0.5e-3;
+  return line;
+}
+
+TEST(ChainDrag, CylinderNodeDragsByTheCrossFlowAtWhitesDragCoefficient) {
+  Model model;
+  const ChainMaterial line = line_of_08mm();
   // Three nodes along x, 0.5 m apart: node 1's tangent is x and it stands for 0.5 m of line.
   const ChainState c = make_straight_chain(Vec3::Zero(), Vec3(1.0, 0.0, 0.0), 1.0, 2);
   const double rho = model.env.air_density_kg_m3, nu = model.env.air_kinematic_viscosity_m2_s;
@@ -60,10 +65,7 @@ TEST(ChainDrag, CylinderNodeDragsByTheCrossFlowAtWhitesDragCoefficient) {
 // White's range, White's points themselves included.
 TEST(ChainDrag, EveryNodeOfALineGetsTheOneNodeFormulasBits) {
   Model model;
-  ChainMaterial line;
-  line.drag = ChainDrag::Cylinder;
-  line.width_m = 0.8e-3;
-  line.mass_per_m = 0.5e-3;
+  const ChainMaterial line = line_of_08mm();
   const int segments = 60;
   // Along x, so that each node's tangent is x exactly and the flow across it is (0, wy, wz).
   const ChainState c = make_straight_chain(Vec3::Zero(), Vec3(30.0, 0.0, 0.0), 30.0, segments);
