@@ -94,6 +94,13 @@ double project_chain_once(const KiteModel& km, const ChainEnds& ends, ChainState
     seg_len[i] = std::sqrt(seg_len[i]);
     inv_len[i] = 1.0 / (seg_len[i] + 1e-300);  // + 1e-300: 0 is not divided by; a real length is as it was
   }
+  // What the tension predictor pulled, with the lengths just measured (tension_predictor.cpp).
+  if (cs.pulled_pending > 0) {
+    const double* k = cs.predicted_k.data();
+    double* pulled = cs.impulse_sum.data();
+    for (int i = 0; i < cs.pulled_pending; ++i) pulled[i] = k[i] * seg_len[i];
+    cs.pulled_pending = 0;
+  }
   for (int i = 0; i < n; ++i) {
     const double l = rest[i];
     const double len = seg_len[i];
@@ -286,9 +293,13 @@ double fast_projection(const Model& model, const FlierModel& flier, FlierState& 
     }
     // The tails' last sweep moved none of them, and neither line moved after it: every strain
     // found is the chain's now.
-    if (!moved) return worst;
+    if (!moved) {
+      scratch.line_strain = line_worst;
+      return worst;
+    }
   }
   double left = max_strain(s.line);
+  scratch.line_strain = left;
   for (const auto& t : s.tails) left = std::max(left, max_strain(t));
   if (s.line_cut) left = std::max(left, max_strain(s.remnant));
   return left;

@@ -11,18 +11,17 @@ namespace kenka::detail {
 
 namespace {
 
-// Every number of the chain's positions and velocities at once: a number is not finite when
-// its exponent field is all ones (IEEE 754), which adding one carries into bit 11. Integer
-// operations without a branch, so the compiler packs them (a check of each node's coordinates
-// in turn, leaving at the first bad one, was 2 % of a flight's time).
+// Every number of the chain's positions and velocities at once: x - x is +0 (all bits clear)
+// for every finite x and a NaN for an infinity or a NaN (IEEE 754, rounding to nearest), so the
+// bits of the differences, or-ed together, are clear exactly when all are finite. Two
+// operations a number and no branch, so the compiler packs them (a check of each node's
+// coordinates in turn, leaving at the first bad one, was 2 % of a flight's time; the exponent
+// field tested with integer shifts, 1 %).
 bool all_finite(const Vec3* p, std::size_t n) {
   static_assert(sizeof(Vec3) == 3 * sizeof(double), "Vec3 is three doubles, packed");
   const double* d = n > 0 ? p->data() : nullptr;
   std::uint64_t bad = 0;
-  for (std::size_t i = 0; i < 3 * n; ++i) {
-    const auto bits = std::bit_cast<std::uint64_t>(d[i]);
-    bad |= (((bits >> 52) & 0x7ff) + 1) >> 11;
-  }
+  for (std::size_t i = 0; i < 3 * n; ++i) bad |= std::bit_cast<std::uint64_t>(d[i] - d[i]);
   return bad == 0;
 }
 

@@ -14,7 +14,22 @@ namespace kenka::detail {
 
 namespace {
 
+// Whether any node of the chain may be below flat ground (z = 0), in one branch-free pass: on
+// most substeps none is. A node whose height is not a number counts, as in the loop below.
+bool may_touch_flat(const ChainState& c) {
+  const Vec3* x = c.x.data();
+  const std::size_t nodes = c.x.size();
+  int below[4] = {0, 0, 0, 0};
+  std::size_t j = 0;
+  for (; j + 4 <= nodes; j += 4) {
+    for (int k = 0; k < 4; ++k) below[k] |= !(x[j + k].z() >= 0.0);
+  }
+  for (; j < nodes; ++j) below[0] |= !(x[j].z() >= 0.0);
+  return (below[0] | below[1] | below[2] | below[3]) != 0;
+}
+
 bool chain_ground(const GroundModel& ground, double mu, ChainState& c, const ChainScratch& cs) {
+  if (ground.height_m.empty() && !may_touch_flat(c)) return false;
   bool touched = false;
   for (std::size_t j = 0; j < c.x.size(); ++j) {
     if (cs.inv_mass[j] == 0.0) continue;
@@ -50,8 +65,8 @@ bool ground_contact(const Model& model, const FlierModel& flier, FlierState& s, 
   const Mat3 R_prev = ks.q_prev.toRotationMatrix();
   const Vec3 n(0.0, 0.0, 1.0);
   bool kite_touched = false;
+  Mat3 R = k.q.toRotationMatrix();  // worked out again whenever a contact turns the kite
   auto contact = [&](const Vec3& r_body) {
-    const Mat3 R = k.q.toRotationMatrix();
     const Vec3 r = R * r_body;
     const Vec3 p = k.x + r;
     const double h = model.ground.height_at(p.x(), p.y());
@@ -63,8 +78,9 @@ bool ground_contact(const Model& model, const FlierModel& flier, FlierState& s, 
     const double w_n = ks.inv_mass + rn.dot(Iinv * rn);
     const double lambda_n = depth / w_n;
     apply_kite_correction(km, k, ks, r, lambda_n * n);
+    R = k.q.toRotationMatrix();
     // Static friction: undo the contact point's slide, limited by the cone.
-    const Vec3 r2 = k.q.toRotationMatrix() * r_body;
+    const Vec3 r2 = R * r_body;
     const Vec3 p_now = k.x + r2;
     const Vec3 p_then = ks.x_prev + R_prev * r_body;
     Vec3 slide = p_now - p_then;
@@ -76,6 +92,7 @@ bool ground_contact(const Model& model, const FlierModel& flier, FlierState& s, 
     const double w_t = ks.inv_mass + rt.dot(Iinv * rt);
     const double lambda_t = std::min(sl / w_t, mu * lambda_n);
     apply_kite_correction(km, k, ks, r2, -lambda_t * dir);
+    R = k.q.toRotationMatrix();
   };
   for (int pass = 0; pass < 2; ++pass) {
     for (const auto& v : km.outline_body) contact(v);

@@ -44,6 +44,11 @@ struct ChainScratch {
   std::vector<double> impulse_sum;  // per segment: sum of projection multipliers this substep
   std::vector<double> spring_n;     // per segment: eq. (3) force this substep
   bool must_project = false;        // take a projection step even within tolerance (tension_predictor.cpp)
+  // What the tension predictor's springs pulled, k_i |x_(i+1) - x_i| for the first
+  // `pulled_pending` segments, is measured by the projection's next evaluation, which measures
+  // those lengths anyway; the predictor leaves their stiffnesses k_i here.
+  std::vector<double> predicted_k;
+  int pulled_pending = 0;
 };
 
 // Which chain ends sit on the kite. A line runs hand -> bridle; a tail runs anchor -> free.
@@ -57,6 +62,7 @@ struct ChainEnds {
 struct FlierScratch {
   KiteScratch kite;
   std::vector<ChainScratch> chains;  // [0] the line, then the tails, then the remnant
+  double line_strain = 0.0;          // max_strain(line) as the last fast_projection left it
 };
 
 inline ChainEnds line_ends(const FlierModel& f, const FlierState& s) {
@@ -123,7 +129,7 @@ NodeDrag chain_node_drag(const Model& model, const ChainMaterial& mat, const Cha
 // sets the line's impulse_sum to what it pulled.
 void predict_line_tension(const FlierModel& flier, FlierState& s, FlierScratch& scratch, double h);
 // fast_projection.cpp: inextensibility for the line and tails together with the kite.
-// Returns the largest strain left.
+// Returns the largest strain left; scratch.line_strain is the line's alone.
 double fast_projection(const Model& model, const FlierModel& flier, FlierState& s, FlierScratch& scratch, double h);
 
 // line_contacts.cpp: lines, tails and kites of different fliers touch (FCL broad phase),

@@ -200,8 +200,9 @@ StepReport step(const Model& model, State& state, const Inputs& inputs) {
         }
         detail::finish_substep(model.fliers[i], state.fliers[i], scratch[i], h);
         // What the contacts and the ground left stretched counts for the retry too (a cut line
-        // dragged over the ground by its kite).
-        strain_now[i] = max_strain(state.fliers[i].line);
+        // dragged over the ground by its kite). Without contacts the line is as the last
+        // projection left it: the ground either moved nothing or was projected again.
+        strain_now[i] = model.contacts.enabled ? max_strain(state.fliers[i].line) : scratch[i].line_strain;
         worst_contact[i] = std::max(worst_contact[i], strain_now[i]);
       }
       detail::stage_done(Stage::GroundAndFinish);

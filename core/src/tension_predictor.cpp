@@ -86,17 +86,17 @@ void predict_line_tension(const FlierModel& flier, FlierState& s, FlierScratch& 
     rhs[r] = f;
   }
   solve_tridiagonal_twisted<Vec3>(n, diag.data(), off.data(), rhs.data(), dx.data());
-  // The nodes move, and each segment behind a moved node is measured as it goes.
   Vec3* xm = line.x.data();
-  for (int j = 1; j < n; ++j) {
-    xm[j] += dx[j - 1];
-    len[j - 1] = (xm[j] - xm[j - 1]).squaredNorm();
-  }
+  for (int j = 1; j < n; ++j) xm[j] += dx[j - 1];
   apply_kite_correction(flier.kite, s.kite, ks, lever, dx[n - 1] * (1.0 / w_kite));
   attach_to_kite(ends, s.kite, line);  // the tails follow the kite in the projection, which attaches each chain first
-  len[n - 1] = (xm[n] - xm[n - 1]).squaredNorm();
-  // What each spring pulled, in the projection's units (mu = T h^2).
-  for (int i = 0; i < n; ++i) cs.impulse_sum[i] = k[i] * std::sqrt(len[i]);
+  // What each spring pulled, in the projection's units (mu = T h^2): k_i times the segment's
+  // length now. The last segment is measured here, before the tails' projection moves the
+  // kite; the others do not move until the line's projection, whose first evaluation measures
+  // them (fast_projection.cpp).
+  cs.impulse_sum[n - 1] = k[n - 1] * std::sqrt((xm[n] - xm[n - 1]).squaredNorm());
+  cs.predicted_k.assign(k.begin(), k.begin() + (n - 1));
+  cs.pulled_pending = n - 1;
   // The prediction may already leave every segment within the tolerance (at small substeps it
   // does): the projection still takes a step, so that the tension is what holds the line at
   // its length and not the last one carried on. Skipped, the tension wandered by 10 % a tick

@@ -1,5 +1,6 @@
 // The step's last line of defence (flier_finite.cpp): a flier is finite when every number of its
-// kite and chains is, by IEEE 754 (an exponent field of all ones is an infinity or a NaN).
+// kite and chains is, by IEEE 754 (an exponent field of all ones is an infinity or a NaN; x - x
+// is +0 for every finite x and a NaN for those).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -26,7 +27,8 @@ TEST(FlierFinite, FindsAnyInfinityOrNaNInAnyChainAndNothingElse) {
     EXPECT_TRUE(flier_finite(s)) << finite;
   }
   const double bad_numbers[] = {std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
-                                std::numeric_limits<double>::quiet_NaN(), -std::numeric_limits<double>::quiet_NaN()};
+                                std::numeric_limits<double>::quiet_NaN(), -std::numeric_limits<double>::quiet_NaN(),
+                                std::numeric_limits<double>::signaling_NaN()};
   for (double bad : bad_numbers) {
     for (int coordinate = 0; coordinate < 3; ++coordinate) {
       FlierState s = good;

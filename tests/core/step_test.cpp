@@ -140,5 +140,34 @@ TEST(Step, ReelingChangesTheLineWhileItFlies) {
   EXPECT_LT(worst, 0.01);
 }
 
+// The report's strain is the line's as the tick leaves it (step.cpp takes it from the last
+// projection where nothing has moved the line since): checked against max_strain of the state
+// after every tick of a kite that falls in still air and lies on the ground (the ground's own
+// projection), of a launch in a gale (ticks run again) and of a line reeled out and in.
+TEST(Step, TheReportedStrainIsTheLinesAsTheTickLeavesIt) {
+  struct Case {
+    const char* what;
+    double wind_m_s, reel_m_s;
+    int ticks;
+  };
+  for (const Case& c : {Case{"still air", 0.0, 0.0, 1200}, Case{"gale", 20.0, 0.0, 240},
+                        Case{"reel out", 6.0, 2.0, 600}, Case{"reel in", 6.0, -2.0, 600}}) {
+    FlyScenario sc = standard();
+    sc.wind_m_s = c.wind_m_s;
+    sc.reel_m_s = c.reel_m_s;
+    Flight f = make_flight(sc, test::aero());
+    int refined = 0;
+    for (int k = 0; k < c.ticks; ++k) {
+      const StepReport r = step(f.model, f.state, fly_inputs(sc, f, f.state.tick));
+      ASSERT_TRUE(r.ok()) << c.what;
+      refined += r.refined_ticks;
+      ASSERT_EQ(r.max_line_strain, max_strain(f.state.fliers[0].line)) << c.what << ", tick " << k;
+    }
+    if (c.wind_m_s == 20.0) {
+      EXPECT_GT(refined, 0) << "the gale's launch should run a tick again";
+    }
+  }
+}
+
 }  // namespace
 }  // namespace kenka
