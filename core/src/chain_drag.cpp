@@ -31,11 +31,16 @@ void unit_tangents(const ChainState& c, ChainScratch& cs, DragWork& wk) {
   Vec3* tangent = cs.tangent.data();
   double* len2 = wk.len2.data();
   double* inv_len = wk.inv_len.data();
-  for (int j = 0; j < nodes; ++j) {
-    const Vec3 t = x[std::min(last, j + 1)] - x[std::max(0, j - 1)];
+  if (nodes == 0) return;
+  auto chord = [&](int j, int from, int to) {
+    const Vec3 t = x[to] - x[from];
     tangent[j] = t;
     len2[j] = t.squaredNorm();
-  }
+  };
+  // The ends apart, so that the inner nodes' loop reads its neighbours without a clamp.
+  chord(0, 0, std::min(last, 1));
+  for (int j = 1; j < last; ++j) chord(j, j - 1, j + 1);
+  if (last > 0) chord(last, last - 1, last);
   for (int j = 0; j < nodes; ++j) {
     // + 1e-300 leaves any length of a real chain as it is and keeps 0 from being divided by,
     // without a branch in the packed loop; a node whose neighbours coincide takes z.
@@ -81,7 +86,12 @@ void line_drag(const ChainDragConstants& k, const ChainState& c, const Vec3* win
   }
 #endif
   for (; j < nodes; ++j) one_node(j);
-  cs.drag_tangent.assign(nodes, 0.0);  // a cylinder has no drag along itself (Hoerner)
+  // A cylinder has no drag along itself (Hoerner): zeros, written only when something else
+  // was there (a chain's scratch serves only a line or only a ribbon, so mostly once).
+  if (!cs.drag_tangent_zero || cs.drag_tangent.size() != static_cast<std::size_t>(nodes)) {
+    cs.drag_tangent.assign(nodes, 0.0);
+    cs.drag_tangent_zero = true;
+  }
 }
 
 // In passes, as a line's (line_drag): the tangents, the flow past each node, its coefficients.
@@ -90,6 +100,7 @@ void ribbon_drag(const ChainDragConstants& k, const ChainState& c, const Vec3* w
   const int last = nodes - 1;
   thread_local DragWork wk;
   unit_tangents(c, cs, wk);
+  cs.drag_tangent_zero = false;
   thread_local std::vector<double> speed_of, across_of;
   speed_of.resize(nodes);
   across_of.resize(nodes);

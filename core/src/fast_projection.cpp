@@ -80,7 +80,7 @@ double project_chain_once(const KiteModel& km, const ChainEnds& ends, ChainState
   Vec3* grad = wk.grad.data();
   char* active = wk.active.data();
   double worst = 0.0;
-  bool any = false;
+  bool any = false, all = true;
   // In passes (see chain_drag.cpp): the segments, their lengths and inverses packed, the rest.
   wk.len.resize(n);
   wk.inv_len.resize(n);
@@ -109,6 +109,7 @@ double project_chain_once(const KiteModel& km, const ChainEnds& ends, ChainState
     // A slack segment that has pulled this substep joins too: it may give that back.
     active[i] = len > l * (1.0 - kSlackStrain) || cs.impulse_sum[i] > 0.0;
     any = any || active[i];
+    all = all && active[i];
     // The strain's division only where it may be the largest so far.
     if (c[i] > worst * l) worst = std::max(worst, len / l - 1.0);
   }
@@ -160,10 +161,17 @@ double project_chain_once(const KiteModel& km, const ChainEnds& ends, ChainState
   double* off = wk.off.data();
   double* rhs = wk.rhs.data();
   double* mu = wk.mu.data();
+  const double* pulled = cs.impulse_sum.data();
   for (int pass = 0; pass < 4; ++pass) {
+    // Every row joined (a line in flight): the system as set up.
+    if (all) {
+      std::copy(diag_base, diag_base + n, diag);
+      std::copy(couple, couple + n, off);
+      std::copy(c, c + n, rhs);
+    }
     // A row left out holds its multiplier at its bound: minus what the segment has pulled so
     // far this substep (the total may not push), 0 for a slack segment.
-    for (int i = 0; i < n; ++i) {
+    for (int i = 0; i < n && !all; ++i) {
       if (!active[i]) {
         diag[i] = 1.0;
         off[i] = 0.0;
@@ -177,14 +185,14 @@ double project_chain_once(const KiteModel& km, const ChainEnds& ends, ChainState
       if (i + 1 < n && !active[i + 1]) rhs[i] -= couple[i] * -cs.impulse_sum[i + 1];
     }
     solve_tridiagonal_twisted(n, wk.diag, wk.off, wk.rhs, wk.mu);
-    bool pushed = false;
-    for (int i = 0; i < n; ++i) {
-      if (active[i] && mu[i] < -cs.impulse_sum[i]) {
-        active[i] = 0;
-        pushed = true;
-      }
-    }
+    // Whether a row would push, in a pass without a branch; then which.
+    int pushed = 0;
+    for (int i = 0; i < n; ++i) pushed |= active[i] & (mu[i] < -pulled[i] ? 1 : 0);
     if (!pushed) break;
+    for (int i = 0; i < n; ++i) {
+      if (active[i] && mu[i] < -pulled[i]) active[i] = 0;
+    }
+    all = false;
     if (pass == 3) {
       for (int i = 0; i < n; ++i) mu[i] = std::max(-cs.impulse_sum[i], mu[i]);
     }

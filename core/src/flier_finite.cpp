@@ -20,9 +20,15 @@ namespace {
 bool all_finite(const Vec3* p, std::size_t n) {
   static_assert(sizeof(Vec3) == 3 * sizeof(double), "Vec3 is three doubles, packed");
   const double* d = n > 0 ? p->data() : nullptr;
-  std::uint64_t bad = 0;
-  for (std::size_t i = 0; i < 3 * n; ++i) bad |= std::bit_cast<std::uint64_t>(d[i] - d[i]);
-  return bad == 0;
+  // Four partial results, so that the loads are not waiting on one chain of or-s.
+  std::uint64_t bad[4] = {0, 0, 0, 0};
+  const std::size_t count = 3 * n;
+  std::size_t i = 0;
+  for (; i + 4 <= count; i += 4) {
+    for (int k = 0; k < 4; ++k) bad[k] |= std::bit_cast<std::uint64_t>(d[i + k] - d[i + k]);
+  }
+  for (; i < count; ++i) bad[0] |= std::bit_cast<std::uint64_t>(d[i] - d[i]);
+  return (bad[0] | bad[1] | bad[2] | bad[3]) == 0;
 }
 
 bool chain_finite(const ChainState& c) {

@@ -99,8 +99,10 @@ bool ground_contact(const Model& model, const FlierModel& flier, FlierState& s, 
     contact(km.bridle_body);
   }
   // The kite moved: keep the nodes fixed to it where it is.
-  attach_to_kite(line_ends(flier, s), k, s.line);
-  for (std::size_t t = 0; t < s.tails.size(); ++t) attach_to_kite(tail_ends(flier, t), k, s.tails[t]);
+  if (kite_touched) {
+    attach_to_kite(line_ends(flier, s), k, s.line);
+    for (std::size_t t = 0; t < s.tails.size(); ++t) attach_to_kite(tail_ends(flier, t), k, s.tails[t]);
+  }
   return touched || kite_touched;
 }
 

@@ -49,7 +49,15 @@ void integrate_kite(const Model&, const FlierModel& flier, KiteBodyState& kite, 
 
 void attach_to_kite(const ChainEnds& ends, const KiteBodyState& kite, ChainState& c) {
   if (!ends.first_on_kite && !ends.last_on_kite) return;
-  const Mat3 R = kite.q.toRotationMatrix();
+  // A substep attaches the line and each tail several times between the kite's moves (two
+  // dozen calls a substep on a kite with two tails): the rotation of the last attitude is kept.
+  thread_local Quat last_q(0.0, 0.0, 0.0, 0.0);
+  thread_local Mat3 last_R = Mat3::Zero();
+  if (!(kite.q.coeffs() == last_q.coeffs())) {
+    last_q = kite.q;
+    last_R = kite.q.toRotationMatrix();
+  }
+  const Mat3& R = last_R;
   const Vec3 r = R * ends.kite_point_body;
   const Vec3 p = kite.x + r;
   const Vec3 v = kite.v + (R * kite.w_body).cross(r);

@@ -39,6 +39,7 @@ struct ChainScratch {
   std::vector<double> m_normal;                   // m + h a: 1 / w_normal
   std::vector<Vec3> tangent;                      // per node: the chain's direction there
   std::vector<double> drag_normal, drag_tangent;  // per node: drag coefficients (chain_drag.cpp), N s/m
+  bool drag_tangent_zero = false;                 // drag_tangent holds only zeros
   std::vector<Vec3> wind;                         // per node, this substep
   std::vector<Vec3> x_prev;
   std::vector<double> impulse_sum;  // per segment: sum of projection multipliers this substep
