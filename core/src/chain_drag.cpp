@@ -112,16 +112,52 @@ void ribbon_drag(const ChainDragConstants& k, const ChainState& c, const Vec3* w
     across_of[j] = std::sqrt(un.squaredNorm());
     speed_of[j] = std::sqrt(u.squaredNorm());
   }
+  // ribbon_coefficients' steps, each a pass over the nodes (the same operations in the same
+  // order, so the same bits; a test compares them): its divisions and logarithm two nodes at a
+  // time. Worked for every node, and kept only for those it would work out.
+  thread_local std::vector<double> len_of, term_of, sin_of, inv_of, lg_of;
+  len_of.resize(nodes);
+  term_of.resize(nodes);
+  sin_of.resize(nodes);
+  inv_of.resize(nodes);
+  lg_of.resize(nodes);
+  double* len = len_of.data();
+  double* term = term_of.data();
+  double* sin_a = sin_of.data();
+  double* inv_den = inv_of.data();
+  double* lg = lg_of.data();
+  const double* speed = speed_of.data();
+  const double* across = across_of.data();
   // The aspect ratio's exponential once for each length of ribbon a node stands for (a tail's
   // segments are mostly of one length), not once a node and substep.
   double memo_len = -1.0, memo_term = 0.0;
   for (int j = 0; j < nodes; ++j) {
-    const double len = node_length(c.rest_m.data(), j, last);
-    if (len != memo_len && len > 0.0) {
-      memo_len = len;
-      memo_term = ribbon_aspect_term(k, len);
+    len[j] = node_length(c.rest_m.data(), j, last);
+    if (len[j] != memo_len && len[j] > 0.0) {
+      memo_len = len[j];
+      memo_term = ribbon_aspect_term(k, len[j]);
     }
-    ribbon_coefficients(k, speed_of[j], across_of[j], len, memo_term, cs.drag_normal[j], cs.drag_tangent[j]);
+    term[j] = memo_term;
+  }
+  for (int j = 0; j < nodes; ++j) sin_a[j] = across[j] / speed[j];
+  for (int j = 0; j < nodes; ++j) inv_den[j] = 1.0 / (0.56 + 0.44 * sin_a[j]);
+  for (int j = 0; j < nodes; ++j) lg[j] = std::max(speed[j] * len[j] * k.inv_nu, 10.0);
+  int j = 0;
+#if defined(__SSE2__)
+  for (; j + 1 < nodes; j += 2) _mm_storeu_pd(lg + j, log10_inline2(_mm_loadu_pd(lg + j)));
+#endif
+  for (; j < nodes; ++j) lg[j] = log10_inline(lg[j]);
+  for (j = 0; j < nodes; ++j) {
+    double& normal_coef = cs.drag_normal[j];
+    double& tangent_coef = cs.drag_tangent[j];
+    normal_coef = 0.0;
+    tangent_coef = 0.0;
+    if (speed[j] < 1e-9 || len[j] <= 0.0) continue;
+    const double cn = 2.0 * (inv_den[j] - term[j]) * sin_a[j];
+    const double area = k.width_m * len[j];
+    if (across[j] > 1e-9) normal_coef = k.half_rho * cn * area * speed[j] * speed[j] / across[j];
+    const double cf = 0.455 / std::pow(lg[j], 2.58);
+    tangent_coef = k.half_rho * cf * 2.0 * area * speed[j];
   }
 }
 

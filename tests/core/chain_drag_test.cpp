@@ -92,5 +92,47 @@ TEST(ChainDrag, EveryNodeOfALineGetsTheOneNodeFormulasBits) {
   }
 }
 
+// A tail's drag is worked in passes over its nodes (chain_drag.cpp); each node gets what the
+// one-node formulas (ribbon_coefficients) give, to the bit: in still air and a gale, with the
+// flow along the ribbon, across it and between, at nodes of unequal length.
+TEST(ChainDrag, EveryNodeOfARibbonGetsTheOneNodeFormulasBits) {
+  Model model;
+  ChainMaterial ribbon;  // the rectangle's tails: 4 cm wide, 80 g/m^2
+  ribbon.drag = ChainDrag::Ribbon;
+  ribbon.width_m = 0.04;
+  ribbon.mass_per_m = 0.08 * 0.04;
+  const int segments = 25;
+  ChainState c = make_straight_chain(Vec3::Zero(), Vec3(2.0, 0.0, 0.0), 2.0, segments);
+  c.rest_m[3] = 0.05;  // nodes of three lengths
+  c.rest_m[17] = 0.12;
+  std::vector<Vec3> wind(c.x.size());
+  for (std::size_t j = 0; j < wind.size(); ++j) {
+    const double speed = j == 4 ? 0.0 : j == 9 ? 1e-10 : 0.05 * std::pow(1.35, static_cast<double>(j));  // to 70 m/s
+    const double angle = 0.3 * static_cast<double>(j);  // from along the ribbon (x) round to across it
+    wind[j] = speed * Vec3(std::cos(angle), 0.6 * std::sin(angle), 0.8 * std::sin(angle));
+  }
+  wind[12] = Vec3(7.0, 0.0, 0.0);  // along it: no flow across
+  ChainScratch cs;
+  chain_drag(model, ribbon, c, wind.data(), cs);
+  const ChainDragConstants k(model, ribbon);
+  int dragged = 0;
+  for (std::size_t j = 0; j < wind.size(); ++j) {
+    const Vec3& t = cs.tangent[j];
+    const Vec3 u = wind[j] - c.v[j];
+    const Vec3 un = u - u.dot(t) * t;
+    const double len = 0.5 * ((j > 0 ? c.rest_m[j - 1] : 0.0) + (j + 1 < wind.size() ? c.rest_m[j] : 0.0));
+    double normal = -1.0, tangent = -1.0;
+    ribbon_coefficients(k, std::sqrt(u.squaredNorm()), std::sqrt(un.squaredNorm()), len, ribbon_aspect_term(k, len),
+                        normal, tangent);
+    EXPECT_EQ(cs.drag_normal[j], normal) << "node " << j;
+    EXPECT_EQ(cs.drag_tangent[j], tangent) << "node " << j;
+    dragged += normal > 0.0 && tangent > 0.0;
+  }
+  EXPECT_EQ(cs.drag_normal[4], 0.0);   // still air
+  EXPECT_EQ(cs.drag_normal[12], 0.0);  // flow along the ribbon only: skin friction alone
+  EXPECT_GT(cs.drag_tangent[12], 0.0);
+  EXPECT_GT(dragged, 20);
+}
+
 }  // namespace
 }  // namespace kenka::detail
