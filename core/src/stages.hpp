@@ -174,6 +174,16 @@ struct ContactStats {
   std::vector<std::vector<std::vector<SweptBox>>> swept;
   explicit ContactStats(std::size_t fliers = 0)
       : line_contacts(fliers), kite_contacts(fliers), max_penetration_m(fliers), near(fliers * fliers), swept(fliers) {}
+  // As ContactStats(fliers), keeping the buffers of the counts (step.cpp reuses one a tick).
+  void reset(std::size_t fliers) {
+    line_contacts.assign(fliers, 0);
+    kite_contacts.assign(fliers, 0);
+    max_penetration_m.assign(fliers, 0.0);
+    new_contacts.clear();
+    wear.clear();
+    near.assign(fliers * fliers, 0);
+    swept.assign(fliers, {});
+  }
 };
 // Lays the tick's wear on the lines.
 void apply_wear(const Model& model, State& state, const std::vector<WearDeposit>& wear);

@@ -128,8 +128,11 @@ StepReport step(const Model& model, State& state, const Inputs& inputs) {
   detail::advance_wind(model, state, report.wind_from_ahead);
   detail::stage_done(Stage::Wind);
 
-  // 1. inputs: validated; with ground players, their bodies walk (Box2D) and carry the hands
-  std::vector<FlierInput> in(fliers);
+  // 1. inputs: validated; with ground players, their bodies walk (Box2D) and carry the hands.
+  // The tick's per-flier lists are reused buffers, like the copy below: a tick should not
+  // allocate (a dozen allocations had been 1 % of a flight).
+  thread_local std::vector<FlierInput> in;
+  in.assign(fliers, FlierInput{});
   for (std::size_t i = 0; i < fliers; ++i) in[i] = {state.fliers[i].hand, 0.0};
   if (model.ground_players.enabled) {
     detail::move_players(model, state, inputs, in, report.rejected_inputs);
@@ -162,20 +165,25 @@ StepReport step(const Model& model, State& state, const Inputs& inputs) {
   for (std::size_t i = 0; i < fliers; ++i) wear[i].swap(state.fliers[i].wear);
   start = state.fliers;
   contacts_start = state.contacts;
-  std::vector<Vec3> hand_start(fliers);
+  thread_local std::vector<Vec3> hand_start;
+  hand_start.resize(fliers);
   for (std::size_t i = 0; i < fliers; ++i) hand_start[i] = state.fliers[i].hand;
-  std::vector<std::uint8_t> active(fliers, 1);
+  thread_local std::vector<std::uint8_t> active;
+  active.assign(fliers, 1);
   std::vector<int> island;                    // set after the first try, when it is run again
-  detail::ContactStats first, contact_stats;  // first: the first try's, kept only when it is run again
+  detail::ContactStats first;  // the first try's, kept only when it is run again
+  thread_local detail::ContactStats contact_stats;
   double last_excess = 0.0, best_excess = 0.0;
   // Each flier's line strain at the end of its last substep: what the report gives, unless the
   // state is put back below.
-  std::vector<double> strain_now(fliers, 0.0);
+  thread_local std::vector<double> strain_now, worst_left, worst_contact, excess_of;
+  strain_now.assign(fliers, 0.0);
   for (int n = n_base;;) {
     const double h = model.dt_s / n;
     const bool all = std::find(active.begin(), active.end(), 0) == active.end();
-    std::vector<double> worst_left(fliers, 0.0), worst_contact(fliers, 0.0);
-    contact_stats = detail::ContactStats(fliers);
+    worst_left.assign(fliers, 0.0);
+    worst_contact.assign(fliers, 0.0);
+    contact_stats.reset(fliers);
     for (int k = 0; k < n; ++k) {
       // 1-5. each flier on its own: inputs, spars, forces, integration, inextensibility
       for (std::size_t i = 0; i < fliers; ++i) {
@@ -218,7 +226,7 @@ StepReport step(const Model& model, State& state, const Inputs& inputs) {
     }
     double excess = 0.0;
     bool tolerable = true, within_bound = true;
-    std::vector<double> excess_of(fliers, 0.0);
+    excess_of.assign(fliers, 0.0);
     for (std::size_t i = 0; i < fliers; ++i) {
       if (!active[i]) continue;
       excess_of[i] = std::max(worst_left[i] / kRetryStrain, worst_contact[i] / kRetryContactStrain);
