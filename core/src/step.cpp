@@ -170,7 +170,7 @@ StepReport step(const Model& model, State& state, const Inputs& inputs) {
   for (std::size_t i = 0; i < fliers; ++i) hand_start[i] = state.fliers[i].hand;
   thread_local std::vector<std::uint8_t> active;
   active.assign(fliers, 1);
-  std::vector<int> island;                    // set after the first try, when it is run again
+  std::vector<int> island;     // set after the first try, when it is run again
   detail::ContactStats first;  // the first try's, kept only when it is run again
   thread_local detail::ContactStats contact_stats;
   double last_excess = 0.0, best_excess = 0.0;
