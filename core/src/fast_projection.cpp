@@ -61,6 +61,7 @@ double project_chain_once(const KiteModel& km, const ChainEnds& ends, ChainState
                           KiteBodyState& kite, KiteScratch& ks, double tolerance, ProjectionWork& wk,
                           bool expect_within) {
   const int n = chain.segments();
+  cs.stepped = false;
   attach_to_kite(ends, kite, chain);
   if (expect_within && !cs.must_project) {
     const double strain = max_strain(chain);
@@ -233,6 +234,7 @@ double project_chain_once(const KiteModel& km, const ChainEnds& ends, ChainState
     ks.dtheta_correction = dtheta_saved;
   }
   for (int i = 0; i < n; ++i) cs.impulse_sum[i] += step * mu[i];
+  cs.stepped = true;
   return worst;
 }
 
@@ -246,11 +248,12 @@ constexpr double kExpectWithin = 1e-4;
 // would otherwise take up to 12 steps in each of 12 sweeps every round; bounded, an unsettled
 // tail takes its further steps in the next rounds, with the line's between. Returns the tails'
 // worst strain of the last sweep and whether that sweep moved none of them (`still`): then
-// the strains found are the tails' now.
+// the strains found are the tails' now. `again`: a round after the first, when the tails were
+// mostly left within the tolerance and are checked first.
 constexpr int kTailSteps = 3, kTailSweeps = 2;
 
 double project_tails(const Model& model, const FlierModel& flier, FlierState& s, FlierScratch& scratch,
-                     ProjectionWork& wk, bool& still) {
+                     ProjectionWork& wk, bool again, bool& still) {
   const double tol = model.projection.tail_strain_tolerance;
   double worst = 0.0;
   still = true;
@@ -261,7 +264,7 @@ double project_tails(const Model& model, const FlierModel& flier, FlierState& s,
       double last = 1.0;  // the tail's strain before its last step in this sweep
       for (int it = 0; it < kTailSteps; ++it) {
         const double w = project_chain_once(flier.kite, tail_ends(flier, t), s.tails[t], scratch.chains[1 + t], s.kite,
-                                            scratch.kite, tol, wk, sweep > 0 || last < kExpectWithin);
+                                            scratch.kite, tol, wk, again || sweep > 0 || last < kExpectWithin);
         last = w;
         worst = std::max(worst, w);
         if (w <= tol) break;
@@ -288,7 +291,7 @@ double fast_projection(const Model& model, const FlierModel& flier, FlierState& 
   const ChainEnds line = line_ends(flier, s);
   for (int it = 0; it < settings.max_iterations; ++it) {
     bool tails_still = true;
-    double worst = project_tails(model, flier, s, scratch, wk, tails_still);
+    double worst = project_tails(model, flier, s, scratch, wk, it > 0, tails_still);
     const double line_worst =
         project_chain_once(flier.kite, line, s.line, scratch.chains[0], s.kite, scratch.kite, tol, wk, it > 0);
     worst = std::max(worst, line_worst);
@@ -302,7 +305,9 @@ double fast_projection(const Model& model, const FlierModel& flier, FlierState& 
     // The tails' last sweep moved none of them, and neither line moved after it: every strain
     // found is the chain's now.
     if (!moved) {
-      scratch.line_strain = line_worst;
+      // A step the predictor called for from within the tolerance (must_project) leaves the
+      // line other than measured: then it is measured again.
+      scratch.line_strain = scratch.chains[0].stepped ? max_strain(s.line) : line_worst;
       return worst;
     }
   }

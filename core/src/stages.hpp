@@ -45,6 +45,7 @@ struct ChainScratch {
   std::vector<double> impulse_sum;  // per segment: sum of projection multipliers this substep
   std::vector<double> spring_n;     // per segment: eq. (3) force this substep
   bool must_project = false;        // take a projection step even within tolerance (tension_predictor.cpp)
+  bool stepped = false;             // the last project_chain_once took a step (fast_projection.cpp)
   // What the tension predictor's springs pulled, k_i |x_(i+1) - x_i| for the first
   // `pulled_pending` segments, is measured by the projection's next evaluation, which measures
   // those lengths anyway; the predictor leaves their stiffnesses k_i here.

@@ -143,18 +143,22 @@ TEST(Step, ReelingChangesTheLineWhileItFlies) {
 // The report's strain is the line's as the tick leaves it (step.cpp takes it from the last
 // projection where nothing has moved the line since): checked against max_strain of the state
 // after every tick of a kite that falls in still air and lies on the ground (the ground's own
-// projection), of a launch in a gale (ticks run again) and of a line reeled out and in.
+// projection), of a launch in a gale (ticks run again), of a line reeled out and in, and at eight
+// substeps, where the predictor leaves the line within the tolerance and the projection still
+// takes a step (tension_predictor.cpp).
 TEST(Step, TheReportedStrainIsTheLinesAsTheTickLeavesIt) {
   struct Case {
     const char* what;
     double wind_m_s, reel_m_s;
-    int ticks;
+    int ticks, substeps;
   };
-  for (const Case& c : {Case{"still air", 0.0, 0.0, 1200}, Case{"gale", 20.0, 0.0, 240},
-                        Case{"reel out", 6.0, 2.0, 600}, Case{"reel in", 6.0, -2.0, 600}}) {
+  for (const Case& c :
+       {Case{"still air", 0.0, 0.0, 1200, 1}, Case{"gale", 20.0, 0.0, 240, 1}, Case{"reel out", 6.0, 2.0, 600, 1},
+        Case{"reel in", 6.0, -2.0, 600, 1}, Case{"eight substeps", 6.0, 0.0, 600, 8}}) {
     FlyScenario sc = standard();
     sc.wind_m_s = c.wind_m_s;
     sc.reel_m_s = c.reel_m_s;
+    sc.substeps = c.substeps;
     Flight f = make_flight(sc, test::aero());
     int refined = 0;
     for (int k = 0; k < c.ticks; ++k) {
