@@ -4,6 +4,7 @@
 // 2|F|/|U|). The projection then moves each body through the same implicit mass.
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 #include "stages.hpp"
 
@@ -51,9 +52,11 @@ void attach_to_kite(const ChainEnds& ends, const KiteBodyState& kite, ChainState
   if (!ends.first_on_kite && !ends.last_on_kite) return;
   // A substep attaches the line and each tail several times between the kite's moves (two
   // dozen calls a substep on a kite with two tails): the rotation of the last attitude is kept.
+  // The attitudes are compared as bytes: -0 and +0 are equal numbers but turn a matrix's zeros
+  // differently, and the rotation must be the one of these very numbers.
   thread_local Quat last_q(0.0, 0.0, 0.0, 0.0);
   thread_local Mat3 last_R = Mat3::Zero();
-  if (!(kite.q.coeffs() == last_q.coeffs())) {
+  if (std::memcmp(kite.q.coeffs().data(), last_q.coeffs().data(), 4 * sizeof(double)) != 0) {
     last_q = kite.q;
     last_R = kite.q.toRotationMatrix();
   }
