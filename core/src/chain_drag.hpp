@@ -127,7 +127,9 @@ inline double ribbon_aspect_term(const ChainDragConstants& k, double len) {
 }
 
 // A ribbon node's coefficients from the flow past it: `speed` |U|, `un_norm` |U_n| across the
-// ribbon, `len` the length of ribbon it stands for, `ar_term` ribbon_aspect_term of it.
+// ribbon, `len` the length of ribbon it stands for, `ar_term` ribbon_aspect_term of it. The
+// formulas one node at a time: the step works them in passes over a tail's nodes
+// (chain_drag.cpp, operation for operation), and the tests compare the two to the bit.
 inline void ribbon_coefficients(const ChainDragConstants& k, double speed, double un_norm, double len, double ar_term,
                                 double& normal_coef, double& tangent_coef) {
   normal_coef = 0.0;
