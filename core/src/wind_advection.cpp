@@ -65,7 +65,7 @@ inline float sample(const Lattice& L, float px, float py, float pz, float* lo = 
 
 // sample<false>, with the clamping skipped where the eight corners lie inside the lattice (all
 // but the faces next to its edges): the same value either way.
-inline float sample_fast(const Lattice& L, float px, float py, float pz) {
+[[gnu::always_inline]] inline float sample_fast(const Lattice& L, float px, float py, float pz) {
   const float gx = px - L.ox, gy = py - L.oy, gz = pz - L.oz;
   if (!(gx >= 0.0f && gy >= 0.0f && gz >= 0.0f && gx < static_cast<float>(L.sx - 1) &&
         gy < static_cast<float>(L.sy - 1) && gz < static_cast<float>(L.sz - 1))) {
@@ -188,7 +188,8 @@ void for_each_value(const Lattice& from, int threads, std::vector<float>& out, F
 
 // The face (i, j, k) of component kAxis carried over dt by its own velocity (Euler).
 template <int kAxis>
-inline void euler_face(const Faces& F, const Lattice& from, float dt, int i, int j, int k, float* row_out) {
+[[gnu::always_inline]] inline void euler_face(const Faces& F, const Lattice& from, float dt, int i, int j, int k,
+                                              float* row_out) {
   float vx, vy, vz;
   face_velocity<kAxis>(F, i, j, k, vx, vy, vz);
   const float px = i + from.ox, py = j + from.oy, pz = k + from.oz;
@@ -204,9 +205,12 @@ inline void euler_face(const Faces& F, const Lattice& from, float dt, int i, int
 __attribute__((target("avx2"))) inline __m256 lerp8(__m256 a, __m256 b, __m256 t) {
   return _mm256_add_ps(a, _mm256_mul_ps(t, _mm256_sub_ps(b, a)));
 }
-__attribute__((target("avx2"))) inline __m256 load8(const float* p) { return _mm256_loadu_ps(p); }
+__attribute__((target("avx2"))) inline __m256 load8(const float* p) {
+  return _mm256_loadu_ps(p);
+}
 __attribute__((target("avx2"))) inline __m256 mean4(const float* a, const float* b, const float* c, const float* d) {
-  return _mm256_mul_ps(_mm256_set1_ps(0.25f), _mm256_add_ps(_mm256_add_ps(load8(a), load8(b)), _mm256_add_ps(load8(c), load8(d))));
+  return _mm256_mul_ps(_mm256_set1_ps(0.25f),
+                       _mm256_add_ps(_mm256_add_ps(load8(a), load8(b)), _mm256_add_ps(load8(c), load8(d))));
 }
 
 // Writes the eight faces from i0 traced back to cell-unit positions (qx, qy, qz), if all lie in
@@ -241,6 +245,97 @@ __attribute__((target("avx2"))) inline bool sample8(const Lattice& L, __m256 qx,
   return true;
 }
 
+// The x-interpolation of one row of the lattice for eight faces whose trace moved less than a
+// cell: each lane's two corners are (i-1, i) where `back` is set and (i, i+1) elsewhere, taken
+// from three plain loads by blends rather than gathered. At the row's ends the load that would
+// leave the row is masked (lane 0 of the first block never looks back, lane 7 of the last
+// always does: the clamp below sees to it).
+struct NearRow {
+  bool first, last;  // the block holds the row's first (last) value
+};
+__attribute__((target("avx2"))) inline __m256 near_x(const float* row, NearRow ends, __m256 back, __m256 tx) {
+  const __m256 a =
+      ends.first ? _mm256_maskload_ps(row - 1, _mm256_setr_epi32(0, -1, -1, -1, -1, -1, -1, -1)) : load8(row - 1);
+  const __m256 c =
+      ends.last ? _mm256_maskload_ps(row + 1, _mm256_setr_epi32(-1, -1, -1, -1, -1, -1, -1, 0)) : load8(row + 1);
+  const __m256 b = load8(row);
+  return lerp8(_mm256_blendv_ps(b, a, back), _mm256_blendv_ps(c, b, back), tx);
+}
+// The x- then y-interpolation in one plane: rows (j-1, j) where `back`, (j, j+1) elsewhere; `bits`
+// is back's lane mask (0xFF all lanes back, 0 none), so a uniform block reads two rows, not three
+// (and the grid's first and last rows, where the clamp makes it uniform, no row outside).
+__attribute__((target("avx2"))) inline __m256 near_xy(const float* row, int sx, NearRow ends, __m256 xback, __m256 tx,
+                                                      __m256 back, int bits, __m256 ty) {
+  if (bits == 0xFF) return lerp8(near_x(row - sx, ends, xback, tx), near_x(row, ends, xback, tx), ty);
+  if (bits == 0) return lerp8(near_x(row, ends, xback, tx), near_x(row + sx, ends, xback, tx), ty);
+  const __m256 lo = near_x(row - sx, ends, xback, tx), mid = near_x(row, ends, xback, tx);
+  const __m256 hi = near_x(row + sx, ends, xback, tx);
+  return lerp8(_mm256_blendv_ps(mid, lo, back), _mm256_blendv_ps(hi, mid, back), ty);
+}
+
+// One axis of sample<false>'s corner() for eight lanes: g clamped to [0, size - 1] as std::clamp
+// does it (NaN passes through and fails the checks below), the lower corner's index capped at
+// size - 2, and how far past it g lies. `own`: the faces' own index on the axis; `back`: the
+// lanes whose lower corner is own - 1; returns the lanes whose lower corner is own - 1 or own.
+struct NearAxis {
+  __m256 t, back;
+  __m256 near;
+};
+__attribute__((target("avx2"))) inline NearAxis near_axis(__m256 g, int size, __m256i own) {
+  const __m256 hi = _mm256_set1_ps(static_cast<float>(size - 1));
+  g = _mm256_blendv_ps(g, hi, _mm256_cmp_ps(hi, g, _CMP_LT_OQ));
+  g = _mm256_blendv_ps(g, _mm256_setzero_ps(), _mm256_cmp_ps(g, _mm256_setzero_ps(), _CMP_LT_OQ));
+  const __m256 ordered = _mm256_cmp_ps(g, g, _CMP_ORD_Q);
+  const __m256i i = _mm256_min_epi32(_mm256_cvttps_epi32(g), _mm256_set1_epi32(size - 2));
+  const __m256i d = _mm256_sub_epi32(i, own);
+  const __m256i back = _mm256_cmpeq_epi32(d, _mm256_set1_epi32(-1));
+  const __m256i here = _mm256_cmpeq_epi32(d, _mm256_setzero_si256());
+  return {_mm256_sub_ps(g, _mm256_cvtepi32_ps(i)), _mm256_castsi256_ps(back),
+          _mm256_and_ps(ordered, _mm256_castsi256_ps(_mm256_or_si256(back, here)))};
+}
+
+// sample<false> (clamped to the lattice) for the eight faces (i0.., j, k) of the lattice when each
+// lane's trace ends within a cell of its face (the wind's Courant numbers are about a tenth): the
+// corners are then the face's own cell or its neighbour back along each axis, read from the 3 x 3
+// rows around row (j, k) by plain loads. The same values as the scalar path (each lane
+// interpolates the same eight numbers in the same order); returns false, writing nothing, where
+// a trace went further. The lattice must be at least two values each way and the block inside
+// its row.
+__attribute__((target("avx2"))) inline bool sample8_near(const Lattice& L, __m256 qx, __m256 qy, __m256 qz, int i0,
+                                                         int j, int k, float* out) {
+  const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+  const NearAxis x =
+      near_axis(_mm256_sub_ps(qx, _mm256_set1_ps(L.ox)), L.sx, _mm256_add_epi32(_mm256_set1_epi32(i0), lane));
+  const NearAxis y = near_axis(_mm256_sub_ps(qy, _mm256_set1_ps(L.oy)), L.sy, _mm256_set1_epi32(j));
+  const NearAxis z = near_axis(_mm256_sub_ps(qz, _mm256_set1_ps(L.oz)), L.sz, _mm256_set1_epi32(k));
+  if (_mm256_movemask_ps(_mm256_and_ps(x.near, _mm256_and_ps(y.near, z.near))) != 0xFF) return false;
+  const int ybits = _mm256_movemask_ps(y.back), zbits = _mm256_movemask_ps(z.back);
+  // The clamp keeps the first row's lanes from looking back and the last row's from looking on;
+  // checked all the same, as a row outside the lattice must never be read.
+  if ((j == 0 && ybits != 0) || (j == L.sy - 1 && ybits != 0xFF) || (k == 0 && zbits != 0) ||
+      (k == L.sz - 1 && zbits != 0xFF)) {
+    return false;
+  }
+  const NearRow ends{i0 == 0, i0 + 8 == L.sx};
+  const int sx = L.sx, sxy = L.sx * L.sy;
+  const float* row = L.f + i0 + sx * j + sxy * k;
+  __m256 result;
+  if (zbits == 0xFF) {
+    result = lerp8(near_xy(row - sxy, sx, ends, x.back, x.t, y.back, ybits, y.t),
+                   near_xy(row, sx, ends, x.back, x.t, y.back, ybits, y.t), z.t);
+  } else if (zbits == 0) {
+    result = lerp8(near_xy(row, sx, ends, x.back, x.t, y.back, ybits, y.t),
+                   near_xy(row + sxy, sx, ends, x.back, x.t, y.back, ybits, y.t), z.t);
+  } else {
+    const __m256 lo = near_xy(row - sxy, sx, ends, x.back, x.t, y.back, ybits, y.t);
+    const __m256 mid = near_xy(row, sx, ends, x.back, x.t, y.back, ybits, y.t);
+    const __m256 hi = near_xy(row + sxy, sx, ends, x.back, x.t, y.back, ybits, y.t);
+    result = lerp8(_mm256_blendv_ps(mid, lo, z.back), _mm256_blendv_ps(hi, mid, z.back), z.t);
+  }
+  _mm256_storeu_ps(out, result);
+  return true;
+}
+
 template <int kAxis>
 __attribute__((target("avx2"))) void euler_row_avx2(const Faces& F, const Lattice& from, float dt, int j, int k,
                                                     float* row_out) {
@@ -265,9 +360,13 @@ __attribute__((target("avx2"))) void euler_row_avx2(const Faces& F, const Lattic
     a0 = F.u + F.ui(0, j, k0), a1 = F.u + F.ui(0, j, k1);
     b0 = F.v + F.vi(0, j, k0), b1 = F.v + F.vi(0, j + 1, k0), b2 = F.v + F.vi(0, j, k1), b3 = F.v + F.vi(0, j + 1, k1);
   }
+  // The plain loads of the near path need two values each way across the row.
+  const bool near = from.sy >= 2 && from.sz >= 2;
   int i = 0;
   for (; i < begin; ++i) euler_face<kAxis>(F, from, dt, i, j, k, row_out);
-  for (; i + 8 <= end; i += 8) {
+  // Blocks of eight, the last one moved back to end at `end` where the faces do not split into
+  // eights: its first faces are worked out twice, to the same values.
+  for (; i < end && end - begin >= 8; i = i + 8 < end ? std::min(i + 8, end - 8) : end) {
     __m256 vx, vy, vz;
     if constexpr (kAxis == 0) {
       vx = load8(own + i);
@@ -285,9 +384,11 @@ __attribute__((target("avx2"))) void euler_row_avx2(const Faces& F, const Lattic
     vx = _mm256_mul_ps(vx, inv_dx);
     vy = _mm256_mul_ps(vy, inv_dx);
     vz = _mm256_mul_ps(vz, inv_dx);
-    const __m256 px = _mm256_add_ps(_mm256_add_ps(_mm256_set1_ps(static_cast<float>(i)), lane), _mm256_set1_ps(from.ox));
-    if (!sample8(from, _mm256_sub_ps(px, _mm256_mul_ps(step, vx)), _mm256_sub_ps(py, _mm256_mul_ps(step, vy)),
-                 _mm256_sub_ps(pz, _mm256_mul_ps(step, vz)), row_out + i)) {
+    const __m256 px =
+        _mm256_add_ps(_mm256_add_ps(_mm256_set1_ps(static_cast<float>(i)), lane), _mm256_set1_ps(from.ox));
+    const __m256 qx = _mm256_sub_ps(px, _mm256_mul_ps(step, vx)), qy = _mm256_sub_ps(py, _mm256_mul_ps(step, vy));
+    const __m256 qz = _mm256_sub_ps(pz, _mm256_mul_ps(step, vz));
+    if (!(near && sample8_near(from, qx, qy, qz, i, j, k, row_out + i)) && !sample8(from, qx, qy, qz, row_out + i)) {
       for (int q = i; q < i + 8; ++q) euler_face<kAxis>(F, from, dt, q, j, k, row_out);
     }
   }

@@ -99,29 +99,50 @@ const BoundaryFaces& boundary_faces(const WindGridModel& g, const InflowFaces& i
 
 }  // namespace
 
-void apply_wind_boundaries(const WindGridModel& g, const WindInflow& inflow, WindGridState& s) {
+const WindBoundaryValues& wind_boundary_values(const WindGridModel& g, const WindInflow& inflow, double time_s) {
   const InflowFaces in = inflow_faces(g, inflow);
   const BoundaryFaces& b = boundary_faces(g, in);
+  thread_local WindBoundaryValues values;
+  values.u_in = &b.u_in;
+  values.v_in = &b.v_in;
+  values.u_rest = &b.u_rest;
+  values.v_rest = &b.v_rest;
+  values.w_rest = &b.w_rest;
   const bool gusty = inflow.gustiness > 0.0;
+  const GustWaves waves(inflow);
   // The profile, a value per layer of cells.
   thread_local std::vector<Vec3> profile;
   profile.resize(g.nz);
   for (int k = 0; k < g.nz; ++k) profile[k] = inflow_velocity(inflow, g.origin_m.z() + (k + 0.5) * g.dx_m);
-  for (int q : b.u_in) {
+  values.u_value.resize(b.u_in.size());
+  values.v_value.resize(b.v_in.size());
+  for (std::size_t f = 0; f < b.u_in.size(); ++f) {
+    const int q = b.u_in[f];
     const int j = q / (g.nx + 1) % g.ny, k = q / ((g.nx + 1) * g.ny);
     const double z = g.origin_m.z() + (k + 0.5) * g.dx_m;
-    const double gust = gusty ? gust_factor(inflow, s.time_s, g.origin_m.y() + (j + 0.5) * g.dx_m, z) : 1.0;
-    s.u[q] = static_cast<float>(gust * profile[k].x());
+    const double gust = gusty ? waves.factor(time_s, g.origin_m.y() + (j + 0.5) * g.dx_m, z) : 1.0;
+    values.u_value[f] = static_cast<float>(gust * profile[k].x());
   }
-  for (int q : b.v_in) {
+  for (std::size_t f = 0; f < b.v_in.size(); ++f) {
+    const int q = b.v_in[f];
     const int i = q % g.nx, k = q / (g.nx * (g.ny + 1));
     const double z = g.origin_m.z() + (k + 0.5) * g.dx_m;
-    const double gust = gusty ? gust_factor(inflow, s.time_s, g.origin_m.x() + (i + 0.5) * g.dx_m, z) : 1.0;
-    s.v[q] = static_cast<float>(gust * profile[k].y());
+    const double gust = gusty ? waves.factor(time_s, g.origin_m.x() + (i + 0.5) * g.dx_m, z) : 1.0;
+    values.v_value[f] = static_cast<float>(gust * profile[k].y());
   }
-  for (int q : b.u_rest) s.u[q] = 0.0f;
-  for (int q : b.v_rest) s.v[q] = 0.0f;
-  for (int q : b.w_rest) s.w[q] = 0.0f;
+  return values;
+}
+
+void apply_wind_boundaries(const WindBoundaryValues& values, WindGridState& s) {
+  for (std::size_t f = 0; f < values.u_in->size(); ++f) s.u[(*values.u_in)[f]] = values.u_value[f];
+  for (std::size_t f = 0; f < values.v_in->size(); ++f) s.v[(*values.v_in)[f]] = values.v_value[f];
+  for (int q : *values.u_rest) s.u[q] = 0.0f;
+  for (int q : *values.v_rest) s.v[q] = 0.0f;
+  for (int q : *values.w_rest) s.w[q] = 0.0f;
+}
+
+void apply_wind_boundaries(const WindGridModel& g, const WindInflow& inflow, WindGridState& s) {
+  apply_wind_boundaries(wind_boundary_values(g, inflow, s.time_s), s);
 }
 
 }  // namespace kenka::detail

@@ -61,22 +61,34 @@ double log_law_speed(const WindInflow& in, double z) {
   return at_blend * std::log(z / z0) / std::log(zb / z0);
 }
 
-double gust_factor(const WindInflow& in, double t, double across, double z) {
+namespace detail {
+
+GustWaves::GustWaves(const WindInflow& in) {
   // Eight waves with seeded periods (4 to 60 s), lateral wavelengths (60 to 400 m) and phases;
   // each has amplitude sqrt(2/8) sigma so that the sum's variance over time is sigma^2. Near the
   // ground the waves are slowed with the wind (a rough frozen-turbulence picture).
-  constexpr int kWaves = 8;
   Rng rng(in.gust_seed);
+  amplitude_ = std::sqrt(2.0 / kWaves) * in.gustiness;
+  for (int m = 0; m < kWaves; ++m) {
+    period_s_[m] = rng.uniform(4.0, 60.0);
+    wavelength_m_[m] = rng.uniform(60.0, 400.0);
+    phase_[m] = rng.uniform(0.0, 2.0 * kPi);
+  }
+}
+
+double GustWaves::factor(double t, double across, double z) const {
   double sum = 0.0;
-  const double amplitude = std::sqrt(2.0 / kWaves) * in.gustiness;
   const double height_phase = 0.02 * z;  // gusts arrive a little later aloft than below
   for (int m = 0; m < kWaves; ++m) {
-    const double period = rng.uniform(4.0, 60.0);
-    const double wavelength = rng.uniform(60.0, 400.0);
-    const double phase = rng.uniform(0.0, 2.0 * kPi);
-    sum += amplitude * std::sin(2.0 * kPi * (t / period + across / wavelength) + phase + height_phase);
+    sum += amplitude_ * std::sin(2.0 * kPi * (t / period_s_[m] + across / wavelength_m_[m]) + phase_[m] + height_phase);
   }
   return std::max(0.0, 1.0 + sum);
+}
+
+}  // namespace detail
+
+double gust_factor(const WindInflow& in, double t, double across, double z) {
+  return detail::GustWaves(in).factor(t, across, z);
 }
 
 WindInflow inflow_at(const WindInflow& base, const std::vector<WindChange>& schedule, double t) {
@@ -171,34 +183,35 @@ double reference_speed(const WindGridModel& g, const WindInflow& inflow) {
   return std::max({inflow.speed_m_s, g.boundaries.lid_velocity_m_s.norm(), 0.1});
 }
 
-void measure_divergence(const WindGridModel& g, const WindGridState& s, double u_ref, double& max_out,
-                        double& rms_out, int threads) {
+void measure_divergence(const WindGridModel& g, const WindGridState& s, double u_ref, double& max_out, double& rms_out,
+                        int threads) {
   // Per chunk of rows, combined in chunk order: the same figures whatever the thread count.
   const int rows = g.ny * g.nz;
   const int chunks = std::max(1, rows * g.nx / 4096);
   std::vector<double> mx(chunks, 0.0), sum2(chunks, 0.0);
   std::vector<long> count(chunks, 0);
-  detail::parallel_chunks_of(threads, static_cast<std::size_t>(rows), chunks, [&](std::size_t r0, std::size_t r1, int c) {
-    double chunk_max = 0.0, chunk_sum2 = 0.0;  // locals: the partials' vectors share cache lines
-    long chunk_count = 0;
-    for (std::size_t r = r0; r < r1; ++r) {
-      const int j = static_cast<int>(r) % g.ny, k = static_cast<int>(r) / g.ny;
-      for (int i = 0; i < g.nx; ++i) {
-        if (g.solid[g.cell(i, j, k)]) continue;
-        const double div = s.u[detail::u_index(g, i + 1, j, k)] - s.u[detail::u_index(g, i, j, k)] +
-                           s.v[detail::v_index(g, i, j + 1, k)] - s.v[detail::v_index(g, i, j, k)] +
-                           s.w[detail::w_index(g, i, j, k + 1)] - s.w[detail::w_index(g, i, j, k)];
-        // |div u| dx / U = |sum of face fluxes| / U (dx cancels)
-        const double scaled = std::abs(div) / u_ref;
-        chunk_max = std::max(chunk_max, scaled);
-        chunk_sum2 += scaled * scaled;
-        ++chunk_count;
-      }
-    }
-    mx[c] = chunk_max;
-    sum2[c] = chunk_sum2;
-    count[c] = chunk_count;
-  });
+  detail::parallel_chunks_of(
+      threads, static_cast<std::size_t>(rows), chunks, [&](std::size_t r0, std::size_t r1, int c) {
+        double chunk_max = 0.0, chunk_sum2 = 0.0;  // locals: the partials' vectors share cache lines
+        long chunk_count = 0;
+        for (std::size_t r = r0; r < r1; ++r) {
+          const int j = static_cast<int>(r) % g.ny, k = static_cast<int>(r) / g.ny;
+          for (int i = 0; i < g.nx; ++i) {
+            if (g.solid[g.cell(i, j, k)]) continue;
+            const double div = s.u[detail::u_index(g, i + 1, j, k)] - s.u[detail::u_index(g, i, j, k)] +
+                               s.v[detail::v_index(g, i, j + 1, k)] - s.v[detail::v_index(g, i, j, k)] +
+                               s.w[detail::w_index(g, i, j, k + 1)] - s.w[detail::w_index(g, i, j, k)];
+            // |div u| dx / U = |sum of face fluxes| / U (dx cancels)
+            const double scaled = std::abs(div) / u_ref;
+            chunk_max = std::max(chunk_max, scaled);
+            chunk_sum2 += scaled * scaled;
+            ++chunk_count;
+          }
+        }
+        mx[c] = chunk_max;
+        sum2[c] = chunk_sum2;
+        count[c] = chunk_count;
+      });
   long n = 0;
   for (long c : count) n += c;
   max_out = *std::max_element(mx.begin(), mx.end());
@@ -233,13 +246,14 @@ WindStepStats wind_step(const WindGridModel& g, WindGridState& s, const WindInfl
                         const WindSolverSettings& settings) {
   WindStepStats stats;
   // 1. the wind arriving now, on the upwind faces
-  detail::apply_wind_boundaries(g, inflow, s);
+  const detail::WindBoundaryValues& boundaries = detail::wind_boundary_values(g, inflow, s.time_s);
+  detail::apply_wind_boundaries(boundaries, s);
   // 2. the wind carries itself along
   detail::advect_wind(g, s, dt_s, settings);
   // 3. trees slow it, viscosity spreads it
   detail::apply_canopy_drag(g, s, dt_s);
   detail::diffuse_wind(g, inflow, s, dt_s);
-  detail::apply_wind_boundaries(g, inflow, s);
+  detail::apply_wind_boundaries(boundaries, s);
   // 4. incompressible again
   stats.iterations = detail::project_wind(g, inflow, s, settings);
   s.time_s += dt_s;

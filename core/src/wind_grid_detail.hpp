@@ -75,7 +75,29 @@ bool w_fixed(const WindGridModel& g, int i, int j, int k);
 // One component (0 u, 1 v, 2 w) of sample_wind.
 double sample_wind_component(const WindGridModel& g, const WindGridState& s, int axis, const Vec3& p);
 
-// Puts the prescribed normal velocities on the fixed faces.
+// The gusts' seeded waves (gust_factor), drawn once for many faces rather than once a face.
+class GustWaves {
+ public:
+  explicit GustWaves(const WindInflow& inflow);
+  double factor(double t_s, double across_m, double height_m) const;
+
+ private:
+  static constexpr int kWaves = 8;
+  double amplitude_ = 0.0;
+  double period_s_[kWaves], wavelength_m_[kWaves], phase_[kWaves];
+};
+
+// The prescribed normal velocities of the fixed faces at the wind's time `time_s`: worked out
+// once and put on twice in a step (before the advection and after it), as the gusts' waves take
+// a sine each per wave and inflow face. The lists of faces are kept per thread and grid (see
+// wind_boundary.cpp), so a value is valid until the next call on the same thread.
+struct WindBoundaryValues {
+  const std::vector<int>*u_in = nullptr, *v_in = nullptr, *u_rest = nullptr, *v_rest = nullptr, *w_rest = nullptr;
+  std::vector<float> u_value, v_value;  // per u_in and v_in face
+};
+const WindBoundaryValues& wind_boundary_values(const WindGridModel& g, const WindInflow& inflow, double time_s);
+void apply_wind_boundaries(const WindBoundaryValues& values, WindGridState& s);
+// The two at once, at s.time_s.
 void apply_wind_boundaries(const WindGridModel& g, const WindInflow& inflow, WindGridState& s);
 
 // Semi-Lagrangian advection of all face velocities by themselves over dt: an Euler trace with

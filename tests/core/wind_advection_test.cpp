@@ -15,6 +15,7 @@
 // small steps.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <cstring>
 
@@ -160,11 +161,15 @@ TEST(WindAdvection, MacCormackLosesMuchLessThanSemiLagrangian) {
 }
 
 // The AVX2 advection does the plain kernel's operations lane by lane, so it must give its values
-// to the bit: on an odd-sized grid (rows that do not split into eights) with a random field and
-// a few fast faces whose traces leave the interior (their blocks fall back to the plain path).
-TEST(WindAdvection, TheWideKernelsGiveThePlainValuesToTheBit) {
+// to the bit: on an odd-sized grid (rows that do not split into eights), on rows of exactly
+// eights two and three faces across (the near path's smallest lattices), and on a flat grid one
+// cell thick (where it is not taken), each with a random field whose traces end within a cell
+// (the near path, with its clamped edges) and a few fast faces whose traces go further (their
+// blocks are gathered, or fall back to the plain path where they leave the interior).
+class WideKernels : public ::testing::TestWithParam<std::array<int, 3>> {};
+TEST_P(WideKernels, GiveThePlainValuesToTheBit) {
   if (!wide_kernels_available()) GTEST_SKIP() << "this CPU has no AVX2: only the plain kernels run";
-  const WindGridModel grid = make_wind_grid(37, 21, 13, 2.0);
+  const WindGridModel grid = make_wind_grid(GetParam()[0], GetParam()[1], GetParam()[2], 2.0);
   WindGridState start = make_wind_state(grid, WindInflow{});
   Rng rng(7);
   for (std::vector<float>* f : {&start.u, &start.v, &start.w}) {
@@ -191,6 +196,9 @@ TEST(WindAdvection, TheWideKernelsGiveThePlainValuesToTheBit) {
   }
   EXPECT_EQ(differing, 0);
 }
+INSTANTIATE_TEST_SUITE_P(WindAdvection, WideKernels,
+                         ::testing::Values(std::array<int, 3>{37, 21, 13}, std::array<int, 3>{16, 2, 3},
+                                           std::array<int, 3>{24, 1, 9}));
 
 }  // namespace
 }  // namespace kenka
