@@ -1,6 +1,7 @@
 #include <algorithm>
 
 #include "parallel_chunks.hpp"
+#include "wide_kernels.hpp"
 #include "wind_poisson.hpp"
 
 namespace kenka::detail {
@@ -43,15 +44,97 @@ PoissonLevel make_poisson_level(int nx, int ny, int nz, const std::vector<std::u
   return L;
 }
 
-void apply_poisson(const PoissonLevel& L, const float* x, float* y, int row_begin, int row_end) {
-  const int sx = L.sx, sxy = L.sxy;
+namespace {
+
+// One row of apply_poisson from cell c to c + n.
+inline void poisson_row(const float* x, const float* diag, float* y, int c, int n, int sx, int sxy) {
+  for (const int end = c + n; c < end; ++c) {
+    const float sum = x[c - 1] + x[c + 1] + x[c - sx] + x[c + sx] + x[c - sxy] + x[c + sxy];
+    y[c] = diag[c] > 0.0f ? diag[c] * x[c] - sum : 0.0f;
+  }
+}
+
+// One row of a Gauss-Seidel colour: every other cell from c, up to c0 + n.
+inline void smooth_row(float* x, const float* b, const float* inv, int c, int end, int sx, int sxy) {
+  for (; c < end; c += 2) {
+    const float sum = x[c - 1] + x[c + 1] + x[c - sx] + x[c + sx] + x[c - sxy] + x[c + sxy];
+    x[c] = inv[c] * (b[c] + sum);  // inv = 0 on solid cells keeps them at zero
+  }
+}
+
+#if KENKA_AVX2_KERNELS
+// The same two eight cells at a time (wide_kernels.hpp: each lane does the plain loop's
+// operations in its order). The Gauss-Seidel row works out all eight cells and keeps only its
+// colour's; the other colour's are not changed in its pass, so their values, read as
+// neighbours, are the old ones either way. `alone`: no other thread works on the level, so the
+// other colour's cells may be stored back as they were (a blend and a plain store); otherwise
+// another thread may be reading them, and a masked store leaves them untouched (several times
+// slower on some CPUs: AMD Zen 3 microcodes it).
+__attribute__((target("avx2"))) inline __m256 stencil_sum8(const float* x, int c, int sx, int sxy) {
+  __m256 sum = _mm256_add_ps(_mm256_loadu_ps(x + c - 1), _mm256_loadu_ps(x + c + 1));
+  sum = _mm256_add_ps(sum, _mm256_loadu_ps(x + c - sx));
+  sum = _mm256_add_ps(sum, _mm256_loadu_ps(x + c + sx));
+  sum = _mm256_add_ps(sum, _mm256_loadu_ps(x + c - sxy));
+  return _mm256_add_ps(sum, _mm256_loadu_ps(x + c + sxy));
+}
+
+__attribute__((target("avx2"))) void poisson_row_avx2(const float* x, const float* diag, float* y, int c, int n, int sx,
+                                                      int sxy) {
+  const int end = c + n;
+  for (; c + 8 <= end; c += 8) {
+    const __m256 d = _mm256_loadu_ps(diag + c);
+    const __m256 v = _mm256_sub_ps(_mm256_mul_ps(d, _mm256_loadu_ps(x + c)), stencil_sum8(x, c, sx, sxy));
+    _mm256_storeu_ps(y + c, _mm256_and_ps(_mm256_cmp_ps(d, _mm256_setzero_ps(), _CMP_GT_OQ), v));
+  }
+  poisson_row(x, diag, y, c, end - c, sx, sxy);
+}
+
+// `first`: the row's first cell of the colour, c0 or c0 + 1.
+__attribute__((target("avx2"))) void smooth_row_avx2(float* x, const float* b, const float* inv, int c0, int first,
+                                                     int n, int sx, int sxy, bool alone) {
+  const __m256i mask =
+      first == c0 ? _mm256_setr_epi32(-1, 0, -1, 0, -1, 0, -1, 0) : _mm256_setr_epi32(0, -1, 0, -1, 0, -1, 0, -1);
+  const int end = c0 + n;
+  int c = c0;
+  // A row's values are all worked out before any is stored, up to eight blocks at a time: a
+  // block's loads of its neighbours one cell either way would otherwise overlap the store of
+  // the block before, which the CPU cannot forward to them, and each would wait for it.
+  constexpr int kBlocks = 8;
+  __m256 v[kBlocks];
+  while (c + 8 <= end) {
+    int blocks = 0;
+    for (; blocks < kBlocks && c + 8 * (blocks + 1) <= end; ++blocks) {
+      const int at = c + 8 * blocks;
+      v[blocks] = _mm256_mul_ps(_mm256_loadu_ps(inv + at),
+                                _mm256_add_ps(_mm256_loadu_ps(b + at), stencil_sum8(x, at, sx, sxy)));
+      if (alone) v[blocks] = _mm256_blendv_ps(_mm256_loadu_ps(x + at), v[blocks], _mm256_castsi256_ps(mask));
+    }
+    for (int q = 0; q < blocks; ++q) {
+      if (alone) {
+        _mm256_storeu_ps(x + c + 8 * q, v[q]);
+      } else {
+        _mm256_maskstore_ps(x + c + 8 * q, mask, v[q]);
+      }
+    }
+    c += 8 * blocks;
+  }
+  smooth_row(x, b, inv, c + (first - c0), end, sx, sxy);
+}
+#endif
+
+}  // namespace
+
+void apply_poisson(const PoissonLevel& L, const float* x, float* y, int row_begin, int row_end, bool wide) {
   const float* diag = L.diag.data();
   for (int r = row_begin; r < row_end; ++r) {
-    const int c0 = L.row_start(r);
-    for (int c = c0; c < c0 + L.nx; ++c) {
-      const float sum = x[c - 1] + x[c + 1] + x[c - sx] + x[c + sx] + x[c - sxy] + x[c + sxy];
-      y[c] = diag[c] > 0.0f ? diag[c] * x[c] - sum : 0.0f;
+#if KENKA_AVX2_KERNELS
+    if (wide) {
+      poisson_row_avx2(x, diag, y, L.row_start(r), L.nx, L.sx, L.sxy);
+      continue;
     }
+#endif
+    (void)wide;
+    poisson_row(x, diag, y, L.row_start(r), L.nx, L.sx, L.sxy);
   }
 }
 
@@ -70,17 +153,20 @@ void for_rows(const PoissonLevel& L, int threads, const std::function<void(int, 
 
 // One colour of a Gauss-Seidel sweep: cells with (i + j + k) % 2 == colour; they read only the
 // other colour, so any order (and any thread split) gives the same result.
-void smooth_colour(const PoissonLevel& L, float* x, const float* b, int colour, int threads) {
-  const int sx = L.sx, sxy = L.sxy;
+void smooth_colour(const PoissonLevel& L, float* x, const float* b, int colour, int threads, bool wide) {
   const float* inv = L.inv_diag.data();
+  const bool alone = threads <= 1 || row_chunks(L) < 8;  // as for_rows decides
   for_rows(L, threads, [&](int r0, int r1) {
     for (int r = r0; r < r1; ++r) {
       const int j = r % L.ny, k = r / L.ny;
-      const int c0 = L.row_start(r);
-      for (int c = c0 + ((j + k + colour) & 1); c < c0 + L.nx; c += 2) {
-        const float sum = x[c - 1] + x[c + 1] + x[c - sx] + x[c + sx] + x[c - sxy] + x[c + sxy];
-        x[c] = inv[c] * (b[c] + sum);  // inv = 0 on solid cells keeps them at zero
+      const int c0 = L.row_start(r), first = c0 + ((j + k + colour) & 1);
+#if KENKA_AVX2_KERNELS
+      if (wide) {
+        smooth_row_avx2(x, b, inv, c0, first, L.nx, L.sx, L.sxy, alone);
+        continue;
       }
+#endif
+      smooth_row(x, b, inv, first, c0 + L.nx, L.sx, L.sxy);
     }
   });
 }
@@ -123,7 +209,7 @@ Multigrid::Multigrid(int nx, int ny, int nz, const std::vector<std::uint8_t>& fl
   }
 }
 
-void Multigrid::cycle(int l, int threads, const float* b, float* x) {
+void Multigrid::cycle(int l, int threads, bool wide, const float* b, float* x) {
   Level& L = levels_[l];
   const PoissonLevel& P = L.poisson;
   std::fill(x, x + P.size(), 0.0f);
@@ -131,22 +217,22 @@ void Multigrid::cycle(int l, int threads, const float* b, float* x) {
     // The coarsest level (a few cells a side): symmetric Gauss-Seidel sweeps all but solve it.
     constexpr int kSweeps = 8;
     for (int s = 0; s < kSweeps; ++s) {
-      smooth_colour(P, x, b, 0, 1);
-      smooth_colour(P, x, b, 1, 1);
+      smooth_colour(P, x, b, 0, 1, wide);
+      smooth_colour(P, x, b, 1, 1, wide);
     }
     for (int s = 0; s < kSweeps; ++s) {
-      smooth_colour(P, x, b, 1, 1);
-      smooth_colour(P, x, b, 0, 1);
+      smooth_colour(P, x, b, 1, 1, wide);
+      smooth_colour(P, x, b, 0, 1, wide);
     }
     return;
   }
-  smooth_colour(P, x, b, 0, threads);
-  smooth_colour(P, x, b, 1, threads);
+  smooth_colour(P, x, b, 0, threads, wide);
+  smooth_colour(P, x, b, 1, threads, wide);
   // Residual, restricted onto the next level.
   Level& C = levels_[l + 1];
   const PoissonLevel& Q = C.poisson;
   for_rows(P, threads, [&](int r0, int r1) {
-    apply_poisson(P, x, L.r.data(), r0, r1);
+    apply_poisson(P, x, L.r.data(), r0, r1, wide);
     for (int r = r0; r < r1; ++r) {
       const int c0 = P.row_start(r);
       for (int c = c0; c < c0 + P.nx; ++c) L.r[c] = b[c] - L.r[c];
@@ -182,7 +268,7 @@ void Multigrid::cycle(int l, int threads, const float* b, float* x) {
       }
     }
   });
-  cycle(l + 1, threads, C.b.data(), C.x.data());
+  cycle(l + 1, threads, wide, C.b.data(), C.x.data());
   // Coarse correction, then the smoothing in the reverse order.
   for_rows(P, threads, [&](int r0, int r1) {
     for (int r = r0; r < r1; ++r) {
@@ -194,12 +280,12 @@ void Multigrid::cycle(int l, int threads, const float* b, float* x) {
       for (int i = 0; i < P.nx; ++i) row[i] = diag[i] > 0.0f ? row[i] + coarse[i / 2] : row[i];
     }
   });
-  smooth_colour(P, x, b, 1, threads);
-  smooth_colour(P, x, b, 0, threads);
+  smooth_colour(P, x, b, 1, threads, wide);
+  smooth_colour(P, x, b, 0, threads, wide);
 }
 
-void Multigrid::precondition(const float* r, float* z, int threads) {
-  cycle(0, threads, r, z);
+void Multigrid::precondition(const float* r, float* z, int threads, bool wide) {
+  cycle(0, threads, wide, r, z);
 }
 
 }  // namespace kenka::detail

@@ -34,8 +34,9 @@ struct PoissonLevel {
 // A level from its fluid flags (nx*ny*nz, unpadded) and the open sides.
 PoissonLevel make_poisson_level(int nx, int ny, int nz, const std::vector<std::uint8_t>& fluid, const OpenSides& open);
 
-// y = A x on the rows [row_begin, row_end).
-void apply_poisson(const PoissonLevel& L, const float* x, float* y, int row_begin, int row_end);
+// y = A x on the rows [row_begin, row_end); `wide`: eight cells at a time in AVX2 (the caller
+// checks that the CPU has it), the same values to the bit.
+void apply_poisson(const PoissonLevel& L, const float* x, float* y, int row_begin, int row_end, bool wide);
 
 // The multigrid V-cycle used as the conjugate gradients' preconditioner (McAdams, Sifakis &
 // Teran, SCA 2010, "A parallel multigrid Poisson solver for fluids simulation on large grids":
@@ -48,15 +49,15 @@ class Multigrid {
   Multigrid(int nx, int ny, int nz, const std::vector<std::uint8_t>& fluid, const OpenSides& open);
 
   const PoissonLevel& finest() const { return levels_.front().poisson; }
-  // z = M^-1 r (both on the finest level's padded layout).
-  void precondition(const float* r, float* z, int threads);
+  // z = M^-1 r (both on the finest level's padded layout); `wide` as for apply_poisson.
+  void precondition(const float* r, float* z, int threads, bool wide);
 
  private:
   struct Level {
     PoissonLevel poisson;
     std::vector<float> x, b, r;  // the finest level's x and b are the caller's z and r
   };
-  void cycle(int l, int threads, const float* b, float* x);
+  void cycle(int l, int threads, bool wide, const float* b, float* x);
   std::vector<Level> levels_;
 };
 

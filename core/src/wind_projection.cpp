@@ -27,7 +27,7 @@ struct Cached {
   // singular system whose right-hand side has no part along its null space).
   bool closed = false;
   std::vector<std::uint8_t> free_face[3];  // per u, v, w face: 1 where the projection may change it
-  std::vector<float> work[6];               // the solver's b, x, r, z, p, q
+  std::vector<float> work[6];              // the solver's b, x, r, z, p, q
 };
 
 const OpenSides open_sides(const WindGridModel& g, const InflowFaces& in) {
@@ -109,8 +109,9 @@ int project_wind(const WindGridModel& g, const WindInflow& inflow, WindGridState
   // fluid cells are ever written, the ghosts and solid cells stay zero. Named by reference: the
   // helper threads' lambdas below must see the caller's.
   std::vector<float>&b = structure.work[0], &x = structure.work[1], &r = structure.work[2], &z = structure.work[3],
-                     &p = structure.work[4], &q = structure.work[5];
+  &p = structure.work[4], &q = structure.work[5];
   const int threads = settings.threads;
+  const bool wide = settings.wide_kernels && wide_kernels_available();
   RowLoop loop(L, threads);
   // b = -dx^2 div u* = -dx * (sum of outward face velocities); x = the last phi
   // Solid cells get zeros, which they hold anyway: a loop without branches.
@@ -147,7 +148,7 @@ int project_wind(const WindGridModel& g, const WindInflow& inflow, WindGridState
   // r = b - A x, and max |r| (in loop.max_b())
   auto residual = [&] {
     loop.run([&](int r0, int r1, double&, double& worst) {
-      apply_poisson(L, x.data(), q.data(), r0, r1);
+      apply_poisson(L, x.data(), q.data(), r0, r1, wide);
       worst = 0.0;
       for (int rr = r0; rr < r1; ++rr) {
         for (int c = row(rr); c < row(rr) + L.nx; ++c) {
@@ -178,7 +179,7 @@ int project_wind(const WindGridModel& g, const WindInflow& inflow, WindGridState
       // z = M^-1 r, and r . z
       auto precondition = [&]() {
         if (multigrid) {
-          mg.precondition(r.data(), z.data(), threads);
+          mg.precondition(r.data(), z.data(), threads, wide);
         } else {
           for (std::size_t c = 0; c < n; ++c) z[c] = r[c] * L.inv_diag[c];
         }
@@ -195,7 +196,7 @@ int project_wind(const WindGridModel& g, const WindInflow& inflow, WindGridState
       p = z;
       for (it = 1; it <= settings.max_iterations; ++it) {
         loop.run([&](int r0, int r1, double& pq, double&) {
-          apply_poisson(L, p.data(), q.data(), r0, r1);
+          apply_poisson(L, p.data(), q.data(), r0, r1, wide);
           pq = 0.0;
           for (int rr = r0; rr < r1; ++rr) {
             for (int c = row(rr); c < row(rr) + L.nx; ++c) pq += static_cast<double>(p[c]) * q[c];

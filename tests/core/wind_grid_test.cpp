@@ -216,6 +216,31 @@ TEST(WindGrid, OneOrTwoThreadsGiveTheSameWind) {
   EXPECT_EQ(wind_state_hash(a), wind_state_hash(b));
 }
 
+// The projection's AVX2 kernels (the Poisson stencil, the red-black smoother) do the plain
+// loops' operations lane by lane, so the wind must be the same to the bit with them or without:
+// on rows that do not split into eights, around a building, with gusts, on one thread (the
+// smoother's blended stores) and on two (its masked ones: the level is shared out).
+TEST(WindGrid, TheProjectionsWideKernelsGiveThePlainWindToTheBit) {
+  if (!wide_kernels_available()) GTEST_SKIP() << "this CPU has no AVX2: only the plain kernels run";
+  WindGridModel g = make_wind_grid(45, 37, 29, 2.5);
+  add_solid_box(g, Vec3(40, 30, 0), Vec3(60, 52, 22));
+  WindInflow in;
+  in.gustiness = 0.2;
+  for (int threads : {1, 2}) {
+    WindSolverSettings wide, plain;
+    wide.threads = plain.threads = threads;
+    plain.wide_kernels = false;
+    WindGridState a = make_wind_state(g, in), b = a;
+    for (int i = 0; i < 4; ++i) {
+      const WindStepStats sa = wind_step(g, a, in, 0.5, wide);
+      const WindStepStats sb = wind_step(g, b, in, 0.5, plain);
+      ASSERT_EQ(sa.iterations, sb.iterations) << threads << " threads, step " << i;
+      ASSERT_GT(sa.iterations, 0);
+    }
+    EXPECT_EQ(wind_state_hash(a), wind_state_hash(b)) << threads << " threads";
+  }
+}
+
 TEST(WindGrid, GustsAreSeededAndHaveTheirIntensity) {
   WindInflow in;
   in.gustiness = 0.15;
