@@ -7,7 +7,9 @@
 // phi, on settings.threads threads with results independent of their number.
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
+#include "wide_kernels.hpp"
 #include "wind_grid_detail.hpp"
 #include "wind_poisson.hpp"
 
@@ -92,7 +94,183 @@ struct RowLoop {
   }
   double sum_a() const { return ordered_sum(a); }
   double max_b() const { return *std::max_element(b.begin(), b.end()); }
+
+  // a[c] = the dot product of x and y over chunk c's cells, in the cells' order as run() would
+  // sum it; `before(r0, r1)` first does a chunk's own work. Four chunks at a time, their four
+  // sums side by side: each addition waits for the one before in its sum, and one sum at a
+  // time left the CPU idle most of each wait. The same partials, so the same bits.
+  template <typename Before>
+  void dot(const float* x, const float* y, Before&& before) {
+    constexpr int kSide = 4;
+    const std::size_t rows = static_cast<std::size_t>(L.rows());
+    parallel_chunks_of(threads, static_cast<std::size_t>(chunks), (chunks + kSide - 1) / kSide,
+                       [&](std::size_t c_begin, std::size_t c_end, int) {
+                         for (std::size_t c = c_begin; c < c_end; c += kSide) {
+                           const int side = static_cast<int>(std::min<std::size_t>(kSide, c_end - c));
+                           std::size_t r0[kSide], r1[kSide];
+                           bool even = side == kSide;
+                           for (int q = 0; q < side; ++q) {
+                             chunk_range(rows, chunks, static_cast<int>(c) + q, r0[q], r1[q]);
+                             before(static_cast<int>(r0[q]), static_cast<int>(r1[q]));
+                             even = even && r1[q] - r0[q] == r1[0] - r0[0];
+                           }
+                           if (even) {
+                             double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
+                             for (std::size_t t = 0; t < r1[0] - r0[0]; ++t) {
+                               const int b0 = L.row_start(static_cast<int>(r0[0] + t));
+                               const int b1 = L.row_start(static_cast<int>(r0[1] + t));
+                               const int b2 = L.row_start(static_cast<int>(r0[2] + t));
+                               const int b3 = L.row_start(static_cast<int>(r0[3] + t));
+                               for (int i = 0; i < L.nx; ++i) {
+                                 s0 += static_cast<double>(x[b0 + i]) * y[b0 + i];
+                                 s1 += static_cast<double>(x[b1 + i]) * y[b1 + i];
+                                 s2 += static_cast<double>(x[b2 + i]) * y[b2 + i];
+                                 s3 += static_cast<double>(x[b3 + i]) * y[b3 + i];
+                               }
+                             }
+                             a[c] = s0;
+                             a[c + 1] = s1;
+                             a[c + 2] = s2;
+                             a[c + 3] = s3;
+                             continue;
+                           }
+                           for (int q = 0; q < side; ++q) {
+                             double sum = 0.0;
+                             for (std::size_t r = r0[q]; r < r1[q]; ++r) {
+                               const int b0 = L.row_start(static_cast<int>(r));
+                               for (int i = 0; i < L.nx; ++i) sum += static_cast<double>(x[b0 + i]) * y[b0 + i];
+                             }
+                             a[c + q] = sum;
+                           }
+                         }
+                       });
+  }
 };
+
+// The rows of the projection's vector loops, one cell at a time and (KENKA_AVX2_KERNELS) eight:
+// the same operations in the same order in each lane (wide_kernels.hpp), so the same bits. The
+// max of |r| is exact in any order.
+
+// b = -dx (sum of outward face velocities), x = the last phi, on the fluid cells; zeros elsewhere.
+struct SetupRow {
+  const float *u, *v0, *v1, *w0, *w1, *phi, *diag;
+  float *b, *x;
+};
+inline void setup_row(const SetupRow& R, double dx, int i, int n) {
+  for (; i < n; ++i) {
+    const bool fluid = R.diag[i] != 0.0f;
+    const double flux = R.u[i + 1] - R.u[i] + R.v1[i] - R.v0[i] + R.w1[i] - R.w0[i];
+    R.b[i] = fluid ? static_cast<float>(-dx * flux) : 0.0f;
+    R.x[i] = fluid ? R.phi[i] : 0.0f;
+  }
+}
+// x += alpha p, r -= alpha q; returns max(worst, |r|).
+inline float update_row(float* x, float* r, const float* p, const float* q, float alpha, int c, int end, float worst) {
+  for (; c < end; ++c) {
+    x[c] += alpha * p[c];
+    r[c] -= alpha * q[c];
+    worst = std::max(worst, std::abs(r[c]));
+  }
+  return worst;
+}
+// r = b - q; returns max(worst, |r|).
+inline float residual_row(float* r, const float* b, const float* q, int c, int end, float worst) {
+  for (; c < end; ++c) {
+    r[c] = b[c] - q[c];
+    worst = std::max(worst, std::abs(r[c]));
+  }
+  return worst;
+}
+inline void direction_row(float* p, const float* z, float beta, int c, int end) {
+  for (; c < end; ++c) p[c] = z[c] + beta * p[c];
+}
+// vel -= (phi - phi one cell back) / dx on the open faces.
+inline void gradient_row(float* vel, const std::uint8_t* open, const float* phi, int back, float inv_dx, int i, int n) {
+  for (; i < n; ++i) {
+    const float change = (phi[i] - phi[i - back]) * inv_dx;
+    vel[i] = open[i] ? vel[i] - change : vel[i];
+  }
+}
+
+#if KENKA_AVX2_KERNELS
+__attribute__((target("avx2"))) inline float max8(__m256 m) {
+  float lanes[8];
+  _mm256_storeu_ps(lanes, m);
+  float worst = lanes[0];
+  for (int l = 1; l < 8; ++l) worst = std::max(worst, lanes[l]);
+  return worst;
+}
+__attribute__((target("avx2"))) inline __m256 abs8(__m256 v) {
+  return _mm256_andnot_ps(_mm256_set1_ps(-0.0f), v);
+}
+
+__attribute__((target("avx2"))) void setup_row_avx2(const SetupRow& R, double dx, int n) {
+  int i = 0;
+  const __m256d minus_dx = _mm256_set1_pd(-dx);
+  for (; i + 8 <= n; i += 8) {
+    const __m256 flux = _mm256_sub_ps(
+        _mm256_add_ps(_mm256_sub_ps(_mm256_add_ps(_mm256_sub_ps(_mm256_loadu_ps(R.u + i + 1), _mm256_loadu_ps(R.u + i)),
+                                                  _mm256_loadu_ps(R.v1 + i)),
+                                    _mm256_loadu_ps(R.v0 + i)),
+                      _mm256_loadu_ps(R.w1 + i)),
+        _mm256_loadu_ps(R.w0 + i));
+    const __m128 lo = _mm256_cvtpd_ps(_mm256_mul_pd(minus_dx, _mm256_cvtps_pd(_mm256_castps256_ps128(flux))));
+    const __m128 hi = _mm256_cvtpd_ps(_mm256_mul_pd(minus_dx, _mm256_cvtps_pd(_mm256_extractf128_ps(flux, 1))));
+    const __m256 fluid = _mm256_cmp_ps(_mm256_loadu_ps(R.diag + i), _mm256_setzero_ps(), _CMP_NEQ_UQ);
+    _mm256_storeu_ps(R.b + i, _mm256_and_ps(fluid, _mm256_set_m128(hi, lo)));
+    _mm256_storeu_ps(R.x + i, _mm256_and_ps(fluid, _mm256_loadu_ps(R.phi + i)));
+  }
+  setup_row(R, dx, i, n);
+}
+
+__attribute__((target("avx2"))) float update_row_avx2(float* x, float* r, const float* p, const float* q, float alpha,
+                                                      int c, int end, float worst) {
+  const __m256 a = _mm256_set1_ps(alpha);
+  __m256 m = _mm256_set1_ps(worst);
+  for (; c + 8 <= end; c += 8) {
+    _mm256_storeu_ps(x + c, _mm256_add_ps(_mm256_loadu_ps(x + c), _mm256_mul_ps(a, _mm256_loadu_ps(p + c))));
+    const __m256 rc = _mm256_sub_ps(_mm256_loadu_ps(r + c), _mm256_mul_ps(a, _mm256_loadu_ps(q + c)));
+    _mm256_storeu_ps(r + c, rc);
+    m = _mm256_max_ps(abs8(rc), m);
+  }
+  return update_row(x, r, p, q, alpha, c, end, max8(m));
+}
+
+__attribute__((target("avx2"))) float residual_row_avx2(float* r, const float* b, const float* q, int c, int end,
+                                                        float worst) {
+  __m256 m = _mm256_set1_ps(worst);
+  for (; c + 8 <= end; c += 8) {
+    const __m256 rc = _mm256_sub_ps(_mm256_loadu_ps(b + c), _mm256_loadu_ps(q + c));
+    _mm256_storeu_ps(r + c, rc);
+    m = _mm256_max_ps(abs8(rc), m);
+  }
+  return residual_row(r, b, q, c, end, max8(m));
+}
+
+__attribute__((target("avx2"))) void direction_row_avx2(float* p, const float* z, float beta, int c, int end) {
+  const __m256 bt = _mm256_set1_ps(beta);
+  for (; c + 8 <= end; c += 8) {
+    _mm256_storeu_ps(p + c, _mm256_add_ps(_mm256_loadu_ps(z + c), _mm256_mul_ps(bt, _mm256_loadu_ps(p + c))));
+  }
+  direction_row(p, z, beta, c, end);
+}
+
+__attribute__((target("avx2"))) void gradient_row_avx2(float* vel, const std::uint8_t* open, const float* phi, int back,
+                                                       float inv_dx, int n) {
+  const __m256 s = _mm256_set1_ps(inv_dx);
+  int i = 0;
+  for (; i + 8 <= n; i += 8) {
+    const __m256 change = _mm256_mul_ps(_mm256_sub_ps(_mm256_loadu_ps(phi + i), _mm256_loadu_ps(phi + i - back)), s);
+    std::uint64_t bytes;
+    std::memcpy(&bytes, open + i, 8);
+    const __m256i flags = _mm256_cvtepu8_epi32(_mm_cvtsi64_si128(static_cast<long long>(bytes)));
+    const __m256 is_open = _mm256_castsi256_ps(_mm256_cmpgt_epi32(flags, _mm256_setzero_si256()));
+    const __m256 v = _mm256_loadu_ps(vel + i);
+    _mm256_storeu_ps(vel + i, _mm256_blendv_ps(v, _mm256_sub_ps(v, change), is_open));
+  }
+  gradient_row(vel, open, phi, back, inv_dx, i, n);
+}
+#endif
 
 }  // namespace
 
@@ -123,12 +301,14 @@ int project_wind(const WindGridModel& g, const WindInflow& inflow, WindGridState
       const float *w0 = s.w.data() + w_index(g, 0, j, k), *w1 = s.w.data() + w_index(g, 0, j, k + 1);
       const float* phi = s.pressure.data() + g.cell(0, j, k);
       const int c0 = L.at(0, j, k);
-      for (int i = 0; i < g.nx; ++i) {
-        const bool fluid = L.diag[c0 + i] != 0.0f;
-        const double flux = u[i + 1] - u[i] + v1[i] - v0[i] + w1[i] - w0[i];
-        b[c0 + i] = fluid ? static_cast<float>(-dx * flux) : 0.0f;
-        x[c0 + i] = fluid ? phi[i] : 0.0f;
+      const SetupRow R{u, v0, v1, w0, w1, phi, L.diag.data() + c0, b.data() + c0, x.data() + c0};
+#if KENKA_AVX2_KERNELS
+      if (wide) {
+        setup_row_avx2(R, dx, g.nx);
+        continue;
       }
+#endif
+      setup_row(R, dx, 0, g.nx);
     }
   });
   // The mean over the fluid cells, taken off where the system is singular (in chunk order).
@@ -149,13 +329,17 @@ int project_wind(const WindGridModel& g, const WindInflow& inflow, WindGridState
   auto residual = [&] {
     loop.run([&](int r0, int r1, double&, double& worst) {
       apply_poisson(L, x.data(), q.data(), r0, r1, wide);
-      worst = 0.0;
+      float m = 0.0f;
       for (int rr = r0; rr < r1; ++rr) {
-        for (int c = row(rr); c < row(rr) + L.nx; ++c) {
-          r[c] = b[c] - q[c];
-          worst = std::max(worst, static_cast<double>(std::abs(r[c])));
+#if KENKA_AVX2_KERNELS
+        if (wide) {
+          m = residual_row_avx2(r.data(), b.data(), q.data(), row(rr), row(rr) + L.nx, m);
+          continue;
         }
+#endif
+        m = residual_row(r.data(), b.data(), q.data(), row(rr), row(rr) + L.nx, m);
       }
+      worst = m;
     });
   };
   residual();
@@ -184,36 +368,28 @@ int project_wind(const WindGridModel& g, const WindInflow& inflow, WindGridState
           for (std::size_t c = 0; c < n; ++c) z[c] = r[c] * L.inv_diag[c];
         }
         remove_mean(z);
-        loop.run([&](int r0, int r1, double& rz, double&) {
-          rz = 0.0;
-          for (int rr = r0; rr < r1; ++rr) {
-            for (int c = row(rr); c < row(rr) + L.nx; ++c) rz += static_cast<double>(r[c]) * z[c];
-          }
-        });
+        loop.dot(r.data(), z.data(), [](int, int) {});
         return loop.sum_a();
       };
       double rz = precondition();
       p = z;
       for (it = 1; it <= settings.max_iterations; ++it) {
-        loop.run([&](int r0, int r1, double& pq, double&) {
-          apply_poisson(L, p.data(), q.data(), r0, r1, wide);
-          pq = 0.0;
-          for (int rr = r0; rr < r1; ++rr) {
-            for (int c = row(rr); c < row(rr) + L.nx; ++c) pq += static_cast<double>(p[c]) * q[c];
-          }
-        });
+        loop.dot(p.data(), q.data(), [&](int r0, int r1) { apply_poisson(L, p.data(), q.data(), r0, r1, wide); });
         const double pq = loop.sum_a();
         if (!(pq > 0.0)) break;  // converged to the float precision already
         const float alpha = static_cast<float>(rz / pq);
         loop.run([&](int r0, int r1, double&, double& worst) {
-          worst = 0.0;
+          float m = 0.0f;
           for (int rr = r0; rr < r1; ++rr) {
-            for (int c = row(rr); c < row(rr) + L.nx; ++c) {
-              x[c] += alpha * p[c];
-              r[c] -= alpha * q[c];
-              worst = std::max(worst, static_cast<double>(std::abs(r[c])));
+#if KENKA_AVX2_KERNELS
+            if (wide) {
+              m = update_row_avx2(x.data(), r.data(), p.data(), q.data(), alpha, row(rr), row(rr) + L.nx, m);
+              continue;
             }
+#endif
+            m = update_row(x.data(), r.data(), p.data(), q.data(), alpha, row(rr), row(rr) + L.nx, m);
           }
+          worst = m;
         });
         if (loop.max_b() <= r_stop) break;
         const double rz_new = precondition();
@@ -221,7 +397,13 @@ int project_wind(const WindGridModel& g, const WindInflow& inflow, WindGridState
         rz = rz_new;
         loop.run([&](int r0, int r1, double&, double&) {
           for (int rr = r0; rr < r1; ++rr) {
-            for (int c = row(rr); c < row(rr) + L.nx; ++c) p[c] = z[c] + beta * p[c];
+#if KENKA_AVX2_KERNELS
+            if (wide) {
+              direction_row_avx2(p.data(), z.data(), beta, row(rr), row(rr) + L.nx);
+              continue;
+            }
+#endif
+            direction_row(p.data(), z.data(), beta, row(rr), row(rr) + L.nx);
           }
         });
       }
@@ -249,10 +431,13 @@ int project_wind(const WindGridModel& g, const WindInflow& inflow, WindGridState
                            const float* phi = x.data() + L.at(0, j, k);
                            float* row = vel + r * sx;
                            const std::uint8_t* row_open = open + r * sx;
-                           for (int i = 0; i < sx; ++i) {
-                             const float change = (phi[i] - phi[i - d]) * inv_dx;
-                             row[i] = row_open[i] ? row[i] - change : row[i];
+#if KENKA_AVX2_KERNELS
+                           if (wide) {
+                             gradient_row_avx2(row, row_open, phi, d, inv_dx, sx);
+                             continue;
                            }
+#endif
+                           gradient_row(row, row_open, phi, d, inv_dx, 0, sx);
                          }
                        });
   }
