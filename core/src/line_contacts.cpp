@@ -1,7 +1,7 @@
 // Contacts between fliers (issue #4): every line, tail and remnant segment is a capsule and
-// every kite a thin box, in one FCL broad-phase manager (a dynamic AABB tree) updated each
-// substep; FCL's narrow phase gives the kites' contacts, the segments' closest points come from
-// kenka/segment_distance.hpp (checked against FCL's capsule distance in the tests).
+// every kite a thin box, in FCL broad-phase managers (a dynamic AABB tree per flier, the trees
+// met pairwise) updated each substep; FCL's narrow phase gives the kites' contacts, the segments' closest points come
+// from kenka/segment_distance.hpp (checked against FCL's capsule distance in the tests).
 //
 // Line on line: where two segments cross (the closest points of their infinite lines lie on
 // both), the signed distance along the common normal t_a x t_b must keep the side the lines
@@ -89,11 +89,30 @@ fcl::Boxd kite_shape(const KiteModel& km, const KiteBodyState& kite, double thic
   return fcl::Boxd(size);
 }
 
+// A broad-phase object whose world box is set directly, to the very numbers FCL gives a Box of
+// that size placed there (Box::computeLocalAABB's half sides, then CollisionObject::computeAABB's
+// translation of them): without the box's bounds, radius and transform worked out each time
+// for a shape that nothing else reads.
+class BoundsObject : public fcl::CollisionObjectd {
+ public:
+  explicit BoundsObject(const std::shared_ptr<fcl::CollisionGeometryd>& g) : fcl::CollisionObjectd(g) {}
+  void set_bounds(const Vec3& lo, const Vec3& hi) {
+    const Vec3 half = 0.5 * (hi - lo), centre = 0.5 * (lo + hi);
+    aabb.min_ = -half;
+    aabb.min_ += centre;
+    aabb.max_ = half;
+    aabb.max_ += centre;
+  }
+};
+
 struct Broadphase {
   std::vector<Ref> refs;
-  std::vector<std::shared_ptr<fcl::CollisionGeometryd>> shapes;
-  std::vector<std::unique_ptr<fcl::CollisionObjectd>> objects;
-  fcl::DynamicAABBTreeCollisionManagerd manager;
+  std::shared_ptr<fcl::CollisionGeometryd> shape;  // a unit box for all: the objects' shapes are never read
+  std::vector<std::unique_ptr<BoundsObject>> objects;
+  // One tree per flier (in the order of refs), the trees met pairwise: a flier's own segments
+  // overlap their neighbours', and one tree of all had spent most of its search on those pairs,
+  // which are of no interest.
+  std::vector<std::unique_ptr<fcl::DynamicAABBTreeCollisionManagerd>> managers;
   std::vector<std::tuple<int, int>> pairs;
 };
 
@@ -268,8 +287,8 @@ void push_apart(Body& first, Body& second, const Vec3& p, const Vec3& n, double 
 
 }  // namespace
 
-void line_contacts(const Model& model, State& state, std::vector<FlierScratch>& scratch, double h,
-                   ContactStats& stats, ContactPass pass, const std::vector<std::uint8_t>* active) {
+void line_contacts(const Model& model, State& state, std::vector<FlierScratch>& scratch, double h, ContactStats& stats,
+                   ContactPass pass, const std::vector<std::uint8_t>* active) {
   const bool first_pass = pass == ContactPass::First;
   const ContactModel& cm = model.contacts;
   const std::size_t fliers = state.fliers.size();
@@ -331,21 +350,22 @@ void line_contacts(const Model& model, State& state, std::vector<FlierScratch>& 
                       return a.flier == b.flier && a.chain == b.chain && a.segment == b.segment;
                     });
   if (!same) {
-    bp.manager.clear();
+    bp.managers.clear();
     bp.objects.clear();
-    bp.shapes.clear();
     bp.refs = refs;
-    for (std::size_t r = 0; r < refs.size(); ++r) {
-      std::shared_ptr<fcl::CollisionGeometryd> g;
-      g = std::make_shared<fcl::Boxd>(1.0, 1.0, 1.0);  // each object's world bounding box (below)
-      bp.shapes.push_back(g);
-      bp.objects.push_back(std::make_unique<fcl::CollisionObjectd>(g));
-      bp.objects.back()->setUserData(reinterpret_cast<void*>(static_cast<std::intptr_t>(r)));
-    }
+    if (!bp.shape) bp.shape = std::make_shared<fcl::Boxd>(1.0, 1.0, 1.0);
     std::vector<fcl::CollisionObjectd*> raw;
-    for (auto& o : bp.objects) raw.push_back(o.get());
-    bp.manager.registerObjects(raw);
-    bp.manager.setup();
+    for (std::size_t r = 0; r < refs.size(); ++r) {
+      bp.objects.push_back(std::make_unique<BoundsObject>(bp.shape));
+      bp.objects.back()->setUserData(reinterpret_cast<void*>(static_cast<std::intptr_t>(r)));
+      raw.push_back(bp.objects.back().get());
+      if (r + 1 == refs.size() || refs[r + 1].flier != refs[r].flier) {
+        bp.managers.push_back(std::make_unique<fcl::DynamicAABBTreeCollisionManagerd>());
+        bp.managers.back()->registerObjects(raw);
+        bp.managers.back()->setup();
+        raw.clear();
+      }
+    }
   }
   // The tree holds each capsule's and each kite box's world bounding box, grown by the margin,
   // as an axis-aligned box: FCL bounds a rotated shape by its bounding sphere's cube (for a
@@ -378,19 +398,16 @@ void line_contacts(const Model& model, State& state, std::vector<FlierScratch>& 
     if (swept.size() <= slot) swept.resize(slot + 1);
     if (swept[slot].size() <= block) swept[slot].resize(block + 1);
     swept[slot][block].grow(lo, hi);
-    auto* box = static_cast<fcl::Boxd*>(bp.shapes[r].get());
-    box->side = hi - lo;
-    box->computeLocalAABB();
-    fcl::Transform3d tf = fcl::Transform3d::Identity();
-    tf.translation() = 0.5 * (lo + hi);
-    bp.objects[r]->setTransform(tf);
-    bp.objects[r]->computeAABB();
+    bp.objects[r]->set_bounds(lo, hi);
   }
-  bp.manager.update();
-  // 2. candidate pairs from different fliers, in a fixed order (the tree's own order depends
-  // on its history; the results must not)
+  for (auto& m : bp.managers) m->update();
+  // 2. candidate pairs from different fliers, in a fixed order (the trees' own order depends
+  // on their history; the results must not)
   bp.pairs.clear();
-  bp.manager.collide(&bp, collect_pair);
+  for (std::size_t a = 0; a < bp.managers.size(); ++a) {
+    for (std::size_t b = a + 1; b < bp.managers.size(); ++b)
+      bp.managers[a]->collide(bp.managers[b].get(), &bp, collect_pair);
+  }
   std::sort(bp.pairs.begin(), bp.pairs.end(), [&](const auto& p, const auto& q) {
     auto key = [&](int r) { return std::make_tuple(bp.refs[r].flier, bp.refs[r].chain, bp.refs[r].segment); };
     return std::make_tuple(key(std::get<0>(p)), key(std::get<1>(p))) <
@@ -626,7 +643,7 @@ void line_contacts(const Model& model, State& state, std::vector<FlierScratch>& 
   std::sort(kept.begin(), kept.end(), [](const Kept& a, const Kept& b) {
     return std::make_tuple(a.hook.flier_a, a.hook.chain_a, a.hook.flier_b, a.hook.chain_b, a.rank, a.hook.s_a_m,
                            a.hook.s_b_m) < std::make_tuple(b.hook.flier_a, b.hook.chain_a, b.hook.flier_b,
-                                                          b.hook.chain_b, b.rank, b.hook.s_a_m, b.hook.s_b_m);
+                                                           b.hook.chain_b, b.rank, b.hook.s_a_m, b.hook.s_b_m);
   });
   std::vector<Hook> unique;
   std::size_t pair_start = 0;  // where this chain pair's hooks begin in `unique`
@@ -634,7 +651,8 @@ void line_contacts(const Model& model, State& state, std::vector<FlierScratch>& 
     if (pair_start < unique.size() && !same_chains(unique[pair_start], k.hook)) pair_start = unique.size();
     bool duplicate = false;
     for (std::size_t q = pair_start; q < unique.size() && !duplicate; ++q) {
-      duplicate = std::abs(unique[q].s_a_m - k.hook.s_a_m) < kMatch_m && std::abs(unique[q].s_b_m - k.hook.s_b_m) < kMatch_m;
+      duplicate =
+          std::abs(unique[q].s_a_m - k.hook.s_a_m) < kMatch_m && std::abs(unique[q].s_b_m - k.hook.s_b_m) < kMatch_m;
     }
     if (!duplicate) unique.push_back(k.hook);
   }
