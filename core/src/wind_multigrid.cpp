@@ -62,6 +62,13 @@ inline void smooth_row(float* x, const float* b, const float* inv, int c, int en
   }
 }
 
+// The first colour of a sweep from x = 0, cells c to end of a row whose first cell of the colour
+// is `first`: its cells become inv (b + 0), the sum of six zero neighbours being +0 (so the value
+// smooth_row would give), and the other colour's cells 0; no neighbour is read.
+inline void start_row(float* x, const float* b, const float* inv, int c, int first, int end) {
+  for (; c < end; ++c) x[c] = ((c - first) & 1) == 0 ? inv[c] * (b[c] + 0.0f) : 0.0f;
+}
+
 #if KENKA_AVX2_KERNELS
 // The same two eight cells at a time (wide_kernels.hpp: each lane does the plain loop's
 // operations in its order). The Gauss-Seidel row works out all eight cells and keeps only its
@@ -120,6 +127,21 @@ __attribute__((target("avx2"))) void smooth_row_avx2(float* x, const float* b, c
   }
   smooth_row(x, b, inv, c + (first - c0), end, sx, sxy);
 }
+
+// start_row eight cells at a time; `first` as for smooth_row_avx2.
+__attribute__((target("avx2"))) void start_row_avx2(float* x, const float* b, const float* inv, int c0, int first,
+                                                    int n) {
+  const __m256 mask = _mm256_castsi256_ps(first == c0 ? _mm256_setr_epi32(-1, 0, -1, 0, -1, 0, -1, 0)
+                                                      : _mm256_setr_epi32(0, -1, 0, -1, 0, -1, 0, -1));
+  const int end = c0 + n;
+  int c = c0;
+  for (; c + 8 <= end; c += 8) {
+    const __m256 v =
+        _mm256_mul_ps(_mm256_loadu_ps(inv + c), _mm256_add_ps(_mm256_loadu_ps(b + c), _mm256_setzero_ps()));
+    _mm256_storeu_ps(x + c, _mm256_and_ps(mask, v));
+  }
+  start_row(x, b, inv, c, first, end);
+}
 #endif
 
 }  // namespace
@@ -151,24 +173,62 @@ void for_rows(const PoissonLevel& L, int threads, const std::function<void(int, 
                      [&](std::size_t b, std::size_t e, int) { fn(static_cast<int>(b), static_cast<int>(e)); });
 }
 
-// One colour of a Gauss-Seidel sweep: cells with (i + j + k) % 2 == colour; they read only the
-// other colour, so any order (and any thread split) gives the same result.
-void smooth_colour(const PoissonLevel& L, float* x, const float* b, int colour, int threads, bool wide) {
+// Whether the level's loops run on this thread alone (as for_rows decides).
+bool alone_on(const PoissonLevel& L, int threads) {
+  return threads <= 1 || row_chunks(L) < 8;
+}
+
+// One colour of a Gauss-Seidel sweep over rows [r0, r1): cells with (i + j + k) % 2 == colour;
+// they read only the other colour, so any order (and any thread split) gives the same result.
+// `from_zero`: x is zero everywhere before (the cycle's first half-sweep), so the other colour's
+// cells are set to zero as well and no neighbour need be read.
+void colour_rows(const PoissonLevel& L, float* x, const float* b, int colour, int r0, int r1, bool wide, bool alone,
+                 bool from_zero) {
   const float* inv = L.inv_diag.data();
-  const bool alone = threads <= 1 || row_chunks(L) < 8;  // as for_rows decides
-  for_rows(L, threads, [&](int r0, int r1) {
-    for (int r = r0; r < r1; ++r) {
-      const int j = r % L.ny, k = r / L.ny;
-      const int c0 = L.row_start(r), first = c0 + ((j + k + colour) & 1);
+  for (int r = r0; r < r1; ++r) {
+    const int j = r % L.ny, k = r / L.ny;
+    const int c0 = L.row_start(r), first = c0 + ((j + k + colour) & 1);
 #if KENKA_AVX2_KERNELS
-      if (wide) {
+    if (wide) {
+      if (from_zero) {
+        start_row_avx2(x, b, inv, c0, first, L.nx);
+      } else {
         smooth_row_avx2(x, b, inv, c0, first, L.nx, L.sx, L.sxy, alone);
-        continue;
       }
+      continue;
+    }
 #endif
+    if (from_zero) {
+      start_row(x, b, inv, c0, first, c0 + L.nx);
+    } else {
       smooth_row(x, b, inv, first, c0 + L.nx, L.sx, L.sxy);
     }
-  });
+  }
+}
+
+void smooth_colour(const PoissonLevel& L, float* x, const float* b, int colour, int threads, bool wide,
+                   bool from_zero = false) {
+  const bool alone = alone_on(L, threads);
+  for_rows(L, threads, [&](int r0, int r1) { colour_rows(L, x, b, colour, r0, r1, wide, alone, from_zero); });
+}
+
+// A sweep of both colours, `first` and then the other, with the values two passes would give.
+// On a level this thread has to itself, in one pass over the planes: plane k of the second
+// colour right after plane k + 1 of the first. The second colour on plane k reads the first's new
+// values on planes k - 1 to k + 1, all made by then, and the first colour on plane k + 1 reads the
+// second's old values on planes k to k + 2, none changed yet; the planes between are still in the
+// cache when the second colour reads them.
+void smooth_pair(const PoissonLevel& L, float* x, const float* b, int first, int threads, bool wide, bool from_zero) {
+  if (!alone_on(L, threads)) {
+    smooth_colour(L, x, b, first, threads, wide, from_zero);
+    smooth_colour(L, x, b, 1 - first, threads, wide);
+    return;
+  }
+  const int ny = L.ny;
+  for (int k = 0; k <= L.nz; ++k) {
+    if (k < L.nz) colour_rows(L, x, b, first, k * ny, (k + 1) * ny, wide, true, from_zero);
+    if (k > 0) colour_rows(L, x, b, 1 - first, (k - 1) * ny, k * ny, wide, true, false);
+  }
 }
 
 // Coarse right-hand side from the fine residual. The coarse system is the rediscretised one at
@@ -212,8 +272,8 @@ Multigrid::Multigrid(int nx, int ny, int nz, const std::vector<std::uint8_t>& fl
 void Multigrid::cycle(int l, int threads, bool wide, const float* b, float* x) {
   Level& L = levels_[l];
   const PoissonLevel& P = L.poisson;
-  std::fill(x, x + P.size(), 0.0f);
   if (l + 1 == static_cast<int>(levels_.size())) {
+    std::fill(x, x + P.size(), 0.0f);
     // The coarsest level (a few cells a side): symmetric Gauss-Seidel sweeps all but solve it.
     constexpr int kSweeps = 8;
     for (int s = 0; s < kSweeps; ++s) {
@@ -226,8 +286,8 @@ void Multigrid::cycle(int l, int threads, bool wide, const float* b, float* x) {
     }
     return;
   }
-  smooth_colour(P, x, b, 0, threads, wide);
-  smooth_colour(P, x, b, 1, threads, wide);
+  // From x = 0 (the ghost cells, never written, stay so): red then black.
+  smooth_pair(P, x, b, 0, threads, wide, true);
   // Residual, restricted onto the next level.
   Level& C = levels_[l + 1];
   const PoissonLevel& Q = C.poisson;
@@ -280,8 +340,7 @@ void Multigrid::cycle(int l, int threads, bool wide, const float* b, float* x) {
       for (int i = 0; i < P.nx; ++i) row[i] = diag[i] > 0.0f ? row[i] + coarse[i / 2] : row[i];
     }
   });
-  smooth_colour(P, x, b, 1, threads, wide);
-  smooth_colour(P, x, b, 0, threads, wide);
+  smooth_pair(P, x, b, 1, threads, wide, false);
 }
 
 void Multigrid::precondition(const float* r, float* z, int threads, bool wide) {
