@@ -6,6 +6,7 @@
 
 #include "kenka/rng.hpp"
 #include "parallel_chunks.hpp"
+#include "wide_kernels.hpp"
 #include "wind_grid_detail.hpp"
 
 namespace kenka {
@@ -171,10 +172,91 @@ Vec3 sample_wind(const WindGridModel& g, const WindGridState& s, const Vec3& p) 
               trilinear(s.w, g.nx, g.ny, g.nz + 1, q.x() - 0.5, q.y() - 0.5, q.z()));
 }
 
+namespace {
+
+#if KENKA_AVX2_KERNELS
+// trilinear() for four points at once (wide_kernels.hpp: each lane does its operations in its
+// order, so the same values): the clamp, the corner indices and the weights in lanes, the eight
+// corners gathered. (gx, gy, gz) must not be NaN, and the lattice at least two values each way.
+__attribute__((target("avx2"))) inline __m256d clamp4(__m256d v, int size) {
+  const __m256d hi = _mm256_set1_pd(static_cast<double>(size - 1)), zero = _mm256_setzero_pd();
+  v = _mm256_blendv_pd(v, hi, _mm256_cmp_pd(hi, v, _CMP_LT_OQ));         // std::clamp: hi < v ? hi
+  return _mm256_blendv_pd(v, zero, _mm256_cmp_pd(v, zero, _CMP_LT_OQ));  // v < lo ? lo first
+}
+__attribute__((target("avx2"))) inline __m256d corner4(const float* f, __m128i a, __m128i row) {
+  return _mm256_cvtps_pd(_mm_i32gather_ps(f, _mm_add_epi32(a, row), 4));
+}
+__attribute__((target("avx2"))) inline __m256d lerp4(__m256d a, __m256d b, __m256d t) {
+  return _mm256_add_pd(a, _mm256_mul_pd(t, _mm256_sub_pd(b, a)));
+}
+
+// trilinear() for four points at once (wide_kernels.hpp: each lane does its operations in its
+// order, so the same values): the clamp, the corner indices and the weights in lanes, the eight
+// corners gathered. (gx, gy, gz) must not be NaN, and the lattice at least two values each way.
+__attribute__((target("avx2"))) __m256d trilinear4(const float* f, int sx, int sy, int sz, __m256d gx, __m256d gy,
+                                                   __m256d gz) {
+  gx = clamp4(gx, sx);
+  gy = clamp4(gy, sy);
+  gz = clamp4(gz, sz);
+  const __m128i i = _mm_min_epi32(_mm256_cvttpd_epi32(gx), _mm_set1_epi32(sx - 2));
+  const __m128i j = _mm_min_epi32(_mm256_cvttpd_epi32(gy), _mm_set1_epi32(sy - 2));
+  const __m128i k = _mm_min_epi32(_mm256_cvttpd_epi32(gz), _mm_set1_epi32(sz - 2));
+  const __m256d tx = _mm256_sub_pd(gx, _mm256_cvtepi32_pd(i)), ty = _mm256_sub_pd(gy, _mm256_cvtepi32_pd(j));
+  const __m256d tz = _mm256_sub_pd(gz, _mm256_cvtepi32_pd(k));
+  const __m128i one = _mm_set1_epi32(1);
+  const __m128i i1 = _mm_min_epi32(_mm_add_epi32(i, one), _mm_set1_epi32(sx - 1));
+  const __m128i j1 = _mm_min_epi32(_mm_add_epi32(j, one), _mm_set1_epi32(sy - 1));
+  const __m128i k1 = _mm_min_epi32(_mm_add_epi32(k, one), _mm_set1_epi32(sz - 1));
+  const __m128i vsx = _mm_set1_epi32(sx), vsy = _mm_set1_epi32(sy);
+  // The rows' starts, sx (b + sy c)
+  const __m128i r00 = _mm_mullo_epi32(vsx, _mm_add_epi32(j, _mm_mullo_epi32(vsy, k)));
+  const __m128i r10 = _mm_mullo_epi32(vsx, _mm_add_epi32(j1, _mm_mullo_epi32(vsy, k)));
+  const __m128i r01 = _mm_mullo_epi32(vsx, _mm_add_epi32(j, _mm_mullo_epi32(vsy, k1)));
+  const __m128i r11 = _mm_mullo_epi32(vsx, _mm_add_epi32(j1, _mm_mullo_epi32(vsy, k1)));
+  const __m256d c00 = lerp4(corner4(f, i, r00), corner4(f, i1, r00), tx);
+  const __m256d c10 = lerp4(corner4(f, i, r10), corner4(f, i1, r10), tx);
+  const __m256d c01 = lerp4(corner4(f, i, r01), corner4(f, i1, r01), tx);
+  const __m256d c11 = lerp4(corner4(f, i, r11), corner4(f, i1, r11), tx);
+  return lerp4(lerp4(c00, c10, ty), lerp4(c01, c11, ty), tz);
+}
+
+// sample_wind for points [b, e), four at a time where no coordinate is NaN; returns where it
+// stopped (the rest for the plain path).
+__attribute__((target("avx2"))) std::size_t sample_wind4(const WindGridModel& g, const WindGridState& s,
+                                                         const Vec3* points, Vec3* out, std::size_t b, std::size_t e) {
+  if (g.nx < 2 || g.ny < 2 || g.nz < 2) return b;
+  const __m256d ox = _mm256_set1_pd(g.origin_m.x()), oy = _mm256_set1_pd(g.origin_m.y());
+  const __m256d oz = _mm256_set1_pd(g.origin_m.z()), dx = _mm256_set1_pd(g.dx_m), half = _mm256_set1_pd(0.5);
+  for (; b + 4 <= e; b += 4) {
+    const Vec3* p = points + b;
+    const __m256d px = _mm256_setr_pd(p[0].x(), p[1].x(), p[2].x(), p[3].x());
+    const __m256d py = _mm256_setr_pd(p[0].y(), p[1].y(), p[2].y(), p[3].y());
+    const __m256d pz = _mm256_setr_pd(p[0].z(), p[1].z(), p[2].z(), p[3].z());
+    const __m256d ordered = _mm256_and_pd(_mm256_cmp_pd(px, py, _CMP_ORD_Q), _mm256_cmp_pd(pz, pz, _CMP_ORD_Q));
+    if (_mm256_movemask_pd(ordered) != 0xF) break;
+    const __m256d qx = _mm256_div_pd(_mm256_sub_pd(px, ox), dx), qy = _mm256_div_pd(_mm256_sub_pd(py, oy), dx);
+    const __m256d qz = _mm256_div_pd(_mm256_sub_pd(pz, oz), dx);
+    const __m256d qx5 = _mm256_sub_pd(qx, half), qy5 = _mm256_sub_pd(qy, half), qz5 = _mm256_sub_pd(qz, half);
+    double u[4], v[4], w[4];
+    _mm256_storeu_pd(u, trilinear4(s.u.data(), g.nx + 1, g.ny, g.nz, qx, qy5, qz5));
+    _mm256_storeu_pd(v, trilinear4(s.v.data(), g.nx, g.ny + 1, g.nz, qx5, qy, qz5));
+    _mm256_storeu_pd(w, trilinear4(s.w.data(), g.nx, g.ny, g.nz + 1, qx5, qy5, qz));
+    for (int l = 0; l < 4; ++l) out[b + l] = Vec3(u[l], v[l], w[l]);
+  }
+  return b;
+}
+#endif
+
+}  // namespace
+
 void sample_wind_batch(const WindGridModel& g, const WindGridState& s, const std::vector<Vec3>& points,
                        std::vector<Vec3>& out, int threads) {
   out.resize(points.size());
+  const bool wide = wide_kernels_available();
   detail::parallel_chunks(threads, points.size(), [&](std::size_t b, std::size_t e, int) {
+#if KENKA_AVX2_KERNELS
+    if (wide) b = sample_wind4(g, s, points.data(), out.data(), b, e);
+#endif
     for (std::size_t i = b; i < e; ++i) out[i] = sample_wind(g, s, points[i]);
   });
 }

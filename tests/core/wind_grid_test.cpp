@@ -295,7 +295,9 @@ TEST(WindGrid, BatchedSamplingMatchesOnePointAtATime) {
   WindGridState s = make_wind_state(g, in);
   for (int i = 0; i < 5; ++i) wind_step(g, s, in, 0.25);
   std::vector<Vec3> points, out;
-  for (int i = 0; i < 500; ++i) points.emplace_back(0.1 * i, 0.05 * i, 0.03 * i);  // inside and outside
+  // Inside, outside on every side (the clamp), and a count that does not split into fours (the
+  // AVX2 path takes four at a time).
+  for (int i = 0; i < 503; ++i) points.emplace_back(0.1 * i - 3.0, 0.05 * i - 2.0, 0.03 * i - 1.0);
   sample_wind_batch(g, s, points, out, 2);
   ASSERT_EQ(out.size(), points.size());
   for (std::size_t i = 0; i < points.size(); ++i) EXPECT_EQ(out[i], sample_wind(g, s, points[i])) << i;
