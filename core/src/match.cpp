@@ -81,6 +81,7 @@ Match make_match(const MatchConfig& c, const AeroTable& aero) {
     f.state.players.push_back(ps);
   }
   f.model.wind.schedule = c.schedule;
+  f.model.wind.solver.divergence_tolerance = kMatchWindDivergence;
   f.model.wind.ticks_per_step = std::max(1, static_cast<int>(std::lround(1.0 / (c.dt_s * c.wind_hz))));
   f.model.contacts.enabled = true;
   f.model.ground_players.enabled = true;

@@ -57,6 +57,16 @@ struct BoundaryFaces {
   InflowFaces sides;
   WindBoundaries::Kind kind = WindBoundaries::Kind::OpenAir;
   std::vector<int> u_in, v_in, u_rest, v_rest, w_rest;
+  std::uint64_t built = 0;  // which listing this is (the gusts' places below are of one)
+};
+
+// The gust waves' place parts of the inflow faces (GustWaves::Place), for one listing of the
+// faces, one grid placement and one seed of waves.
+struct GustPlaces {
+  std::uint64_t built = 0, seed = 0;
+  double dx_m = 0.0;
+  Vec3 origin_m = Vec3::Zero();
+  std::vector<GustWaves::Place> u_in, v_in;
 };
 
 bool same_sides(const InflowFaces& a, const InflowFaces& b) {
@@ -70,7 +80,8 @@ const BoundaryFaces& boundary_faces(const WindGridModel& g, const InflowFaces& i
       b.kind == g.boundaries.kind) {
     return b;
   }
-  b = BoundaryFaces{g.nx, g.ny, g.nz, solid, in, g.boundaries.kind, {}, {}, {}, {}, {}};
+  thread_local std::uint64_t listings = 0;
+  b = BoundaryFaces{g.nx, g.ny, g.nz, solid, in, g.boundaries.kind, {}, {}, {}, {}, {}, ++listings};
   for (int k = 0; k < g.nz; ++k) {
     for (int j = 0; j < g.ny; ++j) {
       for (int i = 0; i <= g.nx; ++i) {
@@ -110,6 +121,25 @@ const WindBoundaryValues& wind_boundary_values(const WindGridModel& g, const Win
   values.w_rest = &b.w_rest;
   const bool gusty = inflow.gustiness > 0.0;
   const GustWaves waves(inflow);
+  thread_local GustPlaces places;
+  if (gusty && (places.built != b.built || places.seed != inflow.gust_seed || places.dx_m != g.dx_m ||
+                places.origin_m != g.origin_m)) {
+    places.built = b.built;
+    places.seed = inflow.gust_seed;
+    places.dx_m = g.dx_m;
+    places.origin_m = g.origin_m;
+    places.u_in.clear();
+    places.v_in.clear();
+    for (const int q : b.u_in) {
+      const int j = q / (g.nx + 1) % g.ny, k = q / ((g.nx + 1) * g.ny);
+      places.u_in.push_back(waves.at_place(g.origin_m.y() + (j + 0.5) * g.dx_m, g.origin_m.z() + (k + 0.5) * g.dx_m));
+    }
+    for (const int q : b.v_in) {
+      const int i = q % g.nx, k = q / (g.nx * (g.ny + 1));
+      places.v_in.push_back(waves.at_place(g.origin_m.x() + (i + 0.5) * g.dx_m, g.origin_m.z() + (k + 0.5) * g.dx_m));
+    }
+  }
+  const GustWaves::Time now = waves.at_time(time_s);
   // The profile, a value per layer of cells.
   thread_local std::vector<Vec3> profile;
   profile.resize(g.nz);
@@ -117,17 +147,13 @@ const WindBoundaryValues& wind_boundary_values(const WindGridModel& g, const Win
   values.u_value.resize(b.u_in.size());
   values.v_value.resize(b.v_in.size());
   for (std::size_t f = 0; f < b.u_in.size(); ++f) {
-    const int q = b.u_in[f];
-    const int j = q / (g.nx + 1) % g.ny, k = q / ((g.nx + 1) * g.ny);
-    const double z = g.origin_m.z() + (k + 0.5) * g.dx_m;
-    const double gust = gusty ? waves.factor(time_s, g.origin_m.y() + (j + 0.5) * g.dx_m, z) : 1.0;
+    const int k = b.u_in[f] / ((g.nx + 1) * g.ny);
+    const double gust = gusty ? waves.factor(now, places.u_in[f]) : 1.0;
     values.u_value[f] = static_cast<float>(gust * profile[k].x());
   }
   for (std::size_t f = 0; f < b.v_in.size(); ++f) {
-    const int q = b.v_in[f];
-    const int i = q % g.nx, k = q / (g.nx * (g.ny + 1));
-    const double z = g.origin_m.z() + (k + 0.5) * g.dx_m;
-    const double gust = gusty ? waves.factor(time_s, g.origin_m.x() + (i + 0.5) * g.dx_m, z) : 1.0;
+    const int k = b.v_in[f] / (g.nx * (g.ny + 1));
+    const double gust = gusty ? waves.factor(now, places.v_in[f]) : 1.0;
     values.v_value[f] = static_cast<float>(gust * profile[k].y());
   }
   return values;

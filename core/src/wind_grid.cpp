@@ -77,11 +77,33 @@ GustWaves::GustWaves(const WindInflow& in) {
   }
 }
 
-double GustWaves::factor(double t, double across, double z) const {
-  double sum = 0.0;
-  const double height_phase = 0.02 * z;  // gusts arrive a little later aloft than below
+// Wave m: amplitude sin(2 pi (t / period + across / wavelength) + phase + 0.02 z), the time's
+// part a = 2 pi t / period + phase, the place's b = 2 pi across / wavelength + 0.02 z (gusts
+// arrive a little later aloft than below).
+GustWaves::Time GustWaves::at_time(double t) const {
+  Time out;
   for (int m = 0; m < kWaves; ++m) {
-    sum += amplitude_ * std::sin(2.0 * kPi * (t / period_s_[m] + across / wavelength_m_[m]) + phase_[m] + height_phase);
+    const double a = 2.0 * kPi * t / period_s_[m] + phase_[m];
+    out.sin_a[m] = std::sin(a);
+    out.cos_a[m] = std::cos(a);
+  }
+  return out;
+}
+
+GustWaves::Place GustWaves::at_place(double across, double z) const {
+  Place out;
+  for (int m = 0; m < kWaves; ++m) {
+    const double b = 2.0 * kPi * across / wavelength_m_[m] + 0.02 * z;
+    out.sin_b[m] = std::sin(b);
+    out.cos_b[m] = std::cos(b);
+  }
+  return out;
+}
+
+double GustWaves::factor(const Time& time, const Place& place) const {
+  double sum = 0.0;
+  for (int m = 0; m < kWaves; ++m) {
+    sum += amplitude_ * (time.sin_a[m] * place.cos_b[m] + time.cos_a[m] * place.sin_b[m]);
   }
   return std::max(0.0, 1.0 + sum);
 }

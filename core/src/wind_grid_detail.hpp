@@ -75,22 +75,35 @@ bool w_fixed(const WindGridModel& g, int i, int j, int k);
 // One component (0 u, 1 v, 2 w) of sample_wind.
 double sample_wind_component(const WindGridModel& g, const WindGridState& s, int axis, const Vec3& p);
 
-// The gusts' seeded waves (gust_factor), drawn once for many faces rather than once a face.
+// The gusts' seeded waves (gust_factor), drawn once for many faces rather than once a face. A
+// wave's phase is a part of time plus a part of place, and sin(a + b) = sin a cos b + cos a sin b:
+// so a step takes a sine and a cosine per wave, and a face, whose place part never changes, a
+// product per wave (a sine per wave and face had been a tenth of a wind step).
 class GustWaves {
  public:
+  static constexpr int kWaves = 8;
+  struct Time {
+    double sin_a[kWaves], cos_a[kWaves];
+  };
+  struct Place {
+    double sin_b[kWaves], cos_b[kWaves];
+  };
   explicit GustWaves(const WindInflow& inflow);
-  double factor(double t_s, double across_m, double height_m) const;
+  Time at_time(double t_s) const;
+  Place at_place(double across_m, double height_m) const;
+  double factor(const Time& time, const Place& place) const;
+  double factor(double t_s, double across_m, double height_m) const {
+    return factor(at_time(t_s), at_place(across_m, height_m));
+  }
 
  private:
-  static constexpr int kWaves = 8;
   double amplitude_ = 0.0;
   double period_s_[kWaves], wavelength_m_[kWaves], phase_[kWaves];
 };
 
 // The prescribed normal velocities of the fixed faces at the wind's time `time_s`: worked out
-// once and put on twice in a step (before the advection and after it), as the gusts' waves take
-// a sine each per wave and inflow face. The lists of faces are kept per thread and grid (see
-// wind_boundary.cpp), so a value is valid until the next call on the same thread.
+// once and put on twice in a step (before the advection and after it). The lists of faces are kept per thread and grid
+// (see wind_boundary.cpp), so a value is valid until the next call on the same thread.
 struct WindBoundaryValues {
   const std::vector<int>*u_in = nullptr, *v_in = nullptr, *u_rest = nullptr, *v_rest = nullptr, *w_rest = nullptr;
   std::vector<float> u_value, v_value;  // per u_in and v_in face

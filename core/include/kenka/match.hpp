@@ -54,6 +54,12 @@ struct Match {
 
 constexpr int kMinPlayers = 2;
 constexpr int kMaxPlayers = 16;
+// The match's wind is projected to issue #3's accuracy, max |div u| dx / U <= 1e-3, not to the
+// 1e-4 that `kenka wind` and a lone flight over an arena use: the velocity that the divergence
+// left over stands for, about a thousandth of the wind (6 mm/s at 6 m/s), is a hundredth of the
+// gusts and far below what 3 m cells resolve, and the projection takes half the iterations
+// (1.5 -> 0.7 a step in the standard match, which is a fifth of its time).
+constexpr double kMatchWindDivergence = 1e-3;
 
 // Builds the world: each player stands on a row across the wind in the arena's spawn area,
 // its kite launched downwind. Throws std::invalid_argument or AssetError naming the problem.
