@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "fixture.hpp"
@@ -124,6 +125,35 @@ TEST(Match, ChaosBotsSendOnlyValidInputsAndBreakNothing) {
   Match m = make_match(c, test::aero());
   play(m, 30.0, nullptr, true);  // on past kites down and the match's end
   for (const FlierState& f : m.state.fliers) EXPECT_LT(max_strain(f.line), test::kMaxLineStrain);
+}
+
+// The step takes a line's strain from its last projection where no contact pair took its flier
+// in (step.cpp, strain_now_of): the report must still give each line's strain as the tick leaves
+// it, on ticks with contacts and without, until the first cut or kite down changes the lines
+// after the report.
+TEST(Match, TheReportedStrainIsTheLinesAsTheTickLeavesIt) {
+  MatchConfig c = two_players("fighter", "flier", 2);
+  c.players.push_back(c.players[0]);
+  c.players.push_back(c.players[1]);
+  Match m = make_match(c, test::aero());
+  std::vector<BotKind> kinds = {BotKind::Fighter, BotKind::Flier, BotKind::Fighter, BotKind::Flier};
+  BotSettings settings;
+  int with_contacts = 0, without = 0;
+  for (int t = 0; t < 3600; ++t) {
+    Inputs in;
+    for (int i = 0; i < 4; ++i) in.players.push_back(bot_input(kinds[i], m.model, m.state, i, settings));
+    const StepReport r = step(m.model, m.state, in);
+    ASSERT_TRUE(r.ok()) << r.errors.front();
+    bool changed = false;
+    for (const MatchEvent& e : r.events) changed = changed || e.kind == EventKind::Cut || e.kind == EventKind::KiteDown;
+    if (changed) break;
+    double worst = 0.0;
+    for (const FlierState& f : m.state.fliers) worst = std::max(worst, max_strain(f.line));
+    ASSERT_EQ(r.max_line_strain, worst) << "tick " << t;
+    (r.line_contacts + r.kite_contacts > 0 ? with_contacts : without) += 1;
+  }
+  EXPECT_GT(with_contacts, 0) << "the fighters should have met the others' lines";
+  EXPECT_GT(without, 0);
 }
 
 }  // namespace
