@@ -127,10 +127,9 @@ TEST(Match, ChaosBotsSendOnlyValidInputsAndBreakNothing) {
   for (const FlierState& f : m.state.fliers) EXPECT_LT(max_strain(f.line), test::kMaxLineStrain);
 }
 
-// The step takes a line's strain from its last projection where no contact pair took its flier
-// in (step.cpp, strain_now_of): the report must still give each line's strain as the tick leaves
-// it, on ticks with contacts and without, until the first cut or kite down changes the lines
-// after the report.
+// The report's strain (what a retry and a host's log go by) must be each line's as the tick
+// leaves it, whatever moved the lines after their projection (contacts, the ground), on ticks
+// with contacts and without, until the first cut or kite down changes the lines after the report.
 TEST(Match, TheReportedStrainIsTheLinesAsTheTickLeavesIt) {
   MatchConfig c = two_players("fighter", "flier", 2);
   c.players.push_back(c.players[0]);
