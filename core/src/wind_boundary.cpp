@@ -53,7 +53,7 @@ namespace {
 // the wind turns across a side): the side faces the inflow feeds, and those held at rest.
 struct BoundaryFaces {
   int nx = -1, ny = -1, nz = -1;
-  std::uint64_t solid = 0;
+  std::vector<std::uint8_t> solid;  // the grid's solid cells the lists are of
   InflowFaces sides;
   WindBoundaries::Kind kind = WindBoundaries::Kind::OpenAir;
   std::vector<int> u_in, v_in, u_rest, v_rest, w_rest;
@@ -75,13 +75,12 @@ bool same_sides(const InflowFaces& a, const InflowFaces& b) {
 
 const BoundaryFaces& boundary_faces(const WindGridModel& g, const InflowFaces& in) {
   thread_local BoundaryFaces b;
-  const std::uint64_t solid = solid_key(g);
-  if (b.nx == g.nx && b.ny == g.ny && b.nz == g.nz && b.solid == solid && same_sides(b.sides, in) &&
+  if (b.nx == g.nx && b.ny == g.ny && b.nz == g.nz && b.solid == g.solid && same_sides(b.sides, in) &&
       b.kind == g.boundaries.kind) {
     return b;
   }
   thread_local std::uint64_t listings = 0;
-  b = BoundaryFaces{g.nx, g.ny, g.nz, solid, in, g.boundaries.kind, {}, {}, {}, {}, {}, ++listings};
+  b = BoundaryFaces{g.nx, g.ny, g.nz, g.solid, in, g.boundaries.kind, {}, {}, {}, {}, {}, ++listings};
   for (int k = 0; k < g.nz; ++k) {
     for (int j = 0; j < g.ny; ++j) {
       for (int i = 0; i <= g.nx; ++i) {

@@ -2,7 +2,6 @@
 #pragma once
 
 #include <cstdint>
-#include <cstring>
 
 #include "kenka/wind_grid.hpp"
 #include "parallel_chunks.hpp"
@@ -40,21 +39,6 @@ void for_each_face(const WindGridModel& g, int threads, Fn&& fn) {
       fn(axis, i, j, k, q);
     }
   });
-}
-
-// A key of the grid's solid cells (FNV-1a over them, 8 at a time), for caches of what depends
-// on them.
-inline std::uint64_t solid_key(const WindGridModel& g) {
-  std::uint64_t h = 1469598103934665603ull ^ static_cast<std::uint64_t>(g.solid.size());
-  const std::size_t n = g.solid.size();
-  std::size_t c = 0;
-  for (; c + 8 <= n; c += 8) {
-    std::uint64_t word = 0;
-    std::memcpy(&word, g.solid.data() + c, 8);
-    h = (h ^ word) * 1099511628211ull;
-  }
-  for (; c < n; ++c) h = (h ^ g.solid[c]) * 1099511628211ull;
-  return h;
 }
 
 // What each side face is. In: the wind enters, its normal velocity is the inflow profile's.

@@ -22,7 +22,7 @@ namespace {
 struct Cached {
   int nx = -1, ny = -1, nz = -1;
   OpenSides open{};
-  std::uint64_t solid_hash = 0;
+  std::vector<std::uint8_t> solid;  // the grid's solid cells the hierarchy is of
   Multigrid mg;
   // No face opens to the outside (a closed box): phi is defined up to a constant, and the
   // system is solved in the space of zero-mean vectors (conjugate gradients converge on a
@@ -44,9 +44,8 @@ const OpenSides open_sides(const WindGridModel& g, const InflowFaces& in) {
 
 Cached& structure_for(const WindGridModel& g, const InflowFaces& in) {
   thread_local Cached cached;
-  const std::uint64_t h = solid_key(g);
   const OpenSides open = open_sides(g, in);
-  if (cached.nx != g.nx || cached.ny != g.ny || cached.nz != g.nz || cached.open != open || cached.solid_hash != h) {
+  if (cached.nx != g.nx || cached.ny != g.ny || cached.nz != g.nz || cached.open != open || cached.solid != g.solid) {
     std::vector<std::uint8_t> fluid(g.solid.size());
     for (std::size_t c = 0; c < g.solid.size(); ++c) fluid[c] = g.solid[c] ? 0 : 1;
     cached.mg = Multigrid(g.nx, g.ny, g.nz, fluid, open);
@@ -55,7 +54,7 @@ Cached& structure_for(const WindGridModel& g, const InflowFaces& in) {
     cached.ny = g.ny;
     cached.nz = g.nz;
     cached.open = open;
-    cached.solid_hash = h;
+    cached.solid = g.solid;
     for (std::vector<float>& v : cached.work) v.assign(cached.mg.finest().size(), 0.0f);
     cached.free_face[0].assign(static_cast<std::size_t>(g.nx + 1) * g.ny * g.nz, 0);
     cached.free_face[1].assign(static_cast<std::size_t>(g.nx) * (g.ny + 1) * g.nz, 0);
