@@ -197,11 +197,13 @@ template <int kAxis>
 }
 
 #if KENKA_AVX2_KERNELS
-// The same for a whole row, eight faces at a time in AVX2: the face velocities from plain loads,
-// the eight corners of each trilinear read gathered. Every lane does the scalar path's
-// operations in its order (no fused multiply-add, no reassociation), so the values are the same
-// to the bit; a block with any lane outside sample_fast's interior, and the faces left over, take
-// the scalar path. (Lambdas do not inherit a function's target, so there are none in here.)
+// The same for a whole row, eight faces at a time in AVX2: the face velocities from plain loads;
+// the eight corners of each trilinear read by plain loads and blends where every trace ends
+// within a cell of its face (sample8_near, clamped at the grid's edges as the scalar path is),
+// gathered where a trace goes further but stays inside (sample8), and by the scalar path
+// otherwise; a row's last block is moved back to end with the row. Every lane does the scalar
+// path's operations in its order (no fused multiply-add, no reassociation), so the values are
+// the same to the bit. (Lambdas do not inherit a function's target, so there are none in here.)
 __attribute__((target("avx2"))) inline __m256 lerp8(__m256 a, __m256 b, __m256 t) {
   return _mm256_add_ps(a, _mm256_mul_ps(t, _mm256_sub_ps(b, a)));
 }

@@ -197,9 +197,7 @@ Vec3 sample_wind(const WindGridModel& g, const WindGridState& s, const Vec3& p) 
 namespace {
 
 #if KENKA_AVX2_KERNELS
-// trilinear() for four points at once (wide_kernels.hpp: each lane does its operations in its
-// order, so the same values): the clamp, the corner indices and the weights in lanes, the eight
-// corners gathered. (gx, gy, gz) must not be NaN, and the lattice at least two values each way.
+// trilinear()'s clamp, corner read and interpolation for four lanes.
 __attribute__((target("avx2"))) inline __m256d clamp4(__m256d v, int size) {
   const __m256d hi = _mm256_set1_pd(static_cast<double>(size - 1)), zero = _mm256_setzero_pd();
   v = _mm256_blendv_pd(v, hi, _mm256_cmp_pd(hi, v, _CMP_LT_OQ));         // std::clamp: hi < v ? hi

@@ -86,7 +86,8 @@ class GustWaves {
 };
 
 // The prescribed normal velocities of the fixed faces at the wind's time `time_s`: worked out
-// once and put on twice in a step (before the advection and after it). The lists of faces are kept per thread and grid
+// once and put on twice in a step (before the advection, and after the canopy and the
+// viscosity, before the projection). The lists of faces are kept per thread and grid
 // (see wind_boundary.cpp), so a value is valid until the next call on the same thread.
 struct WindBoundaryValues {
   const std::vector<int>*u_in = nullptr, *v_in = nullptr, *u_rest = nullptr, *v_rest = nullptr, *w_rest = nullptr;

@@ -54,7 +54,7 @@ inline void poisson_row(const float* x, const float* diag, float* y, int c, int 
   }
 }
 
-// One row of a Gauss-Seidel colour: every other cell from c, up to c0 + n.
+// One row of a Gauss-Seidel colour: every other cell from c, up to end.
 inline void smooth_row(float* x, const float* b, const float* inv, int c, int end, int sx, int sxy) {
   for (; c < end; c += 2) {
     const float sum = x[c - 1] + x[c + 1] + x[c - sx] + x[c + sx] + x[c - sxy] + x[c + sxy];
@@ -74,15 +74,26 @@ inline void start_row(float* x, const float* b, const float* inv, int c, int fir
 // operations in its order). The Gauss-Seidel row works out all eight cells and keeps only its
 // colour's; the other colour's are not changed in its pass, so their values, read as
 // neighbours, are the old ones either way. `alone`: no other thread works on the level, so the
-// other colour's cells may be stored back as they were (a blend and a plain store); otherwise
-// another thread may be reading them, and a masked store leaves them untouched (several times
-// slower on some CPUs: AMD Zen 3 microcodes it).
+// other colour's cells may be stored back as they were (a blend and a plain store). Otherwise
+// another thread may be writing this colour's cells in the rows around and reading the other
+// colour's: the neighbours are read by masked loads, only the colour's lanes (whose neighbours
+// are all of the other colour), and a masked store leaves the other colour's cells untouched
+// (several times slower on some CPUs: AMD Zen 3 microcodes it).
 __attribute__((target("avx2"))) inline __m256 stencil_sum8(const float* x, int c, int sx, int sxy) {
   __m256 sum = _mm256_add_ps(_mm256_loadu_ps(x + c - 1), _mm256_loadu_ps(x + c + 1));
   sum = _mm256_add_ps(sum, _mm256_loadu_ps(x + c - sx));
   sum = _mm256_add_ps(sum, _mm256_loadu_ps(x + c + sx));
   sum = _mm256_add_ps(sum, _mm256_loadu_ps(x + c - sxy));
   return _mm256_add_ps(sum, _mm256_loadu_ps(x + c + sxy));
+}
+// The same read in the lanes of `mask` only (the others' sums are not used).
+__attribute__((target("avx2"))) inline __m256 stencil_sum8_masked(const float* x, int c, int sx, int sxy,
+                                                                  __m256i mask) {
+  __m256 sum = _mm256_add_ps(_mm256_maskload_ps(x + c - 1, mask), _mm256_maskload_ps(x + c + 1, mask));
+  sum = _mm256_add_ps(sum, _mm256_maskload_ps(x + c - sx, mask));
+  sum = _mm256_add_ps(sum, _mm256_maskload_ps(x + c + sx, mask));
+  sum = _mm256_add_ps(sum, _mm256_maskload_ps(x + c - sxy, mask));
+  return _mm256_add_ps(sum, _mm256_maskload_ps(x + c + sxy, mask));
 }
 
 __attribute__((target("avx2"))) void poisson_row_avx2(const float* x, const float* diag, float* y, int c, int n, int sx,
@@ -112,8 +123,8 @@ __attribute__((target("avx2"))) void smooth_row_avx2(float* x, const float* b, c
     int blocks = 0;
     for (; blocks < kBlocks && c + 8 * (blocks + 1) <= end; ++blocks) {
       const int at = c + 8 * blocks;
-      v[blocks] = _mm256_mul_ps(_mm256_loadu_ps(inv + at),
-                                _mm256_add_ps(_mm256_loadu_ps(b + at), stencil_sum8(x, at, sx, sxy)));
+      const __m256 sum = alone ? stencil_sum8(x, at, sx, sxy) : stencil_sum8_masked(x, at, sx, sxy, mask);
+      v[blocks] = _mm256_mul_ps(_mm256_loadu_ps(inv + at), _mm256_add_ps(_mm256_loadu_ps(b + at), sum));
       if (alone) v[blocks] = _mm256_blendv_ps(_mm256_loadu_ps(x + at), v[blocks], _mm256_castsi256_ps(mask));
     }
     for (int q = 0; q < blocks; ++q) {

@@ -49,7 +49,8 @@ class Multigrid {
   Multigrid(int nx, int ny, int nz, const std::vector<std::uint8_t>& fluid, const OpenSides& open);
 
   const PoissonLevel& finest() const { return levels_.front().poisson; }
-  // z = M^-1 r (both on the finest level's padded layout); `wide` as for apply_poisson.
+  // z = M^-1 r (both on the finest level's padded layout); `wide` as for apply_poisson. z's ghost
+  // cells must hold zero (the cycle writes every cell but those, and never clears them).
   void precondition(const float* r, float* z, int threads, bool wide);
 
  private:

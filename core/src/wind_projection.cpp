@@ -95,9 +95,11 @@ struct RowLoop {
   double max_b() const { return *std::max_element(b.begin(), b.end()); }
 
   // a[c] = the dot product of x and y over chunk c's cells, in the cells' order as run() would
-  // sum it; `before(r0, r1)` first does a chunk's own work. Four chunks at a time, their four
-  // sums side by side: each addition waits for the one before in its sum, and one sum at a
-  // time left the CPU idle most of each wait. The same partials, so the same bits.
+  // sum it; `before(r0, r1)` first does a chunk's own work. The chunks in groups (four to a
+  // group where they divide so, as at the wind's grids), four chunks of equal rows at a time
+  // with their four sums side by side: each addition waits for the one before in its sum, and
+  // one sum at a time left the CPU idle most of each wait. Other chunks one at a time. The same
+  // partials either way, so the same bits.
   template <typename Before>
   void dot(const float* x, const float* y, Before&& before) {
     constexpr int kSide = 4;

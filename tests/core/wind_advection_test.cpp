@@ -163,7 +163,7 @@ TEST(WindAdvection, MacCormackLosesMuchLessThanSemiLagrangian) {
 // The AVX2 advection does the plain kernel's operations lane by lane, so it must give its values
 // to the bit: on an odd-sized grid (rows that do not split into eights), on rows of exactly
 // eights two and three faces across (the near path's smallest lattices), and on a flat grid one
-// cell thick (where it is not taken), each with a random field whose traces end within a cell
+// cell thick (where u and w, one value across, do not take it), each with a random field whose traces end within a cell
 // (the near path, with its clamped edges) and a few fast faces whose traces go further (their
 // blocks are gathered, or fall back to the plain path where they leave the interior).
 class WideKernels : public ::testing::TestWithParam<std::array<int, 3>> {};
