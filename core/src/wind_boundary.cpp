@@ -49,38 +49,42 @@ bool w_fixed(const WindGridModel& g, int i, int j, int k) {
 
 namespace {
 
-// Which faces the boundaries set, listed once per grid and inflow sides (they change only when
-// the wind turns across a side): the side faces the inflow feeds, and those held at rest.
+// Which faces the boundaries set, listed once per grid, inflow sides (they change only when the
+// wind turns across a side) and seed of gusts: the side faces the inflow feeds, with the place
+// parts of the gusts' waves there (GustWaves::Place), and those held at rest.
 struct BoundaryFaces {
   int nx = -1, ny = -1, nz = -1;
+  double dx_m = 0.0;
+  Vec3 origin_m = Vec3::Zero();
   std::vector<std::uint8_t> solid;  // the grid's solid cells the lists are of
   InflowFaces sides;
   WindBoundaries::Kind kind = WindBoundaries::Kind::OpenAir;
+  std::uint64_t gust_seed = 0;
   std::vector<int> u_in, v_in, u_rest, v_rest, w_rest;
-  std::uint64_t built = 0;  // which listing this is (the gusts' places below are of one)
-};
-
-// The gust waves' place parts of the inflow faces (GustWaves::Place), for one listing of the
-// faces, one grid placement and one seed of waves.
-struct GustPlaces {
-  std::uint64_t built = 0, seed = 0;
-  double dx_m = 0.0;
-  Vec3 origin_m = Vec3::Zero();
-  std::vector<GustWaves::Place> u_in, v_in;
+  std::vector<GustWaves::Place> u_place, v_place;  // per u_in and v_in face
 };
 
 bool same_sides(const InflowFaces& a, const InflowFaces& b) {
   return a.x_lo == b.x_lo && a.x_hi == b.x_hi && a.y_lo == b.y_lo && a.y_hi == b.y_hi;
 }
 
-const BoundaryFaces& boundary_faces(const WindGridModel& g, const InflowFaces& in) {
+const BoundaryFaces& boundary_faces(const WindGridModel& g, const InflowFaces& in, const WindInflow& inflow,
+                                    const GustWaves& waves) {
   thread_local BoundaryFaces b;
-  if (b.nx == g.nx && b.ny == g.ny && b.nz == g.nz && b.solid == g.solid && same_sides(b.sides, in) &&
-      b.kind == g.boundaries.kind) {
+  if (b.nx == g.nx && b.ny == g.ny && b.nz == g.nz && b.dx_m == g.dx_m && b.origin_m == g.origin_m &&
+      b.solid == g.solid && same_sides(b.sides, in) && b.kind == g.boundaries.kind && b.gust_seed == inflow.gust_seed) {
     return b;
   }
-  thread_local std::uint64_t listings = 0;
-  b = BoundaryFaces{g.nx, g.ny, g.nz, g.solid, in, g.boundaries.kind, {}, {}, {}, {}, {}, ++listings};
+  b = BoundaryFaces{};
+  b.nx = g.nx;
+  b.ny = g.ny;
+  b.nz = g.nz;
+  b.dx_m = g.dx_m;
+  b.origin_m = g.origin_m;
+  b.solid = g.solid;
+  b.sides = in;
+  b.kind = g.boundaries.kind;
+  b.gust_seed = inflow.gust_seed;
   for (int k = 0; k < g.nz; ++k) {
     for (int j = 0; j < g.ny; ++j) {
       for (int i = 0; i <= g.nx; ++i) {
@@ -104,6 +108,14 @@ const BoundaryFaces& boundary_faces(const WindGridModel& g, const InflowFaces& i
       }
     }
   }
+  for (const int q : b.u_in) {
+    const int j = q / (g.nx + 1) % g.ny, k = q / ((g.nx + 1) * g.ny);
+    b.u_place.push_back(waves.at_place(g.origin_m.y() + (j + 0.5) * g.dx_m, g.origin_m.z() + (k + 0.5) * g.dx_m));
+  }
+  for (const int q : b.v_in) {
+    const int i = q % g.nx, k = q / (g.nx * (g.ny + 1));
+    b.v_place.push_back(waves.at_place(g.origin_m.x() + (i + 0.5) * g.dx_m, g.origin_m.z() + (k + 0.5) * g.dx_m));
+  }
   return b;
 }
 
@@ -111,7 +123,8 @@ const BoundaryFaces& boundary_faces(const WindGridModel& g, const InflowFaces& i
 
 const WindBoundaryValues& wind_boundary_values(const WindGridModel& g, const WindInflow& inflow, double time_s) {
   const InflowFaces in = inflow_faces(g, inflow);
-  const BoundaryFaces& b = boundary_faces(g, in);
+  const GustWaves waves(inflow);
+  const BoundaryFaces& b = boundary_faces(g, in, inflow, waves);
   thread_local WindBoundaryValues values;
   values.u_in = &b.u_in;
   values.v_in = &b.v_in;
@@ -119,40 +132,21 @@ const WindBoundaryValues& wind_boundary_values(const WindGridModel& g, const Win
   values.v_rest = &b.v_rest;
   values.w_rest = &b.w_rest;
   const bool gusty = inflow.gustiness > 0.0;
-  const GustWaves waves(inflow);
-  thread_local GustPlaces places;
-  if (gusty && (places.built != b.built || places.seed != inflow.gust_seed || places.dx_m != g.dx_m ||
-                places.origin_m != g.origin_m)) {
-    places.built = b.built;
-    places.seed = inflow.gust_seed;
-    places.dx_m = g.dx_m;
-    places.origin_m = g.origin_m;
-    places.u_in.clear();
-    places.v_in.clear();
-    for (const int q : b.u_in) {
-      const int j = q / (g.nx + 1) % g.ny, k = q / ((g.nx + 1) * g.ny);
-      places.u_in.push_back(waves.at_place(g.origin_m.y() + (j + 0.5) * g.dx_m, g.origin_m.z() + (k + 0.5) * g.dx_m));
-    }
-    for (const int q : b.v_in) {
-      const int i = q % g.nx, k = q / (g.nx * (g.ny + 1));
-      places.v_in.push_back(waves.at_place(g.origin_m.x() + (i + 0.5) * g.dx_m, g.origin_m.z() + (k + 0.5) * g.dx_m));
-    }
-  }
-  const GustWaves::Time now = waves.at_time(time_s);
   // The profile, a value per layer of cells.
   thread_local std::vector<Vec3> profile;
   profile.resize(g.nz);
   for (int k = 0; k < g.nz; ++k) profile[k] = inflow_velocity(inflow, g.origin_m.z() + (k + 0.5) * g.dx_m);
+  const GustWaves::Time now = waves.at_time(time_s);
   values.u_value.resize(b.u_in.size());
   values.v_value.resize(b.v_in.size());
   for (std::size_t f = 0; f < b.u_in.size(); ++f) {
     const int k = b.u_in[f] / ((g.nx + 1) * g.ny);
-    const double gust = gusty ? waves.factor(now, places.u_in[f]) : 1.0;
+    const double gust = gusty ? waves.factor(now, b.u_place[f]) : 1.0;
     values.u_value[f] = static_cast<float>(gust * profile[k].x());
   }
   for (std::size_t f = 0; f < b.v_in.size(); ++f) {
     const int k = b.v_in[f] / (g.nx * (g.ny + 1));
-    const double gust = gusty ? waves.factor(now, places.v_in[f]) : 1.0;
+    const double gust = gusty ? waves.factor(now, b.v_place[f]) : 1.0;
     values.v_value[f] = static_cast<float>(gust * profile[k].y());
   }
   return values;

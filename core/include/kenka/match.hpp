@@ -58,7 +58,7 @@ constexpr int kMaxPlayers = 16;
 // 1e-4 that `kenka wind` and a lone flight over an arena use: the velocity that the divergence
 // left over stands for, about a thousandth of the wind (6 mm/s at 6 m/s), is a hundredth of the
 // gusts and far below what 3 m cells resolve, and the projection takes half the iterations
-// (1.5 -> 0.7 a step over the standard match's meadow; the step 4.3-4.6 -> 3.4-3.7 ms on one
+// (1.5 -> 0.7 a step over the standard match's meadow; the step 4.3-4.6 -> 3.4-4.2 ms on one
 // thread of the machine of bench/RESULTS.md's session 14).
 constexpr double kMatchWindDivergence = 1e-3;
 
