@@ -247,31 +247,47 @@ __attribute__((target("avx2"))) inline bool sample8(const Lattice& L, __m256 qx,
   return true;
 }
 
+// Which corner each of eight lanes takes as its lower one along an axis: all the face's own
+// (Here), all the one before (Back), or some of each (Mixed). Along x the v and w faces are
+// always Here at the wind's Courant numbers, and u faces mostly all Back or all Here (the wind
+// keeps its sign along a row), so most blocks read two values per row instead of three.
+enum class Lanes { Here, Back, Mixed };
+
 // The x-interpolation of one row of the lattice for eight faces whose trace moved less than a
 // cell: each lane's two corners are (i-1, i) where `back` is set and (i, i+1) elsewhere, taken
-// from three plain loads by blends rather than gathered. At the row's ends the load that would
-// leave the row is masked (lane 0 of the first block never looks back, lane 7 of the last
-// always does: the clamp below sees to it).
+// from plain loads (by blends where kX is Mixed) rather than gathered. At the row's ends the load
+// that would leave the row is masked (lane 0 of the first block never looks back, lane 7 of the
+// last always does: the clamp below sees to it, and so the first block is never all Back, the
+// last never all Here).
 struct NearRow {
   bool first, last;  // the block holds the row's first (last) value
 };
+template <Lanes kX>
 __attribute__((target("avx2"))) inline __m256 near_x(const float* row, NearRow ends, __m256 back, __m256 tx) {
-  const __m256 a =
-      ends.first ? _mm256_maskload_ps(row - 1, _mm256_setr_epi32(0, -1, -1, -1, -1, -1, -1, -1)) : load8(row - 1);
-  const __m256 c =
-      ends.last ? _mm256_maskload_ps(row + 1, _mm256_setr_epi32(-1, -1, -1, -1, -1, -1, -1, 0)) : load8(row + 1);
-  const __m256 b = load8(row);
-  return lerp8(_mm256_blendv_ps(b, a, back), _mm256_blendv_ps(c, b, back), tx);
+  if constexpr (kX == Lanes::Here) {
+    return lerp8(load8(row), load8(row + 1), tx);
+  } else if constexpr (kX == Lanes::Back) {
+    return lerp8(load8(row - 1), load8(row), tx);
+  } else {
+    const __m256 a =
+        ends.first ? _mm256_maskload_ps(row - 1, _mm256_setr_epi32(0, -1, -1, -1, -1, -1, -1, -1)) : load8(row - 1);
+    const __m256 c =
+        ends.last ? _mm256_maskload_ps(row + 1, _mm256_setr_epi32(-1, -1, -1, -1, -1, -1, -1, 0)) : load8(row + 1);
+    const __m256 b = load8(row);
+    return lerp8(_mm256_blendv_ps(b, a, back), _mm256_blendv_ps(c, b, back), tx);
+  }
 }
 // The x- then y-interpolation in one plane: rows (j-1, j) where `back`, (j, j+1) elsewhere; `bits`
 // is back's lane mask (0xFF all lanes back, 0 none), so a uniform block reads two rows, not three
 // (and the grid's first and last rows, where the clamp makes it uniform, no row outside).
-__attribute__((target("avx2"))) inline __m256 near_xy(const float* row, int sx, NearRow ends, __m256 xback, __m256 tx,
-                                                      __m256 back, int bits, __m256 ty) {
-  if (bits == 0xFF) return lerp8(near_x(row - sx, ends, xback, tx), near_x(row, ends, xback, tx), ty);
-  if (bits == 0) return lerp8(near_x(row, ends, xback, tx), near_x(row + sx, ends, xback, tx), ty);
-  const __m256 lo = near_x(row - sx, ends, xback, tx), mid = near_x(row, ends, xback, tx);
-  const __m256 hi = near_x(row + sx, ends, xback, tx);
+template <Lanes kX>
+__attribute__((target("avx2"))) [[gnu::always_inline]] inline __m256 near_xy(const float* row, int sx, NearRow ends,
+                                                                             __m256 xback, __m256 tx, __m256 back,
+                                                                             int bits, __m256 ty) {
+  if (bits == 0xFF) return lerp8(near_x<kX>(row - sx, ends, xback, tx), near_x<kX>(row, ends, xback, tx), ty);
+  if (bits == 0) return lerp8(near_x<kX>(row, ends, xback, tx), near_x<kX>(row + sx, ends, xback, tx), ty);
+  const __m256 lo = near_x<kX>(row - sx, ends, xback, tx), mid = near_x<kX>(row, ends, xback, tx);
+  const __m256 hi = near_x<kX>(row + sx, ends, xback, tx);
   return lerp8(_mm256_blendv_ps(mid, lo, back), _mm256_blendv_ps(hi, mid, back), ty);
 }
 
@@ -279,21 +295,53 @@ __attribute__((target("avx2"))) inline __m256 near_xy(const float* row, int sx, 
 // does it (NaN passes through and fails the checks below), the lower corner's index capped at
 // size - 2, and how far past it g lies. `own`: the faces' own index on the axis; `back`: the
 // lanes whose lower corner is own - 1; returns the lanes whose lower corner is own - 1 or own.
+// Without kClamp, for faces whose own index is 1 to size - 2: a lane that is near then lies
+// inside [0, size - 1) already, where the clamp and the cap change nothing; a lane the clamp
+// would have brought near (a trace leaving the lattice) is reported far instead, and is read by
+// the slower paths, to the same value. (A negative g truncates to 0, not down: such lanes are
+// not near either.)
 struct NearAxis {
   __m256 t, back;
   __m256 near;
 };
+template <bool kClamp>
 __attribute__((target("avx2"))) inline NearAxis near_axis(__m256 g, int size, __m256i own) {
-  const __m256 hi = _mm256_set1_ps(static_cast<float>(size - 1));
-  g = _mm256_blendv_ps(g, hi, _mm256_cmp_ps(hi, g, _CMP_LT_OQ));
-  g = _mm256_blendv_ps(g, _mm256_setzero_ps(), _mm256_cmp_ps(g, _mm256_setzero_ps(), _CMP_LT_OQ));
-  const __m256 ordered = _mm256_cmp_ps(g, g, _CMP_ORD_Q);
-  const __m256i i = _mm256_min_epi32(_mm256_cvttps_epi32(g), _mm256_set1_epi32(size - 2));
+  __m256 valid;
+  if constexpr (kClamp) {
+    const __m256 hi = _mm256_set1_ps(static_cast<float>(size - 1));
+    g = _mm256_blendv_ps(g, hi, _mm256_cmp_ps(hi, g, _CMP_LT_OQ));
+    g = _mm256_blendv_ps(g, _mm256_setzero_ps(), _mm256_cmp_ps(g, _mm256_setzero_ps(), _CMP_LT_OQ));
+    valid = _mm256_cmp_ps(g, g, _CMP_ORD_Q);
+  } else {
+    valid = _mm256_cmp_ps(g, _mm256_setzero_ps(), _CMP_GE_OQ);  // false for NaN too
+  }
+  __m256i i = _mm256_cvttps_epi32(g);
+  if constexpr (kClamp) i = _mm256_min_epi32(i, _mm256_set1_epi32(size - 2));
   const __m256i d = _mm256_sub_epi32(i, own);
   const __m256i back = _mm256_cmpeq_epi32(d, _mm256_set1_epi32(-1));
   const __m256i here = _mm256_cmpeq_epi32(d, _mm256_setzero_si256());
   return {_mm256_sub_ps(g, _mm256_cvtepi32_ps(i)), _mm256_castsi256_ps(back),
-          _mm256_and_ps(ordered, _mm256_castsi256_ps(_mm256_or_si256(back, here)))};
+          _mm256_and_ps(valid, _mm256_castsi256_ps(_mm256_or_si256(back, here)))};
+}
+
+// The trilinear read of sample8_near once the lanes' corners are known, with x's lanes all kX.
+template <Lanes kX>
+__attribute__((target("avx2"))) [[gnu::always_inline]] inline __m256 near_block(const float* row, int sx, int sxy,
+                                                                                NearRow ends, const NearAxis& x,
+                                                                                const NearAxis& y, int ybits,
+                                                                                const NearAxis& z, int zbits) {
+  if (zbits == 0xFF) {
+    return lerp8(near_xy<kX>(row - sxy, sx, ends, x.back, x.t, y.back, ybits, y.t),
+                 near_xy<kX>(row, sx, ends, x.back, x.t, y.back, ybits, y.t), z.t);
+  }
+  if (zbits == 0) {
+    return lerp8(near_xy<kX>(row, sx, ends, x.back, x.t, y.back, ybits, y.t),
+                 near_xy<kX>(row + sxy, sx, ends, x.back, x.t, y.back, ybits, y.t), z.t);
+  }
+  const __m256 lo = near_xy<kX>(row - sxy, sx, ends, x.back, x.t, y.back, ybits, y.t);
+  const __m256 mid = near_xy<kX>(row, sx, ends, x.back, x.t, y.back, ybits, y.t);
+  const __m256 hi = near_xy<kX>(row + sxy, sx, ends, x.back, x.t, y.back, ybits, y.t);
+  return lerp8(_mm256_blendv_ps(mid, lo, z.back), _mm256_blendv_ps(hi, mid, z.back), z.t);
 }
 
 // sample<false> (clamped to the lattice) for the eight faces (i0.., j, k) of the lattice when each
@@ -302,37 +350,38 @@ __attribute__((target("avx2"))) inline NearAxis near_axis(__m256 g, int size, __
 // rows around row (j, k) by plain loads. The same values as the scalar path (each lane
 // interpolates the same eight numbers in the same order); returns false, writing nothing, where
 // a trace went further. The lattice must be at least two values each way and the block inside
-// its row.
-__attribute__((target("avx2"))) inline bool sample8_near(const Lattice& L, __m256 qx, __m256 qy, __m256 qz, int i0,
-                                                         int j, int k, float* out) {
+// its row. kClampX (kClampYZ): the block holds the row's first or last face (the row is the
+// lattice's first or last along y or z); elsewhere the clamps are left out (near_axis).
+template <bool kClampX, bool kClampYZ>
+__attribute__((target("avx2"))) [[gnu::always_inline]] inline bool sample8_near(const Lattice& L, __m256 qx, __m256 qy,
+                                                                                __m256 qz, int i0, int j, int k,
+                                                                                float* out) {
   const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
   const NearAxis x =
-      near_axis(_mm256_sub_ps(qx, _mm256_set1_ps(L.ox)), L.sx, _mm256_add_epi32(_mm256_set1_epi32(i0), lane));
-  const NearAxis y = near_axis(_mm256_sub_ps(qy, _mm256_set1_ps(L.oy)), L.sy, _mm256_set1_epi32(j));
-  const NearAxis z = near_axis(_mm256_sub_ps(qz, _mm256_set1_ps(L.oz)), L.sz, _mm256_set1_epi32(k));
+      near_axis<kClampX>(_mm256_sub_ps(qx, _mm256_set1_ps(L.ox)), L.sx, _mm256_add_epi32(_mm256_set1_epi32(i0), lane));
+  const NearAxis y = near_axis<kClampYZ>(_mm256_sub_ps(qy, _mm256_set1_ps(L.oy)), L.sy, _mm256_set1_epi32(j));
+  const NearAxis z = near_axis<kClampYZ>(_mm256_sub_ps(qz, _mm256_set1_ps(L.oz)), L.sz, _mm256_set1_epi32(k));
   if (_mm256_movemask_ps(_mm256_and_ps(x.near, _mm256_and_ps(y.near, z.near))) != 0xFF) return false;
+  const int xbits = _mm256_movemask_ps(x.back);
   const int ybits = _mm256_movemask_ps(y.back), zbits = _mm256_movemask_ps(z.back);
   // The clamp keeps the first row's lanes from looking back and the last row's from looking on;
   // checked all the same, as a row outside the lattice must never be read.
-  if ((j == 0 && ybits != 0) || (j == L.sy - 1 && ybits != 0xFF) || (k == 0 && zbits != 0) ||
-      (k == L.sz - 1 && zbits != 0xFF)) {
-    return false;
+  if constexpr (kClampYZ) {
+    if ((j == 0 && ybits != 0) || (j == L.sy - 1 && ybits != 0xFF) || (k == 0 && zbits != 0) ||
+        (k == L.sz - 1 && zbits != 0xFF)) {
+      return false;
+    }
   }
   const NearRow ends{i0 == 0, i0 + 8 == L.sx};
   const int sx = L.sx, sxy = L.sx * L.sy;
   const float* row = L.f + i0 + sx * j + sxy * k;
   __m256 result;
-  if (zbits == 0xFF) {
-    result = lerp8(near_xy(row - sxy, sx, ends, x.back, x.t, y.back, ybits, y.t),
-                   near_xy(row, sx, ends, x.back, x.t, y.back, ybits, y.t), z.t);
-  } else if (zbits == 0) {
-    result = lerp8(near_xy(row, sx, ends, x.back, x.t, y.back, ybits, y.t),
-                   near_xy(row + sxy, sx, ends, x.back, x.t, y.back, ybits, y.t), z.t);
+  if (xbits == 0 && !ends.last) {
+    result = near_block<Lanes::Here>(row, sx, sxy, ends, x, y, ybits, z, zbits);
+  } else if (xbits == 0xFF && !ends.first) {
+    result = near_block<Lanes::Back>(row, sx, sxy, ends, x, y, ybits, z, zbits);
   } else {
-    const __m256 lo = near_xy(row - sxy, sx, ends, x.back, x.t, y.back, ybits, y.t);
-    const __m256 mid = near_xy(row, sx, ends, x.back, x.t, y.back, ybits, y.t);
-    const __m256 hi = near_xy(row + sxy, sx, ends, x.back, x.t, y.back, ybits, y.t);
-    result = lerp8(_mm256_blendv_ps(mid, lo, z.back), _mm256_blendv_ps(hi, mid, z.back), z.t);
+    result = near_block<Lanes::Mixed>(row, sx, sxy, ends, x, y, ybits, z, zbits);
   }
   _mm256_storeu_ps(out, result);
   return true;
@@ -362,8 +411,10 @@ __attribute__((target("avx2"))) void euler_row_avx2(const Faces& F, const Lattic
     a0 = F.u + F.ui(0, j, k0), a1 = F.u + F.ui(0, j, k1);
     b0 = F.v + F.vi(0, j, k0), b1 = F.v + F.vi(0, j + 1, k0), b2 = F.v + F.vi(0, j, k1), b3 = F.v + F.vi(0, j + 1, k1);
   }
-  // The plain loads of the near path need two values each way across the row.
+  // The plain loads of the near path need two values each way across the row; the clamps are
+  // needed only on the lattice's outer rows and at the ends of a row.
   const bool near = from.sy >= 2 && from.sz >= 2;
+  const bool edge_row = j == 0 || j >= from.sy - 1 || k == 0 || k >= from.sz - 1;
   int i = 0;
   for (; i < begin; ++i) euler_face<kAxis>(F, from, dt, i, j, k, row_out);
   // Blocks of eight, the last one moved back to end at `end` where the faces do not split into
@@ -390,7 +441,18 @@ __attribute__((target("avx2"))) void euler_row_avx2(const Faces& F, const Lattic
         _mm256_add_ps(_mm256_add_ps(_mm256_set1_ps(static_cast<float>(i)), lane), _mm256_set1_ps(from.ox));
     const __m256 qx = _mm256_sub_ps(px, _mm256_mul_ps(step, vx)), qy = _mm256_sub_ps(py, _mm256_mul_ps(step, vy));
     const __m256 qz = _mm256_sub_ps(pz, _mm256_mul_ps(step, vz));
-    if (!(near && sample8_near(from, qx, qy, qz, i, j, k, row_out + i)) && !sample8(from, qx, qy, qz, row_out + i)) {
+    const bool edge_x = i == 0 || i + 8 > from.sx - 1;
+    bool done = false;
+    if (near) {
+      if (edge_row) {
+        done = edge_x ? sample8_near<true, true>(from, qx, qy, qz, i, j, k, row_out + i)
+                      : sample8_near<false, true>(from, qx, qy, qz, i, j, k, row_out + i);
+      } else {
+        done = edge_x ? sample8_near<true, false>(from, qx, qy, qz, i, j, k, row_out + i)
+                      : sample8_near<false, false>(from, qx, qy, qz, i, j, k, row_out + i);
+      }
+    }
+    if (!done && !sample8(from, qx, qy, qz, row_out + i)) {
       for (int q = i; q < i + 8; ++q) euler_face<kAxis>(F, from, dt, q, j, k, row_out);
     }
   }

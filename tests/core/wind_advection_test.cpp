@@ -170,29 +170,34 @@ class WideKernels : public ::testing::TestWithParam<std::array<int, 3>> {};
 TEST_P(WideKernels, GiveThePlainValuesToTheBit) {
   if (!wide_kernels_available()) GTEST_SKIP() << "this CPU has no AVX2: only the plain kernels run";
   const WindGridModel grid = make_wind_grid(GetParam()[0], GetParam()[1], GetParam()[2], 2.0);
-  WindGridState start = make_wind_state(grid, WindInflow{});
-  Rng rng(7);
-  for (std::vector<float>* f : {&start.u, &start.v, &start.w}) {
-    for (float& x : *f) x = static_cast<float>(rng.uniform(-6.0, 6.0));
-    for (std::size_t q = 0; q < f->size(); q += 97) (*f)[q] = static_cast<float>(rng.uniform(-80.0, 80.0));
-  }
   int differing = 0;
-  for (int threads : {1, 2}) {
-    WindSolverSettings wide, plain;
-    wide.threads = plain.threads = threads;
-    plain.wide_kernels = false;
-    WindGridState a = start, b = start;
-    for (int step = 0; step < 3; ++step) {
-      detail::advect_wind(grid, a, 0.1, wide);
-      detail::advect_wind(grid, b, 0.1, plain);
+  // Signs mixed at random, and all one way (a steady wind: whole blocks then trace back, or
+  // on, along every axis, which the near path reads from two rows instead of three).
+  for (double mean_m_s : {0.0, 4.0, -4.0}) {
+    WindGridState start = make_wind_state(grid, WindInflow{});
+    Rng rng(7);
+    const double spread_m_s = mean_m_s == 0.0 ? 6.0 : 3.0;
+    for (std::vector<float>* f : {&start.u, &start.v, &start.w}) {
+      for (float& x : *f) x = static_cast<float>(mean_m_s + rng.uniform(-spread_m_s, spread_m_s));
+      for (std::size_t q = 0; q < f->size(); q += 97) (*f)[q] = static_cast<float>(rng.uniform(-80.0, 80.0));
     }
-    for (int axis = 0; axis < 3; ++axis) {
-      const std::vector<float>& fa = axis == 0 ? a.u : axis == 1 ? a.v : a.w;
-      const std::vector<float>& fb = axis == 0 ? b.u : axis == 1 ? b.v : b.w;
-      ASSERT_EQ(fa.size(), fb.size());
-      for (std::size_t q = 0; q < fa.size(); ++q) differing += std::memcmp(&fa[q], &fb[q], sizeof(float)) != 0;
+    for (int threads : {1, 2}) {
+      WindSolverSettings wide, plain;
+      wide.threads = plain.threads = threads;
+      plain.wide_kernels = false;
+      WindGridState a = start, b = start;
+      for (int step = 0; step < 3; ++step) {
+        detail::advect_wind(grid, a, 0.1, wide);
+        detail::advect_wind(grid, b, 0.1, plain);
+      }
+      for (int axis = 0; axis < 3; ++axis) {
+        const std::vector<float>& fa = axis == 0 ? a.u : axis == 1 ? a.v : a.w;
+        const std::vector<float>& fb = axis == 0 ? b.u : axis == 1 ? b.v : b.w;
+        ASSERT_EQ(fa.size(), fb.size());
+        for (std::size_t q = 0; q < fa.size(); ++q) differing += std::memcmp(&fa[q], &fb[q], sizeof(float)) != 0;
+      }
+      EXPECT_NE(a.u, start.u);  // it did move the wind
     }
-    EXPECT_NE(a.u, start.u);  // it did move the wind
   }
   EXPECT_EQ(differing, 0);
 }
