@@ -21,6 +21,7 @@ add_library(kenka_core
   src/line_material.cpp
   src/match.cpp
   src/bots.cpp
+  src/line_crossing.cpp
   src/reel.cpp
   src/replay.cpp
   src/rules.cpp

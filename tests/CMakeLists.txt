@@ -13,6 +13,7 @@ add_executable(kenka_core_tests
   core/kite_design_test.cpp
   core/kite_model_test.cpp
   core/line_contacts_test.cpp
+  core/line_crossing_test.cpp
   core/match_test.cpp
   core/replay_test.cpp
   core/retry_islands_test.cpp

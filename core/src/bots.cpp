@@ -6,13 +6,13 @@
 #include <cstdint>
 #include <vector>
 
-#if defined(__x86_64__) && defined(__GNUC__)
-#include <immintrin.h>
-#endif
-
 #include "kenka/rng.hpp"
+#include "line_crossing.hpp"
 
 namespace kenka {
+
+using detail::closest_crossing;
+using detail::LineCrossing;
 
 bool parse_bot_kind(const std::string& name, BotKind& out) {
   if (name == "flier") {
@@ -109,67 +109,6 @@ PlayerInput flier(const View& v, const BotSettings& b, const Vec2& home) {
   return in;
 }
 
-// Where the segment p0 + t r crosses each of n segments q0 + u e as seen from above: t and u for
-// each, and pass[c] = 1 where both lie in [0, 1] (and the two are not parallel). No branches, so
-// that the compiler does several segments at a time; each value is the plain formula's.
-// (The plain loop below is what runs without AVX2, and on the last few segments with it.)
-struct Segments2 {
-  std::vector<double> qx, qy, ex, ey;
-};
-[[gnu::always_inline]] inline void crossings_kernel(const Segments2& q, int c, int n, double p0x, double p0y, double rx,
-                                                    double ry, double* t_out, double* u_out, std::int64_t* pass) {
-  const double *qx = q.qx.data(), *qy = q.qy.data(), *ex = q.ex.data(), *ey = q.ey.data();
-  for (; c < n; ++c) {
-    const double den = rx * ey[c] - ry * ex[c];
-    const double wx = qx[c] - p0x, wy = qy[c] - p0y;
-    const double t = (wx * ey[c] - wy * ex[c]) / den, u = (wx * ry - wy * rx) / den;
-    t_out[c] = t;
-    u_out[c] = u;
-    pass[c] = !(std::abs(den) < 1e-12) & !(t < 0.0) & !(t > 1.0) & !(u < 0.0) & !(u > 1.0);
-  }
-}
-void crossings_plain(const Segments2& q, int n, double p0x, double p0y, double rx, double ry, double* t, double* u,
-                     std::int64_t* pass) {
-  crossings_kernel(q, 0, n, p0x, p0y, rx, ry, t, u, pass);
-}
-#if defined(__x86_64__) && defined(__GNUC__)
-// The same four segments at a time in AVX2: each lane does the plain formula's operations in its
-// order (no fused multiply-add), so the same values and decisions.
-__attribute__((target("avx2"))) void crossings_avx2(const Segments2& q, int n, double p0x, double p0y, double rx,
-                                                    double ry, double* t_out, double* u_out, std::int64_t* pass) {
-  const __m256d vrx = _mm256_set1_pd(rx), vry = _mm256_set1_pd(ry), px = _mm256_set1_pd(p0x), py = _mm256_set1_pd(p0y);
-  const __m256d tiny = _mm256_set1_pd(1e-12), zero = _mm256_setzero_pd(), one = _mm256_set1_pd(1.0);
-  const __m256d sign = _mm256_set1_pd(-0.0);
-  int c = 0;
-  for (; c + 4 <= n; c += 4) {
-    const __m256d ex = _mm256_loadu_pd(q.ex.data() + c), ey = _mm256_loadu_pd(q.ey.data() + c);
-    const __m256d den = _mm256_sub_pd(_mm256_mul_pd(vrx, ey), _mm256_mul_pd(vry, ex));
-    const __m256d wx = _mm256_sub_pd(_mm256_loadu_pd(q.qx.data() + c), px);
-    const __m256d wy = _mm256_sub_pd(_mm256_loadu_pd(q.qy.data() + c), py);
-    const __m256d t = _mm256_div_pd(_mm256_sub_pd(_mm256_mul_pd(wx, ey), _mm256_mul_pd(wy, ex)), den);
-    const __m256d u = _mm256_div_pd(_mm256_sub_pd(_mm256_mul_pd(wx, vry), _mm256_mul_pd(wy, vrx)), den);
-    _mm256_storeu_pd(t_out + c, t);
-    _mm256_storeu_pd(u_out + c, u);
-    __m256d ok = _mm256_cmp_pd(_mm256_andnot_pd(sign, den), tiny, _CMP_NLT_UQ);
-    ok = _mm256_and_pd(ok, _mm256_cmp_pd(t, zero, _CMP_NLT_UQ));
-    ok = _mm256_and_pd(ok, _mm256_cmp_pd(t, one, _CMP_NGT_UQ));
-    ok = _mm256_and_pd(ok, _mm256_cmp_pd(u, zero, _CMP_NLT_UQ));
-    ok = _mm256_and_pd(ok, _mm256_cmp_pd(u, one, _CMP_NGT_UQ));
-    const int bits = _mm256_movemask_pd(ok);
-    for (int l = 0; l < 4; ++l) pass[c + l] = (bits >> l) & 1;
-  }
-  crossings_kernel(q, c, n, p0x, p0y, rx, ry, t_out, u_out, pass);  // the last few
-}
-#endif
-void crossings(const Segments2& q, int n, double p0x, double p0y, double rx, double ry, double* t, double* u,
-               std::int64_t* pass) {
-#if defined(__x86_64__) && defined(__GNUC__)
-  static const bool avx2 = __builtin_cpu_supports("avx2");
-  if (avx2) return crossings_avx2(q, n, p0x, p0y, rx, ry, t, u, pass);
-#endif
-  crossings_plain(q, n, p0x, p0y, rx, ry, t, u, pass);
-}
-
 // The fighter: picks the nearest opponent kite still flying, moves its own line onto that
 // kite's line and saws: the hand pulls and eases along its line while line is paid out
 // through the contact, so its own wear spreads along its line while the opponent's, held
@@ -196,36 +135,9 @@ PlayerInput fighter(const Model& m, const State& s, int self, const View& v, con
   const Vec2 own_downwind = v.downwind;
   // Where the two lines cross as seen from above, and how far apart they are there in height
   // (a flier sees that one line passes over the other).
-  bool crossing = false;
-  double dz = 0.0, best_gap = 1e30;
-  const int n = theirs.segments();
-  thread_local Segments2 q;
-  thread_local std::vector<double> t_of, u_of;
-  thread_local std::vector<std::int64_t> pass;
-  for (std::vector<double>* v : {&q.qx, &q.qy, &q.ex, &q.ey, &t_of, &u_of}) v->resize(n);
-  pass.resize(n);
-  for (int c = 0; c < n; ++c) {
-    q.qx[c] = theirs.x[c].x();
-    q.qy[c] = theirs.x[c].y();
-    q.ex[c] = theirs.x[c + 1].x() - theirs.x[c].x();
-    q.ey[c] = theirs.x[c + 1].y() - theirs.x[c].y();
-  }
-  for (int a = 0; a < mine.segments(); ++a) {
-    const Vec2 p0 = mine.x[a].head<2>(), p1 = mine.x[a + 1].head<2>();
-    const Vec2 r = p1 - p0;
-    crossings(q, n, p0.x(), p0.y(), r.x(), r.y(), t_of.data(), u_of.data(), pass.data());
-    for (int c = 0; c < n; ++c) {
-      if (!pass[c]) continue;
-      const double t = t_of[c], u = u_of[c];
-      const double z_mine = mine.x[a].z() + t * (mine.x[a + 1].z() - mine.x[a].z());
-      const double z_theirs = theirs.x[c].z() + u * (theirs.x[c + 1].z() - theirs.x[c].z());
-      if (std::abs(z_mine - z_theirs) < best_gap) {
-        best_gap = std::abs(z_mine - z_theirs);
-        dz = z_mine - z_theirs;
-        crossing = true;
-      }
-    }
-  }
+  const LineCrossing seen = closest_crossing(mine.x, theirs.x);
+  const bool crossing = seen.found;
+  const double dz = seen.dz_m, best_gap = seen.gap_m;
   Vec2 walk = Vec2::Zero();
   const double strength = m.fliers[self].line.breaking_load_n;
   if (!crossing) {
