@@ -46,6 +46,12 @@ PoissonLevel make_poisson_level(int nx, int ny, int nz, const std::vector<std::u
 
 namespace {
 
+// Coarse right-hand side from the fine residual. The coarse system is the rediscretised one at
+// twice the spacing; with A = dx^2 (-Laplacian) at each level, b_coarse = 4 * mean of the
+// children's residuals = (sum over children) / 2. Piecewise-constant prolongation, its
+// transpose (up to that factor) as restriction: the cycle stays symmetric.
+constexpr float kRestrictScale = 0.5f;
+
 // One row of apply_poisson from cell c to c + n.
 inline void poisson_row(const float* x, const float* diag, float* y, int c, int n, int sx, int sxy) {
   for (const int end = c + n; c < end; ++c) {
@@ -155,6 +161,55 @@ __attribute__((target("avx2"))) void start_row_avx2(float* x, const float* b, co
 }
 #endif
 
+// The grid transfers of one row. Restriction: each coarse cell of `pairs` with all eight
+// children (the four child rows' cells 2I and 2I + 1) sums them in the order child row 0 even,
+// odd, row 1 even, odd, ... from +0. Correction: each fine cell of a row gets its coarse
+// parent's value (i / 2) added, solid cells (diag 0) none.
+inline void restrict_row(const float* const child[4], const float* diag, float* out, int I, int pairs) {
+  for (; I < pairs; ++I) {
+    const int i = 2 * I;
+    const float sum = 0.0f + child[0][i] + child[0][i + 1] + child[1][i] + child[1][i + 1] + child[2][i] +
+                      child[2][i + 1] + child[3][i] + child[3][i + 1];
+    out[I] = diag[I] > 0.0f ? kRestrictScale * sum : 0.0f;
+  }
+}
+inline void correct_row(float* row, const float* coarse, const float* diag, int i, int n) {
+  for (; i < n; ++i) row[i] = diag[i] > 0.0f ? row[i] + coarse[i / 2] : row[i];
+}
+#if KENKA_AVX2_KERNELS
+// The same eight coarse (fine) cells at a time, each lane the plain loop's operations in order.
+__attribute__((target("avx2"))) void restrict_row_avx2(const float* const child[4], const float* diag, float* out,
+                                                       int pairs) {
+  int I = 0;
+  for (; I + 8 <= pairs; I += 8) {
+    __m256 sum = _mm256_setzero_ps();
+    for (int q = 0; q < 4; ++q) {
+      const __m256 lo = _mm256_loadu_ps(child[q] + 2 * I), hi = _mm256_loadu_ps(child[q] + 2 * I + 8);
+      // Even and odd cells of the sixteen: within each 128-bit half, then the halves in order.
+      const __m256 even =
+          _mm256_castpd_ps(_mm256_permute4x64_pd(_mm256_castps_pd(_mm256_shuffle_ps(lo, hi, 0x88)), 0xD8));
+      const __m256 odd =
+          _mm256_castpd_ps(_mm256_permute4x64_pd(_mm256_castps_pd(_mm256_shuffle_ps(lo, hi, 0xDD)), 0xD8));
+      sum = _mm256_add_ps(_mm256_add_ps(sum, even), odd);
+    }
+    const __m256 fluid = _mm256_cmp_ps(_mm256_loadu_ps(diag + I), _mm256_setzero_ps(), _CMP_GT_OQ);
+    _mm256_storeu_ps(out + I, _mm256_and_ps(fluid, _mm256_mul_ps(_mm256_set1_ps(kRestrictScale), sum)));
+  }
+  restrict_row(child, diag, out, I, pairs);
+}
+__attribute__((target("avx2"))) void correct_row_avx2(float* row, const float* coarse, const float* diag, int n) {
+  const __m256i parent = _mm256_setr_epi32(0, 0, 1, 1, 2, 2, 3, 3);
+  int i = 0;
+  for (; i + 8 <= n; i += 8) {
+    const __m256 c = _mm256_permutevar8x32_ps(_mm256_castps128_ps256(_mm_loadu_ps(coarse + i / 2)), parent);
+    const __m256 x = _mm256_loadu_ps(row + i);
+    const __m256 fluid = _mm256_cmp_ps(_mm256_loadu_ps(diag + i), _mm256_setzero_ps(), _CMP_GT_OQ);
+    _mm256_storeu_ps(row + i, _mm256_blendv_ps(x, _mm256_add_ps(x, c), fluid));
+  }
+  correct_row(row, coarse, diag, i, n);
+}
+#endif
+
 }  // namespace
 
 void apply_poisson(const PoissonLevel& L, const float* x, float* y, int row_begin, int row_end, bool wide) {
@@ -242,12 +297,6 @@ void smooth_pair(const PoissonLevel& L, float* x, const float* b, int first, int
   }
 }
 
-// Coarse right-hand side from the fine residual. The coarse system is the rediscretised one at
-// twice the spacing; with A = dx^2 (-Laplacian) at each level, b_coarse = 4 * mean of the
-// children's residuals = (sum over children) / 2. Piecewise-constant prolongation, its
-// transpose (up to that factor) as restriction: the cycle stays symmetric.
-constexpr float kRestrictScale = 0.5f;
-
 }  // namespace
 
 Multigrid::Multigrid(int nx, int ny, int nz, const std::vector<std::uint8_t>& fluid, const OpenSides& open) {
@@ -323,11 +372,13 @@ void Multigrid::cycle(int l, int threads, bool wide, const float* b, float* x) {
       }
       const int c0 = Q.at(0, J, K);
       const int pairs = rows == 4 ? P.nx / 2 : 0;  // coarse cells with all eight children
-      for (int I = 0; I < pairs; ++I) {
-        const int i = 2 * I;
-        const float sum = 0.0f + child[0][i] + child[0][i + 1] + child[1][i] + child[1][i + 1] + child[2][i] +
-                          child[2][i + 1] + child[3][i] + child[3][i + 1];
-        C.b[c0 + I] = Q.diag[c0 + I] > 0.0f ? kRestrictScale * sum : 0.0f;
+#if KENKA_AVX2_KERNELS
+      if (wide) {
+        restrict_row_avx2(child, Q.diag.data() + c0, C.b.data() + c0, pairs);
+      } else
+#endif
+      {
+        restrict_row(child, Q.diag.data() + c0, C.b.data() + c0, 0, pairs);
       }
       for (int I = pairs; I < Q.nx; ++I) {
         float sum = 0.0f;
@@ -348,7 +399,13 @@ void Multigrid::cycle(int l, int threads, bool wide, const float* b, float* x) {
       const float* coarse = C.x.data() + Q.at(0, j / 2, k / 2);
       const float* diag = P.diag.data() + c0;
       float* row = x + c0;
-      for (int i = 0; i < P.nx; ++i) row[i] = diag[i] > 0.0f ? row[i] + coarse[i / 2] : row[i];
+#if KENKA_AVX2_KERNELS
+      if (wide) {
+        correct_row_avx2(row, coarse, diag, P.nx);
+        continue;
+      }
+#endif
+      correct_row(row, coarse, diag, 0, P.nx);
     }
   });
   smooth_pair(P, x, b, 1, threads, wide, false);
