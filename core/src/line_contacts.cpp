@@ -693,8 +693,12 @@ void apply_wear(const Model& model, State& state, const std::vector<WearDeposit>
       spot.last_cutter = d.cutter;
       stretch.push_back(spot);
     }
-    const auto at = wear.erase(lo, hi);
-    wear.insert(at, stretch.begin(), stretch.end());
+    if (stretch.size() == static_cast<std::size_t>(hi - lo)) {
+      std::copy(stretch.begin(), stretch.end(), lo);  // no new spot (a line held still): in place
+    } else {
+      const auto at = wear.erase(lo, hi);
+      wear.insert(at, stretch.begin(), stretch.end());
+    }
   }
 }
 
