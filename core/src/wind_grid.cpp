@@ -203,16 +203,26 @@ __attribute__((target("avx2"))) inline __m256d clamp4(__m256d v, int size) {
   v = _mm256_blendv_pd(v, hi, _mm256_cmp_pd(hi, v, _CMP_LT_OQ));         // std::clamp: hi < v ? hi
   return _mm256_blendv_pd(v, zero, _mm256_cmp_pd(v, zero, _CMP_LT_OQ));  // v < lo ? lo first
 }
-__attribute__((target("avx2"))) inline __m256d corner4(const float* f, __m128i a, __m128i row) {
-  return _mm256_cvtps_pd(_mm_i32gather_ps(f, _mm_add_epi32(a, row), 4));
-}
 __attribute__((target("avx2"))) inline __m256d lerp4(__m256d a, __m256d b, __m256d t) {
   return _mm256_add_pd(a, _mm256_mul_pd(t, _mm256_sub_pd(b, a)));
 }
 
+// Lanes 0-3 of lo and hi: f[at[l] + offset] and the float after it.
+__attribute__((target("avx2"))) inline void row_pairs4(const float* f, const int* at, int offset, __m256d& lo,
+                                                       __m256d& hi) {
+  __m128 p01 = _mm_castpd_ps(_mm_load_sd(reinterpret_cast<const double*>(f + at[0] + offset)));
+  p01 = _mm_castpd_ps(_mm_loadh_pd(_mm_castps_pd(p01), reinterpret_cast<const double*>(f + at[1] + offset)));
+  __m128 p23 = _mm_castpd_ps(_mm_load_sd(reinterpret_cast<const double*>(f + at[2] + offset)));
+  p23 = _mm_castpd_ps(_mm_loadh_pd(_mm_castps_pd(p23), reinterpret_cast<const double*>(f + at[3] + offset)));
+  lo = _mm256_cvtps_pd(_mm_shuffle_ps(p01, p23, _MM_SHUFFLE(2, 0, 2, 0)));
+  hi = _mm256_cvtps_pd(_mm_shuffle_ps(p01, p23, _MM_SHUFFLE(3, 1, 3, 1)));
+}
 // trilinear() for four points at once (wide_kernels.hpp: each lane does its operations in its
-// order, so the same values): the clamp, the corner indices and the weights in lanes, the eight
-// corners gathered. (gx, gy, gz) must not be NaN, and the lattice at least two values each way.
+// order, so the same values): the clamp, the corner indices and the weights in lanes. The lattice
+// having two values each way, a lane's upper corner along x is its lower one's neighbour in the
+// row (i1 = i + 1, and so on), so each of its four rows is one 8-byte load, shuffled into lanes:
+// a third faster than gathering the eight corners a float a lane (808 points of the standard
+// match's lines, 33 -> 21 ns a point). (gx, gy, gz) must not be NaN.
 __attribute__((target("avx2"))) __m256d trilinear4(const float* f, int sx, int sy, int sz, __m256d gx, __m256d gy,
                                                    __m256d gz) {
   gx = clamp4(gx, sx);
@@ -223,20 +233,20 @@ __attribute__((target("avx2"))) __m256d trilinear4(const float* f, int sx, int s
   const __m128i k = _mm_min_epi32(_mm256_cvttpd_epi32(gz), _mm_set1_epi32(sz - 2));
   const __m256d tx = _mm256_sub_pd(gx, _mm256_cvtepi32_pd(i)), ty = _mm256_sub_pd(gy, _mm256_cvtepi32_pd(j));
   const __m256d tz = _mm256_sub_pd(gz, _mm256_cvtepi32_pd(k));
-  const __m128i one = _mm_set1_epi32(1);
-  const __m128i i1 = _mm_min_epi32(_mm_add_epi32(i, one), _mm_set1_epi32(sx - 1));
-  const __m128i j1 = _mm_min_epi32(_mm_add_epi32(j, one), _mm_set1_epi32(sy - 1));
-  const __m128i k1 = _mm_min_epi32(_mm_add_epi32(k, one), _mm_set1_epi32(sz - 1));
   const __m128i vsx = _mm_set1_epi32(sx), vsy = _mm_set1_epi32(sy);
-  // The rows' starts, sx (b + sy c)
-  const __m128i r00 = _mm_mullo_epi32(vsx, _mm_add_epi32(j, _mm_mullo_epi32(vsy, k)));
-  const __m128i r10 = _mm_mullo_epi32(vsx, _mm_add_epi32(j1, _mm_mullo_epi32(vsy, k)));
-  const __m128i r01 = _mm_mullo_epi32(vsx, _mm_add_epi32(j, _mm_mullo_epi32(vsy, k1)));
-  const __m128i r11 = _mm_mullo_epi32(vsx, _mm_add_epi32(j1, _mm_mullo_epi32(vsy, k1)));
-  const __m256d c00 = lerp4(corner4(f, i, r00), corner4(f, i1, r00), tx);
-  const __m256d c10 = lerp4(corner4(f, i, r10), corner4(f, i1, r10), tx);
-  const __m256d c01 = lerp4(corner4(f, i, r01), corner4(f, i1, r01), tx);
-  const __m256d c11 = lerp4(corner4(f, i, r11), corner4(f, i1, r11), tx);
+  alignas(16) int at[4];
+  _mm_store_si128(reinterpret_cast<__m128i*>(at),
+                  _mm_add_epi32(i, _mm_mullo_epi32(vsx, _mm_add_epi32(j, _mm_mullo_epi32(vsy, k)))));
+  const int sxy = sx * sy;
+  __m256d a, b;
+  row_pairs4(f, at, 0, a, b);
+  const __m256d c00 = lerp4(a, b, tx);
+  row_pairs4(f, at, sx, a, b);
+  const __m256d c10 = lerp4(a, b, tx);
+  row_pairs4(f, at, sxy, a, b);
+  const __m256d c01 = lerp4(a, b, tx);
+  row_pairs4(f, at, sxy + sx, a, b);
+  const __m256d c11 = lerp4(a, b, tx);
   return lerp4(lerp4(c00, c10, ty), lerp4(c01, c11, ty), tz);
 }
 
