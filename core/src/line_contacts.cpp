@@ -361,6 +361,12 @@ void line_contacts(const Model& model, State& state, std::vector<FlierScratch>& 
       raw.push_back(bp.objects.back().get());
       if (r + 1 == refs.size() || refs[r + 1].flier != refs[r].flier) {
         bp.managers.push_back(std::make_unique<fcl::DynamicAABBTreeCollisionManagerd>());
+        // Refitted each substep, not rebalanced: a chain's segments stay each other's
+        // neighbours, so the tree built here stays a good one, and a refit keeps its height (no
+        // rebuild is ever called for). FCL's default takes ten leaves out and puts them back
+        // each update, which cost a tenth of the contacts stage of the standard match (paired
+        // runs, bench/RESULTS.md) and found the same pairs.
+        bp.managers.back()->tree_incremental_balance_pass = 0;
         bp.managers.back()->registerObjects(raw);
         bp.managers.back()->setup();
         raw.clear();
