@@ -34,6 +34,7 @@ add_library(kenka_core
   src/tension_predictor.cpp
   src/text_file.cpp
   src/tridiagonal.cpp
+  src/wear_record.cpp
   src/wind.cpp
   src/wide_kernels.cpp
   src/wind_advection.cpp

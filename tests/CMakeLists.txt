@@ -21,6 +21,7 @@ add_executable(kenka_core_tests
   core/step_test.cpp
   core/tension_predictor_test.cpp
   core/tridiagonal_test.cpp
+  core/wear_record_test.cpp
   core/wind_test.cpp
   core/wind_grid_test.cpp
   core/wind_advection_test.cpp

@@ -84,15 +84,15 @@ void cut_lines(const Model& model, State& state, std::vector<MatchEvent>& events
     double at_m = 0.0;
     int cutter = -1;
     // Only a spot worn past what the most loaded stretch could take can break: the rest are
-    // skipped without looking up their segment.
+    // skipped without looking up their segment, and stretches of the record without such a spot
+    // without reading it (wear_record.hpp).
     double most_n = 0.0;
     for (double t : c.tension_n) most_n = std::max(most_n, t);
     const double could_break = 1.0 - most_n / fm.line.breaking_load_n;
     // The same test on the volume, without two divisions a spot: a line's record holds up to a
     // spot a millimetre.
     const double could_break_m3 = could_break * bin * area;
-    for (const WearSpot& w : s.wear) {
-      if (w.worn_m3 < could_break_m3) continue;
+    s.wear.find_worn(could_break_m3, [&](const WearSpot& w) {
       const double worn = w.worn_m3 / bin / area;
       const double left = std::max(0.0, 1.0 - worn);
       const double strength_n = fm.line.breaking_load_n * left;
@@ -100,14 +100,14 @@ void cut_lines(const Model& model, State& state, std::vector<MatchEvent>& events
       // Material coordinates fall from the hand (node 0) to the kite.
       int i = 0;
       while (i < c.segments() && !(c.material_m[i] >= m && m >= c.material_m[i + 1])) ++i;
-      if (i == c.segments()) continue;  // worn line now on the reel or gone
+      if (i == c.segments()) return false;  // worn line now on the reel or gone
       const double tension = c.tension_n.empty() ? 0.0 : c.tension_n[i];
-      if (left > 0.0 && tension <= strength_n) continue;
+      if (left > 0.0 && tension <= strength_n) return false;
       seg = i;
       at_m = m;
       cutter = w.last_cutter;
-      break;
-    }
+      return true;
+    });
     if (seg < 0) {
       for (int i = 0; i < c.segments() && i < static_cast<int>(c.tension_n.size()); ++i) {
         if (c.tension_n[i] > fm.line.breaking_load_n) {

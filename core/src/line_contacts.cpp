@@ -673,7 +673,8 @@ void apply_wear(const Model& model, State& state, const std::vector<WearDeposit>
   const double bin_m = model.contacts.wear_bin_m;
   for (const WearDeposit& d : deposits) {
     if (!(d.volume_m3 > 0.0)) continue;
-    std::vector<WearSpot>& wear = state.fliers[d.flier].wear;
+    WearRecord& record = state.fliers[d.flier].wear;
+    const std::vector<WearSpot>& wear = record.spots();
     const auto b0 = static_cast<std::int64_t>(std::floor(d.lo_m / bin_m));
     const auto b1 = static_cast<std::int64_t>(std::floor(d.hi_m / bin_m));
     const double span = std::max(d.hi_m - d.lo_m, 1e-12);
@@ -699,12 +700,7 @@ void apply_wear(const Model& model, State& state, const std::vector<WearDeposit>
       spot.last_cutter = d.cutter;
       stretch.push_back(spot);
     }
-    if (stretch.size() == static_cast<std::size_t>(hi - lo)) {
-      std::copy(stretch.begin(), stretch.end(), lo);  // no new spot (a line held still): in place
-    } else {
-      const auto at = wear.erase(lo, hi);
-      wear.insert(at, stretch.begin(), stretch.end());
-    }
+    record.replace(static_cast<std::size_t>(lo - wear.begin()), static_cast<std::size_t>(hi - wear.begin()), stretch);
   }
 }
 

@@ -410,12 +410,13 @@ State deserialize_state(const std::string& bytes, const std::string& source) {
     f.reel_material_m = in.f64();
     f.line_cut = in.u8() != 0;
     f.remnant = get_chain(in);
-    f.wear.resize(in.count(20));
-    for (WearSpot& w : f.wear) {
+    std::vector<WearSpot> spots(in.count(20));
+    for (WearSpot& w : spots) {
       w.bin = in.i64();
       w.worn_m3 = in.f64();
       w.last_cutter = in.i32();
     }
+    if (!f.wear.assign(std::move(spots))) in.fail("a line's wear spots are not in order of their bins");
     f.overload_ticks = in.i32();
   }
   s.contacts.hooks.resize(in.count(44));

@@ -161,7 +161,7 @@ StepReport step(const Model& model, State& state, const Inputs& inputs) {
   // The wear record can be long and changes only once the tick is done: it stays out of the copy.
   thread_local std::vector<FlierState> start;
   thread_local ContactState contacts_start;
-  std::vector<std::vector<WearSpot>> wear(fliers);
+  std::vector<WearRecord> wear(fliers);
   for (std::size_t i = 0; i < fliers; ++i) wear[i].swap(state.fliers[i].wear);
   start = state.fliers;
   contacts_start = state.contacts;
@@ -272,7 +272,7 @@ StepReport step(const Model& model, State& state, const Inputs& inputs) {
     FlierState& fs = state.fliers[i];
     if (!detail::flier_finite(fs)) {
       // Never hand on a corrupt state: the flier stays as it was at the start of the tick.
-      std::vector<WearSpot> kept;
+      WearRecord kept;
       kept.swap(fs.wear);
       fs = start[i];
       fs.wear.swap(kept);

@@ -201,7 +201,7 @@ TEST(LineContacts, AWornStretchBreaksAndTheFreedKiteLandsDownwind) {
   Flight f = flying_for_a_cut(sc);
   FlierState& s = f.state.fliers[0];
   const auto spot = static_cast<std::int64_t>(15.0 / f.model.contacts.wear_bin_m);  // 15 m from the kite
-  s.wear.push_back({spot, wear_through_m3(f), 1});
+  s.wear.put({spot, wear_through_m3(f), 1});
   const Vec3 hand = s.hand;
   StepReport r = step(f.model, f.state, fly_inputs(sc, f, f.state.tick));
   StepReport r2 = step(f.model, f.state, fly_inputs(sc, f, f.state.tick));
@@ -244,7 +244,7 @@ TEST(LineContacts, ACutNextToANodeLeavesNoStubSegment) {
     FlierState& t = g.state.fliers[0];
     // The bin whose centre lies within a bin of the node, on this side.
     const auto spot = static_cast<std::int64_t>(std::floor(t.line.material_m[node] / bin + 0.5 * side));
-    t.wear.push_back({spot, wear_through_m3(g), 1});
+    t.wear.put({spot, wear_through_m3(g), 1});
     for (int k = 0; k < 3; ++k) ASSERT_TRUE(step(g.model, g.state, fly_inputs(sc, g, g.state.tick)).ok());
     ASSERT_TRUE(t.line_cut);
     EXPECT_NEAR(t.line.length_m() + t.remnant.length_m(), length_m, 1e-9);
@@ -311,7 +311,7 @@ double worn_volume(const Flight& f, int flier) {
 }
 // How long a stretch of a flier's line carries wear of at least `fraction` of the most worn bin.
 double worn_length_m(const Flight& f, int flier, double fraction) {
-  const std::vector<WearSpot>& wear = f.state.fliers[flier].wear;
+  const WearRecord& wear = f.state.fliers[flier].wear;
   double most = 0.0;
   for (const WearSpot& w : wear) most = std::max(most, w.worn_m3);
   if (most <= 0.0) return 0.0;

@@ -91,6 +91,26 @@ TEST(Replay, AKeyframeIsTheWholeState) {
   EXPECT_EQ(state_hash(copy.state), state_hash(m.state));
 }
 
+TEST(Replay, AKeyframeWhoseWearSpotsAreOutOfOrderIsRefused) {
+  Match m = make_match(pocket_match(), test::aero());
+  m.state.fliers[0].wear.put({123456789, 1e-9, 1});
+  m.state.fliers[0].wear.put({987654321, 2e-9, 1});
+  std::string bytes = serialize_state(m.state);
+  EXPECT_EQ(state_hash(deserialize_state(bytes, "test")), state_hash(m.state));
+  // The second spot's bin made smaller than the first's (the format is little-endian).
+  const std::int64_t second = 987654321, lower = 5;
+  const std::string pattern(reinterpret_cast<const char*>(&second), sizeof second);
+  const std::size_t at = bytes.find(pattern);
+  ASSERT_NE(at, std::string::npos);
+  bytes.replace(at, sizeof lower, std::string(reinterpret_cast<const char*>(&lower), sizeof lower));
+  try {
+    deserialize_state(bytes, "kf");
+    FAIL() << "an out-of-order wear record was read";
+  } catch (const ReplayError& e) {
+    EXPECT_NE(std::string(e.what()).find("wear spots are not in order"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Replay, ARecordedMatchVerifiesAndSeeksToTheStatesItHad) {
   const std::string path = temp("match.kenkarpl");
   const std::vector<std::uint64_t> hashes = record(pocket_match(), path);

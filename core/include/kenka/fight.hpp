@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "kenka/math.hpp"
+#include "kenka/wear_record.hpp"
 
 namespace kenka {
 
@@ -46,13 +47,6 @@ struct Hook {
 
 struct ContactState {
   std::vector<Hook> hooks;  // sorted by (flier_a, chain_a, flier_b, chain_b, s_a)
-};
-
-// Worn volume on a stretch of one line.
-struct WearSpot {
-  std::int64_t bin = 0;  // material coordinate / wear_bin_m
-  double worn_m3 = 0.0;
-  int last_cutter = -1;  // the flier whose line wore it last
 };
 
 // A player on the ground (Box2D body).

@@ -114,8 +114,8 @@ struct FlierState {
   // below the cut (`remnant`, node 0 at the hand, its last node free).
   bool line_cut = false;
   ChainState remnant;
-  std::vector<WearSpot> wear;  // sorted by bin
-  int overload_ticks = 0;      // ticks in a row with some stretch loaded beyond what it can carry
+  WearRecord wear;         // its spots sorted by bin
+  int overload_ticks = 0;  // ticks in a row with some stretch loaded beyond what it can carry
 };
 
 struct State {
