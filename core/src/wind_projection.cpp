@@ -93,6 +93,11 @@ struct RowLoop {
   }
   double sum_a() const { return ordered_sum(a); }
   double max_b() const { return *std::max_element(b.begin(), b.end()); }
+  // What max_b() gives after a pass done outside run() (a maximum of absolute values, so >= 0).
+  void set_max_b(double m) {
+    std::fill(b.begin(), b.end(), 0.0);
+    b[0] = m;
+  }
 
   // a[c] = the dot product of x and y over chunk c's cells, in the cells' order as run() would
   // sum it; `before(r0, r1)` first does a chunk's own work. The chunks in groups (four to a
@@ -294,7 +299,7 @@ int project_wind(const WindGridModel& g, const WindInflow& inflow, WindGridState
   RowLoop loop(L, threads);
   // b = -dx^2 div u* = -dx * (sum of outward face velocities); x = the last phi
   // Solid cells get zeros, which they hold anyway: a loop without branches.
-  loop.run([&](int r0, int r1, double&, double&) {
+  auto setup_rows = [&](int r0, int r1) {
     for (int rr = r0; rr < r1; ++rr) {
       const int j = rr % g.ny, k = rr / g.ny;
       const float* u = s.u.data() + u_index(g, 0, j, k);
@@ -311,7 +316,7 @@ int project_wind(const WindGridModel& g, const WindInflow& inflow, WindGridState
 #endif
       setup_row(R, dx, 0, g.nx);
     }
-  });
+  };
   // The mean over the fluid cells, taken off where the system is singular (in chunk order).
   auto remove_mean = [&](std::vector<float>& v) {
     if (!structure.closed) return;
@@ -322,28 +327,43 @@ int project_wind(const WindGridModel& g, const WindInflow& inflow, WindGridState
       if (L.diag[c] > 0.0f) v[c] -= mean;
     }
   };
-  remove_mean(b);  // the net flux into a closed box is zero up to rounding
   // Stop when |div u| dx / U <= tolerance everywhere: |r| = dx^2 |div u|.
   const double r_stop = settings.divergence_tolerance * dx * reference_speed(g, inflow);
   auto row = [&](int r_index) { return L.row_start(r_index); };
+  // r = b - A x over rows [r0, r1); returns max(m, max |r|).
+  auto residual_rows = [&](int r0, int r1, float m) {
+    apply_poisson(L, x.data(), q.data(), r0, r1, wide);
+    for (int rr = r0; rr < r1; ++rr) {
+#if KENKA_AVX2_KERNELS
+      if (wide) {
+        m = residual_row_avx2(r.data(), b.data(), q.data(), row(rr), row(rr) + L.nx, m);
+        continue;
+      }
+#endif
+      m = residual_row(r.data(), b.data(), q.data(), row(rr), row(rr) + L.nx, m);
+    }
+    return m;
+  };
   // r = b - A x, and max |r| (in loop.max_b())
   auto residual = [&] {
-    loop.run([&](int r0, int r1, double&, double& worst) {
-      apply_poisson(L, x.data(), q.data(), r0, r1, wide);
-      float m = 0.0f;
-      for (int rr = r0; rr < r1; ++rr) {
-#if KENKA_AVX2_KERNELS
-        if (wide) {
-          m = residual_row_avx2(r.data(), b.data(), q.data(), row(rr), row(rr) + L.nx, m);
-          continue;
-        }
-#endif
-        m = residual_row(r.data(), b.data(), q.data(), row(rr), row(rr) + L.nx, m);
-      }
-      worst = m;
-    });
+    loop.run([&](int r0, int r1, double&, double& worst) { worst = residual_rows(r0, r1, 0.0f); });
   };
-  residual();
+  if (threads <= 1 && !structure.closed) {
+    // On one thread, with no mean to take off b between them, the set-up and the first residual
+    // go in one pass over the planes, the residual a plane behind (it reads x a plane either
+    // way), so that it finds the planes it reads still in the cache: the same values, without
+    // reading b and x back from memory.
+    float worst = 0.0f;
+    for (int k = 0; k <= g.nz; ++k) {
+      if (k < g.nz) setup_rows(k * g.ny, (k + 1) * g.ny);
+      if (k > 0) worst = residual_rows((k - 1) * g.ny, k * g.ny, worst);
+    }
+    loop.set_max_b(worst);
+  } else {
+    loop.run([&](int r0, int r1, double&, double&) { setup_rows(r0, r1); });
+    remove_mean(b);  // the net flux into a closed box is zero up to rounding
+    residual();
+  }
   int it = 0;
   if (loop.max_b() > r_stop) {
     using Method = WindSolverSettings::Method;
@@ -414,7 +434,7 @@ int project_wind(const WindGridModel& g, const WindInflow& inflow, WindGridState
   loop.run([&](int r0, int r1, double&, double&) {
     for (int rr = r0; rr < r1; ++rr) {
       const int j = rr % g.ny, k = rr / g.ny;
-      for (int i = 0; i < g.nx; ++i) s.pressure[g.cell(i, j, k)] = x[L.at(i, j, k)];
+      std::copy_n(x.data() + L.at(0, j, k), g.nx, s.pressure.data() + g.cell(0, j, k));  // a row each side
     }
   });
   const float inv_dx = static_cast<float>(1.0 / dx);

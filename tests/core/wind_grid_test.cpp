@@ -216,6 +216,31 @@ TEST(WindGrid, OneOrTwoThreadsGiveTheSameWind) {
   EXPECT_EQ(wind_state_hash(a), wind_state_hash(b));
 }
 
+// The solver keeps its vectors with the grid's structure, shared by every state on that grid:
+// each projection must start from its own state's pressure, whatever the one before left there
+// (a match's wind and a copy of it stepped in turn, as a replay's seek or a rollback does).
+TEST(WindGrid, StatesOnOneGridSteppedInTurnGiveTheWindEachGivesAlone) {
+  WindGridModel g = make_wind_grid(48, 24, 24, 2.5);
+  add_solid_box(g, Vec3(50, 20, 0), Vec3(70, 40, 15));
+  WindInflow calm, gusty;
+  gusty.gustiness = 0.3;
+  gusty.gust_seed = 9;
+  for (int threads : {1, 2}) {
+    WindSolverSettings st;
+    st.threads = threads;
+    WindGridState a = make_wind_state(g, calm), b = make_wind_state(g, gusty);
+    WindGridState a_alone = a, b_alone = b;
+    for (int i = 0; i < 3; ++i) {
+      wind_step(g, a, calm, 0.3, st);
+      wind_step(g, b, gusty, 0.3, st);
+    }
+    for (int i = 0; i < 3; ++i) wind_step(g, a_alone, calm, 0.3, st);
+    for (int i = 0; i < 3; ++i) wind_step(g, b_alone, gusty, 0.3, st);
+    EXPECT_EQ(wind_state_hash(a), wind_state_hash(a_alone)) << threads << " threads";
+    EXPECT_EQ(wind_state_hash(b), wind_state_hash(b_alone)) << threads << " threads";
+  }
+}
+
 // The projection's AVX2 kernels (the Poisson stencil, the red-black smoother) do the plain
 // loops' operations lane by lane, so the wind must be the same to the bit with them or without:
 // on rows that do not split into eights, around a building, with gusts, on one thread (the
