@@ -207,13 +207,14 @@ __attribute__((target("avx2"))) inline __m256d lerp4(__m256d a, __m256d b, __m25
   return _mm256_add_pd(a, _mm256_mul_pd(t, _mm256_sub_pd(b, a)));
 }
 
-// Lanes 0-3 of lo and hi: f[at[l] + offset] and the float after it.
+// Lanes 0-3 of lo and hi: f[at[l] + offset] and the float after it (unaligned 8-byte loads:
+// the pairs start at any float).
 __attribute__((target("avx2"))) inline void row_pairs4(const float* f, const int* at, int offset, __m256d& lo,
                                                        __m256d& hi) {
-  __m128 p01 = _mm_castpd_ps(_mm_load_sd(reinterpret_cast<const double*>(f + at[0] + offset)));
-  p01 = _mm_castpd_ps(_mm_loadh_pd(_mm_castps_pd(p01), reinterpret_cast<const double*>(f + at[1] + offset)));
-  __m128 p23 = _mm_castpd_ps(_mm_load_sd(reinterpret_cast<const double*>(f + at[2] + offset)));
-  p23 = _mm_castpd_ps(_mm_loadh_pd(_mm_castps_pd(p23), reinterpret_cast<const double*>(f + at[3] + offset)));
+  const __m128 p01 =
+      _mm_castsi128_ps(_mm_unpacklo_epi64(_mm_loadu_si64(f + at[0] + offset), _mm_loadu_si64(f + at[1] + offset)));
+  const __m128 p23 =
+      _mm_castsi128_ps(_mm_unpacklo_epi64(_mm_loadu_si64(f + at[2] + offset), _mm_loadu_si64(f + at[3] + offset)));
   lo = _mm256_cvtps_pd(_mm_shuffle_ps(p01, p23, _MM_SHUFFLE(2, 0, 2, 0)));
   hi = _mm256_cvtps_pd(_mm_shuffle_ps(p01, p23, _MM_SHUFFLE(3, 1, 3, 1)));
 }
