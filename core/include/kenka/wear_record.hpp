@@ -1,8 +1,9 @@
 // A line's wear along its own length (issue #4): the worn spots in order of material coordinate,
-// and, kept as they change, the most worn spot of each stretch of kBlockBins bins. The search for
-// a spot that may break (cut_lines.cpp) then reads only the stretches worn enough: a line let out
-// through contacts lays a spot a millimetre, and in the standard match a record holds 20 000 of
-// them after 40 s, which a scan of every spot each tick had made a seventh of the step.
+// and, kept as they change, the most worn spot of each stretch of 256 bins (kBlockShift). The
+// search for a spot that may break (cut_lines.cpp) then reads only the stretches worn enough: a
+// line let out through contacts lays a spot a millimetre, and in the standard match a record
+// holds 20 000 of them after 40 s, which a scan of every spot each tick had made a seventh of the
+// step.
 #pragma once
 
 #include <cstddef>
