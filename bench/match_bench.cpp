@@ -20,43 +20,57 @@ double now_s() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
-// `wind_ahead`: the wind's steps computed ahead on a second core (WindModel::run_ahead), the
-// ticks on the first; the same states.
-void standard_match_benchmark(benchmark::State& bench, bool wind_ahead) {
-  const int players = static_cast<int>(bench.range(0));
-  const kenka::AeroTable aero = kenka::AeroTable::load(kenka::asset_dir() + "/aero/flat_kite.aero");
-  kenka::MatchConfig c = kenka::standard_match(players, 1);
-  c.rules.match_s = 3600.0;
-  kenka::Match m = kenka::make_match(c, aero);
-  // The goal is for one core: the ticks get one either way; ahead, the wind takes a second.
-  m.model.wind.solver.threads = wind_ahead ? 2 : 1;
-  m.model.wind.run_ahead = wind_ahead;
+// The standard match with its bots, stepped a simulated second at a time. `wind_ahead`: the
+// wind's steps computed ahead on a second core (WindModel::run_ahead), the ticks on the first;
+// the same states.
+struct StandardMatchRun {
+  kenka::Match m;
   std::vector<kenka::BotKind> kinds;
-  for (const auto& p : c.players) {
-    kenka::BotKind k;
-    kenka::parse_bot_kind(p.bot, k);
-    kinds.push_back(k);
+  kenka::BotSettings settings;
+  StandardMatchRun(int players, bool wind_ahead, const kenka::AeroTable& aero) : m(make(players, aero)) {
+    // The goal is for one core: the ticks get one either way; ahead, the wind takes a second.
+    m.model.wind.solver.threads = wind_ahead ? 2 : 1;
+    m.model.wind.run_ahead = wind_ahead;
+    for (const auto& p : m.config.players) {
+      kenka::BotKind k;
+      kenka::parse_bot_kind(p.bot, k);
+      kinds.push_back(k);
+    }
   }
-  const kenka::BotSettings settings;
-  auto second = [&] {
+  static kenka::Match make(int players, const kenka::AeroTable& aero) {
+    kenka::MatchConfig c = kenka::standard_match(players, 1);
+    c.rules.match_s = 3600.0;
+    return kenka::make_match(c, aero);
+  }
+  void second() {
+    const int players = static_cast<int>(kinds.size());
     for (int t = 0; t < 120; ++t) {
       kenka::Inputs in;
       for (int i = 0; i < players; ++i) in.players.push_back(kenka::bot_input(kinds[i], m.model, m.state, i, settings));
       kenka::step(m.model, m.state, in);
     }
-  };
-  second();  // launched
-  kenka::StageProfile profile;
-  profile.now_s = now_s;
-  kenka::set_stage_profile(&profile);
-  for (auto _ : bench) second();
-  kenka::set_stage_profile(nullptr);
-  bench.counters["x_real_time"] = benchmark::Counter(1.0, benchmark::Counter::kIsIterationInvariantRate);
+  }
+};
+
+void stage_shares(benchmark::State& bench, const kenka::StageProfile& profile) {
   double total = 0.0;
   for (double s : profile.seconds) total += s;
   for (int i = 0; i < static_cast<int>(kenka::Stage::Count); ++i) {
     bench.counters[std::string("pct_") + kenka::kStageNames[i]] = total > 0 ? 100.0 * profile.seconds[i] / total : 0.0;
   }
+}
+
+void standard_match_benchmark(benchmark::State& bench, bool wind_ahead) {
+  const kenka::AeroTable aero = kenka::AeroTable::load(kenka::asset_dir() + "/aero/flat_kite.aero");
+  StandardMatchRun run(static_cast<int>(bench.range(0)), wind_ahead, aero);
+  run.second();  // launched
+  kenka::StageProfile profile;
+  profile.now_s = now_s;
+  kenka::set_stage_profile(&profile);
+  for (auto _ : bench) run.second();
+  kenka::set_stage_profile(nullptr);
+  bench.counters["x_real_time"] = benchmark::Counter(1.0, benchmark::Counter::kIsIterationInvariantRate);
+  stage_shares(bench, profile);
 }
 void BM_StandardMatch(benchmark::State& bench) {
   standard_match_benchmark(bench, false);
@@ -64,6 +78,35 @@ void BM_StandardMatch(benchmark::State& bench) {
 void BM_StandardMatchWindAhead(benchmark::State& bench) {
   standard_match_benchmark(bench, true);
 }
+// The standard match's first minute from the start, on one core: BM_StandardMatch times its
+// seconds 2 to 4, before most lines have met; here the contacts, the wear and the tangles of
+// the fight are in (in session 16's figures a late second cost half as much again as an early
+// one). Reported beside the mean: the slowest simulated second.
+void BM_StandardMatchFirstMinute(benchmark::State& bench) {
+  const kenka::AeroTable aero = kenka::AeroTable::load(kenka::asset_dir() + "/aero/flat_kite.aero");
+  constexpr int kSeconds = 60;
+  kenka::StageProfile profile;
+  profile.now_s = now_s;
+  double slowest_s = 0.0;
+  for (auto _ : bench) {
+    bench.PauseTiming();
+    StandardMatchRun run(static_cast<int>(bench.range(0)), false, aero);
+    kenka::set_stage_profile(&profile);
+    bench.ResumeTiming();
+    for (int s = 0; s < kSeconds; ++s) {
+      const double t0 = now_s();
+      run.second();
+      slowest_s = std::max(slowest_s, now_s() - t0);
+    }
+    kenka::set_stage_profile(nullptr);
+  }
+  bench.counters["ms_per_sim_s"] =
+      benchmark::Counter(kSeconds / 1e3, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  bench.counters["x_real_time"] = benchmark::Counter(kSeconds, benchmark::Counter::kIsIterationInvariantRate);
+  bench.counters["slowest_s_ms"] = 1e3 * slowest_s;
+  stage_shares(bench, profile);
+}
+
 // A recorded match re-simulated from its start with its recorded inputs, on one core, the
 // wind in place: for matches whose tangles the bots of BM_StandardMatch do not make (remote
 // `kenka bot` processes: `KENKA_HOST_ARGS="--record FILE" bench/net_bench.sh 16 30 120`). The
@@ -108,11 +151,7 @@ void BM_ReplayedMatch(benchmark::State& bench) {
   bench.counters["ms_per_sim_s"] =
       benchmark::Counter(seconds / 1e3, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
   bench.counters["refined_ticks"] = static_cast<double>(refined) / static_cast<double>(bench.iterations());
-  double total = 0.0;
-  for (double s : profile.seconds) total += s;
-  for (int i = 0; i < static_cast<int>(kenka::Stage::Count); ++i) {
-    bench.counters[std::string("pct_") + kenka::kStageNames[i]] = total > 0 ? 100.0 * profile.seconds[i] / total : 0.0;
-  }
+  stage_shares(bench, profile);
 }
 BENCHMARK(BM_ReplayedMatch)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
 
@@ -122,6 +161,12 @@ BENCHMARK(BM_StandardMatchWindAhead)
     ->Arg(16)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(3)
+    ->UseRealTime();
+BENCHMARK(BM_StandardMatchFirstMinute)
+    ->ArgName("kites")
+    ->Arg(8)
+    ->Unit(benchmark::kSecond)
+    ->Iterations(1)
     ->UseRealTime();
 BENCHMARK(BM_StandardMatch)
     ->ArgName("kites")
