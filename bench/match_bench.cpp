@@ -78,10 +78,10 @@ void BM_StandardMatch(benchmark::State& bench) {
 void BM_StandardMatchWindAhead(benchmark::State& bench) {
   standard_match_benchmark(bench, true);
 }
-// The standard match's first minute from the start, on one core: BM_StandardMatch times its
-// seconds 2 to 4, before most lines have met; here the contacts, the wear and the tangles of
-// the fight are in (in session 16's figures a late second cost half as much again as an early
-// one). Reported beside the mean: the slowest simulated second.
+// The standard match's first minute from the start, on one core, at 8 and 16 kites:
+// BM_StandardMatch times its seconds 2 to 4, before most lines have met; here the contacts, the
+// wear and the tangles of the fight are in (in session 16's figures a late second cost half as
+// much again as an early one). Reported beside the mean: the slowest simulated second.
 void BM_StandardMatchFirstMinute(benchmark::State& bench) {
   const kenka::AeroTable aero = kenka::AeroTable::load(kenka::asset_dir() + "/aero/flat_kite.aero");
   constexpr int kSeconds = 60;
@@ -165,6 +165,7 @@ BENCHMARK(BM_StandardMatchWindAhead)
 BENCHMARK(BM_StandardMatchFirstMinute)
     ->ArgName("kites")
     ->Arg(8)
+    ->Arg(16)
     ->Unit(benchmark::kSecond)
     ->Iterations(1)
     ->UseRealTime();
