@@ -674,19 +674,16 @@ void apply_wear(const Model& model, State& state, const std::vector<WearDeposit>
   for (const WearDeposit& d : deposits) {
     if (!(d.volume_m3 > 0.0)) continue;
     WearRecord& record = state.fliers[d.flier].wear;
-    const std::vector<WearSpot>& wear = record.spots();
     const auto b0 = static_cast<std::int64_t>(std::floor(d.lo_m / bin_m));
     const auto b1 = static_cast<std::int64_t>(std::floor(d.hi_m / bin_m));
     const double span = std::max(d.hi_m - d.lo_m, 1e-12);
-    const auto by_bin = [](const WearSpot& w, std::int64_t key) { return w.bin < key; };
-    const auto lo = std::lower_bound(wear.begin(), wear.end(), b0, by_bin);
-    const auto hi = std::lower_bound(lo, wear.end(), b1 + 1, by_bin);
-    // The deposit's stretch rebuilt beside the record and spliced in once: inserting its new
-    // spots one by one moved the record's tail each time (a line let out through a contact
-    // lays hundreds of millimetre spots a substep on a record of tens of thousands).
-    thread_local std::vector<WearSpot> stretch;
+    // The deposit's stretch rebuilt beside the record and put in at once (a line let out through
+    // a contact lays hundreds of millimetre spots a substep on a record of tens of thousands).
+    thread_local std::vector<WearSpot> old, stretch;
+    record.spots_in(b0, b1, old);
     stretch.clear();
-    auto old_spot = lo;
+    auto old_spot = old.cbegin();
+    const auto hi = old.cend();
     for (std::int64_t b = b0; b <= b1; ++b) {
       const bool present = old_spot != hi && old_spot->bin == b;
       const double overlap = std::min(d.hi_m, (b + 1) * bin_m) - std::max(d.lo_m, b * bin_m);
@@ -700,7 +697,7 @@ void apply_wear(const Model& model, State& state, const std::vector<WearDeposit>
       spot.last_cutter = d.cutter;
       stretch.push_back(spot);
     }
-    record.replace(static_cast<std::size_t>(lo - wear.begin()), static_cast<std::size_t>(hi - wear.begin()), stretch);
+    record.replace(b0, b1, stretch);
   }
 }
 

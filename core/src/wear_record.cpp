@@ -15,81 +15,102 @@ bool rising(const std::vector<WearSpot>& spots) {
   return true;
 }
 
+const auto kBinBelow = [](const WearSpot& w, std::int64_t bin) { return w.bin < bin; };
+
 }  // namespace
 
 void WearRecord::clear() {
-  spots_.clear();
   blocks_.clear();
+  size_ = 0;
+}
+
+void WearRecord::refresh(Block& b) {
+  double most = -std::numeric_limits<double>::infinity();
+  for (const WearSpot& w : b.spots)
+    most = std::max(most, std::isnan(w.worn_m3) ? std::numeric_limits<double>::infinity() : w.worn_m3);
+  b.most_m3 = most;
 }
 
 bool WearRecord::assign(std::vector<WearSpot> spots) {
   clear();
   if (!rising(spots)) return false;
-  spots_ = std::move(spots);
-  if (!spots_.empty()) refresh(key_of(spots_.front().bin), key_of(spots_.back().bin));
+  for (const WearSpot& w : spots) {
+    if (blocks_.empty() || blocks_.back().key != key_of(w.bin)) blocks_.push_back({key_of(w.bin), 0.0, {}});
+    blocks_.back().spots.push_back(w);
+  }
+  for (Block& b : blocks_) refresh(b);
+  size_ = spots.size();
   return true;
 }
 
 void WearRecord::put(const WearSpot& spot) {
-  const auto at = std::lower_bound(spots_.begin(), spots_.end(), spot.bin,
-                                   [](const WearSpot& w, std::int64_t bin) { return w.bin < bin; });
-  const auto first = static_cast<std::size_t>(at - spots_.begin());
-  const std::size_t last = at != spots_.end() && at->bin == spot.bin ? first + 1 : first;
-  replace(first, last, {spot});
+  replace(spot.bin, spot.bin, {spot});
 }
 
-void WearRecord::replace(std::size_t first, std::size_t last, const std::vector<WearSpot>& stretch) {
-  if (first == last && stretch.empty()) return;
-  // The keys whose spots change: those of the spots taken out and of those put in.
-  std::int64_t lo = std::numeric_limits<std::int64_t>::max(), hi = std::numeric_limits<std::int64_t>::min();
-  auto cover = [&](std::int64_t bin) {
-    lo = std::min(lo, key_of(bin));
-    hi = std::max(hi, key_of(bin));
-  };
-  if (first < last) {
-    cover(spots_[first].bin);
-    cover(spots_[last - 1].bin);
-  }
-  if (!stretch.empty()) {
-    cover(stretch.front().bin);
-    cover(stretch.back().bin);
-  }
-  if (stretch.size() == last - first) {
-    std::copy(stretch.begin(), stretch.end(), spots_.begin() + static_cast<std::ptrdiff_t>(first));  // in place
-  } else {
-    const auto at = spots_.erase(spots_.begin() + static_cast<std::ptrdiff_t>(first),
-                                 spots_.begin() + static_cast<std::ptrdiff_t>(last));
-    spots_.insert(at, stretch.begin(), stretch.end());
-  }
-  refresh(lo, hi);
-}
-
-std::size_t WearRecord::first_of_block(std::int64_t key, std::size_t from) const {
-  const std::int64_t bin = key * (std::int64_t{1} << kBlockShift);  // the key's smallest bin
-  return static_cast<std::size_t>(std::lower_bound(spots_.begin() + static_cast<std::ptrdiff_t>(from), spots_.end(),
-                                                   bin, [](const WearSpot& w, std::int64_t b) { return w.bin < b; }) -
-                                  spots_.begin());
-}
-
-void WearRecord::refresh(std::int64_t lo, std::int64_t hi) {
-  // The blocks of keys lo..hi out, then made again from their spots and put back in their place.
-  const auto by_key = [](const Block& b, std::int64_t key) { return b.key < key; };
-  const auto b0 = std::lower_bound(blocks_.begin(), blocks_.end(), lo, by_key);
-  const auto b1 = std::lower_bound(b0, blocks_.end(), hi + 1, by_key);
-  thread_local std::vector<Block> fresh;  // a tick should not allocate
-  fresh.clear();
-  for (std::size_t at = first_of_block(lo, 0); at < spots_.size() && key_of(spots_[at].bin) <= hi; ++at) {
-    const std::int64_t key = key_of(spots_[at].bin);
-    const double worn = spots_[at].worn_m3;
-    const double most = std::isnan(worn) ? std::numeric_limits<double>::infinity() : worn;
-    if (fresh.empty() || fresh.back().key != key) {
-      fresh.push_back({key, most});
-    } else {
-      fresh.back().most_m3 = std::max(fresh.back().most_m3, most);
+void WearRecord::spots_in(std::int64_t b0, std::int64_t b1, std::vector<WearSpot>& out) const {
+  out.clear();
+  const std::int64_t k0 = key_of(b0), k1 = key_of(b1);
+  auto b = std::lower_bound(blocks_.begin(), blocks_.end(), k0,
+                            [](const Block& x, std::int64_t key) { return x.key < key; });
+  for (; b != blocks_.end() && b->key <= k1; ++b) {
+    for (auto w = std::lower_bound(b->spots.begin(), b->spots.end(), b0, kBinBelow);
+         w != b->spots.end() && w->bin <= b1; ++w) {
+      out.push_back(*w);
     }
   }
-  const auto at = blocks_.erase(b0, b1);
-  blocks_.insert(at, fresh.begin(), fresh.end());
+}
+
+void WearRecord::replace(std::int64_t b0, std::int64_t b1, const std::vector<WearSpot>& stretch) {
+  if (b1 < b0) return;
+  const std::int64_t k1 = key_of(b1);
+  // The blocks from b0's on and the stretch's spots walked together, key by key: each block the
+  // range touches has its spots in the range swapped for the stretch's of its key; a key only
+  // the stretch has gets a new block; a block left empty goes.
+  std::size_t at =
+      static_cast<std::size_t>(std::lower_bound(blocks_.begin(), blocks_.end(), key_of(b0),
+                                                [](const Block& x, std::int64_t key) { return x.key < key; }) -
+                               blocks_.begin());
+  std::size_t s = 0;
+  for (;;) {
+    const bool block = at < blocks_.size() && blocks_[at].key <= k1;
+    const bool fresh = s < stretch.size();
+    if (!block && !fresh) break;
+    const std::int64_t key = !fresh   ? blocks_[at].key
+                             : !block ? key_of(stretch[s].bin)
+                                      : std::min(blocks_[at].key, key_of(stretch[s].bin));
+    std::size_t s_end = s;
+    while (s_end < stretch.size() && key_of(stretch[s_end].bin) == key) ++s_end;
+    const auto from = stretch.begin() + static_cast<std::ptrdiff_t>(s),
+               to = stretch.begin() + static_cast<std::ptrdiff_t>(s_end);
+    s = s_end;
+    if (!block || blocks_[at].key != key) {
+      blocks_.insert(blocks_.begin() + static_cast<std::ptrdiff_t>(at), Block{key, 0.0, {from, to}});
+      refresh(blocks_[at]);
+      size_ += blocks_[at].spots.size();
+      ++at;
+      continue;
+    }
+    std::vector<WearSpot>& spots = blocks_[at].spots;
+    const auto first = std::lower_bound(spots.begin(), spots.end(), b0, kBinBelow);
+    const auto last = std::lower_bound(first, spots.end(), b1 + 1, kBinBelow);
+    const auto out = static_cast<std::size_t>(last - first), in = static_cast<std::size_t>(to - from);
+    if (out == 0 && in == 0) {
+      ++at;
+      continue;
+    }
+    size_ = size_ - out + in;
+    if (out == in) {
+      std::copy(from, to, first);  // in place
+    } else {
+      spots.insert(spots.erase(first, last), from, to);
+    }
+    if (spots.empty()) {
+      blocks_.erase(blocks_.begin() + static_cast<std::ptrdiff_t>(at));
+      continue;
+    }
+    refresh(blocks_[at]);
+    ++at;
+  }
 }
 
 }  // namespace kenka
