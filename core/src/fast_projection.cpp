@@ -15,6 +15,7 @@
 // share the kite, so they are projected in turn (block Gauss-Seidel) inside each iteration.
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "stages.hpp"
 #include "tridiagonal.hpp"
@@ -289,19 +290,33 @@ double fast_projection(const Model& model, const FlierModel& flier, FlierState& 
   const auto& settings = model.projection;
   const double tol = settings.strain_tolerance;
   const ChainEnds line = line_ends(flier, s);
+  double line_before = std::numeric_limits<double>::infinity(), remnant_before = line_before;
   for (int it = 0; it < settings.max_iterations; ++it) {
+    ++scratch.projection_iterations;
     bool tails_still = true;
     double worst = project_tails(model, flier, s, scratch, wk, it > 0, tails_still);
     const double line_worst =
         project_chain_once(flier.kite, line, s.line, scratch.chains[0], s.kite, scratch.kite, tol, wk, it > 0);
     worst = std::max(worst, line_worst);
     bool moved = line_worst > tol || !tails_still;
+    bool gained = line_worst != line_before;  // the step before changed the worst segment
+    line_before = line_worst;
     if (s.line_cut && s.remnant.segments() > 0) {
       const double w = project_chain_once(flier.kite, remnant_ends(), s.remnant, scratch.chains[remnant_slot(s)],
                                           s.kite, scratch.kite, tol, wk, it > 0);
       worst = std::max(worst, w);
       moved = moved || w > tol;
+      gained = gained || w != remnant_before;
+      remnant_before = w;
     }
+    // With the tails settled, an iteration whose lines start their step exactly as stretched as
+    // the one before is the last: the worst segment is one that no step moves (the solve holds
+    // its row at its bound, or its ends cannot move), and the rest would go on the same. A cut
+    // line lying crumpled on the ground in the standard match had stayed at 1.75e-4 through all
+    // twelve iterations, twice a substep, from its 90th second on; from the same states,
+    // seconds 95-115 of the match took 0.94 of the time with this stop (the fliers 77 -> 64 ms
+    // a simulated second, ground and finish 21 -> 11), seconds 1-21 0.97.
+    if (moved && tails_still && !gained) break;
     // The tails' last sweep moved none of them, and neither line moved after it: every strain
     // found is the chain's now.
     if (!moved) {

@@ -65,6 +65,7 @@ struct FlierScratch {
   KiteScratch kite;
   std::vector<ChainScratch> chains;  // [0] the line, then the tails, then the remnant
   double line_strain = 0.0;          // max_strain(line) as the last fast_projection left it
+  int projection_iterations = 0;     // fast_projection's iterations this tick (StepReport)
 };
 
 inline ChainEnds line_ends(const FlierModel& f, const FlierState& s) {

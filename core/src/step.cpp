@@ -147,6 +147,7 @@ StepReport step(const Model& model, State& state, const Inputs& inputs) {
   }
   for (std::size_t i = 0; i < fliers; ++i) {
     scratch[i].chains.resize(2 + state.fliers[i].tails.size());
+    scratch[i].projection_iterations = 0;
   }
   detail::stage_done(Stage::Players);
 
@@ -261,7 +262,9 @@ StepReport step(const Model& model, State& state, const Inputs& inputs) {
     start[i].wear = {};
   }
   detail::apply_wear(model, state, contact_stats.wear);
+  report.projection_iterations.resize(fliers);
   for (std::size_t i = 0; i < fliers; ++i) {
+    report.projection_iterations[i] = scratch[i].projection_iterations;
     report.line_contacts += contact_stats.line_contacts[i];
     report.kite_contacts += contact_stats.kite_contacts[i];
     report.max_penetration_m = std::max(report.max_penetration_m, contact_stats.max_penetration_m[i]);

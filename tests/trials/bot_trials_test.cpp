@@ -3,6 +3,8 @@
 // there); the release preset runs them. Each match fails on any engine error.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "fixture.hpp"
 #include "kenka/bots.hpp"
 #include "kenka/match.hpp"
@@ -70,6 +72,57 @@ TEST(FighterTrial, AFighterCutsAFlierInSixOfTenMatches) {
   }
   RecordProperty("flier_cut_in", log);
   EXPECT_GE(cuts, 6) << log;
+}
+
+TEST(StandardMatchTrial, ALineThatNoStepShortensDoesNotSpendTheProjectionsBudget) {
+  // The benchmark's match (match.hpp) at 8 kites: a flier is cut in its first seconds and its
+  // kite and line come down; lying crumpled on the ground, a segment of the line stayed
+  // stretched at 1.75e-4 (over the line's 1e-6 tolerance), its row held at its bound by the
+  // solve, and each of the flier's projections ran all twelve iterations from the match's 90th
+  // second on without moving it (48 a tick: the substep's own and the ground's, two substeps). An iteration that
+  // starts as stretched as the one before ends them (fast_projection.cpp): over seconds 90-100
+  // the fliers down with a cut line may not average half that budget, and every line stays
+  // within the 1 % it is held to (issue #2).
+  Match m = make_match(standard_match(8, 1), test::aero());
+  m.model.wind.solver.threads = 1;
+  std::vector<BotKind> kinds;
+  for (const PlayerConfig& p : m.config.players) {
+    BotKind k;
+    ASSERT_TRUE(parse_bot_kind(p.bot, k));
+    kinds.push_back(k);
+  }
+  const BotSettings settings;
+  std::vector<long> iterations(kinds.size(), 0);
+  std::vector<std::uint8_t> down_and_cut(kinds.size(), 0);
+  long ticks = 0;
+  double worst = 0.0;
+  for (int t = 0; t < 100 * 120; ++t) {
+    if (t == 90 * 120) {
+      for (std::size_t i = 0; i < kinds.size(); ++i) {
+        down_and_cut[i] = m.state.fliers[i].line_cut && m.state.progress.down[i];
+      }
+    }
+    Inputs in;
+    for (std::size_t i = 0; i < kinds.size(); ++i) {
+      in.players.push_back(bot_input(kinds[i], m.model, m.state, static_cast<int>(i), settings));
+    }
+    const StepReport r = step(m.model, m.state, in);
+    ASSERT_TRUE(r.ok()) << r.errors.front();
+    ASSERT_EQ(r.projection_iterations.size(), kinds.size());
+    if (t < 90 * 120) continue;
+    ++ticks;
+    worst = std::max(worst, r.max_line_strain);
+    for (std::size_t i = 0; i < kinds.size(); ++i) iterations[i] += r.projection_iterations[i];
+  }
+  // The flier (or fliers) cut and down by then, whose lines lie on the ground: the situation the
+  // test is for. (Those still flying project again in the contacts' rounds and their ticks' retries.)
+  ASSERT_GE(std::count(down_and_cut.begin(), down_and_cut.end(), 1), 1);
+  const int budget = m.model.projection.max_iterations * 2 * m.model.substeps;  // two projections a substep
+  for (std::size_t i = 0; i < kinds.size(); ++i) {
+    if (!down_and_cut[i]) continue;
+    EXPECT_LT(static_cast<double>(iterations[i]) / ticks, 0.5 * budget) << "flier " << i;
+  }
+  EXPECT_LE(worst, 1e-2);
 }
 
 TEST(ChaosTrial, TenMinutesOfChaosBreakNothing) {

@@ -147,11 +147,12 @@ struct StepReport {
   int refined_ticks = 0;  // ticks run again with more substeps (see step.cpp)
   std::vector<std::string> errors;
   double max_line_strain = 0.0;
-  std::vector<MatchEvent> events;  // this tick's
-  int line_contacts = 0;           // segment pairs in contact, summed over the tick's substeps
-  int kite_contacts = 0;           // kite-segment and kite-kite contacts, summed likewise
-  double max_penetration_m = 0.0;  // deepest overlap of two lines left after the contacts
-  bool wind_from_ahead = false;    // this tick's wind step was the one computed ahead (WindModel::run_ahead)
+  std::vector<MatchEvent> events;          // this tick's
+  int line_contacts = 0;                   // segment pairs in contact, summed over the tick's substeps
+  int kite_contacts = 0;                   // kite-segment and kite-kite contacts, summed likewise
+  double max_penetration_m = 0.0;          // deepest overlap of two lines left after the contacts
+  bool wind_from_ahead = false;            // this tick's wind step was the one computed ahead (WindModel::run_ahead)
+  std::vector<int> projection_iterations;  // per flier: its fast projections' iterations, every try of the tick
   bool ok() const { return errors.empty(); }
 };
 
