@@ -80,8 +80,8 @@ void BM_StandardMatchWindAhead(benchmark::State& bench) {
 }
 // The standard match's first minute from the start, on one core, at 8 and 16 kites:
 // BM_StandardMatch times its seconds 2 to 4, before most lines have met; here the contacts, the
-// wear and the tangles of the fight are in (in session 16's figures a late second cost half as
-// much again as an early one). Reported beside the mean: the slowest simulated second.
+// wear and the tangles of the fight are in. Reported beside the mean: the slowest simulated
+// second.
 void BM_StandardMatchFirstMinute(benchmark::State& bench) {
   const kenka::AeroTable aero = kenka::AeroTable::load(kenka::asset_dir() + "/aero/flat_kite.aero");
   constexpr int kSeconds = 60;

@@ -16,6 +16,10 @@ bool rising(const std::vector<WearSpot>& spots) {
 }
 
 const auto kBinBelow = [](const WearSpot& w, std::int64_t bin) { return w.bin < bin; };
+template <typename Block>
+bool key_below(const Block& b, std::int64_t key) {
+  return b.key < key;
+}
 
 }  // namespace
 
@@ -26,8 +30,9 @@ void WearRecord::clear() {
 
 void WearRecord::refresh(Block& b) {
   double most = -std::numeric_limits<double>::infinity();
-  for (const WearSpot& w : b.spots)
+  for (const WearSpot& w : b.spots) {
     most = std::max(most, std::isnan(w.worn_m3) ? std::numeric_limits<double>::infinity() : w.worn_m3);
+  }
   b.most_m3 = most;
 }
 
@@ -50,8 +55,7 @@ void WearRecord::put(const WearSpot& spot) {
 void WearRecord::spots_in(std::int64_t b0, std::int64_t b1, std::vector<WearSpot>& out) const {
   out.clear();
   const std::int64_t k0 = key_of(b0), k1 = key_of(b1);
-  auto b = std::lower_bound(blocks_.begin(), blocks_.end(), k0,
-                            [](const Block& x, std::int64_t key) { return x.key < key; });
+  auto b = std::lower_bound(blocks_.begin(), blocks_.end(), k0, key_below<Block>);
   for (; b != blocks_.end() && b->key <= k1; ++b) {
     for (auto w = std::lower_bound(b->spots.begin(), b->spots.end(), b0, kBinBelow);
          w != b->spots.end() && w->bin <= b1; ++w) {
@@ -66,10 +70,8 @@ void WearRecord::replace(std::int64_t b0, std::int64_t b1, const std::vector<Wea
   // The blocks from b0's on and the stretch's spots walked together, key by key: each block the
   // range touches has its spots in the range swapped for the stretch's of its key; a key only
   // the stretch has gets a new block; a block left empty goes.
-  std::size_t at =
-      static_cast<std::size_t>(std::lower_bound(blocks_.begin(), blocks_.end(), key_of(b0),
-                                                [](const Block& x, std::int64_t key) { return x.key < key; }) -
-                               blocks_.begin());
+  std::size_t at = static_cast<std::size_t>(
+      std::lower_bound(blocks_.begin(), blocks_.end(), key_of(b0), key_below<Block>) - blocks_.begin());
   std::size_t s = 0;
   for (;;) {
     const bool block = at < blocks_.size() && blocks_[at].key <= k1;

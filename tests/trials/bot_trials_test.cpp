@@ -79,10 +79,10 @@ TEST(StandardMatchTrial, ALineThatNoStepShortensDoesNotSpendTheProjectionsBudget
   // kite and line come down; lying crumpled on the ground, a segment of the line stayed
   // stretched at 1.75e-4 (over the line's 1e-6 tolerance), its row held at its bound by the
   // solve, and each of the flier's projections ran all twelve iterations from the match's 90th
-  // second on without moving it (48 a tick: the substep's own and the ground's, two substeps). An iteration that
-  // starts as stretched as the one before ends them (fast_projection.cpp): over seconds 90-100
-  // the fliers down with a cut line may not average half that budget, and every line stays
-  // within the 1 % it is held to (issue #2).
+  // second on without moving it: 48 a tick (the substep's own and the ground's, two substeps).
+  // An iteration that starts as stretched as the one before ends them (fast_projection.cpp):
+  // over seconds 90-100 the fliers down with a cut line may not average half that budget, and
+  // every line stays within the 1 % it is held to (issue #2).
   Match m = make_match(standard_match(8, 1), test::aero());
   m.model.wind.solver.threads = 1;
   std::vector<BotKind> kinds;
@@ -114,8 +114,8 @@ TEST(StandardMatchTrial, ALineThatNoStepShortensDoesNotSpendTheProjectionsBudget
     worst = std::max(worst, r.max_line_strain);
     for (std::size_t i = 0; i < kinds.size(); ++i) iterations[i] += r.projection_iterations[i];
   }
-  // The flier (or fliers) cut and down by then, whose lines lie on the ground: the situation the
-  // test is for. (Those still flying project again in the contacts' rounds and their ticks' retries.)
+  // The fliers cut and down by then, whose lines lie on the ground: the situation the test is
+  // for (those still flying project again in the contacts' rounds and their ticks' retries).
   ASSERT_GE(std::count(down_and_cut.begin(), down_and_cut.end(), 1), 1);
   const int budget = m.model.projection.max_iterations * 2 * m.model.substeps;  // two projections a substep
   for (std::size_t i = 0; i < kinds.size(); ++i) {

@@ -3,8 +3,8 @@
 // spot that may break (cut_lines.cpp) then reads only the stretches worn enough, and a deposit
 // rewrites only its own stretches: a line let out through contacts lays a spot a millimetre, and
 // in the standard match a record holds 20 000 of them after 40 s, which a scan of every spot each
-// tick had made a seventh of the step and moving the record's tail for each deposit's new spots
-// (one array) 3 % of it over 150 s.
+// tick had made a seventh of the step, and moving the tail of a record kept as one array for
+// each deposit's new spots 3.6 % of it over 150 s.
 #pragma once
 
 #include <cstddef>
