@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdint>
 #include <cstdlib>
 
 #include "kenka/bots.hpp"
@@ -42,13 +43,16 @@ struct StandardMatchRun {
     c.rules.match_s = 3600.0;
     return kenka::make_match(c, aero);
   }
-  void second() {
+  // Returns how many of its ticks were run again with finer substeps.
+  int second() {
     const int players = static_cast<int>(kinds.size());
+    int refined = 0;
     for (int t = 0; t < 120; ++t) {
       kenka::Inputs in;
       for (int i = 0; i < players; ++i) in.players.push_back(kenka::bot_input(kinds[i], m.model, m.state, i, settings));
-      kenka::step(m.model, m.state, in);
+      refined += kenka::step(m.model, m.state, in).refined_ticks > 0 ? 1 : 0;
     }
+    return refined;
   }
 };
 
@@ -78,33 +82,49 @@ void BM_StandardMatch(benchmark::State& bench) {
 void BM_StandardMatchWindAhead(benchmark::State& bench) {
   standard_match_benchmark(bench, true);
 }
-// The standard match's first minute from the start, on one core, at 8 and 16 kites:
-// BM_StandardMatch times its seconds 2 to 4, before most lines have met; here the contacts, the
-// wear and the tangles of the fight are in. Reported beside the mean: the slowest simulated
-// second.
-void BM_StandardMatchFirstMinute(benchmark::State& bench) {
+// The standard match from its start, on one core: BM_StandardMatch times its seconds 2 to 4,
+// before most lines have met; here the contacts, the wear and the tangles of the fight are in.
+// The first minute at 8 and 16 kites; two minutes at 8, whose seconds 70-110 hold a tangle of
+// five lines hooked round each other (bench/RESULTS.md, session 18), which the first minute does
+// not. Reported beside the mean: the slowest simulated second, the slowest ten-second window
+// and the ticks run again with finer substeps (step.cpp's retries).
+void standard_match_from_start(benchmark::State& bench, int seconds) {
   const kenka::AeroTable aero = kenka::AeroTable::load(kenka::asset_dir() + "/aero/flat_kite.aero");
-  constexpr int kSeconds = 60;
+  constexpr int kWindow_s = 10;
   kenka::StageProfile profile;
   profile.now_s = now_s;
-  double slowest_s = 0.0;
+  double slowest_s = 0.0, slowest_window_s = 0.0;
+  std::int64_t refined = 0;
   for (auto _ : bench) {
     bench.PauseTiming();
     StandardMatchRun run(static_cast<int>(bench.range(0)), false, aero);
     kenka::set_stage_profile(&profile);
     bench.ResumeTiming();
-    for (int s = 0; s < kSeconds; ++s) {
+    double window_start = now_s();
+    for (int s = 0; s < seconds; ++s) {
       const double t0 = now_s();
-      run.second();
+      refined += run.second();
       slowest_s = std::max(slowest_s, now_s() - t0);
+      if ((s + 1) % kWindow_s == 0) {
+        slowest_window_s = std::max(slowest_window_s, now_s() - window_start);
+        window_start = now_s();
+      }
     }
     kenka::set_stage_profile(nullptr);
   }
   bench.counters["ms_per_sim_s"] =
-      benchmark::Counter(kSeconds / 1e3, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
-  bench.counters["x_real_time"] = benchmark::Counter(kSeconds, benchmark::Counter::kIsIterationInvariantRate);
+      benchmark::Counter(seconds / 1e3, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  bench.counters["x_real_time"] = benchmark::Counter(seconds, benchmark::Counter::kIsIterationInvariantRate);
   bench.counters["slowest_s_ms"] = 1e3 * slowest_s;
+  bench.counters["slowest_10s_ms_per_s"] = 1e3 * slowest_window_s / kWindow_s;
+  bench.counters["refined_ticks"] = static_cast<double>(refined) / static_cast<double>(bench.iterations());
   stage_shares(bench, profile);
+}
+void BM_StandardMatchFirstMinute(benchmark::State& bench) {
+  standard_match_from_start(bench, 60);
+}
+void BM_StandardMatchTwoMinutes(benchmark::State& bench) {
+  standard_match_from_start(bench, 120);
 }
 
 // A recorded match re-simulated from its start with its recorded inputs, on one core, the
@@ -169,6 +189,7 @@ BENCHMARK(BM_StandardMatchFirstMinute)
     ->Unit(benchmark::kSecond)
     ->Iterations(1)
     ->UseRealTime();
+BENCHMARK(BM_StandardMatchTwoMinutes)->ArgName("kites")->Arg(8)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
 BENCHMARK(BM_StandardMatch)
     ->ArgName("kites")
     ->Arg(2)
