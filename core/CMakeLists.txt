@@ -18,6 +18,7 @@ add_library(kenka_core
   src/kite_design.cpp
   src/kite_model.cpp
   src/line_contacts.cpp
+  src/joint_projection.cpp
   src/line_material.cpp
   src/match.cpp
   src/bots.cpp

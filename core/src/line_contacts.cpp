@@ -424,6 +424,7 @@ void line_contacts(const Model& model, State& state, std::vector<FlierScratch>& 
     stats.near[a * fliers + b] = stats.near[b * fliers + a] = 1;
   }
 
+  stats.touches.clear();
   std::vector<Hook>& hooks = state.contacts.hooks;
   // Where each crossing was at the start of the substep: the wear of this substep is laid
   // from there to where it is now (several segment pairs may hold one crossing).
@@ -514,6 +515,7 @@ void line_contacts(const Model& model, State& state, std::vector<FlierScratch>& 
     const double depth = r_sum - gap;
     const double lambda = push(q, n, depth);
     if (lambda <= 0.0) continue;
+    stats.touches.push_back({A.flier, A.chain, A.segment, t, B.flier, B.chain, B.segment, u, n, r_sum});
     // Friction: undo the contact's relative slide, within the cone.
     const Vec3 pa_prev = sa.x_prev[A.segment] + t * (sa.x_prev[A.segment + 1] - sa.x_prev[A.segment]);
     const Vec3 pb_prev = sb.x_prev[B.segment] + u * (sb.x_prev[B.segment + 1] - sb.x_prev[B.segment]);

@@ -163,6 +163,18 @@ constexpr int kSweptSegments = 4;
 // What the contacts found in one try of a tick, by flier (a segment pair's first flier, a kite
 // contact's kite), so that a tick run again for some fliers keeps what it found for the
 // others (step.cpp).
+// A line-on-line contact a contact pass pushed apart: segment `seg_a` of chain `slot_a` (a
+// scratch slot: 0 the line, 1 + t tail t, then the remnant) of flier `flier_a` at parameter t,
+// and the same for b at u; n points from a to b, and the two must stay r_sum apart along it.
+struct LineTouch {
+  int flier_a = 0, slot_a = 0, seg_a = 0;
+  double t = 0.0;
+  int flier_b = 0, slot_b = 0, seg_b = 0;
+  double u = 0.0;
+  Vec3 n = Vec3::Zero();
+  double r_sum_m = 0.0;
+};
+
 struct ContactStats {
   std::vector<int> line_contacts, kite_contacts;
   std::vector<double> max_penetration_m;
@@ -174,6 +186,7 @@ struct ContactStats {
   // swept[flier][1 + slot][block]: the broad phase's boxes of each kSweptSegments segments of
   // a chain over the substeps; [flier][0][0] the kite's.
   std::vector<std::vector<std::vector<SweptBox>>> swept;
+  std::vector<LineTouch> touches;  // the line-on-line contacts of the last pass
   explicit ContactStats(std::size_t fliers = 0)
       : line_contacts(fliers), kite_contacts(fliers), max_penetration_m(fliers), near(fliers * fliers), swept(fliers) {}
   // As ContactStats(fliers), keeping the buffers of the counts (step.cpp reuses one a tick).
@@ -185,6 +198,7 @@ struct ContactStats {
     wear.clear();
     near.assign(fliers * fliers, 0);
     swept.assign(fliers, {});
+    touches.clear();
   }
 };
 // Lays the tick's wear on the lines.
@@ -192,6 +206,11 @@ void apply_wear(const Model& model, State& state, const std::vector<WearDeposit>
 // `Again`: a second round in the same substep, after the lines were projected once more; it
 // lays no wear (the first round counted the substep's slide) and counts no contacts.
 enum class ContactPass { First, Again };
+
+// joint_projection.cpp: one Newton step of the lengths of the chains that `touches` name and
+// of those contacts together, for the fliers in `mask` (the contacts' extra rounds, step.cpp).
+void project_touching_chains(const Model& model, State& state, std::vector<FlierScratch>& scratch,
+                             const std::vector<LineTouch>& touches, const std::vector<std::uint8_t>& mask);
 // `active` (one flag a flier), when given: only those fliers touch, each other alone (a retry of
 // some fliers, step.cpp); the hooks between the others are left as they are.
 void line_contacts(const Model& model, State& state, std::vector<FlierScratch>& scratch, double h, ContactStats& stats,

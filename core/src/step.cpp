@@ -81,11 +81,16 @@ void advance_flier(const Model& model, const State& state, const FlierModel& fm,
 
 // Stage 6: the fliers touch. Contacts that leave a line stretched (lines pressed into each
 // other, a fast line stopped by another) get more rounds of the projection and the contacts,
-// block Gauss-Seidel sweeps between the two kinds of constraint: much cheaper than running the
-// tick again with finer substeps. One round is mostly enough; in a replay of 8 remote bots
-// (30 s) 48 substeps needed a second, 21 a third, 13 a fourth and 8 more than four. The rounds
-// are for the stretched fliers' islands alone: the others' contacts are done (in a 16-player
-// match of remote bots, rounds for all sixteen had been most of the step).
+// each begun by one step of the touching lines' lengths and their contacts together
+// (joint_projection.cpp): much cheaper than running the tick again with finer substeps. Taken
+// in turn alone, the two kinds of constraint undid each other where lines hang hooked round
+// each other: in the standard match's tangle of five lines (seconds 70-110) each round took
+// back a few per cent of the stretch, and most ticks were run again (883 of the 1200 of seconds
+// 80-90; with the joint step 18 retries instead of 1137). Before it, one round had mostly been
+// enough elsewhere: in a replay of 8 remote bots (30 s) 48 substeps needed a second, 21 a
+// third, 13 a fourth and 8 more than four. The rounds are for the stretched fliers' islands
+// alone: the others' contacts are done (in a 16-player match of remote bots, rounds for all
+// sixteen had been most of the step).
 // `mask`: the fliers of a retry (null: all).
 void touch(const Model& model, State& state, std::vector<detail::FlierScratch>& scratch, double h,
            detail::ContactStats& stats, const std::vector<std::uint8_t>& active,
@@ -107,6 +112,7 @@ void touch(const Model& model, State& state, std::vector<detail::FlierScratch>& 
       }
       for (std::size_t i = 0; i < fliers; ++i) rounds[i] = active[i] && stretched_island[island[i]];
     }
+    detail::project_touching_chains(model, state, scratch, stats.touches, rounds);
     for (std::size_t i = 0; i < fliers; ++i) {
       if (rounds[i]) detail::fast_projection(model, model.fliers[i], state.fliers[i], scratch[i], h);
     }

@@ -74,15 +74,21 @@ TEST(FighterTrial, AFighterCutsAFlierInSixOfTenMatches) {
   EXPECT_GE(cuts, 6) << log;
 }
 
-TEST(StandardMatchTrial, ALineThatNoStepShortensDoesNotSpendTheProjectionsBudget) {
-  // The benchmark's match (match.hpp) at 8 kites: a flier is cut in its first seconds and its
-  // kite and line come down; lying crumpled on the ground, a segment of the line stayed
-  // stretched at 1.75e-4 (over the line's 1e-6 tolerance), its row held at its bound by the
-  // solve, and each of the flier's projections ran all twelve iterations from the match's 90th
-  // second on without moving it: 48 a tick (the substep's own and the ground's, two substeps).
-  // An iteration that starts as stretched as the one before ends them (fast_projection.cpp):
-  // over seconds 90-100 the fliers down with a cut line may not average half that budget, and
-  // every line stays within the 1 % it is held to (issue #2).
+TEST(StandardMatchTrial, ItsFirstHundredSecondsStayWithinTheStepsBudget) {
+  // The benchmark's match (match.hpp) at 8 kites, for two things it once spent most of its
+  // time on. A flier is cut in its first seconds and its kite and line come down; lying
+  // crumpled on the ground, a segment of the line stayed stretched at 1.75e-4 (over the line's
+  // 1e-6 tolerance), its row held at its bound by the solve, and each of the flier's
+  // projections ran all twelve iterations from the match's 90th second on without moving it:
+  // 48 a tick (the substep's own and the ground's, two substeps). An iteration that starts as
+  // stretched as the one before ends them (fast_projection.cpp): over seconds 90-100 the fliers
+  // down with a cut line may not average half that budget. And from the 70th second five lines
+  // hang hooked round each other; the projection and the contacts taken in turn left them
+  // stretched 5-8e-3 after every round, and 883 of the 1200 ticks of seconds 80-90 were run
+  // again with finer substeps (2134 of the 3600 of seconds 70-100). The rounds' joint step of
+  // the lines and their contacts (joint_projection.cpp) takes them back within the retries'
+  // bound: over seconds 70-100 at most one tick in twenty may be run again. Every line stays
+  // within the 1 % it is held to (issue #2).
   Match m = make_match(standard_match(8, 1), test::aero());
   m.model.wind.solver.threads = 1;
   std::vector<BotKind> kinds;
@@ -94,7 +100,7 @@ TEST(StandardMatchTrial, ALineThatNoStepShortensDoesNotSpendTheProjectionsBudget
   const BotSettings settings;
   std::vector<long> iterations(kinds.size(), 0);
   std::vector<std::uint8_t> down_and_cut(kinds.size(), 0);
-  long ticks = 0;
+  long ticks = 0, tangle_ticks = 0, refined = 0;
   double worst = 0.0;
   for (int t = 0; t < 100 * 120; ++t) {
     if (t == 90 * 120) {
@@ -109,19 +115,24 @@ TEST(StandardMatchTrial, ALineThatNoStepShortensDoesNotSpendTheProjectionsBudget
     const StepReport r = step(m.model, m.state, in);
     ASSERT_TRUE(r.ok()) << r.errors.front();
     ASSERT_EQ(r.projection_iterations.size(), kinds.size());
+    if (t < 70 * 120) continue;
+    ++tangle_ticks;
+    refined += r.refined_ticks > 0 ? 1 : 0;
+    worst = std::max(worst, r.max_line_strain);
     if (t < 90 * 120) continue;
     ++ticks;
-    worst = std::max(worst, r.max_line_strain);
     for (std::size_t i = 0; i < kinds.size(); ++i) iterations[i] += r.projection_iterations[i];
   }
-  // The fliers cut and down by then, whose lines lie on the ground: the situation the test is
-  // for (those still flying project again in the contacts' rounds and their ticks' retries).
+  // The fliers cut and down by then, whose lines lie on the ground: the situation the first
+  // half is for (those still flying project again in the contacts' rounds and their ticks'
+  // retries).
   ASSERT_GE(std::count(down_and_cut.begin(), down_and_cut.end(), 1), 1);
   const int budget = m.model.projection.max_iterations * 2 * m.model.substeps;  // two projections a substep
   for (std::size_t i = 0; i < kinds.size(); ++i) {
     if (!down_and_cut[i]) continue;
     EXPECT_LT(static_cast<double>(iterations[i]) / ticks, 0.5 * budget) << "flier " << i;
   }
+  EXPECT_LE(refined, tangle_ticks / 20) << "ticks run again over seconds 70-100";
   EXPECT_LE(worst, 1e-2);
 }
 
