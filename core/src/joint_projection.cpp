@@ -19,7 +19,7 @@
 // (slack) that the step would stretch joins, and the step is solved again. A chain's end on the
 // kite moves the kite through its effective mass there, as in the projection; the hand is held.
 // Friction is not in the step; the contact pass after it applies it as before (in the sawing
-// rig, line_contacts_test.cpp, the cuts come at the same time). Measured (bench/RESULTS.md,
+// rig, line_contacts_test.cpp, the cuts come within 0.04 s of when they came before). Measured (bench/RESULTS.md,
 // session 18): the tangle's seconds 80-90 from the same state took 0.38 of the time, with 18
 // retries instead of 1137 and the lines within 5.0e-3 instead of 8.0e-3.
 #include <algorithm>
@@ -101,7 +101,7 @@ struct Contact {
   double value = 0.0;  // n . (p_b - p_a) - r_sum: negative where they overlap
 };
 
-// Chain i's rows, and y = A^-1 C, for the segments now in the system.
+// A chain's rows, and y = A^-1 C, for the segments now in the system.
 void set_up_rows(Chain& ch) {
   const int n = ch.segments();
   const ChainScratch& cs = *ch.cs;
@@ -329,6 +329,8 @@ void project_touching_chains(const Model& model, State& state, std::vector<Flier
       }
       attach_to_kite(ch.ends, *ch.kite, *ch.c);
     }
+    // What each segment pulled, for the tensions and the projection's bound; a row the last
+    // solve still had pushing counts as giving back what it had pulled, no more.
     for (int i = 0; i < n; ++i) {
       if (ch.row[i]) ch.cs->impulse_sum[i] += std::max(ch.mu[i], -ch.cs->impulse_sum[i]);
     }

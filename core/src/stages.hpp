@@ -160,9 +160,6 @@ struct SweptBox {
 // against all, fine enough that a line's box is not the whole sky.
 constexpr int kSweptSegments = 4;
 
-// What the contacts found in one try of a tick, by flier (a segment pair's first flier, a kite
-// contact's kite), so that a tick run again for some fliers keeps what it found for the
-// others (step.cpp).
 // A line-on-line contact a contact pass pushed apart: segment `seg_a` of chain `slot_a` (a
 // scratch slot: 0 the line, 1 + t tail t, then the remnant) of flier `flier_a` at parameter t,
 // and the same for b at u; n points from a to b, and the two must stay r_sum apart along it.
@@ -175,6 +172,9 @@ struct LineTouch {
   double r_sum_m = 0.0;
 };
 
+// What the contacts found in one try of a tick, by flier (a segment pair's first flier, a kite
+// contact's kite), so that a tick run again for some fliers keeps what it found for the
+// others (step.cpp).
 struct ContactStats {
   std::vector<int> line_contacts, kite_contacts;
   std::vector<double> max_penetration_m;
