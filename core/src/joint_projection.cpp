@@ -38,12 +38,6 @@ constexpr int kSolves = 3;                  // the step, and again twice at most
 constexpr int kSweeps = 30;                 // projected Gauss-Seidel over the contacts
 constexpr double kMostMovedPerOff = 100.0;  // see the end of project_touching_chains
 
-ChainState* chain_in(FlierState& f, int slot) {
-  if (slot == 0) return &f.line;
-  if (slot <= static_cast<int>(f.tails.size())) return &f.tails[slot - 1];
-  return f.line_cut ? &f.remnant : nullptr;
-}
-
 // W_j v: the node's inverse mass across and along the chain (integrate.cpp).
 Vec3 apply_w(const ChainScratch& cs, int j, const Vec3& v) {
   const Vec3& t = cs.tangent[j];
@@ -165,7 +159,7 @@ void project_touching_chains(const Model& model, State& state, std::vector<Flier
     for (std::size_t k = 0; k < used; ++k) {
       if (chains[k].flier == flier && chains[k].slot == slot) return static_cast<int>(k);
     }
-    ChainState* c = chain_in(state.fliers[flier], slot);
+    ChainState* c = chain_of(state.fliers[flier], slot);
     if (!c || c->segments() < 1) return -1;
     if (chains.size() <= used) chains.emplace_back();
     Chain& ch = chains[used];

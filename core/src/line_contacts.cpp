@@ -50,14 +50,6 @@ struct Ref {
   int segment = 0;
 };
 
-const ChainState* chain_of(const FlierState& f, int slot) {
-  if (slot == 0) return &f.line;
-  if (slot <= static_cast<int>(f.tails.size())) return &f.tails[slot - 1];
-  return f.line_cut ? &f.remnant : nullptr;
-}
-ChainState* chain_of(FlierState& f, int slot) {
-  return const_cast<ChainState*>(chain_of(static_cast<const FlierState&>(f), slot));
-}
 bool is_line(const FlierState& f, int slot) {
   return slot == 0 || slot == static_cast<int>(1 + f.tails.size());
 }

@@ -82,6 +82,15 @@ inline std::size_t remnant_slot(const FlierState& s) {
 inline ChainEnds tail_ends(const FlierModel& f, std::size_t i) {
   return {true, false, false, f.kite.tails[i].anchor_body};
 }
+// The chain in scratch slot `slot`; null for the remnant's slot before a cut.
+inline const ChainState* chain_of(const FlierState& f, int slot) {
+  if (slot == 0) return &f.line;
+  if (slot <= static_cast<int>(f.tails.size())) return &f.tails[slot - 1];
+  return f.line_cut ? &f.remnant : nullptr;
+}
+inline ChainState* chain_of(FlierState& f, int slot) {
+  return const_cast<ChainState*>(chain_of(static_cast<const FlierState&>(f), slot));
+}
 
 // flier_finite.cpp: every number of the flier's state is finite.
 bool flier_finite(const FlierState& f);
