@@ -38,10 +38,8 @@ void apply_kite_correction(const KiteModel& km, KiteBodyState& kite, KiteScratch
 
 namespace {
 
-// Nearly taut segments join the system too: a straight line at its rest length is taut, and
-// leaving such segments out would let each iteration straighten only a few of them. A joined
-// segment that would have to push is dropped.
-constexpr double kSlackStrain = 1e-3;
+// Nearly taut segments (kSlackStrain, stages.hpp) join the system too. A joined segment that
+// would have to push is dropped.
 
 struct ProjectionWork {
   std::vector<Vec3> grad;  // unit e_i: gradient of C_i with respect to x_{i+1}

@@ -33,7 +33,6 @@ namespace kenka::detail {
 
 namespace {
 
-constexpr double kSlackStrain = 1e-3;       // a segment this close to its length is taut (as the projection's)
 constexpr int kSolves = 3;                  // the step, and again twice at most with its segments changed
 constexpr int kSweeps = 30;                 // projected Gauss-Seidel over the contacts
 constexpr double kMostMovedPerOff = 100.0;  // see the end of project_touching_chains

@@ -82,6 +82,11 @@ inline std::size_t remnant_slot(const FlierState& s) {
 inline ChainEnds tail_ends(const FlierModel& f, std::size_t i) {
   return {true, false, false, f.kite.tails[i].anchor_body};
 }
+// A segment within this strain of its length (or longer) is taut: it joins the projections'
+// systems (fast_projection.cpp, joint_projection.cpp). A straight line at its rest length is
+// taut, and leaving such segments out would let each iteration straighten only a few of them.
+constexpr double kSlackStrain = 1e-3;
+
 // The chain in scratch slot `slot`; null for the remnant's slot before a cut.
 inline const ChainState* chain_of(const FlierState& f, int slot) {
   if (slot == 0) return &f.line;
