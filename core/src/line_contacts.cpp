@@ -81,32 +81,76 @@ fcl::Boxd kite_shape(const KiteModel& km, const KiteBodyState& kite, double thic
   return fcl::Boxd(size);
 }
 
-// A broad-phase object whose world box is set directly, to the very numbers FCL gives a Box of
-// that size placed there (Box::computeLocalAABB's half sides, then CollisionObject::computeAABB's
-// translation of them): without the box's bounds, radius and transform worked out each time
-// for a shape that nothing else reads.
-class BoundsObject : public fcl::CollisionObjectd {
- public:
-  explicit BoundsObject(const std::shared_ptr<fcl::CollisionGeometryd>& g) : fcl::CollisionObjectd(g) {}
-  void set_bounds(const Vec3& lo, const Vec3& hi) {
-    const Vec3 half = 0.5 * (hi - lo), centre = 0.5 * (lo + hi);
-    aabb.min_ = -half;
-    aabb.min_ += centre;
-    aabb.max_ = half;
-    aabb.max_ += centre;
-  }
+// A leaf's world box set directly, to the very numbers FCL gives a Box of that size placed there
+// (Box::computeLocalAABB's half sides, then CollisionObject::computeAABB's translation of them):
+// without the box's bounds, radius and transform worked out each time for a shape that nothing
+// else reads.
+void set_box(fcl::AABBd& box, const Vec3& lo, const Vec3& hi) {
+  const Vec3 half = 0.5 * (hi - lo), centre = 0.5 * (lo + hi);
+  box.min_ = -half;
+  box.min_ += centre;
+  box.max_ = half;
+  box.max_ += centre;
+}
+
+// The chains (and kites) of a substep's broad phase in order, each with its segments' margin.
+struct Span {
+  int flier = 0;
+  int chain = 0;  // as in Ref
+  int segments = 0;
+  double margin_m = 0.0;
 };
 
+using TreeNode = fcl::detail::NodeBase<fcl::AABBd>;
+
 struct Broadphase {
+  std::vector<Span> spans;  // what the objects below were made for (margins aside)
   std::vector<Ref> refs;
   std::shared_ptr<fcl::CollisionGeometryd> shape;  // a unit box for all: the objects' shapes are never read
-  std::vector<std::unique_ptr<BoundsObject>> objects;
+  std::vector<std::unique_ptr<fcl::CollisionObjectd>> objects;
   // One tree per flier (in the order of refs), the trees met pairwise: a flier's own segments
   // overlap their neighbours', and one tree of all had spent most of its search on those pairs,
   // which are of no interest.
   std::vector<std::unique_ptr<fcl::DynamicAABBTreeCollisionManagerd>> managers;
+  // Each ref's leaf box in its tree, and every tree's inner nodes children first: the trees are
+  // refitted here (see refit below).
+  std::vector<fcl::AABBd*> leaf_box;
+  std::vector<TreeNode*> inner;
   std::vector<std::tuple<int, int>> pairs;
 };
+
+// The leaves' boxes and the inner nodes of `root`'s tree, each inner node after its children.
+void index_tree(TreeNode* root, Broadphase& bp) {
+  std::vector<std::pair<TreeNode*, bool>> stack{{root, false}};
+  while (!stack.empty()) {
+    auto [node, children_done] = stack.back();
+    stack.pop_back();
+    if (node->isLeaf()) {
+      const auto* object = static_cast<fcl::CollisionObjectd*>(node->data);
+      bp.leaf_box[static_cast<std::size_t>(reinterpret_cast<std::intptr_t>(object->getUserData()))] = &node->bv;
+    } else if (children_done) {
+      bp.inner.push_back(node);
+    } else {
+      stack.push_back({node, true});
+      stack.push_back({node->children[1], false});
+      stack.push_back({node->children[0], false});
+    }
+  }
+}
+
+// What FCL's DynamicAABBTreeCollisionManager::update() does once the leaves' boxes are set (a
+// refit, each inner node the union of its children, AABB::operator+), without its walk of an
+// unordered map to copy each object's box to its leaf and a walk of the tree for its height:
+// those, with the calls into the library for each box, had been as much as the search for the
+// pairs (16 fliers, 110 s: 2.9 s of update against 2.7 s of collide). The tree is never
+// rebalanced: FCL's update would not either (a refit keeps the height it was built with).
+void refit(const Broadphase& bp) {
+  for (TreeNode* node : bp.inner) {
+    const fcl::AABBd &a = node->children[0]->bv, &b = node->children[1]->bv;
+    node->bv.min_ = a.min_.cwiseMin(b.min_);
+    node->bv.max_ = a.max_.cwiseMax(b.max_);
+  }
+}
 
 bool collect_pair(fcl::CollisionObjectd* o1, fcl::CollisionObjectd* o2, void* data) {
   auto* bp = static_cast<Broadphase*>(data);
@@ -312,9 +356,8 @@ void line_contacts(const Model& model, State& state, std::vector<FlierScratch>& 
   // could meet before the next substep are found (a pair's margins add up to twice what its
   // two chains moved). Each chain its own: one jerked line's margin, up to 2 m, given to every
   // segment had made most of them overlap their neighbours'. A kite takes its flier's largest.
-  std::vector<Ref> refs;
-  thread_local std::vector<double> margins;  // per ref
-  margins.clear();
+  thread_local std::vector<Span> spans;
+  spans.clear();
   const auto margin_of = [](double moved_m) { return std::min(2.0 * moved_m, 2.0) + 0.01; };
   for (std::size_t i = 0; i < state.fliers.size(); ++i) {
     const FlierState& f = state.fliers[i];
@@ -324,34 +367,39 @@ void line_contacts(const Model& model, State& state, std::vector<FlierScratch>& 
     double flier_moved = 0.0;
     for (int slot = 0; slot < slots; ++slot) {
       const ChainState* c = chain_of(f, slot);
-      if (!c) continue;
+      if (!c || c->segments() == 0) continue;
       const ChainScratch& cs = scratch[i].chains[slot];
-      double moved = 0.0;
-      for (std::size_t j = 0; j < c->x.size(); ++j) moved = std::max(moved, (c->x[j] - cs.x_prev[j]).norm());
+      // The largest squared move, then its root: the same number as the largest root.
+      double moved_sq = 0.0;
+      for (std::size_t j = 0; j < c->x.size(); ++j)
+        moved_sq = std::max(moved_sq, (c->x[j] - cs.x_prev[j]).squaredNorm());
+      const double moved = std::sqrt(moved_sq);
       flier_moved = std::max(flier_moved, moved);
-      for (int s = 0; s < c->segments(); ++s) {
-        refs.push_back({static_cast<int>(i), slot, s});
-        margins.push_back(margin_of(moved));
-      }
+      spans.push_back({static_cast<int>(i), slot, c->segments(), margin_of(moved)});
     }
-    refs.push_back({static_cast<int>(i), -1, 0});
-    margins.push_back(margin_of(flier_moved));
+    spans.push_back({static_cast<int>(i), -1, 1, margin_of(flier_moved)});
   }
-  const bool same = refs.size() == bp.refs.size() &&
-                    std::equal(refs.begin(), refs.end(), bp.refs.begin(), [](const Ref& a, const Ref& b) {
-                      return a.flier == b.flier && a.chain == b.chain && a.segment == b.segment;
+  const bool same = spans.size() == bp.spans.size() &&
+                    std::equal(spans.begin(), spans.end(), bp.spans.begin(), [](const Span& a, const Span& b) {
+                      return a.flier == b.flier && a.chain == b.chain && a.segments == b.segments;
                     });
   if (!same) {
+    bp.spans = spans;
+    bp.refs.clear();
+    for (const Span& sp : spans) {
+      for (int seg = 0; seg < sp.segments; ++seg) bp.refs.push_back({sp.flier, sp.chain, sp.chain < 0 ? 0 : seg});
+    }
     bp.managers.clear();
     bp.objects.clear();
-    bp.refs = refs;
+    bp.inner.clear();
+    bp.leaf_box.assign(bp.refs.size(), nullptr);
     if (!bp.shape) bp.shape = std::make_shared<fcl::Boxd>(1.0, 1.0, 1.0);
     std::vector<fcl::CollisionObjectd*> raw;
-    for (std::size_t r = 0; r < refs.size(); ++r) {
-      bp.objects.push_back(std::make_unique<BoundsObject>(bp.shape));
+    for (std::size_t r = 0; r < bp.refs.size(); ++r) {
+      bp.objects.push_back(std::make_unique<fcl::CollisionObjectd>(bp.shape));
       bp.objects.back()->setUserData(reinterpret_cast<void*>(static_cast<std::intptr_t>(r)));
       raw.push_back(bp.objects.back().get());
-      if (r + 1 == refs.size() || refs[r + 1].flier != refs[r].flier) {
+      if (r + 1 == bp.refs.size() || bp.refs[r + 1].flier != bp.refs[r].flier) {
         bp.managers.push_back(std::make_unique<fcl::DynamicAABBTreeCollisionManagerd>());
         // Refitted each substep, not rebalanced: a chain's segments stay each other's
         // neighbours, so the tree built here stays a good one, and a refit keeps its height (no
@@ -361,6 +409,7 @@ void line_contacts(const Model& model, State& state, std::vector<FlierScratch>& 
         bp.managers.back()->tree_incremental_balance_pass = 0;
         bp.managers.back()->registerObjects(raw);
         bp.managers.back()->setup();
+        index_tree(bp.managers.back()->getTree().getRoot(), bp);
         raw.clear();
       }
     }
@@ -369,36 +418,40 @@ void line_contacts(const Model& model, State& state, std::vector<FlierScratch>& 
   // as an axis-aligned box: FCL bounds a rotated shape by its bounding sphere's cube (for a
   // segment along a diagonal several times the volume, so several times the candidate pairs),
   // and finding the capsule's rotation cost as much as the rest of the update. The narrow phase
-  // still meets the capsules and boxes themselves.
-  for (std::size_t r = 0; r < bp.refs.size(); ++r) {
-    const Ref& ref = bp.refs[r];
-    const FlierState& f = state.fliers[ref.flier];
-    Vec3 lo, hi;
-    if (ref.chain < 0) {
+  // still meets the capsules and boxes themselves. A chain at a time: its radius, margin and
+  // swept boxes looked up once, not for each segment.
+  std::size_t r = 0;
+  for (const Span& sp : spans) {
+    const FlierState& f = state.fliers[sp.flier];
+    std::vector<std::vector<SweptBox>>& swept = stats.swept[sp.flier];
+    const std::size_t slot = static_cast<std::size_t>(sp.chain + 1);
+    if (swept.size() <= slot) swept.resize(slot + 1);
+    std::vector<SweptBox>& boxes = swept[slot];
+    if (sp.chain < 0) {
       Vec3 centre, size;
-      kite_box(model.fliers[ref.flier].kite, cm.kite_thickness_m, centre, size);
+      kite_box(model.fliers[sp.flier].kite, cm.kite_thickness_m, centre, size);
       const Mat3 rot = f.kite.q.toRotationMatrix();
       const Vec3 mid = f.kite.x + rot * centre;
-      const Vec3 half = rot.cwiseAbs() * (0.5 * size) + Vec3::Constant(margins[r]);
-      lo = mid - half;
-      hi = mid + half;
-    } else {
-      const ChainState& c = *chain_of(f, ref.chain);
-      const Vec3& a = c.x[ref.segment];
-      const Vec3& b = c.x[ref.segment + 1];
-      const Vec3 grow = Vec3::Constant(radius_of(model, f, ref.flier, ref.chain) + margins[r]);
-      lo = a.cwiseMin(b) - grow;
-      hi = a.cwiseMax(b) + grow;
+      const Vec3 half = rot.cwiseAbs() * (0.5 * size) + Vec3::Constant(sp.margin_m);
+      const Vec3 lo = mid - half, hi = mid + half;
+      if (boxes.empty()) boxes.resize(1);
+      boxes[0].grow(lo, hi);
+      set_box(*bp.leaf_box[r++], lo, hi);
+      continue;
     }
-    std::vector<std::vector<SweptBox>>& swept = stats.swept[ref.flier];
-    const std::size_t slot = static_cast<std::size_t>(ref.chain + 1);
-    const std::size_t block = ref.chain < 0 ? 0 : static_cast<std::size_t>(ref.segment / kSweptSegments);
-    if (swept.size() <= slot) swept.resize(slot + 1);
-    if (swept[slot].size() <= block) swept[slot].resize(block + 1);
-    swept[slot][block].grow(lo, hi);
-    bp.objects[r]->set_bounds(lo, hi);
+    const ChainState& c = *chain_of(f, sp.chain);
+    const Vec3 grow = Vec3::Constant(radius_of(model, f, sp.flier, sp.chain) + sp.margin_m);
+    const auto blocks = static_cast<std::size_t>((sp.segments + kSweptSegments - 1) / kSweptSegments);
+    if (boxes.size() < blocks) boxes.resize(blocks);
+    for (int seg = 0; seg < sp.segments; ++seg, ++r) {
+      const Vec3& a = c.x[seg];
+      const Vec3& b = c.x[seg + 1];
+      const Vec3 lo = a.cwiseMin(b) - grow, hi = a.cwiseMax(b) + grow;
+      boxes[static_cast<std::size_t>(seg / kSweptSegments)].grow(lo, hi);
+      set_box(*bp.leaf_box[r], lo, hi);
+    }
   }
-  for (auto& m : bp.managers) m->update();
+  refit(bp);
   // 2. candidate pairs from different fliers, in a fixed order (the trees' own order depends
   // on their history; the results must not)
   bp.pairs.clear();
