@@ -138,7 +138,9 @@ Flight make_flight(const FlyScenario& s, const AeroTable& aero) {
     }
     const double wind_dt = m.dt_s * m.wind.ticks_per_step;
     const auto spinup = static_cast<int>(std::lround(s.wind_spinup_s / wind_dt));
-    for (int i = 0; i < spinup; ++i) wind_step(m.wind.grid, f.state.wind, m.wind.inflow, wind_dt, m.wind.solver);
+    WindSolverSettings spinup_solver = m.wind.solver;
+    spinup_solver.measure_divergence = false;  // nobody reads it: a pass over the grid a step saved
+    for (int i = 0; i < spinup; ++i) wind_step(m.wind.grid, f.state.wind, m.wind.inflow, wind_dt, spinup_solver);
   }
 
   add_flier(s, f);
