@@ -393,7 +393,9 @@ int project_wind(const WindGridModel& g, const WindInflow& inflow, WindGridState
         return loop.sum_a();
       };
       double rz = precondition();
-      p = z;
+      // p = z, by taking z's vector (the next precondition writes every row of z again, and the
+      // ghost cells of both are zeros): a copy of the whole grid saved.
+      p.swap(z);
       for (it = 1; it <= settings.max_iterations; ++it) {
         loop.dot(p.data(), q.data(), [&](int r0, int r1) { apply_poisson(L, p.data(), q.data(), r0, r1, wide); });
         const double pq = loop.sum_a();
