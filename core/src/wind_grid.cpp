@@ -286,7 +286,17 @@ void sample_wind_batch(const WindGridModel& g, const WindGridState& s, const std
   const bool wide = wide_kernels_available();
   detail::parallel_chunks(threads, points.size(), [&](std::size_t b, std::size_t e, int) {
 #if KENKA_AVX2_KERNELS
-    if (wide) b = sample_wind4(g, s, points.data(), out.data(), b, e);
+    if (wide) {
+      const std::size_t first = b;
+      b = sample_wind4(g, s, points.data(), out.data(), b, e);
+      // The last one to three points as a block of four ending with them, the points before
+      // them worked out again to the same values: a line's 101 nodes had left one to the plain
+      // path, and a tail's up to three, about an eighth of the chains' sampling time.
+      if (b < e && e - b < 4 && e - first >= 4) {
+        const std::size_t last = e - 4;
+        if (sample_wind4(g, s, points.data(), out.data(), last, e) == e) b = e;
+      }
+    }
 #endif
     for (std::size_t i = b; i < e; ++i) out[i] = sample_wind(g, s, points[i]);
   });
