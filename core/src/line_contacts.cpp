@@ -367,7 +367,7 @@ void line_contacts(const Model& model, State& state, std::vector<FlierScratch>& 
     double flier_moved = 0.0;
     for (int slot = 0; slot < slots; ++slot) {
       const ChainState* c = chain_of(f, slot);
-      if (!c || c->segments() == 0) continue;
+      if (!c) continue;
       const ChainScratch& cs = scratch[i].chains[slot];
       // The largest squared move, then its root: the same number as the largest root.
       double moved_sq = 0.0;
@@ -375,7 +375,7 @@ void line_contacts(const Model& model, State& state, std::vector<FlierScratch>& 
         moved_sq = std::max(moved_sq, (c->x[j] - cs.x_prev[j]).squaredNorm());
       const double moved = std::sqrt(moved_sq);
       flier_moved = std::max(flier_moved, moved);
-      spans.push_back({static_cast<int>(i), slot, c->segments(), margin_of(moved)});
+      if (c->segments() > 0) spans.push_back({static_cast<int>(i), slot, c->segments(), margin_of(moved)});
     }
     spans.push_back({static_cast<int>(i), -1, 1, margin_of(flier_moved)});
   }
