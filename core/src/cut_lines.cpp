@@ -13,26 +13,6 @@ namespace {
 
 constexpr int kOverloadTicks = 3;  // 25 ms at 120 Hz
 
-// The first segment i whose material span [material_m[i + 1], material_m[i]] holds m, or
-// c.segments() where none does. Material coordinates fall from the hand (node 0) to the kite, so
-// "the span ends at or below m" is false and then true along the line: found by bisection. (A
-// walk from the hand for each spot worn enough to look at had been 4.7 % of seconds 80-110 of
-// the standard match at 16 kites, where every line has many such spots.)
-int segment_at(const ChainState& c, double m) {
-  const int n = c.segments();
-  int lo = 0, hi = n;  // the first i with material_m[i + 1] <= m lies in [lo, hi]
-  while (lo < hi) {
-    const int mid = lo + (hi - lo) / 2;
-    if (c.material_m[mid + 1] <= m) {
-      hi = mid;
-    } else {
-      lo = mid + 1;
-    }
-  }
-  if (lo < n && c.material_m[lo] >= m) return lo;
-  return n;
-}
-
 // Splits `c` at parameter tau of segment i: nodes [0, i] + cut point, and cut point + [i+1, n].
 void split_chain(const ChainState& c, int i, double tau, ChainState& lower, ChainState& upper) {
   const Vec3 x = c.x[i] + tau * (c.x[i + 1] - c.x[i]);

@@ -660,12 +660,6 @@ void line_contacts(const Model& model, State& state, std::vector<FlierScratch>& 
   // substep or two); lines that lie side by side no longer cross, and their hooks go. Two hooks
   // of one crossing (within kMatch_m along both lines) become one, the one met this substep
   // first: the count stays that of the crossings, however long lines lie tangled.
-  auto segment_at = [](const ChainState& c, double s_m) {
-    for (int i = 0; i < c.segments(); ++i) {
-      if (c.material_m[i] >= s_m && s_m >= c.material_m[i + 1]) return i;
-    }
-    return -1;
-  };
   struct Kept {
     Hook hook;
     int rank;  // 0 met this substep (or not this retry's to touch), 1 new, 2 kept unmet
@@ -681,7 +675,7 @@ void line_contacts(const Model& model, State& state, std::vector<FlierScratch>& 
     const ChainState* cb = chain_of(state.fliers[hk.flier_b], hk.chain_b);
     if (!ca || !cb) continue;
     const int ia = segment_at(*ca, hk.s_a_m), ib = segment_at(*cb, hk.s_b_m);
-    if (ia < 0 || ib < 0) continue;
+    if (ia == ca->segments() || ib == cb->segments()) continue;
     const Vec3 &a0 = ca->x[ia], &a1 = ca->x[ia + 1], &b0 = cb->x[ib], &b1 = cb->x[ib + 1];
     double t = 0.0, u = 0.0;
     if (segments_cross(a0, a1, b0, b1, t, u) && closest_points(a0, a1, b0, b1).distance < cm.hook_release_m) {

@@ -8,8 +8,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <vector>
 
 #include "fixture.hpp"
+#include "stages.hpp"
 
 namespace kenka {
 namespace {
@@ -75,6 +77,32 @@ TEST(Chain, StraightChainHasItsLengthAndMaterialCoordinates) {
   EXPECT_NEAR(max_strain(c), 0.0, 1e-12);
   EXPECT_DOUBLE_EQ(c.material_m.front(), 5.0);
   EXPECT_DOUBLE_EQ(c.material_m.back(), 0.0);
+}
+
+// detail::segment_at (stages.hpp) finds by bisection what a walk from the hand finds: the first
+// segment whose material span holds the coordinate, or segments() where none does. Uneven spans,
+// as reeling leaves them, one of them of no length; probes on the nodes, between them, and past
+// either end.
+TEST(Chain, SegmentAtMaterialFindsWhatAWalkFromTheHandFinds) {
+  ChainState c = make_straight_chain(Vec3(0, 0, 0), Vec3(0, 0, 10), 10.0, 7);
+  c.material_m = {12.5, 11.0, 10.9, 7.0, 7.0, 3.25, 1.0, 0.2};
+  auto walk = [](const ChainState& chain, double m) {
+    int i = 0;
+    while (i < chain.segments() && !(chain.material_m[i] >= m && m >= chain.material_m[i + 1])) ++i;
+    return i;
+  };
+  const std::vector<double> probes = {13.0, 12.5, 12.0, 11.0, 10.95, 10.9, 8.0, 7.0,
+                                      5.0,  3.25, 2.0,  1.0,  0.5,   0.2,  0.1, -1.0};
+  for (double m : probes) EXPECT_EQ(detail::segment_at(c, m), walk(c, m)) << m;
+  EXPECT_EQ(detail::segment_at(c, 7.0), 2);   // the first span that holds it
+  EXPECT_EQ(detail::segment_at(c, 13.0), 7);  // on the reel: none
+  EXPECT_EQ(detail::segment_at(c, 0.1), 7);   // past the kite: none
+  ChainState bare = c;
+  bare.x.resize(1);
+  bare.material_m = {5.0};
+  bare.rest_m.clear();
+  ASSERT_EQ(bare.segments(), 0);
+  EXPECT_EQ(detail::segment_at(bare, 5.0), 0);
 }
 
 }  // namespace
