@@ -38,9 +38,6 @@ void apply_kite_correction(const KiteModel& km, KiteBodyState& kite, KiteScratch
 
 namespace {
 
-// Nearly taut segments (kSlackStrain, stages.hpp) join the system too. A joined segment that
-// would have to push is dropped.
-
 struct ProjectionWork {
   std::vector<Vec3> grad;  // unit e_i: gradient of C_i with respect to x_{i+1}
   std::vector<double> c;   // constraint values
@@ -106,7 +103,8 @@ double project_chain_once(const KiteModel& km, const ChainEnds& ends, ChainState
     const double len = seg_len[i];
     c[i] = len - l;
     grad[i] = len > 0.0 ? Vec3(grad[i] * inv_len[i]) : Vec3::Zero();
-    // A slack segment that has pulled this substep joins too: it may give that back.
+    // Nearly taut segments (kSlackStrain) join the system, and a slack segment that has pulled
+    // this substep too: it may give that back. A joined row that would push is dropped below.
     active[i] = len > l * (1.0 - kSlackStrain) || cs.impulse_sum[i] > 0.0;
     any = any || active[i];
     all = all && active[i];
