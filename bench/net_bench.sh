@@ -5,6 +5,8 @@
 # interface's bytes per client (every packet of the match: RTPS headers, inputs, acknowledgements,
 # discovery, both ways) measured from /proc/net/dev.
 # usage: bench/net_bench.sh [PLAYERS] [SECONDS] [SNAPSHOT_HZ]   (after scripts/test.sh built it)
+# KENKA_HOST_ARGS and KENKA_BOT_ARGS add options to the host's and every bot's command line
+# (say KENKA_BOT_ARGS="--input-lead 1000" for inputs sent as soon as each snapshot comes).
 set -eu
 N=${1:-8}; S=${2:-20}; SNAP=${3:-60}; D=${KENKA_BENCH_DOMAIN:-40}
 K=${KENKA:-build/release/kenka}
@@ -15,7 +17,7 @@ before=$(lo)
 "$K" host --slots "$N" --id bench --domain "$D" --seconds "$S" --snapshot "$SNAP" --manja 0 ${KENKA_HOST_ARGS:-} --json > "$W/host.jsonl" &
 H=$!
 kinds=(fighter flier flier chaos)
-for i in $(seq "$N"); do "$K" bot --kind "${kinds[$((i % 4))]}" --domain "$D" --json > "$W/bot$i.json" & done
+for i in $(seq "$N"); do "$K" bot --kind "${kinds[$((i % 4))]}" --domain "$D" ${KENKA_BOT_ARGS:-} --json > "$W/bot$i.json" & done
 wait $H
 wait
 after=$(lo)

@@ -62,6 +62,10 @@ const char* kJoinHelp =
     "  --servo-priority N  the simulated device's servo thread: SCHED_FIFO priority 1-99\n"
     "                    (default 80, where the system allows), 0 for normal scheduling\n"
     "  --domain ID       DDS domain, 0..230 (default 0)\n"
+    "  --input-lead MS   send each input MS ms before the host's tick that takes it (default 3;\n"
+    "                    a tick or more: as soon as the snapshot before it has come). Less\n"
+    "                    latency, but too little for the network and this machine and inputs\n"
+    "                    miss their tick\n"
     "  --rejoin PLAYER:TOKEN   take back your player after a lost connection (the token is\n"
     "                    printed when you join)\n"
     "  --leave-after S   leave after S seconds (default: stay to the end)\n"
@@ -89,6 +93,8 @@ const char* kBotHelp =
     "                  summary then has the force loop's figures (see kenka join --help)\n"
     "  --force-scale B beta_F for it (default 0.012, the adult preset)\n"
     "  --domain ID     DDS domain, 0..230 (default 0)\n"
+    "  --input-lead MS send each input MS ms before the host's tick that takes it (default 3;\n"
+    "                  see kenka join --help)\n"
     "  --leave-after S leave after S seconds (default: stay to the end)\n"
     "  --timeout S     how long to look for the match (default 10)\n"
     "  --json          the summary as one JSON object\n"
@@ -354,6 +360,9 @@ void common(const Args& a, net::ClientSettings& cs) {
   cs.domain = static_cast<int>(a.integer_in("domain", 0, 0, 230));
   cs.find_timeout_s = a.num("timeout", 10.0);
   if (!(cs.find_timeout_s > 0.0 && cs.find_timeout_s <= 600.0)) throw UsageError("--timeout must be in (0, 600] s");
+  const double lead_ms = a.num("input-lead", 1e3 * cs.input_lead_s);
+  if (!(lead_ms >= 0.5 && lead_ms <= 1000.0)) throw UsageError("--input-lead must be 0.5 to 1000 ms");
+  cs.input_lead_s = 1e-3 * lead_ms;
 }
 
 }  // namespace
@@ -366,7 +375,8 @@ int join_command(const std::vector<std::string>& argv) {
   try {
     Args a(argv,
            {"match", "name", "device", "domain", "rejoin", "leave-after", "timeout", "assets", "force-preset",
-            "force-scale", "reach", "reel-speed", "legs", "hd-library", "force-log", "servo-priority", "gamepad"},
+            "force-scale", "reach", "reel-speed", "legs", "hd-library", "force-log", "servo-priority", "gamepad",
+            "input-lead"},
            {"json", "help"});
     if (a.has("help")) {
       std::fputs(kJoinHelp, stdout);
@@ -426,7 +436,8 @@ int bot_command(const std::vector<std::string>& argv) {
   BotSettings bs;
   try {
     Args a(argv,
-           {"match", "kind", "name", "seed", "domain", "leave-after", "timeout", "assets", "device", "force-scale"},
+           {"match", "kind", "name", "seed", "domain", "leave-after", "timeout", "assets", "device", "force-scale",
+            "input-lead"},
            {"json", "help"});
     if (a.has("help")) {
       std::fputs(kBotHelp, stdout);

@@ -5,6 +5,7 @@ add_library(kenka_client
   line_end_model.cpp
   match_client.cpp
   play_loop.cpp
+  tick_clock.cpp
   world_view.cpp
 )
 target_include_directories(kenka_client PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

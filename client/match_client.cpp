@@ -99,6 +99,7 @@ bool MatchClient::find_match() {
       config_text_ = s.config;
       phase_ = s.phase;
       tick_hz_ = std::max(1, s.tick_hz);
+      tick_clock_.set_tick_hz(tick_hz_);
       snapshot_hz_ = std::max(1, s.snapshot_hz);
       return true;
     }
@@ -198,6 +199,7 @@ bool MatchClient::poll() {
     if (s.tick > last_snapshot_tick_) {
       last_snapshot_tick_ = s.tick;
       last_snapshot_at_ = Clock::now();
+      tick_clock_.add(last_snapshot_at_, s.sent_us, s.tick);
     }
     const KiteView* own = player_ >= 0 ? world_->last().kite_of(player_) : nullptr;
     if (own && world_->last().tick == s.tick) {

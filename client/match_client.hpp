@@ -12,6 +12,7 @@
 
 #include "dds_util.hpp"
 #include "kenka/fight.hpp"
+#include "tick_clock.hpp"
 #include "topics.hpp"
 #include "world_view.hpp"
 
@@ -25,6 +26,9 @@ struct ClientSettings {
   double find_timeout_s = 10.0;  // for the announcement and the join reply
   std::uint64_t rejoin_token = 0;
   int rejoin_player = -1;
+  // How long before the host's tick that takes it each input is sent (play_loop.cpp). A tick
+  // or more: each input goes as soon as the snapshot before it has come.
+  double input_lead_s = 0.003;
 };
 
 struct ClientEvent {
@@ -47,6 +51,8 @@ struct HapticSample {
 
 class MatchClient {
  public:
+  using Clock = std::chrono::steady_clock;
+
   MatchClient(ClientSettings settings, const AeroTable& aero);
   ~MatchClient();
   MatchClient(const MatchClient&) = delete;
@@ -69,12 +75,16 @@ class MatchClient {
   void send(const PlayerInput& input, std::uint64_t tick);
   // The tick the host is about to step, estimated from the newest snapshot's arrival.
   std::uint64_t host_tick_estimate() const;
+  // When to send the input for the host's next tick: `lead_s` before that tick begins (by the
+  // snapshots' arrivals, tick_clock.hpp); now where no snapshot has come yet.
+  Clock::time_point input_due(double lead_s) const { return tick_clock_.due(Clock::now(), lead_s); }
   // The tick to show the world at: one snapshot interval behind the host, so that kites are
   // interpolated between two snapshots rather than held at the newest.
   double display_tick() const {
     return static_cast<double>(host_tick_estimate()) - tick_hz_ / static_cast<double>(snapshot_hz_);
   }
 
+  double input_lead_s() const { return set_.input_lead_s; }
   int player() const { return player_; }
   std::uint64_t token() const { return token_; }
   const std::string& match_id() const { return match_id_; }
@@ -101,7 +111,6 @@ class MatchClient {
   std::uint64_t haptic_bytes() const { return haptic_bytes_; }
 
  private:
-  using Clock = std::chrono::steady_clock;
   bool find_match();
   ClientSettings set_;
   const AeroTable& aero_;
@@ -124,6 +133,7 @@ class MatchClient {
   std::uint64_t serial_ = 0;
   std::uint64_t last_snapshot_tick_ = 0;
   Clock::time_point last_snapshot_at_;
+  TickClock tick_clock_;
   std::vector<double> latencies_ms_;
   std::uint64_t snapshot_bytes_ = 0, haptic_bytes_ = 0, rejected_snapshots_ = 0;
 };

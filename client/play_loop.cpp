@@ -35,7 +35,14 @@ PlaySummary play(MatchClient& c, const Controller& controller, const std::atomic
       out.why_over = "left after " + std::to_string(static_cast<int>(leave_after_s)) + " s";
       break;
     }
-    if (c.running() && c.world().has_snapshot() && c.player() >= 0) {
+    // Each input goes input_lead_s before the host's tick that takes it, not as soon as the
+    // snapshot before it has come: it waits in this client, where the controller (or the
+    // device) can still change it, rather than in the host's buffer, where it can only age.
+    double wait_s = 0.5 / c.tick_hz();
+    const auto due = c.input_due(c.input_lead_s());
+    const auto now = MatchClient::Clock::now();
+    if (due > now) wait_s = std::min(wait_s, std::chrono::duration<double>(due - now).count());
+    if (c.running() && c.world().has_snapshot() && c.player() >= 0 && due <= now) {
       const std::uint64_t tick = c.host_tick_estimate();
       if (tick != last_sent_tick) {
         const PlayerInput in = controller(c.world().model(), c.world().state(), c.player(), tick);
@@ -51,8 +58,8 @@ PlaySummary play(MatchClient& c, const Controller& controller, const std::atomic
       if (c.running()) on_second(c);
     }
     // Sleep until something arrives (a snapshot is seen the moment it comes: the latency
-    // figures count to then) or the next tick is due.
-    c.wait(0.5 / c.tick_hz());
+    // figures count to then) or an input is due.
+    c.wait(wait_s);
   }
   if (out.why_over.empty()) out.why_over = stop.load() ? "stopped" : c.why_over();
   // The last reliable samples (the end event) may trail the announcement that the match is over.

@@ -108,6 +108,7 @@ struct MatchHost::Impl {
   kenka_net_MatchPhase phase = kenka_net_LOBBY;
   std::uint32_t event_seq = 0;
   Clock::time_point t0;
+  Clock::time_point tick_began;  // when this tick's work began: the snapshots say how long after it they left
   std::unique_ptr<ReplayWriter> writer;
   SnapshotBuffers snap;
   SnapshotPlanner public_plan{-1, 60};
@@ -520,6 +521,8 @@ struct MatchHost::Impl {
     const auto send = [&](SnapshotPlanner& planner, std::size_t budget, dds_entity_t w) {
       const SnapshotPlan plan = planner.next(st, set.match_id.size(), budget);
       encode_snapshot(set.match_id, origin, st, input_age, connected, wind, left_s, plan, snap);
+      const double since_us = std::chrono::duration<double, std::micro>(Clock::now() - tick_began).count();
+      snap.sample.sent_us = static_cast<std::uint16_t>(std::clamp(since_us, 0.0, 65535.0));
       check(dds_write(w, &snap.sample), "writing a snapshot");
       ++stats.snapshots;
       stats.snapshot_payload_bytes += snapshot_payload_bytes(snap.sample);
@@ -639,6 +642,7 @@ struct MatchHost::Impl {
         }
       }
       const auto s0 = Clock::now();
+      tick_began = s0;
       Inputs in = gather_inputs();
       const StepReport r = step(match.model, match.state, in);
       const auto s1 = Clock::now();

@@ -1,10 +1,11 @@
 // When in its tick the host sends the snapshots (issue #5: input-to-snapshot p99 within a tick
-// and 2 ms). A client answers each snapshot with its next input, so the time from that input to
-// the snapshot that shows it is the tick plus how much later in its tick the next snapshot goes
-// out than this one did: the step's jitter. Sent at a steady phase instead, later than nearly
-// every step ends (the 99th percentile of the last 5 s of busy times), that difference is gone;
-// the cost is that a snapshot's world is that much older when it leaves (the haptic feed goes
-// at once).
+// and 2 ms). A client sends each input a set lead before the tick that takes it (by the
+// snapshots' arrivals, client/tick_clock.hpp), so the time from that input to the snapshot that
+// shows it is the lead plus how far into its tick that snapshot goes out: with the snapshots
+// sent as soon as the step is done, the step's jitter. Sent at a steady phase instead, later
+// than nearly every step ends (the 99th percentile of the last 5 s of busy times), that jitter
+// is gone; the cost is that a snapshot's world is that much older when it leaves (the haptic
+// feed goes at once).
 #pragma once
 
 #include <cstddef>

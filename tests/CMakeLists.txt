@@ -75,7 +75,7 @@ set_tests_properties(cli.wind cli.match cli.replay PROPERTIES ENVIRONMENT "KENKA
 # The protocol, the host's gate and the client's world, without a network (also under ASan).
 add_executable(kenka_net_tests server/input_gate_test.cpp server/snapshot_codec_test.cpp server/snapshot_planner_test.cpp
   server/send_pacer_test.cpp
-  client/world_view_test.cpp)
+  client/tick_clock_test.cpp client/world_view_test.cpp)
 target_include_directories(kenka_net_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(kenka_net_tests PRIVATE kenka_server kenka_client GTest::gtest_main)
 target_compile_definitions(kenka_net_tests PRIVATE KENKA_TEST_ASSET_DIR="${PROJECT_SOURCE_DIR}/assets")

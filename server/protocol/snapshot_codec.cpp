@@ -169,7 +169,8 @@ void encode_snapshot(const std::string& match_id, const Vec3& origin, const Stat
   kenka_net_Snapshot& s = out.sample;
   put(s.match_id, match_id);
   s.tick = state.tick;
-  for (int a = 0; a < 3; ++a) s.wind_m_s[a] = static_cast<float>(wind_m_s[a]);
+  bool wind_sat = false;  // a wind past 1638 m/s saturates: nothing to flag
+  for (int a = 0; a < 3; ++a) s.wind[a] = q16(wind_m_s[a], kenka_net_kVelocityUnit_m_s, wind_sat);
   s.clock_s = static_cast<float>(clock_s);
   s.score._buffer = out.score.data();
   s.score._length = s.score._maximum = static_cast<std::uint32_t>(out.score.size());
@@ -191,9 +192,9 @@ const KiteView* SnapshotView::kite_of(int player) const {
 SnapshotView decode_snapshot(const kenka_net_Snapshot& s, const Vec3& origin, int players) {
   SnapshotView v;
   v.tick = s.tick;
-  for (int a = 0; a < 3; ++a) v.wind_m_s[a] = s.wind_m_s[a];
+  for (int a = 0; a < 3; ++a) v.wind_m_s[a] = s.wind[a] * kenka_net_kVelocityUnit_m_s;
   v.clock_s = s.clock_s;
-  if (!v.wind_m_s.allFinite() || !std::isfinite(v.clock_s)) throw NetError("snapshot: wind or clock is not finite");
+  if (!std::isfinite(v.clock_s)) throw NetError("snapshot: the clock is not finite");
   if (s.score._length != 0 && static_cast<int>(s.score._length) != players) {
     throw NetError("snapshot: " + std::to_string(s.score._length) + " scores for a match of " +
                    std::to_string(players) + " players");
@@ -284,7 +285,8 @@ std::size_t snapshot_payload_bytes(const kenka_net_Snapshot& s) {
   CdrCount c;
   c.add(4 + std::char_traits<char>::length(s.match_id) + 1, 4);  // match_id: length, chars, NUL
   c.add(8, 8);                                                   // tick
-  c.add(16, 4);                                                  // wind, clock
+  c.add(8, 2);                                                   // wind, sent_us
+  c.add(4, 4);                                                   // clock
   c.add(4, 4);
   c.add(2 * s.score._length, 2);
   c.add(4, 4);
@@ -319,7 +321,8 @@ std::size_t snapshot_head_bytes(std::size_t match_id_chars, std::size_t score) {
   CdrCount c;  // exactly as snapshot_payload_bytes counts it, up to the kites
   c.add(4 + match_id_chars + 1, 4);
   c.add(8, 8);
-  c.add(16, 4);
+  c.add(8, 2);
+  c.add(4, 4);
   c.add(4, 4);
   c.add(2 * score, 2);
   c.add(4, 4);

@@ -70,9 +70,12 @@ TEST(SnapshotCodec, TheDecodedWorldIsTheHostsWithinTheQuantisation) {
   SnapshotPlan plan;
   plan.kites = {0, 2};
   plan.chains = {{0, 0}, {0, 2}};
-  encode_snapshot("m", origin, m.state, {0, 3, -1}, {true, true, false}, Vec3(5, 0, 0), 99.0, plan, b, 8);
+  const Vec3 wind(5.123, -1.26, 0.41);
+  encode_snapshot("m", origin, m.state, {0, 3, -1}, {true, true, false}, wind, 99.0, plan, b, 8);
   const SnapshotView v = decode_snapshot(b.sample, origin, 3);
   EXPECT_EQ(v.tick, m.state.tick);
+  EXPECT_LE((v.wind_m_s - wind).cwiseAbs().maxCoeff(), 0.025 + 1e-9);  // 5 cm/s units, rounded
+  EXPECT_EQ(v.clock_s, 99.0f);
   ASSERT_EQ(v.kites.size(), 2u);
   EXPECT_EQ(v.kite_of(1), nullptr);
   for (int i : {0, 2}) {

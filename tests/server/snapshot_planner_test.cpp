@@ -88,13 +88,14 @@ TEST(SnapshotPlanner, APlayersStreamAt120HzStaysWithin256KbitPerSecond) {
   EXPECT_LE(w.most_bytes, budget);
   EXPECT_GT(w.mean_bytes, 0.85 * budget);  // the budget is used, not wasted
   EXPECT_TRUE(w.own_kite_always);
-  // 198 bytes a snapshot: the head and the own kite take 98, about one more kite, or two, or a
+  // 198 bytes a snapshot: the head and the own kite take 94, about one more kite, or two, or a
   // line. In the meadow's line-up (players 7.5 m apart, player 3 fourth) the others weigh 2.4
-  // (7.5 m off) down to 1.05 (30 m). Measured: each kite within 12 snapshots (100 ms: the
-  // farthest), each line within 18, a tail within 58.
-  EXPECT_LE(w.longest_kite, 12);
-  EXPECT_LE(w.longest_line, 18);
-  EXPECT_LE(w.longest_chain, 58);
+  // (7.5 m off) down to 1.05 (30 m). Measured: each kite within 14 snapshots (117 ms: the
+  // farthest), each line within 17, a tail within 52 (with a head 4 bytes longer, 12, 18, 58:
+  // the greedy packing's waits do not follow the room left smoothly).
+  EXPECT_LE(w.longest_kite, 14);
+  EXPECT_LE(w.longest_line, 17);
+  EXPECT_LE(w.longest_chain, 52);
   // At 60 Hz (465 bytes), measured: each other kite within 4 snapshots (67 ms), each line
   // within 5, a tail within 12.
   const Waits w60 = run(m, 3, 256000 / 8 / 60 - haptic_feed_bytes(11), 600);

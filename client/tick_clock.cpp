@@ -1,0 +1,22 @@
+#include "tick_clock.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace kenka::net {
+
+void TickClock::add(Clock::time_point arrival, std::uint32_t sent_us, std::uint64_t tick) {
+  const double before_s = 1e-6 * sent_us + period_s_ * static_cast<double>(tick == 0 ? 0 : tick - 1);
+  zero_.push_back(arrival - std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(before_s)));
+  while (zero_.size() > kWindow) zero_.pop_front();
+}
+
+TickClock::Clock::time_point TickClock::due(Clock::time_point now, double lead_s) const {
+  if (zero_.empty()) return now;
+  const Clock::time_point zero = *std::min_element(zero_.begin(), zero_.end());
+  const double since_s = std::chrono::duration<double>(now - zero).count();
+  const double next_s = (std::floor(since_s / period_s_) + 1.0) * period_s_;
+  return zero + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(next_s - lead_s));
+}
+
+}  // namespace kenka::net

@@ -1,0 +1,40 @@
+// The host's tick schedule as a client sees it (issue #5): when each of the host's ticks begins,
+// on this client's clock, from the snapshots' arrivals, so that an input can be sent a chosen
+// lead before the tick that takes it.
+#pragma once
+
+#include <chrono>
+#include <cstddef>
+#include <cstdint>
+#include <deque>
+
+namespace kenka::net {
+
+class TickClock {
+ public:
+  using Clock = std::chrono::steady_clock;
+  // How many of the newest snapshots the estimate keeps.
+  static constexpr std::size_t kWindow = 32;
+
+  explicit TickClock(double tick_hz = 120.0) : period_s_(1.0 / tick_hz) {}
+  void set_tick_hz(double tick_hz) { period_s_ = 1.0 / tick_hz; }
+
+  // A snapshot of `tick` came at `arrival`, written `sent_us` after the start of the host's work
+  // on tick - 1 (the step that made it). The host's ticks keep a fixed period, so arrival less
+  // sent_us less (tick - 1) periods is when its tick 0 began, plus the network's and this
+  // client's delays, which only ever make it look later: the earliest of the last kWindow is
+  // kept. A host that falls behind and starts its schedule again later is followed once the
+  // window has passed (a quarter of a second at 120 Hz): until then inputs go early, not late.
+  void add(Clock::time_point arrival, std::uint32_t sent_us, std::uint64_t tick);
+  bool known() const { return !zero_.empty(); }
+
+  // When the first of the host's ticks to begin after `now` begins, less `lead_s`; `now` where
+  // no snapshot has come.
+  Clock::time_point due(Clock::time_point now, double lead_s) const;
+
+ private:
+  double period_s_;
+  std::deque<Clock::time_point> zero_;  // tick 0's start by each of the newest snapshots
+};
+
+}  // namespace kenka::net
