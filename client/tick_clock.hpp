@@ -24,7 +24,9 @@ class TickClock {
   // sent_us less (tick - 1) periods is when its tick 0 began, plus the network's and this
   // client's delays, which only ever make it look later: the earliest of the last kWindow is
   // kept. A host that falls behind and starts its schedule again later is followed once the
-  // window has passed (a quarter of a second at 120 Hz): until then inputs go early, not late.
+  // window has passed (a quarter of a second at 120 snapshots a second): until then inputs go
+  // early, not late. (A snapshot of tick 0, which no step made, counts as one of tick 1: only
+  // where in the period the starts fall matters.)
   void add(Clock::time_point arrival, std::uint32_t sent_us, std::uint64_t tick);
   bool known() const { return !zero_.empty(); }
 
