@@ -32,6 +32,8 @@ p99 = sorted(b["latency_p99_ms"] for b in bots)
 pay = sum(b["snapshot_bytes_per_s"] for b in bots) / len(bots)
 hap = sum(b.get("haptic_bytes_per_s", 0) for b in bots) / len(bots)
 most = max(b["snapshot_bytes_per_s"] + b.get("haptic_bytes_per_s", 0) for b in bots)
+late = sorted(b.get("late_inputs", 0) for b in bots)
+lead = sorted(b.get("input_lead_ms", 0) for b in bots)
 print(f"players {n}, snapshots {snap} Hz, {secs:.1f} s of match")
 print(f"host tick period mean {host['tick_period_mean_ms']:.3f} ms, p99 {host['tick_period_p99_ms']:.2f} ms, "
       f"late ticks {host['late_ticks']} of {host['ticks']}, ticks run again with finer substeps {host['refined_ticks']}")
@@ -39,6 +41,8 @@ print(f"host step mean {host['step_mean_ms']:.2f} ms, p99 {host['step_p99_ms']:.
       f"{host.get('snapshot_phase_ms', 0):.2f} ms into the tick at the end")
 print(f"input to snapshot: p50 {p50[len(p50)//2]:.1f} ms (median client), p99 {p99[len(p99)//2]:.1f} ms "
       f"(median client), worst client p99 {p99[-1]:.1f} ms")
+print(f"inputs late at the host: median client {late[len(late)//2]}, most {late[-1]}; "
+      f"lead at the end {lead[0]:.1f}-{lead[-1]:.1f} ms")
 print(f"payload per client: snapshots {pay * 8 / 1000:.0f} kbit/s, with the haptic feed {(pay + hap) * 8 / 1000:.0f} "
       f"kbit/s (most {most * 8 / 1000:.0f})")
 print(f"loopback bytes per client "

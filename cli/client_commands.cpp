@@ -65,7 +65,8 @@ const char* kJoinHelp =
     "  --input-lead MS   send each input MS ms before the host's tick that takes it (default 3;\n"
     "                    a tick or more: as soon as the snapshot before it has come). Less\n"
     "                    latency, but too little for the network and this machine and inputs\n"
-    "                    miss their tick\n"
+    "                    miss their tick: every two misses in a second add 0.5 ms to the\n"
+    "                    lead (up to a tick), a second without one takes 0.25 ms off again\n"
     "  --rejoin PLAYER:TOKEN   take back your player after a lost connection (the token is\n"
     "                    printed when you join)\n"
     "  --leave-after S   leave after S seconds (default: stay to the end)\n"
@@ -321,22 +322,24 @@ int run_client(const char* who, net::ClientSettings cs, BotKind bot, const BotSe
       std::printf(
           "{\"match\":\"%s\",\"player\":%d,\"why_over\":\"%s\",\"seconds\":%.2f,\"snapshots\":%llu,"
           "\"rejected_snapshots\":%llu,\"inputs_sent\":%llu,\"events\":%llu,\"latency_p50_ms\":%.3f,"
-          "\"latency_p99_ms\":%.3f,\"latency_max_ms\":%.3f,\"snapshot_bytes_per_s\":%.0f,\"haptic_bytes_per_s\":%.0f,"
-          "\"score\":%.1f,"
+          "\"latency_p99_ms\":%.3f,\"latency_max_ms\":%.3f,\"late_inputs\":%llu,\"input_lead_ms\":%.2f,"
+          "\"snapshot_bytes_per_s\":%.0f,\"haptic_bytes_per_s\":%.0f,\"score\":%.1f,"
           "\"kite_down\":%s%s%s}\n",
           client.match_id().c_str(), client.player(), s.why_over.c_str(), s.seconds,
           static_cast<unsigned long long>(s.snapshots), static_cast<unsigned long long>(s.rejected_snapshots),
           static_cast<unsigned long long>(s.inputs_sent), static_cast<unsigned long long>(s.events), s.latency_p50_ms,
-          s.latency_p99_ms, s.latency_max_ms, s.snapshot_bytes_per_s, s.haptic_bytes_per_s, s.final_score,
-          s.kite_down ? "true" : "false", haptic_json.empty() ? "" : ",\"force_loop\":", haptic_json.c_str());
+          s.latency_p99_ms, s.latency_max_ms, static_cast<unsigned long long>(s.late_inputs), s.input_lead_ms,
+          s.snapshot_bytes_per_s, s.haptic_bytes_per_s, s.final_score, s.kite_down ? "true" : "false",
+          haptic_json.empty() ? "" : ",\"force_loop\":", haptic_json.c_str());
     } else {
       std::printf(
           "%s: %s after %.1f s; %llu snapshots (%.1f kB/s, %.1f kB/s with the haptic feed), input to snapshot "
-          "%.1f ms p50, %.1f ms p99; "
+          "%.1f ms p50, %.1f ms p99 (inputs sent %.1f ms ahead of their ticks, %llu late); "
           "score %.1f%s\n",
           who, s.why_over.c_str(), s.seconds, static_cast<unsigned long long>(s.snapshots),
           s.snapshot_bytes_per_s / 1000.0, (s.snapshot_bytes_per_s + s.haptic_bytes_per_s) / 1000.0, s.latency_p50_ms,
-          s.latency_p99_ms, s.final_score, s.kite_down ? " (kite down)" : "");
+          s.latency_p99_ms, s.input_lead_ms, static_cast<unsigned long long>(s.late_inputs), s.final_score,
+          s.kite_down ? " (kite down)" : "");
     }
     return 0;
   } catch (const haptics::DeviceError& e) {

@@ -207,6 +207,11 @@ bool MatchClient::poll() {
       if (age >= 0 && s.tick >= 1u + age) {
         const std::uint64_t applied = s.tick - 1 - age;
         const auto now = Clock::now();
+        // The step that made this snapshot was for tick - 1: if an input was sent for it, did it
+        // come in time?
+        const bool sent_for_it =
+            std::any_of(pending_.begin(), pending_.end(), [&](const auto& p) { return p.first == s.tick - 1; });
+        if (sent_for_it) tick_clock_.note_input(applied >= s.tick - 1, now);
         while (!pending_.empty() && pending_.front().first <= applied) {
           latencies_ms_.push_back(std::chrono::duration<double, std::milli>(now - pending_.front().second).count());
           pending_.pop_front();

@@ -75,16 +75,19 @@ class MatchClient {
   void send(const PlayerInput& input, std::uint64_t tick);
   // The tick the host is about to step, estimated from the newest snapshot's arrival.
   std::uint64_t host_tick_estimate() const;
-  // When to send the input for the host's next tick: `lead_s` before that tick begins (by the
-  // snapshots' arrivals, tick_clock.hpp); now where no snapshot has come yet.
-  Clock::time_point input_due(double lead_s) const { return tick_clock_.due(Clock::now(), lead_s); }
+  // When to send the input for the host's next tick: the input lead before that tick begins (by
+  // the snapshots' arrivals, tick_clock.hpp); now where no snapshot has come yet.
+  Clock::time_point input_due() const { return tick_clock_.due(Clock::now(), input_lead_s()); }
+  // --input-lead, and what inputs that missed their tick have added to it.
+  double input_lead_s() const { return tick_clock_.lead_s(set_.input_lead_s); }
+  // Inputs that reached the host after their tick began.
+  std::uint64_t late_inputs() const { return tick_clock_.late_inputs(); }
   // The tick to show the world at: one snapshot interval behind the host, so that kites are
   // interpolated between two snapshots rather than held at the newest.
   double display_tick() const {
     return static_cast<double>(host_tick_estimate()) - tick_hz_ / static_cast<double>(snapshot_hz_);
   }
 
-  double input_lead_s() const { return set_.input_lead_s; }
   int player() const { return player_; }
   std::uint64_t token() const { return token_; }
   const std::string& match_id() const { return match_id_; }

@@ -39,7 +39,7 @@ PlaySummary play(MatchClient& c, const Controller& controller, const std::atomic
     // snapshot before it has come: it waits in this client, where the controller (or the
     // device) can still change it, rather than in the host's buffer, where it can only age.
     double wait_s = 0.5 / c.tick_hz();
-    const auto due = c.input_due(c.input_lead_s());
+    const auto due = c.input_due();
     const auto now = MatchClient::Clock::now();
     if (due > now) wait_s = std::min(wait_s, std::chrono::duration<double>(due - now).count());
     if (c.running() && c.world().has_snapshot() && c.player() >= 0 && due <= now) {
@@ -76,6 +76,8 @@ PlaySummary play(MatchClient& c, const Controller& controller, const std::atomic
   out.latency_p99_ms = percentile(c.latencies_ms(), 0.99);
   out.latency_max_ms =
       c.latencies_ms().empty() ? 0.0 : *std::max_element(c.latencies_ms().begin(), c.latencies_ms().end());
+  out.late_inputs = c.late_inputs();
+  out.input_lead_ms = 1e3 * c.input_lead_s();
   out.snapshot_bytes_per_s = out.seconds > 0 ? c.snapshot_bytes() / out.seconds : 0.0;
   out.haptic_bytes_per_s = out.seconds > 0 ? c.haptic_bytes() / out.seconds : 0.0;
   const State& s = c.world().state();

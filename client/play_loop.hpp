@@ -20,6 +20,8 @@ struct PlaySummary {
   std::uint64_t snapshots = 0, rejected_snapshots = 0, inputs_sent = 0, events = 0;
   double seconds = 0.0;
   double latency_p50_ms = 0.0, latency_p99_ms = 0.0, latency_max_ms = 0.0;
+  std::uint64_t late_inputs = 0;  // inputs that reached the host after their tick began
+  double input_lead_ms = 0.0;     // the lead inputs went by at the end (--input-lead and misses)
   double snapshot_bytes_per_s = 0.0;
   double haptic_bytes_per_s = 0.0;
   double final_score = 0.0;

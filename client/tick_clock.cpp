@@ -19,4 +19,23 @@ TickClock::Clock::time_point TickClock::due(Clock::time_point now, double lead_s
   return zero + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(next_s - lead_s));
 }
 
+void TickClock::note_input(bool in_time, Clock::time_point now) {
+  if (!window_open_) {
+    window_open_ = true;
+    window_began_ = now;
+  }
+  if (!in_time) {
+    ++late_;
+    ++window_misses_;
+  }
+  if (now - window_began_ < std::chrono::duration<double>(kLeadWindow_s)) return;
+  if (window_misses_ == 0) {
+    extra_s_ = std::max(0.0, extra_s_ - 0.5 * kLeadStep_s);
+  } else {
+    extra_s_ = std::min(extra_s_ + kLeadStep_s * (window_misses_ / kMissesPerStep), period_s_);
+  }
+  window_misses_ = 0;
+  window_began_ = now;
+}
+
 }  // namespace kenka::net

@@ -34,8 +34,28 @@ class TickClock {
   // no snapshot has come.
   Clock::time_point due(Clock::time_point now, double lead_s) const;
 
+  // Whether an input sent for a tick reached the host before that tick began (a snapshot's
+  // input_age says which input the host applied). Counted over windows of kLeadWindow_s: a
+  // window with misses (a network or a machine slower than the lead allows) adds kLeadStep_s to
+  // the lead for every kMissesPerStep of them, up to a tick; one without takes half a step off,
+  // down to the lead asked for. A miss now and then, which costs its input a tick, is left be:
+  // a longer lead would cost every input.
+  void note_input(bool in_time, Clock::time_point now);
+  // The lead to send by: `asked_s` and what the misses added.
+  double lead_s(double asked_s) const { return asked_s + extra_s_; }
+  // How many inputs missed their tick.
+  std::uint64_t late_inputs() const { return late_; }
+  static constexpr double kLeadStep_s = 0.5e-3;
+  static constexpr double kLeadWindow_s = 1.0;
+  static constexpr int kMissesPerStep = 2;
+
  private:
   double period_s_;
+  double extra_s_ = 0.0;
+  std::uint64_t late_ = 0;
+  Clock::time_point window_began_{};
+  bool window_open_ = false;
+  int window_misses_ = 0;
   std::deque<Clock::time_point> zero_;  // tick 0's start by each of the newest snapshots
 };
 

@@ -99,5 +99,40 @@ TEST(TickClock, FollowsAHostThatStartsItsScheduleAgainLater) {
   }
 }
 
+TEST(TickClock, InputsThatMissTheirTickLengthenTheLeadAndItRelaxesBack) {
+  // One input a tick, judged a window (a second) at a time.
+  TickClock c(kHz);
+  const double asked = 0.003, step = TickClock::kLeadStep_s;
+  Clock::time_point t = Clock::now();
+  const int per_window = static_cast<int>(kHz * TickClock::kLeadWindow_s);
+  // A window of inputs with `misses` of them late, closed by one in time a window after the first.
+  auto window = [&](int misses) {
+    const Clock::time_point start = t;
+    for (int i = 0; i < per_window; ++i, t += kPeriod) c.note_input(i >= misses, t);
+    t = start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(TickClock::kLeadWindow_s));
+    c.note_input(true, t);
+    t += kPeriod;
+  };
+  window(0);
+  EXPECT_EQ(c.lead_s(asked), asked);  // nothing missed: the lead asked for
+  window(1);
+  EXPECT_EQ(c.lead_s(asked), asked);  // one miss a second: left be
+  window(5);
+  EXPECT_NEAR(c.lead_s(asked), asked + 2 * step, 1e-12);  // a step for every two
+  window(2);
+  EXPECT_NEAR(c.lead_s(asked), asked + 3 * step, 1e-12);
+  EXPECT_EQ(c.late_inputs(), 8u);
+  // Each window in time takes half a step off, down to the lead asked for.
+  for (int w = 1; w <= 6; ++w) {
+    window(0);
+    EXPECT_NEAR(c.lead_s(asked), asked + (3 - 0.5 * w) * step, 1e-12) << w;
+  }
+  window(0);
+  EXPECT_EQ(c.lead_s(asked), asked);
+  // However many misses, at most a tick is added: every input of a window late.
+  window(per_window);
+  EXPECT_NEAR(c.lead_s(asked), asked + 1.0 / kHz, 1e-12);
+}
+
 }  // namespace
 }  // namespace kenka::net
