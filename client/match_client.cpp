@@ -291,12 +291,18 @@ void MatchClient::send(const PlayerInput& in, std::uint64_t tick) {
 }
 
 std::uint64_t MatchClient::host_tick_estimate() const {
-  // Counted on from the newest snapshot at the tick rate, but no further than two snapshots'
-  // worth: a host that falls behind its clock is not run ahead of (its frames would be refused
-  // as far ahead).
-  const double since = std::chrono::duration<double>(Clock::now() - last_snapshot_at_).count();
+  // By the host's schedule (tick_clock.hpp), or counted on from the newest snapshot's arrival
+  // where it is not known yet; no further than two snapshots' worth past the newest: a host that
+  // falls behind its clock is not run ahead of (its frames would be refused as far ahead). The
+  // schedule, not the arrival: a snapshot that left late (a long step) would have the next
+  // input tagged for the tick before, the same tag as the last, and not sent.
+  const auto now = Clock::now();
   const double most = 2.0 * tick_hz_ / snapshot_hz_;
-  return last_snapshot_tick_ + static_cast<std::uint64_t>(std::clamp(since * tick_hz_, 0.0, most));
+  double ahead = std::chrono::duration<double>(now - last_snapshot_at_).count() * tick_hz_;
+  if (tick_clock_.known()) {
+    ahead = static_cast<double>(tick_clock_.next_tick(now)) - static_cast<double>(last_snapshot_tick_);
+  }
+  return last_snapshot_tick_ + static_cast<std::uint64_t>(std::clamp(ahead, 0.0, most));
 }
 
 }  // namespace kenka::net

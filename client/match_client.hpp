@@ -73,7 +73,7 @@ class MatchClient {
 
   // Sends the input for `tick` (the last few go along).
   void send(const PlayerInput& input, std::uint64_t tick);
-  // The tick the host is about to step, estimated from the newest snapshot's arrival.
+  // The tick the host is about to step, by its schedule as the snapshots show it.
   std::uint64_t host_tick_estimate() const;
   // When to send the input for the host's next tick: the input lead before that tick begins (by
   // the snapshots' arrivals, tick_clock.hpp); now where no snapshot has come yet.

@@ -11,6 +11,13 @@ void TickClock::add(Clock::time_point arrival, std::uint32_t sent_us, std::uint6
   while (zero_.size() > kWindow) zero_.pop_front();
 }
 
+std::uint64_t TickClock::next_tick(Clock::time_point now) const {
+  if (zero_.empty()) return 0;
+  const Clock::time_point zero = *std::min_element(zero_.begin(), zero_.end());
+  const double since_s = std::chrono::duration<double>(now - zero).count();
+  return since_s < 0.0 ? 0 : static_cast<std::uint64_t>(std::floor(since_s / period_s_)) + 1;
+}
+
 TickClock::Clock::time_point TickClock::due(Clock::time_point now, double lead_s) const {
   if (zero_.empty()) return now;
   const Clock::time_point zero = *std::min_element(zero_.begin(), zero_.end());

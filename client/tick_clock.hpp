@@ -33,6 +33,9 @@ class TickClock {
   // When the first of the host's ticks to begin after `now` begins, less `lead_s`; `now` where
   // no snapshot has come.
   Clock::time_point due(Clock::time_point now, double lead_s) const;
+  // The host's tick whose work begins next after `now` (the one an input sent now is for); 0
+  // where no snapshot has come.
+  std::uint64_t next_tick(Clock::time_point now) const;
 
   // Whether an input sent for a tick reached the host before that tick began (a snapshot's
   // input_age says which input the host applied). Counted over windows of kLeadWindow_s: a

@@ -71,6 +71,20 @@ TEST(TickClock, ErrsLateByTheLeastDelayAndNeverEarlierThanTheSchedule) {
   EXPECT_NEAR(us(due, tick_start(zero, 41) - microseconds(2000)), least, 1.0);
 }
 
+TEST(TickClock, NamesTheTickAnInputSentNowIsFor) {
+  // Whatever the snapshot's own delay (here one that left 12 ms into a long step and came 3 ms
+  // later), an input sent during the host's work on tick n, or after it, is for tick n + 1.
+  TickClock c(kHz);
+  const Clock::time_point zero = Clock::now();
+  EXPECT_EQ(c.next_tick(zero), 0u);
+  c.add(tick_start(zero, 40) + microseconds(900), 900, 41);
+  c.add(tick_start(zero, 41) + microseconds(15000), 12000, 42);
+  for (int into_us : {10, 3000, 5300, 8300})
+    EXPECT_EQ(c.next_tick(tick_start(zero, 50) + microseconds(into_us)), 51u) << into_us;
+  // The tick an input due by due() is sent for.
+  EXPECT_EQ(c.next_tick(c.due(tick_start(zero, 50) + microseconds(1000), 0.003)), 51u);
+}
+
 TEST(TickClock, ADueTimeLiesWithinOneTickAheadLessTheLead) {
   TickClock c(kHz);
   const Clock::time_point zero = Clock::now();
