@@ -290,19 +290,25 @@ void MatchClient::send(const PlayerInput& in, std::uint64_t tick) {
   while (pending_.size() > 1000) pending_.pop_front();
 }
 
-std::uint64_t MatchClient::host_tick_estimate() const {
-  // By the host's schedule (tick_clock.hpp), or counted on from the newest snapshot's arrival
-  // where it is not known yet; no further than two snapshots' worth past the newest: a host that
-  // falls behind its clock is not run ahead of (its frames would be refused as far ahead). The
-  // schedule, not the arrival: a snapshot that left late (a long step) would have the next
-  // input tagged for the tick before, the same tag as the last, and not sent.
+std::uint64_t MatchClient::host_tick_estimate(bool by_arrival) const {
+  // By the host's schedule (tick_clock.hpp), or counted on from the newest snapshot's arrival;
+  // no further than two snapshots' worth past the newest: a host that falls behind its clock is
+  // not run ahead of (its frames would be refused as far ahead).
   const auto now = Clock::now();
   const double most = 2.0 * tick_hz_ / snapshot_hz_;
   double ahead = std::chrono::duration<double>(now - last_snapshot_at_).count() * tick_hz_;
-  if (tick_clock_.known()) {
+  if (!by_arrival && tick_clock_.known()) {
     ahead = static_cast<double>(tick_clock_.next_tick(now)) - static_cast<double>(last_snapshot_tick_);
   }
   return last_snapshot_tick_ + static_cast<std::uint64_t>(std::clamp(ahead, 0.0, most));
+}
+
+std::uint64_t MatchClient::input_tick() const {
+  // Within a tick's lead, by the schedule: by the arrival, a snapshot that left late (a long
+  // step) would have the next input tagged for the tick before, the last one's tag, and not
+  // sent. With a lead of a tick or more each input answers the snapshot before it: by the
+  // arrival, so that it goes as that snapshot comes.
+  return host_tick_estimate(input_lead_s() >= 1.0 / tick_hz_);
 }
 
 }  // namespace kenka::net

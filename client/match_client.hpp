@@ -73,8 +73,11 @@ class MatchClient {
 
   // Sends the input for `tick` (the last few go along).
   void send(const PlayerInput& input, std::uint64_t tick);
-  // The tick the host is about to step, by its schedule as the snapshots show it.
-  std::uint64_t host_tick_estimate() const;
+  // The tick the host is about to step, by its schedule as the snapshots show it, or
+  // `by_arrival`, counted on from the newest snapshot's arrival.
+  std::uint64_t host_tick_estimate(bool by_arrival = false) const;
+  // The tick an input sent now is for (play_loop.cpp).
+  std::uint64_t input_tick() const;
   // When to send the input for the host's next tick: the input lead before that tick begins (by
   // the snapshots' arrivals, tick_clock.hpp); now where no snapshot has come yet.
   Clock::time_point input_due() const { return tick_clock_.due(Clock::now(), input_lead_s()); }

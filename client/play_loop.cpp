@@ -43,7 +43,7 @@ PlaySummary play(MatchClient& c, const Controller& controller, const std::atomic
     const auto now = MatchClient::Clock::now();
     if (due > now) wait_s = std::min(wait_s, std::chrono::duration<double>(due - now).count());
     if (c.running() && c.world().has_snapshot() && c.player() >= 0 && due <= now) {
-      const std::uint64_t tick = c.host_tick_estimate();
+      const std::uint64_t tick = c.input_tick();
       if (tick != last_sent_tick) {
         const PlayerInput in = controller(c.world().model(), c.world().state(), c.player(), tick);
         // What the device did is the client's own: the next decision starts from it.
