@@ -11,19 +11,21 @@ void TickClock::add(Clock::time_point arrival, std::uint32_t sent_us, std::uint6
   while (zero_.size() > kWindow) zero_.pop_front();
 }
 
+TickClock::Clock::time_point TickClock::zero() const {
+  return *std::min_element(zero_.begin(), zero_.end());
+}
+
 std::uint64_t TickClock::next_tick(Clock::time_point now) const {
   if (zero_.empty()) return 0;
-  const Clock::time_point zero = *std::min_element(zero_.begin(), zero_.end());
-  const double since_s = std::chrono::duration<double>(now - zero).count();
+  const double since_s = std::chrono::duration<double>(now - zero()).count();
   return since_s < 0.0 ? 0 : static_cast<std::uint64_t>(std::floor(since_s / period_s_)) + 1;
 }
 
 TickClock::Clock::time_point TickClock::due(Clock::time_point now, double lead_s) const {
   if (zero_.empty()) return now;
-  const Clock::time_point zero = *std::min_element(zero_.begin(), zero_.end());
-  const double since_s = std::chrono::duration<double>(now - zero).count();
-  const double next_s = (std::floor(since_s / period_s_) + 1.0) * period_s_;
-  return zero + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(next_s - lead_s));
+  const Clock::time_point at =
+      zero() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(period_s_ * next_tick(now)));
+  return at - std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(lead_s));
 }
 
 void TickClock::note_input(bool in_time, Clock::time_point now) {

@@ -53,6 +53,7 @@ class TickClock {
   static constexpr int kMissesPerStep = 2;
 
  private:
+  Clock::time_point zero() const;  // the earliest of zero_ (which must not be empty)
   double period_s_;
   double extra_s_ = 0.0;
   std::uint64_t late_ = 0;
