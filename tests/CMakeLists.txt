@@ -26,6 +26,7 @@ add_executable(kenka_core_tests
   core/wind_test.cpp
   core/wind_grid_test.cpp
   core/wind_advection_test.cpp
+  core/wind_projection_test.cpp
   core/wind_viscosity_test.cpp
 )
 target_include_directories(kenka_core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/core/src)

@@ -1,6 +1,6 @@
 #include <algorithm>
-#include <cstring>
 #include <condition_variable>
+#include <cstring>
 #include <mutex>
 #include <thread>
 
@@ -48,7 +48,7 @@ bool same_inflow(const WindInflow& a, const WindInflow& b) {
 
 bool same_solver(const WindSolverSettings& a, const WindSolverSettings& b) {
   return a.divergence_tolerance == b.divergence_tolerance && a.max_iterations == b.max_iterations &&
-         a.method == b.method && a.advection == b.advection && a.trace == b.trace;
+         a.method == b.method && a.advection == b.advection && a.trace == b.trace && a.warm_start == b.warm_start;
 }
 
 // The next wind step, computed on a thread of its own while the ticks before it run
@@ -74,7 +74,7 @@ class WindAhead {
   void start(const WindModel& w, const WindGridState& from, const WindInflow& inflow, double dt_s) {
     wait();
     if (!same_grid(w.grid, grid_)) grid_ = w.grid;  // a match keeps its grid: copied once
-    from_ = from;  // the worker starts next_ from it
+    from_ = from;                                   // the worker starts next_ from it
     inflow_ = inflow;
     dt_s_ = dt_s;
     settings_ = w.solver;
@@ -93,8 +93,8 @@ class WindAhead {
     wait();
     if (!have_) return false;
     have_ = false;
-    if (!(dt_s == dt_s_ && same_inflow(inflow, inflow_) && same_solver(w.solver, settings_) && same_grid(w.grid, grid_) &&
-          same_wind(wind, from_))) {
+    if (!(dt_s == dt_s_ && same_inflow(inflow, inflow_) && same_solver(w.solver, settings_) &&
+          same_grid(w.grid, grid_) && same_wind(wind, from_))) {
       return false;
     }
     std::swap(wind, next_);

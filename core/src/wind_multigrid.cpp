@@ -176,6 +176,15 @@ inline void restrict_row(const float* const child[4], const float* diag, float* 
 inline void correct_row(float* row, const float* coarse, const float* diag, int i, int n) {
   for (; i < n; ++i) row[i] = diag[i] > 0.0f ? row[i] + coarse[i / 2] : row[i];
 }
+// The leftover's guess on one row: each fluid cell gets coarse_weight times its parent's value
+// plus jacobi_weight times its own r / diag.
+inline void guess_row(float* row, const float* coarse, const float* diag, const float* inv, const float* r, float cw,
+                      float jw, int i, int n) {
+  for (; i < n; ++i) {
+    const float add = cw * coarse[i / 2] + jw * (inv[i] * r[i]);
+    row[i] = diag[i] > 0.0f ? row[i] + add : row[i];
+  }
+}
 #if KENKA_AVX2_KERNELS
 // The same eight coarse (fine) cells at a time, each lane the plain loop's operations in order.
 __attribute__((target("avx2"))) void restrict_row_avx2(const float* const child[4], const float* diag, float* out,
@@ -207,6 +216,21 @@ __attribute__((target("avx2"))) void correct_row_avx2(float* row, const float* c
     _mm256_storeu_ps(row + i, _mm256_blendv_ps(x, _mm256_add_ps(x, c), fluid));
   }
   correct_row(row, coarse, diag, i, n);
+}
+__attribute__((target("avx2"))) void guess_row_avx2(float* row, const float* coarse, const float* diag,
+                                                    const float* inv, const float* r, float cw, float jw, int n) {
+  const __m256i parent = _mm256_setr_epi32(0, 0, 1, 1, 2, 2, 3, 3);
+  const __m256 vcw = _mm256_set1_ps(cw), vjw = _mm256_set1_ps(jw);
+  int i = 0;
+  for (; i + 8 <= n; i += 8) {
+    const __m256 c = _mm256_permutevar8x32_ps(_mm256_castps128_ps256(_mm_loadu_ps(coarse + i / 2)), parent);
+    const __m256 add = _mm256_add_ps(
+        _mm256_mul_ps(vcw, c), _mm256_mul_ps(vjw, _mm256_mul_ps(_mm256_loadu_ps(inv + i), _mm256_loadu_ps(r + i))));
+    const __m256 x = _mm256_loadu_ps(row + i);
+    const __m256 fluid = _mm256_cmp_ps(_mm256_loadu_ps(diag + i), _mm256_setzero_ps(), _CMP_GT_OQ);
+    _mm256_storeu_ps(row + i, _mm256_blendv_ps(x, _mm256_add_ps(x, add), fluid));
+  }
+  guess_row(row, coarse, diag, inv, r, cw, jw, i, n);
 }
 #endif
 
@@ -329,6 +353,44 @@ Multigrid::Multigrid(int nx, int ny, int nz, const std::vector<std::uint8_t>& fl
   }
 }
 
+void Multigrid::restrict_onto_next(int l, const float* fine_r, int threads, bool wide) {
+  const PoissonLevel& P = levels_[l].poisson;
+  Level& C = levels_[l + 1];
+  const PoissonLevel& Q = C.poisson;
+  // Each coarse cell sums its (up to) eight children, z then y then x, from 0: the children's
+  // rows found once per coarse row.
+  for_rows(Q, threads, [&](int r0, int r1) {
+    for (int r = r0; r < r1; ++r) {
+      const int J = r % Q.ny, K = r / Q.ny;
+      const float* child[4];
+      int rows = 0;
+      for (int dk = 0; dk < 2; ++dk) {
+        for (int dj = 0; dj < 2; ++dj) {
+          if (2 * J + dj < P.ny && 2 * K + dk < P.nz) child[rows++] = fine_r + P.at(0, 2 * J + dj, 2 * K + dk);
+        }
+      }
+      const int c0 = Q.at(0, J, K);
+      const int pairs = rows == 4 ? P.nx / 2 : 0;  // coarse cells with all eight children
+#if KENKA_AVX2_KERNELS
+      if (wide) {
+        restrict_row_avx2(child, Q.diag.data() + c0, C.b.data() + c0, pairs);
+      } else
+#endif
+      {
+        restrict_row(child, Q.diag.data() + c0, C.b.data() + c0, 0, pairs);
+      }
+      for (int I = pairs; I < Q.nx; ++I) {
+        float sum = 0.0f;
+        for (int q = 0; q < rows; ++q) {
+          sum += child[q][2 * I];
+          if (2 * I + 1 < P.nx) sum += child[q][2 * I + 1];
+        }
+        C.b[c0 + I] = Q.diag[c0 + I] > 0.0f ? kRestrictScale * sum : 0.0f;
+      }
+    }
+  });
+}
+
 void Multigrid::cycle(int l, int threads, bool wide, const float* b, float* x) {
   Level& L = levels_[l];
   const PoissonLevel& P = L.poisson;
@@ -358,38 +420,7 @@ void Multigrid::cycle(int l, int threads, bool wide, const float* b, float* x) {
       for (int c = c0; c < c0 + P.nx; ++c) L.r[c] = b[c] - L.r[c];
     }
   });
-  // Each coarse cell sums its (up to) eight children, z then y then x, from 0: the children's
-  // rows found once per coarse row.
-  for_rows(Q, threads, [&](int r0, int r1) {
-    for (int r = r0; r < r1; ++r) {
-      const int J = r % Q.ny, K = r / Q.ny;
-      const float* child[4];
-      int rows = 0;
-      for (int dk = 0; dk < 2; ++dk) {
-        for (int dj = 0; dj < 2; ++dj) {
-          if (2 * J + dj < P.ny && 2 * K + dk < P.nz) child[rows++] = L.r.data() + P.at(0, 2 * J + dj, 2 * K + dk);
-        }
-      }
-      const int c0 = Q.at(0, J, K);
-      const int pairs = rows == 4 ? P.nx / 2 : 0;  // coarse cells with all eight children
-#if KENKA_AVX2_KERNELS
-      if (wide) {
-        restrict_row_avx2(child, Q.diag.data() + c0, C.b.data() + c0, pairs);
-      } else
-#endif
-      {
-        restrict_row(child, Q.diag.data() + c0, C.b.data() + c0, 0, pairs);
-      }
-      for (int I = pairs; I < Q.nx; ++I) {
-        float sum = 0.0f;
-        for (int q = 0; q < rows; ++q) {
-          sum += child[q][2 * I];
-          if (2 * I + 1 < P.nx) sum += child[q][2 * I + 1];
-        }
-        C.b[c0 + I] = Q.diag[c0 + I] > 0.0f ? kRestrictScale * sum : 0.0f;
-      }
-    }
-  });
+  restrict_onto_next(l, L.r.data(), threads, wide);
   cycle(l + 1, threads, wide, C.b.data(), C.x.data());
   // Coarse correction, then the smoothing in the reverse order.
   for_rows(P, threads, [&](int r0, int r1) {
@@ -413,6 +444,36 @@ void Multigrid::cycle(int l, int threads, bool wide, const float* b, float* x) {
 
 void Multigrid::precondition(const float* r, float* z, int threads, bool wide) {
   cycle(0, threads, wide, r, z);
+}
+
+void Multigrid::add_leftover_guess(const float* r, float* x, float coarse_weight, float jacobi_weight, int threads,
+                                   bool wide) {
+  const PoissonLevel& P = levels_.front().poisson;
+  if (levels_.size() < 2) {
+    for (std::size_t c = 0; c < P.size(); ++c)
+      x[c] = P.diag[c] > 0.0f ? x[c] + jacobi_weight * (P.inv_diag[c] * r[c]) : x[c];
+    return;
+  }
+  Level& C = levels_[1];
+  const PoissonLevel& Q = C.poisson;
+  restrict_onto_next(0, r, threads, wide);
+  cycle(1, threads, wide, C.b.data(), C.x.data());
+  for_rows(P, threads, [&](int r0, int r1) {
+    for (int row = r0; row < r1; ++row) {
+      const int j = row % P.ny, k = row / P.ny;
+      const int c0 = P.row_start(row);
+      const float* coarse = C.x.data() + Q.at(0, j / 2, k / 2);
+#if KENKA_AVX2_KERNELS
+      if (wide) {
+        guess_row_avx2(x + c0, coarse, P.diag.data() + c0, P.inv_diag.data() + c0, r + c0, coarse_weight, jacobi_weight,
+                       P.nx);
+        continue;
+      }
+#endif
+      guess_row(x + c0, coarse, P.diag.data() + c0, P.inv_diag.data() + c0, r + c0, coarse_weight, jacobi_weight, 0,
+                P.nx);
+    }
+  });
 }
 
 }  // namespace kenka::detail

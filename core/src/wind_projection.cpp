@@ -17,6 +17,14 @@ namespace kenka::detail {
 
 namespace {
 
+// The leftover's guess (add_leftover_guess): the weight of the next level's V-cycle and of the
+// Jacobi step. Measured on the standard match's wind (900 steps, iterations a step): coarse 0.2
+// and Jacobi 1.0 give 0.04; 0.3 / 0.75, 0.05; 0.2 / 0.5, 0.13; the coarse part alone (0.3), 0.51;
+// Jacobi alone, 0.75 (one sweep) to 0.20 (eight). A V-cycle alone overshoots about threefold (the
+// conjugate gradients' own step length on it is 0.33-0.35).
+constexpr float kLeftoverCoarseWeight = 0.2f;
+constexpr float kLeftoverJacobiWeight = 1.0f;
+
 // The hierarchy depends only on the grid and on which sides are open: built once and kept (per
 // thread) until either changes.
 struct Cached {
@@ -433,12 +441,6 @@ int project_wind(const WindGridModel& g, const WindInflow& inflow, WindGridState
     }
   }
   // u <- u - grad(phi) on the open faces; phi = 0 outside the grid (the ghosts).
-  loop.run([&](int r0, int r1, double&, double&) {
-    for (int rr = r0; rr < r1; ++rr) {
-      const int j = rr % g.ny, k = rr / g.ny;
-      std::copy_n(x.data() + L.at(0, j, k), g.nx, s.pressure.data() + g.cell(0, j, k));  // a row each side
-    }
-  });
   const float inv_dx = static_cast<float>(1.0 / dx);
   std::vector<float>* field[3] = {&s.u, &s.v, &s.w};
   const int stride[3] = {1, L.sx, L.sxy};
@@ -464,6 +466,26 @@ int project_wind(const WindGridModel& g, const WindInflow& inflow, WindGridState
                          }
                        });
   }
+  // The pressure kept for the next step's warm start. The divergence r this step leaves (up to
+  // the tolerance) stays in the wind and comes back in the next step's b, but the phi just found
+  // does not answer it, and the phi of a step that did iterate answers the last step's, which
+  // will not come back: started from phi alone, each step's start is off by about twice this
+  // step's r less the last one's, the accepted leftovers add up until a step iterates, and after
+  // it the next start overshoots by the same amount (in the standard match's wind a step in two
+  // swung so, iterating: 0.82 iterations a step; solving each step ten times tighter left 44 %
+  // of the steps iterating all the same). Kept instead: phi plus a rough A^-1 r (the multigrid's
+  // next level for its smooth part, a Jacobi step for the rest): 0.04 iterations a step there,
+  // for about a tenth of an iteration's work. The weights were measured on that wind (bench/
+  // RESULTS.md, session 21); a closed box, solved up to a constant, keeps phi as it is.
+  if (settings.warm_start == WindSolverSettings::WarmStart::WithLeftover && !structure.closed) {
+    mg.add_leftover_guess(r.data(), x.data(), kLeftoverCoarseWeight, kLeftoverJacobiWeight, threads, wide);
+  }
+  loop.run([&](int r0, int r1, double&, double&) {
+    for (int rr = r0; rr < r1; ++rr) {
+      const int j = rr % g.ny, k = rr / g.ny;
+      std::copy_n(x.data() + L.at(0, j, k), g.nx, s.pressure.data() + g.cell(0, j, k));  // a row each side
+    }
+  });
   return it;
 }
 

@@ -91,7 +91,9 @@ double gust_factor(const WindInflow& inflow, double t_s, double across_m, double
 double log_law_speed(const WindInflow& inflow, double height_m);
 Vec3 inflow_velocity(const WindInflow& inflow, double height_m);
 
-// The changing part: face velocities and the pressure (kept to warm-start the next solve).
+// The changing part: face velocities and the pressure (kept to warm-start the next solve: the
+// last step's, corrected for the divergence it left unless WindSolverSettings::warm_start says
+// otherwise).
 struct WindGridState {
   std::vector<float> u, v, w;   // (nx+1)*ny*nz, nx*(ny+1)*nz, nx*ny*(nz+1)
   std::vector<float> pressure;  // nx*ny*nz, p dt / rho
@@ -119,6 +121,11 @@ struct WindSolverSettings {
   // The AVX2 kernels (the Euler trace's advection) where the CPU has them; they give the plain
   // kernels' values to the bit, so this changes the speed only.
   bool wide_kernels = true;
+  // The pressure kept to warm-start the next step's solve: the one just applied (Last), or that
+  // plus a rough estimate of what the divergence it leaves will ask of the next step
+  // (WithLeftover: a step in two iterated without it in the standard match's wind, one in 25
+  // with it; wind_projection.cpp).
+  enum class WarmStart { Last, WithLeftover } warm_start = WarmStart::WithLeftover;
   // The divergence left after the step, in WindStepStats (a pass over the grid: about 5 % of a
   // step; the simulation's own steps skip it, as nothing reads it there).
   bool measure_divergence = true;
