@@ -176,13 +176,13 @@ inline void restrict_row(const float* const child[4], const float* diag, float* 
 inline void correct_row(float* row, const float* coarse, const float* diag, int i, int n) {
   for (; i < n; ++i) row[i] = diag[i] > 0.0f ? row[i] + coarse[i / 2] : row[i];
 }
-// The leftover's guess on one row: each fluid cell gets coarse_weight times its parent's value
-// plus jacobi_weight times its own r / diag.
-inline void guess_row(float* row, const float* coarse, const float* diag, const float* inv, const float* r, float cw,
+// The leftover's guess on one row: each fluid cell's x plus coarse_weight times its parent's
+// value plus jacobi_weight times its own r / diag, into `out` (x itself elsewhere: zero).
+inline void guess_row(float* out, const float* x, const float* coarse, const float* inv, const float* r, float cw,
                       float jw, int i, int n) {
   for (; i < n; ++i) {
     const float add = cw * coarse[i / 2] + jw * (inv[i] * r[i]);
-    row[i] = diag[i] > 0.0f ? row[i] + add : row[i];
+    out[i] = inv[i] > 0.0f ? x[i] + add : x[i];
   }
 }
 #if KENKA_AVX2_KERNELS
@@ -217,20 +217,21 @@ __attribute__((target("avx2"))) void correct_row_avx2(float* row, const float* c
   }
   correct_row(row, coarse, diag, i, n);
 }
-__attribute__((target("avx2"))) void guess_row_avx2(float* row, const float* coarse, const float* diag,
-                                                    const float* inv, const float* r, float cw, float jw, int n) {
+__attribute__((target("avx2"))) void guess_row_avx2(float* out, const float* x, const float* coarse, const float* inv,
+                                                    const float* r, float cw, float jw, int n) {
   const __m256i parent = _mm256_setr_epi32(0, 0, 1, 1, 2, 2, 3, 3);
   const __m256 vcw = _mm256_set1_ps(cw), vjw = _mm256_set1_ps(jw);
   int i = 0;
   for (; i + 8 <= n; i += 8) {
     const __m256 c = _mm256_permutevar8x32_ps(_mm256_castps128_ps256(_mm_loadu_ps(coarse + i / 2)), parent);
-    const __m256 add = _mm256_add_ps(
-        _mm256_mul_ps(vcw, c), _mm256_mul_ps(vjw, _mm256_mul_ps(_mm256_loadu_ps(inv + i), _mm256_loadu_ps(r + i))));
-    const __m256 x = _mm256_loadu_ps(row + i);
-    const __m256 fluid = _mm256_cmp_ps(_mm256_loadu_ps(diag + i), _mm256_setzero_ps(), _CMP_GT_OQ);
-    _mm256_storeu_ps(row + i, _mm256_blendv_ps(x, _mm256_add_ps(x, add), fluid));
+    const __m256 w = _mm256_loadu_ps(inv + i);
+    const __m256 add =
+        _mm256_add_ps(_mm256_mul_ps(vcw, c), _mm256_mul_ps(vjw, _mm256_mul_ps(w, _mm256_loadu_ps(r + i))));
+    const __m256 xi = _mm256_loadu_ps(x + i);
+    const __m256 fluid = _mm256_cmp_ps(w, _mm256_setzero_ps(), _CMP_GT_OQ);
+    _mm256_storeu_ps(out + i, _mm256_blendv_ps(xi, _mm256_add_ps(xi, add), fluid));
   }
-  guess_row(row, coarse, diag, inv, r, cw, jw, i, n);
+  guess_row(out, x, coarse, inv, r, cw, jw, i, n);
 }
 #endif
 
@@ -446,12 +447,16 @@ void Multigrid::precondition(const float* r, float* z, int threads, bool wide) {
   cycle(0, threads, wide, r, z);
 }
 
-void Multigrid::add_leftover_guess(const float* r, float* x, float coarse_weight, float jacobi_weight, int threads,
-                                   bool wide) {
+void Multigrid::leftover_guess(const float* r, const float* x, float* out, float coarse_weight, float jacobi_weight,
+                               int threads, bool wide) {
   const PoissonLevel& P = levels_.front().poisson;
-  if (levels_.size() < 2) {
-    for (std::size_t c = 0; c < P.size(); ++c)
-      x[c] = P.diag[c] > 0.0f ? x[c] + jacobi_weight * (P.inv_diag[c] * r[c]) : x[c];
+  const float* inv = P.inv_diag.data();
+  if (levels_.size() < 2) {  // no coarser level: the Jacobi step alone
+    static const std::vector<float> none(P.nx, 0.0f);
+    for (int row = 0; row < P.rows(); ++row) {
+      const int c0 = P.row_start(row);
+      guess_row(out + row * P.nx, x + c0, none.data(), inv + c0, r + c0, 0.0f, jacobi_weight, 0, P.nx);
+    }
     return;
   }
   Level& C = levels_[1];
@@ -465,13 +470,11 @@ void Multigrid::add_leftover_guess(const float* r, float* x, float coarse_weight
       const float* coarse = C.x.data() + Q.at(0, j / 2, k / 2);
 #if KENKA_AVX2_KERNELS
       if (wide) {
-        guess_row_avx2(x + c0, coarse, P.diag.data() + c0, P.inv_diag.data() + c0, r + c0, coarse_weight, jacobi_weight,
-                       P.nx);
+        guess_row_avx2(out + row * P.nx, x + c0, coarse, inv + c0, r + c0, coarse_weight, jacobi_weight, P.nx);
         continue;
       }
 #endif
-      guess_row(x + c0, coarse, P.diag.data() + c0, P.inv_diag.data() + c0, r + c0, coarse_weight, jacobi_weight, 0,
-                P.nx);
+      guess_row(out + row * P.nx, x + c0, coarse, inv + c0, r + c0, coarse_weight, jacobi_weight, 0, P.nx);
     }
   });
 }

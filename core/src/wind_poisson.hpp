@@ -52,12 +52,14 @@ class Multigrid {
   // z = M^-1 r (both on the finest level's padded layout); `wide` as for apply_poisson. z's ghost
   // cells must hold zero (the cycle writes every cell but those, and never clears them).
   void precondition(const float* r, float* z, int threads, bool wide);
-  // x += coarse_weight * P M1^-1 R r + jacobi_weight * D^-1 r on the finest level's fluid cells:
-  // r restricted onto the next level, a V-cycle there from zero, its value added to each child
-  // cell (piecewise constant), and a Jacobi step for the part the coarse grid cannot hold. A rough
-  // approximate inverse at about a tenth of a V-cycle's cost; the projection adds it to the
-  // pressure it keeps for the next step's warm start (wind_projection.cpp says why).
-  void add_leftover_guess(const float* r, float* x, float coarse_weight, float jacobi_weight, int threads, bool wide);
+  // out = x + coarse_weight * P M1^-1 R r + jacobi_weight * D^-1 r on the finest level's fluid
+  // cells (x elsewhere), `out` unpadded (nx * ny * nz, rows of nx): r restricted onto the next
+  // level, a V-cycle there from zero, its value given to each child cell (piecewise constant),
+  // and a Jacobi step for the part the coarse grid cannot hold. A rough approximate inverse at
+  // about a third of a V-cycle's cost; the projection keeps it as the next step's warm start
+  // (wind_projection.cpp says why).
+  void leftover_guess(const float* r, const float* x, float* out, float coarse_weight, float jacobi_weight, int threads,
+                      bool wide);
 
  private:
   struct Level {

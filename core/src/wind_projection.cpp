@@ -17,7 +17,7 @@ namespace kenka::detail {
 
 namespace {
 
-// The leftover's guess (add_leftover_guess): the weight of the next level's V-cycle and of the
+// The leftover's guess (Multigrid::leftover_guess): the weight of the next level's V-cycle and of the
 // Jacobi step. Measured on the standard match's wind (900 steps, iterations a step): coarse 0.2
 // and Jacobi 1.0 give 0.04; 0.3 / 0.75, 0.05; 0.2 / 0.5, 0.13; the coarse part alone (0.3), 0.51;
 // Jacobi alone, 0.75 (one sweep) to 0.20 (eight). A V-cycle alone overshoots about threefold (the
@@ -475,10 +475,12 @@ int project_wind(const WindGridModel& g, const WindInflow& inflow, WindGridState
   // swung so, iterating: 0.82 iterations a step; solving each step ten times tighter left 44 %
   // of the steps iterating all the same). Kept instead: phi plus a rough A^-1 r (the multigrid's
   // next level for its smooth part, a Jacobi step for the rest): 0.04 iterations a step there,
-  // for about a tenth of an iteration's work. The weights were measured on that wind (bench/
+  // for about a fifth of an iteration's work. The weights were measured on that wind (bench/
   // RESULTS.md, session 21); a closed box, solved up to a constant, keeps phi as it is.
   if (settings.warm_start == WindSolverSettings::WarmStart::WithLeftover && !structure.closed) {
-    mg.add_leftover_guess(r.data(), x.data(), kLeftoverCoarseWeight, kLeftoverJacobiWeight, threads, wide);
+    mg.leftover_guess(r.data(), x.data(), s.pressure.data(), kLeftoverCoarseWeight, kLeftoverJacobiWeight, threads,
+                      wide);
+    return it;
   }
   loop.run([&](int r0, int r1, double&, double&) {
     for (int rr = r0; rr < r1; ++rr) {
