@@ -26,6 +26,7 @@ add_executable(kenka_core_tests
   core/wind_test.cpp
   core/wind_grid_test.cpp
   core/wind_advection_test.cpp
+  core/wind_multigrid_test.cpp
   core/wind_projection_test.cpp
   core/wind_viscosity_test.cpp
 )

@@ -56,7 +56,9 @@ class Multigrid {
   // cells (x elsewhere), `out` unpadded (nx * ny * nz, rows of nx): r restricted onto the next
   // level, a V-cycle there from zero, its value given to each child cell (piecewise constant),
   // and a Jacobi step for the part the coarse grid cannot hold. A rough approximate inverse at
-  // about a third of a V-cycle's cost; the projection keeps it as the next step's warm start
+  // about a third of a V-cycle's cost, for leftovers near the open faces as the wind's are
+  // (wind_multigrid_test.cpp); a broad smooth one it answers badly (the coarse part's steps
+  // between coarse cells). The projection keeps it as the next step's warm start
   // (wind_projection.cpp says why).
   void leftover_guess(const float* r, const float* x, float* out, float coarse_weight, float jacobi_weight, int threads,
                       bool wide);
