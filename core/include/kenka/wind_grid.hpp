@@ -123,8 +123,8 @@ struct WindSolverSettings {
   bool wide_kernels = true;
   // The pressure kept to warm-start the next step's solve: the one just applied (Last), or that
   // plus a rough estimate of what the divergence it leaves will ask of the next step
-  // (WithLeftover: a step in two iterated without it in the standard match's wind, one in 25
-  // with it; wind_projection.cpp).
+  // (WithLeftover: 61 % of the standard match's wind steps iterated without it, 1.6 % with it;
+  // wind_projection.cpp).
   enum class WarmStart { Last, WithLeftover } warm_start = WarmStart::WithLeftover;
   // The divergence left after the step, in WindStepStats (a pass over the grid: about 5 % of a
   // step; the simulation's own steps skip it, as nothing reads it there).
