@@ -28,8 +28,8 @@ const char* kHelp =
     "arena's centre.\n"
     "\n"
     "options:\n"
-    "  --arena NAME|PATH  riverbank, town, hill, valley (assets/arenas) or an .arena file\n"
-    "                     (required)\n"
+    "  --arena NAME|PATH  riverbank, town, hill, valley, meadow, pocket (assets/arenas) or an\n"
+    "                     .arena file (required)\n"
     "  --grid NXxNYxNZ    cells each way instead of the arena's; cells stay cubic, so NY and NZ\n"
     "                     must match the arena's proportions\n"
     "  --wind M/S         the weather's wind at 10 m over open country (default 6)\n"
@@ -48,6 +48,13 @@ const char* kHelp =
     "  --solver S         pressure solver: multigrid (multigrid-preconditioned conjugate\n"
     "                     gradients, default), diagonal (conjugate gradients, diagonal\n"
     "                     preconditioner) or jacobi (plain Jacobi iteration; slow, a baseline)\n"
+    "  --tolerance D      the projection's stop: max |div u| dx / U after it (1e-6..0.1,\n"
+    "                     default 1e-4; a match projects to 1e-3)\n"
+    "  --warm-start W     the solver's start: leftover (default: the last step's pressure\n"
+    "                     and a guess at what the divergence it left will need) or last (the\n"
+    "                     last step's pressure alone); both meet the tolerance, leftover with\n"
+    "                     fewer iterations where steps are short and the tolerance loose\n"
+    "                     (--step 0.0333 --tolerance 1e-3, as in a match)\n"
     "  --threads N        threads for the solver, 1..16 (default 2); the wind is the same\n"
     "                     to the last bit whatever the number\n"
     "  --kernels K        wide (default: the Euler trace's advection in AVX2 where the CPU\n"
@@ -58,6 +65,10 @@ const char* kHelp =
     "  --assets DIR       asset folder (default $KENKA_ASSETS or the source tree's assets/)\n"
     "\n"
     "Exit status: 0 done, 1 the run failed, 2 bad arguments or arena file.\n";
+
+const char* warm_start_name(const WindSolverSettings& s) {
+  return s.warm_start == WindSolverSettings::WarmStart::Last ? "last" : "leftover";
+}
 
 double percentile(std::vector<double> v, double q) {
   if (v.empty()) return 0.0;
@@ -79,7 +90,7 @@ int wind_command(const std::vector<std::string>& argv) {
   try {
     Args a(argv,
            {"arena", "grid", "wind", "direction", "seconds", "step", "png", "assets", "gusts", "seed", "threads",
-            "turn", "advection", "trace", "solver", "kernels"},
+            "turn", "advection", "trace", "solver", "kernels", "tolerance", "warm-start"},
            {"json", "help"});
     if (a.has("help")) {
       std::fputs(kHelp, stdout);
@@ -122,6 +133,16 @@ int wind_command(const std::vector<std::string>& argv) {
       settings.max_iterations = 100000;
     } else if (solver != "multigrid") {
       throw UsageError("--solver must be multigrid, diagonal or jacobi, got '" + solver + "'");
+    }
+    settings.divergence_tolerance = a.num("tolerance", 1e-4);
+    if (!(settings.divergence_tolerance >= 1e-6 && settings.divergence_tolerance <= 0.1)) {
+      throw UsageError("--tolerance must be 1e-6 to 0.1");
+    }
+    const std::string warm = a.str("warm-start", "leftover");
+    if (warm == "last") {
+      settings.warm_start = WindSolverSettings::WarmStart::Last;
+    } else if (warm != "leftover") {
+      throw UsageError("--warm-start must be leftover or last, got '" + warm + "'");
     }
     if (a.has("turn")) schedule = parse_turns(a.str("turn", ""), inflow.speed_m_s, 0.0);
     seconds = a.num("seconds", 20.0);
@@ -200,21 +221,23 @@ int wind_command(const std::vector<std::string>& argv) {
   if (json) {
     std::printf(
         "{\"arena\":\"%s\",\"grid\":[%d,%d,%d],\"cell_m\":%g,\"steps\":%d,\"step_s\":%g,\"step_ms_mean\":%.3f,"
-        "\"step_ms_p95\":%.3f,\"cg_iterations_mean\":%.1f,\"divergence_max\":%.3e,\"divergence_rms\":%.3e,"
+        "\"step_ms_p95\":%.3f,\"cg_iterations_mean\":%.3f,\"tolerance\":%g,\"warm_start\":\"%s\",\"divergence_max\":%."
+        "3e,\"divergence_rms\":%.3e,"
         "\"divergence_max_over_run\":%.3e,\"speed_at_height_m_s\":{\"2\":%.3f,\"10\":%.3f,\"30\":%.3f,\"50\":%.3f},"
         "\"direction_at_10m_deg\":%.2f,\"threads\":%d,\"wide_kernels\":%s,\"state_hash\":\"%016llx\"}\n",
         arena.name.c_str(), grid.nx, grid.ny, grid.nz, grid.dx_m, steps, dt, mean_ms, p95_ms,
-        static_cast<double>(iterations) / steps, last.max_divergence, last.rms_divergence, worst_div, speed[0],
-        speed[1], speed[2], speed[3], direction10, settings.threads,
-        settings.wide_kernels && wide_kernels_available() ? "true" : "false", static_cast<unsigned long long>(hash));
+        static_cast<double>(iterations) / steps, settings.divergence_tolerance, warm_start_name(settings),
+        last.max_divergence, last.rms_divergence, worst_div, speed[0], speed[1], speed[2], speed[3], direction10,
+        settings.threads, settings.wide_kernels && wide_kernels_available() ? "true" : "false",
+        static_cast<unsigned long long>(hash));
   } else {
     std::printf("wind over %s: %dx%dx%d cells of %g m, %d steps of %g s, %g m/s at 10 m toward %g deg\n",
                 arena.name.c_str(), grid.nx, grid.ny, grid.nz, grid.dx_m, steps, dt, inflow.speed_m_s,
                 inflow_at(inflow, schedule, state.time_s).direction_deg);
-    std::printf("  step time        %8.2f ms mean, %.2f ms p95 (%.1f solver iterations)\n", mean_ms, p95_ms,
-                static_cast<double>(iterations) / steps);
-    std::printf("  divergence       %8.2e max, %.2e rms (|div u| dx / U, last step; worst %.2e)\n", last.max_divergence,
-                last.rms_divergence, worst_div);
+    std::printf("  step time        %8.2f ms mean, %.2f ms p95 (%.2f solver iterations, %s start)\n", mean_ms, p95_ms,
+                static_cast<double>(iterations) / steps, warm_start_name(settings));
+    std::printf("  divergence       %8.2e max, %.2e rms (|div u| dx / U, last step; worst %.2e; stop %g)\n",
+                last.max_divergence, last.rms_divergence, worst_div, settings.divergence_tolerance);
     std::printf("  wind at centre   ");
     for (int h = 0; h < 4; ++h) std::printf("%s%.2f m/s at %g m", h ? ", " : "", speed[h], heights[h]);
     std::printf("\n  wind direction   %8.1f deg at 10 m above the centre\n", direction10);

@@ -38,6 +38,25 @@ expect_usage_error(wind "--threads must be 1 to 16" --arena town --threads 0)
 expect_usage_error(wind "--advection must be semi-lagrangian or maccormack, got 'bfecc'" --arena town --advection bfecc)
 expect_usage_error(wind "--solver must be multigrid, diagonal or jacobi" --arena town --solver sor)
 expect_usage_error(wind "--trace must be euler or midpoint, got 'rk4'" --arena town --trace rk4)
+expect_usage_error(wind "--tolerance must be 1e-6 to 0.1" --arena town --tolerance 0)
+expect_usage_error(wind "--warm-start must be leftover or last, got 'cold'" --arena town --warm-start cold)
+
+# A match's wind (30 Hz steps to 1e-3) from either start: both meet the stop on every step, and
+# the start corrected for the leftover divergence iterates less (wind_projection.cpp).
+foreach(start leftover last)
+  execute_process(COMMAND ${KENKA} wind --arena meadow --seconds 10 --step 0.0333333333 --tolerance 1e-3
+                          --warm-start ${start} --json RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  string(REGEX MATCH "\"cg_iterations_mean\":([0-9.]+)" m "${out}")
+  set(its_${start} ${CMAKE_MATCH_1})
+  string(REGEX MATCH "\"divergence_max_over_run\":([0-9.e+-]+)" m "${out}")
+  set(worst ${CMAKE_MATCH_1})  # below 1e-3 (printed as %.3e), as for town above
+  if(NOT rc EQUAL 0 OR NOT out MATCHES "\"warm_start\":\"${start}\"" OR NOT worst MATCHES "e-0[4-9]$|e-[1-9][0-9]$|^0\\.000e\\+00$")
+    message(FATAL_ERROR "kenka wind --warm-start ${start} (${rc}): ${err}${out}")
+  endif()
+endforeach()
+if(NOT its_leftover LESS its_last)
+  message(FATAL_ERROR "the leftover start iterated ${its_leftover} times a step, the last pressure's ${its_last}")
+endif()
 
 # The valley: terrain from its height map, an orchard; MacCormack and the diagonal solver run too.
 execute_process(COMMAND ${KENKA} wind --arena valley --seconds 1 --advection maccormack --solver diagonal --json
