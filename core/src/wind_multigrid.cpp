@@ -451,8 +451,8 @@ void Multigrid::leftover_guess(const float* r, const float* x, float* out, float
                                int threads, bool wide) {
   const PoissonLevel& P = levels_.front().poisson;
   const float* inv = P.inv_diag.data();
-  if (levels_.size() < 2) {  // no coarser level: the Jacobi step alone
-    static const std::vector<float> none(P.nx, 0.0f);
+  if (levels_.size() < 2) {  // no coarser level (a grid of 4 cells a side or fewer): the Jacobi step alone
+    const std::vector<float> none(P.nx, 0.0f);
     for (int row = 0; row < P.rows(); ++row) {
       const int c0 = P.row_start(row);
       guess_row(out + row * P.nx, x + c0, none.data(), inv + c0, r + c0, 0.0f, jacobi_weight, 0, P.nx);

@@ -76,6 +76,32 @@ TEST(WindMultigrid, NoLeftoverLeavesThePressureAsItIs) {
   }
 }
 
+// A grid of four cells a side or fewer has no coarser level: the guess is the Jacobi step alone.
+TEST(WindMultigrid, AGridWithoutACoarserLevelGuessesByTheJacobiStepAlone) {
+  constexpr int nx = 4, ny = 3, nz = 4;
+  Multigrid mg(nx, ny, nz, std::vector<std::uint8_t>(nx * ny * nz, 1),
+               OpenSides{false, true, false, false, false, true});
+  const PoissonLevel& L = mg.finest();
+  std::vector<float> x(L.size(), 0.0f), r(L.size(), 0.0f), out(nx * ny * nz, 0.0f);
+  for (int k = 0; k < nz; ++k) {
+    for (int j = 0; j < ny; ++j) {
+      for (int i = 0; i < nx; ++i) {
+        x[L.at(i, j, k)] = 0.5f + static_cast<float>(i);
+        r[L.at(i, j, k)] = 1e-3f * static_cast<float>(j + 1);
+      }
+    }
+  }
+  mg.leftover_guess(r.data(), x.data(), out.data(), 0.2f, 1.0f, 1, false);
+  for (int k = 0; k < nz; ++k) {
+    for (int j = 0; j < ny; ++j) {
+      for (int i = 0; i < nx; ++i) {
+        const int c = L.at(i, j, k);
+        ASSERT_EQ(out[i + nx * (j + ny * k)], x[c] + (0.2f * 0.0f + 1.0f * (L.inv_diag[c] * r[c])));
+      }
+    }
+  }
+}
+
 // What a step of the standard match's wind leaves lies in the layers at its open faces (bench/
 // RESULTS.md, session 21): here a checkerboard in the layer under the open top, and a bump a few
 // cells wide against the outflow face. For a broad, smooth leftover the guess is poor (its coarse
