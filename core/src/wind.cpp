@@ -74,7 +74,8 @@ class WindAhead {
   void start(const WindModel& w, const WindGridState& from, const WindInflow& inflow, double dt_s) {
     wait();
     if (!same_grid(w.grid, grid_)) grid_ = w.grid;  // a match keeps its grid: copied once
-    from_ = from;                                   // the worker starts next_ from it
+    // The worker starts next_ from it.
+    from_ = from;
     inflow_ = inflow;
     dt_s_ = dt_s;
     settings_ = w.solver;
