@@ -221,8 +221,8 @@ int wind_command(const std::vector<std::string>& argv) {
   if (json) {
     std::printf(
         "{\"arena\":\"%s\",\"grid\":[%d,%d,%d],\"cell_m\":%g,\"steps\":%d,\"step_s\":%g,\"step_ms_mean\":%.3f,"
-        "\"step_ms_p95\":%.3f,\"cg_iterations_mean\":%.3f,\"tolerance\":%g,\"warm_start\":\"%s\",\"divergence_max\":%."
-        "3e,\"divergence_rms\":%.3e,"
+        "\"step_ms_p95\":%.3f,\"cg_iterations_mean\":%.3f,\"tolerance\":%g,\"warm_start\":\"%s\","
+        "\"divergence_max\":%.3e,\"divergence_rms\":%.3e,"
         "\"divergence_max_over_run\":%.3e,\"speed_at_height_m_s\":{\"2\":%.3f,\"10\":%.3f,\"30\":%.3f,\"50\":%.3f},"
         "\"direction_at_10m_deg\":%.2f,\"threads\":%d,\"wide_kernels\":%s,\"state_hash\":\"%016llx\"}\n",
         arena.name.c_str(), grid.nx, grid.ny, grid.nz, grid.dx_m, steps, dt, mean_ms, p95_ms,
