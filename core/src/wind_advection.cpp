@@ -215,6 +215,23 @@ __attribute__((target("avx2"))) inline __m256 mean4(const float* a, const float*
                        _mm256_add_ps(_mm256_add_ps(load8(a), load8(b)), _mm256_add_ps(load8(c), load8(d))));
 }
 
+// mean4 for the first and the last block of a u row, whose faces 0 and nx take the v and w
+// rows' first and last values twice (face_velocity's clamp), read without leaving the rows a and
+// c (nx values each): for faces 0-7 the values (max(i - 1, 0), i) from a[0..7]; for faces
+// nx-7..nx the values (i - 1, min(i, nx - 1)) from a[nx-8..nx-1], with a and c pointing there.
+__attribute__((target("avx2"))) inline __m256 mean4_first(const float* a, const float* c) {
+  const __m256i back = _mm256_setr_epi32(0, 0, 1, 2, 3, 4, 5, 6);
+  const __m256 a1 = load8(a), c1 = load8(c);
+  const __m256 a0 = _mm256_permutevar8x32_ps(a1, back), c0 = _mm256_permutevar8x32_ps(c1, back);
+  return _mm256_mul_ps(_mm256_set1_ps(0.25f), _mm256_add_ps(_mm256_add_ps(a0, a1), _mm256_add_ps(c0, c1)));
+}
+__attribute__((target("avx2"))) inline __m256 mean4_last(const float* a, const float* c) {
+  const __m256i on = _mm256_setr_epi32(1, 2, 3, 4, 5, 6, 7, 7);
+  const __m256 a0 = load8(a), c0 = load8(c);
+  const __m256 a1 = _mm256_permutevar8x32_ps(a0, on), c1 = _mm256_permutevar8x32_ps(c0, on);
+  return _mm256_mul_ps(_mm256_set1_ps(0.25f), _mm256_add_ps(_mm256_add_ps(a0, a1), _mm256_add_ps(c0, c1)));
+}
+
 // Writes the eight faces from i0 traced back to cell-unit positions (qx, qy, qz), if all lie in
 // sample_fast's interior; returns whether it did.
 __attribute__((target("avx2"))) inline bool sample8(const Lattice& L, __m256 qx, __m256 qy, __m256 qz, float* out) {
@@ -305,23 +322,28 @@ struct NearAxis {
   __m256 near;
 };
 template <bool kClamp>
-__attribute__((target("avx2"))) inline NearAxis near_axis(__m256 g, int size, __m256i own) {
-  __m256 valid;
-  if constexpr (kClamp) {
+__attribute__((target("avx2"))) inline NearAxis near_axis(__m256 g, int size, __m256 own) {
+  if constexpr (!kClamp) {
+    // Here own - 1 >= 0, so the truncation of a near g is its floor: the lane is near where
+    // own - 1 <= g < own + 1, back where g < own, and its lower corner own - 1 or own is the
+    // integer the conversion would have found, the same float (NaN compares false: not near).
+    const __m256 one = _mm256_set1_ps(1.0f);
+    const __m256 back = _mm256_cmp_ps(g, own, _CMP_LT_OQ);
+    const __m256 near = _mm256_and_ps(_mm256_cmp_ps(g, _mm256_sub_ps(own, one), _CMP_GE_OQ),
+                                      _mm256_cmp_ps(g, _mm256_add_ps(own, one), _CMP_LT_OQ));
+    return {_mm256_sub_ps(g, _mm256_sub_ps(own, _mm256_and_ps(back, one))), back, near};
+  } else {
     const __m256 hi = _mm256_set1_ps(static_cast<float>(size - 1));
     g = _mm256_blendv_ps(g, hi, _mm256_cmp_ps(hi, g, _CMP_LT_OQ));
     g = _mm256_blendv_ps(g, _mm256_setzero_ps(), _mm256_cmp_ps(g, _mm256_setzero_ps(), _CMP_LT_OQ));
-    valid = _mm256_cmp_ps(g, g, _CMP_ORD_Q);
-  } else {
-    valid = _mm256_cmp_ps(g, _mm256_setzero_ps(), _CMP_GE_OQ);  // false for NaN too
+    const __m256 valid = _mm256_cmp_ps(g, g, _CMP_ORD_Q);
+    const __m256i i = _mm256_min_epi32(_mm256_cvttps_epi32(g), _mm256_set1_epi32(size - 2));
+    const __m256i d = _mm256_sub_epi32(i, _mm256_cvttps_epi32(own));
+    const __m256i back = _mm256_cmpeq_epi32(d, _mm256_set1_epi32(-1));
+    const __m256i here = _mm256_cmpeq_epi32(d, _mm256_setzero_si256());
+    return {_mm256_sub_ps(g, _mm256_cvtepi32_ps(i)), _mm256_castsi256_ps(back),
+            _mm256_and_ps(valid, _mm256_castsi256_ps(_mm256_or_si256(back, here)))};
   }
-  __m256i i = _mm256_cvttps_epi32(g);
-  if constexpr (kClamp) i = _mm256_min_epi32(i, _mm256_set1_epi32(size - 2));
-  const __m256i d = _mm256_sub_epi32(i, own);
-  const __m256i back = _mm256_cmpeq_epi32(d, _mm256_set1_epi32(-1));
-  const __m256i here = _mm256_cmpeq_epi32(d, _mm256_setzero_si256());
-  return {_mm256_sub_ps(g, _mm256_cvtepi32_ps(i)), _mm256_castsi256_ps(back),
-          _mm256_and_ps(valid, _mm256_castsi256_ps(_mm256_or_si256(back, here)))};
 }
 
 // The trilinear read of sample8_near once the lanes' corners are known, with x's lanes all kX.
@@ -356,11 +378,14 @@ template <bool kClampX, bool kClampYZ>
 __attribute__((target("avx2"))) [[gnu::always_inline]] inline bool sample8_near(const Lattice& L, __m256 qx, __m256 qy,
                                                                                 __m256 qz, int i0, int j, int k,
                                                                                 float* out) {
-  const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
-  const NearAxis x =
-      near_axis<kClampX>(_mm256_sub_ps(qx, _mm256_set1_ps(L.ox)), L.sx, _mm256_add_epi32(_mm256_set1_epi32(i0), lane));
-  const NearAxis y = near_axis<kClampYZ>(_mm256_sub_ps(qy, _mm256_set1_ps(L.oy)), L.sy, _mm256_set1_epi32(j));
-  const NearAxis z = near_axis<kClampYZ>(_mm256_sub_ps(qz, _mm256_set1_ps(L.oz)), L.sz, _mm256_set1_epi32(k));
+  // The faces' own indices as floats (exact: a lattice is far smaller than 2^24).
+  const __m256 lane = _mm256_setr_ps(0.0f, 1.0f, 2.0f, 3.0f, 4.0f, 5.0f, 6.0f, 7.0f);
+  const NearAxis x = near_axis<kClampX>(_mm256_sub_ps(qx, _mm256_set1_ps(L.ox)), L.sx,
+                                        _mm256_add_ps(_mm256_set1_ps(static_cast<float>(i0)), lane));
+  const NearAxis y =
+      near_axis<kClampYZ>(_mm256_sub_ps(qy, _mm256_set1_ps(L.oy)), L.sy, _mm256_set1_ps(static_cast<float>(j)));
+  const NearAxis z =
+      near_axis<kClampYZ>(_mm256_sub_ps(qz, _mm256_set1_ps(L.oz)), L.sz, _mm256_set1_ps(static_cast<float>(k)));
   if (_mm256_movemask_ps(_mm256_and_ps(x.near, _mm256_and_ps(y.near, z.near))) != 0xFF) return false;
   const int xbits = _mm256_movemask_ps(x.back);
   const int ybits = _mm256_movemask_ps(y.back), zbits = _mm256_movemask_ps(z.back);
@@ -393,8 +418,9 @@ __attribute__((target("avx2"))) void euler_row_avx2(const Faces& F, const Lattic
   const __m256 inv_dx = _mm256_set1_ps(F.inv_dx), step = _mm256_set1_ps(dt);
   const __m256 lane = _mm256_setr_ps(0.0f, 1.0f, 2.0f, 3.0f, 4.0f, 5.0f, 6.0f, 7.0f);
   const __m256 py = _mm256_set1_ps(j + from.oy), pz = _mm256_set1_ps(k + from.oz);
-  // Faces whose neighbours are all inside the row: for u the row's two ends are clamped.
-  const int begin = kAxis == 0 ? 1 : 0, end = F.nx;
+  // For u the face velocity's v and w reads are clamped at the row's two ends (face_velocity):
+  // the first and last blocks take them from in-row loads with the end value repeated.
+  const int end = from.sx;
   // The rows the face velocities are read from: the own component's, and the two rows of each
   // other component whose four faces around the face are averaged.
   const float* own = kAxis == 0 ? F.u + F.ui(0, j, k) : kAxis == 1 ? F.v + F.vi(0, j, k) : F.w + F.wi(0, j, k);
@@ -415,16 +441,25 @@ __attribute__((target("avx2"))) void euler_row_avx2(const Faces& F, const Lattic
   // needed only on the lattice's outer rows and at the ends of a row.
   const bool near = from.sy >= 2 && from.sz >= 2;
   const bool edge_row = j == 0 || j >= from.sy - 1 || k == 0 || k >= from.sz - 1;
+  // (A u row of fewer than nine faces would have its first block be its last: then no block.)
+  const bool blocks = kAxis == 0 ? end >= 9 : end >= 8;
   int i = 0;
-  for (; i < begin; ++i) euler_face<kAxis>(F, from, dt, i, j, k, row_out);
   // Blocks of eight, the last one moved back to end at `end` where the faces do not split into
   // eights: its first faces are worked out twice, to the same values.
-  for (; i < end && end - begin >= 8; i = i + 8 < end ? std::min(i + 8, end - 8) : end) {
+  for (; i < end && blocks; i = i + 8 < end ? std::min(i + 8, end - 8) : end) {
     __m256 vx, vy, vz;
     if constexpr (kAxis == 0) {
       vx = load8(own + i);
-      vy = mean4(a0 + i - 1, a0 + i, a1 + i - 1, a1 + i);
-      vz = mean4(b0 + i - 1, b0 + i, b1 + i - 1, b1 + i);
+      if (i == 0) {
+        vy = mean4_first(a0, a1);
+        vz = mean4_first(b0, b1);
+      } else if (i + 8 == end) {
+        vy = mean4_last(a0 + i - 1, a1 + i - 1);
+        vz = mean4_last(b0 + i - 1, b1 + i - 1);
+      } else {
+        vy = mean4(a0 + i - 1, a0 + i, a1 + i - 1, a1 + i);
+        vz = mean4(b0 + i - 1, b0 + i, b1 + i - 1, b1 + i);
+      }
     } else if constexpr (kAxis == 1) {
       vx = mean4(a0 + i, a0 + i + 1, a1 + i, a1 + i + 1);
       vy = load8(own + i);

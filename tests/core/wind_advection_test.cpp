@@ -162,10 +162,12 @@ TEST(WindAdvection, MacCormackLosesMuchLessThanSemiLagrangian) {
 
 // The AVX2 advection does the plain kernel's operations lane by lane, so it must give its values
 // to the bit: on an odd-sized grid (rows that do not split into eights), on rows of exactly
-// eights two and three faces across (the near path's smallest lattices), and on a flat grid one
-// cell thick (where u and w, one value across, do not take it), each with a random field whose traces end within a cell
-// (the near path, with its clamped edges) and a few fast faces whose traces go further (their
-// blocks are gathered, or fall back to the plain path where they leave the interior).
+// eights two and three faces across (the near path's smallest lattices), on rows of eight cells
+// (a u row of nine faces: its first and last blocks, whose face velocities repeat the row's end
+// values, overlap) and of seven (a u row of eight faces, left to the plain path), and on a flat
+// grid one cell thick (where u and w, one value across, do not take it), each with a random field whose traces end
+// within a cell (the near path, with its clamped edges) and a few fast faces whose traces go further (their blocks are
+// gathered, or fall back to the plain path where they leave the interior).
 class WideKernels : public ::testing::TestWithParam<std::array<int, 3>> {};
 TEST_P(WideKernels, GiveThePlainValuesToTheBit) {
   if (!wide_kernels_available()) GTEST_SKIP() << "this CPU has no AVX2: only the plain kernels run";
@@ -203,6 +205,7 @@ TEST_P(WideKernels, GiveThePlainValuesToTheBit) {
 }
 INSTANTIATE_TEST_SUITE_P(WindAdvection, WideKernels,
                          ::testing::Values(std::array<int, 3>{37, 21, 13}, std::array<int, 3>{16, 2, 3},
+                                           std::array<int, 3>{8, 5, 6}, std::array<int, 3>{7, 4, 5},
                                            std::array<int, 3>{24, 1, 9}));
 
 }  // namespace
