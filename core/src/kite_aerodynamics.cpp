@@ -75,10 +75,24 @@ void kite_aerodynamics(const Model& model, const WindGridState& wind, const Flie
   const Vec3 w_world = R * kite.w_body;
   const double scale = kite.span_ratio;
 
-  auto relative_flow_body = [&](const Vec3& r_body) {
-    const Vec3 r = R * r_body;
-    const Vec3 p = kite.x + r;
-    const Vec3 u = wind_at(model, wind, p) - (kite.v + w_world.cross(r));
+  // The wind at every strip's middle and the kite's centre, read as one batch (sample_wind_batch
+  // reads four points at a time, to the same values as one by one): the strips in order, the
+  // centre last.
+  thread_local std::vector<Vec3> arm, at, wind_there;
+  arm.clear();
+  at.clear();
+  for (const auto& s : km.pitch_strips) arm.push_back(R * Vec3(s.x_m * scale, 0.5 * (s.y_top_m + s.y_bottom_m), 0.0));
+  for (const auto& s : km.roll_strips) {
+    arm.push_back(R * Vec3(0.5 * (s.x_left_m * scale + s.x_right_m * scale), s.y_m, 0.0));
+  }
+  arm.push_back(R * Vec3::Zero());
+  for (const Vec3& r : arm) at.push_back(kite.x + r);
+  wind_at_batch(model, wind, at, wind_there);
+  std::size_t next = 0;
+  auto relative_flow_body = [&]() {
+    const Vec3& r = arm[next];
+    const Vec3 u = wind_there[next] - (kite.v + w_world.cross(r));
+    ++next;
     return Vec3(R.transpose() * u);
   };
 
@@ -95,9 +109,8 @@ void kite_aerodynamics(const Model& model, const WindGridState& wind, const Flie
   // rotating flat plate; it adds no net force).
   for (const auto& s : km.pitch_strips) {
     const double c = s.y_top_m - s.y_bottom_m;
-    const double x = s.x_m * scale;
     const double area = s.width_m * scale * c;
-    const Vec3 u = relative_flow_body(Vec3(x, 0.5 * (s.y_top_m + s.y_bottom_m), 0.0));
+    const Vec3 u = relative_flow_body();
     const PlaneForce f = plane_force(aero, km.aspect_ratio_pitch, rho, area, u.y(), u.z());
     const double r = aero.cp_fraction(f.alpha_deg) * c;
     // Air flowing toward -y meets the top edge first.
@@ -112,7 +125,7 @@ void kite_aerodynamics(const Model& model, const WindGridState& wind, const Flie
     const double xl = s.x_left_m * scale, xr = s.x_right_m * scale;
     const double b = xr - xl;
     const double area = b * s.height_m;
-    const Vec3 u = relative_flow_body(Vec3(0.5 * (xl + xr), s.y_m, 0.0));
+    const Vec3 u = relative_flow_body();
     const PlaneForce f = plane_force(aero, km.aspect_ratio_roll, rho, area, u.x(), u.z());
     const double r = aero.cp_fraction(f.alpha_deg) * b;
     const double x_cp = f.upwind_is_high ? xr - r : xl + r;
@@ -121,7 +134,7 @@ void kite_aerodynamics(const Model& model, const WindGridState& wind, const Flie
     damping.y() +=
         0.5 * rho * area * b * b / 12.0 * normal_force_rate(aero, km.aspect_ratio_roll, f.alpha_deg, u.x(), u.z());
   }
-  const Vec3 u_centre = relative_flow_body(Vec3::Zero());
+  const Vec3 u_centre = relative_flow_body();
   const double speed = u_centre.norm();
   damping.z() = km.yaw_damping * 0.5 * rho * speed * km.area_m2 * scale * km.span_m * km.span_m;
   // The damping grows with the wind; integrate_kite takes it implicitly so that it stays
