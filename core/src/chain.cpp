@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "wide_kernels.hpp"
+
 namespace kenka {
 
 double ChainState::length_m() const {
@@ -24,7 +26,7 @@ ChainState make_straight_chain(const Vec3& a, const Vec3& b, double rest_length_
   return c;
 }
 
-double max_strain(const ChainState& c) {
+KENKA_CHAIN_CLONES double max_strain(const ChainState& c) {
   // Called every substep on every line: the square root and the division only where the
   // strain may be the largest so far. The squared test lets through every segment the exact
   // one would take, and a few more (its margin, 1e-12 of the squared length, is far above the

@@ -8,6 +8,8 @@
 // square roots and divisions go two at a time (SSE2, baseline x86-64: the same bits anywhere).
 #include "chain_drag.hpp"
 
+#include "wide_kernels.hpp"
+
 namespace kenka::detail {
 
 namespace {
@@ -22,7 +24,7 @@ double node_length(const double* rest, int j, int last) {
 }
 
 // cs.tangent: at each node the unit chord of its two neighbours (one at the ends), in passes.
-void unit_tangents(const ChainState& c, ChainScratch& cs, DragWork& wk) {
+KENKA_CHAIN_CLONES void unit_tangents(const ChainState& c, ChainScratch& cs, DragWork& wk) {
   const int nodes = static_cast<int>(c.x.size());
   const int last = nodes - 1;
   wk.len2.resize(nodes);
@@ -49,7 +51,8 @@ void unit_tangents(const ChainState& c, ChainScratch& cs, DragWork& wk) {
   for (int j = 0; j < nodes; ++j) tangent[j] = len2[j] > 0.0 ? Vec3(tangent[j] * inv_len[j]) : Vec3(0.0, 0.0, 1.0);
 }
 
-void line_drag(const ChainDragConstants& k, const ChainState& c, const Vec3* wind, ChainScratch& cs) {
+KENKA_CHAIN_CLONES void line_drag(const ChainDragConstants& k, const ChainState& c, const Vec3* wind,
+                                  ChainScratch& cs) {
   const int nodes = static_cast<int>(c.x.size());
   const int last = nodes - 1;
   thread_local DragWork wk;
@@ -95,7 +98,8 @@ void line_drag(const ChainDragConstants& k, const ChainState& c, const Vec3* win
 }
 
 // In passes, as a line's (line_drag): the tangents, the flow past each node, its coefficients.
-void ribbon_drag(const ChainDragConstants& k, const ChainState& c, const Vec3* wind, ChainScratch& cs) {
+KENKA_CHAIN_CLONES void ribbon_drag(const ChainDragConstants& k, const ChainState& c, const Vec3* wind,
+                                    ChainScratch& cs) {
   const int nodes = static_cast<int>(c.x.size());
   const int last = nodes - 1;
   thread_local DragWork wk;

@@ -5,6 +5,7 @@
 #include <cstring>
 
 #include "stages.hpp"
+#include "wide_kernels.hpp"
 
 namespace kenka::detail {
 
@@ -45,8 +46,9 @@ void node_masses(const ChainMaterial& mat, const ChainState& c, int ends_key, Ch
 
 }  // namespace
 
-void chain_springs(const Model& model, const ChainMaterial& mat, const ChainEnds& ends, const KiteModel&,
-                   const KiteBodyState& kite, const ChainState& c, ChainScratch& cs, KiteScratch& ks, double h) {
+KENKA_CHAIN_CLONES void chain_springs(const Model& model, const ChainMaterial& mat, const ChainEnds& ends,
+                                      const KiteModel&, const KiteBodyState& kite, const ChainState& c,
+                                      ChainScratch& cs, KiteScratch& ks, double h) {
   const int n = c.segments();
   const std::size_t nodes = c.x.size();
   cs.force.resize(nodes);

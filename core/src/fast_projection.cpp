@@ -19,6 +19,7 @@
 
 #include "stages.hpp"
 #include "tridiagonal.hpp"
+#include "wide_kernels.hpp"
 
 namespace kenka::detail {
 
@@ -53,9 +54,9 @@ struct ProjectionWork {
 // from near), so its strain is checked first by max_strain, which takes no square root or
 // division where a segment is within the strain found so far; the same value as the step's own
 // evaluation, which follows only when a step is due.
-double project_chain_once(const KiteModel& km, const ChainEnds& ends, ChainState& chain, ChainScratch& cs,
-                          KiteBodyState& kite, KiteScratch& ks, double tolerance, ProjectionWork& wk,
-                          bool expect_within) {
+KENKA_CHAIN_CLONES double project_chain_once(const KiteModel& km, const ChainEnds& ends, ChainState& chain,
+                                             ChainScratch& cs, KiteBodyState& kite, KiteScratch& ks, double tolerance,
+                                             ProjectionWork& wk, bool expect_within) {
   const int n = chain.segments();
   cs.stepped = false;
   attach_to_kite(ends, kite, chain);

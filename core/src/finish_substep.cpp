@@ -3,12 +3,13 @@
 #include <cmath>
 
 #include "stages.hpp"
+#include "wide_kernels.hpp"
 
 namespace kenka::detail {
 
 namespace {
 
-void chain_finish(ChainState& c, const ChainScratch& cs, double h) {
+KENKA_CHAIN_CLONES void chain_finish(ChainState& c, const ChainScratch& cs, double h) {
   const double inv_h = 1.0 / h;
   for (std::size_t j = 0; j < c.x.size(); ++j) {
     if (cs.inv_mass[j] != 0.0) c.v[j] = (c.x[j] - cs.x_prev[j]) * inv_h;

@@ -6,6 +6,7 @@
 #include <cstdint>
 
 #include "stages.hpp"
+#include "wide_kernels.hpp"
 
 namespace kenka::detail {
 
@@ -17,7 +18,7 @@ namespace {
 // operations a number and no branch, so the compiler packs them (a check of each node's
 // coordinates in turn, leaving at the first bad one, was 2 % of a flight's time; the exponent
 // field tested with integer shifts, 1 %).
-bool all_finite(const Vec3* p, std::size_t n) {
+KENKA_CHAIN_CLONES bool all_finite(const Vec3* p, std::size_t n) {
   static_assert(sizeof(Vec3) == 3 * sizeof(double), "Vec3 is three doubles, packed");
   const double* d = n > 0 ? p->data() : nullptr;
   // Four partial results, so that the loads are not waiting on one chain of or-s.

@@ -7,6 +7,7 @@
 #include <cstring>
 
 #include "stages.hpp"
+#include "wide_kernels.hpp"
 
 namespace kenka::detail {
 
@@ -69,8 +70,8 @@ void attach_to_kite(const ChainEnds& ends, const KiteBodyState& kite, ChainState
   c.v[j] = v;
 }
 
-void integrate_chain(const Model& model, const WindGridState& wind_state, const ChainMaterial& mat,
-                     const ChainEnds& ends, ChainState& c, ChainScratch& cs, double h) {
+KENKA_CHAIN_CLONES void integrate_chain(const Model& model, const WindGridState& wind_state, const ChainMaterial& mat,
+                                        const ChainEnds& ends, ChainState& c, ChainScratch& cs, double h) {
   const int nodes = static_cast<int>(c.x.size());
   cs.w_normal.resize(nodes);
   cs.w_tangent.resize(nodes);

@@ -38,6 +38,7 @@
 
 #include "kenka/segment_distance.hpp"
 #include "stages.hpp"
+#include "wide_kernels.hpp"
 
 namespace kenka::detail {
 
@@ -323,8 +324,8 @@ void push_apart(Body& first, Body& second, const Vec3& p, const Vec3& n, double 
 
 }  // namespace
 
-void line_contacts(const Model& model, State& state, std::vector<FlierScratch>& scratch, double h, ContactStats& stats,
-                   ContactPass pass, const std::vector<std::uint8_t>* active) {
+KENKA_CHAIN_CLONES void line_contacts(const Model& model, State& state, std::vector<FlierScratch>& scratch, double h,
+                                      ContactStats& stats, ContactPass pass, const std::vector<std::uint8_t>* active) {
   const bool first_pass = pass == ContactPass::First;
   const ContactModel& cm = model.contacts;
   const std::size_t fliers = state.fliers.size();

@@ -28,10 +28,11 @@
 
 #include "stages.hpp"
 #include "tridiagonal.hpp"
+#include "wide_kernels.hpp"
 
 namespace kenka::detail {
 
-void predict_line_tension(const FlierModel& flier, FlierState& s, FlierScratch& scratch, double h) {
+KENKA_CHAIN_CLONES void predict_line_tension(const FlierModel& flier, FlierState& s, FlierScratch& scratch, double h) {
   if (s.line_cut) return;  // only a line from the hand to the kite; a cut one has a free end
   ChainState& line = s.line;
   ChainScratch& cs = scratch.chains[0];

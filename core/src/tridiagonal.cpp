@@ -2,10 +2,14 @@
 
 #include <algorithm>
 
+#include "wide_kernels.hpp"
+
 namespace kenka::detail {
 
+namespace {
+
 template <class T>
-void solve_tridiagonal_twisted(int n, double* diag, const double* off, T* rhs, T* mu) {
+[[gnu::always_inline]] inline void solve_twisted(int n, double* diag, const double* off, T* rhs, T* mu) {
   if (n <= 0) return;
   const int k = n / 2;                // the row where the two eliminations meet
   const int top_rows = k;             // rows 0..k-1, eliminated downward
@@ -65,7 +69,24 @@ void solve_tridiagonal_twisted(int n, double* diag, const double* off, T* rhs, T
   }
 }
 
-template void solve_tridiagonal_twisted<double>(int, double*, const double*, double*, double*);
-template void solve_tridiagonal_twisted<Vec3>(int, double*, const double*, Vec3*, Vec3*);
+// The two kinds of right-hand side as functions of their own, so that each is compiled for AVX2 as
+// well (wide_kernels.hpp).
+KENKA_CHAIN_CLONES void solve_twisted_scalar(int n, double* diag, const double* off, double* rhs, double* mu) {
+  solve_twisted(n, diag, off, rhs, mu);
+}
+KENKA_CHAIN_CLONES void solve_twisted_vec3(int n, double* diag, const double* off, Vec3* rhs, Vec3* mu) {
+  solve_twisted(n, diag, off, rhs, mu);
+}
+
+}  // namespace
+
+template <>
+void solve_tridiagonal_twisted<double>(int n, double* diag, const double* off, double* rhs, double* mu) {
+  solve_twisted_scalar(n, diag, off, rhs, mu);
+}
+template <>
+void solve_tridiagonal_twisted<Vec3>(int n, double* diag, const double* off, Vec3* rhs, Vec3* mu) {
+  solve_twisted_vec3(n, diag, off, rhs, mu);
+}
 
 }  // namespace kenka::detail

@@ -17,6 +17,10 @@ namespace kenka::detail {
 // right-hand side may be a Vec3: three systems with one matrix, one factorisation.
 template <class T>
 void solve_tridiagonal_twisted(int n, double* diag, const double* off, T* rhs, T* x);
+template <>
+void solve_tridiagonal_twisted<double>(int n, double* diag, const double* off, double* rhs, double* x);
+template <>
+void solve_tridiagonal_twisted<Vec3>(int n, double* diag, const double* off, Vec3* rhs, Vec3* x);
 
 inline void solve_tridiagonal_twisted(int n, std::vector<double>& diag, const std::vector<double>& off,
                                       std::vector<double>& rhs, std::vector<double>& x) {

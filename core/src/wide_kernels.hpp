@@ -12,6 +12,16 @@
 #define KENKA_AVX2_KERNELS 0
 #endif
 
+// The chains' loops (double precision, through Eigen) compiled twice, for AVX2 and for any
+// x86-64, the one the CPU can run picked at load time: the same operations in the same order
+// either way (no fused multiply-add, no reassociation), so the same bits; the AVX2 copy runs
+// fewer instructions (three-operand encodings, wider packed loops).
+#if KENKA_AVX2_KERNELS && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__)
+#define KENKA_CHAIN_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define KENKA_CHAIN_CLONES
+#endif
+
 namespace kenka::detail {
 
 #if KENKA_AVX2_KERNELS
