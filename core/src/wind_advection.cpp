@@ -132,40 +132,46 @@ struct Velocity {
   }
 };
 
-// The three face arrays and their sizes, for the Euler trace's face velocities.
+// The three face arrays and their sizes, for the Euler trace's face velocities, and how far a
+// trace goes in cells for a metre a second: `own_step` = dt / dx for a face's own component,
+// `mean_step` a quarter of it for the sum of the four faces around it of another (their mean):
+// one multiplication a component for the whole trace.
 struct Faces {
   const float *u, *v, *w;
   int nx, ny, nz;
-  float inv_dx;  // velocities in cells per second
+  float own_step, mean_step;  // cells per (m/s)
   int ui(int i, int j, int k) const { return i + (nx + 1) * (j + ny * k); }
   int vi(int i, int j, int k) const { return i + nx * (j + (ny + 1) * k); }
   int wi(int i, int j, int k) const { return i + nx * (j + ny * k); }
 };
 
-// The velocity at face (i, j, k) of component `axis`, cells per second: its own component, and
-// for each other one the mean of the four faces around it (clamped at the grid's edge, as the
-// trilinear reads are).
+// How far the face (i, j, k) of component `axis` moves over the step, in cells: by its own
+// component, and for each other one the mean of the four faces around it (clamped at the grid's
+// edge, as the trilinear reads are).
 template <int kAxis>
-inline void face_velocity(const Faces& F, int i, int j, int k, float& vx, float& vy, float& vz) {
+inline void face_displacement(const Faces& F, int i, int j, int k, float& dx, float& dy, float& dz) {
   if constexpr (kAxis == 0) {
     const int i0 = std::max(i - 1, 0), i1 = std::min(i, F.nx - 1);
-    vx = F.u[F.ui(i, j, k)];
-    vy = 0.25f * ((F.v[F.vi(i0, j, k)] + F.v[F.vi(i1, j, k)]) + (F.v[F.vi(i0, j + 1, k)] + F.v[F.vi(i1, j + 1, k)]));
-    vz = 0.25f * ((F.w[F.wi(i0, j, k)] + F.w[F.wi(i1, j, k)]) + (F.w[F.wi(i0, j, k + 1)] + F.w[F.wi(i1, j, k + 1)]));
+    dx = F.own_step * F.u[F.ui(i, j, k)];
+    dy = F.mean_step *
+         ((F.v[F.vi(i0, j, k)] + F.v[F.vi(i1, j, k)]) + (F.v[F.vi(i0, j + 1, k)] + F.v[F.vi(i1, j + 1, k)]));
+    dz = F.mean_step *
+         ((F.w[F.wi(i0, j, k)] + F.w[F.wi(i1, j, k)]) + (F.w[F.wi(i0, j, k + 1)] + F.w[F.wi(i1, j, k + 1)]));
   } else if constexpr (kAxis == 1) {
     const int j0 = std::max(j - 1, 0), j1 = std::min(j, F.ny - 1);
-    vx = 0.25f * ((F.u[F.ui(i, j0, k)] + F.u[F.ui(i + 1, j0, k)]) + (F.u[F.ui(i, j1, k)] + F.u[F.ui(i + 1, j1, k)]));
-    vy = F.v[F.vi(i, j, k)];
-    vz = 0.25f * ((F.w[F.wi(i, j0, k)] + F.w[F.wi(i, j1, k)]) + (F.w[F.wi(i, j0, k + 1)] + F.w[F.wi(i, j1, k + 1)]));
+    dx = F.mean_step *
+         ((F.u[F.ui(i, j0, k)] + F.u[F.ui(i + 1, j0, k)]) + (F.u[F.ui(i, j1, k)] + F.u[F.ui(i + 1, j1, k)]));
+    dy = F.own_step * F.v[F.vi(i, j, k)];
+    dz = F.mean_step *
+         ((F.w[F.wi(i, j0, k)] + F.w[F.wi(i, j1, k)]) + (F.w[F.wi(i, j0, k + 1)] + F.w[F.wi(i, j1, k + 1)]));
   } else {
     const int k0 = std::max(k - 1, 0), k1 = std::min(k, F.nz - 1);
-    vx = 0.25f * ((F.u[F.ui(i, j, k0)] + F.u[F.ui(i + 1, j, k0)]) + (F.u[F.ui(i, j, k1)] + F.u[F.ui(i + 1, j, k1)]));
-    vy = 0.25f * ((F.v[F.vi(i, j, k0)] + F.v[F.vi(i, j + 1, k0)]) + (F.v[F.vi(i, j, k1)] + F.v[F.vi(i, j + 1, k1)]));
-    vz = F.w[F.wi(i, j, k)];
+    dx = F.mean_step *
+         ((F.u[F.ui(i, j, k0)] + F.u[F.ui(i + 1, j, k0)]) + (F.u[F.ui(i, j, k1)] + F.u[F.ui(i + 1, j, k1)]));
+    dy = F.mean_step *
+         ((F.v[F.vi(i, j, k0)] + F.v[F.vi(i, j + 1, k0)]) + (F.v[F.vi(i, j, k1)] + F.v[F.vi(i, j + 1, k1)]));
+    dz = F.own_step * F.w[F.wi(i, j, k)];
   }
-  vx *= F.inv_dx;
-  vy *= F.inv_dx;
-  vz *= F.inv_dx;
 }
 
 // out[q] = value(i, j, k, p, q) for every value of a lattice, p its position in cell units,
@@ -186,14 +192,14 @@ void for_each_value(const Lattice& from, int threads, std::vector<float>& out, F
   });
 }
 
-// The face (i, j, k) of component kAxis carried over dt by its own velocity (Euler).
+// The face (i, j, k) of component kAxis carried over the step by its own velocity (Euler).
 template <int kAxis>
-[[gnu::always_inline]] inline void euler_face(const Faces& F, const Lattice& from, float dt, int i, int j, int k,
+[[gnu::always_inline]] inline void euler_face(const Faces& F, const Lattice& from, int i, int j, int k,
                                               float* row_out) {
-  float vx, vy, vz;
-  face_velocity<kAxis>(F, i, j, k, vx, vy, vz);
+  float dx, dy, dz;
+  face_displacement<kAxis>(F, i, j, k, dx, dy, dz);
   const float px = i + from.ox, py = j + from.oy, pz = k + from.oz;
-  row_out[i] = sample_fast(from, px - dt * vx, py - dt * vy, pz - dt * vz);
+  row_out[i] = sample_fast(from, px - dx, py - dy, pz - dz);
 }
 
 #if KENKA_AVX2_KERNELS
@@ -210,26 +216,25 @@ __attribute__((target("avx2"))) inline __m256 lerp8(__m256 a, __m256 b, __m256 t
 __attribute__((target("avx2"))) inline __m256 load8(const float* p) {
   return _mm256_loadu_ps(p);
 }
-__attribute__((target("avx2"))) inline __m256 mean4(const float* a, const float* b, const float* c, const float* d) {
-  return _mm256_mul_ps(_mm256_set1_ps(0.25f),
-                       _mm256_add_ps(_mm256_add_ps(load8(a), load8(b)), _mm256_add_ps(load8(c), load8(d))));
+__attribute__((target("avx2"))) inline __m256 sum4(const float* a, const float* b, const float* c, const float* d) {
+  return _mm256_add_ps(_mm256_add_ps(load8(a), load8(b)), _mm256_add_ps(load8(c), load8(d)));
 }
 
-// mean4 for the first and the last block of a u row, whose faces 0 and nx take the v and w
+// sum4 for the first and the last block of a u row, whose faces 0 and nx take the v and w
 // rows' first and last values twice (face_velocity's clamp), read without leaving the rows a and
 // c (nx values each): for faces 0-7 the values (max(i - 1, 0), i) from a[0..7]; for faces
 // nx-7..nx the values (i - 1, min(i, nx - 1)) from a[nx-8..nx-1], with a and c pointing there.
-__attribute__((target("avx2"))) inline __m256 mean4_first(const float* a, const float* c) {
+__attribute__((target("avx2"))) inline __m256 sum4_first(const float* a, const float* c) {
   const __m256i back = _mm256_setr_epi32(0, 0, 1, 2, 3, 4, 5, 6);
   const __m256 a1 = load8(a), c1 = load8(c);
   const __m256 a0 = _mm256_permutevar8x32_ps(a1, back), c0 = _mm256_permutevar8x32_ps(c1, back);
-  return _mm256_mul_ps(_mm256_set1_ps(0.25f), _mm256_add_ps(_mm256_add_ps(a0, a1), _mm256_add_ps(c0, c1)));
+  return _mm256_add_ps(_mm256_add_ps(a0, a1), _mm256_add_ps(c0, c1));
 }
-__attribute__((target("avx2"))) inline __m256 mean4_last(const float* a, const float* c) {
+__attribute__((target("avx2"))) inline __m256 sum4_last(const float* a, const float* c) {
   const __m256i on = _mm256_setr_epi32(1, 2, 3, 4, 5, 6, 7, 7);
   const __m256 a0 = load8(a), c0 = load8(c);
   const __m256 a1 = _mm256_permutevar8x32_ps(a0, on), c1 = _mm256_permutevar8x32_ps(c0, on);
-  return _mm256_mul_ps(_mm256_set1_ps(0.25f), _mm256_add_ps(_mm256_add_ps(a0, a1), _mm256_add_ps(c0, c1)));
+  return _mm256_add_ps(_mm256_add_ps(a0, a1), _mm256_add_ps(c0, c1));
 }
 
 // Writes the eight faces from i0 traced back to cell-unit positions (qx, qy, qz), if all lie in
@@ -413,9 +418,11 @@ __attribute__((target("avx2"))) [[gnu::always_inline]] inline bool sample8_near(
 }
 
 template <int kAxis>
-__attribute__((target("avx2"))) void euler_row_avx2(const Faces& F, const Lattice& from, float dt, int j, int k,
-                                                    float* row_out) {
-  const __m256 inv_dx = _mm256_set1_ps(F.inv_dx), step = _mm256_set1_ps(dt);
+__attribute__((target("avx2"))) void euler_row_avx2(const Faces& F, const Lattice& from, int j, int k, float* row_out) {
+  // A component's own value and the other two's four-face sums to cells moved (Faces).
+  const __m256 own_step = _mm256_set1_ps(F.own_step), mean_step = _mm256_set1_ps(F.mean_step);
+  const __m256 step_x = kAxis == 0 ? own_step : mean_step, step_y = kAxis == 1 ? own_step : mean_step;
+  const __m256 step_z = kAxis == 2 ? own_step : mean_step;
   const __m256 lane = _mm256_setr_ps(0.0f, 1.0f, 2.0f, 3.0f, 4.0f, 5.0f, 6.0f, 7.0f);
   const __m256 py = _mm256_set1_ps(j + from.oy), pz = _mm256_set1_ps(k + from.oz);
   // For u the face velocity's v and w reads are clamped at the row's two ends (face_velocity):
@@ -451,31 +458,28 @@ __attribute__((target("avx2"))) void euler_row_avx2(const Faces& F, const Lattic
     if constexpr (kAxis == 0) {
       vx = load8(own + i);
       if (i == 0) {
-        vy = mean4_first(a0, a1);
-        vz = mean4_first(b0, b1);
+        vy = sum4_first(a0, a1);
+        vz = sum4_first(b0, b1);
       } else if (i + 8 == end) {
-        vy = mean4_last(a0 + i - 1, a1 + i - 1);
-        vz = mean4_last(b0 + i - 1, b1 + i - 1);
+        vy = sum4_last(a0 + i - 1, a1 + i - 1);
+        vz = sum4_last(b0 + i - 1, b1 + i - 1);
       } else {
-        vy = mean4(a0 + i - 1, a0 + i, a1 + i - 1, a1 + i);
-        vz = mean4(b0 + i - 1, b0 + i, b1 + i - 1, b1 + i);
+        vy = sum4(a0 + i - 1, a0 + i, a1 + i - 1, a1 + i);
+        vz = sum4(b0 + i - 1, b0 + i, b1 + i - 1, b1 + i);
       }
     } else if constexpr (kAxis == 1) {
-      vx = mean4(a0 + i, a0 + i + 1, a1 + i, a1 + i + 1);
+      vx = sum4(a0 + i, a0 + i + 1, a1 + i, a1 + i + 1);
       vy = load8(own + i);
-      vz = mean4(b0 + i, b1 + i, b2 + i, b3 + i);
+      vz = sum4(b0 + i, b1 + i, b2 + i, b3 + i);
     } else {
-      vx = mean4(a0 + i, a0 + i + 1, a1 + i, a1 + i + 1);
-      vy = mean4(b0 + i, b1 + i, b2 + i, b3 + i);
+      vx = sum4(a0 + i, a0 + i + 1, a1 + i, a1 + i + 1);
+      vy = sum4(b0 + i, b1 + i, b2 + i, b3 + i);
       vz = load8(own + i);
     }
-    vx = _mm256_mul_ps(vx, inv_dx);
-    vy = _mm256_mul_ps(vy, inv_dx);
-    vz = _mm256_mul_ps(vz, inv_dx);
     const __m256 px =
         _mm256_add_ps(_mm256_add_ps(_mm256_set1_ps(static_cast<float>(i)), lane), _mm256_set1_ps(from.ox));
-    const __m256 qx = _mm256_sub_ps(px, _mm256_mul_ps(step, vx)), qy = _mm256_sub_ps(py, _mm256_mul_ps(step, vy));
-    const __m256 qz = _mm256_sub_ps(pz, _mm256_mul_ps(step, vz));
+    const __m256 qx = _mm256_sub_ps(px, _mm256_mul_ps(step_x, vx)), qy = _mm256_sub_ps(py, _mm256_mul_ps(step_y, vy));
+    const __m256 qz = _mm256_sub_ps(pz, _mm256_mul_ps(step_z, vz));
     const bool edge_x = i == 0 || i + 8 > from.sx - 1;
     bool done = false;
     if (near) {
@@ -488,18 +492,17 @@ __attribute__((target("avx2"))) void euler_row_avx2(const Faces& F, const Lattic
       }
     }
     if (!done && !sample8(from, qx, qy, qz, row_out + i)) {
-      for (int q = i; q < i + 8; ++q) euler_face<kAxis>(F, from, dt, q, j, k, row_out);
+      for (int q = i; q < i + 8; ++q) euler_face<kAxis>(F, from, q, j, k, row_out);
     }
   }
-  for (; i < from.sx; ++i) euler_face<kAxis>(F, from, dt, i, j, k, row_out);
+  for (; i < from.sx; ++i) euler_face<kAxis>(F, from, i, j, k, row_out);
 }
 #endif
 
 // out = the component kAxis of `from`, carried over dt by the faces' own velocities (Euler), a
 // row at a time; `wide`: by the AVX2 rows (the same values).
 template <int kAxis>
-void advect_component_euler(const Faces& F, const Lattice& from, float dt, int threads, bool wide,
-                            std::vector<float>& out) {
+void advect_component_euler(const Faces& F, const Lattice& from, int threads, bool wide, std::vector<float>& out) {
   const int rows = from.sy * from.sz;
   const int chunks = std::max(1, rows * from.sx / 4096);
   parallel_chunks_of(threads, static_cast<std::size_t>(rows), chunks, [&](std::size_t r0, std::size_t r1, int) {
@@ -508,11 +511,11 @@ void advect_component_euler(const Faces& F, const Lattice& from, float dt, int t
       float* row_out = out.data() + r * from.sx;
 #if KENKA_AVX2_KERNELS
       if (wide) {
-        euler_row_avx2<kAxis>(F, from, dt, j, k, row_out);
+        euler_row_avx2<kAxis>(F, from, j, k, row_out);
         continue;
       }
 #endif
-      for (int i = 0; i < from.sx; ++i) euler_face<kAxis>(F, from, dt, i, j, k, row_out);
+      for (int i = 0; i < from.sx; ++i) euler_face<kAxis>(F, from, i, j, k, row_out);
     }
   });
 }
@@ -552,10 +555,11 @@ void advect_wind(const WindGridModel& g, WindGridState& s, double dt, const Wind
   const float step = static_cast<float>(dt);
   std::vector<float>* field[3] = {&s.u, &s.v, &s.w};
   if (!maccormack && !midpoint) {
-    const Faces F{old.u.data(), old.v.data(), old.w.data(), g.nx, g.ny, g.nz, static_cast<float>(1.0 / g.dx_m)};
-    advect_component_euler<0>(F, lattice(g, old, 0), step, threads, wide, s.u);
-    advect_component_euler<1>(F, lattice(g, old, 1), step, threads, wide, s.v);
-    advect_component_euler<2>(F, lattice(g, old, 2), step, threads, wide, s.w);
+    const float own_step = static_cast<float>(dt / g.dx_m);
+    const Faces F{old.u.data(), old.v.data(), old.w.data(), g.nx, g.ny, g.nz, own_step, 0.25f * own_step};
+    advect_component_euler<0>(F, lattice(g, old, 0), threads, wide, s.u);
+    advect_component_euler<1>(F, lattice(g, old, 1), threads, wide, s.v);
+    advect_component_euler<2>(F, lattice(g, old, 2), threads, wide, s.w);
     return;
   }
   vel.fill(g, old, threads);
