@@ -223,9 +223,12 @@ __attribute__((target("avx2"))) inline void row_pairs4(const float* f, const int
 // having two values each way, a lane's upper corner along x is its lower one's neighbour in the
 // row (i1 = i + 1, and so on), so each of its four rows is one 8-byte load, shuffled into lanes:
 // a third faster than gathering the eight corners a float a lane (808 points of the standard
-// match's lines, 33 -> 21 ns a point). (gx, gy, gz) must not be NaN.
-__attribute__((target("avx2"))) __m256d trilinear4(const float* f, int sx, int sy, int sz, __m256d gx, __m256d gy,
-                                                   __m256d gz) {
+// match's lines, 33 -> 21 ns a point). (gx, gy, gz) must not be NaN. Inlined into sample_wind4,
+// so that what two components' reads share (v's and w's x, shifted half a cell, on lattices of
+// the same width; u's and w's y; u's and v's z) is clamped and split once: a fifth fewer
+// instructions for the points' sampling.
+__attribute__((target("avx2"))) [[gnu::always_inline]] inline __m256d trilinear4(const float* f, int sx, int sy, int sz,
+                                                                                 __m256d gx, __m256d gy, __m256d gz) {
   gx = clamp4(gx, sx);
   gy = clamp4(gy, sy);
   gz = clamp4(gz, sz);
