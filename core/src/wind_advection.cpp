@@ -221,8 +221,8 @@ __attribute__((target("avx2"))) inline __m256 sum4(const float* a, const float* 
 }
 
 // sum4 for the first and the last block of a u row, whose faces 0 and nx take the v and w
-// rows' first and last values twice (face_velocity's clamp), read without leaving the rows a and
-// c (nx values each): for faces 0-7 the values (max(i - 1, 0), i) from a[0..7]; for faces
+// rows' first and last values twice (face_displacement's clamp), read without leaving the rows
+// a and c (nx values each): for faces 0-7 the values (max(i - 1, 0), i) from a[0..7]; for faces
 // nx-7..nx the values (i - 1, min(i, nx - 1)) from a[nx-8..nx-1], with a and c pointing there.
 __attribute__((target("avx2"))) inline __m256 sum4_first(const float* a, const float* c) {
   const __m256i back = _mm256_setr_epi32(0, 0, 1, 2, 3, 4, 5, 6);
@@ -425,7 +425,7 @@ __attribute__((target("avx2"))) void euler_row_avx2(const Faces& F, const Lattic
   const __m256 step_z = kAxis == 2 ? own_step : mean_step;
   const __m256 lane = _mm256_setr_ps(0.0f, 1.0f, 2.0f, 3.0f, 4.0f, 5.0f, 6.0f, 7.0f);
   const __m256 py = _mm256_set1_ps(j + from.oy), pz = _mm256_set1_ps(k + from.oz);
-  // For u the face velocity's v and w reads are clamped at the row's two ends (face_velocity):
+  // For u the face velocity's v and w reads are clamped at the row's two ends (face_displacement):
   // the first and last blocks take them from in-row loads with the end value repeated.
   const int end = from.sx;
   // The rows the face velocities are read from: the own component's, and the two rows of each
