@@ -15,7 +15,8 @@
 // The chains' loops (double precision, through Eigen) compiled twice, for AVX2 and for any
 // x86-64, the one the CPU can run picked at load time: the same operations in the same order
 // either way (no fused multiply-add, no reassociation), so the same bits; the AVX2 copy runs
-// fewer instructions (three-operand encodings, wider packed loops).
+// fewer instructions (three-operand encodings, wider packed loops). Left out under clang and the
+// sanitizers: the sanitizer build then checks the plain copy, the one every other CPU runs.
 #if KENKA_AVX2_KERNELS && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__)
 #define KENKA_CHAIN_CLONES __attribute__((target_clones("avx2", "default")))
 #else
