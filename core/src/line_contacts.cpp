@@ -465,9 +465,11 @@ KENKA_CHAIN_CLONES void line_contacts(const Model& model, State& state, std::vec
     return std::make_tuple(key(std::get<0>(p)), key(std::get<1>(p))) <
            std::make_tuple(key(std::get<0>(q)), key(std::get<1>(q)));
   });
+  if (first_pass) std::fill(stats.paired.begin(), stats.paired.end(), 0);
   for (const auto& [ra, rb] : bp.pairs) {
     const auto a = static_cast<std::size_t>(bp.refs[ra].flier), b = static_cast<std::size_t>(bp.refs[rb].flier);
     stats.near[a * fliers + b] = stats.near[b * fliers + a] = 1;
+    stats.paired[a] = stats.paired[b] = 1;
   }
 
   stats.touches.clear();

@@ -79,6 +79,14 @@ void advance_flier(const Model& model, const State& state, const FlierModel& fm,
   detail::predict_line_tension(fm, fs, sc, h);
 }
 
+// A flier's line strain after the contacts: as its last projection left it unless the contacts
+// could have moved it (a broad-phase candidate this substep); only then measured again by
+// max_strain, a pass over the line that had been made twice a substep for every flier.
+double line_strain_now(const State& state, const std::vector<detail::FlierScratch>& scratch,
+                       const detail::ContactStats& stats, std::size_t i) {
+  return stats.paired[i] ? max_strain(state.fliers[i].line) : scratch[i].line_strain;
+}
+
 // Stage 6: the fliers touch. Contacts that leave a line stretched (lines pressed into each
 // other, a fast line stopped by another) get more rounds of the projection and the contacts,
 // each begun by one step of the touching lines' lengths and their contacts together
@@ -98,17 +106,22 @@ void touch(const Model& model, State& state, std::vector<detail::FlierScratch>& 
   detail::line_contacts(model, state, scratch, h, stats, detail::ContactPass::First, mask);
   const std::size_t fliers = state.fliers.size();
   std::vector<std::uint8_t> rounds(active);  // the fliers the rounds are for
+  thread_local std::vector<double> strain_of;
+  strain_of.assign(fliers, 0.0);
   for (int round = 0; round < kContactRounds; ++round) {
     double strain = 0.0;
     for (std::size_t i = 0; i < fliers; ++i) {
-      if (rounds[i]) strain = std::max(strain, max_strain(state.fliers[i].line));
+      if (rounds[i]) {
+        strain_of[i] = line_strain_now(state, scratch, stats, i);
+        strain = std::max(strain, strain_of[i]);
+      }
     }
     if (strain <= kRetryContactStrain) return;
     if (round == 0) {
       const std::vector<int> island = detail::islands(stats, state.contacts, fliers);
       std::vector<std::uint8_t> stretched_island(fliers, 0);
       for (std::size_t i = 0; i < fliers; ++i) {
-        if (active[i] && max_strain(state.fliers[i].line) > kRetryContactStrain) stretched_island[island[i]] = 1;
+        if (active[i] && strain_of[i] > kRetryContactStrain) stretched_island[island[i]] = 1;
       }
       for (std::size_t i = 0; i < fliers; ++i) rounds[i] = active[i] && stretched_island[island[i]];
     }
@@ -215,9 +228,11 @@ StepReport step(const Model& model, State& state, const Inputs& inputs) {
         }
         detail::finish_substep(model.fliers[i], state.fliers[i], scratch[i], h);
         // What the contacts and the ground left stretched counts for the retry too (a cut line
-        // dragged over the ground by its kite). Without contacts the line is as the last
-        // projection left it: the ground either moved nothing or was projected again.
-        strain_now[i] = model.contacts.enabled ? max_strain(state.fliers[i].line) : scratch[i].line_strain;
+        // dragged over the ground by its kite). A line the contacts did not move (all of them
+        // without contacts) is as the last projection left it: the ground either moved nothing
+        // or was projected again, and the finish attaches it again to a kite that did not move.
+        strain_now[i] =
+            model.contacts.enabled ? line_strain_now(state, scratch, contact_stats, i) : scratch[i].line_strain;
         worst_contact[i] = std::max(worst_contact[i], strain_now[i]);
       }
       detail::stage_done(Stage::GroundAndFinish);
