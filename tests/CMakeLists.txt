@@ -11,6 +11,7 @@ add_executable(kenka_core_tests
   core/flier_finite_test.cpp
   core/flight_test.cpp
   core/height_map_test.cpp
+  core/integrate_test.cpp
   core/kite_design_test.cpp
   core/kite_model_test.cpp
   core/line_contacts_test.cpp

@@ -71,13 +71,18 @@ void attach_to_kite(const ChainEnds& ends, const KiteBodyState& kite, ChainState
 }
 
 KENKA_CHAIN_CLONES void integrate_chain(const Model& model, const WindGridState& wind_state, const ChainMaterial& mat,
-                                        const ChainEnds& ends, ChainState& c, ChainScratch& cs, double h) {
+                                        const ChainEnds& ends, ChainState& c, ChainScratch& cs, double h,
+                                        bool sample_wind) {
   const int nodes = static_cast<int>(c.x.size());
   cs.w_normal.resize(nodes);
   cs.w_tangent.resize(nodes);
   cs.m_normal.resize(nodes);
-  // The wind at every node in one call (the grid samples them together), then the drag.
-  wind_at_batch(model, wind_state, c.x, cs.wind);
+  // The wind at every node in one call (the grid samples them together), then the drag. Read
+  // once a tick, at the nodes' places at its start: the grid's wind itself changes at 30 Hz, a
+  // quarter of the tick rate, and within a tick a node moves centimetres across cells of metres
+  // (the standard match's 3.125 m), while the reads at every substep had been 5 % of that
+  // match's time. A reel that let line out or in since has renumbered the nodes: read again.
+  if (sample_wind || cs.wind.size() != c.x.size()) wind_at_batch(model, wind_state, c.x, cs.wind);
   chain_drag(model, mat, c, cs.wind.data(), cs);
   // Raw pointers: through the vectors the compiler reloads each one's data after every store.
   const double* inv_mass = cs.inv_mass.data();

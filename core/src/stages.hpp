@@ -40,7 +40,7 @@ struct ChainScratch {
   std::vector<Vec3> tangent;                      // per node: the chain's direction there
   std::vector<double> drag_normal, drag_tangent;  // per node: drag coefficients (chain_drag.cpp), N s/m
   bool drag_tangent_zero = false;                 // drag_tangent holds only zeros
-  std::vector<Vec3> wind;                         // per node, this substep
+  std::vector<Vec3> wind;                         // per node, read at the tick's first substep
   std::vector<Vec3> x_prev;
   std::vector<double> impulse_sum;  // per segment: sum of projection multipliers this substep
   std::vector<double> spring_n;     // per segment: eq. (3) force this substep
@@ -147,8 +147,10 @@ void chain_springs(const Model& model, const ChainMaterial& mat, const ChainEnds
 
 // integrate.cpp: symplectic Euler for the kite; particles with implicit drag (chain_drag).
 void integrate_kite(const Model& model, const FlierModel& flier, KiteBodyState& kite, KiteScratch& ks, double h);
+// `sample_wind`: read the wind at the nodes afresh (the tick's first substep); otherwise the
+// winds read earlier in the tick are used again, unless the reel changed the nodes since.
 void integrate_chain(const Model& model, const WindGridState& wind, const ChainMaterial& mat, const ChainEnds& ends,
-                     ChainState& c, ChainScratch& cs, double h);
+                     ChainState& c, ChainScratch& cs, double h, bool sample_wind = true);
 // Puts the chain's kite-attached node where the kite now is.
 void attach_to_kite(const ChainEnds& ends, const KiteBodyState& kite, ChainState& c);
 

@@ -66,14 +66,18 @@ void advance_flier(const Model& model, const State& state, const FlierModel& fm,
     detail::chain_springs(model, fm.line, detail::remnant_ends(), fm.kite, fs.kite, fs.remnant, sc.chains[rest],
                           sc.kite, h);
   }
-  // 4. integrate: kite, then the free nodes (drag implicit)
+  // 4. integrate: kite, then the free nodes (drag implicit); the chains read the wind at the
+  // tick's first substep
+  const bool sample_wind = k == 0;
   detail::integrate_kite(model, fm, fs.kite, sc.kite, h);
-  detail::integrate_chain(model, state.wind, fm.line, line, fs.line, sc.chains[0], h);
+  detail::integrate_chain(model, state.wind, fm.line, line, fs.line, sc.chains[0], h, sample_wind);
   for (std::size_t t = 0; t < fs.tails.size(); ++t) {
-    detail::integrate_chain(model, state.wind, fm.tails[t], detail::tail_ends(fm, t), fs.tails[t], sc.chains[1 + t], h);
+    detail::integrate_chain(model, state.wind, fm.tails[t], detail::tail_ends(fm, t), fs.tails[t], sc.chains[1 + t], h,
+                            sample_wind);
   }
   if (fs.line_cut && fs.remnant.segments() > 0) {
-    detail::integrate_chain(model, state.wind, fm.line, detail::remnant_ends(), fs.remnant, sc.chains[rest], h);
+    detail::integrate_chain(model, state.wind, fm.line, detail::remnant_ends(), fs.remnant, sc.chains[rest], h,
+                            sample_wind);
   }
   // 4b. the line's tension of the last substep, implicitly: the projection starts from it
   detail::predict_line_tension(fm, fs, sc, h);
