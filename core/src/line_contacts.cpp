@@ -328,6 +328,7 @@ KENKA_CHAIN_CLONES void line_contacts(const Model& model, State& state, std::vec
                                       ContactStats& stats, ContactPass pass, const std::vector<std::uint8_t>* active) {
   const bool first_pass = pass == ContactPass::First;
   const ContactModel& cm = model.contacts;
+  if (first_pass) std::fill(stats.moved.begin(), stats.moved.end(), 0);
   const std::size_t fliers = state.fliers.size();
   const auto is_active = [&](int i) { return !active || (*active)[i]; };
   // Some fliers alone (a retry, the contacts' extra rounds) have trees of their own, the most
@@ -465,11 +466,9 @@ KENKA_CHAIN_CLONES void line_contacts(const Model& model, State& state, std::vec
     return std::make_tuple(key(std::get<0>(p)), key(std::get<1>(p))) <
            std::make_tuple(key(std::get<0>(q)), key(std::get<1>(q)));
   });
-  if (first_pass) std::fill(stats.paired.begin(), stats.paired.end(), 0);
   for (const auto& [ra, rb] : bp.pairs) {
     const auto a = static_cast<std::size_t>(bp.refs[ra].flier), b = static_cast<std::size_t>(bp.refs[rb].flier);
     stats.near[a * fliers + b] = stats.near[b * fliers + a] = 1;
-    stats.paired[a] = stats.paired[b] = 1;
   }
 
   stats.touches.clear();
@@ -563,6 +562,7 @@ KENKA_CHAIN_CLONES void line_contacts(const Model& model, State& state, std::vec
     const double depth = r_sum - gap;
     const double lambda = push(q, n, depth);
     if (lambda <= 0.0) continue;
+    stats.moved[A.flier] = stats.moved[B.flier] = 1;
     stats.touches.push_back({A.flier, A.chain, A.segment, t, B.flier, B.chain, B.segment, u, n, r_sum});
     // Friction: undo the contact's relative slide, within the cone.
     const Vec3 pa_prev = sa.x_prev[A.segment] + t * (sa.x_prev[A.segment + 1] - sa.x_prev[A.segment]);
@@ -652,6 +652,7 @@ KENKA_CHAIN_CLONES void line_contacts(const Model& model, State& state, std::vec
       const fcl::Contactd& ct = result.getContact(c);
       if (!(ct.penetration_depth > 0.0)) continue;
       if (first_pass) ++stats.kite_contacts[K.flier];
+      stats.moved[K.flier] = stats.moved[O.flier] = 1;
       push_apart(kite, other, ct.pos, ct.normal.normalized(), ct.penetration_depth, cm.kite_friction,
                  kMaxPushSpeed_m_s * h);
     }

@@ -219,10 +219,10 @@ struct ContactStats {
   // near[a * fliers + b]: some object of a and some object of b were broad-phase candidates
   // in some substep (their margins overlapped).
   std::vector<std::uint8_t> near;
-  // paired[flier]: some object of it was a broad-phase candidate in a pass of this substep. The
-  // contacts move only such fliers' nodes and kites: the others' lines are as their last
-  // projection left them (FlierScratch::line_strain).
-  std::vector<std::uint8_t> paired;
+  // moved[flier]: a contact pushed some node or the kite of it in a pass of this substep (push,
+  // push_apart). The others' lines are as their last projection left them
+  // (FlierScratch::line_strain).
+  std::vector<std::uint8_t> moved;
   // swept[flier][1 + slot][block]: the broad phase's boxes of each kSweptSegments segments of
   // a chain over the substeps; [flier][0][0] the kite's.
   std::vector<std::vector<std::vector<SweptBox>>> swept;
@@ -232,7 +232,7 @@ struct ContactStats {
         kite_contacts(fliers),
         max_penetration_m(fliers),
         near(fliers * fliers),
-        paired(fliers),
+        moved(fliers),
         swept(fliers) {}
   // As ContactStats(fliers), keeping the buffers of the counts (step.cpp reuses one a tick).
   void reset(std::size_t fliers) {
@@ -242,7 +242,7 @@ struct ContactStats {
     new_contacts.clear();
     wear.clear();
     near.assign(fliers * fliers, 0);
-    paired.assign(fliers, 0);
+    moved.assign(fliers, 0);
     swept.assign(fliers, {});
     touches.clear();
   }

@@ -83,12 +83,12 @@ void advance_flier(const Model& model, const State& state, const FlierModel& fm,
   detail::predict_line_tension(fm, fs, sc, h);
 }
 
-// A flier's line strain after the contacts: as its last projection left it unless the contacts
-// could have moved it (a broad-phase candidate this substep); only then measured again by
-// max_strain, a pass over the line that had been made twice a substep for every flier.
+// A flier's line strain after the contacts: as its last projection left it unless a contact
+// moved some of it this substep; only then measured again by max_strain, a pass over the line
+// that had been made twice a substep for every flier.
 double line_strain_now(const State& state, const std::vector<detail::FlierScratch>& scratch,
                        const detail::ContactStats& stats, std::size_t i) {
-  return stats.paired[i] ? max_strain(state.fliers[i].line) : scratch[i].line_strain;
+  return stats.moved[i] ? max_strain(state.fliers[i].line) : scratch[i].line_strain;
 }
 
 // Stage 6: the fliers touch. Contacts that leave a line stretched (lines pressed into each
