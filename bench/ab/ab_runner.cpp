@@ -61,7 +61,8 @@ int main(int argc, char** argv) {
     return 2;
   }
   void* run[2] = {build[0].make(players), build[1].make(players)};
-  // The launch second, untimed, as in BM_StandardMatchFirstMinute.
+  // The launch second, untimed (as BM_StandardMatch leaves it out; BM_StandardMatchFirstMinute
+  // times it too): the runs compare the seconds after it.
   for (int v = 0; v < 2; ++v) build[v].second(run[v]);
   double total_s[2] = {0.0, 0.0};
   std::vector<double> ratio;
