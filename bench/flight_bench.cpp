@@ -25,12 +25,13 @@ void fly_one_simulated_second(benchmark::State& bench, int substeps) {
   kenka::Flight f = kenka::make_flight(sc, aero);
   const int ticks_per_s = static_cast<int>(1.0 / f.model.dt_s + 0.5);
   // Launch transient first: the benchmark measures steady flight.
-  for (int i = 0; i < 20 * ticks_per_s; ++i) kenka::step(f.model, f.state, kenka::fly_inputs(sc, f, f.state.tick));
+  for (int i = 0; i < 20 * ticks_per_s; ++i)
+    kenka::step(f.model, f.state, kenka::fly_inputs(sc, f, f.state.tick), f.workspace);
   double strain = 0.0;
   int refined = 0;
   for (auto _ : bench) {
     for (int i = 0; i < ticks_per_s; ++i) {
-      const kenka::StepReport r = kenka::step(f.model, f.state, kenka::fly_inputs(sc, f, f.state.tick));
+      const kenka::StepReport r = kenka::step(f.model, f.state, kenka::fly_inputs(sc, f, f.state.tick), f.workspace);
       strain = std::max(strain, r.max_line_strain);
       refined += r.refined_ticks;
     }

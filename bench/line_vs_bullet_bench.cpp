@@ -39,7 +39,7 @@ void BM_KenkaLine(benchmark::State& bench) {
   in.fliers.push_back({s.hand, 0.0});
   double strain = 0.0;
   for (auto _ : bench) {
-    const kenka::StepReport r = kenka::step(f.model, f.state, in);
+    const kenka::StepReport r = kenka::step(f.model, f.state, in, f.workspace);
     strain = std::max(strain, r.max_line_strain);
   }
   bench.counters["max_strain"] = strain;

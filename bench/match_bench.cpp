@@ -50,7 +50,7 @@ struct StandardMatchRun {
     for (int t = 0; t < 120; ++t) {
       kenka::Inputs in;
       for (int i = 0; i < players; ++i) in.players.push_back(kenka::bot_input(kinds[i], m.model, m.state, i, settings));
-      refined += kenka::step(m.model, m.state, in).refined_ticks > 0 ? 1 : 0;
+      refined += kenka::step(m.model, m.state, in, m.workspace).refined_ticks > 0 ? 1 : 0;
     }
     return refined;
   }
@@ -70,9 +70,9 @@ void standard_match_benchmark(benchmark::State& bench, bool wind_ahead) {
   run.second();  // launched
   kenka::StageProfile profile;
   profile.now_s = now_s;
-  kenka::set_stage_profile(&profile);
+  run.m.workspace.set_profile(&profile);
   for (auto _ : bench) run.second();
-  kenka::set_stage_profile(nullptr);
+  run.m.workspace.set_profile(nullptr);
   bench.counters["x_real_time"] = benchmark::Counter(1.0, benchmark::Counter::kIsIterationInvariantRate);
   stage_shares(bench, profile);
 }
@@ -98,7 +98,7 @@ void standard_match_from_start(benchmark::State& bench, int seconds) {
   for (auto _ : bench) {
     bench.PauseTiming();
     StandardMatchRun run(static_cast<int>(bench.range(0)), false, aero);
-    kenka::set_stage_profile(&profile);
+    run.m.workspace.set_profile(&profile);
     bench.ResumeTiming();
     double window_start = now_s();
     for (int s = 0; s < seconds; ++s) {
@@ -110,7 +110,7 @@ void standard_match_from_start(benchmark::State& bench, int seconds) {
         window_start = now_s();
       }
     }
-    kenka::set_stage_profile(nullptr);
+    run.m.workspace.set_profile(nullptr);
   }
   bench.counters["ms_per_sim_s"] =
       benchmark::Counter(seconds / 1e3, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
@@ -151,14 +151,14 @@ void BM_ReplayedMatch(benchmark::State& bench) {
     kenka::Match m = kenka::seek_replay(replay, aero, 0);
     m.model.wind.solver.threads = 1;
     m.model.wind.run_ahead = false;
-    kenka::set_stage_profile(&profile);
+    m.workspace.set_profile(&profile);
     bench.ResumeTiming();
     for (const kenka::Inputs& in : replay.inputs) {
       const double t0 = now_s();
-      refined += kenka::step(m.model, m.state, in).refined_ticks > 0 ? 1 : 0;
+      refined += kenka::step(m.model, m.state, in, m.workspace).refined_ticks > 0 ? 1 : 0;
       tick_ms.push_back(1e3 * (now_s() - t0));
     }
-    kenka::set_stage_profile(nullptr);
+    m.workspace.set_profile(nullptr);
   }
   // The host's tick budget is 8.33 ms at 120 Hz: the slow ticks are what it misses.
   std::sort(tick_ms.begin(), tick_ms.end());

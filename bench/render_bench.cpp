@@ -36,7 +36,7 @@ const Fight& fight() {
       kenka::Inputs in;
       for (std::size_t i = 0; i < kinds.size(); ++i)
         in.players.push_back(kenka::bot_input(kinds[i], out.match.model, out.match.state, static_cast<int>(i), {}));
-      kenka::step(out.match.model, out.match.state, in);
+      kenka::step(out.match.model, out.match.state, in, out.match.workspace);
     }
     return out;
   }();

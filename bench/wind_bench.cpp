@@ -42,10 +42,11 @@ void BM_WindStep(benchmark::State& bench, kenka::WindGridModel grid, double dive
   settings.method = method;
   settings.max_iterations = 100000;
   kenka::WindGridState s = kenka::make_wind_state(grid, inflow);
-  for (int i = 0; i < 20; ++i) kenka::wind_step(grid, s, inflow, 0.1, settings);  // warm: wakes formed
+  kenka::WindWorkspace workspace;
+  for (int i = 0; i < 20; ++i) kenka::wind_step(grid, s, inflow, 0.1, settings, workspace);  // warm: wakes formed
   double iterations = 0, divergence = 0;
   for (auto _ : bench) {
-    const kenka::WindStepStats st = kenka::wind_step(grid, s, inflow, 0.1, settings);
+    const kenka::WindStepStats st = kenka::wind_step(grid, s, inflow, 0.1, settings, workspace);
     iterations += st.iterations;
     divergence = std::max(divergence, st.max_divergence);
   }

@@ -151,7 +151,7 @@ int match_command(const std::vector<std::string>& argv) {
     for (int i = 0; i < static_cast<int>(kinds.size()); ++i) {
       in.players.push_back(bot_input(kinds[i], m.model, m.state, i, settings));
     }
-    const StepReport r = step(m.model, m.state, in);
+    const StepReport r = step(m.model, m.state, in, m.workspace);
     if (writer) writer->record(in, m.state);
     if (!r.ok()) {
       if (progress) std::fputs("\r\033[K", stderr);

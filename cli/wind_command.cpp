@@ -188,9 +188,10 @@ int wind_command(const std::vector<std::string>& argv) {
   long iterations = 0;
   double worst_div = 0.0;
   const bool progress = ::isatty(2) && !json;
+  WindWorkspace workspace;
   for (int i = 0; i < steps; ++i) {
     const auto t0 = std::chrono::steady_clock::now();  // wall clock: for the report only, never in the core
-    last = wind_step(grid, state, inflow_at(inflow, schedule, state.time_s), dt, settings);
+    last = wind_step(grid, state, inflow_at(inflow, schedule, state.time_s), dt, settings, workspace);
     const auto t1 = std::chrono::steady_clock::now();
     ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
     iterations += last.iterations;

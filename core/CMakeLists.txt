@@ -28,10 +28,10 @@ add_library(kenka_core
   src/rules.cpp
   src/scenario.cpp
   src/spar_bending.cpp
-  src/stage_profile.cpp
   src/state_hash.cpp
   src/retry_islands.cpp
   src/step.cpp
+  src/step_workspace.cpp
   src/tension_predictor.cpp
   src/text_file.cpp
   src/tridiagonal.cpp

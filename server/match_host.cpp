@@ -644,7 +644,7 @@ struct MatchHost::Impl {
       const auto s0 = Clock::now();
       tick_began = s0;
       Inputs in = gather_inputs();
-      const StepReport r = step(match.model, match.state, in);
+      const StepReport r = step(match.model, match.state, in, match.workspace);
       const auto s1 = Clock::now();
       stats.refined_ticks += r.refined_ticks > 0 ? 1 : 0;
       // The world goes out first: the replay's chunk (an fsync now and then) and the log can

@@ -21,6 +21,7 @@ add_executable(kenka_core_tests
   core/retry_islands_test.cpp
   core/spar_bending_test.cpp
   core/step_test.cpp
+  core/step_workspace_test.cpp
   core/tension_predictor_test.cpp
   core/tridiagonal_test.cpp
   core/wear_record_test.cpp

@@ -34,7 +34,7 @@ constexpr double kMaxLineStrain = 0.01;
 inline double fly_ticks(const FlyScenario& sc, Flight& f, std::uint64_t ticks) {
   double worst = 0.0;
   for (std::uint64_t i = 0; i < ticks; ++i) {
-    const StepReport r = step(f.model, f.state, fly_inputs(sc, f, f.state.tick));
+    const StepReport r = step(f.model, f.state, fly_inputs(sc, f, f.state.tick), f.workspace);
     EXPECT_TRUE(r.ok()) << (r.errors.empty() ? "" : r.errors.front());
     if (!r.ok()) break;
     EXPECT_LT(r.max_line_strain, kMaxLineStrain) << "at tick " << f.state.tick;

@@ -67,7 +67,7 @@ RenderResult render_replay(const Replay& replay, const AeroTable& aero, const st
     }
     if (m.state.tick >= end_tick) break;
     const auto t0 = Clock::now();
-    step(m.model, m.state, replay.inputs[m.state.tick]);
+    step(m.model, m.state, replay.inputs[m.state.tick], m.workspace);
     sim_s += std::chrono::duration<double>(Clock::now() - t0).count();
   }
   video.close();

@@ -3,15 +3,17 @@
 namespace kenka::detail {
 
 void bend_spars(const FlierModel& flier, KiteBodyState& kite) {
-  const std::vector<BentSpar> bent = bent_spars(flier, kite);
-  if (bent.empty()) {
+  const auto& spars = flier.kite.bow_spars;
+  if (spars.empty()) {
     kite.span_ratio = 1.0;
     return;
   }
-  // The sail spans as wide as the bowed spars do on average (S = S_init l'/l, section 3.5).
+  // The sail spans as wide as the bowed spars do on average (S = S_init l'/l, section 3.5),
+  // each bent as bent_spars() bends it (no list made: this runs every substep).
+  const double load = kite.spar_load_n / static_cast<double>(spars.size());
   double ratio = 0.0;
-  for (const auto& b : bent) ratio += b.projected_ratio;
-  kite.span_ratio = ratio / static_cast<double>(bent.size());
+  for (const auto& s : spars) ratio += bend_spar(s.beam, load).projected_ratio;
+  kite.span_ratio = ratio / static_cast<double>(spars.size());
 }
 
 }  // namespace kenka::detail

@@ -14,9 +14,7 @@ namespace kenka::detail {
 
 namespace {
 
-struct DragWork {
-  std::vector<double> len2, inv_len, speed;
-};
+using DragWork = FlierWork::Drag;
 
 // The length of chain node j stands for: half of each segment beside it.
 double node_length(const double* rest, int j, int last) {
@@ -51,11 +49,10 @@ KENKA_CHAIN_CLONES void unit_tangents(const ChainState& c, ChainScratch& cs, Dra
   for (int j = 0; j < nodes; ++j) tangent[j] = len2[j] > 0.0 ? Vec3(tangent[j] * inv_len[j]) : Vec3(0.0, 0.0, 1.0);
 }
 
-KENKA_CHAIN_CLONES void line_drag(const ChainDragConstants& k, const ChainState& c, const Vec3* wind,
-                                  ChainScratch& cs) {
+KENKA_CHAIN_CLONES void line_drag(const ChainDragConstants& k, const ChainState& c, const Vec3* wind, ChainScratch& cs,
+                                  DragWork& wk) {
   const int nodes = static_cast<int>(c.x.size());
   const int last = nodes - 1;
-  thread_local DragWork wk;
   unit_tangents(c, cs, wk);
   wk.speed.resize(nodes);
   const Vec3* v = c.v.data();
@@ -99,13 +96,12 @@ KENKA_CHAIN_CLONES void line_drag(const ChainDragConstants& k, const ChainState&
 
 // In passes, as a line's (line_drag): the tangents, the flow past each node, its coefficients.
 KENKA_CHAIN_CLONES void ribbon_drag(const ChainDragConstants& k, const ChainState& c, const Vec3* wind,
-                                    ChainScratch& cs) {
+                                    ChainScratch& cs, DragWork& wk) {
   const int nodes = static_cast<int>(c.x.size());
   const int last = nodes - 1;
-  thread_local DragWork wk;
   unit_tangents(c, cs, wk);
   cs.drag_tangent_zero = false;
-  thread_local std::vector<double> speed_of, across_of;
+  std::vector<double>&speed_of = wk.speed_of, &across_of = wk.across_of;
   speed_of.resize(nodes);
   across_of.resize(nodes);
   const Vec3* v = c.v.data();
@@ -119,7 +115,8 @@ KENKA_CHAIN_CLONES void ribbon_drag(const ChainDragConstants& k, const ChainStat
   // ribbon_coefficients' steps, each a pass over the nodes (the same operations in the same
   // order, so the same bits; a test compares them): its divisions and logarithm two nodes at a
   // time. Worked for every node, and kept only for those it would work out.
-  thread_local std::vector<double> len_of, term_of, sin_of, inv_of, lg_of;
+  std::vector<double>&len_of = wk.len_of, &term_of = wk.term_of, &sin_of = wk.sin_of, &inv_of = wk.inv_of,
+  &lg_of = wk.lg_of;
   len_of.resize(nodes);
   term_of.resize(nodes);
   sin_of.resize(nodes);
@@ -167,23 +164,25 @@ KENKA_CHAIN_CLONES void ribbon_drag(const ChainDragConstants& k, const ChainStat
 
 }  // namespace
 
-void chain_drag(const Model& model, const ChainMaterial& mat, const ChainState& c, const Vec3* wind, ChainScratch& cs) {
+void chain_drag(const Model& model, const ChainMaterial& mat, const ChainState& c, const Vec3* wind, ChainScratch& cs,
+                FlierWork& work) {
   const std::size_t nodes = c.x.size();
   cs.tangent.resize(nodes);
   cs.drag_normal.resize(nodes);
   cs.drag_tangent.resize(nodes);
   const ChainDragConstants k(model, mat);
   if (k.cylinder) {
-    line_drag(k, c, wind, cs);
+    line_drag(k, c, wind, cs, work.drag);
   } else {
-    ribbon_drag(k, c, wind, cs);
+    ribbon_drag(k, c, wind, cs, work.drag);
   }
 }
 
 NodeDrag chain_node_drag(const Model& model, const ChainMaterial& mat, const ChainState& c, int j, const Vec3& wind) {
   ChainScratch cs;
+  FlierWork work;
   const std::vector<Vec3> winds(c.x.size(), wind);
-  chain_drag(model, mat, c, winds.data(), cs);
+  chain_drag(model, mat, c, winds.data(), cs, work);
   return {cs.tangent[j], cs.drag_normal[j], cs.drag_tangent[j]};
 }
 

@@ -48,7 +48,7 @@ void node_masses(const ChainMaterial& mat, const ChainState& c, int ends_key, Ch
 
 KENKA_CHAIN_CLONES void chain_springs(const Model& model, const ChainMaterial& mat, const ChainEnds& ends,
                                       const KiteModel&, const KiteBodyState& kite, const ChainState& c,
-                                      ChainScratch& cs, KiteScratch& ks, double h) {
+                                      ChainScratch& cs, KiteScratch& ks, double h, FlierWork& work) {
   const int n = c.segments();
   const std::size_t nodes = c.x.size();
   cs.force.resize(nodes);
@@ -82,7 +82,7 @@ KENKA_CHAIN_CLONES void chain_springs(const Model& model, const ChainMaterial& m
   const Vec3* v = c.v.data();
   const double* rest = c.rest_m.data();
   double* spring_n = cs.spring_n.data();
-  thread_local std::vector<double> len_of, inv_len_of;
+  std::vector<double>&len_of = work.springs.len_of, &inv_len_of = work.springs.inv_len_of;
   len_of.resize(n);
   inv_len_of.resize(n);
   double* seg_len = len_of.data();

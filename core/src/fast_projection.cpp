@@ -39,15 +39,7 @@ void apply_kite_correction(const KiteModel& km, KiteBodyState& kite, KiteScratch
 
 namespace {
 
-struct ProjectionWork {
-  std::vector<Vec3> grad;  // unit e_i: gradient of C_i with respect to x_{i+1}
-  std::vector<double> c;   // constraint values
-  std::vector<double> diag, off, rhs, mu;
-  std::vector<char> active;
-  std::vector<double> diag_base, couple;  // the system before rows are dropped
-  std::vector<Vec3> x_saved;
-  std::vector<double> len, inv_len;  // per segment, this step
-};
+using ProjectionWork = FlierWork::Projection;
 
 // One Newton step of the chain's constraints. Returns the largest strain before the step.
 // `expect_within`: the chain is likely within the tolerance already (a step just took it there
@@ -59,7 +51,7 @@ KENKA_CHAIN_CLONES double project_chain_once(const KiteModel& km, const ChainEnd
                                              ProjectionWork& wk, bool expect_within) {
   const int n = chain.segments();
   cs.stepped = false;
-  attach_to_kite(ends, kite, chain);
+  attach_to_kite(ends, kite, ks, chain);
   if (expect_within && !cs.must_project) {
     const double strain = max_strain(chain);
     if (strain <= tolerance) return strain;
@@ -225,7 +217,7 @@ KENKA_CHAIN_CLONES double project_chain_once(const KiteModel& km, const ChainEnd
     if (ends.last_on_kite && wk.mu[n - 1] != 0.0 && ks.inv_mass > 0.0) {
       apply_kite_correction(km, kite, ks, lever, -step * wk.grad[n - 1] * wk.mu[n - 1]);
     }
-    attach_to_kite(ends, kite, chain);
+    attach_to_kite(ends, kite, ks, chain);
     if (!search || trial == 3 || max_strain(chain) < worst) break;
     kite = kite_saved;
     ks.dx_correction = dx_saved;
@@ -282,8 +274,9 @@ double project_tails(const Model& model, const FlierModel& flier, FlierState& s,
 // moves the kite. Projected after the line, they moved it enough to stretch the line's last
 // segment to 2e-5 again, and the line took 2.27 Newton steps and 1.65 checks a substep; after
 // them, the line's one step leaves it at 2e-8, and it takes 1.00 steps and 1.00 checks.
-double fast_projection(const Model& model, const FlierModel& flier, FlierState& s, FlierScratch& scratch, double) {
-  thread_local ProjectionWork wk;
+double fast_projection(const Model& model, const FlierModel& flier, FlierState& s, FlierScratch& scratch, double,
+                       FlierWork& work) {
+  ProjectionWork& wk = work.projection;
   const auto& settings = model.projection;
   const double tol = settings.strain_tolerance;
   const ChainEnds line = line_ends(flier, s);

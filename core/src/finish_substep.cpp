@@ -29,8 +29,8 @@ void finish_substep(const FlierModel& flier, FlierState& s, FlierScratch& scratc
   const KiteScratch& ks = scratch.kite;
   k.v += ks.dx_correction / h;
   k.w_body += k.q.toRotationMatrix().transpose() * ks.dtheta_correction / h;
-  attach_to_kite(line_ends(flier, s), k, s.line);
-  for (std::size_t t = 0; t < s.tails.size(); ++t) attach_to_kite(tail_ends(flier, t), k, s.tails[t]);
+  attach_to_kite(line_ends(flier, s), k, scratch.kite, s.line);
+  for (std::size_t t = 0; t < s.tails.size(); ++t) attach_to_kite(tail_ends(flier, t), k, scratch.kite, s.tails[t]);
   chain_finish(s.line, scratch.chains[0], h);
   for (std::size_t t = 0; t < s.tails.size(); ++t) chain_finish(s.tails[t], scratch.chains[1 + t], h);
   if (s.line_cut && s.remnant.segments() > 0) chain_finish(s.remnant, scratch.chains[remnant_slot(s)], h);

@@ -100,8 +100,8 @@ bool ground_contact(const Model& model, const FlierModel& flier, FlierState& s, 
   }
   // The kite moved: keep the nodes fixed to it where it is.
   if (kite_touched) {
-    attach_to_kite(line_ends(flier, s), k, s.line);
-    for (std::size_t t = 0; t < s.tails.size(); ++t) attach_to_kite(tail_ends(flier, t), k, s.tails[t]);
+    attach_to_kite(line_ends(flier, s), k, scratch.kite, s.line);
+    for (std::size_t t = 0; t < s.tails.size(); ++t) attach_to_kite(tail_ends(flier, t), k, scratch.kite, s.tails[t]);
   }
   return touched || kite_touched;
 }

@@ -49,19 +49,17 @@ void integrate_kite(const Model&, const FlierModel& flier, KiteBodyState& kite, 
   ks.torque_body.setZero();
 }
 
-void attach_to_kite(const ChainEnds& ends, const KiteBodyState& kite, ChainState& c) {
+void attach_to_kite(const ChainEnds& ends, const KiteBodyState& kite, KiteScratch& ks, ChainState& c) {
   if (!ends.first_on_kite && !ends.last_on_kite) return;
   // A substep attaches the line and each tail several times between the kite's moves (two
   // dozen calls a substep on a kite with two tails): the rotation of the last attitude is kept.
   // The attitudes are compared as bytes: -0 and +0 are equal numbers but turn a matrix's zeros
   // differently, and the rotation must be the one of these very numbers.
-  thread_local Quat last_q(0.0, 0.0, 0.0, 0.0);
-  thread_local Mat3 last_R = Mat3::Zero();
-  if (std::memcmp(kite.q.coeffs().data(), last_q.coeffs().data(), 4 * sizeof(double)) != 0) {
-    last_q = kite.q;
-    last_R = kite.q.toRotationMatrix();
+  if (std::memcmp(kite.q.coeffs().data(), ks.attached_q.coeffs().data(), 4 * sizeof(double)) != 0) {
+    ks.attached_q = kite.q;
+    ks.attached_R = kite.q.toRotationMatrix();
   }
-  const Mat3& R = last_R;
+  const Mat3& R = ks.attached_R;
   const Vec3 r = R * ends.kite_point_body;
   const Vec3 p = kite.x + r;
   const Vec3 v = kite.v + (R * kite.w_body).cross(r);
@@ -72,7 +70,7 @@ void attach_to_kite(const ChainEnds& ends, const KiteBodyState& kite, ChainState
 
 KENKA_CHAIN_CLONES void integrate_chain(const Model& model, const WindGridState& wind_state, const ChainMaterial& mat,
                                         const ChainEnds& ends, ChainState& c, ChainScratch& cs, double h,
-                                        bool sample_wind) {
+                                        FlierWork& work, bool sample_wind) {
   const int nodes = static_cast<int>(c.x.size());
   cs.w_normal.resize(nodes);
   cs.w_tangent.resize(nodes);
@@ -83,7 +81,7 @@ KENKA_CHAIN_CLONES void integrate_chain(const Model& model, const WindGridState&
   // (the standard match's 3.125 m), while the reads at every substep had been 5 % of that
   // match's time. A reel that let line out or in since has renumbered the nodes: read again.
   if (sample_wind || cs.wind.size() != c.x.size()) wind_at_batch(model, wind_state, c.x, cs.wind);
-  chain_drag(model, mat, c, cs.wind.data(), cs);
+  chain_drag(model, mat, c, cs.wind.data(), cs, work);
   // Raw pointers: through the vectors the compiler reloads each one's data after every store.
   const double* inv_mass = cs.inv_mass.data();
   const double* mass = cs.mass.data();

@@ -149,10 +149,22 @@ double b_dot(const Side& s, const std::vector<double>& v) {
 
 }  // namespace
 
+// The chains and contacts of the last joint step, kept by the workspace: their buffers are
+// reused, a chain's entry by the next chain that takes its place.
+struct JointWork {
+  std::vector<Chain> chains;
+  std::vector<Contact> contacts;
+};
+void free_scratch(JointWork* p) {
+  delete p;
+}
+
 void project_touching_chains(const Model& model, State& state, std::vector<FlierScratch>& scratch,
-                             const std::vector<LineTouch>& touches, const std::vector<std::uint8_t>& mask) {
-  thread_local std::vector<Chain> chains;
-  thread_local std::vector<Contact> contacts;
+                             const std::vector<LineTouch>& touches, const std::vector<std::uint8_t>& mask,
+                             ContactWork& work) {
+  JointWork& joint = work.joint.get();
+  std::vector<Chain>& chains = joint.chains;
+  std::vector<Contact>& contacts = joint.contacts;
   std::size_t used = 0;
   const auto chain_index = [&](int flier, int slot) -> int {
     for (std::size_t k = 0; k < used; ++k) {
@@ -320,7 +332,7 @@ void project_touching_chains(const Model& model, State& state, std::vector<Flier
       if (ch.ends.last_on_kite && ch.row[n - 1] && ch.mu[n - 1] != 0.0) {
         apply_kite_correction(*ch.km, *ch.kite, *ch.ks, lever, -ch.grad[n - 1] * ch.mu[n - 1]);
       }
-      attach_to_kite(ch.ends, *ch.kite, *ch.c);
+      attach_to_kite(ch.ends, *ch.kite, *ch.ks, *ch.c);
     }
     // What each segment pulled, for the tensions and the projection's bound; a row the last
     // solve still had pushing counts as giving back what it had pulled, no more.

@@ -67,7 +67,7 @@ double normal_force_rate(const AeroTable& aero, double ar, double alpha_deg, dou
 }  // namespace
 
 void kite_aerodynamics(const Model& model, const WindGridState& wind, const FlierModel& flier, KiteBodyState& kite,
-                       KiteScratch& out) {
+                       KiteScratch& out, FlierWork& work) {
   const KiteModel& km = flier.kite;
   const AeroTable& aero = model.aero;
   const double rho = model.env.air_density_kg_m3;
@@ -78,7 +78,7 @@ void kite_aerodynamics(const Model& model, const WindGridState& wind, const Flie
   // The wind at every strip's middle and the kite's centre, read as one batch (sample_wind_batch
   // reads four points at a time, to the same values as one by one): the strips in order, the
   // centre last.
-  thread_local std::vector<Vec3> arm, at, wind_there;
+  std::vector<Vec3>&arm = work.aero.arm, &at = work.aero.at, &wind_there = work.aero.wind_there;
   arm.clear();
   at.clear();
   for (const auto& s : km.pitch_strips) arm.push_back(R * Vec3(s.x_m * scale, 0.5 * (s.y_top_m + s.y_bottom_m), 0.0));

@@ -324,8 +324,24 @@ void push_apart(Body& first, Body& second, const Vec3& p, const Vec3& n, double 
 
 }  // namespace
 
+// The broad phase's trees, kept by the workspace: the whole world's, and those of the last few
+// sets of fliers that touched alone (a retry, the contacts' extra rounds), the least recently
+// used given up first; and the spans of this substep's objects.
+struct BroadphaseCache {
+  Broadphase all;
+  std::array<Broadphase, 3> some;
+  std::array<std::vector<std::uint8_t>, 3> some_fliers;
+  std::array<std::uint64_t, 3> some_used{};
+  std::uint64_t uses = 0;
+  std::vector<Span> spans;
+};
+void free_scratch(BroadphaseCache* p) {
+  delete p;
+}
+
 KENKA_CHAIN_CLONES void line_contacts(const Model& model, State& state, std::vector<FlierScratch>& scratch, double h,
-                                      ContactStats& stats, ContactPass pass, const std::vector<std::uint8_t>* active) {
+                                      ContactStats& stats, ContactWork& work, ContactPass pass,
+                                      const std::vector<std::uint8_t>* active) {
   const bool first_pass = pass == ContactPass::First;
   const ContactModel& cm = model.contacts;
   if (first_pass) std::fill(stats.moved.begin(), stats.moved.end(), 0);
@@ -334,12 +350,11 @@ KENKA_CHAIN_CLONES void line_contacts(const Model& model, State& state, std::vec
   // Some fliers alone (a retry, the contacts' extra rounds) have trees of their own, the most
   // recently used kept: the whole world's stays as it was for the next substep, and a tree
   // rebuilt for every change of fliers cost more than the pairs it found.
-  thread_local Broadphase bp_all;
-  thread_local std::array<Broadphase, 3> bp_some;
-  thread_local std::array<std::vector<std::uint8_t>, 3> bp_some_fliers;
-  thread_local std::array<std::uint64_t, 3> bp_some_used{};
-  thread_local std::uint64_t uses = 0;
-  Broadphase* chosen = &bp_all;
+  BroadphaseCache& cache = work.broadphase.get();
+  std::array<Broadphase, 3>& bp_some = cache.some;
+  std::array<std::vector<std::uint8_t>, 3>& bp_some_fliers = cache.some_fliers;
+  std::array<std::uint64_t, 3>& bp_some_used = cache.some_used;
+  Broadphase* chosen = &cache.all;
   if (active) {
     std::size_t slot = 0;
     for (std::size_t k = 0; k < bp_some.size(); ++k) {
@@ -350,7 +365,7 @@ KENKA_CHAIN_CLONES void line_contacts(const Model& model, State& state, std::vec
       if (bp_some_used[k] < bp_some_used[slot]) slot = k;
     }
     bp_some_fliers[slot] = *active;
-    bp_some_used[slot] = ++uses;
+    bp_some_used[slot] = ++cache.uses;
     chosen = &bp_some[slot];
   }
   Broadphase& bp = *chosen;
@@ -358,7 +373,7 @@ KENKA_CHAIN_CLONES void line_contacts(const Model& model, State& state, std::vec
   // could meet before the next substep are found (a pair's margins add up to twice what its
   // two chains moved). Each chain its own: one jerked line's margin, up to 2 m, given to every
   // segment had made most of them overlap their neighbours'. A kite takes its flier's largest.
-  thread_local std::vector<Span> spans;
+  std::vector<Span>& spans = cache.spans;
   spans.clear();
   const auto margin_of = [](double moved_m) { return std::min(2.0 * moved_m, 2.0) + 0.01; };
   for (std::size_t i = 0; i < state.fliers.size(); ++i) {
@@ -714,7 +729,7 @@ KENKA_CHAIN_CLONES void line_contacts(const Model& model, State& state, std::vec
   hooks = std::move(unique);
 }
 
-void apply_wear(const Model& model, State& state, const std::vector<WearDeposit>& deposits) {
+void apply_wear(const Model& model, State& state, const std::vector<WearDeposit>& deposits, ContactWork& work) {
   const double bin_m = model.contacts.wear_bin_m;
   for (const WearDeposit& d : deposits) {
     if (!(d.volume_m3 > 0.0)) continue;
@@ -724,7 +739,7 @@ void apply_wear(const Model& model, State& state, const std::vector<WearDeposit>
     const double span = std::max(d.hi_m - d.lo_m, 1e-12);
     // The deposit's stretch rebuilt beside the record and put in at once (a line let out through
     // a contact lays hundreds of millimetre spots a substep on a record of tens of thousands).
-    thread_local std::vector<WearSpot> old, stretch;
+    std::vector<WearSpot>&old = work.wear_old, &stretch = work.wear_stretch;
     record.spots_in(b0, b1, old);
     stretch.clear();
     auto old_spot = old.cbegin();

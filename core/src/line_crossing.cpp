@@ -72,8 +72,9 @@ LineCrossing closest_crossing(const std::vector<Vec3>& a, const std::vector<Vec3
   if (na < 1 || nb < 1) return best;
   // Runs of b's segments boxed together; a's in runs too, so that a run of a meets b's runs once.
   constexpr int kRunB = 4, kRunA = 8;
-  thread_local std::vector<Box> b_runs, a_runs;
-  thread_local std::vector<int> near_runs;
+  // Its own buffers: the bots ask once a tick, outside the step, from whatever thread runs them.
+  std::vector<Box> b_runs, a_runs;
+  std::vector<int> near_runs;
   run_boxes(b, kRunB, b_runs);
   run_boxes(a, kRunA, a_runs);
   for (int ra = 0; ra < static_cast<int>(a_runs.size()); ++ra) {

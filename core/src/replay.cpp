@@ -665,7 +665,7 @@ VerifyResult verify_replay(const Replay& r, const AeroTable& aero) {
   };
   if (!check(0)) return out;
   for (const Inputs& in : r.inputs) {
-    step(m.model, m.state, in);
+    step(m.model, m.state, in, m.workspace);
     ++out.ticks;
     if (!check(m.state.tick)) return out;
   }
@@ -683,7 +683,7 @@ Match seek_replay(const Replay& r, const AeroTable& aero, std::uint64_t tick) {
     --it;
     m.state = deserialize_state(it->second, "keyframe at tick " + std::to_string(it->first));
   }
-  while (m.state.tick < tick) step(m.model, m.state, r.inputs[m.state.tick]);
+  while (m.state.tick < tick) step(m.model, m.state, r.inputs[m.state.tick], m.workspace);
   return m;
 }
 

@@ -7,6 +7,7 @@
 
 #include "kenka/line_material.hpp"
 #include "kenka/rng.hpp"
+#include "step_scratch.hpp"
 
 #ifndef KENKA_ASSET_DIR
 #define KENKA_ASSET_DIR "assets"
@@ -139,8 +140,11 @@ Flight make_flight(const FlyScenario& s, const AeroTable& aero) {
     const double wind_dt = m.dt_s * m.wind.ticks_per_step;
     const auto spinup = static_cast<int>(std::lround(s.wind_spinup_s / wind_dt));
     WindSolverSettings spinup_solver = m.wind.solver;
-    spinup_solver.measure_divergence = false;  // nobody reads it: a pass over the grid a step saved
-    for (int i = 0; i < spinup; ++i) wind_step(m.wind.grid, f.state.wind, m.wind.inflow, wind_dt, spinup_solver);
+    spinup_solver.measure_divergence = false;            // nobody reads it: a pass over the grid a step saved
+    WindWorkspace& caches = f.workspace.scratch().wind;  // the flight's own, warm for its steps
+    for (int i = 0; i < spinup; ++i) {
+      wind_step(m.wind.grid, f.state.wind, m.wind.inflow, wind_dt, spinup_solver, caches);
+    }
   }
 
   add_flier(s, f);
@@ -215,7 +219,7 @@ Flight make_sawing_lines(const SawingLines& spec, const KiteDesign& kite, const 
   b.substeps = spec.substeps;
   Flight f = make_flight(b, aero);
   for (std::uint64_t k = 0; k < static_cast<std::uint64_t>(std::lround(spec.settle_s / f.model.dt_s)); ++k) {
-    step(f.model, f.state, fly_inputs(b, f, k));
+    step(f.model, f.state, fly_inputs(b, f, k), f.workspace);
   }
   // Where b's line passes the crossing, and which way is up across it.
   const ChainState& lb = f.state.fliers[0].line;
@@ -256,7 +260,7 @@ Flight make_sawing_lines(const SawingLines& spec, const KiteDesign& kite, const 
     Inputs in;
     in.fliers.push_back({hand_a + down, 0.0});
     in.fliers.push_back({hand_b, 0.0});
-    step(f.model, f.state, in);
+    step(f.model, f.state, in, f.workspace);
   }
   for (FlierState& fs : f.state.fliers) fs.wear.clear();
   f.model.fliers[0].line_abrasiveness = spec.abrasiveness_a;
@@ -299,7 +303,7 @@ FlightSummary run_flight(const FlyScenario& s, Flight& f, const std::function<vo
   const auto window = static_cast<std::uint64_t>(std::llround(2.0 / f.model.dt_s));
   double rate = 0.0, speed = 0.0;
   for (std::uint64_t i = 0; i < ticks; ++i) {
-    const StepReport r = step(f.model, f.state, fly_inputs(s, f, f.state.tick));
+    const StepReport r = step(f.model, f.state, fly_inputs(s, f, f.state.tick), f.workspace);
     out.rejected_inputs += r.rejected_inputs;
     out.max_strain = std::max(out.max_strain, r.max_line_strain);
     for (const auto& e : r.errors) out.errors.push_back(e);

@@ -5,9 +5,11 @@
 #include <tuple>
 
 #include "kenka/stage_profile.hpp"
+#include "kenka/step_workspace.hpp"
 #include "kenka/world.hpp"
 #include "retry_islands.hpp"
 #include "stages.hpp"
+#include "step_scratch.hpp"
 
 namespace kenka {
 
@@ -46,7 +48,8 @@ constexpr double kLineBoundStrain = 1e-2;
 
 // Stages 1-4 of one substep for one flier: its hand and reel, spars, forces, integration.
 void advance_flier(const Model& model, const State& state, const FlierModel& fm, FlierState& fs,
-                   detail::FlierScratch& sc, const FlierInput& in, const Vec3& hand_start, int k, int n) {
+                   detail::FlierScratch& sc, detail::FlierWork& work, const FlierInput& in, const Vec3& hand_start,
+                   int k, int n) {
   const double h = model.dt_s / n;
   // 1. inputs: hand and reel
   detail::move_hand(fm, fs, hand_start, in.hand_target, k, n, model.dt_s);
@@ -55,32 +58,32 @@ void advance_flier(const Model& model, const State& state, const FlierModel& fm,
   detail::bend_spars(fm, fs.kite);
   // 3. forces: aerodynamics on the kite, springs, gravity
   const detail::ChainEnds line = detail::line_ends(fm, fs);
-  detail::kite_aerodynamics(model, state.wind, fm, fs.kite, sc.kite);
-  detail::chain_springs(model, fm.line, line, fm.kite, fs.kite, fs.line, sc.chains[0], sc.kite, h);
+  detail::kite_aerodynamics(model, state.wind, fm, fs.kite, sc.kite, work);
+  detail::chain_springs(model, fm.line, line, fm.kite, fs.kite, fs.line, sc.chains[0], sc.kite, h, work);
   for (std::size_t t = 0; t < fs.tails.size(); ++t) {
     detail::chain_springs(model, fm.tails[t], detail::tail_ends(fm, t), fm.kite, fs.kite, fs.tails[t], sc.chains[1 + t],
-                          sc.kite, h);
+                          sc.kite, h, work);
   }
   const std::size_t rest = detail::remnant_slot(fs);
   if (fs.line_cut && fs.remnant.segments() > 0) {
     detail::chain_springs(model, fm.line, detail::remnant_ends(), fm.kite, fs.kite, fs.remnant, sc.chains[rest],
-                          sc.kite, h);
+                          sc.kite, h, work);
   }
   // 4. integrate: kite, then the free nodes (drag implicit); the chains read the wind at the
   // tick's first substep
   const bool sample_wind = k == 0;
   detail::integrate_kite(model, fm, fs.kite, sc.kite, h);
-  detail::integrate_chain(model, state.wind, fm.line, line, fs.line, sc.chains[0], h, sample_wind);
+  detail::integrate_chain(model, state.wind, fm.line, line, fs.line, sc.chains[0], h, work, sample_wind);
   for (std::size_t t = 0; t < fs.tails.size(); ++t) {
     detail::integrate_chain(model, state.wind, fm.tails[t], detail::tail_ends(fm, t), fs.tails[t], sc.chains[1 + t], h,
-                            sample_wind);
+                            work, sample_wind);
   }
   if (fs.line_cut && fs.remnant.segments() > 0) {
-    detail::integrate_chain(model, state.wind, fm.line, detail::remnant_ends(), fs.remnant, sc.chains[rest], h,
+    detail::integrate_chain(model, state.wind, fm.line, detail::remnant_ends(), fs.remnant, sc.chains[rest], h, work,
                             sample_wind);
   }
   // 4b. the line's tension of the last substep, implicitly: the projection starts from it
-  detail::predict_line_tension(fm, fs, sc, h);
+  detail::predict_line_tension(fm, fs, sc, h, work);
 }
 
 // A flier's line strain after the contacts: as its last projection left it unless a contact
@@ -104,13 +107,15 @@ double line_strain_now(const State& state, const std::vector<detail::FlierScratc
 // alone: the others' contacts are done (in a 16-player match of remote bots, rounds for all
 // sixteen had been most of the step).
 // `mask`: the fliers of a retry (null: all).
-void touch(const Model& model, State& state, std::vector<detail::FlierScratch>& scratch, double h,
-           detail::ContactStats& stats, const std::vector<std::uint8_t>& active,
-           const std::vector<std::uint8_t>* mask) {
-  detail::line_contacts(model, state, scratch, h, stats, detail::ContactPass::First, mask);
+void touch(const Model& model, State& state, detail::StepScratch& ws, double h, const std::vector<std::uint8_t>* mask) {
+  std::vector<detail::FlierScratch>& scratch = ws.fliers;
+  detail::ContactStats& stats = ws.contact_stats;
+  const std::vector<std::uint8_t>& active = ws.active;
+  detail::line_contacts(model, state, scratch, h, stats, ws.contact_work, detail::ContactPass::First, mask);
   const std::size_t fliers = state.fliers.size();
-  std::vector<std::uint8_t> rounds(active);  // the fliers the rounds are for
-  thread_local std::vector<double> strain_of;
+  std::vector<std::uint8_t>& rounds = ws.rounds;  // the fliers the rounds are for
+  rounds = active;
+  std::vector<double>& strain_of = ws.strain_of;
   strain_of.assign(fliers, 0.0);
   for (int round = 0; round < kContactRounds; ++round) {
     double strain = 0.0;
@@ -129,32 +134,40 @@ void touch(const Model& model, State& state, std::vector<detail::FlierScratch>& 
       }
       for (std::size_t i = 0; i < fliers; ++i) rounds[i] = active[i] && stretched_island[island[i]];
     }
-    detail::project_touching_chains(model, state, scratch, stats.touches, rounds);
+    detail::project_touching_chains(model, state, scratch, stats.touches, rounds, ws.contact_work);
     for (std::size_t i = 0; i < fliers; ++i) {
-      if (rounds[i]) detail::fast_projection(model, model.fliers[i], state.fliers[i], scratch[i], h);
+      if (rounds[i]) detail::fast_projection(model, model.fliers[i], state.fliers[i], scratch[i], h, ws.flier_work);
     }
     const bool all = std::find(rounds.begin(), rounds.end(), 0) == rounds.end();
-    detail::line_contacts(model, state, scratch, h, stats, detail::ContactPass::Again, all ? nullptr : &rounds);
+    detail::line_contacts(model, state, scratch, h, stats, ws.contact_work, detail::ContactPass::Again,
+                          all ? nullptr : &rounds);
   }
 }
 
 }  // namespace
 
 StepReport step(const Model& model, State& state, const Inputs& inputs) {
+  StepWorkspace workspace;
+  workspace.scratch().one_tick = true;
+  return step(model, state, inputs, workspace);
+}
+
+StepReport step(const Model& model, State& state, const Inputs& inputs, StepWorkspace& workspace) {
   StepReport report;
-  thread_local std::vector<detail::FlierScratch> scratch;
+  detail::StepScratch& ws = workspace.scratch();
+  std::vector<detail::FlierScratch>& scratch = ws.fliers;
   const std::size_t fliers = state.fliers.size();
   scratch.resize(fliers);
   const int n_base = std::clamp(model.substeps, 1, kMaxSubsteps);
-  detail::stage_start();
+  detail::stage_start(ws);
   // 0. the shared wind moves on (its own, slower rate); the fliers read it during the tick
-  detail::advance_wind(model, state, report.wind_from_ahead);
-  detail::stage_done(Stage::Wind);
+  detail::advance_wind(model, state, ws, report.wind_from_ahead);
+  detail::stage_done(ws, Stage::Wind);
 
   // 1. inputs: validated; with ground players, their bodies walk (Box2D) and carry the hands.
   // The tick's per-flier lists are reused buffers, like the copy below: a tick should not
   // allocate (a dozen allocations had been 1 % of a flight).
-  thread_local std::vector<FlierInput> in;
+  std::vector<FlierInput>& in = ws.in;
   in.assign(fliers, FlierInput{});
   for (std::size_t i = 0; i < fliers; ++i) in[i] = {state.fliers[i].hand, 0.0};
   if (model.ground_players.enabled) {
@@ -172,7 +185,7 @@ StepReport step(const Model& model, State& state, const Inputs& inputs) {
     scratch[i].chains.resize(2 + state.fliers[i].tails.size());
     scratch[i].projection_iterations = 0;
   }
-  detail::stage_done(Stage::Players);
+  detail::stage_done(ws, Stage::Players);
 
   // A jerk in a strong wind (a line snapping taut, a launch in a gale) can stretch a line more
   // in one substep than the projection can take back; then the tick is run again from its
@@ -183,24 +196,29 @@ StepReport step(const Model& model, State& state, const Inputs& inputs) {
   // state, so it is as deterministic as the rest. Kept in reused buffers:
   // the copy is made every tick and should not allocate.
   // The wear record can be long and changes only once the tick is done: it stays out of the copy.
-  thread_local std::vector<FlierState> start;
-  thread_local ContactState contacts_start;
-  std::vector<WearRecord> wear(fliers);
-  for (std::size_t i = 0; i < fliers; ++i) wear[i].swap(state.fliers[i].wear);
+  std::vector<FlierState>& start = ws.start;
+  ContactState& contacts_start = ws.contacts_start;
+  std::vector<WearRecord>& wear = ws.wear;
+  wear.resize(fliers);
+  for (std::size_t i = 0; i < fliers; ++i) {
+    wear[i] = WearRecord{};
+    wear[i].swap(state.fliers[i].wear);
+  }
   start = state.fliers;
   contacts_start = state.contacts;
-  thread_local std::vector<Vec3> hand_start;
+  std::vector<Vec3>& hand_start = ws.hand_start;
   hand_start.resize(fliers);
   for (std::size_t i = 0; i < fliers; ++i) hand_start[i] = state.fliers[i].hand;
-  thread_local std::vector<std::uint8_t> active;
+  std::vector<std::uint8_t>& active = ws.active;
   active.assign(fliers, 1);
   std::vector<int> island;     // set after the first try, when it is run again
   detail::ContactStats first;  // the first try's, kept only when it is run again
-  thread_local detail::ContactStats contact_stats;
+  detail::ContactStats& contact_stats = ws.contact_stats;
   double last_excess = 0.0, best_excess = 0.0;
   // Each flier's line strain at the end of its last substep: what the report gives, unless the
   // state is put back below.
-  thread_local std::vector<double> strain_now, worst_left, worst_contact, excess_of;
+  std::vector<double>&strain_now = ws.strain_now, &worst_left = ws.worst_left, &worst_contact = ws.worst_contact,
+  &excess_of = ws.excess_of;
   strain_now.assign(fliers, 0.0);
   for (int n = n_base;;) {
     const double h = model.dt_s / n;
@@ -212,23 +230,24 @@ StepReport step(const Model& model, State& state, const Inputs& inputs) {
       // 1-5. each flier on its own: inputs, spars, forces, integration, inextensibility
       for (std::size_t i = 0; i < fliers; ++i) {
         if (!active[i]) continue;
-        advance_flier(model, state, model.fliers[i], state.fliers[i], scratch[i], in[i], hand_start[i], k, n);
-        worst_left[i] =
-            std::max(worst_left[i], detail::fast_projection(model, model.fliers[i], state.fliers[i], scratch[i], h));
+        advance_flier(model, state, model.fliers[i], state.fliers[i], scratch[i], ws.flier_work, in[i], hand_start[i],
+                      k, n);
+        worst_left[i] = std::max(worst_left[i], detail::fast_projection(model, model.fliers[i], state.fliers[i],
+                                                                        scratch[i], h, ws.flier_work));
       }
-      detail::stage_done(Stage::Fliers);
+      detail::stage_done(ws, Stage::Fliers);
       // 6. fliers touch: lines, tails and kites, with friction and wear; after the projection,
       // so that no line is left through another (the projection restores the lengths next
       // substep)
-      if (model.contacts.enabled) touch(model, state, scratch, h, contact_stats, active, all ? nullptr : &active);
-      detail::stage_done(Stage::Contacts);
+      if (model.contacts.enabled) touch(model, state, ws, h, all ? nullptr : &active);
+      detail::stage_done(ws, Stage::Contacts);
       // 7. ground, then velocities and tensions
       // What lies on the ground is projected once more: the ground's friction holds nodes
       // that the line's other end drags (a cut line behind its falling kite).
       for (std::size_t i = 0; i < fliers; ++i) {
         if (!active[i]) continue;
         if (detail::ground_contact(model, model.fliers[i], state.fliers[i], scratch[i])) {
-          detail::fast_projection(model, model.fliers[i], state.fliers[i], scratch[i], h);
+          detail::fast_projection(model, model.fliers[i], state.fliers[i], scratch[i], h, ws.flier_work);
         }
         detail::finish_substep(model.fliers[i], state.fliers[i], scratch[i], h);
         // What the contacts and the ground left stretched counts for the retry too (a cut line
@@ -239,7 +258,7 @@ StepReport step(const Model& model, State& state, const Inputs& inputs) {
             model.contacts.enabled ? line_strain_now(state, scratch, contact_stats, i) : scratch[i].line_strain;
         worst_contact[i] = std::max(worst_contact[i], strain_now[i]);
       }
-      detail::stage_done(Stage::GroundAndFinish);
+      detail::stage_done(ws, Stage::GroundAndFinish);
     }
     const bool retried = !island.empty();
     if (retried && detail::grow_retry(contact_stats, first, island, active)) {
@@ -286,7 +305,7 @@ StepReport step(const Model& model, State& state, const Inputs& inputs) {
     state.fliers[i].wear.swap(wear[i]);
     start[i].wear = {};
   }
-  detail::apply_wear(model, state, contact_stats.wear);
+  detail::apply_wear(model, state, contact_stats.wear, ws.contact_work);
   report.projection_iterations.resize(fliers);
   for (std::size_t i = 0; i < fliers; ++i) {
     report.projection_iterations[i] = scratch[i].projection_iterations;
@@ -314,7 +333,7 @@ StepReport step(const Model& model, State& state, const Inputs& inputs) {
   if (model.contacts.enabled) detail::cut_lines(model, state, report.events);
   // 9. rules: kites down, the clock, the score
   if (model.rules.enabled) detail::apply_rules(model, state, report.events);
-  detail::stage_done(Stage::CutsAndRules);
+  detail::stage_done(ws, Stage::CutsAndRules);
   ++state.tick;
   return report;
 }

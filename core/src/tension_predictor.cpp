@@ -32,7 +32,8 @@
 
 namespace kenka::detail {
 
-KENKA_CHAIN_CLONES void predict_line_tension(const FlierModel& flier, FlierState& s, FlierScratch& scratch, double h) {
+KENKA_CHAIN_CLONES void predict_line_tension(const FlierModel& flier, FlierState& s, FlierScratch& scratch, double h,
+                                             FlierWork& work) {
   if (s.line_cut) return;  // only a line from the hand to the kite; a cut one has a free end
   ChainState& line = s.line;
   ChainScratch& cs = scratch.chains[0];
@@ -41,8 +42,9 @@ KENKA_CHAIN_CLONES void predict_line_tension(const FlierModel& flier, FlierState
   if (n < 2 || static_cast<int>(line.tension_n.size()) != n || ks.inv_mass <= 0.0) return;
   const ChainEnds ends = line_ends(flier, s);
 
-  thread_local std::vector<double> k, diag, off, len;
-  thread_local std::vector<Vec3> rhs, dx;
+  FlierWork::Predictor& wk = work.predictor;
+  std::vector<double>&k = wk.k, &diag = wk.diag, &off = wk.off, &len = wk.len;
+  std::vector<Vec3>&rhs = wk.rhs, &dx = wk.dx;
   k.resize(n);
   diag.resize(n);
   off.resize(n);
@@ -90,7 +92,8 @@ KENKA_CHAIN_CLONES void predict_line_tension(const FlierModel& flier, FlierState
   Vec3* xm = line.x.data();
   for (int j = 1; j < n; ++j) xm[j] += dx[j - 1];
   apply_kite_correction(flier.kite, s.kite, ks, lever, dx[n - 1] * (1.0 / w_kite));
-  attach_to_kite(ends, s.kite, line);  // the tails follow the kite in the projection, which attaches each chain first
+  attach_to_kite(ends, s.kite, ks,
+                 line);  // the tails follow the kite in the projection, which attaches each chain first
   // What each spring pulled, in the projection's units (mu = T h^2): k_i times the segment's
   // length now. The last segment is measured here, before the tails' projection moves the
   // kite; the others do not move until the line's projection, whose first evaluation measures

@@ -5,6 +5,7 @@
 #include <thread>
 
 #include "stages.hpp"
+#include "step_scratch.hpp"
 
 namespace kenka::detail {
 
@@ -51,13 +52,16 @@ bool same_solver(const WindSolverSettings& a, const WindSolverSettings& b) {
          a.method == b.method && a.advection == b.advection && a.trace == b.trace && a.warm_start == b.warm_start;
 }
 
+}  // namespace
+
 // The next wind step, computed on a thread of its own while the ticks before it run
 // (WindModel::run_ahead). The wind is one-way coupled (nothing in a tick changes it), so the
 // step that will be due is known as soon as the last one is done. It is handed over only if
 // everything it was computed from equals what the due step would start from (the grid, the
 // inflow, the time step, the solver, and the wind itself to the bit): a state rewound, or
-// another state stepped on the same thread, is stepped in place instead. So the result is the
-// same with or without it, to the bit; it only moves the wind off the tick.
+// another state stepped with the same workspace, is stepped in place instead. So the result is
+// the same with or without it, to the bit; it only moves the wind off the tick. Owned by the
+// step's workspace; its thread is joined when the workspace goes.
 class WindAhead {
  public:
   WindAhead() : worker_([this] { serve(); }) {}
@@ -107,8 +111,8 @@ class WindAhead {
     std::unique_lock<std::mutex> lock(m_);
     done_.wait(lock, [&] { return !busy_; });
   }
-  // One thread kept for the life of the stepping thread: the solver keeps its multigrid
-  // hierarchy and buffers per thread, and a new thread a step would build them every time.
+  // One thread kept for the life of the workspace, with the wind's caches of its own (workspace_):
+  // a new thread a step would build the multigrid hierarchy every time.
   void serve() {
     std::unique_lock<std::mutex> lock(m_);
     for (;;) {
@@ -116,7 +120,7 @@ class WindAhead {
       if (stop_) return;
       lock.unlock();
       next_ = from_;
-      wind_step(grid_, next_, inflow_, dt_s_, settings_);
+      wind_step(grid_, next_, inflow_, dt_s_, settings_, workspace_);
       lock.lock();
       busy_ = false;
       done_.notify_one();
@@ -128,16 +132,19 @@ class WindAhead {
   WindInflow inflow_;
   double dt_s_ = 0.0;
   WindSolverSettings settings_;
-  bool have_ = false;  // a step was started (only the stepping thread reads or writes it)
+  WindWorkspace workspace_;  // the worker's alone
+  bool have_ = false;        // a step was started (only the stepping thread reads or writes it)
   std::mutex m_;
   std::condition_variable wake_, done_;
   bool busy_ = false, stop_ = false;  // guarded by m_
   std::thread worker_;                // last: started once the members above exist
 };
 
-}  // namespace
+void free_scratch(WindAhead* p) {
+  delete p;
+}
 
-void advance_wind(const Model& model, State& state, bool& from_ahead) {
+void advance_wind(const Model& model, State& state, StepScratch& scratch, bool& from_ahead) {
   const WindModel& w = model.wind;
   const int every = std::max(1, w.ticks_per_step);
   if (!w.has_grid || state.tick % static_cast<std::uint64_t>(every) != 0) return;
@@ -146,13 +153,13 @@ void advance_wind(const Model& model, State& state, bool& from_ahead) {
   auto in_place = [&] {
     WindSolverSettings settings = w.solver;
     settings.measure_divergence = false;  // nobody reads it here
-    wind_step(w.grid, state.wind, inflow, dt_s, settings);
+    wind_step(w.grid, state.wind, inflow, dt_s, settings, scratch.wind);
   };
-  if (!w.run_ahead) {
+  if (!w.run_ahead || scratch.one_tick) {
     in_place();
     return;
   }
-  thread_local WindAhead ahead;
+  WindAhead& ahead = scratch.wind_ahead.get();
   from_ahead = ahead.take(w, state.wind, inflow, dt_s);
   if (!from_ahead) in_place();
   // The step due next, from the wind just made and the inflow at its time.

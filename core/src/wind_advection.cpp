@@ -536,14 +536,26 @@ void advect_component(const Velocity& vel, const Lattice& from, float dt, int th
 
 }  // namespace
 
-void advect_wind(const WindGridModel& g, WindGridState& s, double dt, const WindSolverSettings& settings) {
+// The advection's buffers, kept by the workspace from step to step.
+struct WindAdvectionWork {
+  WindGridState old, fwd, back;
+  std::vector<float> lo, hi;
+  Velocity vel;
+};
+void free_scratch(WindAdvectionWork* p) {
+  delete p;
+}
+
+void advect_wind(const WindGridModel& g, WindGridState& s, double dt, const WindSolverSettings& settings,
+                 WindWorkspace& workspace) {
   const int threads = settings.threads;
   const bool maccormack = settings.advection == WindSolverSettings::Advection::MacCormack;
   const bool midpoint = settings.trace == WindSolverSettings::Trace::Midpoint;
   const bool wide = settings.wide_kernels && kenka::wide_kernels_available();
-  thread_local WindGridState old, fwd, back;
-  thread_local std::vector<float> lo, hi;
-  thread_local Velocity vel;
+  WindAdvectionWork& work = workspace.advection.get();
+  WindGridState &old = work.old, &fwd = work.fwd, &back = work.back;
+  std::vector<float>&lo = work.lo, &hi = work.hi;
+  Velocity& vel = work.vel;
   // The old velocities only (the pressure is not advected), swapped out rather than copied:
   // every face of the new ones is written below.
   old.u.swap(s.u);

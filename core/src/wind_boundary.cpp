@@ -47,8 +47,6 @@ bool w_fixed(const WindGridModel& g, int i, int j, int k) {
   return g.is_solid(i, j, k - 1) || g.is_solid(i, j, k);
 }
 
-namespace {
-
 // Which faces the boundaries set, listed once per grid, inflow sides (they change only when the
 // wind turns across a side) and seed of gusts: the side faces the inflow feeds, with the place
 // parts of the gusts' waves there (GustWaves::Place), and those held at rest.
@@ -64,13 +62,24 @@ struct BoundaryFaces {
   std::vector<GustWaves::Place> u_place, v_place;  // per u_in and v_in face
 };
 
+// The lists above and the values worked out from them, kept by the workspace.
+struct WindBoundaryCache {
+  BoundaryFaces faces;
+  WindBoundaryValues values;
+  std::vector<Vec3> profile;  // a value per layer of cells
+};
+void free_scratch(WindBoundaryCache* p) {
+  delete p;
+}
+
+namespace {
+
 bool same_sides(const InflowFaces& a, const InflowFaces& b) {
   return a.x_lo == b.x_lo && a.x_hi == b.x_hi && a.y_lo == b.y_lo && a.y_hi == b.y_hi;
 }
 
 const BoundaryFaces& boundary_faces(const WindGridModel& g, const InflowFaces& in, const WindInflow& inflow,
-                                    const GustWaves& waves) {
-  thread_local BoundaryFaces b;
+                                    const GustWaves& waves, BoundaryFaces& b) {
   if (b.nx == g.nx && b.ny == g.ny && b.nz == g.nz && b.dx_m == g.dx_m && b.origin_m == g.origin_m &&
       b.solid == g.solid && same_sides(b.sides, in) && b.kind == g.boundaries.kind && b.gust_seed == inflow.gust_seed) {
     return b;
@@ -121,19 +130,20 @@ const BoundaryFaces& boundary_faces(const WindGridModel& g, const InflowFaces& i
 
 }  // namespace
 
-const WindBoundaryValues& wind_boundary_values(const WindGridModel& g, const WindInflow& inflow, double time_s) {
+const WindBoundaryValues& wind_boundary_values(const WindGridModel& g, const WindInflow& inflow, double time_s,
+                                               WindWorkspace& workspace) {
+  WindBoundaryCache& cache = workspace.boundary.get();
   const InflowFaces in = inflow_faces(g, inflow);
   const GustWaves waves(inflow);
-  const BoundaryFaces& b = boundary_faces(g, in, inflow, waves);
-  thread_local WindBoundaryValues values;
+  const BoundaryFaces& b = boundary_faces(g, in, inflow, waves, cache.faces);
+  WindBoundaryValues& values = cache.values;
   values.u_in = &b.u_in;
   values.v_in = &b.v_in;
   values.u_rest = &b.u_rest;
   values.v_rest = &b.v_rest;
   values.w_rest = &b.w_rest;
   const bool gusty = inflow.gustiness > 0.0;
-  // The profile, a value per layer of cells.
-  thread_local std::vector<Vec3> profile;
+  std::vector<Vec3>& profile = cache.profile;
   profile.resize(g.nz);
   for (int k = 0; k < g.nz; ++k) profile[k] = inflow_velocity(inflow, g.origin_m.z() + (k + 0.5) * g.dx_m);
   const GustWaves::Time now = waves.at_time(time_s);
@@ -160,8 +170,9 @@ void apply_wind_boundaries(const WindBoundaryValues& values, WindGridState& s) {
   for (int q : *values.w_rest) s.w[q] = 0.0f;
 }
 
-void apply_wind_boundaries(const WindGridModel& g, const WindInflow& inflow, WindGridState& s) {
-  apply_wind_boundaries(wind_boundary_values(g, inflow, s.time_s), s);
+void apply_wind_boundaries(const WindGridModel& g, const WindInflow& inflow, WindGridState& s,
+                           WindWorkspace& workspace) {
+  apply_wind_boundaries(wind_boundary_values(g, inflow, s.time_s, workspace), s);
 }
 
 }  // namespace kenka::detail

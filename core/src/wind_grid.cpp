@@ -149,8 +149,9 @@ WindGridState make_wind_state(const WindGridModel& g, const WindInflow& inflow) 
       for (int i = 0; i < g.nx; ++i) s.v[detail::v_index(g, i, j, k)] = static_cast<float>(vel.y());
     }
   }
-  detail::apply_wind_boundaries(g, inflow, s);
-  detail::project_wind(g, inflow, s, WindSolverSettings{});
+  WindWorkspace workspace;  // once: the caches are not worth keeping
+  detail::apply_wind_boundaries(g, inflow, s, workspace);
+  detail::project_wind(g, inflow, s, WindSolverSettings{}, workspace);
   return s;
 }
 
@@ -370,18 +371,24 @@ std::uint64_t wind_state_hash(const WindGridState& s) {
 
 WindStepStats wind_step(const WindGridModel& g, WindGridState& s, const WindInflow& inflow, double dt_s,
                         const WindSolverSettings& settings) {
+  WindWorkspace workspace;
+  return wind_step(g, s, inflow, dt_s, settings, workspace);
+}
+
+WindStepStats wind_step(const WindGridModel& g, WindGridState& s, const WindInflow& inflow, double dt_s,
+                        const WindSolverSettings& settings, WindWorkspace& workspace) {
   WindStepStats stats;
   // 1. the wind arriving now, on the upwind faces
-  const detail::WindBoundaryValues& boundaries = detail::wind_boundary_values(g, inflow, s.time_s);
+  const detail::WindBoundaryValues& boundaries = detail::wind_boundary_values(g, inflow, s.time_s, workspace);
   detail::apply_wind_boundaries(boundaries, s);
   // 2. the wind carries itself along
-  detail::advect_wind(g, s, dt_s, settings);
+  detail::advect_wind(g, s, dt_s, settings, workspace);
   // 3. trees slow it, viscosity spreads it
   detail::apply_canopy_drag(g, s, dt_s);
   detail::diffuse_wind(g, inflow, s, dt_s);
   detail::apply_wind_boundaries(boundaries, s);
   // 4. incompressible again
-  stats.iterations = detail::project_wind(g, inflow, s, settings);
+  stats.iterations = detail::project_wind(g, inflow, s, settings, workspace);
   s.time_s += dt_s;
   if (settings.measure_divergence) {
     measure_divergence(g, s, reference_speed(g, inflow), stats.max_divergence, stats.rms_divergence, settings.threads);

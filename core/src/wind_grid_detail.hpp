@@ -87,21 +87,24 @@ class GustWaves {
 
 // The prescribed normal velocities of the fixed faces at the wind's time `time_s`: worked out
 // once and put on twice in a step (before the advection, and after the canopy and the
-// viscosity, before the projection). The lists of faces are kept per thread and grid
-// (see wind_boundary.cpp), so a value is valid until the next call on the same thread.
+// viscosity, before the projection). The lists of faces are kept by the workspace for its
+// grid (see wind_boundary.cpp), so a value is valid until the next call with that workspace.
 struct WindBoundaryValues {
   const std::vector<int>*u_in = nullptr, *v_in = nullptr, *u_rest = nullptr, *v_rest = nullptr, *w_rest = nullptr;
   std::vector<float> u_value, v_value;  // per u_in and v_in face
 };
-const WindBoundaryValues& wind_boundary_values(const WindGridModel& g, const WindInflow& inflow, double time_s);
+const WindBoundaryValues& wind_boundary_values(const WindGridModel& g, const WindInflow& inflow, double time_s,
+                                               WindWorkspace& workspace);
 void apply_wind_boundaries(const WindBoundaryValues& values, WindGridState& s);
 // The two at once, at s.time_s.
-void apply_wind_boundaries(const WindGridModel& g, const WindInflow& inflow, WindGridState& s);
+void apply_wind_boundaries(const WindGridModel& g, const WindInflow& inflow, WindGridState& s,
+                           WindWorkspace& workspace);
 
 // Semi-Lagrangian advection of all face velocities by themselves over dt: an Euler trace with
 // the faces' own velocities, or a midpoint trace through cell-centred ones (which MacCormack,
 // if asked, always uses).
-void advect_wind(const WindGridModel& g, WindGridState& s, double dt_s, const WindSolverSettings& settings);
+void advect_wind(const WindGridModel& g, WindGridState& s, double dt_s, const WindSolverSettings& settings,
+                 WindWorkspace& workspace);
 
 // Implicit viscous diffusion (nothing without a viscosity); returns the iterations used.
 int diffuse_wind(const WindGridModel& g, const WindInflow& inflow, WindGridState& s, double dt_s);
@@ -109,7 +112,7 @@ int diffuse_wind(const WindGridModel& g, const WindInflow& inflow, WindGridState
 void apply_canopy_drag(const WindGridModel& g, WindGridState& s, double dt_s);
 
 // Makes the field divergence-free; returns the iterations used.
-int project_wind(const WindGridModel& g, const WindInflow& inflow, WindGridState& s,
-                 const WindSolverSettings& settings);
+int project_wind(const WindGridModel& g, const WindInflow& inflow, WindGridState& s, const WindSolverSettings& settings,
+                 WindWorkspace& workspace);
 
 }  // namespace kenka::detail

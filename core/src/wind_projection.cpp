@@ -25,9 +25,11 @@ namespace {
 constexpr float kLeftoverCoarseWeight = 0.2f;
 constexpr float kLeftoverJacobiWeight = 1.0f;
 
-// The hierarchy depends only on the grid and on which sides are open: built once and kept (per
-// thread) until either changes.
-struct Cached {
+}  // namespace
+
+// The hierarchy depends only on the grid and on which sides are open: built once and kept (by
+// the workspace) until either changes.
+struct WindProjectionCache {
   int nx = -1, ny = -1, nz = -1;
   OpenSides open{};
   std::vector<std::uint8_t> solid;  // the grid's solid cells the hierarchy is of
@@ -39,6 +41,12 @@ struct Cached {
   std::vector<std::uint8_t> free_face[3];  // per u, v, w face: 1 where the projection may change it
   std::vector<float> work[6];              // the solver's b, x, r, z, p, q
 };
+void free_scratch(WindProjectionCache* p) {
+  delete p;
+}
+
+namespace {
+using Cached = WindProjectionCache;
 
 const OpenSides open_sides(const WindGridModel& g, const InflowFaces& in) {
   const bool box = g.boundaries.kind == WindBoundaries::Kind::Box;
@@ -50,8 +58,8 @@ const OpenSides open_sides(const WindGridModel& g, const InflowFaces& in) {
           !box};
 }
 
-Cached& structure_for(const WindGridModel& g, const InflowFaces& in) {
-  thread_local Cached cached;
+Cached& structure_for(const WindGridModel& g, const InflowFaces& in, WindWorkspace& workspace) {
+  Cached& cached = workspace.projection.get();
   const OpenSides open = open_sides(g, in);
   if (cached.nx != g.nx || cached.ny != g.ny || cached.nz != g.nz || cached.open != open || cached.solid != g.solid) {
     std::vector<std::uint8_t> fluid(g.solid.size());
@@ -288,10 +296,10 @@ __attribute__((target("avx2"))) void gradient_row_avx2(float* vel, const std::ui
 
 }  // namespace
 
-int project_wind(const WindGridModel& g, const WindInflow& inflow, WindGridState& s,
-                 const WindSolverSettings& settings) {
+int project_wind(const WindGridModel& g, const WindInflow& inflow, WindGridState& s, const WindSolverSettings& settings,
+                 WindWorkspace& workspace) {
   const InflowFaces in = inflow_faces(g, inflow);
-  Cached& structure = structure_for(g, in);
+  Cached& structure = structure_for(g, in, workspace);
   Multigrid& mg = structure.mg;
   const PoissonLevel& L = mg.finest();
   if (L.fluid_cells == 0) return 0;

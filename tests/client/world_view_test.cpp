@@ -39,14 +39,14 @@ TEST(WorldView, FollowsTheSnapshotsAndInterpolatesBetweenThem) {
   ss.kites = {0, 1};
   Inputs none;
   none.players.resize(2);
-  for (int t = 0; t < 120; ++t) step(host.model, host.state, none);
+  for (int t = 0; t < 120; ++t) step(host.model, host.state, none, host.workspace);
   ss.chains = chain_order(host.state);
   encode_snapshot("m", origin, host.state, {}, {}, Vec3::Zero(), 0.0, ss, b);
   EXPECT_EQ(view.apply(b.sample), "");
   const Vec3 a = host.state.fliers[0].kite.x;
   const std::uint64_t ta = host.state.tick;
   kenka_net_Snapshot old = b.sample;
-  for (int t = 0; t < 12; ++t) step(host.model, host.state, none);
+  for (int t = 0; t < 12; ++t) step(host.model, host.state, none, host.workspace);
   encode_snapshot("m", origin, host.state, {}, {}, Vec3::Zero(), 0.0, ss, b);
   EXPECT_EQ(view.apply(b.sample), "");
   const Vec3 bpos = host.state.fliers[0].kite.x;
@@ -84,18 +84,18 @@ TEST(WorldView, AKiteMissingFromASnapshotKeepsItsLastAndInterpolatesBetweenItsOw
     encode_snapshot("m", origin, host.state, {}, {}, Vec3::Zero(), 0.0, p, b);
     EXPECT_EQ(view.apply(b.sample), "");
   };
-  for (int t = 0; t < 120; ++t) step(host.model, host.state, none);
+  for (int t = 0; t < 120; ++t) step(host.model, host.state, none, host.workspace);
   send({0, 1});
   const std::uint64_t t1 = host.state.tick;
   const Vec3 k1a = host.state.fliers[1].kite.x;
   for (int round = 0; round < 3; ++round) {
-    for (int t = 0; t < 2; ++t) step(host.model, host.state, none);
+    for (int t = 0; t < 2; ++t) step(host.model, host.state, none, host.workspace);
     send({0});
   }
   EXPECT_EQ(view.kite_tick(1), t1);
   EXPECT_LE((view.state().fliers[1].kite.x - k1a).norm(), 0.02);  // held where it was last sent
   EXPECT_LE((view.state().fliers[0].kite.x - host.state.fliers[0].kite.x).norm(), 0.02);
-  for (int t = 0; t < 2; ++t) step(host.model, host.state, none);
+  for (int t = 0; t < 2; ++t) step(host.model, host.state, none, host.workspace);
   send({0, 1});
   const Vec3 k1b = host.state.fliers[1].kite.x;
   const double mid = 0.5 * static_cast<double>(t1 + host.state.tick);

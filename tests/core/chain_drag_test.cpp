@@ -81,7 +81,8 @@ TEST(ChainDrag, EveryNodeOfALineGetsTheOneNodeFormulasBits) {
     wind[j] = Vec3(0.3 * un, 0.6 * un, 0.8 * un);  // |(y, z)| = un
   }
   ChainScratch cs;
-  chain_drag(model, line, c, wind.data(), cs);
+  FlierWork work;
+  chain_drag(model, line, c, wind.data(), cs, work);
   const double half_rho_width = 0.5 * model.env.air_density_kg_m3 * line.width_m;
   const double re_per_speed = line.width_m / nu;
   for (std::size_t j = 0; j < wind.size(); ++j) {
@@ -113,7 +114,8 @@ TEST(ChainDrag, EveryNodeOfARibbonGetsTheOneNodeFormulasBits) {
   }
   wind[12] = Vec3(7.0, 0.0, 0.0);  // along it: no flow across
   ChainScratch cs;
-  chain_drag(model, ribbon, c, wind.data(), cs);
+  FlierWork work;
+  chain_drag(model, ribbon, c, wind.data(), cs, work);
   const ChainDragConstants k(model, ribbon);
   int dragged = 0;
   for (std::size_t j = 0; j < wind.size(); ++j) {

@@ -63,7 +63,7 @@ TEST(Chain, StaysInextensibleWhenYanked) {
     Inputs in;
     const double t = i * h.flight.model.dt_s;
     in.fliers.push_back({Vec3(0.0, t < 0.3 ? 10.0 * t : 3.0, 10.0), 0.0});
-    const StepReport r = step(h.flight.model, h.flight.state, in);
+    const StepReport r = step(h.flight.model, h.flight.state, in, h.flight.workspace);
     ASSERT_TRUE(r.ok());
     worst = std::max(worst, r.max_line_strain);
   }

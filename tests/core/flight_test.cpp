@@ -210,7 +210,7 @@ TEST(Flight, AGaleAndAJerkingHandBreakNothing) {
       if (i % 30 == 0) hand = Vec3(rng.uniform(-2, 2), rng.uniform(-2, 2), rng.uniform(0.5, 2.5));
       Inputs in;
       in.fliers.push_back({hand, rng.uniform(-1, 1)});
-      const StepReport r = step(f.model, f.state, in);
+      const StepReport r = step(f.model, f.state, in, f.workspace);
       ASSERT_TRUE(r.ok()) << r.errors.front();
       worst = std::max(worst, r.max_line_strain);
     }

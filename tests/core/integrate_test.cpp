@@ -51,9 +51,10 @@ void substep(const ShearedAir& air, const ChainMaterial& mat, ChainState& c, Cha
   const KiteModel km;
   const KiteBodyState kite;
   KiteScratch ks;
+  FlierWork work;
   const double h = 1.0 / 240.0;
-  chain_springs(air.model, mat, remnant_ends(), km, kite, c, cs, ks, h);
-  integrate_chain(air.model, air.wind, mat, remnant_ends(), c, cs, h, first);
+  chain_springs(air.model, mat, remnant_ends(), km, kite, c, cs, ks, h, work);
+  integrate_chain(air.model, air.wind, mat, remnant_ends(), c, cs, h, work, first);
 }
 
 TEST(IntegrateChain, ReadsTheWindAtTheNodesOnceATick) {

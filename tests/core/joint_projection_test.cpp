@@ -21,6 +21,7 @@ struct TwoChains {
   Model model;
   State state;
   std::vector<detail::FlierScratch> scratch;
+  detail::ContactWork work;
   TwoChains(const std::vector<Vec3>& a, const std::vector<Vec3>& b, double rest_scale) {
     model.fliers.resize(2);
     state.fliers.resize(2);
@@ -102,7 +103,7 @@ TEST(JointProjection, TakesTheStepOfTheWholeSystemSolvedDensely) {
   ASSERT_LT(lambda(10), 0.0);
 
   const std::vector<std::uint8_t> mask{1, 1};
-  detail::project_touching_chains(w.model, w.state, w.scratch, {touch}, mask);
+  detail::project_touching_chains(w.model, w.state, w.scratch, {touch}, mask, w.work);
   double scale = 0.0;
   for (int k = 0; k < 3 * nodes; ++k) scale = std::max(scale, std::abs(dx(k)));
   for (int f = 0; f < 2; ++f) {
@@ -135,7 +136,7 @@ TEST(JointProjection, ASlackSegmentTheStepWouldStretchPullsLikeTheRest) {
   };
   ASSERT_LT(gap(), -5e-3);
   const std::vector<std::uint8_t> mask{1, 1};
-  detail::project_touching_chains(w.model, w.state, w.scratch, {touch}, mask);
+  detail::project_touching_chains(w.model, w.state, w.scratch, {touch}, mask, w.work);
   // Linearised, so within second-order terms of the 1 cm moved.
   EXPECT_GT(gap(), -1e-5);
   for (int f = 0; f < 2; ++f) {
@@ -156,7 +157,7 @@ TEST(JointProjection, AStepNoMotionCouldTakeIsNotTaken) {
   w.scratch[0].chains[1].w_normal[4] = w.scratch[0].chains[1].w_tangent[4] = 0.0;
   const detail::LineTouch touch{0, 1, 2, 0.3, 1, 1, 2, 0.0, Vec3::UnitZ(), 1e-3};
   const std::vector<std::uint8_t> mask{1, 1};
-  detail::project_touching_chains(w.model, w.state, w.scratch, {touch}, mask);
+  detail::project_touching_chains(w.model, w.state, w.scratch, {touch}, mask, w.work);
   for (int j = 0; j <= 4; ++j) {
     EXPECT_EQ(w.chain(0).x[j], a[j]) << "node " << j;
     EXPECT_EQ(w.chain(1).x[j], b[j]) << "node " << j;

@@ -103,7 +103,7 @@ void run(Rig& r, double seconds, const std::function<Vec3(double)>& b_offset = {
     const double t = (r.f.state.tick + 1) * r.f.model.dt_s;
     const Vec3 off = b_offset ? b_offset(t) : Vec3::Zero();
     r.place_b(off);
-    const StepReport rep = step(r.f.model, r.f.state, r.hold(off));
+    const StepReport rep = step(r.f.model, r.f.state, r.hold(off), r.f.workspace);
     r.refined += rep.refined_ticks > 0 ? 1 : 0;
     ASSERT_TRUE(rep.ok()) << rep.errors.front();
     // The straight start falls into its catenary in the first two seconds.
@@ -171,7 +171,7 @@ TEST(LineContacts, ANonFiniteLineIsReportedNotHandedToFcl) {
   run(r, 0.5);
   r.f.state.fliers[1].line.x[spec.segments / 2].z() = std::numeric_limits<double>::quiet_NaN();
   const Vec3 a_before = r.f.state.fliers[0].line.x[spec.segments / 2];
-  const StepReport rep = step(r.f.model, r.f.state, r.hold(Vec3::Zero()));
+  const StepReport rep = step(r.f.model, r.f.state, r.hold(Vec3::Zero()), r.f.workspace);
   ASSERT_FALSE(rep.ok());
   EXPECT_NE(rep.errors.front().find("flier 1"), std::string::npos) << rep.errors.front();
   EXPECT_TRUE(r.f.state.fliers[0].line.x[spec.segments / 2].allFinite());
@@ -203,9 +203,9 @@ TEST(LineContacts, AWornStretchBreaksAndTheFreedKiteLandsDownwind) {
   const auto spot = static_cast<std::int64_t>(15.0 / f.model.contacts.wear_bin_m);  // 15 m from the kite
   s.wear.put({spot, wear_through_m3(f), 1});
   const Vec3 hand = s.hand;
-  StepReport r = step(f.model, f.state, fly_inputs(sc, f, f.state.tick));
-  StepReport r2 = step(f.model, f.state, fly_inputs(sc, f, f.state.tick));
-  StepReport r3 = step(f.model, f.state, fly_inputs(sc, f, f.state.tick));
+  StepReport r = step(f.model, f.state, fly_inputs(sc, f, f.state.tick), f.workspace);
+  StepReport r2 = step(f.model, f.state, fly_inputs(sc, f, f.state.tick), f.workspace);
+  StepReport r3 = step(f.model, f.state, fly_inputs(sc, f, f.state.tick), f.workspace);
   bool cut = false;
   for (const StepReport* rep : {&r, &r2, &r3}) {
     for (const MatchEvent& e : rep->events) cut = cut || (e.kind == EventKind::Cut && e.player == 0 && e.other == 1);
@@ -215,7 +215,7 @@ TEST(LineContacts, AWornStretchBreaksAndTheFreedKiteLandsDownwind) {
   EXPECT_NEAR(s.line.length_m(), 15.0, 0.6);
   EXPECT_NEAR(s.remnant.length_m(), 15.0, 0.6);
   for (int k = 0; k < static_cast<int>(60.0 / f.model.dt_s); ++k) {
-    const StepReport rep = step(f.model, f.state, fly_inputs(sc, f, f.state.tick));
+    const StepReport rep = step(f.model, f.state, fly_inputs(sc, f, f.state.tick), f.workspace);
     ASSERT_TRUE(rep.ok());
   }
   // The free end moves: it is not held.
@@ -245,7 +245,7 @@ TEST(LineContacts, ACutNextToANodeLeavesNoStubSegment) {
     // The bin whose centre lies within a bin of the node, on this side.
     const auto spot = static_cast<std::int64_t>(std::floor(t.line.material_m[node] / bin + 0.5 * side));
     t.wear.put({spot, wear_through_m3(g), 1});
-    for (int k = 0; k < 3; ++k) ASSERT_TRUE(step(g.model, g.state, fly_inputs(sc, g, g.state.tick)).ok());
+    for (int k = 0; k < 3; ++k) ASSERT_TRUE(step(g.model, g.state, fly_inputs(sc, g, g.state.tick), g.workspace).ok());
     ASSERT_TRUE(t.line_cut);
     EXPECT_NEAR(t.line.length_m() + t.remnant.length_m(), length_m, 1e-9);
     for (const ChainState* c : {&t.line, &t.remnant}) {
@@ -254,7 +254,7 @@ TEST(LineContacts, ACutNextToANodeLeavesNoStubSegment) {
     // The pieces' recoil may call for finer substeps once; the stub did every few ticks.
     int refined = 0;
     for (std::uint64_t k = 0; k < test::seconds_to_ticks(g, 1.0); ++k) {
-      const StepReport rep = step(g.model, g.state, fly_inputs(sc, g, g.state.tick));
+      const StepReport rep = step(g.model, g.state, fly_inputs(sc, g, g.state.tick), g.workspace);
       ASSERT_TRUE(rep.ok());
       refined += rep.refined_ticks > 0 ? 1 : 0;
       EXPECT_LT(max_strain(t.remnant), test::kMaxLineStrain) << "side " << side << " tick " << k;
@@ -287,7 +287,7 @@ void run_saw(Saw& r, double seconds, double reel_m_s, const std::function<double
     Inputs in;
     in.fliers.push_back({r.hand_a, 0.0});
     in.fliers.push_back({r.hand_b + (stroke ? stroke(t) : 0.0) * along, reel_m_s});
-    const StepReport rep = step(r.f.model, r.f.state, in);
+    const StepReport rep = step(r.f.model, r.f.state, in, r.f.workspace);
     ASSERT_TRUE(rep.ok()) << rep.errors.front();
     ASSERT_LT(rep.max_line_strain, test::kMaxLineStrain) << "at " << t << " s";
     for (const MatchEvent& e : rep.events) {
@@ -440,7 +440,7 @@ TEST(KiteContacts, ALineRestsOnAHeldKite) {
   for (const FlierState& fs : f.state.fliers) in.fliers.push_back({fs.hand, 0.0});
   int kite_contacts = 0;
   for (int k = 0; k < static_cast<int>(4.0 / f.model.dt_s); ++k) {
-    const StepReport rep = step(f.model, f.state, in);
+    const StepReport rep = step(f.model, f.state, in, f.workspace);
     ASSERT_TRUE(rep.ok()) << rep.errors.front();
     kite_contacts += rep.kite_contacts;
   }
@@ -484,7 +484,7 @@ double slide_on_incline(double tilt_deg, double friction, double seconds) {
     Inputs in;
     in.fliers.push_back({held_hand, 0.0});
     in.fliers.push_back({bridle_world(f.model.fliers[1], f.state.fliers[1].kite) + Vec3(0.0, 0.0, 1.45), 0.0});
-    const StepReport rep = step(f.model, f.state, in);
+    const StepReport rep = step(f.model, f.state, in, f.workspace);
     EXPECT_TRUE(rep.ok()) << rep.errors.front();
     if (!rep.ok()) break;
   }

@@ -43,7 +43,7 @@ void play(Match& m, double seconds, std::vector<MatchEvent>* events = nullptr, b
     Inputs in;
     for (int i = 0; i < static_cast<int>(kinds.size()); ++i)
       in.players.push_back(bot_input(kinds[i], m.model, m.state, i, settings));
-    const StepReport r = step(m.model, m.state, in);
+    const StepReport r = step(m.model, m.state, in, m.workspace);
     ASSERT_TRUE(r.ok()) << r.errors.front();
     ASSERT_EQ(r.rejected_inputs, 0);
     if (events) events->insert(events->end(), r.events.begin(), r.events.end());
@@ -64,7 +64,7 @@ TEST(Match, PlayersDoNotOverlapEachOtherOrBuildingsAndKeepToTheirTopSpeed) {
     in.players.resize(2);
     in.players[0].walk_m_s = Vec2(-3.0, 12.0).normalized() * 12.0;  // toward the other and the building
     in.players[1].walk_m_s = Vec2(-3.0, -12.0).normalized() * 12.0;
-    const StepReport r = step(m.model, m.state, in);
+    const StepReport r = step(m.model, m.state, in, m.workspace);
     ASSERT_TRUE(r.ok());
     // Box2D lets bodies overlap by up to its linear slop (0.005 m) while it resolves contacts.
     EXPECT_GT((m.state.players[0].x - m.state.players[1].x).norm(), 2 * radius - 0.011) << "tick " << t;
@@ -82,7 +82,7 @@ TEST(Match, BadInputsAreRejectedAndCounted) {
   in.players[0].workspace_m = Vec3(std::nan(""), 0, 0);
   in.players[1].walk_m_s = Vec2(100.0, 0.0);
   const Vec2 before = m.state.players[1].x;
-  const StepReport r = step(m.model, m.state, in);
+  const StepReport r = step(m.model, m.state, in, m.workspace);
   EXPECT_EQ(r.rejected_inputs, 2);
   EXPECT_LT((m.state.players[1].x - before).norm(), 1e-9);
   EXPECT_TRUE(m.state.players[0].workspace_m.allFinite());
@@ -141,7 +141,7 @@ TEST(Match, TheReportedStrainIsTheLinesAsTheTickLeavesIt) {
   for (int t = 0; t < 3600; ++t) {
     Inputs in;
     for (int i = 0; i < 4; ++i) in.players.push_back(bot_input(kinds[i], m.model, m.state, i, settings));
-    const StepReport r = step(m.model, m.state, in);
+    const StepReport r = step(m.model, m.state, in, m.workspace);
     ASSERT_TRUE(r.ok()) << r.errors.front();
     bool changed = false;
     for (const MatchEvent& e : r.events) changed = changed || e.kind == EventKind::Cut || e.kind == EventKind::KiteDown;

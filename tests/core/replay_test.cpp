@@ -44,7 +44,7 @@ std::vector<std::uint64_t> record(const MatchConfig& c, const std::string& path,
   while (!m.state.progress.over) {
     Inputs in;
     for (int i = 0; i < 2; ++i) in.players.push_back(bot_input(kinds[i], m.model, m.state, i, BotSettings{}));
-    const StepReport r = step(m.model, m.state, in);
+    const StepReport r = step(m.model, m.state, in, m.workspace);
     EXPECT_TRUE(r.ok());
     w.record(in, m.state);
     hashes.push_back(state_hash(m.state));
@@ -75,7 +75,7 @@ TEST(Replay, AKeyframeIsTheWholeState) {
   for (int t = 0; t < 240; ++t) {
     Inputs in;
     for (int i = 0; i < 2; ++i) in.players.push_back(bot_input(BotKind::Fighter, m.model, m.state, i, BotSettings{}));
-    step(m.model, m.state, in);
+    step(m.model, m.state, in, m.workspace);
   }
   const std::string bytes = serialize_state(m.state);
   const State back = deserialize_state(bytes, "test");
@@ -86,8 +86,8 @@ TEST(Replay, AKeyframeIsTheWholeState) {
   copy.state = back;
   Inputs in;
   in.players.resize(2);
-  step(m.model, m.state, in);
-  step(copy.model, copy.state, in);
+  step(m.model, m.state, in, m.workspace);
+  step(copy.model, copy.state, in, copy.workspace);
   EXPECT_EQ(state_hash(copy.state), state_hash(m.state));
 }
 

@@ -55,7 +55,7 @@ TEST(Step, ATickRunAgainForOneFlierLeavesTheOthersAsTheyWere) {
   sc.wind_m_s = 20.0;  // a gale: the straight line's launch jerks
   sc.seed = 0;
   Flight alone = make_flight(sc, test::aero());
-  for (int k = 0; k < 600; ++k) ASSERT_TRUE(step(alone.model, alone.state, hold(alone)).ok());
+  for (int k = 0; k < 600; ++k) ASSERT_TRUE(step(alone.model, alone.state, hold(alone), alone.workspace).ok());
   Flight both = alone;
   add_flier(sc, both);  // launched now, beside the one that flies
   FlierState& launched = both.state.fliers[1];
@@ -68,8 +68,8 @@ TEST(Step, ATickRunAgainForOneFlierLeavesTheOthersAsTheyWere) {
   }
   int refined_alone = 0, refined_both = 0;
   for (int k = 0; k < 120; ++k) {
-    const StepReport ra = step(alone.model, alone.state, hold(alone));
-    const StepReport rb = step(both.model, both.state, hold(both));
+    const StepReport ra = step(alone.model, alone.state, hold(alone), alone.workspace);
+    const StepReport rb = step(both.model, both.state, hold(both), both.workspace);
     ASSERT_TRUE(ra.ok() && rb.ok());
     refined_alone += ra.refined_ticks;
     refined_both += rb.refined_ticks;
@@ -108,7 +108,7 @@ TEST(Step, RejectsInvalidInputsAndKeepsFlying) {
         FlierInput{Vec3(0, 0, -5), 0.0}, FlierInput{Vec3(0, 0, 1), 100.0}}) {
     Inputs in;
     in.fliers.push_back(bad);
-    const StepReport r = step(f.model, f.state, in);
+    const StepReport r = step(f.model, f.state, in, f.workspace);
     EXPECT_EQ(r.rejected_inputs, 1);
     EXPECT_TRUE(r.ok());
     EXPECT_EQ(f.state.fliers[0].hand, hand);  // held where it was
@@ -132,7 +132,7 @@ TEST(Step, ReelingChangesTheLineWhileItFlies) {
   sc.reel_m_s = -3.0;
   double worst = 0;
   for (int i = 0; i < 600; ++i) {
-    const StepReport r = step(f.model, f.state, fly_inputs(sc, f, f.state.tick));
+    const StepReport r = step(f.model, f.state, fly_inputs(sc, f, f.state.tick), f.workspace);
     ASSERT_TRUE(r.ok());
     worst = std::max(worst, r.max_line_strain);
   }
@@ -162,7 +162,7 @@ TEST(Step, TheReportedStrainIsTheLinesAsTheTickLeavesIt) {
     Flight f = make_flight(sc, test::aero());
     int refined = 0;
     for (int k = 0; k < c.ticks; ++k) {
-      const StepReport r = step(f.model, f.state, fly_inputs(sc, f, f.state.tick));
+      const StepReport r = step(f.model, f.state, fly_inputs(sc, f, f.state.tick), f.workspace);
       ASSERT_TRUE(r.ok()) << c.what;
       refined += r.refined_ticks;
       ASSERT_EQ(r.max_line_strain, max_strain(f.state.fliers[0].line)) << c.what << ", tick " << k;

@@ -75,7 +75,7 @@ TEST(TensionPredictor, ASlackLineLosesItsTension) {
   for (int tick = 1; tick <= 12; ++tick) {
     Inputs in = fly_inputs(sc, f, f.state.tick);
     in.fliers[0].hand_target = hand0 + toward * (2.0 * std::min(1.0, tick / 12.0));
-    const StepReport r = step(f.model, f.state, in);
+    const StepReport r = step(f.model, f.state, in, f.workspace);
     ASSERT_TRUE(r.ok());
     least_n = std::min(least_n, hand_tension_n(f.state.fliers[0]));
   }

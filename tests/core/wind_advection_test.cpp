@@ -188,9 +188,10 @@ TEST_P(WideKernels, GiveThePlainValuesToTheBit) {
       wide.threads = plain.threads = threads;
       plain.wide_kernels = false;
       WindGridState a = start, b = start;
+      WindWorkspace ws_a, ws_b;
       for (int step = 0; step < 3; ++step) {
-        detail::advect_wind(grid, a, 0.1, wide);
-        detail::advect_wind(grid, b, 0.1, plain);
+        detail::advect_wind(grid, a, 0.1, wide, ws_a);
+        detail::advect_wind(grid, b, 0.1, plain, ws_b);
       }
       for (int axis = 0; axis < 3; ++axis) {
         const std::vector<float>& fa = axis == 0 ? a.u : axis == 1 ? a.v : a.w;

@@ -43,7 +43,7 @@ std::vector<std::uint64_t> play(Match& m, int ticks, int* from_ahead = nullptr) 
       EXPECT_TRUE(parse_bot_kind(m.config.players[i].bot, k));
       in.players.push_back(bot_input(k, m.model, m.state, i, settings));
     }
-    const StepReport r = step(m.model, m.state, in);
+    const StepReport r = step(m.model, m.state, in, m.workspace);
     EXPECT_TRUE(r.ok()) << r.errors.front();
     if (from_ahead) *from_ahead += r.wind_from_ahead;
     hashes.push_back(state_hash(m.state));

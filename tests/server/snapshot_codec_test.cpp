@@ -52,7 +52,7 @@ Match pocket() {
   Match m = make_match(c, test::aero());
   Inputs none;
   none.players.resize(3);
-  for (int t = 0; t < 240; ++t) step(m.model, m.state, none);
+  for (int t = 0; t < 240; ++t) step(m.model, m.state, none, m.workspace);
   return m;
 }
 

@@ -38,7 +38,7 @@ TEST_P(FlierTrial, TheFlierKeepsItsKiteAloftThroughTheGusts) {
   while (!m.state.progress.over) {
     Inputs in;
     for (int i = 0; i < 2; ++i) in.players.push_back(bot_input(BotKind::Flier, m.model, m.state, i, BotSettings{}));
-    const StepReport r = step(m.model, m.state, in);
+    const StepReport r = step(m.model, m.state, in, m.workspace);
     ASSERT_TRUE(r.ok()) << r.errors.front();
     ++ticks;
     for (int i = 0; i < 2; ++i) up[i] += !m.state.progress.down[i] && m.state.fliers[i].kite.x.z() > 5.0;
@@ -63,7 +63,7 @@ TEST(FighterTrial, AFighterCutsAFlierInSixOfTenMatches) {
       Inputs in;
       in.players.push_back(bot_input(BotKind::Fighter, m.model, m.state, 0, settings));
       in.players.push_back(bot_input(BotKind::Flier, m.model, m.state, 1, settings));
-      const StepReport r = step(m.model, m.state, in);
+      const StepReport r = step(m.model, m.state, in, m.workspace);
       ASSERT_TRUE(r.ok()) << r.errors.front();
       for (const MatchEvent& e : r.events) cut = cut || (e.kind == EventKind::Cut && e.player == 1 && e.other == 0);
     }
@@ -112,7 +112,7 @@ TEST(StandardMatchTrial, ItsFirstHundredSecondsStayWithinTheStepsBudget) {
     for (std::size_t i = 0; i < kinds.size(); ++i) {
       in.players.push_back(bot_input(kinds[i], m.model, m.state, static_cast<int>(i), settings));
     }
-    const StepReport r = step(m.model, m.state, in);
+    const StepReport r = step(m.model, m.state, in, m.workspace);
     ASSERT_TRUE(r.ok()) << r.errors.front();
     ASSERT_EQ(r.projection_iterations.size(), kinds.size());
     if (t < 70 * 120) continue;
@@ -147,7 +147,7 @@ TEST(ChaosTrial, TenMinutesOfChaosBreakNothing) {
   for (int t = 0; t < ticks; ++t) {
     Inputs in;
     for (int i = 0; i < 4; ++i) in.players.push_back(bot_input(kinds[i], m.model, m.state, i, settings));
-    const StepReport r = step(m.model, m.state, in);
+    const StepReport r = step(m.model, m.state, in, m.workspace);
     ASSERT_TRUE(r.ok()) << r.errors.front();
     ASSERT_EQ(r.rejected_inputs, 0) << "a chaos bot sent an invalid input at tick " << t;
     ASSERT_LT(r.max_line_strain, test::kMaxLineStrain) << "tick " << t;

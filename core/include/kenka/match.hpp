@@ -50,6 +50,7 @@ struct Match {
   MatchConfig config;
   Model model;
   State state;
+  StepWorkspace workspace;  // what its steps work in; not state (a copy of the match starts its own)
 };
 
 constexpr int kMinPlayers = 2;

@@ -54,6 +54,7 @@ Vec3 hand_start(const FlyScenario& scenario);
 struct Flight {
   Model model;
   State state;
+  StepWorkspace workspace;  // what its steps work in; not state (a copy of the flight starts its own)
 };
 
 // Builds the model and initial state. Throws std::invalid_argument naming the bad value.

@@ -1,6 +1,17 @@
 // Where the time of a step goes, for the benchmarks. The core never reads a clock: a benchmark
-// installs a profile with its own clock function, and step() charges the time between its
-// stage boundaries to the stage that just ran. Nothing it measures feeds back into the state.
+// gives a workspace a profile with its own clock function (StepWorkspace::set_profile), and
+// step() charges the time between its stage boundaries to the stage that just ran. Nothing it
+// measures feeds back into the state.
+//
+// The stages, in the order step() runs them; this enum is their one numbering (step.cpp,
+// stages.hpp and docs/architecture.md refer to it):
+//   Wind             the shared wind grid's own step (every WindModel::ticks_per_step ticks)
+//   Players          inputs validated; the players' bodies walk on the ground and carry the hands
+//   Fliers           each flier alone, every substep: hand and reel, spars, forces, integration,
+//                    the line's tension predicted, inextensibility (the fast projection)
+//   Contacts         the fliers touch: lines, tails and kites, friction, wear, the extra rounds
+//   GroundAndFinish  the ground, then velocities and tensions; the retry's checks
+//   CutsAndRules     once the tick's tries are done: wear laid, worn lines cut, the rules
 #pragma once
 
 #include <array>
@@ -14,14 +25,5 @@ struct StageProfile {
   double (*now_s)() = nullptr;  // the benchmark's clock
   std::array<double, static_cast<int>(Stage::Count)> seconds{};
 };
-
-// Installs `profile` for the steps on this thread (nullptr: none, the default).
-void set_stage_profile(StageProfile* profile);
-
-namespace detail {
-// Charges the time since the last mark to `stage` (nothing without a profile).
-void stage_done(Stage stage);
-void stage_start();
-}  // namespace detail
 
 }  // namespace kenka

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "kenka/math.hpp"
+#include "kenka/wind_workspace.hpp"
 
 namespace kenka {
 
@@ -140,7 +141,12 @@ struct WindStepStats {
 };
 
 // One step of dt_s: boundaries, advection (semi-Lagrangian), canopy drag, viscosity, boundaries,
-// pressure projection (multigrid-preconditioned conjugate gradients, warm-started).
+// pressure projection (multigrid-preconditioned conjugate gradients, warm-started), in the
+// scratch of `workspace` (kept for the next step of the same grid).
+WindStepStats wind_step(const WindGridModel& grid, WindGridState& state, const WindInflow& inflow, double dt_s,
+                        const WindSolverSettings& settings, WindWorkspace& workspace);
+// The same in a workspace of its own, built for this one step (the multigrid hierarchy among
+// it): for a single step; a loop holds a WindWorkspace.
 WindStepStats wind_step(const WindGridModel& grid, WindGridState& state, const WindInflow& inflow, double dt_s,
                         const WindSolverSettings& settings = {});
 

@@ -11,6 +11,7 @@
 #include "kenka/fight.hpp"
 #include "kenka/kite_model.hpp"
 #include "kenka/math.hpp"
+#include "kenka/step_workspace.hpp"
 #include "kenka/wind_grid.hpp"
 
 namespace kenka {
@@ -156,6 +157,12 @@ struct StepReport {
   bool ok() const { return errors.empty(); }
 };
 
+// One tick: every stage in the order of kenka::Stage (stage_profile.hpp), in the scratch and
+// threads of `workspace` (step_workspace.hpp), which the owner of the match keeps from tick to
+// tick.
+StepReport step(const Model& model, State& state, const Inputs& inputs, StepWorkspace& workspace);
+// The same in a workspace of its own, made for this one tick (its buffers and caches built afresh,
+// no wind computed ahead): for a single tick; a loop holds a workspace.
 StepReport step(const Model& model, State& state, const Inputs& inputs);
 
 // FNV-1a over every number in the state, in a fixed order: bit-identical states, same hash.
