@@ -29,6 +29,7 @@ add_library(kenka_core
   src/scenario.cpp
   src/spar_bending.cpp
   src/state_hash.cpp
+  src/retry.cpp
   src/retry_islands.cpp
   src/step.cpp
   src/step_workspace.cpp

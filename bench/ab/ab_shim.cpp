@@ -14,6 +14,17 @@ struct Run {
   kenka::BotSettings settings;
 };
 
+// A build's step in the match's own workspace where its Match holds one (StepWorkspace), else
+// the step of the builds before it, which kept their scratch per thread.
+template <class M>
+void step_in_place(M& m, const kenka::Inputs& in) {
+  if constexpr (requires { m.workspace; }) {
+    kenka::step(m.model, m.state, in, m.workspace);
+  } else {
+    kenka::step(m.model, m.state, in);
+  }
+}
+
 }  // namespace
 
 extern "C" {
@@ -43,7 +54,7 @@ void kenka_ab_second(void* handle) {
       in.players.push_back(
           kenka::bot_input(run->kinds[i], run->match.model, run->match.state, static_cast<int>(i), run->settings));
     }
-    kenka::step(run->match.model, run->match.state, in);
+    step_in_place(run->match, in);
   }
 }
 

@@ -1,12 +1,13 @@
-// step(): the table of contents of one tick. Each stage lives in the file named after it.
+// step(): the table of contents of one tick, its stages in the order of kenka::Stage
+// (stage_profile.hpp). Each stage lives in the file named after it (stages.hpp); the retry
+// controller in retry.cpp.
 #include <algorithm>
-#include <cmath>
 #include <cstdint>
-#include <tuple>
 
 #include "kenka/stage_profile.hpp"
 #include "kenka/step_workspace.hpp"
 #include "kenka/world.hpp"
+#include "retry.hpp"
 #include "retry_islands.hpp"
 #include "stages.hpp"
 #include "step_scratch.hpp"
@@ -15,48 +16,18 @@ namespace kenka {
 
 namespace {
 
-constexpr double kRetryStrain = 1e-3;
-// What contacts and the ground leave stretched at the end of a substep is taken back by the
-// next substep's projection; it calls for a retry only when it is large, and when
-// kContactRounds more rounds of the projection and the contacts in that substep have not taken
-// it back (a replay of 8 remote bots on the meadow, 30 s: 576 ticks of 3600 run again without
-// those rounds, 25 with up to four). A tangle of lines pressed together leaves a little
-// everywhere, and finer substeps hardly ease it.
-constexpr double kRetryContactStrain = 5e-3;
-constexpr int kContactRounds = 4;
-constexpr int kMaxSubsteps = 64;
-// A retry that leaves the line within kTolerableStrain, and has not cut the worst excess over
-// the limits by a quarter, is the last: a tangle of lines pressed together stays about as
-// stretched however fine the substeps (measured in a 16-player match: 1.0-2.2e-3 left at 2, 4,
-// 8, 16 and 32 substeps alike), and each doubling costs as much as all the tries before it.
-// Larger strains (a jerk in a gale, a line sawn hard) go on to the finest substeps: there,
-// halving the substep may not help at first and still does later.
-constexpr double kTolerableStrain = 3e-3;
-// The same for what contacts leave, up to the 1 % the lines are held to (issue #2): a tangle
-// that stays at 0.5-1 % however fine the substeps went on to 64 while it stayed over
-// kRetryContactStrain (a replay of 8 remote bots, 30 s: 616 ticks refined, 296 of them to 64
-// substeps; stopping at 0.8 %, 107 and none past 32). A match of 7 host bots and a remote one
-// took 20.4 s to re-simulate its 30 s with the stop at 0.8 % (480 ticks refined, 115 to 64
-// substeps), 3.7 s at 1 % (158, 12).
-constexpr double kTolerableContactStrain = 1e-2;
-constexpr double kRetryMinGain = 0.75;
-// A retry that leaves the lines within the 1 % they are held to (issue #2) but more excess than
-// an earlier try of the tick is the last too: tangles that finer substeps made worse (in a
-// 16-player match of remote bots, 0.1 % left at 8 substeps and 0.43 % at 16; 0.28 % at 2 and
-// 0.34 % at 4) went on to 64 substeps while no try was tolerable, the slowest ticks (50 ms).
-constexpr double kLineBoundStrain = 1e-2;
-
-// Stages 1-4 of one substep for one flier: its hand and reel, spars, forces, integration.
+// Stage::Fliers for one flier and substep, up to its projection: its hand and reel, spars, forces,
+// integration, the line's tension predicted.
 void advance_flier(const Model& model, const State& state, const FlierModel& fm, FlierState& fs,
                    detail::FlierScratch& sc, detail::FlierWork& work, const FlierInput& in, const Vec3& hand_start,
                    int k, int n) {
   const double h = model.dt_s / n;
-  // 1. inputs: hand and reel
+  // hand and reel
   detail::move_hand(fm, fs, hand_start, in.hand_target, k, n, model.dt_s);
   detail::reel_line(fm, fs, in.reel_rate_m_s, h);
-  // 2. spars bend under the line's pull
+  // spars bend under the line's pull
   detail::bend_spars(fm, fs.kite);
-  // 3. forces: aerodynamics on the kite, springs, gravity
+  // forces: aerodynamics on the kite, springs, gravity
   const detail::ChainEnds line = detail::line_ends(fm, fs);
   detail::kite_aerodynamics(model, state.wind, fm, fs.kite, sc.kite, work);
   detail::chain_springs(model, fm.line, line, fm.kite, fs.kite, fs.line, sc.chains[0], sc.kite, h, work);
@@ -69,8 +40,8 @@ void advance_flier(const Model& model, const State& state, const FlierModel& fm,
     detail::chain_springs(model, fm.line, detail::remnant_ends(), fm.kite, fs.kite, fs.remnant, sc.chains[rest],
                           sc.kite, h, work);
   }
-  // 4. integrate: kite, then the free nodes (drag implicit); the chains read the wind at the
-  // tick's first substep
+  // integrate: kite, then the free nodes (drag implicit); the chains read the wind at the tick's
+  // first substep
   const bool sample_wind = k == 0;
   detail::integrate_kite(model, fm, fs.kite, sc.kite, h);
   detail::integrate_chain(model, state.wind, fm.line, line, fs.line, sc.chains[0], h, work, sample_wind);
@@ -82,7 +53,7 @@ void advance_flier(const Model& model, const State& state, const FlierModel& fm,
     detail::integrate_chain(model, state.wind, fm.line, detail::remnant_ends(), fs.remnant, sc.chains[rest], h, work,
                             sample_wind);
   }
-  // 4b. the line's tension of the last substep, implicitly: the projection starts from it
+  // the line's tension of the last substep, implicitly: the projection starts from it
   detail::predict_line_tension(fm, fs, sc, h, work);
 }
 
@@ -94,18 +65,13 @@ double line_strain_now(const State& state, const std::vector<detail::FlierScratc
   return stats.moved[i] ? max_strain(state.fliers[i].line) : scratch[i].line_strain;
 }
 
-// Stage 6: the fliers touch. Contacts that leave a line stretched (lines pressed into each
-// other, a fast line stopped by another) get more rounds of the projection and the contacts,
-// each begun by one step of the touching lines' lengths and their contacts together
-// (joint_projection.cpp): much cheaper than running the tick again with finer substeps. Taken
-// in turn alone, the two kinds of constraint undid each other where lines hang hooked round
-// each other: in the standard match's tangle of five lines (seconds 70-110) each round took
-// back a few per cent of the stretch, and most ticks were run again (883 of the 1200 of seconds
-// 80-90; with the joint step 18 retries instead of 1137). Before it, one round had mostly been
-// enough elsewhere: in a replay of 8 remote bots (30 s) 48 substeps needed a second, 21 a
-// third, 13 a fourth and 8 more than four. The rounds are for the stretched fliers' islands
-// alone: the others' contacts are done (in a 16-player match of remote bots, rounds for all
-// sixteen had been most of the step).
+// Stage::Contacts: the fliers touch. Contacts that leave a line stretched (lines pressed into
+// each other, a fast line stopped by another) get up to kContactRounds more rounds of the
+// projection and the contacts, each begun by one step of the touching lines' lengths and their
+// contacts together (joint_projection.cpp): taken in turn alone, the two kinds of constraint
+// undo each other where lines hang hooked round each other, and most ticks of a tangle were run
+// again with finer substeps (bench/RESULTS.md, session 18). The rounds are for the stretched
+// fliers' islands alone: the others' contacts are done.
 // `mask`: the fliers of a retry (null: all).
 void touch(const Model& model, State& state, detail::StepScratch& ws, double h, const std::vector<std::uint8_t>* mask) {
   std::vector<detail::FlierScratch>& scratch = ws.fliers;
@@ -117,7 +83,7 @@ void touch(const Model& model, State& state, detail::StepScratch& ws, double h, 
   rounds = active;
   std::vector<double>& strain_of = ws.strain_of;
   strain_of.assign(fliers, 0.0);
-  for (int round = 0; round < kContactRounds; ++round) {
+  for (int round = 0; round < detail::kContactRounds; ++round) {
     double strain = 0.0;
     for (std::size_t i = 0; i < fliers; ++i) {
       if (rounds[i]) {
@@ -125,12 +91,12 @@ void touch(const Model& model, State& state, detail::StepScratch& ws, double h, 
         strain = std::max(strain, strain_of[i]);
       }
     }
-    if (strain <= kRetryContactStrain) return;
+    if (strain <= detail::kRetryContactStrain) return;
     if (round == 0) {
       const std::vector<int> island = detail::islands(stats, state.contacts, fliers);
       std::vector<std::uint8_t> stretched_island(fliers, 0);
       for (std::size_t i = 0; i < fliers; ++i) {
-        if (active[i] && strain_of[i] > kRetryContactStrain) stretched_island[island[i]] = 1;
+        if (active[i] && strain_of[i] > detail::kRetryContactStrain) stretched_island[island[i]] = 1;
       }
       for (std::size_t i = 0; i < fliers; ++i) rounds[i] = active[i] && stretched_island[island[i]];
     }
@@ -144,29 +110,10 @@ void touch(const Model& model, State& state, detail::StepScratch& ws, double h, 
   }
 }
 
-}  // namespace
-
-StepReport step(const Model& model, State& state, const Inputs& inputs) {
-  StepWorkspace workspace;
-  workspace.scratch().one_tick = true;
-  return step(model, state, inputs, workspace);
-}
-
-StepReport step(const Model& model, State& state, const Inputs& inputs, StepWorkspace& workspace) {
-  StepReport report;
-  detail::StepScratch& ws = workspace.scratch();
-  std::vector<detail::FlierScratch>& scratch = ws.fliers;
+// Stage::Players: the tick's hand goals from the inputs, validated; with ground players, their
+// bodies walk (Box2D) and carry the hands. Sizes the fliers' scratch for the tick.
+void take_inputs(const Model& model, State& state, const Inputs& inputs, detail::StepScratch& ws, StepReport& report) {
   const std::size_t fliers = state.fliers.size();
-  scratch.resize(fliers);
-  const int n_base = std::clamp(model.substeps, 1, kMaxSubsteps);
-  detail::stage_start(ws);
-  // 0. the shared wind moves on (its own, slower rate); the fliers read it during the tick
-  detail::advance_wind(model, state, ws, report.wind_from_ahead);
-  detail::stage_done(ws, Stage::Wind);
-
-  // 1. inputs: validated; with ground players, their bodies walk (Box2D) and carry the hands.
-  // The tick's per-flier lists are reused buffers, like the copy below: a tick should not
-  // allocate (a dozen allocations had been 1 % of a flight).
   std::vector<FlierInput>& in = ws.in;
   in.assign(fliers, FlierInput{});
   for (std::size_t i = 0; i < fliers; ++i) in[i] = {state.fliers[i].hand, 0.0};
@@ -181,157 +128,149 @@ StepReport step(const Model& model, State& state, const Inputs& inputs, StepWork
       }
     }
   }
+  ws.fliers.resize(fliers);
   for (std::size_t i = 0; i < fliers; ++i) {
-    scratch[i].chains.resize(2 + state.fliers[i].tails.size());
-    scratch[i].projection_iterations = 0;
+    ws.fliers[i].chains.resize(2 + state.fliers[i].tails.size());
+    ws.fliers[i].projection_iterations = 0;
   }
-  detail::stage_done(ws, Stage::Players);
+}
 
-  // A jerk in a strong wind (a line snapping taut, a launch in a gale) can stretch a line more
-  // in one substep than the projection can take back; then the tick is run again from its
-  // start with twice the substeps, and again while each doubling helps (kRetryMinGain): for
-  // the fliers that left a line stretched and those that contacts couple them with this tick
-  // (`islands`), the others' substeps standing as they were. A retry that comes near a flier
-  // outside it takes that flier's island in and runs again. The retry depends only on the
-  // state, so it is as deterministic as the rest. Kept in reused buffers:
-  // the copy is made every tick and should not allocate.
-  // The wear record can be long and changes only once the tick is done: it stays out of the copy.
-  std::vector<FlierState>& start = ws.start;
-  ContactState& contacts_start = ws.contacts_start;
-  std::vector<WearRecord>& wear = ws.wear;
-  wear.resize(fliers);
+// The fliers as the tick starts, for a try run again (the retry, retry.hpp). The wear records
+// can be long and change only once the tick is done: they are set aside for the tick instead of
+// copied.
+void keep_start(State& state, detail::StepScratch& ws) {
+  const std::size_t fliers = state.fliers.size();
+  ws.wear.resize(fliers);
   for (std::size_t i = 0; i < fliers; ++i) {
-    wear[i] = WearRecord{};
-    wear[i].swap(state.fliers[i].wear);
+    ws.wear[i] = WearRecord{};
+    ws.wear[i].swap(state.fliers[i].wear);
   }
-  start = state.fliers;
-  contacts_start = state.contacts;
-  std::vector<Vec3>& hand_start = ws.hand_start;
-  hand_start.resize(fliers);
-  for (std::size_t i = 0; i < fliers; ++i) hand_start[i] = state.fliers[i].hand;
-  std::vector<std::uint8_t>& active = ws.active;
-  active.assign(fliers, 1);
-  std::vector<int> island;     // set after the first try, when it is run again
-  detail::ContactStats first;  // the first try's, kept only when it is run again
-  detail::ContactStats& contact_stats = ws.contact_stats;
-  double last_excess = 0.0, best_excess = 0.0;
-  // Each flier's line strain at the end of its last substep: what the report gives, unless the
-  // state is put back below.
-  std::vector<double>&strain_now = ws.strain_now, &worst_left = ws.worst_left, &worst_contact = ws.worst_contact,
-  &excess_of = ws.excess_of;
-  strain_now.assign(fliers, 0.0);
-  for (int n = n_base;;) {
-    const double h = model.dt_s / n;
-    const bool all = std::find(active.begin(), active.end(), 0) == active.end();
-    worst_left.assign(fliers, 0.0);
-    worst_contact.assign(fliers, 0.0);
-    contact_stats.reset(fliers);
-    for (int k = 0; k < n; ++k) {
-      // 1-5. each flier on its own: inputs, spars, forces, integration, inextensibility
-      for (std::size_t i = 0; i < fliers; ++i) {
-        if (!active[i]) continue;
-        advance_flier(model, state, model.fliers[i], state.fliers[i], scratch[i], ws.flier_work, in[i], hand_start[i],
-                      k, n);
-        worst_left[i] = std::max(worst_left[i], detail::fast_projection(model, model.fliers[i], state.fliers[i],
-                                                                        scratch[i], h, ws.flier_work));
-      }
-      detail::stage_done(ws, Stage::Fliers);
-      // 6. fliers touch: lines, tails and kites, with friction and wear; after the projection,
-      // so that no line is left through another (the projection restores the lengths next
-      // substep)
-      if (model.contacts.enabled) touch(model, state, ws, h, all ? nullptr : &active);
-      detail::stage_done(ws, Stage::Contacts);
-      // 7. ground, then velocities and tensions
-      // What lies on the ground is projected once more: the ground's friction holds nodes
-      // that the line's other end drags (a cut line behind its falling kite).
-      for (std::size_t i = 0; i < fliers; ++i) {
-        if (!active[i]) continue;
-        if (detail::ground_contact(model, model.fliers[i], state.fliers[i], scratch[i])) {
-          detail::fast_projection(model, model.fliers[i], state.fliers[i], scratch[i], h, ws.flier_work);
-        }
-        detail::finish_substep(model.fliers[i], state.fliers[i], scratch[i], h);
-        // What the contacts and the ground left stretched counts for the retry too (a cut line
-        // dragged over the ground by its kite). A line the contacts did not move (all of them
-        // without contacts) is as the last projection left it: the ground either moved nothing
-        // or was projected again, and the finish attaches it again to a kite that did not move.
-        strain_now[i] =
-            model.contacts.enabled ? line_strain_now(state, scratch, contact_stats, i) : scratch[i].line_strain;
-        worst_contact[i] = std::max(worst_contact[i], strain_now[i]);
-      }
-      detail::stage_done(ws, Stage::GroundAndFinish);
-    }
-    const bool retried = !island.empty();
-    if (retried && detail::grow_retry(contact_stats, first, island, active)) {
-      // It met a flier it had left out: all of them again, at the same substep.
-      for (std::size_t i = 0; i < fliers; ++i) {
-        if (active[i]) state.fliers[i] = start[i];
-      }
-      detail::restore_hooks(state.contacts, contacts_start, active);
-      continue;
-    }
-    double excess = 0.0;
-    bool tolerable = true, within_bound = true;
-    excess_of.assign(fliers, 0.0);
+  ws.start = state.fliers;
+  ws.contacts_start = state.contacts;
+  ws.hand_start.resize(fliers);
+  for (std::size_t i = 0; i < fliers; ++i) ws.hand_start[i] = state.fliers[i].hand;
+  ws.active.assign(fliers, 1);
+  ws.strain_now.assign(fliers, 0.0);
+}
+
+// The fliers a try is for put back as the tick started.
+void back_to_start(State& state, detail::StepScratch& ws) {
+  for (std::size_t i = 0; i < state.fliers.size(); ++i) {
+    if (ws.active[i]) state.fliers[i] = ws.start[i];
+  }
+  detail::restore_hooks(state.contacts, ws.contacts_start, ws.active);
+}
+
+// One try of the tick at n substeps, for the fliers in ws.active: Stage::Fliers, Stage::Contacts
+// and Stage::GroundAndFinish each substep. Leaves each flier's largest strains in worst_left (the
+// projection's) and worst_contact (after the contacts and the ground).
+void try_tick(const Model& model, State& state, detail::StepScratch& ws, int n) {
+  const std::size_t fliers = state.fliers.size();
+  std::vector<detail::FlierScratch>& scratch = ws.fliers;
+  const std::vector<std::uint8_t>& active = ws.active;
+  const double h = model.dt_s / n;
+  const bool all = std::find(active.begin(), active.end(), 0) == active.end();
+  ws.worst_left.assign(fliers, 0.0);
+  ws.worst_contact.assign(fliers, 0.0);
+  ws.contact_stats.reset(fliers);
+  for (int k = 0; k < n; ++k) {
+    // Each flier on its own: hand and reel, spars, forces, integration, inextensibility.
     for (std::size_t i = 0; i < fliers; ++i) {
       if (!active[i]) continue;
-      excess_of[i] = std::max(worst_left[i] / kRetryStrain, worst_contact[i] / kRetryContactStrain);
-      excess = std::max(excess, excess_of[i]);
-      tolerable = tolerable && worst_left[i] <= kTolerableStrain && worst_contact[i] <= kTolerableContactStrain;
-      within_bound = within_bound && worst_left[i] <= kLineBoundStrain && worst_contact[i] <= kLineBoundStrain;
+      advance_flier(model, state, model.fliers[i], state.fliers[i], scratch[i], ws.flier_work, ws.in[i],
+                    ws.hand_start[i], k, n);
+      ws.worst_left[i] = std::max(ws.worst_left[i], detail::fast_projection(model, model.fliers[i], state.fliers[i],
+                                                                            scratch[i], h, ws.flier_work));
     }
-    if (excess <= 1.0 || n >= kMaxSubsteps || (n > n_base && tolerable && excess > kRetryMinGain * last_excess) ||
-        (n > n_base && within_bound && excess > best_excess)) {
-      break;
-    }
-    if (!retried) {
-      island = detail::islands(contact_stats, contacts_start, fliers);
-      std::fill(active.begin(), active.end(), 0);
-      for (std::size_t i = 0; i < fliers; ++i) {
-        if (excess_of[i] > 1.0) detail::activate_island(island, island[i], active);
-      }
-      first = std::move(contact_stats);
-    }
-    last_excess = excess;
-    best_excess = n == n_base ? excess : std::min(best_excess, excess);
+    detail::stage_done(ws, Stage::Fliers);
+    // The fliers touch: lines, tails and kites, with friction and wear; after the projection, so
+    // that no line is left through another (the projection restores the lengths next substep).
+    if (model.contacts.enabled) touch(model, state, ws, h, all ? nullptr : &active);
+    detail::stage_done(ws, Stage::Contacts);
+    // The ground, then velocities and tensions. What lies on the ground is projected once more:
+    // the ground's friction holds nodes that the line's other end drags (a cut line behind its
+    // falling kite).
     for (std::size_t i = 0; i < fliers; ++i) {
-      if (active[i]) state.fliers[i] = start[i];
+      if (!active[i]) continue;
+      if (detail::ground_contact(model, model.fliers[i], state.fliers[i], scratch[i])) {
+        detail::fast_projection(model, model.fliers[i], state.fliers[i], scratch[i], h, ws.flier_work);
+      }
+      detail::finish_substep(model.fliers[i], state.fliers[i], scratch[i], h);
+      // What the contacts and the ground left stretched counts for the retry too (a cut line
+      // dragged over the ground by its kite). A line the contacts did not move (all of them
+      // without contacts) is as the last projection left it: the ground either moved nothing or
+      // was projected again, and the finish attaches it again to a kite that did not move.
+      ws.strain_now[i] =
+          model.contacts.enabled ? line_strain_now(state, scratch, ws.contact_stats, i) : scratch[i].line_strain;
+      ws.worst_contact[i] = std::max(ws.worst_contact[i], ws.strain_now[i]);
     }
-    detail::restore_hooks(state.contacts, contacts_start, active);
-    ++report.refined_ticks;
-    n *= 2;
+    detail::stage_done(ws, Stage::GroundAndFinish);
   }
-  if (!island.empty()) contact_stats = detail::merge(std::move(first), std::move(contact_stats), active);
+}
+
+// Once the tick's tries are done: the wear records back and the tick's wear laid on them, the
+// report's counts, and any flier whose state is not finite put back as the tick started (never
+// hand on a corrupt state).
+void finish_tick(const Model& model, State& state, detail::StepScratch& ws, StepReport& report) {
+  const std::size_t fliers = state.fliers.size();
   for (std::size_t i = 0; i < fliers; ++i) {
-    state.fliers[i].wear.swap(wear[i]);
-    start[i].wear = {};
+    state.fliers[i].wear.swap(ws.wear[i]);
+    ws.start[i].wear = {};
   }
-  detail::apply_wear(model, state, contact_stats.wear, ws.contact_work);
+  const detail::ContactStats& stats = ws.contact_stats;
+  detail::apply_wear(model, state, stats.wear, ws.contact_work);
   report.projection_iterations.resize(fliers);
   for (std::size_t i = 0; i < fliers; ++i) {
-    report.projection_iterations[i] = scratch[i].projection_iterations;
-    report.line_contacts += contact_stats.line_contacts[i];
-    report.kite_contacts += contact_stats.kite_contacts[i];
-    report.max_penetration_m = std::max(report.max_penetration_m, contact_stats.max_penetration_m[i]);
+    report.projection_iterations[i] = ws.fliers[i].projection_iterations;
+    report.line_contacts += stats.line_contacts[i];
+    report.kite_contacts += stats.kite_contacts[i];
+    report.max_penetration_m = std::max(report.max_penetration_m, stats.max_penetration_m[i]);
   }
-  report.events = std::move(contact_stats.new_contacts);
-
+  report.events = std::move(ws.contact_stats.new_contacts);
   for (std::size_t i = 0; i < fliers; ++i) {
     FlierState& fs = state.fliers[i];
     if (!detail::flier_finite(fs)) {
-      // Never hand on a corrupt state: the flier stays as it was at the start of the tick.
       WearRecord kept;
       kept.swap(fs.wear);
-      fs = start[i];
+      fs = ws.start[i];
       fs.wear.swap(kept);
       report.errors.push_back("flier " + std::to_string(i) + ": state is not finite at tick " +
                               std::to_string(state.tick) + "; kept the state of the tick before");
-      strain_now[i] = max_strain(fs.line);
+      ws.strain_now[i] = max_strain(fs.line);
     }
-    report.max_line_strain = std::max(report.max_line_strain, strain_now[i]);
+    report.max_line_strain = std::max(report.max_line_strain, ws.strain_now[i]);
   }
-  // 8. worn lines break
+}
+
+}  // namespace
+
+StepReport step(const Model& model, State& state, const Inputs& inputs) {
+  StepWorkspace workspace;
+  workspace.scratch().one_tick = true;
+  return step(model, state, inputs, workspace);
+}
+
+// The stages in the order of kenka::Stage (stage_profile.hpp).
+StepReport step(const Model& model, State& state, const Inputs& inputs, StepWorkspace& workspace) {
+  StepReport report;
+  detail::StepScratch& ws = workspace.scratch();
+  detail::stage_start(ws);
+  detail::advance_wind(model, state, ws, report.wind_from_ahead);
+  detail::stage_done(ws, Stage::Wind);
+  take_inputs(model, state, inputs, ws, report);
+  detail::stage_done(ws, Stage::Players);
+  keep_start(state, ws);
+  detail::RetryController retry(model, state.fliers.size());
+  for (;;) {
+    try_tick(model, state, ws, retry.substeps());  // Stage::Fliers, Contacts, GroundAndFinish
+    const detail::RetryDecision next = retry.decide(ws);
+    if (next == detail::RetryDecision::Accept) break;
+    back_to_start(state, ws);
+    if (next == detail::RetryDecision::Refine) ++report.refined_ticks;
+  }
+  retry.merge_stats(ws);
+  finish_tick(model, state, ws, report);
   if (model.contacts.enabled) detail::cut_lines(model, state, report.events);
-  // 9. rules: kites down, the clock, the score
   if (model.rules.enabled) detail::apply_rules(model, state, report.events);
   detail::stage_done(ws, Stage::CutsAndRules);
   ++state.tick;
