@@ -46,6 +46,8 @@ gtest_discover_tests(kenka_trials DISCOVERY_TIMEOUT 60 PROPERTIES LABELS trials
   ENVIRONMENT "KENKA_ASSETS=${PROJECT_SOURCE_DIR}/assets")
 
 # The command-line program, run as a user runs it.
+add_test(NAME core.layers COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR}/core/src
+  -P ${CMAKE_CURRENT_SOURCE_DIR}/core/layers.cmake)
 add_test(NAME cli.fly_help COMMAND kenka fly --help)
 set_tests_properties(cli.fly_help PROPERTIES PASS_REGULAR_EXPRESSION "usage: kenka fly")
 add_test(NAME cli.fly_json COMMAND kenka fly --seconds 20 --json)

@@ -3,7 +3,7 @@
 // with White's circular-cylinder C_D (White, "Viscous Fluid Flow", 1991, fig. 1-5: 1.45 at
 // Re 100, 1.2 at 300, 1.0 at 1000), linear in log10 Re between those points, evaluated here
 // with the library's log10 as a second method beside the drag's own logarithm.
-#include "chain_drag.hpp"
+#include "flier/chain_drag.hpp"
 
 #include <gtest/gtest.h>
 
@@ -12,7 +12,7 @@
 
 #include "kenka/chain.hpp"
 #include "kenka/world.hpp"
-#include "stages.hpp"
+#include "step/stages.hpp"
 
 namespace kenka::detail {
 namespace {

@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "fixture.hpp"
-#include "stages.hpp"
+#include "step/stages.hpp"
 
 namespace kenka {
 namespace {

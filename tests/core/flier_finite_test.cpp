@@ -7,7 +7,7 @@
 #include <limits>
 
 #include "fixture.hpp"
-#include "stages.hpp"
+#include "step/stages.hpp"
 
 namespace kenka::detail {
 namespace {

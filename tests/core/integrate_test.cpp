@@ -8,7 +8,7 @@
 #include "kenka/chain.hpp"
 #include "kenka/wind_grid.hpp"
 #include "kenka/world.hpp"
-#include "stages.hpp"
+#include "step/stages.hpp"
 
 namespace kenka::detail {
 namespace {

@@ -10,7 +10,7 @@
 
 #include "kenka/chain.hpp"
 #include "kenka/world.hpp"
-#include "stages.hpp"
+#include "step/stages.hpp"
 
 namespace kenka {
 namespace {

@@ -1,7 +1,7 @@
 // The fighter's search for where two lines cross as seen from above: against a closed form for
 // straight lines, and, on random lines, against comparing every pair of segments (the search
 // leaves out pairs whose boxes lie apart, and must find the same crossing to the bit).
-#include "line_crossing.hpp"
+#include "contact/line_crossing.hpp"
 
 #include <gtest/gtest.h>
 

@@ -2,7 +2,7 @@
 // retry takes in a flier it had left out, and how the two tries' hooks and findings are put
 // together. The physics of it (a flier left out flies bit for bit as it does alone) is in
 // step_test.cpp.
-#include "retry_islands.hpp"
+#include "step/retry_islands.hpp"
 
 #include <gtest/gtest.h>
 

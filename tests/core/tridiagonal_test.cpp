@@ -1,6 +1,6 @@
 // The two-ended tridiagonal solve of the fast projection, against a closed form and against
 // Eigen's dense LDL^T on the same systems.
-#include "tridiagonal.hpp"
+#include "flier/tridiagonal.hpp"
 
 #include <gtest/gtest.h>
 

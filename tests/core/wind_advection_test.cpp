@@ -21,7 +21,7 @@
 
 #include "kenka/rng.hpp"
 #include "kenka/wind_grid.hpp"
-#include "wind_grid_detail.hpp"
+#include "wind/wind_grid_detail.hpp"
 
 namespace kenka {
 namespace {

@@ -9,7 +9,7 @@
 #include <cmath>
 #include <vector>
 
-#include "wind_poisson.hpp"
+#include "wind/wind_poisson.hpp"
 
 namespace kenka::detail {
 namespace {

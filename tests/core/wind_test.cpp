@@ -1,4 +1,4 @@
-// The wind's own step in the tick (wind.cpp): computed ahead on a thread of its own
+// The wind's own step in the tick (step/advance_wind.cpp): computed ahead on a thread of its own
 // (WindModel::run_ahead), it must give the state it gives in place, to the bit, whatever is
 // done to the state between the ticks.
 #include <gtest/gtest.h>

@@ -36,7 +36,7 @@ struct WindModel {
   // Compute each wind step on a thread of its own during the ticks before it is due (the wind is
   // one-way coupled, so it is known then), on solver.threads - 1 threads (at least one), the
   // ticks keeping the last core. The same state to the bit as without: a step computed ahead is
-  // used only if it started from exactly the wind now due to step (wind.cpp).
+  // used only if it started from exactly the wind now due to step (step/advance_wind.cpp).
   bool run_ahead = false;
 };
 

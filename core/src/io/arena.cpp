@@ -1,0 +1,149 @@
+#include "kenka/arena.hpp"
+
+#include <cmath>
+#include <filesystem>
+
+#include "io/text_file.hpp"
+#include "kenka/asset_error.hpp"
+#include "kenka/scenario.hpp"
+
+namespace kenka {
+
+using detail::fail;
+using detail::parse_number;
+
+double Arena::ground_height_m(const Vec2& p) const {
+  double h = terrain.at(p);
+  for (const auto& hill : hills) {
+    const double r = (p - hill.centre).norm();
+    if (r < hill.radius_m) h = std::max(h, 0.5 * hill.height_m * (1.0 + std::cos(kPi * r / hill.radius_m)));
+  }
+  return h;
+}
+
+Arena parse_arena(const std::string& text, const std::string& source) {
+  Arena a;
+  bool have_size = false, have_spawn = false;
+  struct TerrainRecord {
+    std::string path;
+    double top_m = 0.0;
+    int line = 0;
+  } terrain;
+  for (const auto& line : detail::tokenize(text)) {
+    const detail::Record r(line, source);
+    const auto& t = line.tokens;
+    const auto& k = r.key();
+    const int n = r.number();
+    auto expect = [&](std::size_t count) { r.expect(count); };
+    auto num = [&](std::size_t i, const char* what) { return r.num(i, what); };
+    auto positive = [&](std::size_t i, const char* what) { return r.positive(i, what); };
+    if (k == "name") {
+      expect(1);
+      a.name = t[1];
+    } else if (k == "size") {
+      expect(3);
+      a.size_m = Vec3(positive(1, "size x (m)"), positive(2, "size y (m)"), positive(3, "size z (m)"));
+      have_size = true;
+    } else if (k == "cell") {
+      expect(1);
+      a.cell_m = positive(1, "cell (m)");
+    } else if (k == "roughness") {
+      expect(1);
+      a.roughness_m = positive(1, "roughness (m)");
+    } else if (k == "spawn") {
+      expect(4);
+      a.spawn_lo = Vec2(num(1, "x0"), num(2, "y0"));
+      a.spawn_hi = Vec2(num(3, "x1"), num(4, "y1"));
+      have_spawn = true;
+    } else if (k == "building") {
+      expect(5);
+      ArenaBox b{Vec2(num(1, "x0"), num(2, "y0")), Vec2(num(3, "x1"), num(4, "y1")), positive(5, "height (m)")};
+      if ((b.hi.array() <= b.lo.array()).any()) fail(source, n, "a building needs x0 < x1 and y0 < y1");
+      a.buildings.push_back(b);
+    } else if (k == "hill") {
+      expect(4);
+      a.hills.push_back({Vec2(num(1, "x"), num(2, "y")), positive(3, "radius (m)"), positive(4, "height (m)")});
+    } else if (k == "trees") {
+      r.expect(5, 6);
+      ArenaTrees tr{Vec2(num(1, "x0"), num(2, "y0")), Vec2(num(3, "x1"), num(4, "y1")), positive(5, "height (m)")};
+      if (r.values() == 6) tr.leaf_area_index = positive(6, "leaf area index");
+      if ((tr.hi.array() <= tr.lo.array()).any()) fail(source, n, "trees need x0 < x1 and y0 < y1");
+      if (tr.leaf_area_index > 20.0) fail(source, n, "a leaf area index above 20 is not a tree (forests: 3-6)");
+      a.trees.push_back(tr);
+    } else if (k == "terrain") {
+      expect(2);
+      terrain = {t[1], positive(2, "height of white (m)"), n};
+    } else {
+      fail(source, n,
+           "unknown key '" + k + "' (expected name, size, cell, roughness, spawn, building, hill, trees, terrain)");
+    }
+  }
+  if (a.name.empty()) fail(source, 0, "missing 'name'");
+  if (!have_size) fail(source, 0, "missing 'size'");
+  if (!have_spawn) fail(source, 0, "missing 'spawn'");
+  const Vec3 cells = a.size_m / a.cell_m;
+  if (cells.minCoeff() < 4.0) fail(source, 0, "the arena needs at least 4 cells each way (size / cell)");
+  if (cells.prod() > 4.0e6) fail(source, 0, "the arena has more than 4 million cells (size / cell)");
+  if ((a.spawn_lo.array() < 0.0).any() || a.spawn_hi.x() > a.size_m.x() || a.spawn_hi.y() > a.size_m.y() ||
+      (a.spawn_hi.array() < a.spawn_lo.array()).any()) {
+    fail(source, 0, "the spawn area lies outside the arena");
+  }
+  if (a.roughness_m >= 0.5 * a.cell_m) fail(source, 0, "roughness must be well below the cell size");
+  if (!terrain.path.empty()) {
+    const std::filesystem::path p = std::filesystem::path(source).parent_path() / terrain.path;
+    try {
+      a.terrain = load_height_map(p.string(), terrain.top_m, Vec2(a.size_m.x(), a.size_m.y()));
+    } catch (const AssetError& e) {
+      fail(source, terrain.line, std::string("terrain: ") + e.what());
+    }
+    if (terrain.top_m >= a.size_m.z() - 2.0 * a.cell_m) {
+      fail(source, terrain.line, "the terrain's top must leave at least two cells of air below the arena's top");
+    }
+  }
+  return a;
+}
+
+Arena load_arena(const std::string& path) {
+  return parse_arena(detail::read_text_file(path), path);
+}
+
+std::string resolve_arena_path(const std::string& name) {
+  if (name.find('/') != std::string::npos || std::filesystem::exists(name)) return name;
+  return asset_dir() + "/arenas/" + name + ".arena";
+}
+
+WindGridModel build_arena_grid(const Arena& a) {
+  const int nx = static_cast<int>(std::lround(a.size_m.x() / a.cell_m));
+  const int ny = static_cast<int>(std::lround(a.size_m.y() / a.cell_m));
+  const int nz = static_cast<int>(std::lround(a.size_m.z() / a.cell_m));
+  WindGridModel g = make_wind_grid(nx, ny, nz, a.cell_m);
+  for (const auto& b : a.buildings)
+    add_solid_box(g, Vec3(b.lo.x(), b.lo.y(), 0.0), Vec3(b.hi.x(), b.hi.y(), b.height_m));
+  for (int j = 0; j < ny; ++j) {
+    for (int i = 0; i < nx; ++i) {
+      const double h = a.ground_height_m(Vec2((i + 0.5) * a.cell_m, (j + 0.5) * a.cell_m));
+      for (int k = 0; k < nz && (k + 0.5) * a.cell_m < h; ++k) g.solid[g.cell(i, j, k)] = 1;
+    }
+  }
+  // Tree crowns from the local ground up to the trees' height above it.
+  for (const auto& tr : a.trees) {
+    const double drag_per_m = kCanopyDragCoefficient * tr.leaf_area_index / tr.height_m;
+    if (g.canopy_drag_per_m.empty()) g.canopy_drag_per_m.assign(g.solid.size(), 0.0f);
+    for (int j = 0; j < ny; ++j) {
+      for (int i = 0; i < nx; ++i) {
+        const Vec2 c((i + 0.5) * a.cell_m, (j + 0.5) * a.cell_m);
+        if ((c.array() < tr.lo.array()).any() || (c.array() > tr.hi.array()).any()) continue;
+        const double ground = a.ground_height_m(c);
+        for (int k = 0; k < nz; ++k) {
+          const double z = (k + 0.5) * a.cell_m;
+          if (z >= ground && z <= ground + tr.height_m && !g.solid[g.cell(i, j, k)]) {
+            g.canopy_drag_per_m[g.cell(i, j, k)] += static_cast<float>(drag_per_m);
+          }
+        }
+      }
+    }
+  }
+  return g;
+}
+
+}  // namespace kenka

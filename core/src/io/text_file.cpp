@@ -1,0 +1,89 @@
+#include "io/text_file.hpp"
+
+#include <cerrno>
+#include <charconv>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+
+#include "kenka/asset_error.hpp"
+
+namespace kenka::detail {
+
+std::string read_text_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw AssetError(path + ": cannot open file (" + std::string(std::strerror(errno)) + ")");
+  std::ostringstream buf;
+  buf << in.rdbuf();
+  if (in.bad()) throw AssetError(path + ": read error");
+  return buf.str();
+}
+
+std::vector<TextLine> tokenize(const std::string& text) {
+  std::vector<TextLine> lines;
+  std::istringstream in(text);
+  std::string raw;
+  int number = 0;
+  while (std::getline(in, raw)) {
+    ++number;
+    if (auto hash = raw.find('#'); hash != std::string::npos) raw.resize(hash);
+    std::istringstream words(raw);
+    TextLine line{number, {}};
+    for (std::string w; words >> w;) line.tokens.push_back(w);
+    if (!line.tokens.empty()) lines.push_back(std::move(line));
+  }
+  return lines;
+}
+
+void fail(const std::string& source, int line, const std::string& message) {
+  throw AssetError(source + ":" + std::to_string(line) + ": " + message);
+}
+
+double parse_number(const std::string& token, const std::string& source, int line, const std::string& what) {
+  double value = 0.0;
+  const char* first = token.data();
+  const char* last = token.data() + token.size();
+  auto [ptr, ec] = std::from_chars(first, last, value);
+  if (ec != std::errc() || ptr != last || !std::isfinite(value)) {
+    fail(source, line, what + " '" + token + "' is not a finite number");
+  }
+  return value;
+}
+
+int parse_int(const std::string& token, const std::string& source, int line, const std::string& what) {
+  int value = 0;
+  auto [ptr, ec] = std::from_chars(token.data(), token.data() + token.size(), value);
+  if (ec != std::errc() || ptr != token.data() + token.size()) {
+    fail(source, line, what + " '" + token + "' is not an integer");
+  }
+  return value;
+}
+
+void Record::expect(std::size_t lo, std::size_t hi) const {
+  const std::size_t n = values();
+  if (n < lo || n > hi) {
+    fail("'" + key() + "' takes " + (lo == hi ? std::to_string(lo) : std::to_string(lo) + " to " + std::to_string(hi)) +
+         " values, got " + std::to_string(n));
+  }
+}
+
+double Record::num(std::size_t i, const std::string& what) const {
+  return parse_number(token(i), source_, line_.number, what);
+}
+
+double Record::positive(std::size_t i, const std::string& what) const {
+  const double v = num(i, what);
+  if (v <= 0.0) fail(what + " must be positive, got " + token(i));
+  return v;
+}
+
+int Record::integer(std::size_t i, const std::string& what) const {
+  return parse_int(token(i), source_, line_.number, what);
+}
+
+void Record::fail(const std::string& message) const {
+  detail::fail(source_, line_.number, message);
+}
+
+}  // namespace kenka::detail
