@@ -1,7 +1,11 @@
 add_library(kenka_core
+  src/contact/broadphase.cpp
+  src/contact/hooks.cpp
   src/contact/joint_projection.cpp
+  src/contact/kite_contacts.cpp
   src/contact/line_contacts.cpp
   src/contact/line_crossing.cpp
+  src/contact/line_on_line.cpp
   src/fight/cut_lines.cpp
   src/fight/ground_players.cpp
   src/fight/rules.cpp

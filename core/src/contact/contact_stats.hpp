@@ -91,16 +91,24 @@ struct ContactStats {
 // lays no wear (the first round counted the substep's slide) and counts no contacts.
 enum class ContactPass { First, Again };
 
-struct BroadphaseCache;  // line_contacts.cpp: the broad phase's trees
+struct BroadphaseCache;  // broadphase.hpp: the broad phase's trees
 struct JointWork;        // joint_projection.cpp: the chains and contacts of the joint step
 void free_scratch(BroadphaseCache* p);
 void free_scratch(JointWork* p);
 
+// What a pass over the lines leaves for keeping the hooks (contact/hooks.hpp).
+struct HookPass {
+  std::vector<Hook> before;           // the hooks as the substep began
+  std::vector<std::uint8_t> matched;  // per hook: met by a crossing this substep
+  std::vector<Hook> fresh;            // crossings met this substep that no hook held
+};
+
 // The contacts' scratch, kept by the step's workspace: the broad phase's trees (the whole
-// world's stays as it was for the next substep), the joint step's systems, and apply_wear's
-// stretches of spots.
+// world's stays as it was for the next substep), the hooks' pass, the joint step's systems, and
+// apply_wear's stretches of spots.
 struct ContactWork {
   ScratchPtr<BroadphaseCache> broadphase;
+  HookPass hooks;
   ScratchPtr<JointWork> joint;
   std::vector<WearSpot> wear_old, wear_stretch;
 };
