@@ -296,26 +296,51 @@ __attribute__((target("avx2"))) void gradient_row_avx2(float* vel, const std::ui
 
 }  // namespace
 
-int project_wind(const WindGridModel& g, const WindInflow& inflow, WindGridState& s, const WindSolverSettings& settings,
-                 WindWorkspace& workspace) {
-  const InflowFaces in = inflow_faces(g, inflow);
-  Cached& structure = structure_for(g, in, workspace);
-  Multigrid& mg = structure.mg;
-  const PoissonLevel& L = mg.finest();
-  if (L.fluid_cells == 0) return 0;
-  const double dx = g.dx_m;
-  const std::size_t n = L.size();
-  // The solver's vectors, kept with the structure: zeroed when it is built, and since only the
-  // fluid cells are ever written, the ghosts and solid cells stay zero. Named by reference: the
-  // helper threads' lambdas below must see the caller's.
-  std::vector<float>&b = structure.work[0], &x = structure.work[1], &r = structure.work[2], &z = structure.work[3],
-  &p = structure.work[4], &q = structure.work[5];
-  const int threads = settings.threads;
-  const bool wide = settings.wide_kernels && wide_kernels_available();
-  RowLoop loop(L, threads);
-  // b = -dx^2 div u* = -dx * (sum of outward face velocities); x = the last phi
-  // Solid cells get zeros, which they hold anyway: a loop without branches.
-  auto setup_rows = [&](int r0, int r1) {
+namespace {
+
+// One projection on the finest level, in the steps of project_wind: the set-up of b = -dx^2 div u*
+// and x (the last phi) with the first residual, the solve, u <- u - grad(phi), and the pressure
+// kept. The solver's vectors are the structure's, kept with it: zeroed when it is built, and
+// since only the fluid cells are ever written, the ghosts and solid cells stay zero. Named by
+// reference: the helper threads' loops must see the caller's.
+struct ProjectionSolve {
+  const WindGridModel& g;
+  WindGridState& s;
+  const WindSolverSettings& settings;
+  Cached& structure;
+  Multigrid& mg;
+  const PoissonLevel& L;
+  const double dx;
+  const std::size_t n;
+  std::vector<float>&b, &x, &r, &z, &p, &q;
+  const int threads;
+  const bool wide;
+  RowLoop loop;
+
+  ProjectionSolve(const WindGridModel& grid, WindGridState& state, const WindSolverSettings& solver, Cached& cached)
+      : g(grid),
+        s(state),
+        settings(solver),
+        structure(cached),
+        mg(cached.mg),
+        L(cached.mg.finest()),
+        dx(grid.dx_m),
+        n(L.size()),
+        b(cached.work[0]),
+        x(cached.work[1]),
+        r(cached.work[2]),
+        z(cached.work[3]),
+        p(cached.work[4]),
+        q(cached.work[5]),
+        threads(solver.threads),
+        wide(solver.wide_kernels && wide_kernels_available()),
+        loop(L, solver.threads) {}
+
+  int row(int r_index) const { return L.row_start(r_index); }
+
+  // b = -dx^2 div u* = -dx * (sum of outward face velocities); x = the last phi. Solid cells get
+  // zeros, which they hold anyway: a loop without branches.
+  void setup_rows(int r0, int r1) {
     for (int rr = r0; rr < r1; ++rr) {
       const int j = rr % g.ny, k = rr / g.ny;
       const float* u = s.u.data() + u_index(g, 0, j, k);
@@ -332,9 +357,10 @@ int project_wind(const WindGridModel& g, const WindInflow& inflow, WindGridState
 #endif
       setup_row(R, dx, 0, g.nx);
     }
-  };
+  }
+
   // The mean over the fluid cells, taken off where the system is singular (in chunk order).
-  auto remove_mean = [&](std::vector<float>& v) {
+  void remove_mean(std::vector<float>& v) {
     if (!structure.closed) return;
     double sum = 0.0;
     for (std::size_t c = 0; c < n; ++c) sum += L.diag[c] > 0.0f ? v[c] : 0.0f;
@@ -342,12 +368,10 @@ int project_wind(const WindGridModel& g, const WindInflow& inflow, WindGridState
     for (std::size_t c = 0; c < n; ++c) {
       if (L.diag[c] > 0.0f) v[c] -= mean;
     }
-  };
-  // Stop when |div u| dx / U <= tolerance everywhere: |r| = dx^2 |div u|.
-  const double r_stop = settings.divergence_tolerance * dx * reference_speed(g, inflow);
-  auto row = [&](int r_index) { return L.row_start(r_index); };
+  }
+
   // r = b - A x over rows [r0, r1); returns max(m, max |r|).
-  auto residual_rows = [&](int r0, int r1, float m) {
+  float residual_rows(int r0, int r1, float m) {
     apply_poisson(L, x.data(), q.data(), r0, r1, wide);
     for (int rr = r0; rr < r1; ++rr) {
 #if KENKA_AVX2_KERNELS
@@ -359,143 +383,172 @@ int project_wind(const WindGridModel& g, const WindInflow& inflow, WindGridState
       m = residual_row(r.data(), b.data(), q.data(), row(rr), row(rr) + L.nx, m);
     }
     return m;
-  };
+  }
+
   // r = b - A x, and max |r| (in loop.max_b())
-  auto residual = [&] {
+  void residual() {
     loop.run([&](int r0, int r1, double&, double& worst) { worst = residual_rows(r0, r1, 0.0f); });
-  };
-  if (threads <= 1 && !structure.closed) {
-    // On one thread, with no mean to take off b between them, the set-up and the first residual
-    // go in one pass over the planes, the residual a plane behind (it reads x a plane either
-    // way), so that it finds the planes it reads still in the cache: the same values, without
-    // reading b and x back from memory.
-    float worst = 0.0f;
-    for (int k = 0; k <= g.nz; ++k) {
-      if (k < g.nz) setup_rows(k * g.ny, (k + 1) * g.ny);
-      if (k > 0) worst = residual_rows((k - 1) * g.ny, k * g.ny, worst);
-    }
-    loop.set_max_b(worst);
-  } else {
-    loop.run([&](int r0, int r1, double&, double&) { setup_rows(r0, r1); });
-    remove_mean(b);  // the net flux into a closed box is zero up to rounding
-    residual();
   }
-  int it = 0;
-  if (loop.max_b() > r_stop) {
-    using Method = WindSolverSettings::Method;
-    if (settings.method == Method::Jacobi) {
-      // The plain baseline: x <- x + D^-1 (b - A x) until the residual is small enough.
-      for (it = 1; it <= settings.max_iterations; ++it) {
-        loop.run([&](int r0, int r1, double&, double&) {
-          for (int rr = r0; rr < r1; ++rr) {
-            for (int c = row(rr); c < row(rr) + L.nx; ++c) z[c] = x[c] + r[c] * L.inv_diag[c];
-          }
-        });
-        x.swap(z);
-        residual();
-        if (loop.max_b() <= r_stop) break;
+
+  // The set-up and the first residual.
+  void set_up() {
+    if (threads <= 1 && !structure.closed) {
+      // On one thread, with no mean to take off b between them, the set-up and the first residual
+      // go in one pass over the planes, the residual a plane behind (it reads x a plane either
+      // way), so that it finds the planes it reads still in the cache: the same values, without
+      // reading b and x back from memory.
+      float worst = 0.0f;
+      for (int k = 0; k <= g.nz; ++k) {
+        if (k < g.nz) setup_rows(k * g.ny, (k + 1) * g.ny);
+        if (k > 0) worst = residual_rows((k - 1) * g.ny, k * g.ny, worst);
       }
+      loop.set_max_b(worst);
     } else {
-      const bool multigrid = settings.method == Method::MultigridCG;
-      // z = M^-1 r, and r . z
-      auto precondition = [&]() {
-        if (multigrid) {
-          mg.precondition(r.data(), z.data(), threads, wide);
-        } else {
-          for (std::size_t c = 0; c < n; ++c) z[c] = r[c] * L.inv_diag[c];
-        }
-        remove_mean(z);
-        loop.dot(r.data(), z.data(), [](int, int) {});
-        return loop.sum_a();
-      };
-      double rz = precondition();
-      // p = z, by taking z's vector (the next precondition writes every row of z again, and the
-      // ghost cells of both are zeros): a copy of the whole grid saved.
-      p.swap(z);
-      for (it = 1; it <= settings.max_iterations; ++it) {
-        loop.dot(p.data(), q.data(), [&](int r0, int r1) { apply_poisson(L, p.data(), q.data(), r0, r1, wide); });
-        const double pq = loop.sum_a();
-        if (!(pq > 0.0)) break;  // converged to the float precision already
-        const float alpha = static_cast<float>(rz / pq);
-        loop.run([&](int r0, int r1, double&, double& worst) {
-          float m = 0.0f;
-          for (int rr = r0; rr < r1; ++rr) {
-#if KENKA_AVX2_KERNELS
-            if (wide) {
-              m = update_row_avx2(x.data(), r.data(), p.data(), q.data(), alpha, row(rr), row(rr) + L.nx, m);
-              continue;
-            }
-#endif
-            m = update_row(x.data(), r.data(), p.data(), q.data(), alpha, row(rr), row(rr) + L.nx, m);
-          }
-          worst = m;
-        });
-        if (loop.max_b() <= r_stop) break;
-        const double rz_new = precondition();
-        const float beta = static_cast<float>(rz_new / rz);
-        rz = rz_new;
-        loop.run([&](int r0, int r1, double&, double&) {
-          for (int rr = r0; rr < r1; ++rr) {
-#if KENKA_AVX2_KERNELS
-            if (wide) {
-              direction_row_avx2(p.data(), z.data(), beta, row(rr), row(rr) + L.nx);
-              continue;
-            }
-#endif
-            direction_row(p.data(), z.data(), beta, row(rr), row(rr) + L.nx);
-          }
-        });
-      }
+      loop.run([&](int r0, int r1, double&, double&) { setup_rows(r0, r1); });
+      remove_mean(b);  // the net flux into a closed box is zero up to rounding
+      residual();
     }
   }
-  // u <- u - grad(phi) on the open faces; phi = 0 outside the grid (the ghosts).
-  const float inv_dx = static_cast<float>(1.0 / dx);
-  std::vector<float>* field[3] = {&s.u, &s.v, &s.w};
-  const int stride[3] = {1, L.sx, L.sxy};
-  for (int axis = 0; axis < 3; ++axis) {
-    const int sx = g.nx + (axis == 0), sy = g.ny + (axis == 1), sz = g.nz + (axis == 2);
-    float* vel = field[axis]->data();
-    const std::uint8_t* open = structure.free_face[axis].data();
-    const int rows = sy * sz, d = stride[axis];
-    parallel_chunks_of(threads, static_cast<std::size_t>(rows), std::max(1, rows * sx / 4096),
-                       [&](std::size_t r0, std::size_t r1, int) {
-                         for (std::size_t r = r0; r < r1; ++r) {
-                           const int j = static_cast<int>(r) % sy, k = static_cast<int>(r) / sy;
-                           const float* phi = x.data() + L.at(0, j, k);
-                           float* row = vel + r * sx;
-                           const std::uint8_t* row_open = open + r * sx;
-#if KENKA_AVX2_KERNELS
-                           if (wide) {
-                             gradient_row_avx2(row, row_open, phi, d, inv_dx, sx);
-                             continue;
-                           }
-#endif
-                           gradient_row(row, row_open, phi, d, inv_dx, 0, sx);
-                         }
-                       });
-  }
-  // The pressure kept for the next step's warm start. The divergence r this step leaves (up to
-  // the tolerance) stays in the wind and comes back in the next step's b, but the phi just found
-  // does not answer it, and the phi of a step that did iterate answers the last step's, which
-  // will not come back: started from phi alone, each step's start is off by about twice this
-  // step's r less the last one's, the accepted leftovers add up until a step iterates, and after
-  // it the next start overshoots by the same amount (in the standard match's wind a step in two
-  // swung so, iterating: 0.82 iterations a step; solving each step ten times tighter left 44 %
-  // of the steps iterating all the same). Kept instead: phi plus a rough A^-1 r (the multigrid's
-  // next level for its smooth part, a Jacobi step for the rest): 0.04 iterations a step there,
-  // for about a fifth of an iteration's work. The weights were measured on that wind (bench/
-  // RESULTS.md, session 21); a closed box, solved up to a constant, keeps phi as it is.
-  if (settings.warm_start == WindSolverSettings::WarmStart::WithLeftover && !structure.closed) {
-    mg.leftover_guess(r.data(), x.data(), s.pressure.data(), kLeftoverCoarseWeight, kLeftoverJacobiWeight, threads,
-                      wide);
+
+  // Returns the iterations taken to bring max |r| within r_stop.
+  int jacobi(double r_stop) {
+    int it = 0;
+    // The plain baseline: x <- x + D^-1 (b - A x) until the residual is small enough.
+    for (it = 1; it <= settings.max_iterations; ++it) {
+      loop.run([&](int r0, int r1, double&, double&) {
+        for (int rr = r0; rr < r1; ++rr) {
+          for (int c = row(rr); c < row(rr) + L.nx; ++c) z[c] = x[c] + r[c] * L.inv_diag[c];
+        }
+      });
+      x.swap(z);
+      residual();
+      if (loop.max_b() <= r_stop) break;
+    }
     return it;
   }
-  loop.run([&](int r0, int r1, double&, double&) {
-    for (int rr = r0; rr < r1; ++rr) {
-      const int j = rr % g.ny, k = rr / g.ny;
-      std::copy_n(x.data() + L.at(0, j, k), g.nx, s.pressure.data() + g.cell(0, j, k));  // a row each side
+
+  int conjugate_gradients(double r_stop) {
+    int it = 0;
+    const bool multigrid = settings.method == WindSolverSettings::Method::MultigridCG;
+    // z = M^-1 r, and r . z
+    auto precondition = [&]() {
+      if (multigrid) {
+        mg.precondition(r.data(), z.data(), threads, wide);
+      } else {
+        for (std::size_t c = 0; c < n; ++c) z[c] = r[c] * L.inv_diag[c];
+      }
+      remove_mean(z);
+      loop.dot(r.data(), z.data(), [](int, int) {});
+      return loop.sum_a();
+    };
+    double rz = precondition();
+    // p = z, by taking z's vector (the next precondition writes every row of z again, and the
+    // ghost cells of both are zeros): a copy of the whole grid saved.
+    p.swap(z);
+    for (it = 1; it <= settings.max_iterations; ++it) {
+      loop.dot(p.data(), q.data(), [&](int r0, int r1) { apply_poisson(L, p.data(), q.data(), r0, r1, wide); });
+      const double pq = loop.sum_a();
+      if (!(pq > 0.0)) break;  // converged to the float precision already
+      const float alpha = static_cast<float>(rz / pq);
+      loop.run([&](int r0, int r1, double&, double& worst) {
+        float m = 0.0f;
+        for (int rr = r0; rr < r1; ++rr) {
+#if KENKA_AVX2_KERNELS
+          if (wide) {
+            m = update_row_avx2(x.data(), r.data(), p.data(), q.data(), alpha, row(rr), row(rr) + L.nx, m);
+            continue;
+          }
+#endif
+          m = update_row(x.data(), r.data(), p.data(), q.data(), alpha, row(rr), row(rr) + L.nx, m);
+        }
+        worst = m;
+      });
+      if (loop.max_b() <= r_stop) break;
+      const double rz_new = precondition();
+      const float beta = static_cast<float>(rz_new / rz);
+      rz = rz_new;
+      loop.run([&](int r0, int r1, double&, double&) {
+        for (int rr = r0; rr < r1; ++rr) {
+#if KENKA_AVX2_KERNELS
+          if (wide) {
+            direction_row_avx2(p.data(), z.data(), beta, row(rr), row(rr) + L.nx);
+            continue;
+          }
+#endif
+          direction_row(p.data(), z.data(), beta, row(rr), row(rr) + L.nx);
+        }
+      });
     }
-  });
+    return it;
+  }
+
+  void subtract_gradient() {
+    // u <- u - grad(phi) on the open faces; phi = 0 outside the grid (the ghosts).
+    const float inv_dx = static_cast<float>(1.0 / dx);
+    std::vector<float>* field[3] = {&s.u, &s.v, &s.w};
+    const int stride[3] = {1, L.sx, L.sxy};
+    for (int axis = 0; axis < 3; ++axis) {
+      const int sx = g.nx + (axis == 0), sy = g.ny + (axis == 1), sz = g.nz + (axis == 2);
+      float* vel = field[axis]->data();
+      const std::uint8_t* open = structure.free_face[axis].data();
+      const int rows = sy * sz, d = stride[axis];
+      parallel_chunks_of(threads, static_cast<std::size_t>(rows), std::max(1, rows * sx / 4096),
+                         [&](std::size_t r0, std::size_t r1, int) {
+                           for (std::size_t r = r0; r < r1; ++r) {
+                             const int j = static_cast<int>(r) % sy, k = static_cast<int>(r) / sy;
+                             const float* phi = x.data() + L.at(0, j, k);
+                             float* row = vel + r * sx;
+                             const std::uint8_t* row_open = open + r * sx;
+#if KENKA_AVX2_KERNELS
+                             if (wide) {
+                               gradient_row_avx2(row, row_open, phi, d, inv_dx, sx);
+                               continue;
+                             }
+#endif
+                             gradient_row(row, row_open, phi, d, inv_dx, 0, sx);
+                           }
+                         });
+    }
+  }
+
+  void keep_pressure() {
+    // The pressure kept for the next step's warm start: phi plus a rough A^-1 r (the multigrid's
+    // next level for its smooth part, a Jacobi step for the rest). The divergence r this step
+    // leaves (up to the tolerance) stays in the wind and comes back in the next step's b, which
+    // phi alone does not answer: started from phi, the accepted leftovers add up and the start
+    // swings from step to step. The weights were measured on the standard match's wind
+    // (bench/RESULTS.md, session 21); a closed box, solved up to a constant, keeps phi as it is.
+    if (settings.warm_start == WindSolverSettings::WarmStart::WithLeftover && !structure.closed) {
+      mg.leftover_guess(r.data(), x.data(), s.pressure.data(), kLeftoverCoarseWeight, kLeftoverJacobiWeight, threads,
+                        wide);
+      return;
+    }
+    loop.run([&](int r0, int r1, double&, double&) {
+      for (int rr = r0; rr < r1; ++rr) {
+        const int j = rr % g.ny, k = rr / g.ny;
+        std::copy_n(x.data() + L.at(0, j, k), g.nx, s.pressure.data() + g.cell(0, j, k));  // a row each side
+      }
+    });
+  }
+};
+
+}  // namespace
+
+int project_wind(const WindGridModel& g, const WindInflow& inflow, WindGridState& s, const WindSolverSettings& settings,
+                 WindWorkspace& workspace) {
+  Cached& structure = structure_for(g, inflow_faces(g, inflow), workspace);
+  if (structure.mg.finest().fluid_cells == 0) return 0;
+  ProjectionSolve solve(g, s, settings, structure);
+  solve.set_up();
+  // Stop when |div u| dx / U <= tolerance everywhere: |r| = dx^2 |div u|.
+  const double r_stop = settings.divergence_tolerance * g.dx_m * reference_speed(g, inflow);
+  int it = 0;
+  if (solve.loop.max_b() > r_stop) {
+    it = settings.method == WindSolverSettings::Method::Jacobi ? solve.jacobi(r_stop)
+                                                               : solve.conjugate_gradients(r_stop);
+  }
+  solve.subtract_gradient();
+  solve.keep_pressure();
   return it;
 }
 
