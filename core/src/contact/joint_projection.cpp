@@ -160,14 +160,29 @@ void free_scratch(JointWork* p) {
   delete p;
 }
 
-void project_touching_chains(const Model& model, State& state, std::vector<FlierScratch>& scratch,
-                             const std::vector<LineTouch>& touches, const std::vector<std::uint8_t>& mask,
-                             ContactWork& work) {
-  JointWork& joint = work.joint.get();
-  std::vector<Chain>& chains = joint.chains;
-  std::vector<Contact>& contacts = joint.contacts;
-  std::size_t used = 0;
-  const auto chain_index = [&](int flier, int slot) -> int {
+namespace {
+
+// The joint step over the workspace's chains and contacts, in its steps: the chains and contacts
+// the touches name, the chains' constraints measured, then up to kSolves solves (the chains'
+// rows and the contacts' Schur complement, the contacts' multipliers, the chains' and the step
+// they take, the segments in the system changed), the step checked and taken.
+struct JointStep {
+  const Model& model;
+  State& state;
+  std::vector<FlierScratch>& scratch;
+  std::vector<Chain>& chains;
+  std::vector<Contact>& contacts;
+  std::size_t used = 0;  // chains[0, used) are this step's
+  int m = 0;             // contacts
+  Eigen::MatrixXd S;
+  std::vector<double> rhs, lambda;
+
+  JointStep(const Model& mo, State& st, std::vector<FlierScratch>& sc, JointWork& work)
+      : model(mo), state(st), scratch(sc), chains(work.chains), contacts(work.contacts) {}
+
+  // The index of flier's chain in scratch slot `slot` among this step's, added if new; -1 for
+  // a chain with no segments.
+  int chain_index(int flier, int slot) {
     for (std::size_t k = 0; k < used; ++k) {
       if (chains[k].flier == flier && chains[k].slot == slot) return static_cast<int>(k);
     }
@@ -188,48 +203,58 @@ void project_touching_chains(const Model& model, State& state, std::vector<Flier
     ch.kite = &fs.kite;
     ch.ks = &scratch[flier].kite;
     return static_cast<int>(used++);
-  };
-  contacts.clear();
-  for (const LineTouch& t : touches) {
-    if (!mask[t.flier_a] || !mask[t.flier_b]) continue;
-    const int a = chain_index(t.flier_a, t.slot_a), b = chain_index(t.flier_b, t.slot_b);
-    if (a < 0 || b < 0) continue;
-    Contact k;
-    k.side[0].chain = a;
-    k.side[0].seg = t.seg_a;
-    k.side[0].t = t.t;
-    k.side[0].sign = -1.0;
-    k.side[1].chain = b;
-    k.side[1].seg = t.seg_b;
-    k.side[1].t = t.u;
-    k.side[1].sign = 1.0;
-    k.n = t.n;
-    const ChainState& ca = *chains[a].c;
-    const ChainState& cb = *chains[b].c;
-    const Vec3 pa = (1.0 - t.t) * ca.x[t.seg_a] + t.t * ca.x[t.seg_a + 1];
-    const Vec3 pb = (1.0 - t.u) * cb.x[t.seg_b] + t.u * cb.x[t.seg_b + 1];
-    k.value = t.n.dot(pb - pa) - t.r_sum_m;
-    contacts.push_back(k);
   }
-  if (contacts.empty()) return;
-  for (std::size_t k = 0; k < used; ++k) {
-    Chain& ch = chains[k];
-    const int n = ch.segments();
-    ch.grad.resize(n);
-    ch.value.resize(n);
-    ch.row.resize(n);
-    for (int i = 0; i < n; ++i) {
-      const Vec3 e = ch.c->x[i + 1] - ch.c->x[i];
-      const double len = e.norm();
-      ch.grad[i] = len > 0.0 ? Vec3(e / len) : Vec3::Zero();
-      ch.value[i] = len - ch.c->rest_m[i];
-      ch.row[i] = len > ch.c->rest_m[i] * (1.0 - kSlackStrain);
+
+  // The contacts of the fliers in `mask` that `touches` names; returns whether there are any.
+  bool gather(const std::vector<LineTouch>& touches, const std::vector<std::uint8_t>& mask) {
+    contacts.clear();
+    for (const LineTouch& t : touches) {
+      if (!mask[t.flier_a] || !mask[t.flier_b]) continue;
+      const int a = chain_index(t.flier_a, t.slot_a), b = chain_index(t.flier_b, t.slot_b);
+      if (a < 0 || b < 0) continue;
+      Contact k;
+      k.side[0].chain = a;
+      k.side[0].seg = t.seg_a;
+      k.side[0].t = t.t;
+      k.side[0].sign = -1.0;
+      k.side[1].chain = b;
+      k.side[1].seg = t.seg_b;
+      k.side[1].t = t.u;
+      k.side[1].sign = 1.0;
+      k.n = t.n;
+      const ChainState& ca = *chains[a].c;
+      const ChainState& cb = *chains[b].c;
+      const Vec3 pa = (1.0 - t.t) * ca.x[t.seg_a] + t.t * ca.x[t.seg_a + 1];
+      const Vec3 pb = (1.0 - t.u) * cb.x[t.seg_b] + t.u * cb.x[t.seg_b + 1];
+      k.value = t.n.dot(pb - pa) - t.r_sum_m;
+      contacts.push_back(k);
+    }
+    m = static_cast<int>(contacts.size());
+    return m > 0;
+  }
+
+  // Each chain's segments: their unit directions, how far each is off its length, and which are
+  // taut enough to be in the system.
+  void measure() {
+    for (std::size_t k = 0; k < used; ++k) {
+      Chain& ch = chains[k];
+      const int n = ch.segments();
+      ch.grad.resize(n);
+      ch.value.resize(n);
+      ch.row.resize(n);
+      for (int i = 0; i < n; ++i) {
+        const Vec3 e = ch.c->x[i + 1] - ch.c->x[i];
+        const double len = e.norm();
+        ch.grad[i] = len > 0.0 ? Vec3(e / len) : Vec3::Zero();
+        ch.value[i] = len - ch.c->rest_m[i];
+        ch.row[i] = len > ch.c->rest_m[i] * (1.0 - kSlackStrain);
+      }
     }
   }
-  const int m = static_cast<int>(contacts.size());
-  Eigen::MatrixXd S(m, m);
-  std::vector<double> rhs(m), lambda(m);
-  for (int solve = 0; solve < kSolves; ++solve) {
+
+  // The chains' rows and their answers, and S = J_c W J_c^T - B^T A^-1 B with its right-hand
+  // side C_c - B^T A^-1 C.
+  void assemble() {
     for (std::size_t k = 0; k < used; ++k) set_up_rows(chains[k]);
     for (Contact& k : contacts) {
       for (Side& s : k.side) couple(chains[s.chain], s, k.n);
@@ -255,6 +280,9 @@ void project_touching_chains(const Model& model, State& state, std::vector<Flier
         S(a, b) = S(b, a) = v;
       }
     }
+  }
+
+  void solve_contacts() {
     // The contacts may only push apart: lambda <= 0 with C_c + ... >= 0.
     std::fill(lambda.begin(), lambda.end(), 0.0);
     for (int sweep = 0; sweep < kSweeps; ++sweep) {
@@ -265,6 +293,11 @@ void project_touching_chains(const Model& model, State& state, std::vector<Flier
         lambda[a] = std::min(0.0, lambda[a] + r / S(a, a));
       }
     }
+  }
+
+  // Returns whether a segment joined or left the system (then the step is solved again, unless
+  // this was the last solve).
+  bool chain_steps(bool last_solve) {
     // The chains' multipliers, mu = A^-1 (C - B lambda), and the step they take, -W J^T (mu,
     // lambda). The segments of each chain are then those a rope's would be: a segment whose
     // pull over the substep would become a push leaves the system, one outside it that the step
@@ -294,7 +327,7 @@ void project_touching_chains(const Model& model, State& state, std::vector<Flier
         }
       }
       for (int j = 0; j <= n; ++j) ch.dx[j] = -apply_w(*ch.cs, j, pull[j]);
-      if (solve + 1 == kSolves) continue;
+      if (last_solve) continue;
       for (int i = 0; i < n; ++i) {
         if (ch.row[i] && ch.mu[i] < -ch.cs->impulse_sum[i]) {
           ch.row[i] = 0;
@@ -305,42 +338,68 @@ void project_touching_chains(const Model& model, State& state, std::vector<Flier
         }
       }
     }
-    if (!changed) break;
+    return changed;
   }
-  // A linear step moves the nodes about as far as the constraints are off. One that would move
-  // them much further comes from a system near singular (a line held straight at both ends: no
-  // step can shorten it) and is not taken; the rounds' projection and contacts go on as they
-  // would without it.
-  double off_m = 0.0;
-  for (const Contact& k : contacts) off_m = std::max(off_m, std::abs(k.value));
-  for (std::size_t k = 0; k < used; ++k) {
-    for (int i = 0; i < chains[k].segments(); ++i) off_m = std::max(off_m, std::abs(chains[k].value[i]));
-  }
-  for (std::size_t k = 0; k < used; ++k) {
-    for (const Vec3& d : chains[k].dx) {
-      if (!(d.norm() <= kMostMovedPerOff * off_m)) return;  // also where it is not finite
+
+  bool step_is_sane() const {
+    // A linear step moves the nodes about as far as the constraints are off. One that would move
+    // them much further comes from a system near singular (a line held straight at both ends: no
+    // step can shorten it) and is not taken; the rounds' projection and contacts go on as they
+    // would without it.
+    double off_m = 0.0;
+    for (const Contact& k : contacts) off_m = std::max(off_m, std::abs(k.value));
+    for (std::size_t k = 0; k < used; ++k) {
+      for (int i = 0; i < chains[k].segments(); ++i) off_m = std::max(off_m, std::abs(chains[k].value[i]));
     }
-  }
-  for (std::size_t k = 0; k < used; ++k) {
-    Chain& ch = chains[k];
-    const int n = ch.segments();
-    for (int j = 0; j <= n; ++j) ch.c->x[j] += ch.dx[j];
-    if (ch.ks->inv_mass > 0.0) {
-      const Vec3 lever = ch.kite->q * ch.ends.kite_point_body;
-      if (ch.ends.first_on_kite && ch.row[0] && ch.mu[0] != 0.0) {
-        apply_kite_correction(*ch.km, *ch.kite, *ch.ks, lever, ch.grad[0] * ch.mu[0]);
+    for (std::size_t k = 0; k < used; ++k) {
+      for (const Vec3& d : chains[k].dx) {
+        if (!(d.norm() <= kMostMovedPerOff * off_m)) return false;  // also where it is not finite
       }
-      if (ch.ends.last_on_kite && ch.row[n - 1] && ch.mu[n - 1] != 0.0) {
-        apply_kite_correction(*ch.km, *ch.kite, *ch.ks, lever, -ch.grad[n - 1] * ch.mu[n - 1]);
-      }
-      attach_to_kite(ch.ends, *ch.kite, *ch.ks, *ch.c);
     }
-    // What each segment pulled, for the tensions and the projection's bound; a row the last
-    // solve still had pushing counts as giving back what it had pulled, no more.
-    for (int i = 0; i < n; ++i) {
-      if (ch.row[i]) ch.cs->impulse_sum[i] += std::max(ch.mu[i], -ch.cs->impulse_sum[i]);
+    return true;
+  }
+
+  void apply() {
+    for (std::size_t k = 0; k < used; ++k) {
+      Chain& ch = chains[k];
+      const int n = ch.segments();
+      for (int j = 0; j <= n; ++j) ch.c->x[j] += ch.dx[j];
+      if (ch.ks->inv_mass > 0.0) {
+        const Vec3 lever = ch.kite->q * ch.ends.kite_point_body;
+        if (ch.ends.first_on_kite && ch.row[0] && ch.mu[0] != 0.0) {
+          apply_kite_correction(*ch.km, *ch.kite, *ch.ks, lever, ch.grad[0] * ch.mu[0]);
+        }
+        if (ch.ends.last_on_kite && ch.row[n - 1] && ch.mu[n - 1] != 0.0) {
+          apply_kite_correction(*ch.km, *ch.kite, *ch.ks, lever, -ch.grad[n - 1] * ch.mu[n - 1]);
+        }
+        attach_to_kite(ch.ends, *ch.kite, *ch.ks, *ch.c);
+      }
+      // What each segment pulled, for the tensions and the projection's bound; a row the last
+      // solve still had pushing counts as giving back what it had pulled, no more.
+      for (int i = 0; i < n; ++i) {
+        if (ch.row[i]) ch.cs->impulse_sum[i] += std::max(ch.mu[i], -ch.cs->impulse_sum[i]);
+      }
     }
   }
+};
+
+}  // namespace
+
+void project_touching_chains(const Model& model, State& state, std::vector<FlierScratch>& scratch,
+                             const std::vector<LineTouch>& touches, const std::vector<std::uint8_t>& mask,
+                             ContactWork& work) {
+  JointStep step(model, state, scratch, work.joint.get());
+  if (!step.gather(touches, mask)) return;
+  step.measure();
+  step.S.resize(step.m, step.m);
+  step.rhs.resize(step.m);
+  step.lambda.resize(step.m);
+  for (int solve = 0; solve < kSolves; ++solve) {
+    step.assemble();
+    step.solve_contacts();
+    if (!step.chain_steps(solve + 1 == kSolves)) break;
+  }
+  if (step.step_is_sane()) step.apply();
 }
 
 }  // namespace kenka::detail

@@ -41,21 +41,12 @@ namespace {
 
 using ProjectionWork = FlierWork::Projection;
 
-// One Newton step of the chain's constraints. Returns the largest strain before the step.
-// `expect_within`: the chain is likely within the tolerance already (a step just took it there
-// from near), so its strain is checked first by max_strain, which takes no square root or
-// division where a segment is within the strain found so far; the same value as the step's own
-// evaluation, which follows only when a step is due.
-KENKA_CHAIN_CLONES double project_chain_once(const KiteModel& km, const ChainEnds& ends, ChainState& chain,
-                                             ChainScratch& cs, KiteBodyState& kite, KiteScratch& ks, double tolerance,
-                                             ProjectionWork& wk, bool expect_within) {
+// The chain's constraints C_i = |x_(i+1) - x_i| - l_i: their values in wk.c, unit gradients in
+// wk.grad, and which rows join the system (wk.active); returns the largest strain. `any`: some
+// row joined; `all`: every row did.
+KENKA_PART_OF_CLONES double measure_constraints(const ChainState& chain, ChainScratch& cs, ProjectionWork& wk,
+                                                bool& any, bool& all) {
   const int n = chain.segments();
-  cs.stepped = false;
-  attach_to_kite(ends, kite, ks, chain);
-  if (expect_within && !cs.must_project) {
-    const double strain = max_strain(chain);
-    if (strain <= tolerance) return strain;
-  }
   wk.grad.resize(n);
   wk.c.resize(n);
   wk.diag.resize(n);
@@ -70,7 +61,8 @@ KENKA_CHAIN_CLONES double project_chain_once(const KiteModel& km, const ChainEnd
   Vec3* grad = wk.grad.data();
   char* active = wk.active.data();
   double worst = 0.0;
-  bool any = false, all = true;
+  any = false;
+  all = true;
   // In passes (see chain_drag.cpp): the segments, their lengths and inverses packed, the rest.
   wk.len.resize(n);
   wk.inv_len.resize(n);
@@ -104,9 +96,13 @@ KENKA_CHAIN_CLONES double project_chain_once(const KiteModel& km, const ChainEnd
     // The strain's division only where it may be the largest so far.
     if (c[i] > worst * l) worst = std::max(worst, len / l - 1.0);
   }
-  if (!any || (worst <= tolerance && !cs.must_project)) return worst;
-  cs.must_project = false;
+  return worst;
+}
 
+// The system's rows as the step sets them up, before any is dropped: wk.diag_base and wk.couple.
+KENKA_PART_OF_CLONES void set_up_system(const ChainEnds& ends, const ChainScratch& cs, const KiteBodyState& kite,
+                                        const KiteScratch& ks, ProjectionWork& wk, int n) {
+  const Vec3* grad = wk.grad.data();
   // Effective inverse mass of the kite point along a gradient.
   const Vec3 lever = kite.q * ends.kite_point_body;
   auto kite_term = [&](const Vec3& g) {
@@ -148,6 +144,15 @@ KENKA_CHAIN_CLONES double project_chain_once(const KiteModel& km, const ChainEnd
       couple[i] = 0.0;
     }
   }
+}
+
+// The multipliers wk.mu: the tridiagonal system solved, and solved again without the rows that
+// would push (a rope's segments only pull), up to four passes.
+KENKA_PART_OF_CLONES void solve_multipliers(const ChainScratch& cs, ProjectionWork& wk, int n, bool all) {
+  const double* diag_base = wk.diag_base.data();
+  const double* couple = wk.couple.data();
+  const double* c = wk.c.data();
+  char* active = wk.active.data();
   double* diag = wk.diag.data();
   double* off = wk.off.data();
   double* rhs = wk.rhs.data();
@@ -188,7 +193,20 @@ KENKA_CHAIN_CLONES double project_chain_once(const KiteModel& km, const ChainEnd
       for (int i = 0; i < n; ++i) mu[i] = std::max(-cs.impulse_sum[i], mu[i]);
     }
   }
+}
 
+// The step Delta x = W J^T mu taken, halved while it does not lessen a large stretch; returns the
+// step's length (1, or the fraction taken).
+KENKA_PART_OF_CLONES double take_step(const KiteModel& km, const ChainEnds& ends, ChainState& chain,
+                                      const ChainScratch& cs, KiteBodyState& kite, KiteScratch& ks, ProjectionWork& wk,
+                                      double worst) {
+  const int n = chain.segments();
+  const double* wn = cs.w_normal.data();
+  const double* wt = cs.w_tangent.data();
+  const Vec3* tangent = cs.tangent.data();
+  const Vec3* grad = wk.grad.data();
+  const double* mu = wk.mu.data();
+  const Vec3 lever = kite.q * ends.kite_point_body;
   // Delta x_j = -W_j (grad_j C_j mu_j + grad_j C_{j-1} mu_{j-1}) = W_j (g_j mu_j - g_{j-1} mu_{j-1}).
   // Far from the solution (a line snapping taut, the kite turning on its bridle) a full
   // Newton step can overshoot; the step is halved until the worst stretch decreases
@@ -223,6 +241,32 @@ KENKA_CHAIN_CLONES double project_chain_once(const KiteModel& km, const ChainEnd
     ks.dx_correction = dx_saved;
     ks.dtheta_correction = dtheta_saved;
   }
+  return step;
+}
+
+// One Newton step of the chain's constraints. Returns the largest strain before the step.
+// `expect_within`: the chain is likely within the tolerance already (a step just took it there
+// from near), so its strain is checked first by max_strain, which takes no square root or
+// division where a segment is within the strain found so far; the same value as the step's own
+// evaluation, which follows only when a step is due.
+KENKA_CHAIN_CLONES double project_chain_once(const KiteModel& km, const ChainEnds& ends, ChainState& chain,
+                                             ChainScratch& cs, KiteBodyState& kite, KiteScratch& ks, double tolerance,
+                                             ProjectionWork& wk, bool expect_within) {
+  const int n = chain.segments();
+  cs.stepped = false;
+  attach_to_kite(ends, kite, ks, chain);
+  if (expect_within && !cs.must_project) {
+    const double strain = max_strain(chain);
+    if (strain <= tolerance) return strain;
+  }
+  bool any = false, all = true;
+  const double worst = measure_constraints(chain, cs, wk, any, all);
+  if (!any || (worst <= tolerance && !cs.must_project)) return worst;
+  cs.must_project = false;
+  set_up_system(ends, cs, kite, ks, wk, n);
+  solve_multipliers(cs, wk, n, all);
+  const double step = take_step(km, ends, chain, cs, kite, ks, wk, worst);
+  const double* mu = wk.mu.data();
   for (int i = 0; i < n; ++i) cs.impulse_sum[i] += step * mu[i];
   cs.stepped = true;
   return worst;

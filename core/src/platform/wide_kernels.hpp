@@ -22,6 +22,13 @@
 #else
 #define KENKA_CHAIN_CLONES
 #endif
+// A part of such a function, split out to be read apart: compiled into each copy of its caller,
+// as it was before the split (a call of its own would run the plain copy from the AVX2 one).
+#if defined(__GNUC__)
+#define KENKA_PART_OF_CLONES __attribute__((always_inline)) inline
+#else
+#define KENKA_PART_OF_CLONES inline
+#endif
 
 namespace kenka::detail {
 
