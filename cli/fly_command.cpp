@@ -11,6 +11,7 @@
 #include "atomic_file.hpp"
 #include "commands.hpp"
 #include "flight_svg.hpp"
+#include "json_out.hpp"
 #include "kenka/asset_error.hpp"
 #include "kenka/scenario.hpp"
 
@@ -172,15 +173,23 @@ int fly_command(const std::vector<std::string>& argv) {
   char hash[32];
   std::snprintf(hash, sizeof hash, "%016" PRIx64, s.state_hash);
   if (json) {
-    std::printf(
-        "{\"kite\":\"%s\",\"wind_m_s\":%g,\"line_m\":%g,\"segments\":%d,\"seconds\":%g,\"walk_m_s\":%g,"
-        "\"elevation_deg\":%.4f,\"height_m\":%.4f,\"angle_of_attack_deg\":%.4f,\"hand_tension_n\":%.5f,"
-        "\"max_strain\":%.3e,\"settled\":%s,\"max_rate_last_2s_rad_s\":%.4g,\"line_out_m\":%.4f,"
-        "\"ticks\":%llu,\"state_hash\":\"%s\",\"errors\":%zu}\n",
-        sc.design.name.c_str(), sc.wind_m_s, sc.line_m, sc.segments, sc.seconds, sc.walk_m_s, s.elevation_deg,
-        s.height_m, s.angle_of_attack_deg, s.hand_tension_n, s.max_strain, s.settled ? "true" : "false",
-        s.max_rate_last_2s, flight.state.fliers[0].line.length_m(), static_cast<unsigned long long>(s.ticks), hash,
-        s.errors.size());
+    print_json({{"kite", sc.design.name},
+                {"wind_m_s", sc.wind_m_s},
+                {"line_m", sc.line_m},
+                {"segments", sc.segments},
+                {"seconds", sc.seconds},
+                {"walk_m_s", sc.walk_m_s},
+                {"elevation_deg", s.elevation_deg},
+                {"height_m", s.height_m},
+                {"angle_of_attack_deg", s.angle_of_attack_deg},
+                {"hand_tension_n", s.hand_tension_n},
+                {"max_strain", s.max_strain},
+                {"settled", s.settled},
+                {"max_rate_last_2s_rad_s", s.max_rate_last_2s},
+                {"line_out_m", flight.state.fliers[0].line.length_m()},
+                {"ticks", s.ticks},
+                {"state_hash", hex16(s.state_hash)},
+                {"errors", s.errors.size()}});
   } else {
     std::printf("kite %s, %g m/s wind, %g m line in %d segments, %g s%s\n", sc.design.name.c_str(), sc.wind_m_s,
                 sc.line_m, sc.segments, sc.seconds,

@@ -9,6 +9,7 @@
 
 #include "args.hpp"
 #include "commands.hpp"
+#include "json_out.hpp"
 #include "kenka/asset_error.hpp"
 #include "kenka/bots.hpp"
 #include "kenka/match.hpp"
@@ -205,21 +206,27 @@ int match_command(const std::vector<std::string>& argv) {
   }
   const std::uint64_t hash = state_hash(m.state);
   if (json) {
-    std::printf("{\"arena\":\"%s\",\"seconds\":%.2f,\"seed\":%llu,\"events\":[", c.arena.name.c_str(),
-                m.state.tick * m.model.dt_s, static_cast<unsigned long long>(c.seed));
-    for (std::size_t i = 0; i < events.size(); ++i) {
-      const MatchEvent& e = events[i];
-      std::printf("%s{\"t_s\":%.3f,\"tick\":%llu,\"kind\":\"%s\",\"player\":%d,\"other\":%d,\"height_m\":%.2f}",
-                  i ? "," : "", e.tick * m.model.dt_s, static_cast<unsigned long long>(e.tick), event_name(e.kind),
-                  e.player, e.other, e.height_m);
+    Json out{{"arena", c.arena.name}, {"seconds", m.state.tick * m.model.dt_s}, {"seed", c.seed}};
+    Json& list = out["events"] = Json::array();
+    for (const MatchEvent& e : events) {
+      list.push_back({{"t_s", e.tick * m.model.dt_s},
+                      {"tick", e.tick},
+                      {"kind", event_name(e.kind)},
+                      {"player", e.player},
+                      {"other", e.other},
+                      {"height_m", e.height_m}});
     }
-    std::printf("],\"players\":[");
+    Json& players = out["players"] = Json::array();
     for (std::size_t i = 0; i < c.players.size(); ++i) {
-      std::printf("%s{\"name\":\"%s\",\"bot\":\"%s\",\"kite\":\"%s\",\"team\":%d,\"score\":%.2f,\"down\":%s}",
-                  i ? "," : "", name(static_cast<int>(i)).c_str(), c.players[i].bot.c_str(), c.players[i].kite.c_str(),
-                  c.players[i].team, m.state.progress.score[i], m.state.progress.down[i] ? "true" : "false");
+      players.push_back({{"name", name(static_cast<int>(i))},
+                         {"bot", c.players[i].bot},
+                         {"kite", c.players[i].kite},
+                         {"team", c.players[i].team},
+                         {"score", m.state.progress.score[i]},
+                         {"down", m.state.progress.down[i] != 0}});
     }
-    std::printf("],\"state_hash\":\"%016llx\"}\n", static_cast<unsigned long long>(hash));
+    out["state_hash"] = hex16(hash);
+    print_json(out);
     return 0;
   }
   std::printf("result after %.1f s on %s:\n", m.state.tick * m.model.dt_s, c.arena.name.c_str());

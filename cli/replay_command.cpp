@@ -4,6 +4,7 @@
 
 #include "args.hpp"
 #include "commands.hpp"
+#include "json_out.hpp"
 #include "kenka/asset_error.hpp"
 #include "kenka/replay.hpp"
 
@@ -111,16 +112,19 @@ int replay_command(const std::vector<std::string>& argv) {
                         : stored->second == hash ? "matches the recording"
                                                  : "DIFFERS from the recording";
     if (json) {
-      std::printf("{\"tick\":%" PRIu64 ",\"t_s\":%.3f,\"state_hash\":\"%016" PRIx64 "\",\"check\":\"%s\",\"kites\":[",
-                  m.state.tick, m.state.tick * m.model.dt_s, hash, check);
+      Json out{
+          {"tick", m.state.tick}, {"t_s", m.state.tick * m.model.dt_s}, {"state_hash", hex16(hash)}, {"check", check}};
+      Json& kites = out["kites"] = Json::array();
       for (std::size_t i = 0; i < m.state.fliers.size(); ++i) {
         const auto& k = m.state.fliers[i].kite.x;
-        std::printf("%s{\"x\":%.3f,\"y\":%.3f,\"z\":%.3f,\"cut\":%s,\"score\":%.2f,\"hand_tension_n\":%.4f}",
-                    i ? "," : "", k.x(), k.y(), k.z(), m.state.fliers[i].line_cut ? "true" : "false",
-                    i < m.state.progress.score.size() ? m.state.progress.score[i] : 0.0,
-                    hand_tension_n(m.state.fliers[i]));
+        kites.push_back({{"x", k.x()},
+                         {"y", k.y()},
+                         {"z", k.z()},
+                         {"cut", m.state.fliers[i].line_cut},
+                         {"score", i < m.state.progress.score.size() ? m.state.progress.score[i] : 0.0},
+                         {"hand_tension_n", hand_tension_n(m.state.fliers[i])}});
       }
-      std::printf("]}\n");
+      print_json(out);
     } else {
       std::printf("tick %" PRIu64 " (%.2f s): state hash %016" PRIx64 " (%s)\n", m.state.tick,
                   m.state.tick * m.model.dt_s, hash, check);

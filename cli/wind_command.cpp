@@ -10,6 +10,7 @@
 
 #include "args.hpp"
 #include "commands.hpp"
+#include "json_out.hpp"
 #include "kenka/arena.hpp"
 #include "kenka/asset_error.hpp"
 #include "kenka/wind_grid.hpp"
@@ -220,17 +221,24 @@ int wind_command(const std::vector<std::string>& argv) {
     }
   }
   if (json) {
-    std::printf(
-        "{\"arena\":\"%s\",\"grid\":[%d,%d,%d],\"cell_m\":%g,\"steps\":%d,\"step_s\":%g,\"step_ms_mean\":%.3f,"
-        "\"step_ms_p95\":%.3f,\"cg_iterations_mean\":%.3f,\"tolerance\":%g,\"warm_start\":\"%s\","
-        "\"divergence_max\":%.3e,\"divergence_rms\":%.3e,"
-        "\"divergence_max_over_run\":%.3e,\"speed_at_height_m_s\":{\"2\":%.3f,\"10\":%.3f,\"30\":%.3f,\"50\":%.3f},"
-        "\"direction_at_10m_deg\":%.2f,\"threads\":%d,\"wide_kernels\":%s,\"state_hash\":\"%016llx\"}\n",
-        arena.name.c_str(), grid.nx, grid.ny, grid.nz, grid.dx_m, steps, dt, mean_ms, p95_ms,
-        static_cast<double>(iterations) / steps, settings.divergence_tolerance, warm_start_name(settings),
-        last.max_divergence, last.rms_divergence, worst_div, speed[0], speed[1], speed[2], speed[3], direction10,
-        settings.threads, settings.wide_kernels && wide_kernels_available() ? "true" : "false",
-        static_cast<unsigned long long>(hash));
+    print_json({{"arena", arena.name},
+                {"grid", {grid.nx, grid.ny, grid.nz}},
+                {"cell_m", grid.dx_m},
+                {"steps", steps},
+                {"step_s", dt},
+                {"step_ms_mean", mean_ms},
+                {"step_ms_p95", p95_ms},
+                {"cg_iterations_mean", static_cast<double>(iterations) / steps},
+                {"tolerance", settings.divergence_tolerance},
+                {"warm_start", warm_start_name(settings)},
+                {"divergence_max", last.max_divergence},
+                {"divergence_rms", last.rms_divergence},
+                {"divergence_max_over_run", worst_div},
+                {"speed_at_height_m_s", {{"2", speed[0]}, {"10", speed[1]}, {"30", speed[2]}, {"50", speed[3]}}},
+                {"direction_at_10m_deg", direction10},
+                {"threads", settings.threads},
+                {"wide_kernels", settings.wide_kernels && wide_kernels_available()},
+                {"state_hash", hex16(hash)}});
   } else {
     std::printf("wind over %s: %dx%dx%d cells of %g m, %d steps of %g s, %g m/s at 10 m toward %g deg\n",
                 arena.name.c_str(), grid.nx, grid.ny, grid.nz, grid.dx_m, steps, dt, inflow.speed_m_s,

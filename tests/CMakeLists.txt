@@ -48,6 +48,9 @@ gtest_discover_tests(kenka_trials DISCOVERY_TIMEOUT 60 PROPERTIES LABELS trials
 # The command-line program, run as a user runs it.
 add_test(NAME core.layers COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR}/core/src
   -P ${CMAKE_CURRENT_SOURCE_DIR}/core/layers.cmake)
+add_test(NAME cli.json COMMAND ${CMAKE_COMMAND} -DKENKA=$<TARGET_FILE:kenka>
+  -DSOURCE=${PROJECT_SOURCE_DIR}/assets/kites/rectangle.kite -DWORK=${CMAKE_CURRENT_BINARY_DIR}/json_cli
+  -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/json_cli.cmake)
 add_test(NAME cli.fly_help COMMAND kenka fly --help)
 set_tests_properties(cli.fly_help PROPERTIES PASS_REGULAR_EXPRESSION "usage: kenka fly")
 add_test(NAME cli.fly_json COMMAND kenka fly --seconds 20 --json)

@@ -9,10 +9,10 @@ foreach(field "\"arena\":\"town\"" "\"grid\":\\[60,32,16\\]" "\"step_ms_mean\":"
     message(FATAL_ERROR "kenka wind --json lacks ${field}:\n${out}")
   endif()
 endforeach()
-# Printed as %.3e: below 1e-3 means an exponent of -04 or smaller (or exactly zero).
-string(REGEX MATCH "\"divergence_max_over_run\":([0-9.e+-]+)" m "${out}")
-if(NOT CMAKE_MATCH_1 MATCHES "^[0-9]\\.[0-9]+e-(0[4-9]|[1-9][0-9])$|^0\\.000e\\+00$")
-  message(FATAL_ERROR "divergence ${CMAKE_MATCH_1} is not below 1e-3")
+# The worst divergence of the run, a number (a missing field or null fails) below 1e-3.
+string(JSON worst ERROR_VARIABLE missing GET "${out}" divergence_max_over_run)
+if(missing OR NOT worst MATCHES "^[0-9.e+-]+$" OR NOT worst LESS 1e-3)
+  message(FATAL_ERROR "divergence '${worst}' is not below 1e-3 ${missing}")
 endif()
 
 set(prefix ${CMAKE_CURRENT_BINARY_DIR}/wind_picture)
@@ -48,9 +48,9 @@ foreach(start leftover last)
                           --warm-start ${start} --json RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
   string(REGEX MATCH "\"cg_iterations_mean\":([0-9.]+)" m "${out}")
   set(its_${start} ${CMAKE_MATCH_1})
-  string(REGEX MATCH "\"divergence_max_over_run\":([0-9.e+-]+)" m "${out}")
-  set(worst ${CMAKE_MATCH_1})  # below 1e-3 (printed as %.3e), as for town above
-  if(NOT rc EQUAL 0 OR NOT out MATCHES "\"warm_start\":\"${start}\"" OR NOT worst MATCHES "e-0[4-9]$|e-[1-9][0-9]$|^0\\.000e\\+00$")
+  string(JSON worst ERROR_VARIABLE missing GET "${out}" divergence_max_over_run)  # below 1e-3, as for town above
+  if(NOT rc EQUAL 0 OR NOT out MATCHES "\"warm_start\":\"${start}\"" OR missing OR NOT worst MATCHES "^[0-9.e+-]+$"
+     OR NOT worst LESS 1e-3)
     message(FATAL_ERROR "kenka wind --warm-start ${start} (${rc}): ${err}${out}")
   endif()
 endforeach()
