@@ -58,9 +58,8 @@ constexpr int kMaxPlayers = 16;
 // The match's wind is projected to issue #3's accuracy, max |div u| dx / U <= 1e-3, not to the
 // 1e-4 that `kenka wind` and a lone flight over an arena use: the velocity that the divergence
 // left over stands for, about a thousandth of the wind (6 mm/s at 6 m/s), is a hundredth of the
-// gusts and far below what 3 m cells resolve, and the projection takes half the iterations
-// (1.5 -> 0.7 a step over the standard match's meadow; the step 4.3-4.6 -> 3.4-4.2 ms on one
-// thread of the machine of bench/RESULTS.md's session 14).
+// gusts and far below what 3 m cells resolve, and the projection takes about half the
+// iterations (bench/RESULTS.md, session 14).
 constexpr double kMatchWindDivergence = 1e-3;
 
 // Builds the world: each player stands on a row across the wind in the arena's spawn area,

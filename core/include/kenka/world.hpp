@@ -71,9 +71,8 @@ struct ProjectionSettings {
                                    // leaves a residual that the next substep turns into jitter
   // A tail's segments are short (a few cm) and light, and what is left at 1e-4 is micrometres: a
   // residual that the next substep turns into node speeds of about 1 mm/s (8 um / (1/120 s) on
-  // the shipped tails' 8 cm segments), against their flapping at metres a second. At 1e-6 the
-  // tails took four Newton steps a substep each: their projection was a sixth of the benchmark
-  // flight's time (200-segment line; 9.5k of 58k cycles a tick), at 1e-4 two.
+  // the shipped tails' 8 cm segments), against their flapping at metres a second; at 1e-6 the
+  // tails take twice the Newton steps (bench/RESULTS.md).
   double tail_strain_tolerance = 1e-4;
   int max_iterations = 12;
 };

@@ -149,9 +149,8 @@ KENKA_CHAIN_CLONES Broadphase& broad_phase(const Model& model, const State& stat
         bp.managers.push_back(std::make_unique<fcl::DynamicAABBTreeCollisionManagerd>());
         // Refitted each substep, not rebalanced: a chain's segments stay each other's
         // neighbours, so the tree built here stays a good one, and a refit keeps its height (no
-        // rebuild is ever called for). FCL's default takes ten leaves out and puts them back
-        // each update, which cost a tenth of the contacts stage of the standard match (paired
-        // runs, bench/RESULTS.md) and found the same pairs.
+        // rebuild is ever called for). FCL's default rebalancing (ten leaves out and back in
+        // each update) finds the same pairs at a cost (bench/RESULTS.md).
         bp.managers.back()->tree_incremental_balance_pass = 0;
         bp.managers.back()->registerObjects(raw);
         bp.managers.back()->setup();

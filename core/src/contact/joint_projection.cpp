@@ -18,10 +18,8 @@
 // a rope's: one whose multiplier would push over the substep leaves the system, one outside it
 // (slack) that the step would stretch joins, and the step is solved again. A chain's end on the
 // kite moves the kite through its effective mass there, as in the projection; the hand is held.
-// Friction is not in the step; the contact pass after it applies it as before (in the sawing
-// rig, line_contacts_test.cpp, the cuts come within 0.04 s of when they came before). Measured (bench/RESULTS.md,
-// session 18): the tangle's seconds 80-90 from the same state took 0.38 of the time, with 18
-// retries instead of 1137 and the lines within 5.0e-3 instead of 8.0e-3.
+// Friction is not in the step; the contact pass after it applies it as before. What it saves in
+// a tangle of lines, in retries and time, is in bench/RESULTS.md (session 18).
 #include <algorithm>
 #include <array>
 #include <cmath>

@@ -105,9 +105,8 @@ inline ChainState* chain_of(FlierState& f, int slot) {
 
 // The first segment i whose material span [material_m[i + 1], material_m[i]] holds m, or
 // c.segments() where none does. Material coordinates fall from the hand (node 0) to the kite, so
-// "the span ends at or below m" is false and then true along the chain: found by bisection. (A
-// walk from the hand for each worn spot that cut_lines looks at had been 4.7 % of seconds 80-110
-// of the standard match at 16 kites, where every line has many such spots.)
+// "the span ends at or below m" is false and then true along the chain: found by bisection, since
+// cut_lines asks for every worn spot of every line (bench/RESULTS.md has what a walk cost).
 inline int segment_at(const ChainState& c, double m) {
   const int n = c.segments();
   int lo = 0, hi = n;  // the first i with material_m[i + 1] <= m lies in [lo, hi]

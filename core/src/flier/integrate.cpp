@@ -79,8 +79,9 @@ KENKA_CHAIN_CLONES void integrate_chain(const Model& model, const WindGridState&
   // The wind at every node in one call (the grid samples them together), then the drag. Read
   // once a tick, at the nodes' places at its start: the grid's wind itself changes at 30 Hz, a
   // quarter of the tick rate, and within a tick a node moves centimetres across cells of metres
-  // (the standard match's 3.125 m), while the reads at every substep had been 5 % of that
-  // match's time. A reel that let line out or in since has renumbered the nodes: read again.
+  // (the standard match's 3.125 m), so reading it every substep would cost time for nothing
+  // (bench/RESULTS.md, session 23). A reel that let line out or in since has renumbered the
+  // nodes: read again.
   if (sample_wind || cs.wind.size() != c.x.size()) wind_at_batch(model, wind_state, c.x, cs.wind);
   chain_drag(model, mat, c, cs.wind.data(), cs, work);
   // Raw pointers: through the vectors the compiler reloads each one's data after every store.
