@@ -119,9 +119,13 @@ TEST(LineContacts, ALineDrapedOverAnotherRestsOnItAtTheSumOfTheRadii) {
   run(r, 4.0);
   const double r_sum = 0.5 * (spec.diameter_a_m + spec.diameter_b_m);
   const double gap = gap_over(r.f);
-  // Resting on it: b above a, touching (within a radius), not floating and not through.
+  // Resting on it: b above a, at the sum of the radii, not floating and not through. The
+  // contact projection puts the lines there exactly, less what the last projection of the
+  // lines' lengths moves them (measured: 1.5 nm short of 3 mm). Allowed: 1 % of the sum (30 um),
+  // the accuracy the tests ask of the lines' lengths (test::kMaxLineStrain); a contact distance
+  // off by a few per cent fails (x1.4 rests at 4.2 mm).
   EXPECT_GT(gap, 0.0);
-  EXPECT_NEAR(gap, r_sum, 0.5 * r_sum) << "gap " << gap << " m";
+  EXPECT_NEAR(gap, r_sum, test::kMaxLineStrain * r_sum) << "gap " << gap << " m";
   EXPECT_EQ(r.f.state.contacts.hooks.size(), 1u) << "one crossing, one hook";
   // b is held up by a: without a, b's middle would hang lower (its own catenary).
   const double b_mid_z = r.f.state.fliers[1].line.x[spec.segments / 2].z();
