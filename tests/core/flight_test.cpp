@@ -89,9 +89,13 @@ TEST(Flight, SteadyFlightMatchesTheQuasiStaticSolution) {
     // The line's angle: hand to bridle (the kite's centre of mass sits off the line).
     const Vec3 d = bridle_world(fm, s.kite) - s.hand;
     const double line_elev = std::atan2(d.z(), std::hypot(d.x(), d.y())) * kDegPerRad;
-    EXPECT_NEAR(line_elev, qs.elevation_deg, 2.0) << "wind " << wind;
-    EXPECT_NEAR(hand_tension_n(s), qs.tension_n, 0.05 * qs.tension_n) << "wind " << wind;
-    EXPECT_NEAR(s.kite.angle_of_attack_deg, qs.alpha_deg, 2.0) << "wind " << wind;
+    // The solution has a massless straight line and a kite at rest; the flight, after 40 s, a
+    // light line with its own weight and drag. They differ by at most 0.07 deg, 0.71 % and
+    // 0.125 deg over the three winds (the last two at 9 m/s). Allowed: about twice that. A kite
+    // drag 6 % too large moves the line 1.8 to 1.9 deg lower and pulls 1.5 to 3.2 % harder.
+    EXPECT_NEAR(line_elev, qs.elevation_deg, 0.15) << "wind " << wind;
+    EXPECT_NEAR(hand_tension_n(s), qs.tension_n, 0.015 * qs.tension_n) << "wind " << wind;
+    EXPECT_NEAR(s.kite.angle_of_attack_deg, qs.alpha_deg, 0.25) << "wind " << wind;
   }
 }
 
