@@ -12,7 +12,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+
+#include "kenka/rng.hpp"
 
 namespace kenka {
 namespace {
@@ -266,6 +269,23 @@ TEST(WindGrid, TheProjectionsWideKernelsGiveThePlainWindToTheBit) {
   }
 }
 
+// The gusts as wind_grid.cpp's comments describe them, written out directly rather than split
+// into a part of time and a part of place as the model does: eight waves, each with a period
+// (4 to 60 s), a lateral wavelength (60 to 400 m) and a phase drawn in that order from the
+// seed's Rng, of amplitude sqrt(2/8) sigma, sin(2 pi (t / period + across / wavelength) + phase
+// + 0.02 z); the multiplier 1 + their sum, not below 0.
+double gust_factor_by_hand(const WindInflow& in, double t, double across, double z) {
+  Rng rng(in.gust_seed);
+  double sum = 0.0;
+  for (int m = 0; m < 8; ++m) {
+    const double period = rng.uniform(4.0, 60.0), wavelength = rng.uniform(60.0, 400.0);
+    const double phase = rng.uniform(0.0, 2.0 * kPi);
+    sum += std::sqrt(2.0 / 8.0) * in.gustiness *
+           std::sin(2.0 * kPi * (t / period + across / wavelength) + phase + 0.02 * z);
+  }
+  return std::max(0.0, 1.0 + sum);
+}
+
 TEST(WindGrid, GustsAreSeededAndHaveTheirIntensity) {
   WindInflow in;
   in.gustiness = 0.15;
@@ -281,10 +301,16 @@ TEST(WindGrid, GustsAreSeededAndHaveTheirIntensity) {
   const double mean = sum / n, sd = std::sqrt(sum2 / n - mean * mean);
   EXPECT_NEAR(mean, 1.0, 0.02);
   EXPECT_NEAR(sd, 0.15, 0.03);
-  // Reproducible from the seed, different for another seed, varying across the face.
+  // Reproducible from the seed: the same as the waves written out by hand from the seed alone,
+  // for two seeds; different for another seed, varying across the face.
   WindInflow other = in;
   other.gust_seed = 2;
-  EXPECT_EQ(gust_factor(in, 12.3, 40.0, 10.0), gust_factor(in, 12.3, 40.0, 10.0));
+  for (const WindInflow& w : {in, other}) {
+    for (const Vec3& p : {Vec3(12.3, 40.0, 10.0), Vec3(0.0, 0.0, 2.0), Vec3(250.7, -130.0, 35.0)}) {
+      EXPECT_NEAR(gust_factor(w, p.x(), p.y(), p.z()), gust_factor_by_hand(w, p.x(), p.y(), p.z()), 1e-12)
+          << "seed " << w.gust_seed << ", t " << p.x() << " s, across " << p.y() << " m, z " << p.z() << " m";
+    }
+  }
   EXPECT_NE(gust_factor(in, 12.3, 40.0, 10.0), gust_factor(other, 12.3, 40.0, 10.0));
   EXPECT_NE(gust_factor(in, 12.3, 40.0, 10.0), gust_factor(in, 12.3, 140.0, 10.0));
   in.gustiness = 0.0;
