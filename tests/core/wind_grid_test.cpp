@@ -1,9 +1,8 @@
 // The wind grid (issue #3, first increment) against independent expectations:
 // - incompressibility: after the projection max |div u| dx / U_in <= 1e-3;
-// - horizontal homogeneity of the atmospheric boundary layer: over flat open ground the
-//   log-law profile u(z) = (u*/kappa) ln(z/z0) that enters arrives unchanged at the outlet
-//   (Richards & Hoxey, J. Wind Eng. Ind. Aerodyn. 46-47, 1993, on modelling the neutral
-//   ABL: an inflow profile consistent with the ground stays so downstream), within 5 %;
+// - over an empty arena the log-law profile u(z) = (u*/kappa) ln(z/z0) that enters arrives
+//   unchanged at the outlet, within 5 %. This checks the numerics only (the advection and the
+//   projection keep a steady flow steady), not the physics of the boundary layer: see the test;
 // - a building's lee: behind a bluff body the flow is sheltered; at one building height
 //   downstream and half its height the speed is at least 50 % below upstream (wind-tunnel
 //   wakes of cubes, e.g. Castro & Robins, J. Fluid Mech. 79, 1977, show recirculation out to
@@ -114,6 +113,15 @@ TEST(WindGrid, AClosedBoxProjectsWithoutAnOpenFace) {
 }
 
 TEST(WindGrid, EmptyArenaKeepsTheLogLawProfileDownstream) {
+  // What this checks: with no viscosity (WindGridModel::viscosity_m2_s = 0) and a free-slip
+  // ground, a shear flow u(z) along x with v = w = 0 is an exact steady solution of the Euler
+  // equations (u . grad u = u du/dx = 0, no divergence, no pressure), whatever its profile. So
+  // this checks the numerics only: that the semi-Lagrangian advection, the boundaries and the
+  // projection keep that steady flow as it is (measured: within 0.09 %, the trilinear sample
+  // of the log profile between cell centres). It is not the horizontal homogeneity of the
+  // atmospheric boundary layer of Richards & Hoxey (J. Wind Eng. Ind. Aerodyn. 46-47, 1993),
+  // which is about an inflow kept in balance with the ground's shear stress by a turbulence
+  // model and wall functions; the grid has neither, so it cannot test that.
   WindGridModel g = make_wind_grid(40, 8, 16, 2.0);
   WindInflow in;
   WindGridState s = make_wind_state(g, in);
