@@ -99,9 +99,14 @@ endif()
 
 # --turn: the paper's Fig. 11, the wind turning from along x to along y mid-run; the flow over
 # the arena's centre follows (slowly: the interior adapts as the new wind sweeps across).
+# The field must be there and a number: a missing field or a NaN (printed "nan", or "-nan") has
+# no match, and an empty CMAKE_MATCH_1 would pass both comparisons.
 execute_process(COMMAND ${KENKA} wind --arena riverbank --seconds 60 --turn 90@10 --gusts 0 --json OUTPUT_VARIABLE out RESULT_VARIABLE rc)
-string(REGEX MATCH "\"direction_at_10m_deg\":([0-9.-]+)" m "${out}")
-if(NOT rc EQUAL 0 OR CMAKE_MATCH_1 LESS 45 OR CMAKE_MATCH_1 GREATER 95)
-  message(FATAL_ERROR "after turning toward 90 deg the wind at the centre points ${CMAKE_MATCH_1} deg:\n${out}")
+if(NOT rc EQUAL 0 OR NOT out MATCHES "\"direction_at_10m_deg\":(-?[0-9]+(\\.[0-9]+)?)[,}]")
+  message(FATAL_ERROR "kenka wind --turn (${rc}) reports no direction_at_10m_deg as a number:\n${out}")
+endif()
+set(direction ${CMAKE_MATCH_1})
+if(direction LESS 45 OR direction GREATER 95)
+  message(FATAL_ERROR "after turning toward 90 deg the wind at the centre points ${direction} deg:\n${out}")
 endif()
 expect_usage_error(wind "--turn wants DEG@SECONDS" --arena town --turn 90)
