@@ -48,12 +48,15 @@ gtest_discover_tests(kenka_trials DISCOVERY_TIMEOUT 60 PROPERTIES LABELS trials
 # The command-line program, run as a user runs it.
 add_test(NAME core.layers COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR}/core/src
   -P ${CMAKE_CURRENT_SOURCE_DIR}/core/layers.cmake)
-add_test(NAME cli.fly_help COMMAND kenka fly --help)
-set_tests_properties(cli.fly_help PROPERTIES PASS_REGULAR_EXPRESSION "usage: kenka fly")
-add_test(NAME cli.fly_json COMMAND kenka fly --seconds 20 --json)
-set_tests_properties(cli.fly_json PROPERTIES
-  PASS_REGULAR_EXPRESSION "\"settled\":true.*\"state_hash\":\"[0-9a-f]+\""
-  ENVIRONMENT "KENKA_ASSETS=${PROJECT_SOURCE_DIR}/assets")
+# kenka_expect_output(NAME PATTERN ARGS...): `kenka ARGS` must exit 0 and print PATTERN (ctest's
+# PASS_REGULAR_EXPRESSION alone would ignore the exit status).
+function(kenka_expect_output name pattern)
+  add_test(NAME ${name} COMMAND ${CMAKE_COMMAND} "-DPATTERN=${pattern}"
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/expect_output.cmake -- $<TARGET_FILE:kenka> ${ARGN})
+  set_tests_properties(${name} PROPERTIES ENVIRONMENT "KENKA_ASSETS=${PROJECT_SOURCE_DIR}/assets")
+endfunction()
+kenka_expect_output(cli.fly_help "usage: kenka fly" fly --help)
+kenka_expect_output(cli.fly_json "\"settled\":true.*\"state_hash\":\"[0-9a-f]+\"" fly --seconds 20 --json)
 add_test(NAME cli.fly_bad_kite_file COMMAND ${CMAKE_COMMAND}
   -DKENKA=$<TARGET_FILE:kenka> -DSRC=${CMAKE_CURRENT_SOURCE_DIR}
   -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/fly_errors.cmake)
@@ -72,9 +75,7 @@ add_test(NAME cli.replay COMMAND ${CMAKE_COMMAND} -DKENKA=$<TARGET_FILE:kenka> -
 file(GLOB kenka_golden_replays ${CMAKE_CURRENT_SOURCE_DIR}/replays/*.kenkarpl)
 foreach(replay ${kenka_golden_replays})
   get_filename_component(name ${replay} NAME_WE)
-  add_test(NAME replay.${name} COMMAND kenka replay verify ${replay})
-  set_tests_properties(replay.${name} PROPERTIES ENVIRONMENT "KENKA_ASSETS=${PROJECT_SOURCE_DIR}/assets"
-    PASS_REGULAR_EXPRESSION "verified: [0-9]+ ticks replayed")
+  kenka_expect_output(replay.${name} "verified: [0-9]+ ticks replayed" replay verify ${replay})
 endforeach()
 set_tests_properties(cli.wind cli.match cli.replay PROPERTIES ENVIRONMENT "KENKA_ASSETS=${PROJECT_SOURCE_DIR}/assets")
 

@@ -1,0 +1,26 @@
+# cmake -DPATTERN=<regex> -P expect_output.cmake -- <program> <args...>
+# Runs the program and fails unless it exits with status 0 and its standard output
+# matches PATTERN. ctest's PASS_REGULAR_EXPRESSION alone ignores the exit status, so a program
+# that printed the right text and then crashed or failed would pass. (An argument cannot hold a
+# ';': the command is a CMake list.)
+set(command "")
+set(after_dashes FALSE)
+math(EXPR last "${CMAKE_ARGC} - 1")
+foreach(i RANGE ${last})
+  if(after_dashes)
+    list(APPEND command "${CMAKE_ARGV${i}}")
+  elseif(CMAKE_ARGV${i} STREQUAL "--")
+    set(after_dashes TRUE)
+  endif()
+endforeach()
+if(command STREQUAL "" OR NOT DEFINED PATTERN)
+  message(FATAL_ERROR "usage: cmake -DPATTERN=<regex> -P expect_output.cmake -- <program> <args...>")
+endif()
+execute_process(COMMAND ${command} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+list(JOIN command " " shown)
+if(NOT rc STREQUAL "0")
+  message(FATAL_ERROR "${shown}: expected exit status 0, got ${rc}\n${out}${err}")
+endif()
+if(NOT out MATCHES "${PATTERN}")
+  message(FATAL_ERROR "${shown}: the output does not match '${PATTERN}':\n${out}${err}")
+endif()
