@@ -17,8 +17,10 @@
 namespace kenka::render {
 namespace {
 
-int connect_to(int port) {
+int connect_to(int port, int receive_buffer_bytes = 0) {
   const int fd = socket(AF_INET, SOCK_STREAM, 0);
+  if (receive_buffer_bytes > 0)
+    setsockopt(fd, SOL_SOCKET, SO_RCVBUF, &receive_buffer_bytes, sizeof receive_buffer_bytes);
   sockaddr_in sa{};
   sa.sin_family = AF_INET;
   sa.sin_port = htons(static_cast<uint16_t>(port));
@@ -71,13 +73,42 @@ TEST(MjpegServer, ServesThePageTheStreamAndNothingElse) {
 
 TEST(MjpegServer, AViewerThatNeverReadsDoesNotHoldUpPublishing) {
   MjpegServer server("127.0.0.1:0", "a test");
-  const int fd = connect_to(server.port());
+  const int fd = connect_to(server.port(), 4096);  // a small window: the buffers fill at once
   const std::string req = "GET /stream.mjpg HTTP/1.0\r\n\r\n";
   send(fd, req.data(), req.size(), 0);
-  // 200 frames of 200 kB, far more than the socket buffers hold: publish never waits for the
-  // viewer (were it to, each frame would wait out the 5 s send timeout, past the test's limit).
-  for (int i = 0; i < 200; ++i) server.publish(std::vector<unsigned char>(200000, 7));
+  // The stream's header comes before any frame: once it is here, the server is serving this
+  // viewer (else the frames below could all be published before it was even accepted).
+  timeval tv{5, 0};
+  setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
+  std::string head;
+  char buf[256];
+  while (head.find("\r\n\r\n") == std::string::npos) {
+    const ssize_t n = recv(fd, buf, sizeof buf, 0);
+    ASSERT_GT(n, 0) << "no stream header";
+    head.append(buf, static_cast<std::size_t>(n));
+  }
+  ASSERT_NE(head.find("multipart/x-mixed-replace"), std::string::npos) << head;
+  // From here on the viewer never reads. 200 frames of 200 kB, far more than the socket buffers
+  // hold: publish never waits for the viewer. One that did (sent the frames itself, or waited
+  // for the viewer to take them) would wait on the full socket, up to the server's 5 s send
+  // timeout (mjpeg_server.cpp) a send. The bound, 2.5 s over all 200 publishes (the time inside
+  // publish() only, not making the frames), leaves a loaded machine room: the 200 took 0.03 to
+  // 2.2 ms here on two busy cores, where a publish that sent the frames itself took 15 s for
+  // the first 15.
+  using Clock = std::chrono::steady_clock;
+  const auto bound = std::chrono::milliseconds(2500);
+  Clock::duration in_publish{};
+  int published = 0;
+  for (; published < 200 && in_publish < bound; ++published) {
+    std::vector<unsigned char> frame(200000, 7);
+    const auto t0 = Clock::now();
+    server.publish(std::move(frame));
+    in_publish += Clock::now() - t0;
+  }
+  EXPECT_LT(in_publish, bound) << "publish() waited for a viewer that never reads (" << published << " frames in "
+                               << std::chrono::duration<double>(in_publish).count() << " s)";
   EXPECT_EQ(server.stats().frames_published, 200u);
+  EXPECT_EQ(server.stats().viewers_now, 1u) << "the viewer was not being served";
   close(fd);
 }
 
