@@ -122,7 +122,8 @@ gtest_discover_tests(kenka_render_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONM
 add_executable(kenka_rogue net/rogue_client.cpp)
 target_link_libraries(kenka_rogue PRIVATE kenka_client)
 add_executable(kenka_mjpeg_reader net/mjpeg_reader.cpp)
-target_link_libraries(kenka_mjpeg_reader PRIVATE kenka_render)  # for OpenCV's imgcodecs
+target_include_directories(kenka_mjpeg_reader PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(kenka_mjpeg_reader PRIVATE kenka_render)  # for OpenCV's imgcodecs and videoio
 foreach(t match_with_bot_processes killed_bot rogue_client late_join python_peer haptic_join spectate)
   add_test(NAME net.${t} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/net/${t}.sh)
   set_tests_properties(net.${t} PROPERTIES LABELS net TIMEOUT 300 SKIP_RETURN_CODE 77

@@ -1,11 +1,12 @@
 // A viewer of `kenka spectate`'s stream for the tests (issue #7): reads /stream.mjpg over plain
 // HTTP and decodes every JPEG with OpenCV; or holds a connection open without reading (a stalled
 // viewer); or fetches the page; or looks at a browser's screenshot of the page for the stream's
-// picture. Prints one JSON object.
+// picture; or decodes the recorded video. Prints one JSON object.
 //   kenka_mjpeg_reader read PORT FRAMES
 //   kenka_mjpeg_reader stall PORT SECONDS
 //   kenka_mjpeg_reader page PORT
 //   kenka_mjpeg_reader screenshot FILE
+//   kenka_mjpeg_reader video FILE
 #include <arpa/inet.h>
 #include <netinet/in.h>
 #include <sys/socket.h>
@@ -20,6 +21,8 @@
 #include <string>
 #include <thread>
 #include <vector>
+
+#include "client/render/decoded_video.hpp"
 
 namespace {
 
@@ -85,7 +88,9 @@ double pct(std::vector<double> v, double p) {
 
 int main(int argc, char** argv) {
   if (argc < 3) {
-    std::fprintf(stderr, "usage: kenka_mjpeg_reader read PORT FRAMES | stall PORT S | page PORT | screenshot FILE\n");
+    std::fprintf(
+        stderr,
+        "usage: kenka_mjpeg_reader read PORT FRAMES | stall PORT S | page PORT | screenshot FILE | video FILE\n");
     return 2;
   }
   const std::string mode = argv[1];
@@ -129,9 +134,27 @@ int main(int argc, char** argv) {
     const int fd = connect_to(std::atoi(argv[2]), 4096);
     get(fd, "/stream.mjpg");
     std::this_thread::sleep_for(std::chrono::duration<double>(std::atof(argv[3])));
+    // Then what the server had sent meanwhile, without waiting for more: the stream's header
+    // and the start of its frames, up to what the socket held; and whether the server had
+    // hung up (it drops a viewer whose sends wait 5 s).
+    std::string got;
+    char tmp[65536];
+    ssize_t n;
+    while ((n = recv(fd, tmp, sizeof tmp, MSG_DONTWAIT)) > 0) got.append(tmp, static_cast<std::size_t>(n));
+    const bool closed = n == 0;
     close(fd);
-    std::printf("{\"stalled_s\":%s}\n", argv[3]);
+    const bool stream = got.find("200 OK") != std::string::npos &&
+                        got.find("multipart/x-mixed-replace") != std::string::npos &&
+                        got.find("--kenkaframe") != std::string::npos;
+    std::printf("{\"stalled_s\":%s,\"bytes\":%zu,\"stream\":%s,\"closed_by_server\":%s}\n", argv[3], got.size(),
+                stream ? "true" : "false", closed ? "true" : "false");
     return 0;
+  }
+  if (mode == "video" && argc == 3) {
+    const kenka::test::DecodedVideo d = kenka::test::decode_video(argv[2]);
+    std::printf("{\"frames\":%d,\"width\":%d,\"height\":%d,\"first_last_diff\":%.2f}\n", d.frames, d.size.width,
+                d.size.height, d.first_last_diff);
+    return d.frames > 0 ? 0 : 1;
   }
   if (mode == "page" && argc == 3) {
     Reader r{connect_to(std::atoi(argv[2])), {}};

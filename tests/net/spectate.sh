@@ -2,7 +2,8 @@
 # HTTP while recording it. A viewer reads /stream.mjpg and decodes JPEG frames that change; a
 # stalled viewer (connected, never reading) and a second spectator killed halfway do not slow
 # the match or the stream; the page at / loads in headless Chromium and its screenshot shows
-# the stream's picture (skipped, saying so, where Chromium is not installed).
+# the stream's picture; the recorded video decodes, whole. Where Chromium is not installed the
+# rest is still checked, and the test then exits 77 (skipped), saying so.
 TEST=spectate; D=17; PORT=18417
 source "$(dirname "$0")/common.sh"
 start host.jsonl "$KENKA" host --slots 2 --bots fighter,flier --id net-s1 --domain $D --seconds 25 --manja 0 --json
@@ -15,6 +16,7 @@ S2=$LAST
 for i in $(seq 1 60); do "$MJPEG_READER" page $PORT > page.json 2>/dev/null && break; sleep 0.5; done
 check "last['page_ok']" page.json "the page at / is served"
 start stall.json "$MJPEG_READER" stall $PORT 10
+ST=$LAST
 sleep 3
 "$MJPEG_READER" read $PORT 30 > read.json 2> read.err || fail "the viewer could not read 30 frames"
 check "last['frames'] == 30 and last['width'] == 640 and last['height'] == 360 and last['distinct'] >= 20" read.json "30 frames of 640x360 that change"
@@ -26,12 +28,19 @@ if [ -n "$BROWSER" ]; then
   [ -s shot.png ] || fail "headless Chromium wrote no screenshot ($(tail -n 3 chromium.log))"
   "$MJPEG_READER" screenshot shot.png > shot.json || fail "cannot read the screenshot"
   check "last['sky_px'] > 20000" shot.json "the screenshot shows the stream's picture (its sky) on the page"
-else
-  echo "note: Chromium is not installed (scripts/install-deps.sh could not install it): the browser check is skipped"
 fi
+# The stalled viewer was a viewer: it had asked for the stream and been sent its start (its
+# header and the first frames) before it stopped reading.
+wait_for $ST 30 || fail "the stalled viewer failed"
+check "last['stalled_s'] == 10 and last['stream'] and last['bytes'] > 0" stall.json "the stalled viewer was sent the stream"
 wait_for $S 60 || fail "the spectator failed"
 wait_for $H 120 || fail "the host failed"
 check "last['frames'] > 15 * 16 and last['stream']['viewers'] >= 3" spectate.json "the spectator rendered at its rate and served the viewers"
+# The video decodes (OpenCV's VideoCapture) with every frame the spectator drew, at its size,
+# and the picture changes.
+"$MJPEG_READER" video watched.mp4 > video.json 2> video.err || fail "watched.mp4 does not decode"
+check "last['frames'] == $(py "last['frames']" spectate.json) and last['width'] == 640 and last['height'] == 360" video.json "the video holds every frame drawn, at 640x360"
+check "last['first_last_diff'] > 3" video.json "the video's picture changes"
 # The match's rate is its mean tick period: a host that falls behind catches up, and what it
 # cannot make up (a stalled viewer holding it back) shows in the mean. How many single ticks
 # ran late says how the two cores were shared by the host, two software-rendering spectators,
@@ -40,8 +49,8 @@ check "last['frames'] > 15 * 16 and last['stream']['viewers'] >= 3" spectate.jso
 # host alone.
 check "last['event'] == 'result' and abs(last['tick_period_mean_ms'] - 1000 / 120) < 0.25" host.jsonl "the match kept its tick rate (8.33 ms a tick)"
 check "last['late_ticks'] < 0.25 * last['ticks']" host.jsonl "no more than a quarter of the ticks ran late"
-python3 - <<'PY' || fail "the recorded video is not whole"
-import os
-assert os.path.getsize('watched.mp4') > 10000, "watched.mp4 is too small"
-PY
-echo "ok: stream read and decoded, a stalled viewer and a killed spectator did not slow the match; video written"
+if [ -z "$BROWSER" ]; then
+  echo "SKIP: Chromium is not installed (scripts/install-deps.sh could not install it): the page was not looked at in a browser; the rest passed"
+  exit 77
+fi
+echo "ok: stream read and decoded, a stalled viewer and a killed spectator did not slow the match; video decoded whole"

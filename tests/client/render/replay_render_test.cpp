@@ -5,36 +5,13 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
-#include <opencv2/core.hpp>
-#include <opencv2/videoio.hpp>
 
+#include "client/render/decoded_video.hpp"
 #include "egl_context.hpp"
 #include "fixture.hpp"
 
 namespace kenka::render {
 namespace {
-
-struct Decoded {
-  int frames = 0;
-  cv::Size size;
-  double first_last_diff = 0.0;
-};
-
-Decoded decode(const std::string& path) {
-  Decoded d;
-  cv::VideoCapture cap(path);
-  cv::Mat f, first, last;
-  while (cap.read(f)) {
-    if (d.frames == 0) first = f.clone();
-    last = f.clone();
-    ++d.frames;
-  }
-  if (d.frames > 0) {
-    d.size = first.size();
-    d.first_last_diff = cv::norm(first, last, cv::NORM_L1) / static_cast<double>(first.total());
-  }
-  return d;
-}
 
 class ReplayRender : public ::testing::TestWithParam<const char*> {};
 
@@ -51,7 +28,7 @@ TEST_P(ReplayRender, DecodesWithTheFramesAskedForAndTheyChange) {
   const RenderResult res = render_replay(r, test::aero(), out, s, [&](const RenderProgress& p) { told = p.frame; });
   EXPECT_EQ(res.frames, 41);
   EXPECT_EQ(told, 41);
-  const Decoded d = decode(out);
+  const test::DecodedVideo d = test::decode_video(out);
   EXPECT_EQ(d.frames, 41);
   EXPECT_EQ(d.size, cv::Size(160, 90));
   EXPECT_GT(d.first_last_diff, 3.0) << "the picture changed as the kites flew";
