@@ -20,6 +20,16 @@ wait_for() {
   done
   wait "$pid"
 }
+# wait_until SECONDS WHAT CMD...: runs CMD every 0.25 s until it succeeds; fails with WHAT past
+# the limit (a wait that gave up silently would let the test go on without what it waited for).
+wait_until() {
+  local limit=$1 what=$2 t=0
+  shift 2
+  until "$@"; do
+    sleep 0.25; t=$((t + 1))
+    [ $t -gt $((limit * 4)) ] && fail "$what (waited $limit s)"
+  done
+}
 # py EXPR FILE: evaluates EXPR with `lines` the JSON objects of FILE (one a line) and `last`
 # the last of them; prints the value.
 py() { python3 -c "import json,sys

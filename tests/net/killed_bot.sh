@@ -8,7 +8,7 @@ start bot-1.json "$KENKA" bot --kind flier --name steady --domain $D --json; B1=
 sleep 0.5
 start bot-2.json "$KENKA" bot --kind fighter --name doomed --domain $D --json; B2=$LAST
 start bot-3.json "$KENKA" bot --kind flier --name other --domain $D --json; B3=$LAST
-for i in $(seq 40); do grep -q '"started"' host.jsonl && break; sleep 0.25; done
+wait_until 30 "the match did not start with the three bots" grep -q '"started"' host.jsonl
 sleep 6
 kill -9 $B2
 wait_for $H 60 || fail "the host failed"

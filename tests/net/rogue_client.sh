@@ -7,7 +7,7 @@ start host.jsonl "$KENKA" host --slots 2 --id net-t3 --domain $D --seconds 20 --
 H=$LAST
 start victim.json "$KENKA" bot --kind flier --name victim --domain $D --json
 V=$LAST
-for i in $(seq 40); do grep -q '"joined"' host.jsonl && break; sleep 0.25; done
+wait_until 30 "the victim's bot did not join" grep -q '"joined"' host.jsonl
 start rogue.json "$KENKA_ROGUE" $D 0
 R=$LAST
 wait_for $R 60 || fail "the rogue client failed"
