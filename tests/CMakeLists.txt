@@ -131,3 +131,8 @@ foreach(t match_with_bot_processes killed_bot rogue_client late_join python_peer
 endforeach()
 # The spectators' test judges the match's tick rate: nothing else runs beside it.
 set_tests_properties(net.spectate PROPERTIES RUN_SERIAL TRUE)
+# Those whose thresholds depend on the machine's speed (rates, tick periods, late ticks; listed
+# with their thresholds in tests/README.md) carry the label `timing` too: on a loaded machine
+# rerun a failure of one before concluding.
+set_tests_properties(net.match_with_bot_processes net.rogue_client net.haptic_join net.spectate
+  PROPERTIES LABELS "net;timing")
