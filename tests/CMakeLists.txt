@@ -51,12 +51,15 @@ add_test(NAME core.layers COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR}/c
 add_test(NAME cli.json COMMAND ${CMAKE_COMMAND} -DKENKA=$<TARGET_FILE:kenka>
   -DSOURCE=${PROJECT_SOURCE_DIR}/assets/kites/rectangle.kite -DWORK=${CMAKE_CURRENT_BINARY_DIR}/json_cli
   -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/json_cli.cmake)
-add_test(NAME cli.fly_help COMMAND kenka fly --help)
-set_tests_properties(cli.fly_help PROPERTIES PASS_REGULAR_EXPRESSION "usage: kenka fly")
-add_test(NAME cli.fly_json COMMAND kenka fly --seconds 20 --json)
-set_tests_properties(cli.fly_json PROPERTIES
-  PASS_REGULAR_EXPRESSION "\"settled\":true.*\"state_hash\":\"[0-9a-f]+\""
-  ENVIRONMENT "KENKA_ASSETS=${PROJECT_SOURCE_DIR}/assets")
+# kenka_expect_output(NAME PATTERN ARGS...): `kenka ARGS` must exit 0 and print PATTERN (ctest's
+# PASS_REGULAR_EXPRESSION alone would ignore the exit status).
+function(kenka_expect_output name pattern)
+  add_test(NAME ${name} COMMAND ${CMAKE_COMMAND} "-DPATTERN=${pattern}"
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/expect_output.cmake -- $<TARGET_FILE:kenka> ${ARGN})
+  set_tests_properties(${name} PROPERTIES ENVIRONMENT "KENKA_ASSETS=${PROJECT_SOURCE_DIR}/assets")
+endfunction()
+kenka_expect_output(cli.fly_help "usage: kenka fly" fly --help)
+kenka_expect_output(cli.fly_json "\"settled\":true.*\"state_hash\":\"[0-9a-f]+\"" fly --seconds 20 --json)
 add_test(NAME cli.fly_bad_kite_file COMMAND ${CMAKE_COMMAND}
   -DKENKA=$<TARGET_FILE:kenka> -DSRC=${CMAKE_CURRENT_SOURCE_DIR}
   -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/fly_errors.cmake)
@@ -75,9 +78,7 @@ add_test(NAME cli.replay COMMAND ${CMAKE_COMMAND} -DKENKA=$<TARGET_FILE:kenka> -
 file(GLOB kenka_golden_replays ${CMAKE_CURRENT_SOURCE_DIR}/replays/*.kenkarpl)
 foreach(replay ${kenka_golden_replays})
   get_filename_component(name ${replay} NAME_WE)
-  add_test(NAME replay.${name} COMMAND kenka replay verify ${replay})
-  set_tests_properties(replay.${name} PROPERTIES ENVIRONMENT "KENKA_ASSETS=${PROJECT_SOURCE_DIR}/assets"
-    PASS_REGULAR_EXPRESSION "verified: [0-9]+ ticks replayed")
+  kenka_expect_output(replay.${name} "verified: [0-9]+ ticks replayed" replay verify ${replay})
 endforeach()
 set_tests_properties(cli.wind cli.match cli.replay PROPERTIES ENVIRONMENT "KENKA_ASSETS=${PROJECT_SOURCE_DIR}/assets")
 
@@ -124,7 +125,8 @@ gtest_discover_tests(kenka_render_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONM
 add_executable(kenka_rogue net/rogue_client.cpp)
 target_link_libraries(kenka_rogue PRIVATE kenka_client)
 add_executable(kenka_mjpeg_reader net/mjpeg_reader.cpp)
-target_link_libraries(kenka_mjpeg_reader PRIVATE kenka_render)  # for OpenCV's imgcodecs
+target_include_directories(kenka_mjpeg_reader PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(kenka_mjpeg_reader PRIVATE kenka_render)  # for OpenCV's imgcodecs and videoio
 foreach(t match_with_bot_processes killed_bot rogue_client late_join python_peer haptic_join spectate)
   add_test(NAME net.${t} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/net/${t}.sh)
   set_tests_properties(net.${t} PROPERTIES LABELS net TIMEOUT 300 SKIP_RETURN_CODE 77
@@ -132,3 +134,8 @@ foreach(t match_with_bot_processes killed_bot rogue_client late_join python_peer
 endforeach()
 # The spectators' test judges the match's tick rate: nothing else runs beside it.
 set_tests_properties(net.spectate PROPERTIES RUN_SERIAL TRUE)
+# Those whose thresholds depend on the machine's speed (rates, tick periods, late ticks; listed
+# with their thresholds in tests/README.md) carry the label `timing` too: on a loaded machine
+# rerun a failure of one before concluding.
+set_tests_properties(net.match_with_bot_processes net.rogue_client net.haptic_join net.spectate
+  PROPERTIES LABELS "net;timing")
