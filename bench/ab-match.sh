@@ -7,16 +7,19 @@
 # both see the same moments. Run twice, the builds swapped, so that neither always goes first.
 # A change of the physics changes the match (the fight is chaotic), and then the two runs'
 # work differs too; the state hashes say whether the matches stayed the same.
-# Usage: bench/ab-match.sh BASE_COMMIT [SECONDS] [PLAYERS]     (defaults: 60 s, 8 players)
+# Usage: bench/ab-match.sh BASE_COMMIT [SECONDS] [PLAYERS|flight|wind]     (defaults: 60 s, 8 players)
+#   flight: kenka fly's flight (200 segments, BM_FlyOneSimulatedSecond's); wind: the match's wind
+#   alone (the meadow's grid, 30 steps a second, one thread)
 set -euo pipefail
 cd "$(dirname "$0")/.."
-usage="usage: bench/ab-match.sh BASE_COMMIT [SECONDS] [PLAYERS]"
+usage="usage: bench/ab-match.sh BASE_COMMIT [SECONDS] [PLAYERS|flight|wind]"
 [ $# -ge 1 ] || { echo "$usage" >&2; exit 2; }
 base=$(git rev-parse --verify --quiet "$1^{commit}") || { echo "ab-match: no commit '$1'" >&2; exit 2; }
 seconds=${2:-60}
 players=${3:-8}
 [[ "$seconds" =~ ^[0-9]+$ && "$seconds" -ge 1 ]] || { echo "ab-match: SECONDS must be a whole number, 1 or more" >&2; exit 2; }
-[[ "$players" =~ ^[0-9]+$ && "$players" -ge 2 && "$players" -le 16 ]] || { echo "ab-match: PLAYERS must be 2 to 16" >&2; exit 2; }
+[[ "$players" == flight || "$players" == wind || ( "$players" =~ ^[0-9]+$ && "$players" -ge 2 && "$players" -le 16 ) ]] ||
+  { echo "ab-match: PLAYERS must be 2 to 16, or flight or wind" >&2; exit 2; }
 out=build/ab
 mkdir -p "$out"
 # The core as position-independent code; thread_local kept to the cheap static model (the
@@ -45,7 +48,7 @@ shared "$out/src-$short" "$out/core-$short" "$out/$short.so"
 shared . "$out/core-work" "$out/work.so"
 g++ -O2 -std=c++20 -o "$out/ab_runner" bench/ab/ab_runner.cpp -ldl
 export GLIBC_TUNABLES=glibc.rtld.optional_static_tls=65536
-echo "== $players players, $seconds s: $short against this working tree (work)"
+echo "== $players (players, or the workload), $seconds s: $short against this working tree (work)"
 "$out/ab_runner" "$out/$short.so" "$out/work.so" "$seconds" "$players"
 echo "== the same, the working tree first"
 "$out/ab_runner" "$out/work.so" "$out/$short.so" "$seconds" "$players"

@@ -2,7 +2,8 @@
 // match a simulated second at a time, in turn, which one goes first alternating: on a shared
 // machine whose speed changes by up to 1.8x from hour to hour (bench/RESULTS.md), both builds
 // then see the same moments, and their ratio holds where separate runs do not.
-// Usage: ab_runner A.so B.so SECONDS PLAYERS (each build named after its file)
+// Usage: ab_runner A.so B.so SECONDS PLAYERS|flight|wind (each build named after its file): the
+// standard match with PLAYERS kites, kenka fly's flight, or the match's wind alone.
 #include <dlfcn.h>
 
 #include <algorithm>
@@ -16,22 +17,30 @@
 namespace {
 
 struct Build {
-  void* (*make)(int);
+  void* (*make)(int) = nullptr;
+  void* (*make_workload)() = nullptr;
   void (*second)(void*);
   std::uint64_t (*hash)(void*);
 };
 
-Build load(const char* path) {
+// `workload`: "" (the match), "flight_" or "wind_", the infix of the shim's functions.
+Build load(const char* path, const std::string& workload) {
   void* lib = dlopen(path, RTLD_NOW | RTLD_LOCAL);
   if (!lib) {
     std::fprintf(stderr, "ab_runner: %s\n", dlerror());
     std::exit(2);
   }
-  Build b{reinterpret_cast<void* (*)(int)>(dlsym(lib, "kenka_ab_make")),
-          reinterpret_cast<void (*)(void*)>(dlsym(lib, "kenka_ab_second")),
-          reinterpret_cast<std::uint64_t (*)(void*)>(dlsym(lib, "kenka_ab_hash"))};
-  if (!b.make || !b.second || !b.hash) {
-    std::fprintf(stderr, "ab_runner: %s has no kenka_ab_* functions\n", path);
+  const std::string prefix = "kenka_ab_" + workload;
+  Build b{};
+  if (workload.empty()) {
+    b.make = reinterpret_cast<void* (*)(int)>(dlsym(lib, "kenka_ab_make"));
+  } else {
+    b.make_workload = reinterpret_cast<void* (*)()>(dlsym(lib, (prefix + "make").c_str()));
+  }
+  b.second = reinterpret_cast<void (*)(void*)>(dlsym(lib, (prefix + "second").c_str()));
+  b.hash = reinterpret_cast<std::uint64_t (*)(void*)>(dlsym(lib, (prefix + "hash").c_str()));
+  if (!(b.make || b.make_workload) || !b.second || !b.hash) {
+    std::fprintf(stderr, "ab_runner: %s has no %s* functions\n", path, prefix.c_str());
     std::exit(2);
   }
   return b;
@@ -51,16 +60,19 @@ double now_s() {
 
 int main(int argc, char** argv) {
   if (argc != 5) {
-    std::fprintf(stderr, "usage: ab_runner A.so B.so SECONDS PLAYERS\n");
+    std::fprintf(stderr, "usage: ab_runner A.so B.so SECONDS PLAYERS|flight|wind\n");
     return 2;
   }
-  const Build build[2] = {load(argv[1]), load(argv[2])};
-  const int seconds = std::atoi(argv[3]), players = std::atoi(argv[4]);
-  if (seconds < 1 || players < 2 || players > 16) {
-    std::fprintf(stderr, "ab_runner: SECONDS must be 1 or more, PLAYERS 2 to 16\n");
+  const std::string what = argv[4];
+  const std::string workload = what == "flight" ? "flight_" : what == "wind" ? "wind_" : "";
+  const Build build[2] = {load(argv[1], workload), load(argv[2], workload)};
+  const int seconds = std::atoi(argv[3]), players = workload.empty() ? std::atoi(argv[4]) : 0;
+  if (seconds < 1 || (workload.empty() && (players < 2 || players > 16))) {
+    std::fprintf(stderr, "ab_runner: SECONDS must be 1 or more, PLAYERS 2 to 16 (or flight, wind)\n");
     return 2;
   }
-  void* run[2] = {build[0].make(players), build[1].make(players)};
+  void* run[2];
+  for (int v = 0; v < 2; ++v) run[v] = workload.empty() ? build[v].make(players) : build[v].make_workload();
   // The launch second, untimed (as BM_StandardMatch leaves it out; BM_StandardMatchFirstMinute
   // times it too): the runs compare the seconds after it.
   for (int v = 0; v < 2; ++v) build[v].second(run[v]);
@@ -88,6 +100,6 @@ int main(int argc, char** argv) {
   const std::uint64_t ha = build[0].hash(run[0]), hb = build[1].hash(run[1]);
   std::printf("state hashes after %d s: %s %016llx, %s %016llx (%s)\n", seconds + 1, a.c_str(),
               static_cast<unsigned long long>(ha), b.c_str(), static_cast<unsigned long long>(hb),
-              ha == hb ? "the same match" : "the matches went apart");
+              ha == hb ? "the same states" : "the runs went apart");
   return 0;
 }
