@@ -51,6 +51,7 @@ set(KENKA_BUILD_ID "kenka-${PROJECT_VERSION}-${KENKA_GIT_COMMIT}")
 
 add_subdirectory(core)
 add_subdirectory(haptics)
+add_subdirectory(protocol)
 add_subdirectory(server)
 add_subdirectory(client)
 add_subdirectory(cli)

@@ -9,10 +9,10 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
 
+#include "client/render/renderer.hpp"
+#include "client/render/video_out.hpp"
 #include "kenka/bots.hpp"
 #include "kenka/match.hpp"
-#include "renderer.hpp"
-#include "video_out.hpp"
 
 namespace {
 

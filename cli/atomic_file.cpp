@@ -1,4 +1,4 @@
-#include "atomic_file.hpp"
+#include "cli/atomic_file.hpp"
 
 #include <unistd.h>
 

@@ -7,11 +7,12 @@
 #include <memory>
 #include <sstream>
 
-#include "args.hpp"
-#include "atomic_file.hpp"
-#include "commands.hpp"
-#include "dds_util.hpp"
-#include "force_loop.hpp"
+#include "cli/args.hpp"
+#include "cli/atomic_file.hpp"
+#include "cli/commands.hpp"
+#include "client/force_loop.hpp"
+#include "client/match_client.hpp"
+#include "client/play_loop.hpp"
 #include "kenka/asset_error.hpp"
 #include "kenka/bots.hpp"
 #include "kenka/haptics/input_devices.hpp"
@@ -19,8 +20,7 @@
 #include "kenka/haptics/sim_device.hpp"
 #include "kenka/replay.hpp"
 #include "kenka/scenario.hpp"
-#include "match_client.hpp"
-#include "play_loop.hpp"
+#include "protocol/dds_util.hpp"
 
 namespace kenka::cli {
 
@@ -146,7 +146,7 @@ double steady_s() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
-std::string force_loop_json(const net::ForceLoopSummary& f, double transit_p50_ms, double transit_p99_ms) {
+std::string force_loop_json(const client::ForceLoopSummary& f, double transit_p50_ms, double transit_p99_ms) {
   char buf[1024];
   std::snprintf(buf, sizeof buf,
                 "{\"servo_rate_hz\":%.2f,\"period_mean_ms\":%.4f,\"period_p99_ms\":%.3f,\"period_max_ms\":%.3f,"
@@ -166,7 +166,7 @@ std::string force_loop_json(const net::ForceLoopSummary& f, double transit_p50_m
 }
 
 // `bot` decides the legs, the reel and (through the device, on the haptic path) the hand.
-int run_client(const char* who, net::ClientSettings cs, BotKind bot, const BotSettings& bs, const HapticChoice& hc,
+int run_client(const char* who, client::ClientSettings cs, BotKind bot, const BotSettings& bs, const HapticChoice& hc,
                double leave_after_s, bool json) {
   std::signal(SIGINT, on_client_signal);
   std::signal(SIGTERM, on_client_signal);
@@ -188,7 +188,7 @@ int run_client(const char* who, net::ClientSettings cs, BotKind bot, const BotSe
     }
     net::use_loopback_config_unless_set();
     const AeroTable aero = AeroTable::load(asset_dir() + "/aero/flat_kite.aero");
-    net::MatchClient client(cs, aero);
+    client::MatchClient client(cs, aero);
     client.join();
     if (!json) {
       std::printf("joined match %s as player %d (%s); to rejoin: --rejoin %d:%llu\n", client.match_id().c_str(),
@@ -197,7 +197,7 @@ int run_client(const char* who, net::ClientSettings cs, BotKind bot, const BotSe
     }
     const double t0 = steady_s();
     const auto now = [t0] { return steady_s() - t0; };
-    std::unique_ptr<net::ForceLoop> loop;
+    std::unique_ptr<client::ForceLoop> loop;
     struct StopOnExit {
       haptics::Device* device = nullptr;
       ~StopOnExit() {
@@ -206,23 +206,23 @@ int run_client(const char* who, net::ClientSettings cs, BotKind bot, const BotSe
     } stop_device;
     if (device) {
       const haptics::DeviceLimits lim = device->limits();
-      net::ForceLoopSettings fs;
+      client::ForceLoopSettings fs;
       fs.feel.force_scale = hc.force_scale;
       const int p = client.player();
       const auto& gp = client.world().model().ground_players.players;
       const double match_scale = p >= 0 && p < static_cast<int>(gp.size()) ? gp[p].workspace_scale : 5.0;
       fs.feel.world_per_device = match_scale * hc.reach;
-      fs.feel.coupling_stiffness_n_m = net::coupling_stiffness_for(lim);
+      fs.feel.coupling_stiffness_n_m = client::coupling_stiffness_for(lim);
       fs.feel.blend_s = 1.0 / client.snapshot_hz();
       fs.safety = haptics::safety_for(lim.max_continuous_force_n);
       fs.keep_log = !hc.force_log.empty();
-      loop = std::make_unique<net::ForceLoop>(fs);
+      loop = std::make_unique<client::ForceLoop>(fs);
       if (!json) {
         std::printf("device: %s; pull %.3f x tension, clamp %.2f N, coupling %.0f N/m\n", device->name().c_str(),
                     hc.force_scale, fs.safety.clamp_n, fs.feel.coupling_stiffness_n_m);
         std::fflush(stdout);
       }
-      net::ForceLoop* l = loop.get();
+      client::ForceLoop* l = loop.get();
       l->enable(now());
       // Stopped before the loop it calls goes (and on any way out of here).
       stop_device.device = device.get();
@@ -232,13 +232,13 @@ int run_client(const char* who, net::ClientSettings cs, BotKind bot, const BotSe
     std::uint64_t feeds_seen = 0;
     bool cut_told = false;
     const double dt = 1.0 / client.tick_hz();
-    net::PlayHooks hooks;
-    hooks.on_event = [&](const net::ClientEvent& e) {
+    client::PlayHooks hooks;
+    hooks.on_event = [&](const client::ClientEvent& e) {
       if (json) return;
       std::printf("%7.2f s  %-8s %s\n", e.tick * dt, kind_text(e.kind), e.text.c_str());
       std::fflush(stdout);
     };
-    hooks.on_second = [&](const net::MatchClient& c) {
+    hooks.on_second = [&](const client::MatchClient& c) {
       if (json || c.player() < 0) return;
       const net::KiteView k = c.world().kite_at(c.player(), c.display_tick());
       std::printf("          kite %.1f m up, %.1f m out; hand feels %.1f N", k.kite.z(), k.line_m,
@@ -251,11 +251,11 @@ int run_client(const char* who, net::ClientSettings cs, BotKind bot, const BotSe
       std::printf("\n");
       std::fflush(stdout);
     };
-    hooks.on_update = [&](const net::MatchClient& c) {
+    hooks.on_update = [&](const client::MatchClient& c) {
       if (!loop || c.player() < 0) return;
       if (c.haptic_feeds() != feeds_seen) {
         feeds_seen = c.haptic_feeds();
-        const net::HapticSample& h = c.haptic();
+        const client::HapticSample& h = c.haptic();
         loop->on_feed(h.tension_n, h.stiffness_n_m, h.direction, h.tick, h.input_tick, now());
         transit_ms.push_back(h.transit_ms);
       }
@@ -265,7 +265,7 @@ int run_client(const char* who, net::ClientSettings cs, BotKind bot, const BotSe
         cut_told = true;
       }
     };
-    const net::Controller controller = [&](const Model& m, const State& st, int p, std::uint64_t tick) {
+    const client::Controller controller = [&](const Model& m, const State& st, int p, std::uint64_t tick) {
       PlayerInput want = bot_input(bot, m, st, p, bs);
       if (!loop) return want;
       // The bot's hand aims the stylus (through the virtual hand); the stylus, pushed by the
@@ -289,18 +289,18 @@ int run_client(const char* who, net::ClientSettings cs, BotKind bot, const BotSe
       loop->note_sent(tick, r.position_m);
       return in;
     };
-    const net::PlaySummary s = net::play(client, controller, g_stop, hooks, leave_after_s);
+    const client::PlaySummary s = client::play(client, controller, g_stop, hooks, leave_after_s);
     std::string haptic_json;
     if (device) {
       device->stop();
-      net::ForceLoopSummary f = loop->summary();
+      client::ForceLoopSummary f = loop->summary();
       f.servo = device->servo_stats();
-      haptic_json = force_loop_json(f, net::percentile(transit_ms, 0.5), net::percentile(transit_ms, 0.99));
+      haptic_json = force_loop_json(f, client::percentile(transit_ms, 0.5), client::percentile(transit_ms, 0.99));
       if (!hc.force_log.empty()) {
         std::ostringstream csv;
         csv << "t_s,feed_tick,feed_tension_n,force_n,wanted_n\n";
         char row[160];
-        for (const net::ForceLogRow& w : loop->log()) {
+        for (const client::ForceLogRow& w : loop->log()) {
           std::snprintf(row, sizeof row, "%.4f,%llu,%.4f,%.5f,%.5f\n", w.t_s,
                         static_cast<unsigned long long>(w.feed_tick), w.feed_tension_n, w.force_n, w.wanted_n);
           csv << row;
@@ -357,7 +357,7 @@ int run_client(const char* who, net::ClientSettings cs, BotKind bot, const BotSe
   }
 }
 
-void common(const Args& a, net::ClientSettings& cs) {
+void common(const Args& a, client::ClientSettings& cs) {
   if (a.has("assets")) ::setenv("KENKA_ASSETS", a.str("assets", "").c_str(), 1);
   cs.match_id = a.str("match", "");
   cs.domain = static_cast<int>(a.integer_in("domain", 0, 0, 230));
@@ -371,7 +371,7 @@ void common(const Args& a, net::ClientSettings& cs) {
 }  // namespace
 
 int join_command(const std::vector<std::string>& argv) {
-  net::ClientSettings cs;
+  client::ClientSettings cs;
   HapticChoice hc;
   double leave = 0.0;
   bool json = false;
@@ -395,7 +395,7 @@ int join_command(const std::vector<std::string>& argv) {
     if (a.has("force-preset") && a.has("force-scale"))
       throw UsageError("--force-preset and --force-scale: one or the other");
     const std::string preset = a.str("force-preset", "adult");
-    if (!net::force_preset(preset, hc.force_scale))
+    if (!client::force_preset(preset, hc.force_scale))
       throw UsageError("--force-preset: unknown preset '" + preset + "' (child, adult, strong)");
     hc.force_scale = a.num("force-scale", hc.force_scale);
     if (!(hc.force_scale >= 0.0 && hc.force_scale <= 0.1)) throw UsageError("--force-scale must be 0 to 0.1");
@@ -431,7 +431,7 @@ int join_command(const std::vector<std::string>& argv) {
 }
 
 int bot_command(const std::vector<std::string>& argv) {
-  net::ClientSettings cs;
+  client::ClientSettings cs;
   HapticChoice hc;
   double leave = 0.0;
   bool json = false;

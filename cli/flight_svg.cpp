@@ -1,4 +1,4 @@
-#include "flight_svg.hpp"
+#include "cli/flight_svg.hpp"
 
 #include <algorithm>
 #include <cmath>

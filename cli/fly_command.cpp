@@ -7,10 +7,10 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "args.hpp"
-#include "atomic_file.hpp"
-#include "commands.hpp"
-#include "flight_svg.hpp"
+#include "cli/args.hpp"
+#include "cli/atomic_file.hpp"
+#include "cli/commands.hpp"
+#include "cli/flight_svg.hpp"
 #include "kenka/asset_error.hpp"
 #include "kenka/scenario.hpp"
 

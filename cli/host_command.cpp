@@ -7,13 +7,13 @@
 #include <random>
 #include <sstream>
 
-#include "args.hpp"
-#include "commands.hpp"
-#include "dds_util.hpp"
+#include "cli/args.hpp"
+#include "cli/commands.hpp"
 #include "kenka/asset_error.hpp"
 #include "kenka/bots.hpp"
 #include "kenka/replay.hpp"
-#include "match_host.hpp"
+#include "protocol/dds_util.hpp"
+#include "server/match_host.hpp"
 
 namespace kenka::cli {
 
@@ -67,7 +67,7 @@ extern "C" void on_signal(int) {
 }  // namespace
 
 int host_command(const std::vector<std::string>& argv) {
-  net::HostSettings hs;
+  server::HostSettings hs;
   bool json = false;
   try {
     Args a(argv,
@@ -159,7 +159,7 @@ int host_command(const std::vector<std::string>& argv) {
     std::fprintf(stderr, "kenka host: %s\n", e.what());
     return 2;
   }
-  const net::HostLog log = [json](const std::string& text, const std::string& js) {
+  const server::HostLog log = [json](const std::string& text, const std::string& js) {
     if (json) {
       if (!js.empty()) std::printf("%s\n", js.c_str());
     } else {
@@ -172,7 +172,7 @@ int host_command(const std::vector<std::string>& argv) {
   try {
     const std::string dds = net::use_loopback_config_unless_set();
     if (!json) std::printf("DDS: %s\n", dds.c_str());
-    net::MatchHost host(hs, AeroTable::load(asset_dir() + "/aero/flat_kite.aero"), log);
+    server::MatchHost host(hs, AeroTable::load(asset_dir() + "/aero/flat_kite.aero"), log);
     return host.run(g_stop);
   } catch (const AssetError& e) {
     std::fprintf(stderr, "kenka host: %s\n", e.what());

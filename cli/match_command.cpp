@@ -7,8 +7,8 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "args.hpp"
-#include "commands.hpp"
+#include "cli/args.hpp"
+#include "cli/commands.hpp"
 #include "kenka/asset_error.hpp"
 #include "kenka/bots.hpp"
 #include "kenka/match.hpp"

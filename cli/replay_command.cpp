@@ -2,8 +2,8 @@
 #include <cinttypes>
 #include <cstdio>
 
-#include "args.hpp"
-#include "commands.hpp"
+#include "cli/args.hpp"
+#include "cli/commands.hpp"
 #include "kenka/asset_error.hpp"
 #include "kenka/replay.hpp"
 

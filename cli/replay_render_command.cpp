@@ -5,13 +5,13 @@
 #include <cstdio>
 #include <cstdlib>
 
-#include "args.hpp"
-#include "commands.hpp"
-#include "egl_context.hpp"
+#include "cli/args.hpp"
+#include "cli/commands.hpp"
+#include "client/render/egl_context.hpp"
+#include "client/render/replay_render.hpp"
 #include "kenka/asset_error.hpp"
 #include "kenka/replay.hpp"
 #include "kenka/scenario.hpp"
-#include "replay_render.hpp"
 
 namespace kenka::cli {
 

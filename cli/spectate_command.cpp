@@ -6,17 +6,17 @@
 #include <cstdio>
 #include <memory>
 
-#include "args.hpp"
-#include "commands.hpp"
-#include "dds_util.hpp"
+#include "cli/args.hpp"
+#include "cli/commands.hpp"
+#include "client/match_client.hpp"
+#include "client/play_loop.hpp"
+#include "client/render/mjpeg_server.hpp"
+#include "client/render/renderer.hpp"
+#include "client/render/video_out.hpp"
 #include "kenka/asset_error.hpp"
 #include "kenka/replay.hpp"
 #include "kenka/scenario.hpp"
-#include "match_client.hpp"
-#include "mjpeg_server.hpp"
-#include "play_loop.hpp"
-#include "renderer.hpp"
-#include "video_out.hpp"
+#include "protocol/dds_util.hpp"
 
 namespace kenka::cli {
 
@@ -58,7 +58,7 @@ extern "C" void on_spectate_signal(int) {
 }  // namespace
 
 int spectate_command(const std::vector<std::string>& argv) {
-  net::ClientSettings cs;
+  client::ClientSettings cs;
   cs.kind = "spectator";
   cs.name = "spectator";
   std::string http, out;
@@ -102,10 +102,10 @@ int spectate_command(const std::vector<std::string>& argv) {
     if (!http.empty()) server = std::make_unique<render::MjpegServer>(http, "kenka: a kite fight, live");
     net::use_loopback_config_unless_set();
     const AeroTable aero = AeroTable::load(asset_dir() + "/aero/flat_kite.aero");
-    net::MatchClient client(cs, aero);
+    client::MatchClient client(cs, aero);
     client.join();
     render::Renderer renderer(width, height);
-    net::WorldView& world = client.world();
+    client::WorldView& world = client.world();
     State shown = world.state();
     render::SceneSource src;
     src.config = &world.config();
@@ -198,8 +198,8 @@ int spectate_command(const std::vector<std::string>& argv) {
           "\"snapshot_to_frame_p99_ms\":%.2f,\"stream\":{\"published\":%llu,\"sent\":%llu,\"skipped\":%llu,"
           "\"viewers\":%llu,\"dropped\":%llu},\"video\":\"%s\"}\n",
           client.match_id().c_str(), why.c_str(), secs, static_cast<unsigned long long>(frames), fps_got,
-          static_cast<unsigned long long>(late), net::percentile(draw_ms, 0.5), net::percentile(draw_ms, 0.99),
-          net::percentile(encode_ms, 0.5), net::percentile(age_ms, 0.5), net::percentile(age_ms, 0.99),
+          static_cast<unsigned long long>(late), client::percentile(draw_ms, 0.5), client::percentile(draw_ms, 0.99),
+          client::percentile(encode_ms, 0.5), client::percentile(age_ms, 0.5), client::percentile(age_ms, 0.99),
           static_cast<unsigned long long>(st.frames_published), static_cast<unsigned long long>(st.frames_sent),
           static_cast<unsigned long long>(st.frames_skipped), static_cast<unsigned long long>(st.viewers_total),
           static_cast<unsigned long long>(st.viewers_dropped), out.c_str());
@@ -209,7 +209,7 @@ int spectate_command(const std::vector<std::string>& argv) {
           "frame (p50), snapshot to frame %.1f ms p50; stream: %llu frames to %llu viewers, %llu skipped for slow "
           "ones, %llu dropped%s%s\n",
           why.c_str(), secs, static_cast<unsigned long long>(frames), fps_got, static_cast<unsigned long long>(late),
-          net::percentile(draw_ms, 0.5), net::percentile(encode_ms, 0.5), net::percentile(age_ms, 0.5),
+          client::percentile(draw_ms, 0.5), client::percentile(encode_ms, 0.5), client::percentile(age_ms, 0.5),
           static_cast<unsigned long long>(st.frames_sent), static_cast<unsigned long long>(st.viewers_total),
           static_cast<unsigned long long>(st.frames_skipped), static_cast<unsigned long long>(st.viewers_dropped),
           out.empty() ? "" : "; video ", out.c_str());

@@ -8,12 +8,12 @@
 #include <numeric>
 #include <vector>
 
-#include "args.hpp"
-#include "commands.hpp"
+#include "cli/args.hpp"
+#include "cli/commands.hpp"
+#include "cli/wind_picture.hpp"
 #include "kenka/arena.hpp"
 #include "kenka/asset_error.hpp"
 #include "kenka/wind_grid.hpp"
-#include "wind_picture.hpp"
 
 namespace kenka::cli {
 

@@ -1,4 +1,4 @@
-#include "wind_picture.hpp"
+#include "cli/wind_picture.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -7,7 +7,7 @@
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 
-#include "atomic_file.hpp"
+#include "cli/atomic_file.hpp"
 
 namespace kenka::cli {
 

@@ -8,6 +8,7 @@ add_library(kenka_client
   tick_clock.cpp
   world_view.cpp
 )
-target_include_directories(kenka_client PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# The repository's root is the include root: "client/match_client.hpp".
+target_include_directories(kenka_client PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(kenka_client PUBLIC kenka_protocol kenka_haptics)
 add_subdirectory(render)

@@ -1,9 +1,9 @@
-#include "force_loop.hpp"
+#include "client/force_loop.hpp"
 
 #include <algorithm>
 #include <cmath>
 
-namespace kenka::net {
+namespace kenka::client {
 
 namespace {
 constexpr std::size_t kSentRing = 512;            // 4 s of inputs at 120 Hz
@@ -112,4 +112,4 @@ ForceLoopSummary ForceLoop::summary() const {
   return s;
 }
 
-}  // namespace kenka::net
+}  // namespace kenka::client

@@ -10,11 +10,11 @@
 #include <string>
 #include <vector>
 
+#include "client/line_end_model.hpp"
 #include "kenka/haptics/device.hpp"
 #include "kenka/haptics/force_safety.hpp"
-#include "line_end_model.hpp"
 
-namespace kenka::net {
+namespace kenka::client {
 
 struct ForceLoopSettings {
   LineFeel feel;
@@ -87,4 +87,4 @@ class ForceLoop {
   std::vector<ForceLogRow> log_;
 };
 
-}  // namespace kenka::net
+}  // namespace kenka::client

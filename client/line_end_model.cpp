@@ -1,8 +1,8 @@
-#include "line_end_model.hpp"
+#include "client/line_end_model.hpp"
 
 #include <algorithm>
 
-namespace kenka::net {
+namespace kenka::client {
 
 // The line's stiffness at the stylus in series with the coupling.
 double LineEndModel::shown_stiffness(double line_stiffness_n_m) const {
@@ -39,4 +39,4 @@ Vec3 LineEndModel::force(const Vec3& stylus_m, double now_s) const {
   return model_force(feed_, stylus_m) - left * jump_;
 }
 
-}  // namespace kenka::net
+}  // namespace kenka::client

@@ -17,7 +17,7 @@
 
 #include "kenka/math.hpp"
 
-namespace kenka::net {
+namespace kenka::client {
 
 struct LineFeel {
   double force_scale = 0.012;             // beta_F: newtons at the stylus per newton of tension
@@ -55,4 +55,4 @@ class LineEndModel {
   bool has_ = false;
 };
 
-}  // namespace kenka::net
+}  // namespace kenka::client

@@ -1,4 +1,4 @@
-#include "match_client.hpp"
+#include "client/match_client.hpp"
 
 #include <algorithm>
 #include <cstring>
@@ -7,7 +7,7 @@
 #include <thread>
 #include <type_traits>
 
-namespace kenka::net {
+namespace kenka::client {
 
 namespace {
 
@@ -36,17 +36,17 @@ std::string text_of(const char* s, std::size_t n) {
 }  // namespace
 
 MatchClient::MatchClient(ClientSettings settings, const AeroTable& aero) : set_(std::move(settings)), aero_(aero) {
-  participant_ = Owned(make_participant(set_.domain));
-  topics_ = make_topics(participant_.get());
-  ann_r_ = make_reader(participant_.get(), topics_.announcement, QosKind::Announcement);
-  reply_r_ = make_reader(participant_.get(), topics_.join_reply, QosKind::Join);
-  req_w_ = make_writer(participant_.get(), topics_.join_request, QosKind::Join);
-  snap_r_ = make_reader(participant_.get(), topics_.snapshot, QosKind::Snapshot);
-  event_r_ = make_reader(participant_.get(), topics_.event, QosKind::Event);
-  waitset_ = check(dds_create_waitset(participant_.get()), "creating a waitset");
+  participant_ = net::Owned(net::make_participant(set_.domain));
+  topics_ = net::make_topics(participant_.get());
+  ann_r_ = net::make_reader(participant_.get(), topics_.announcement, net::QosKind::Announcement);
+  reply_r_ = net::make_reader(participant_.get(), topics_.join_reply, net::QosKind::Join);
+  req_w_ = net::make_writer(participant_.get(), topics_.join_request, net::QosKind::Join);
+  snap_r_ = net::make_reader(participant_.get(), topics_.snapshot, net::QosKind::Snapshot);
+  event_r_ = net::make_reader(participant_.get(), topics_.event, net::QosKind::Event);
+  waitset_ = net::check(dds_create_waitset(participant_.get()), "creating a waitset");
   for (dds_entity_t r : {snap_r_, event_r_, ann_r_}) {
-    const dds_entity_t cond = check(dds_create_readcondition(r, DDS_ANY_STATE), "creating a read condition");
-    check(dds_waitset_attach(waitset_, cond, r), "attaching a read condition");
+    const dds_entity_t cond = net::check(dds_create_readcondition(r, DDS_ANY_STATE), "creating a read condition");
+    net::check(dds_waitset_attach(waitset_, cond, r), "attaching a read condition");
   }
 }
 
@@ -84,15 +84,15 @@ bool MatchClient::find_match() {
       if (seen.size() > 1) {
         std::string names;
         for (const auto& [id, s] : seen) names += (names.empty() ? "" : ", ") + id;
-        throw NetError("several matches are announced (" + names + "): say which with --match");
+        throw net::NetError("several matches are announced (" + names + "): say which with --match");
       }
       pick = seen.begin()->first;
     }
     if (!pick.empty()) {
       const Seen& s = seen[pick];
       if (s.protocol != kenka_net_kProtocolVersion) {
-        throw NetError("match " + pick + " speaks protocol " + std::to_string(s.protocol) + "; this client speaks " +
-                       std::to_string(kenka_net_kProtocolVersion));
+        throw net::NetError("match " + pick + " speaks protocol " + std::to_string(s.protocol) +
+                            "; this client speaks " + std::to_string(kenka_net_kProtocolVersion));
       }
       match_id_ = pick;
       incarnation_ = s.incarnation;
@@ -107,11 +107,12 @@ bool MatchClient::find_match() {
       if (!set_.match_id.empty() && !seen.empty()) {
         std::string names;
         for (const auto& [id, s] : seen) names += (names.empty() ? "" : ", ") + id;
-        throw NetError("no match '" + set_.match_id + "' on domain " + std::to_string(set_.domain) +
-                       " (announced: " + names + ")");
+        throw net::NetError("no match '" + set_.match_id + "' on domain " + std::to_string(set_.domain) +
+                            " (announced: " + names + ")");
       }
-      throw NetError("no match announced on domain " + std::to_string(set_.domain) + " within " +
-                     std::to_string(static_cast<int>(set_.find_timeout_s)) + " s (is `kenka host` running there?)");
+      throw net::NetError("no match announced on domain " + std::to_string(set_.domain) + " within " +
+                          std::to_string(static_cast<int>(set_.find_timeout_s)) +
+                          " s (is `kenka host` running there?)");
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
@@ -124,11 +125,11 @@ void MatchClient::join() {
   world_ = std::make_unique<WorldView>(config_text_, aero_);
   std::mt19937_64 rng(std::random_device{}());
   kenka_net_JoinRequest req{};
-  put(req.match_id, match_id_);
+  net::put(req.match_id, match_id_);
   req.nonce = rng();
   req.protocol = kenka_net_kProtocolVersion;
-  put(req.name, set_.name);
-  put(req.client_kind, set_.kind);
+  net::put(req.name, set_.name);
+  net::put(req.client_kind, set_.kind);
   req.rejoin_token = set_.rejoin_token;
   req.rejoin_player = static_cast<std::int16_t>(set_.rejoin_player);
   // The host's reader may not have matched ours yet: wait for the match, then ask (again now
@@ -139,7 +140,7 @@ void MatchClient::join() {
     dds_publication_matched_status_t st;
     dds_get_publication_matched_status(req_w_, &st);
     if (st.current_count > 0 && Clock::now() - asked > std::chrono::seconds(1)) {
-      check(dds_write(req_w_, &req), "sending the join request");
+      net::check(dds_write(req_w_, &req), "sending the join request");
       asked = Clock::now();
     }
     bool got = false;
@@ -156,25 +157,25 @@ void MatchClient::join() {
     });
     if (got) break;
     if (std::chrono::duration<double>(Clock::now() - t0).count() > set_.find_timeout_s) {
-      throw NetError("no reply from the host of match " + match_id_ + " within " +
-                     std::to_string(static_cast<int>(set_.find_timeout_s)) + " s");
+      throw net::NetError("no reply from the host of match " + match_id_ + " within " +
+                          std::to_string(static_cast<int>(set_.find_timeout_s)) + " s");
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
-  if (!why_.empty()) throw NetError("match " + match_id_ + " refused to let us join: " + why_);
+  if (!why_.empty()) throw net::NetError("match " + match_id_ + " refused to let us join: " + why_);
   if (player_ >= 0) {
-    input_w_ = make_writer(participant_.get(), topics_.input, QosKind::InputWriter);
-    const std::string part = player_partition(match_id_, player_);
+    input_w_ = net::make_writer(participant_.get(), topics_.input, net::QosKind::InputWriter);
+    const std::string part = net::player_partition(match_id_, player_);
     dds_qos_t* q = dds_create_qos();
     dds_qset_partition1(q, part.c_str());
-    const dds_entity_t sub = check(dds_create_subscriber(participant_.get(), q, nullptr), "creating a subscriber");
+    const dds_entity_t sub = net::check(dds_create_subscriber(participant_.get(), q, nullptr), "creating a subscriber");
     dds_delete_qos(q);
-    haptic_r_ = make_reader(sub, topics_.haptic, QosKind::Haptic);
+    haptic_r_ = net::make_reader(sub, topics_.haptic, net::QosKind::Haptic);
     // A player's snapshots come in its own stream, within its budget (docs/protocol.md): the
     // public one is not needed any more.
-    const dds_entity_t own = make_reader(sub, topics_.snapshot, QosKind::Snapshot);
-    const dds_entity_t cond = check(dds_create_readcondition(own, DDS_ANY_STATE), "creating a read condition");
-    check(dds_waitset_attach(waitset_, cond, own), "attaching a read condition");
+    const dds_entity_t own = net::make_reader(sub, topics_.snapshot, net::QosKind::Snapshot);
+    const dds_entity_t cond = net::check(dds_create_readcondition(own, DDS_ANY_STATE), "creating a read condition");
+    net::check(dds_waitset_attach(waitset_, cond, own), "attaching a read condition");
     dds_delete(snap_r_);
     snap_r_ = own;
   }
@@ -195,13 +196,13 @@ bool MatchClient::poll() {
       ++rejected_snapshots_;
       return;
     }
-    snapshot_bytes_ += snapshot_payload_bytes(s);
+    snapshot_bytes_ += net::snapshot_payload_bytes(s);
     if (s.tick > last_snapshot_tick_) {
       last_snapshot_tick_ = s.tick;
       last_snapshot_at_ = Clock::now();
       tick_clock_.add(last_snapshot_at_, s.sent_us, s.tick);
     }
-    const KiteView* own = player_ >= 0 ? world_->last().kite_of(player_) : nullptr;
+    const net::KiteView* own = player_ >= 0 ? world_->last().kite_of(player_) : nullptr;
     if (own && world_->last().tick == s.tick) {
       const int age = own->input_age;
       if (age >= 0 && s.tick >= 1u + age) {
@@ -240,7 +241,7 @@ bool MatchClient::poll() {
                  // Writer's clock to ours: meaningful where both run on one machine (the bench).
                  1e-6 * static_cast<double>(dds_time() - info.source_timestamp)};
       ++haptic_feeds_;
-      haptic_bytes_ += haptic_feed_bytes(strnlen(h.match_id, sizeof h.match_id));
+      haptic_bytes_ += net::haptic_feed_bytes(strnlen(h.match_id, sizeof h.match_id));
     });
   }
   if (restarted) {
@@ -278,14 +279,14 @@ void MatchClient::send(const PlayerInput& in, std::uint64_t tick) {
   while (sent_.size() > 4) sent_.pop_back();
   std::vector<kenka_net_InputFrame> frames(sent_.begin(), sent_.end());
   kenka_net_PlayerInput s{};
-  put(s.match_id, match_id_);
+  net::put(s.match_id, match_id_);
   s.player = static_cast<std::int16_t>(player_);
   s.token = token_;
   s.serial = ++serial_;
   s.frames._buffer = frames.data();
   s.frames._length = s.frames._maximum = static_cast<std::uint32_t>(frames.size());
   s.frames._release = false;
-  check(dds_write(input_w_, &s), "sending an input");
+  net::check(dds_write(input_w_, &s), "sending an input");
   pending_.emplace_back(tick, Clock::now());
   while (pending_.size() > 1000) pending_.pop_front();
 }
@@ -311,4 +312,4 @@ std::uint64_t MatchClient::input_tick() const {
   return host_tick_estimate(input_lead_s() >= 1.0 / tick_hz_);
 }
 
-}  // namespace kenka::net
+}  // namespace kenka::client

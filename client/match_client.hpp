@@ -10,13 +10,13 @@
 #include <string>
 #include <vector>
 
-#include "dds_util.hpp"
+#include "client/tick_clock.hpp"
+#include "client/world_view.hpp"
 #include "kenka/fight.hpp"
-#include "tick_clock.hpp"
-#include "topics.hpp"
-#include "world_view.hpp"
+#include "protocol/dds_util.hpp"
+#include "protocol/topics.hpp"
 
-namespace kenka::net {
+namespace kenka::client {
 
 struct ClientSettings {
   std::string match_id;  // empty: the only match announced
@@ -106,7 +106,7 @@ class MatchClient {
   bool running() const { return phase_ == kenka_net_RUNNING; }
   // For tools that speak the protocol beyond this class (the tests' rogue client).
   dds_entity_t participant() const { return participant_.get(); }
-  const Topics& topics() const { return topics_; }
+  const net::Topics& topics() const { return topics_; }
 
   // Input-to-snapshot latency: for each input tick sent, the time until a snapshot showed the
   // host had applied it (ms).
@@ -120,8 +120,8 @@ class MatchClient {
   bool find_match();
   ClientSettings set_;
   const AeroTable& aero_;
-  Owned participant_;
-  Topics topics_;
+  net::Owned participant_;
+  net::Topics topics_;
   dds_entity_t waitset_ = 0;
   dds_entity_t ann_r_ = 0, req_w_ = 0, reply_r_ = 0, input_w_ = 0, snap_r_ = 0, event_r_ = 0, haptic_r_ = 0;
   std::string match_id_, config_text_, why_;
@@ -144,4 +144,4 @@ class MatchClient {
   std::uint64_t snapshot_bytes_ = 0, haptic_bytes_ = 0, rejected_snapshots_ = 0;
 };
 
-}  // namespace kenka::net
+}  // namespace kenka::client

@@ -1,10 +1,10 @@
-#include "play_loop.hpp"
+#include "client/play_loop.hpp"
 
 #include <algorithm>
 #include <chrono>
 #include <thread>
 
-namespace kenka::net {
+namespace kenka::client {
 
 double percentile(std::vector<double> v, double p) {
   if (v.empty()) return 0.0;
@@ -88,4 +88,4 @@ PlaySummary play(MatchClient& c, const Controller& controller, const std::atomic
   return out;
 }
 
-}  // namespace kenka::net
+}  // namespace kenka::client

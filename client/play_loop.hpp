@@ -8,9 +8,9 @@
 #include <string>
 #include <vector>
 
-#include "match_client.hpp"
+#include "client/match_client.hpp"
 
-namespace kenka::net {
+namespace kenka::client {
 
 // Chooses the input the client sends for `tick` (the tick the host is about to step).
 using Controller = std::function<PlayerInput(const Model& model, const State& state, int player, std::uint64_t tick)>;
@@ -40,4 +40,4 @@ double percentile(std::vector<double> v, double p);
 PlaySummary play(MatchClient& client, const Controller& controller, const std::atomic<bool>& stop,
                  const PlayHooks& hooks, double leave_after_s = 0.0);
 
-}  // namespace kenka::net
+}  // namespace kenka::client

@@ -1,9 +1,9 @@
-#include "tick_clock.hpp"
+#include "client/tick_clock.hpp"
 
 #include <algorithm>
 #include <cmath>
 
-namespace kenka::net {
+namespace kenka::client {
 
 void TickClock::add(Clock::time_point arrival, std::uint32_t sent_us, std::uint64_t tick) {
   const double before_s = 1e-6 * sent_us + period_s_ * static_cast<double>(tick == 0 ? 0 : tick - 1);
@@ -47,4 +47,4 @@ void TickClock::note_input(bool in_time, Clock::time_point now) {
   window_began_ = now;
 }
 
-}  // namespace kenka::net
+}  // namespace kenka::client

@@ -8,7 +8,7 @@
 #include <cstdint>
 #include <deque>
 
-namespace kenka::net {
+namespace kenka::client {
 
 class TickClock {
  public:
@@ -63,4 +63,4 @@ class TickClock {
   std::deque<Clock::time_point> zero_;  // tick 0's start by each of the newest snapshots
 };
 
-}  // namespace kenka::net
+}  // namespace kenka::client

@@ -1,17 +1,17 @@
-#include "world_view.hpp"
+#include "client/world_view.hpp"
 
 #include <algorithm>
 
 #include "kenka/replay.hpp"
 
-namespace kenka::net {
+namespace kenka::client {
 
 WorldView::WorldView(const std::string& config_text, const AeroTable& aero) {
   MatchConfig c = config_from_text(config_text, "the host's announced config", arena_ref_);
   // The client's wind is not simulated (the snapshots say what the kites do): no spin-up.
   c.wind_spinup_s = 0.0;
   match_ = make_match(c, aero);
-  origin_ = quantisation_origin(c.arena.size_m);
+  origin_ = net::quantisation_origin(c.arena.size_m);
   tracks_.resize(players());
 }
 
@@ -39,14 +39,14 @@ void fill_chain(ChainState& c, const std::vector<Vec3>& pts, double length_m) {
 
 std::string WorldView::apply(const kenka_net_Snapshot& s) {
   if (snapshots_ > 0 && s.tick <= last_.tick) return "";  // an old one, overtaken
-  SnapshotView v;
+  net::SnapshotView v;
   try {
-    v = decode_snapshot(s, origin_, players());
+    v = net::decode_snapshot(s, origin_, players());
   } catch (const std::exception& e) {
     return e.what();
   }
   State& st = match_.state;
-  for (const KiteView& k : v.kites) {
+  for (const net::KiteView& k : v.kites) {
     const int i = k.player;
     Track& tr = tracks_[i];
     FlierState& f = st.fliers[i];
@@ -74,7 +74,7 @@ std::string WorldView::apply(const kenka_net_Snapshot& s) {
   }
   for (int i = 0; i < static_cast<int>(v.score.size()) && i < static_cast<int>(st.progress.score.size()); ++i)
     st.progress.score[i] = v.score[i];
-  for (const ChainView& c : v.chains) {
+  for (const net::ChainView& c : v.chains) {
     FlierState& f = st.fliers[c.player];
     const Track& tr = tracks_[c.player];
     if (c.chain == 0) {
@@ -92,19 +92,19 @@ std::string WorldView::apply(const kenka_net_Snapshot& s) {
   return "";
 }
 
-KiteView WorldView::kite_at(int player, double tick) const {
+net::KiteView WorldView::kite_at(int player, double tick) const {
   if (player < 0 || player >= static_cast<int>(tracks_.size()) || !tracks_[player].have) {
-    KiteView k;
+    net::KiteView k;
     k.player = player;
     return k;
   }
   const Track& tr = tracks_[player];
-  const KiteView& a = tr.prev;
-  const KiteView& b = tr.last;
+  const net::KiteView& a = tr.prev;
+  const net::KiteView& b = tr.last;
   if (tr.last_tick == tr.prev_tick) return b;
   const double u = std::clamp(
       (tick - static_cast<double>(tr.prev_tick)) / static_cast<double>(tr.last_tick - tr.prev_tick), 0.0, 1.0);
-  KiteView k = u < 0.5 ? a : b;
+  net::KiteView k = u < 0.5 ? a : b;
   k.body = a.body + u * (b.body - a.body);
   k.hand = a.hand + u * (b.hand - a.hand);
   k.kite = a.kite + u * (b.kite - a.kite);
@@ -115,4 +115,4 @@ KiteView WorldView::kite_at(int player, double tick) const {
   return k;
 }
 
-}  // namespace kenka::net
+}  // namespace kenka::client

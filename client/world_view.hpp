@@ -8,9 +8,9 @@
 #include <string>
 
 #include "kenka/match.hpp"
-#include "snapshot_codec.hpp"
+#include "protocol/snapshot_codec.hpp"
 
-namespace kenka::net {
+namespace kenka::client {
 
 class WorldView {
  public:
@@ -28,27 +28,27 @@ class WorldView {
   int players() const { return static_cast<int>(match_.state.fliers.size()); }
   bool has_snapshot() const { return snapshots_ > 0; }
   std::uint64_t snapshots() const { return snapshots_; }
-  const SnapshotView& last() const { return last_; }
+  const net::SnapshotView& last() const { return last_; }
   // Player i's kite as last sent (a default KiteView until one came), and the tick it is of.
-  const KiteView& kite(int player) const { return tracks_.at(player).last; }
+  const net::KiteView& kite(int player) const { return tracks_.at(player).last; }
   std::uint64_t kite_tick(int player) const { return tracks_.at(player).last_tick; }
 
   // Player i's kite at `tick` (fractional), interpolated between its last two samples
   // (position and velocity linearly, attitude by slerp), held at the ends.
-  KiteView kite_at(int player, double tick) const;
+  net::KiteView kite_at(int player, double tick) const;
 
  private:
   Match match_;
   std::string arena_ref_;
   Vec3 origin_;
   struct Track {
-    KiteView prev, last;
+    net::KiteView prev, last;
     std::uint64_t prev_tick = 0, last_tick = 0;
     bool have = false;
   };
   std::vector<Track> tracks_;
-  SnapshotView last_;
+  net::SnapshotView last_;
   std::uint64_t snapshots_ = 0;
 };
 
-}  // namespace kenka::net
+}  // namespace kenka::client

@@ -1,9 +1,9 @@
-#include "input_gate.hpp"
+#include "server/input_gate.hpp"
 
 #include <algorithm>
 #include <cmath>
 
-namespace kenka::net {
+namespace kenka::server {
 
 InputGate::InputGate(int players, int tick_hz, double flood_factor)
     : slots_(static_cast<std::size_t>(std::max(players, 0))),
@@ -125,4 +125,4 @@ void InputGate::forget_before(std::uint64_t tick) {
   }
 }
 
-}  // namespace kenka::net
+}  // namespace kenka::server

@@ -11,7 +11,7 @@
 
 #include "kenka/fight.hpp"
 
-namespace kenka::net {
+namespace kenka::server {
 
 struct GateCounters {
   std::uint64_t accepted_samples = 0, accepted_frames = 0;
@@ -82,4 +82,4 @@ class InputGate {
   GateCounters counters_;
 };
 
-}  // namespace kenka::net
+}  // namespace kenka::server

@@ -1,4 +1,4 @@
-#include "match_host.hpp"
+#include "server/match_host.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -13,16 +13,16 @@
 #include <stdexcept>
 #include <thread>
 
-#include "dds_util.hpp"
-#include "input_gate.hpp"
 #include "kenka/bots.hpp"
 #include "kenka/replay.hpp"
-#include "send_pacer.hpp"
-#include "snapshot_codec.hpp"
-#include "snapshot_planner.hpp"
-#include "topics.hpp"
+#include "protocol/dds_util.hpp"
+#include "protocol/snapshot_codec.hpp"
+#include "protocol/snapshot_planner.hpp"
+#include "protocol/topics.hpp"
+#include "server/input_gate.hpp"
+#include "server/send_pacer.hpp"
 
-namespace kenka::net {
+namespace kenka::server {
 
 namespace {
 
@@ -93,8 +93,8 @@ struct MatchHost::Impl {
   std::mt19937_64 token_rng;
   std::string config_text;  // as announced; the players' names go in at the start
 
-  Owned participant;
-  Topics topics;
+  net::Owned participant;
+  net::Topics topics;
   dds_entity_t ann_w = 0, reply_w = 0, snap_w = 0, event_w = 0, join_r = 0, input_r = 0;
   std::vector<dds_entity_t> haptic_w, player_snap_w;
   dds_listener_t* listener = nullptr;
@@ -110,9 +110,9 @@ struct MatchHost::Impl {
   Clock::time_point t0;
   Clock::time_point tick_began;  // when this tick's work began: the snapshots say how long after it they left
   std::unique_ptr<ReplayWriter> writer;
-  SnapshotBuffers snap;
-  SnapshotPlanner public_plan{-1, 60};
-  std::vector<SnapshotPlanner> player_plan;
+  net::SnapshotBuffers snap;
+  net::SnapshotPlanner public_plan{-1, 60};
+  std::vector<net::SnapshotPlanner> player_plan;
   SendPacer pacer{1.0 / 120};
   std::vector<int> input_age;
   std::map<std::pair<int, int>, std::uint64_t> last_contact;
@@ -127,7 +127,7 @@ struct MatchHost::Impl {
     match = make_match(set.config, aero);
     match.model.wind.solver.threads = set.threads;
     match.model.wind.run_ahead = set.threads >= 2;  // the wind off the tick, on the other core
-    origin = quantisation_origin(set.config.arena.size_m);
+    origin = net::quantisation_origin(set.config.arena.size_m);
     for (const PlayerConfig& p : set.config.players) {
       Slot sl;
       sl.name = p.name;
@@ -141,7 +141,7 @@ struct MatchHost::Impl {
     input_age.assign(slots.size(), -1);
     for (std::size_t i = 0; i < slots.size(); ++i) player_plan.emplace_back(static_cast<int>(i), set.snapshot_hz);
     pacer = SendPacer(1.0 / set.tick_hz);
-    public_plan = SnapshotPlanner(-1, public_hz());
+    public_plan = net::SnapshotPlanner(-1, public_hz());
     incarnation = token_rng();
     config_text = config_to_text(set.config, set.arena_ref);
   }
@@ -154,7 +154,7 @@ struct MatchHost::Impl {
 
   // Bytes a snapshot may take in a player's stream: the budget less the haptic feed beside it.
   std::size_t player_budget_bytes() const {
-    const double b = set.budget_kbit_s * 1000.0 / 8.0 / set.snapshot_hz - haptic_feed_bytes(set.match_id.size());
+    const double b = set.budget_kbit_s * 1000.0 / 8.0 / set.snapshot_hz - net::haptic_feed_bytes(set.match_id.size());
     return static_cast<std::size_t>(std::max(0.0, b));
   }
   std::size_t public_budget_bytes() const {
@@ -163,8 +163,8 @@ struct MatchHost::Impl {
 
   void check_budget() {
     const auto need = [&](int viewer, int hz, std::size_t have, const char* what) {
-      const std::size_t min =
-          SnapshotPlanner::min_budget_bytes(static_cast<int>(set.config.players.size()), viewer, set.match_id.size());
+      const std::size_t min = net::SnapshotPlanner::min_budget_bytes(static_cast<int>(set.config.players.size()),
+                                                                     viewer, set.match_id.size());
       if (have >= min) return;
       throw std::invalid_argument("--budget " + std::to_string(static_cast<int>(set.budget_kbit_s)) +
                                   " kbit/s leaves " + std::to_string(have) + " bytes for each of " + what + " at " +
@@ -173,7 +173,7 @@ struct MatchHost::Impl {
     };
     need(0, set.snapshot_hz, player_budget_bytes(), "a player's snapshots");
     const int players = static_cast<int>(set.config.players.size());
-    const std::size_t public_min = SnapshotPlanner::min_budget_bytes(players, -1, set.match_id.size());
+    const std::size_t public_min = net::SnapshotPlanner::min_budget_bytes(players, -1, set.match_id.size());
     public_hz_ = 0;
     for (int hz = std::min(set.snapshot_hz, 60); hz >= 1 && public_hz_ == 0; --hz) {
       if (set.tick_hz % hz == 0 && set.budget_kbit_s * 1000.0 / 8.0 / hz >= static_cast<double>(public_min))
@@ -213,25 +213,25 @@ struct MatchHost::Impl {
   }
 
   void open() {
-    participant = Owned(make_participant(set.domain));
-    topics = make_topics(participant.get());
-    ann_w = make_writer(participant.get(), topics.announcement, QosKind::Announcement);
-    reply_w = make_writer(participant.get(), topics.join_reply, QosKind::Join);
-    snap_w = make_writer(participant.get(), topics.snapshot, QosKind::Snapshot);
-    event_w = make_writer(participant.get(), topics.event, QosKind::Event);
-    join_r = make_reader(participant.get(), topics.join_request, QosKind::Join);
+    participant = net::Owned(net::make_participant(set.domain));
+    topics = net::make_topics(participant.get());
+    ann_w = net::make_writer(participant.get(), topics.announcement, net::QosKind::Announcement);
+    reply_w = net::make_writer(participant.get(), topics.join_reply, net::QosKind::Join);
+    snap_w = net::make_writer(participant.get(), topics.snapshot, net::QosKind::Snapshot);
+    event_w = net::make_writer(participant.get(), topics.event, net::QosKind::Event);
+    join_r = net::make_reader(participant.get(), topics.join_request, net::QosKind::Join);
     listener = dds_create_listener(this);
     dds_lset_liveliness_changed(listener, on_liveliness);
     dds_lset_subscription_matched(listener, on_matched);
-    input_r = make_reader(participant.get(), topics.input, QosKind::InputReader, listener);
+    input_r = net::make_reader(participant.get(), topics.input, net::QosKind::InputReader, listener);
     for (std::size_t i = 0; i < slots.size(); ++i) {
-      const std::string part = player_partition(set.match_id, static_cast<int>(i));
+      const std::string part = net::player_partition(set.match_id, static_cast<int>(i));
       dds_qos_t* q = dds_create_qos();
       dds_qset_partition1(q, part.c_str());
-      const dds_entity_t pub = check(dds_create_publisher(participant.get(), q, nullptr), "creating a publisher");
+      const dds_entity_t pub = net::check(dds_create_publisher(participant.get(), q, nullptr), "creating a publisher");
       dds_delete_qos(q);
-      haptic_w.push_back(make_writer(pub, topics.haptic, QosKind::Haptic));
-      player_snap_w.push_back(make_writer(pub, topics.snapshot, QosKind::Snapshot));
+      haptic_w.push_back(net::make_writer(pub, topics.haptic, net::QosKind::Haptic));
+      player_snap_w.push_back(net::make_writer(pub, topics.snapshot, net::QosKind::Snapshot));
     }
   }
 
@@ -241,10 +241,10 @@ struct MatchHost::Impl {
 
   void announce() {
     kenka_net_Announcement a{};
-    put(a.match_id, set.match_id);
+    net::put(a.match_id, set.match_id);
     a.protocol = kenka_net_kProtocolVersion;
     a.incarnation = incarnation;
-    put(a.arena, set.config.arena.name);
+    net::put(a.arena, set.config.arena.name);
     a.phase = phase;
     a.slots = static_cast<std::uint16_t>(slots.size());
     a.free_slots = static_cast<std::uint16_t>(free_slots());
@@ -255,38 +255,38 @@ struct MatchHost::Impl {
     a.config = config_text.data();
     std::vector<kenka_net_SlotInfo> info(slots.size());
     for (std::size_t i = 0; i < slots.size(); ++i) {
-      put(info[i].name, slots[i].joined ? slots[i].name : std::string());
+      net::put(info[i].name, slots[i].joined ? slots[i].name : std::string());
       info[i].bot = slots[i].bot;
       info[i].connected = slots[i].connected;
       info[i].team = static_cast<std::int16_t>(set.config.players[i].team);
-      put(info[i].kite, set.config.players[i].kite);
+      net::put(info[i].kite, set.config.players[i].kite);
     }
     a.players._buffer = info.data();
     a.players._length = a.players._maximum = static_cast<std::uint32_t>(info.size());
     a.players._release = false;
-    check(dds_write(ann_w, &a), "writing the announcement");
+    net::check(dds_write(ann_w, &a), "writing the announcement");
   }
 
   void publish_event(std::uint64_t tick, kenka_net_EventKind kind, int player, int other, double height_m,
                      const std::string& text) {
     kenka_net_MatchEvent e{};
-    put(e.match_id, set.match_id);
+    net::put(e.match_id, set.match_id);
     e.seq = event_seq++;
     e.tick = tick;
     e.kind = kind;
     e.player = static_cast<std::int16_t>(player);
     e.other = static_cast<std::int16_t>(other);
     e.height_m = static_cast<float>(height_m);
-    put(e.text, text);
-    check(dds_write(event_w, &e), "writing an event");
+    net::put(e.text, text);
+    net::check(dds_write(event_w, &e), "writing an event");
   }
 
   std::string owner_of(dds_instance_handle_t h, dds_entity_t reader) {
     auto it = writer_owner.find(h);
     if (it != writer_owner.end()) return it->second;
     dds_guid_t g;
-    if (!writer_participant(reader, h, g)) return std::string();
-    return writer_owner[h] = guid_text(g);
+    if (!net::writer_participant(reader, h, g)) return std::string();
+    return writer_owner[h] = net::guid_text(g);
   }
 
   void handle_joins() {
@@ -300,15 +300,15 @@ struct MatchHost::Impl {
         const auto* r = static_cast<const kenka_net_JoinRequest*>(samples[k]);
         if (std::strncmp(r->match_id, set.match_id.c_str(), sizeof r->match_id) != 0) continue;  // another match's
         dds_guid_t g;
-        if (!writer_participant(join_r, infos[k].publication_handle, g)) continue;
-        const std::string who = guid_text(g);
+        if (!net::writer_participant(join_r, infos[k].publication_handle, g)) continue;
+        const std::string who = net::guid_text(g);
         const auto key = std::make_pair(who, r->nonce);
         if (auto it = replies.find(key); it != replies.end()) {  // a repeated request: the same answer
-          check(dds_write(reply_w, &it->second), "writing a join reply");
+          net::check(dds_write(reply_w, &it->second), "writing a join reply");
           continue;
         }
         kenka_net_JoinReply reply{};
-        put(reply.match_id, set.match_id);
+        net::put(reply.match_id, set.match_id);
         reply.nonce = r->nonce;
         reply.incarnation = incarnation;
         reply.player = -1;
@@ -371,12 +371,12 @@ struct MatchHost::Impl {
           publish_event(match.state.tick, kenka_net_JOINED, player, -1, 0.0, s.name);
           announce();
         } else if (!reply.accepted) {
-          put(reply.reason, why);
+          net::put(reply.reason, why);
           note("refused: " + (name.empty() ? std::string("a client") : name) + ": " + why,
                "{\"event\":\"refused\",\"name\":\"" + json_escape(name) + "\",\"why\":\"" + json_escape(why) + "\"}");
         }
         replies[key] = reply;
-        check(dds_write(reply_w, &reply), "writing a join reply");
+        net::check(dds_write(reply_w, &reply), "writing a join reply");
       }
       dds_return_loan(join_r, samples, n);
     }
@@ -518,14 +518,14 @@ struct MatchHost::Impl {
     const Vec3 wind =
         match.model.wind.has_grid ? sample_wind(match.model.wind.grid, st.wind, centre) : match.model.wind.velocity_m_s;
     const double left_s = std::max(0.0, set.config.rules.match_s - st.tick * match.model.dt_s);
-    const auto send = [&](SnapshotPlanner& planner, std::size_t budget, dds_entity_t w) {
-      const SnapshotPlan plan = planner.next(st, set.match_id.size(), budget);
-      encode_snapshot(set.match_id, origin, st, input_age, connected, wind, left_s, plan, snap);
+    const auto send = [&](net::SnapshotPlanner& planner, std::size_t budget, dds_entity_t w) {
+      const net::SnapshotPlan plan = planner.next(st, set.match_id.size(), budget);
+      net::encode_snapshot(set.match_id, origin, st, input_age, connected, wind, left_s, plan, snap);
       const double since_us = std::chrono::duration<double, std::micro>(Clock::now() - tick_began).count();
       snap.sample.sent_us = static_cast<std::uint16_t>(std::clamp(since_us, 0.0, 65535.0));
-      check(dds_write(w, &snap.sample), "writing a snapshot");
+      net::check(dds_write(w, &snap.sample), "writing a snapshot");
       ++stats.snapshots;
-      stats.snapshot_payload_bytes += snapshot_payload_bytes(snap.sample);
+      stats.snapshot_payload_bytes += net::snapshot_payload_bytes(snap.sample);
     };
     if (public_due) send(public_plan, public_budget_bytes(), snap_w);
     if (!players_due) return;
@@ -544,7 +544,7 @@ struct MatchHost::Impl {
       if (slots[i].bot || !slots[i].connected) continue;
       const FlierState& f = st.fliers[i];
       kenka_net_HapticFeed h{};
-      put(h.match_id, set.match_id);
+      net::put(h.match_id, set.match_id);
       h.player = static_cast<std::int16_t>(i);
       h.tick = st.tick;
       h.tension_n = static_cast<float>(hand_tension_n(f));
@@ -557,7 +557,7 @@ struct MatchHost::Impl {
         h.direction[a] = static_cast<float>(d[a]);
       }
       h.input_tick = gate.newest_tick(static_cast<int>(i));
-      check(dds_write(haptic_w[i], &h), "writing a haptic feed");
+      net::check(dds_write(haptic_w[i], &h), "writing a haptic feed");
     }
   }
 
@@ -757,4 +757,4 @@ const HostStats& MatchHost::stats() const {
   return impl_->stats;
 }
 
-}  // namespace kenka::net
+}  // namespace kenka::server

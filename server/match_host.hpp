@@ -11,7 +11,7 @@
 
 #include "kenka/match.hpp"
 
-namespace kenka::net {
+namespace kenka::server {
 
 struct HostSettings {
   std::string match_id;   // the name clients join by
@@ -55,4 +55,4 @@ class MatchHost {
   Impl* impl_;
 };
 
-}  // namespace kenka::net
+}  // namespace kenka::server

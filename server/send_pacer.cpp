@@ -1,8 +1,8 @@
-#include "send_pacer.hpp"
+#include "server/send_pacer.hpp"
 
 #include <algorithm>
 
-namespace kenka::net {
+namespace kenka::server {
 
 SendPacer::SendPacer(double tick_s, std::size_t window, double most)
     : tick_s_(tick_s), most_(most), ring_(std::max<std::size_t>(window, 60), 0.0) {}
@@ -19,4 +19,4 @@ void SendPacer::add(double busy_s) {
   phase_s_ = std::clamp(v[k], 0.0, most_ * tick_s_);
 }
 
-}  // namespace kenka::net
+}  // namespace kenka::server

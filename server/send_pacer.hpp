@@ -11,7 +11,7 @@
 #include <cstddef>
 #include <vector>
 
-namespace kenka::net {
+namespace kenka::server {
 
 class SendPacer {
  public:
@@ -32,4 +32,4 @@ class SendPacer {
   double phase_s_ = 0.0;
 };
 
-}  // namespace kenka::net
+}  // namespace kenka::server

@@ -32,14 +32,15 @@ add_executable(kenka_core_tests
   core/wind_projection_test.cpp
   core/wind_viscosity_test.cpp
 )
-target_include_directories(kenka_core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/core/src)
+# The repository's root ("tests/fixture.hpp") and the core's private headers ("step/stages.hpp").
+target_include_directories(kenka_core_tests PRIVATE ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/core/src)
 target_link_libraries(kenka_core_tests PRIVATE kenka_core fcl GTest::gtest_main)
 target_compile_definitions(kenka_core_tests PRIVATE KENKA_TEST_ASSET_DIR="${PROJECT_SOURCE_DIR}/assets")
 gtest_discover_tests(kenka_core_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "KENKA_ASSETS=${PROJECT_SOURCE_DIR}/assets")
 
 # The bots' trials: whole matches, minutes each (label `trials`; the asan preset skips them).
 add_executable(kenka_trials trials/bot_trials_test.cpp)
-target_include_directories(kenka_trials PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(kenka_trials PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(kenka_trials PRIVATE kenka_core GTest::gtest_main)
 target_compile_definitions(kenka_trials PRIVATE KENKA_TEST_ASSET_DIR="${PROJECT_SOURCE_DIR}/assets")
 gtest_discover_tests(kenka_trials DISCOVERY_TIMEOUT 60 PROPERTIES LABELS trials
@@ -48,6 +49,8 @@ gtest_discover_tests(kenka_trials DISCOVERY_TIMEOUT 60 PROPERTIES LABELS trials
 # The command-line program, run as a user runs it.
 add_test(NAME core.layers COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR}/core/src
   -P ${CMAKE_CURRENT_SOURCE_DIR}/core/layers.cmake)
+add_test(NAME modules.includes COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR}
+  -P ${CMAKE_CURRENT_SOURCE_DIR}/modules.cmake)
 add_test(NAME cli.fly_help COMMAND kenka fly --help)
 set_tests_properties(cli.fly_help PROPERTIES PASS_REGULAR_EXPRESSION "usage: kenka fly")
 add_test(NAME cli.fly_json COMMAND kenka fly --seconds 20 --json)
@@ -79,10 +82,10 @@ endforeach()
 set_tests_properties(cli.wind cli.match cli.replay PROPERTIES ENVIRONMENT "KENKA_ASSETS=${PROJECT_SOURCE_DIR}/assets")
 
 # The protocol, the host's gate and the client's world, without a network (also under ASan).
-add_executable(kenka_net_tests server/input_gate_test.cpp server/snapshot_codec_test.cpp server/snapshot_planner_test.cpp
-  server/send_pacer_test.cpp
+add_executable(kenka_net_tests protocol/snapshot_codec_test.cpp protocol/snapshot_planner_test.cpp
+  server/input_gate_test.cpp server/send_pacer_test.cpp
   client/tick_clock_test.cpp client/world_view_test.cpp)
-target_include_directories(kenka_net_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(kenka_net_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(kenka_net_tests PRIVATE kenka_server kenka_client GTest::gtest_main)
 target_compile_definitions(kenka_net_tests PRIVATE KENKA_TEST_ASSET_DIR="${PROJECT_SOURCE_DIR}/assets")
 gtest_discover_tests(kenka_net_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "KENKA_ASSETS=${PROJECT_SOURCE_DIR}/assets")
@@ -100,7 +103,7 @@ add_executable(kenka_haptics_tests
   client/force_loop_test.cpp
   client/line_end_model_test.cpp
 )
-target_include_directories(kenka_haptics_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(kenka_haptics_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(kenka_haptics_tests PRIVATE kenka_client GTest::gtest_main)
 target_compile_definitions(kenka_haptics_tests PRIVATE KENKA_FAKE_HD="$<TARGET_FILE:fake_hd>"
   KENKA_TEST_ASSET_DIR="${PROJECT_SOURCE_DIR}/assets")
@@ -111,7 +114,7 @@ gtest_discover_tests(kenka_haptics_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRON
 # replays rendered to video and decoded (test_environment.cpp: Mesa's cache and ASan's leak check).
 add_executable(kenka_render_tests client/render/mjpeg_server_test.cpp client/render/renderer_test.cpp
   client/render/replay_render_test.cpp client/render/test_environment.cpp client/render/wind_streaks_test.cpp)
-target_include_directories(kenka_render_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(kenka_render_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(kenka_render_tests PRIVATE kenka_render GTest::gtest_main)
 target_compile_definitions(kenka_render_tests PRIVATE KENKA_TEST_ASSET_DIR="${PROJECT_SOURCE_DIR}/assets"
   KENKA_TEST_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
@@ -125,7 +128,7 @@ target_link_libraries(kenka_mjpeg_reader PRIVATE kenka_render)  # for OpenCV's i
 foreach(t match_with_bot_processes killed_bot rogue_client late_join python_peer haptic_join spectate)
   add_test(NAME net.${t} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/net/${t}.sh)
   set_tests_properties(net.${t} PROPERTIES LABELS net TIMEOUT 300 SKIP_RETURN_CODE 77
-    ENVIRONMENT "KENKA=$<TARGET_FILE:kenka>;FAKE_HD=$<TARGET_FILE:fake_hd>;MJPEG_READER=$<TARGET_FILE:kenka_mjpeg_reader>;MESA_SHADER_CACHE_DISABLE=true;KENKA_ROGUE=$<TARGET_FILE:kenka_rogue>;KENKA_ASSETS=${PROJECT_SOURCE_DIR}/assets;KENKA_IDL=${PROJECT_SOURCE_DIR}/server/idl/kenka.idl;WORK=${CMAKE_CURRENT_BINARY_DIR}/net")
+    ENVIRONMENT "KENKA=$<TARGET_FILE:kenka>;FAKE_HD=$<TARGET_FILE:fake_hd>;MJPEG_READER=$<TARGET_FILE:kenka_mjpeg_reader>;MESA_SHADER_CACHE_DISABLE=true;KENKA_ROGUE=$<TARGET_FILE:kenka_rogue>;KENKA_ASSETS=${PROJECT_SOURCE_DIR}/assets;KENKA_IDL=${PROJECT_SOURCE_DIR}/protocol/kenka.idl;WORK=${CMAKE_CURRENT_BINARY_DIR}/net")
 endforeach()
 # The spectators' test judges the match's tick rate: nothing else runs beside it.
 set_tests_properties(net.spectate PROPERTIES RUN_SERIAL TRUE)

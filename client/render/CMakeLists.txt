@@ -13,7 +13,7 @@ add_library(kenka_render
   video_out.cpp
   wind_streaks.cpp
 )
-target_include_directories(kenka_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(kenka_render PUBLIC ${PROJECT_SOURCE_DIR})  # "client/render/renderer.hpp"
 target_include_directories(kenka_render SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(kenka_render PUBLIC kenka_core OpenGL::EGL OpenGL::OpenGL opencv_core opencv_imgproc
   opencv_imgcodecs opencv_videoio)

@@ -1,4 +1,4 @@
-#include "camera.hpp"
+#include "client/render/camera.hpp"
 
 #include <cmath>
 #include <cstdlib>

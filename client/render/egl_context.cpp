@@ -1,4 +1,4 @@
-#include "egl_context.hpp"
+#include "client/render/egl_context.hpp"
 
 #define GL_GLEXT_PROTOTYPES
 #include <EGL/egl.h>

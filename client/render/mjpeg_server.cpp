@@ -1,4 +1,4 @@
-#include "mjpeg_server.hpp"
+#include "client/render/mjpeg_server.hpp"
 
 #include <arpa/inet.h>
 #include <netinet/in.h>
@@ -12,7 +12,7 @@
 #include <chrono>
 #include <cstring>
 
-#include "egl_context.hpp"
+#include "client/render/egl_context.hpp"
 
 namespace kenka::render {
 

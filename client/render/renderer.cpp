@@ -1,4 +1,4 @@
-#include "renderer.hpp"
+#include "client/render/renderer.hpp"
 
 #define GL_GLEXT_PROTOTYPES
 #include <GL/gl.h>

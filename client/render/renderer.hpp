@@ -9,9 +9,9 @@
 #include <string>
 #include <vector>
 
-#include "camera.hpp"
-#include "egl_context.hpp"
-#include "scene.hpp"
+#include "client/render/camera.hpp"
+#include "client/render/egl_context.hpp"
+#include "client/render/scene.hpp"
 
 namespace kenka::render {
 

@@ -1,11 +1,11 @@
-#include "replay_render.hpp"
+#include "client/render/replay_render.hpp"
 
 #include <chrono>
 #include <cmath>
 
-#include "renderer.hpp"
-#include "video_out.hpp"
-#include "wind_streaks.hpp"
+#include "client/render/renderer.hpp"
+#include "client/render/video_out.hpp"
+#include "client/render/wind_streaks.hpp"
 
 namespace kenka::render {
 

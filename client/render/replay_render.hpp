@@ -5,7 +5,7 @@
 #include <functional>
 #include <string>
 
-#include "camera.hpp"
+#include "client/render/camera.hpp"
 #include "kenka/replay.hpp"
 
 namespace kenka::render {

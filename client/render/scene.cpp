@@ -1,4 +1,4 @@
-#include "scene.hpp"
+#include "client/render/scene.hpp"
 
 #include <algorithm>
 #include <cmath>

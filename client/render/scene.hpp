@@ -9,7 +9,7 @@
 #include <utility>
 #include <vector>
 
-#include "camera.hpp"
+#include "client/render/camera.hpp"
 #include "kenka/kite_design.hpp"
 #include "kenka/match.hpp"
 

@@ -1,9 +1,9 @@
-#include "video_out.hpp"
+#include "client/render/video_out.hpp"
 
 #include <cstdio>
 #include <opencv2/imgcodecs.hpp>
 
-#include "egl_context.hpp"
+#include "client/render/egl_context.hpp"
 
 namespace kenka::render {
 

@@ -1,4 +1,4 @@
-#include "wind_streaks.hpp"
+#include "client/render/wind_streaks.hpp"
 
 #include "kenka/wind_grid.hpp"
 

@@ -1,14 +1,14 @@
 // The force loop between the feed and the device (issue #6): the felt pull follows the kite's
 // (stronger wind, stronger pull; beta_F times the tension), and a cut line, a feed that stops
 // or one that is not a number take the force to zero within 100 ms.
-#include "force_loop.hpp"
+#include "client/force_loop.hpp"
 
 #include <gtest/gtest.h>
 
-#include "fixture.hpp"
 #include "kenka/haptics/sim_device.hpp"
+#include "tests/fixture.hpp"
 
-namespace kenka::net {
+namespace kenka::client {
 namespace {
 
 ForceLoopSettings settings(double beta) {
@@ -128,4 +128,4 @@ TEST(ForceLoop, APullSinceTheAppliedInputIsFeltAtOnce) {
 }
 
 }  // namespace
-}  // namespace kenka::net
+}  // namespace kenka::client

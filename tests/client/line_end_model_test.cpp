@@ -1,17 +1,17 @@
 // The line end the stylus feels: its stiffness through the virtual coupling, a feed blended in
 // without a step, and passivity by Colgate's condition at the 1 kHz servo rate.
-#include "line_end_model.hpp"
+#include "client/line_end_model.hpp"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 
-#include "force_loop.hpp"
+#include "client/force_loop.hpp"
 #include "kenka/haptics/force_safety.hpp"
 #include "kenka/haptics/sim_device.hpp"
 
-namespace kenka::net {
+namespace kenka::client {
 namespace {
 
 LineFeed feed(double tension_n, double stiffness_n_m) {
@@ -120,4 +120,4 @@ TEST(LineEndModel, AboveColgatesBoundTheSameMotionInjectsEnergy) {
 }
 
 }  // namespace
-}  // namespace kenka::net
+}  // namespace kenka::client

@@ -1,13 +1,13 @@
 // The client's view of the host's tick schedule (client/tick_clock.hpp): made from arrivals
 // whose delays are known here, so the start it must find is known exactly.
-#include "tick_clock.hpp"
+#include "client/tick_clock.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cstdint>
 #include <random>
 
-namespace kenka::net {
+namespace kenka::client {
 namespace {
 
 using Clock = TickClock::Clock;
@@ -149,4 +149,4 @@ TEST(TickClock, InputsThatMissTheirTickLengthenTheLeadAndItRelaxesBack) {
 }
 
 }  // namespace
-}  // namespace kenka::net
+}  // namespace kenka::client

@@ -2,14 +2,14 @@
 // older snapshot than the last is ignored, a malformed one refused without changing anything;
 // between two snapshots a kite is interpolated (halfway: the midpoint, and the slerp of the
 // attitudes).
-#include "world_view.hpp"
+#include "client/world_view.hpp"
 
 #include <gtest/gtest.h>
 
-#include "fixture.hpp"
 #include "kenka/replay.hpp"
+#include "tests/fixture.hpp"
 
-namespace kenka::net {
+namespace kenka::client {
 namespace {
 
 // Two players on the pocket arena with 20 m lines; an empty bot name is a person.
@@ -33,28 +33,28 @@ TEST(WorldView, FollowsTheSnapshotsAndInterpolatesBetweenThem) {
   Match host = make_match(c, test::aero());
   WorldView view(config_to_text(c, "pocket"), test::aero());
   ASSERT_EQ(view.players(), 2);
-  const Vec3 origin = quantisation_origin(c.arena.size_m);
-  SnapshotBuffers b;
-  SnapshotPlan ss;  // every kite and chain each time
+  const Vec3 origin = net::quantisation_origin(c.arena.size_m);
+  net::SnapshotBuffers b;
+  net::SnapshotPlan ss;  // every kite and chain each time
   ss.kites = {0, 1};
   Inputs none;
   none.players.resize(2);
   for (int t = 0; t < 120; ++t) step(host.model, host.state, none, host.workspace);
-  ss.chains = chain_order(host.state);
-  encode_snapshot("m", origin, host.state, {}, {}, Vec3::Zero(), 0.0, ss, b);
+  ss.chains = net::chain_order(host.state);
+  net::encode_snapshot("m", origin, host.state, {}, {}, Vec3::Zero(), 0.0, ss, b);
   EXPECT_EQ(view.apply(b.sample), "");
   const Vec3 a = host.state.fliers[0].kite.x;
   const std::uint64_t ta = host.state.tick;
   kenka_net_Snapshot old = b.sample;
   for (int t = 0; t < 12; ++t) step(host.model, host.state, none, host.workspace);
-  encode_snapshot("m", origin, host.state, {}, {}, Vec3::Zero(), 0.0, ss, b);
+  net::encode_snapshot("m", origin, host.state, {}, {}, Vec3::Zero(), 0.0, ss, b);
   EXPECT_EQ(view.apply(b.sample), "");
   const Vec3 bpos = host.state.fliers[0].kite.x;
   EXPECT_EQ(view.state().tick, host.state.tick);
   EXPECT_LE((view.state().fliers[0].kite.x - bpos).norm(), 0.02);
   EXPECT_LE((view.state().fliers[1].line.x.back() - host.state.fliers[1].line.x.back()).norm(), 0.02);
   EXPECT_NEAR(view.state().fliers[1].line.length_m(), host.state.fliers[1].line.length_m(), 0.01);
-  const KiteView mid = view.kite_at(0, 0.5 * (ta + host.state.tick));
+  const net::KiteView mid = view.kite_at(0, 0.5 * (ta + host.state.tick));
   EXPECT_LE((mid.kite - 0.5 * (a + bpos)).norm(), 0.02);
   // An overtaken snapshot changes nothing; a malformed one is refused by name.
   (void)old;
@@ -73,15 +73,15 @@ TEST(WorldView, AKiteMissingFromASnapshotKeepsItsLastAndInterpolatesBetweenItsOw
   const MatchConfig c = two_players("flier", "flier");
   Match host = make_match(c, test::aero());
   WorldView view(config_to_text(c, "pocket"), test::aero());
-  const Vec3 origin = quantisation_origin(c.arena.size_m);
-  SnapshotBuffers b;
+  const Vec3 origin = net::quantisation_origin(c.arena.size_m);
+  net::SnapshotBuffers b;
   Inputs none;
   none.players.resize(2);
   auto send = [&](std::vector<int> kites) {
-    SnapshotPlan p;
+    net::SnapshotPlan p;
     p.kites = std::move(kites);
     p.score = false;
-    encode_snapshot("m", origin, host.state, {}, {}, Vec3::Zero(), 0.0, p, b);
+    net::encode_snapshot("m", origin, host.state, {}, {}, Vec3::Zero(), 0.0, p, b);
     EXPECT_EQ(view.apply(b.sample), "");
   };
   for (int t = 0; t < 120; ++t) step(host.model, host.state, none, host.workspace);
@@ -104,4 +104,4 @@ TEST(WorldView, AKiteMissingFromASnapshotKeepsItsLastAndInterpolatesBetweenItsOw
 }
 
 }  // namespace
-}  // namespace kenka::net
+}  // namespace kenka::client

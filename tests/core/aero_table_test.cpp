@@ -7,8 +7,8 @@
 
 #include <gtest/gtest.h>
 
-#include "fixture.hpp"
 #include "kenka/asset_error.hpp"
+#include "tests/fixture.hpp"
 
 namespace kenka {
 namespace {

@@ -6,8 +6,8 @@
 
 #include <cmath>
 
-#include "fixture.hpp"
 #include "kenka/asset_error.hpp"
+#include "tests/fixture.hpp"
 
 namespace kenka {
 namespace {

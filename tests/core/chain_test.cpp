@@ -10,8 +10,8 @@
 #include <cmath>
 #include <vector>
 
-#include "fixture.hpp"
 #include "step/stages.hpp"
+#include "tests/fixture.hpp"
 
 namespace kenka {
 namespace {

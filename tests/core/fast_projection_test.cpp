@@ -8,8 +8,8 @@
 
 #include <algorithm>
 
-#include "fixture.hpp"
 #include "kenka/chain.hpp"
+#include "tests/fixture.hpp"
 
 namespace kenka {
 namespace {

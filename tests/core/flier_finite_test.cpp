@@ -6,8 +6,8 @@
 #include <cmath>
 #include <limits>
 
-#include "fixture.hpp"
 #include "step/stages.hpp"
+#include "tests/fixture.hpp"
 
 namespace kenka::detail {
 namespace {

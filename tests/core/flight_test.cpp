@@ -8,9 +8,9 @@
 
 #include <cmath>
 
-#include "fixture.hpp"
 #include "kenka/rng.hpp"
 #include "kenka/spar_bending.hpp"
+#include "tests/fixture.hpp"
 
 namespace kenka {
 namespace {

@@ -4,8 +4,8 @@
 
 #include <gtest/gtest.h>
 
-#include "fixture.hpp"
 #include "kenka/asset_error.hpp"
+#include "tests/fixture.hpp"
 
 namespace kenka {
 namespace {

@@ -8,7 +8,7 @@
 
 #include <cmath>
 
-#include "fixture.hpp"
+#include "tests/fixture.hpp"
 
 namespace kenka {
 namespace {

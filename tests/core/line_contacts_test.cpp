@@ -22,9 +22,9 @@
 #include <limits>
 #include <string>
 
-#include "fixture.hpp"
 #include "kenka/rng.hpp"
 #include "kenka/segment_distance.hpp"
+#include "tests/fixture.hpp"
 
 namespace kenka {
 namespace {

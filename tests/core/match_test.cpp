@@ -7,8 +7,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "fixture.hpp"
 #include "kenka/bots.hpp"
+#include "tests/fixture.hpp"
 
 namespace kenka {
 namespace {

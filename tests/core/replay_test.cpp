@@ -9,8 +9,8 @@
 #include <filesystem>
 #include <fstream>
 
-#include "fixture.hpp"
 #include "kenka/bots.hpp"
+#include "tests/fixture.hpp"
 
 namespace kenka {
 namespace {

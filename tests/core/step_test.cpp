@@ -4,7 +4,7 @@
 
 #include <limits>
 
-#include "fixture.hpp"
+#include "tests/fixture.hpp"
 
 namespace kenka {
 namespace {

@@ -9,9 +9,9 @@
 #include <new>
 #include <vector>
 
-#include "fixture.hpp"
 #include "kenka/bots.hpp"
 #include "kenka/match.hpp"
+#include "tests/fixture.hpp"
 
 namespace {
 std::atomic<bool> g_counting{false};

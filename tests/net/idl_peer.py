@@ -1,6 +1,6 @@
 """A client written with another DDS implementation (the `cyclonedds` package from PyPI, which
 bundles its own libddsc) reads a running match's announcement and snapshots (issue #5). The
-Python types are made from server/idl/kenka.idl itself by the small translator below, so the
+Python types are made from protocol/kenka.idl itself by the small translator below, so the
 test reads the published IDL, not a copy of it.
 
 usage: idl_peer.py IDL DOMAIN MATCH_ID  -> one JSON object on stdout

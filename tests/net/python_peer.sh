@@ -1,6 +1,6 @@
 # A client written with a different DDS implementation speaks the protocol: Python's
 # `cyclonedds` (PyPI, its own libddsc) reads a running match's announcement and snapshots,
-# with types made from server/idl/kenka.idl (issue #5). Skips (exit 77) only where the package
+# with types made from protocol/kenka.idl (issue #5). Skips (exit 77) only where the package
 # cannot be installed.
 TEST=python_peer; D=15
 source "$(dirname "$0")/common.sh"

@@ -11,13 +11,13 @@
 #include <string>
 #include <thread>
 
-#include "dds_util.hpp"
+#include "client/match_client.hpp"
 #include "kenka/scenario.hpp"
-#include "match_client.hpp"
-#include "topics.hpp"
+#include "protocol/dds_util.hpp"
+#include "protocol/topics.hpp"
 
 using namespace kenka;
-using namespace kenka::net;
+using namespace kenka::client;
 using Clock = std::chrono::steady_clock;
 
 namespace {
@@ -31,7 +31,7 @@ kenka_net_PlayerInput input(const std::string& match, int player, std::uint64_t 
   frame->walk_m_s[1] = 0.0f;
   frame->buttons = 0;
   kenka_net_PlayerInput s{};
-  put(s.match_id, match);
+  net::put(s.match_id, match);
   s.player = static_cast<std::int16_t>(player);
   s.token = token;
   s.serial = 1;
@@ -59,7 +59,7 @@ int main(int argc, char** argv) {
   const int domain = std::atoi(argv[1]);
   const int victim = std::atoi(argv[2]);
   try {
-    use_loopback_config_unless_set();
+    net::use_loopback_config_unless_set();
     const AeroTable aero = AeroTable::load(asset_dir() + "/aero/flat_kite.aero");
     ClientSettings cs;
     cs.name = "rogue";
@@ -69,11 +69,11 @@ int main(int argc, char** argv) {
     const std::string match = c.match_id();
     const int me = c.player();
     const std::uint64_t token = c.token();
-    const dds_entity_t w = make_writer(c.participant(), c.topics().input, QosKind::InputWriter);
+    const dds_entity_t w = net::make_writer(c.participant(), c.topics().input, net::QosKind::InputWriter);
     // A second participant that never joined.
-    Owned stranger(make_participant(domain));
-    const Topics st = make_topics(stranger.get());
-    const dds_entity_t w2 = make_writer(stranger.get(), st.input, QosKind::InputWriter);
+    net::Owned stranger(net::make_participant(domain));
+    const net::Topics st = net::make_topics(stranger.get());
+    const dds_entity_t w2 = net::make_writer(stranger.get(), st.input, net::QosKind::InputWriter);
     std::this_thread::sleep_for(std::chrono::milliseconds(500));  // let the host's reader match
     while (!c.running() || !c.world().has_snapshot()) pump(c, 0.05);
     pump(c, 1.0);

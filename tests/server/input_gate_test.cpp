@@ -1,13 +1,13 @@
 // The host's input gate (issue #5, "Trust and bad input"): only the participant that joined as
 // a player, with its token, speaks for it; NaN, out-of-range, stale, future and flooding
 // inputs are counted and never applied; a missed tick repeats the last input.
-#include "input_gate.hpp"
+#include "server/input_gate.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-namespace kenka::net {
+namespace kenka::server {
 namespace {
 
 GateFrame frame(std::uint64_t tick, float reel = 1.0f) {
@@ -86,4 +86,4 @@ TEST(InputGate, AFloodIsCutToTheLimit) {
 }
 
 }  // namespace
-}  // namespace kenka::net
+}  // namespace kenka::server

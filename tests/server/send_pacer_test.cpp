@@ -2,11 +2,11 @@
 // times, so that 99 ticks in 100 send at the same point of their tick; never more than 40 % of
 // a tick (the clients' inputs must still arrive before the next); a spell of slow ticks moves
 // it, and it comes back when they pass.
-#include "send_pacer.hpp"
+#include "server/send_pacer.hpp"
 
 #include <gtest/gtest.h>
 
-namespace kenka::net {
+namespace kenka::server {
 namespace {
 
 TEST(SendPacer, SendsAtThe99thPercentileOfTheRecentBusyTimes) {
@@ -23,4 +23,4 @@ TEST(SendPacer, SendsAtThe99thPercentileOfTheRecentBusyTimes) {
 }
 
 }  // namespace
-}  // namespace kenka::net
+}  // namespace kenka::server

@@ -5,9 +5,9 @@
 
 #include <algorithm>
 
-#include "fixture.hpp"
 #include "kenka/bots.hpp"
 #include "kenka/match.hpp"
+#include "tests/fixture.hpp"
 
 namespace kenka {
 namespace {

@@ -1,6 +1,6 @@
 // Closest points of two segments (Ericson, "Real-Time Collision Detection", 2005, section
 // 5.1.9), and of the two infinite lines through them: for the line-on-line contacts, and for
-// the host's sense of which lines are near a player's (server/protocol/snapshot_planner).
+// the host's sense of which lines are near a player's (protocol/snapshot_planner).
 #pragma once
 
 #include <algorithm>

@@ -1,6 +1,6 @@
 // The spectators' HTTP server on its own: the page, the multipart stream of the newest frames,
 // a missing path, a bad address; and a viewer that never reads does not hold up publishing.
-#include "mjpeg_server.hpp"
+#include "client/render/mjpeg_server.hpp"
 
 #include <arpa/inet.h>
 #include <gtest/gtest.h>
@@ -12,7 +12,7 @@
 #include <string>
 #include <thread>
 
-#include "egl_context.hpp"
+#include "client/render/egl_context.hpp"
 
 namespace kenka::render {
 namespace {

@@ -2,7 +2,7 @@
 // Where the kite's colour, its line, the sky and the ground appear is checked against a pinhole
 // camera computed here independently of the renderer's matrices (u = W/2 + f x/z, f = (H/2) /
 // tan(fov/2)), and the whole frame against a golden image (PSNR, tests/client/render/golden/).
-#include "renderer.hpp"
+#include "client/render/renderer.hpp"
 
 #include <gtest/gtest.h>
 
@@ -11,8 +11,8 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 
-#include "fixture.hpp"
 #include "kenka/scenario.hpp"
+#include "tests/fixture.hpp"
 
 namespace kenka::render {
 namespace {

@@ -1,6 +1,6 @@
 // A replay rendered to video decodes with the frame count and size asked for, and its frames
 // change as the kites move (issue #7).
-#include "replay_render.hpp"
+#include "client/render/replay_render.hpp"
 
 #include <gtest/gtest.h>
 
@@ -8,8 +8,8 @@
 #include <opencv2/core.hpp>
 #include <opencv2/videoio.hpp>
 
-#include "egl_context.hpp"
-#include "fixture.hpp"
+#include "client/render/egl_context.hpp"
+#include "tests/fixture.hpp"
 
 namespace kenka::render {
 namespace {

@@ -1,6 +1,6 @@
 // The wind's streaks: carried exactly with a uniform wind (x + u dt), and a particle that
 // leaves the box comes back on its upwind face.
-#include "wind_streaks.hpp"
+#include "client/render/wind_streaks.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,6 +1,6 @@
-#include "topics.hpp"
+#include "protocol/topics.hpp"
 
-#include "dds_util.hpp"
+#include "protocol/dds_util.hpp"
 
 namespace kenka::net {
 

@@ -5,11 +5,11 @@
 
 #include <string>
 
-#include "kenka.h"
+#include "protocol/kenka.h"
 
 namespace kenka::net {
 
-// Topic names (DDS names; the types are those of server/idl/kenka.idl).
+// Topic names (DDS names; the types are those of protocol/kenka.idl).
 constexpr const char* kAnnouncementTopic = "kenka_announcement";
 constexpr const char* kJoinRequestTopic = "kenka_join_request";
 constexpr const char* kJoinReplyTopic = "kenka_join_reply";

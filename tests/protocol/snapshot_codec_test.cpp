@@ -3,7 +3,7 @@
 // a decoded world is within half a unit of the host's; a chain's sent nodes (every k-th and the
 // last) come back within half its offsets' unit of where they are; the byte count is CDR's, as
 // DDS serialises it; a malformed snapshot is refused with a message naming what is wrong.
-#include "snapshot_codec.hpp"
+#include "protocol/snapshot_codec.hpp"
 
 #include <dds/ddsi/ddsi_serdata.h>
 #include <gtest/gtest.h>
@@ -11,10 +11,10 @@
 #include <cstring>
 #include <type_traits>
 
-#include "dds_util.hpp"
-#include "fixture.hpp"
 #include "kenka/match.hpp"
-#include "topics.hpp"
+#include "protocol/dds_util.hpp"
+#include "protocol/topics.hpp"
+#include "tests/fixture.hpp"
 
 namespace kenka::net {
 namespace {

@@ -8,9 +8,9 @@
 #include <string>
 #include <vector>
 
-#include "kenka.h"
 #include "kenka/math.hpp"
 #include "kenka/world.hpp"
+#include "protocol/kenka.h"
 
 namespace kenka::net {
 

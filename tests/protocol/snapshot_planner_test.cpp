@@ -3,15 +3,15 @@
 // goes in every one (its input-to-snapshot latency is one snapshot), the public stream has every
 // kite in every one; nothing else waits long, the lines less than the tails (Fiedler's priority
 // accumulator, "State Synchronization", gafferongames.com 2015); the score goes when it changes.
-#include "snapshot_planner.hpp"
+#include "protocol/snapshot_planner.hpp"
 
 #include <gtest/gtest.h>
 
 #include <map>
 
-#include "fixture.hpp"
 #include "kenka/match.hpp"
 #include "kenka/segment_distance.hpp"
+#include "tests/fixture.hpp"
 
 namespace kenka::net {
 namespace {

@@ -1,4 +1,4 @@
-#include "dds_util.hpp"
+#include "protocol/dds_util.hpp"
 
 #include <cstdio>
 #include <cstdlib>

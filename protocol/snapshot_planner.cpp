@@ -1,4 +1,4 @@
-#include "snapshot_planner.hpp"
+#include "protocol/snapshot_planner.hpp"
 
 #include <algorithm>
 #include <cmath>

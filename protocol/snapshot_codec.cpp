@@ -1,9 +1,9 @@
-#include "snapshot_codec.hpp"
+#include "protocol/snapshot_codec.hpp"
 
 #include <algorithm>
 #include <cmath>
 
-#include "dds_util.hpp"
+#include "protocol/dds_util.hpp"
 
 namespace kenka::net {
 

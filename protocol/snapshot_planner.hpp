@@ -11,7 +11,7 @@
 #include <map>
 #include <vector>
 
-#include "snapshot_codec.hpp"
+#include "protocol/snapshot_codec.hpp"
 
 namespace kenka::net {
 

@@ -1,0 +1,15 @@
+# The protocol that the host and its clients both speak (docs/protocol.md): kenka.idl, whose C
+# types Cyclone's idlc generates into the build as protocol/kenka.h (BASE_DIR keeps the folder,
+# so it is included by that name), the DDS helpers, the topics and their QoS, the snapshot codec
+# and planner. It depends on the core only, never on server/ or client/.
+idlc_generate(TARGET kenka_idl FILES kenka.idl BASE_DIR ${PROJECT_SOURCE_DIR} WARNINGS no-implicit-extensibility)
+
+add_library(kenka_protocol
+  dds_util.cpp
+  snapshot_codec.cpp
+  snapshot_planner.cpp
+  topics.cpp
+)
+# The repository's root is the include root: "protocol/topics.hpp".
+target_include_directories(kenka_protocol PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(kenka_protocol PUBLIC kenka_core kenka_idl CycloneDDS::ddsc)
