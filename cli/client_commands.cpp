@@ -15,6 +15,7 @@
 #include "client/play_loop.hpp"
 #include "kenka/asset_error.hpp"
 #include "kenka/bots.hpp"
+#include "kenka/fight.hpp"
 #include "kenka/haptics/input_devices.hpp"
 #include "kenka/haptics/phantom_device.hpp"
 #include "kenka/haptics/sim_device.hpp"
@@ -280,7 +281,9 @@ int run_client(const char* who, client::ClientSettings cs, BotKind bot, const Bo
       }
       const haptics::DeviceReading r = loop->latest();
       PlayerInput in;
-      in.workspace_m = (hc.reach * r.position_m).cwiseMax(Vec3::Constant(-0.24)).cwiseMin(Vec3::Constant(0.24));
+      in.workspace_m = (hc.reach * r.position_m)
+                           .cwiseMax(Vec3::Constant(-kWorkspaceClamp_m))
+                           .cwiseMin(Vec3::Constant(kWorkspaceClamp_m));
       in.reel_rate_m_s = (r.buttons & haptics::kButton1)   ? hc.reel_speed_m_s
                          : (r.buttons & haptics::kButton2) ? -hc.reel_speed_m_s
                                                            : 0.0;

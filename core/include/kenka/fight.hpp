@@ -88,6 +88,11 @@ struct PlayerInput {
   std::uint32_t buttons = 0;
 };
 constexpr double kWorkspaceHalf_m = 0.25;  // a device position beyond this is rejected
+// Where a bot's hand and a device's stylus are held before they become an input: 1 cm inside
+// the workspace's half width, so that a hand pushed to the edge stays a valid input, never one
+// beyond kWorkspaceHalf_m that is counted and ignored.
+constexpr double kWorkspaceClamp_m = 0.24;
+static_assert(kWorkspaceClamp_m < kWorkspaceHalf_m);
 
 // Scoring (free-for-all or two teams).
 struct RulesModel {

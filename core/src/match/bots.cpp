@@ -174,7 +174,8 @@ PlayerInput fighter(const Model& m, const State& s, int self, const View& v, con
     in.reel_rate_m_s = std::max(in.reel_rate_m_s, 1.0);
   }
   in.walk_m_s = keep_inside(v, clamp_speed(walk, v.top_speed));
-  in.workspace_m = in.workspace_m.cwiseMax(Vec3::Constant(-0.24)).cwiseMin(Vec3::Constant(0.24));
+  in.workspace_m =
+      in.workspace_m.cwiseMax(Vec3::Constant(-kWorkspaceClamp_m)).cwiseMin(Vec3::Constant(kWorkspaceClamp_m));
   return in;
 }
 
