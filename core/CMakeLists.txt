@@ -14,6 +14,7 @@ add_library(kenka_core
   src/flier/fast_projection.cpp
   src/flier/flier_finite.cpp
   src/flier/ground_contact.cpp
+  src/flier/hand_feel.cpp
   src/flier/integrate.cpp
   src/flier/kite_aerodynamics.cpp
   src/flier/kite_model.cpp

@@ -14,6 +14,7 @@
 #include <thread>
 
 #include "kenka/bots.hpp"
+#include "kenka/hand_feel.hpp"
 #include "kenka/replay.hpp"
 #include "protocol/dds_util.hpp"
 #include "protocol/snapshot_codec.hpp"
@@ -542,19 +543,15 @@ struct MatchHost::Impl {
     if (st.tick % static_cast<std::uint64_t>(std::max(1, set.tick_hz / set.snapshot_hz)) != 0) return;
     for (std::size_t i = 0; i < slots.size(); ++i) {
       if (slots[i].bot || !slots[i].connected) continue;
-      const FlierState& f = st.fliers[i];
       kenka_net_HapticFeed h{};
       net::put(h.match_id, set.match_id);
       h.player = static_cast<std::int16_t>(i);
       h.tick = st.tick;
-      h.tension_n = static_cast<float>(hand_tension_n(f));
-      const double len = std::max(f.line.length_m(), 1.0);
-      h.stiffness_n_m = static_cast<float>(match.model.fliers[i].line.axial_stiffness_n / len);
-      Vec3 d = f.line.x.size() > 1 ? Vec3(f.line.x[1] - f.line.x[0]) : Vec3(0, 0, 1);
-      if (f.line_cut) d = f.remnant.x.size() > 1 ? Vec3(f.remnant.x[1] - f.remnant.x[0]) : d;
-      d = d.norm() > 1e-9 ? Vec3(d.normalized()) : Vec3(0, 0, 1);
+      const HandFeel feel = hand_feel(match.model.fliers[i], st.fliers[i]);
+      h.tension_n = static_cast<float>(feel.tension_n);
+      h.stiffness_n_m = static_cast<float>(feel.stiffness_n_m);
       for (int a = 0; a < 3; ++a) {
-        h.direction[a] = static_cast<float>(d[a]);
+        h.direction[a] = static_cast<float>(feel.direction[a]);
       }
       h.input_tick = gate.newest_tick(static_cast<int>(i));
       net::check(dds_write(haptic_w[i], &h), "writing a haptic feed");

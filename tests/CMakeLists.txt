@@ -7,6 +7,7 @@ add_executable(kenka_core_tests
   core/chain_drag_test.cpp
   core/chain_test.cpp
   core/fast_projection_test.cpp
+  core/hand_feel_test.cpp
   core/joint_projection_test.cpp
   core/flier_finite_test.cpp
   core/flight_test.cpp

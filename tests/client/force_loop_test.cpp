@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include "kenka/hand_feel.hpp"
 #include "kenka/haptics/sim_device.hpp"
 #include "tests/fixture.hpp"
 
@@ -40,10 +41,9 @@ Felt fly_and_feel(double wind_m_s, double beta) {
   for (std::uint64_t tick = 0; tick < ticks; ++tick) {
     test::fly_ticks(sc, f, 1);
     const FlierState& fl = f.state.fliers[0];
-    if (tick % 2 == 0) {  // 60 Hz
-      const Vec3 d = (fl.line.x[1] - fl.line.x[0]).normalized();
-      const double k = f.model.fliers[0].line.axial_stiffness_n / fl.line.length_m();
-      loop.on_feed(hand_tension_n(fl), k, d, tick, tick, tick * sc.dt_s);
+    if (tick % 2 == 0) {  // 60 Hz, what the host feeds
+      const HandFeel feel = hand_feel(f.model.fliers[0], fl);
+      loop.on_feed(feel.tension_n, feel.stiffness_n_m, feel.direction, tick, tick, tick * sc.dt_s);
     }
     // The servo ticks of this 1/120 s.
     for (int ms = 0; ms < 8; ++ms) {
