@@ -1,7 +1,6 @@
 // kenka join and kenka bot: clients of a match host over DDS.
 #include <algorithm>
 #include <atomic>
-#include <chrono>
 #include <csignal>
 #include <cstdio>
 #include <memory>
@@ -11,14 +10,12 @@
 #include "cli/atomic_file.hpp"
 #include "cli/commands.hpp"
 #include "client/force_loop.hpp"
+#include "client/haptic_player.hpp"
 #include "client/match_client.hpp"
 #include "client/play_loop.hpp"
 #include "kenka/asset_error.hpp"
 #include "kenka/bots.hpp"
-#include "kenka/fight.hpp"
-#include "kenka/haptics/input_devices.hpp"
-#include "kenka/haptics/phantom_device.hpp"
-#include "kenka/haptics/sim_device.hpp"
+#include "kenka/haptics/device.hpp"
 #include "kenka/replay.hpp"
 #include "kenka/scenario.hpp"
 #include "protocol/dds_util.hpp"
@@ -131,21 +128,12 @@ const char* kind_text(kenka_net_EventKind k) {
   return "?";
 }
 
-// The haptic path: a device, the force loop between it and the feed, and how its stylus
-// becomes the player's input.
+// The haptic path (client/haptic_player.hpp), and where its force log goes.
 struct HapticChoice {
-  std::string device;  // empty: no device (a bot's plain path)
-  std::string hd_library;
-  double force_scale = 0.012, reach = 1.0, reel_speed_m_s = 1.0;
-  bool legs_auto = true;
+  bool on = false;  // false: no device (a bot's plain path)
+  client::HapticSettings set;
   std::string force_log;
-  int servo_priority = 80;
-  std::string gamepad = "/dev/input/js0";
 };
-
-double steady_s() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
 
 std::string force_loop_json(const client::ForceLoopSummary& f, double transit_p50_ms, double transit_p99_ms) {
   char buf[1024];
@@ -173,20 +161,8 @@ int run_client(const char* who, client::ClientSettings cs, BotKind bot, const Bo
   std::signal(SIGTERM, on_client_signal);
   try {
     // The device first: a missing PHANTOM is said before a slot is taken.
-    std::unique_ptr<haptics::Device> device;
-    haptics::SimDevice* sim = nullptr;
-    if (hc.device == "phantom") {
-      device = std::make_unique<haptics::PhantomDevice>(hc.hd_library);
-    } else if (hc.device == "gamepad") {
-      device = std::make_unique<haptics::GamepadDevice>(hc.gamepad);
-    } else if (hc.device == "keyboard") {
-      device = std::make_unique<haptics::KeyboardDevice>(0);
-    } else if (hc.device == "sim") {
-      auto d = std::make_unique<haptics::SimDevice>();
-      d->set_servo_priority(hc.servo_priority);
-      sim = d.get();
-      device = std::move(d);
-    }
+    std::unique_ptr<client::HapticPlayer> haptic;
+    if (hc.on) haptic = std::make_unique<client::HapticPlayer>(hc.set);
     net::use_loopback_config_unless_set();
     const AeroTable aero = AeroTable::load(asset_dir() + "/aero/flat_kite.aero");
     client::MatchClient client(cs, aero);
@@ -196,42 +172,16 @@ int run_client(const char* who, client::ClientSettings cs, BotKind bot, const Bo
                   client.player(), cs.name.c_str(), client.player(), static_cast<unsigned long long>(client.token()));
       std::fflush(stdout);
     }
-    const double t0 = steady_s();
-    const auto now = [t0] { return steady_s() - t0; };
-    std::unique_ptr<client::ForceLoop> loop;
-    struct StopOnExit {
-      haptics::Device* device = nullptr;
-      ~StopOnExit() {
-        if (device) device->stop();
-      }
-    } stop_device;
-    if (device) {
-      const haptics::DeviceLimits lim = device->limits();
-      client::ForceLoopSettings fs;
-      fs.feel.force_scale = hc.force_scale;
-      const int p = client.player();
-      const auto& gp = client.world().model().ground_players.players;
-      const double match_scale = p >= 0 && p < static_cast<int>(gp.size()) ? gp[p].workspace_scale : 5.0;
-      fs.feel.world_per_device = match_scale * hc.reach;
-      fs.feel.coupling_stiffness_n_m = client::coupling_stiffness_for(lim);
-      fs.feel.blend_s = 1.0 / client.snapshot_hz();
-      fs.safety = haptics::safety_for(lim.max_continuous_force_n);
-      fs.keep_log = !hc.force_log.empty();
-      loop = std::make_unique<client::ForceLoop>(fs);
+    if (haptic) {
+      haptic->start(client);
       if (!json) {
-        std::printf("device: %s; pull %.3f x tension, clamp %.2f N, coupling %.0f N/m\n", device->name().c_str(),
-                    hc.force_scale, fs.safety.clamp_n, fs.feel.coupling_stiffness_n_m);
+        const client::ForceLoopSettings& fs = haptic->loop_settings();
+        std::printf("device: %s; pull %.3f x tension, clamp %.2f N, coupling %.0f N/m\n",
+                    haptic->device().name().c_str(), hc.set.force_scale, fs.safety.clamp_n,
+                    fs.feel.coupling_stiffness_n_m);
         std::fflush(stdout);
       }
-      client::ForceLoop* l = loop.get();
-      l->enable(now());
-      // Stopped before the loop it calls goes (and on any way out of here).
-      stop_device.device = device.get();
-      device->start([l, now](const haptics::DeviceReading& r) { return l->servo(r, now()); });
     }
-    std::vector<double> transit_ms;
-    std::uint64_t feeds_seen = 0;
-    bool cut_told = false;
     const double dt = 1.0 / client.tick_hz();
     client::PlayHooks hooks;
     hooks.on_event = [&](const client::ClientEvent& e) {
@@ -244,66 +194,32 @@ int run_client(const char* who, client::ClientSettings cs, BotKind bot, const Bo
       const net::KiteView k = c.world().kite_at(c.player(), c.display_tick());
       std::printf("          kite %.1f m up, %.1f m out; hand feels %.1f N", k.kite.z(), k.line_m,
                   c.haptic().valid ? c.haptic().tension_n : k.tension_n);
-      if (loop) {
-        const haptics::DeviceReading r = loop->latest();
-        std::printf("; stylus pulled %.2f N, at (%+.0f, %+.0f, %+.0f) mm", loop->displayed().norm(),
+      if (haptic) {
+        const haptics::DeviceReading r = haptic->loop().latest();
+        std::printf("; stylus pulled %.2f N, at (%+.0f, %+.0f, %+.0f) mm", haptic->loop().displayed().norm(),
                     1e3 * r.position_m.x(), 1e3 * r.position_m.y(), 1e3 * r.position_m.z());
       }
       std::printf("\n");
       std::fflush(stdout);
     };
     hooks.on_update = [&](const client::MatchClient& c) {
-      if (!loop || c.player() < 0) return;
-      if (c.haptic_feeds() != feeds_seen) {
-        feeds_seen = c.haptic_feeds();
-        const client::HapticSample& h = c.haptic();
-        loop->on_feed(h.tension_n, h.stiffness_n_m, h.direction, h.tick, h.input_tick, now());
-        transit_ms.push_back(h.transit_ms);
-      }
-      const State& st = c.world().state();
-      if (!cut_told && c.player() < static_cast<int>(st.fliers.size()) && st.fliers[c.player()].line_cut) {
-        loop->on_cut();
-        cut_told = true;
-      }
+      if (haptic) haptic->update(c);
     };
     const client::Controller controller = [&](const Model& m, const State& st, int p, std::uint64_t tick) {
-      PlayerInput want = bot_input(bot, m, st, p, bs);
-      if (!loop) return want;
-      // The bot's hand aims the stylus (through the virtual hand); the stylus, pushed by the
-      // line, is the input. Its buttons are the reel.
-      if (sim) {
-        haptics::HandCommand cmd;
-        cmd.aim_m = want.workspace_m / hc.reach;
-        cmd.buttons = want.reel_rate_m_s > 0.05    ? haptics::kButton1
-                      : want.reel_rate_m_s < -0.05 ? haptics::kButton2
-                                                   : 0u;
-        sim->command(cmd);
-      }
-      const haptics::DeviceReading r = loop->latest();
-      PlayerInput in;
-      in.workspace_m = (hc.reach * r.position_m)
-                           .cwiseMax(Vec3::Constant(-kWorkspaceClamp_m))
-                           .cwiseMin(Vec3::Constant(kWorkspaceClamp_m));
-      in.reel_rate_m_s = (r.buttons & haptics::kButton1)   ? hc.reel_speed_m_s
-                         : (r.buttons & haptics::kButton2) ? -hc.reel_speed_m_s
-                                                           : 0.0;
-      in.walk_m_s = hc.legs_auto ? want.walk_m_s : Vec2::Zero();
-      in.buttons = r.buttons;
-      loop->note_sent(tick, r.position_m);
-      return in;
+      const PlayerInput want = bot_input(bot, m, st, p, bs);
+      return haptic ? haptic->input(want, tick) : want;
     };
     const client::PlaySummary s = client::play(client, controller, g_stop, hooks, leave_after_s);
     std::string haptic_json;
-    if (device) {
-      device->stop();
-      client::ForceLoopSummary f = loop->summary();
-      f.servo = device->servo_stats();
+    if (haptic) {
+      const client::ForceLoopSummary f = haptic->stop();
+      const std::vector<double>& transit_ms = haptic->feed_transit_ms();
       haptic_json = force_loop_json(f, client::percentile(transit_ms, 0.5), client::percentile(transit_ms, 0.99));
       if (!hc.force_log.empty()) {
         std::ostringstream csv;
         csv << "t_s,feed_tick,feed_tension_n,force_n,wanted_n\n";
         char row[160];
-        for (const client::ForceLogRow& w : loop->log()) {
+        for (const client::ForceLogRow& w : haptic->loop().log()) {
           std::snprintf(row, sizeof row, "%.4f,%llu,%.4f,%.5f,%.5f\n", w.t_s,
                         static_cast<unsigned long long>(w.feed_tick), w.feed_tension_n, w.force_n, w.wanted_n);
           csv << row;
@@ -346,7 +262,7 @@ int run_client(const char* who, client::ClientSettings cs, BotKind bot, const Bo
     }
     return 0;
   } catch (const haptics::DeviceError& e) {
-    std::fprintf(stderr, "kenka %s: --device %s: %s\n", who, hc.device.c_str(), e.what());
+    std::fprintf(stderr, "kenka %s: --device %s: %s\n", who, hc.set.device.c_str(), e.what());
     return 1;
   } catch (const AssetError& e) {
     std::fprintf(stderr, "kenka %s: %s\n", who, e.what());
@@ -391,28 +307,32 @@ int join_command(const std::vector<std::string>& argv) {
     common(a, cs);
     cs.name = a.str("name", "player");
     cs.kind = "player";
-    hc.device = a.str("device", "sim");
-    if (hc.device != "sim" && hc.device != "phantom" && hc.device != "gamepad" && hc.device != "keyboard")
-      throw UsageError("--device: unknown device '" + hc.device + "' (sim, phantom, gamepad, keyboard)");
-    hc.gamepad = a.str("gamepad", hc.gamepad);
+    hc.on = true;
+    hc.set.device = a.str("device", "sim");
+    if (hc.set.device != "sim" && hc.set.device != "phantom" && hc.set.device != "gamepad" &&
+        hc.set.device != "keyboard")
+      throw UsageError("--device: unknown device '" + hc.set.device + "' (sim, phantom, gamepad, keyboard)");
+    hc.set.gamepad = a.str("gamepad", hc.set.gamepad);
     if (a.has("force-preset") && a.has("force-scale"))
       throw UsageError("--force-preset and --force-scale: one or the other");
     const std::string preset = a.str("force-preset", "adult");
-    if (!client::force_preset(preset, hc.force_scale))
+    if (!client::force_preset(preset, hc.set.force_scale))
       throw UsageError("--force-preset: unknown preset '" + preset + "' (child, adult, strong)");
-    hc.force_scale = a.num("force-scale", hc.force_scale);
-    if (!(hc.force_scale >= 0.0 && hc.force_scale <= 0.1)) throw UsageError("--force-scale must be 0 to 0.1");
-    hc.reach = a.num("reach", 1.0);
-    if (!(hc.reach >= 0.2 && hc.reach <= 10.0)) throw UsageError("--reach must be 0.2 to 10");
-    hc.reel_speed_m_s = a.num("reel-speed", 1.0);
-    if (!(hc.reel_speed_m_s > 0.0 && hc.reel_speed_m_s <= 5.0)) throw UsageError("--reel-speed must be in (0, 5] m/s");
+    hc.set.force_scale = a.num("force-scale", hc.set.force_scale);
+    if (!(hc.set.force_scale >= 0.0 && hc.set.force_scale <= 0.1)) throw UsageError("--force-scale must be 0 to 0.1");
+    hc.set.reach = a.num("reach", 1.0);
+    if (!(hc.set.reach >= 0.2 && hc.set.reach <= 10.0)) throw UsageError("--reach must be 0.2 to 10");
+    hc.set.reel_speed_m_s = a.num("reel-speed", 1.0);
+    if (!(hc.set.reel_speed_m_s > 0.0 && hc.set.reel_speed_m_s <= 5.0))
+      throw UsageError("--reel-speed must be in (0, 5] m/s");
     const std::string legs = a.str("legs", "auto");
     if (legs != "auto" && legs != "still") throw UsageError("--legs: auto or still, not '" + legs + "'");
-    hc.legs_auto = legs == "auto";
-    hc.hd_library = a.str("hd-library", "");
+    hc.set.legs_auto = legs == "auto";
+    hc.set.hd_library = a.str("hd-library", "");
     hc.force_log = a.str("force-log", "");
-    hc.servo_priority = static_cast<int>(a.integer_in("servo-priority", 80, 0, 99));
+    hc.set.servo_priority = static_cast<int>(a.integer_in("servo-priority", 80, 0, 99));
     if (!hc.force_log.empty()) require_writable("force-log", hc.force_log);
+    hc.set.keep_log = !hc.force_log.empty();
     if (a.has("rejoin")) {
       const std::string r = a.str("rejoin", "");
       const auto colon = r.find(':');
@@ -455,11 +375,12 @@ int bot_command(const std::vector<std::string>& argv) {
     cs.name = a.str("name", k);
     cs.kind = "bot";
     bs.seed = static_cast<std::uint64_t>(a.integer_at_least("seed", 1, 0));
-    hc.device = a.str("device", "");
-    if (!hc.device.empty() && hc.device != "sim")
-      throw UsageError("--device: a bot plays through sim only, not '" + hc.device + "'");
-    hc.force_scale = a.num("force-scale", 0.012);
-    if (!(hc.force_scale >= 0.0 && hc.force_scale <= 0.1)) throw UsageError("--force-scale must be 0 to 0.1");
+    hc.set.device = a.str("device", "");
+    if (!hc.set.device.empty() && hc.set.device != "sim")
+      throw UsageError("--device: a bot plays through sim only, not '" + hc.set.device + "'");
+    hc.on = !hc.set.device.empty();
+    hc.set.force_scale = a.num("force-scale", 0.012);
+    if (!(hc.set.force_scale >= 0.0 && hc.set.force_scale <= 0.1)) throw UsageError("--force-scale must be 0 to 0.1");
     leave = a.num("leave-after", 0.0);
     json = a.has("json");
   } catch (const UsageError& e) {

@@ -1,7 +1,9 @@
-# The client side of a match: finding and joining it over DDS, the local copy of the world, and
-# the force loop between the haptic feed and the player's device.
+# The client side of a match: finding and joining it over DDS, the local copy of the world, the
+# force loop between the haptic feed and the player's device, and the haptic player that owns
+# the device and that loop.
 add_library(kenka_client
   force_loop.cpp
+  haptic_player.cpp
   line_end_model.cpp
   match_client.cpp
   play_loop.cpp
