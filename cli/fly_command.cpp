@@ -7,11 +7,11 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "args.hpp"
-#include "atomic_file.hpp"
-#include "commands.hpp"
-#include "flight_svg.hpp"
-#include "json_out.hpp"
+#include "cli/args.hpp"
+#include "cli/atomic_file.hpp"
+#include "cli/commands.hpp"
+#include "cli/flight_svg.hpp"
+#include "cli/json_out.hpp"
 #include "kenka/asset_error.hpp"
 #include "kenka/scenario.hpp"
 

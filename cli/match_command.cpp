@@ -7,9 +7,9 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "args.hpp"
-#include "commands.hpp"
-#include "json_out.hpp"
+#include "cli/args.hpp"
+#include "cli/commands.hpp"
+#include "cli/json_out.hpp"
 #include "kenka/asset_error.hpp"
 #include "kenka/bots.hpp"
 #include "kenka/match.hpp"

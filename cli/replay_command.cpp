@@ -2,9 +2,9 @@
 #include <cinttypes>
 #include <cstdio>
 
-#include "args.hpp"
-#include "commands.hpp"
-#include "json_out.hpp"
+#include "cli/args.hpp"
+#include "cli/commands.hpp"
+#include "cli/json_out.hpp"
 #include "kenka/asset_error.hpp"
 #include "kenka/replay.hpp"
 

@@ -1,13 +1,16 @@
-# The client side of a match: finding and joining it over DDS, the local copy of the world, and
-# the force loop between the haptic feed and the player's device.
+# The client side of a match: finding and joining it over DDS, the local copy of the world, the
+# force loop between the haptic feed and the player's device, and the haptic player that owns
+# the device and that loop.
 add_library(kenka_client
   force_loop.cpp
+  haptic_player.cpp
   line_end_model.cpp
   match_client.cpp
   play_loop.cpp
   tick_clock.cpp
   world_view.cpp
 )
-target_include_directories(kenka_client PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# The repository's root is the include root: "client/match_client.hpp".
+target_include_directories(kenka_client PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(kenka_client PUBLIC kenka_protocol kenka_haptics)
 add_subdirectory(render)

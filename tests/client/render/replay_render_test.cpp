@@ -1,14 +1,14 @@
 // A replay rendered to video decodes with the frame count and size asked for, and its frames
 // change as the kites move (issue #7).
-#include "replay_render.hpp"
+#include "client/render/replay_render.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cstdio>
 
-#include "client/render/decoded_video.hpp"
-#include "egl_context.hpp"
-#include "fixture.hpp"
+#include "client/render/egl_context.hpp"
+#include "tests/client/render/decoded_video.hpp"
+#include "tests/fixture.hpp"
 
 namespace kenka::render {
 namespace {
