@@ -17,6 +17,7 @@
 #include "kenka/haptics/input_devices.hpp"
 #include "kenka/haptics/phantom_device.hpp"
 #include "kenka/haptics/sim_device.hpp"
+#include "kenka/percentile.hpp"
 #include "kenka/replay.hpp"
 #include "kenka/scenario.hpp"
 #include "match_client.hpp"
@@ -295,7 +296,7 @@ int run_client(const char* who, net::ClientSettings cs, BotKind bot, const BotSe
       device->stop();
       net::ForceLoopSummary f = loop->summary();
       f.servo = device->servo_stats();
-      haptic_json = force_loop_json(f, net::percentile(transit_ms, 0.5), net::percentile(transit_ms, 0.99));
+      haptic_json = force_loop_json(f, percentile(transit_ms, 0.5), percentile(transit_ms, 0.99));
       if (!hc.force_log.empty()) {
         std::ostringstream csv;
         csv << "t_s,feed_tick,feed_tension_n,force_n,wanted_n\n";

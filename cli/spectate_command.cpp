@@ -10,6 +10,7 @@
 #include "commands.hpp"
 #include "dds_util.hpp"
 #include "kenka/asset_error.hpp"
+#include "kenka/percentile.hpp"
 #include "kenka/replay.hpp"
 #include "kenka/scenario.hpp"
 #include "match_client.hpp"
@@ -198,8 +199,8 @@ int spectate_command(const std::vector<std::string>& argv) {
           "\"snapshot_to_frame_p99_ms\":%.2f,\"stream\":{\"published\":%llu,\"sent\":%llu,\"skipped\":%llu,"
           "\"viewers\":%llu,\"dropped\":%llu},\"video\":\"%s\"}\n",
           client.match_id().c_str(), why.c_str(), secs, static_cast<unsigned long long>(frames), fps_got,
-          static_cast<unsigned long long>(late), net::percentile(draw_ms, 0.5), net::percentile(draw_ms, 0.99),
-          net::percentile(encode_ms, 0.5), net::percentile(age_ms, 0.5), net::percentile(age_ms, 0.99),
+          static_cast<unsigned long long>(late), percentile(draw_ms, 0.5), percentile(draw_ms, 0.99),
+          percentile(encode_ms, 0.5), percentile(age_ms, 0.5), percentile(age_ms, 0.99),
           static_cast<unsigned long long>(st.frames_published), static_cast<unsigned long long>(st.frames_sent),
           static_cast<unsigned long long>(st.frames_skipped), static_cast<unsigned long long>(st.viewers_total),
           static_cast<unsigned long long>(st.viewers_dropped), out.c_str());
@@ -209,7 +210,7 @@ int spectate_command(const std::vector<std::string>& argv) {
           "frame (p50), snapshot to frame %.1f ms p50; stream: %llu frames to %llu viewers, %llu skipped for slow "
           "ones, %llu dropped%s%s\n",
           why.c_str(), secs, static_cast<unsigned long long>(frames), fps_got, static_cast<unsigned long long>(late),
-          net::percentile(draw_ms, 0.5), net::percentile(encode_ms, 0.5), net::percentile(age_ms, 0.5),
+          percentile(draw_ms, 0.5), percentile(encode_ms, 0.5), percentile(age_ms, 0.5),
           static_cast<unsigned long long>(st.frames_sent), static_cast<unsigned long long>(st.viewers_total),
           static_cast<unsigned long long>(st.frames_skipped), static_cast<unsigned long long>(st.viewers_dropped),
           out.empty() ? "" : "; video ", out.c_str());

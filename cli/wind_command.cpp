@@ -12,6 +12,7 @@
 #include "commands.hpp"
 #include "kenka/arena.hpp"
 #include "kenka/asset_error.hpp"
+#include "kenka/percentile.hpp"
 #include "kenka/wind_grid.hpp"
 #include "wind_picture.hpp"
 
@@ -68,12 +69,6 @@ const char* kHelp =
 
 const char* warm_start_name(const WindSolverSettings& s) {
   return s.warm_start == WindSolverSettings::WarmStart::Last ? "last" : "leftover";
-}
-
-double percentile(std::vector<double> v, double q) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  return v[std::min(v.size() - 1, static_cast<std::size_t>(q * (v.size() - 1) + 0.5))];
 }
 
 }  // namespace

@@ -4,13 +4,9 @@
 #include <chrono>
 #include <thread>
 
-namespace kenka::net {
+#include "kenka/percentile.hpp"
 
-double percentile(std::vector<double> v, double p) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  return v[static_cast<std::size_t>(std::min<double>(v.size() - 1, p * (v.size() - 1) + 0.5))];
-}
+namespace kenka::net {
 
 PlaySummary play(MatchClient& c, const Controller& controller, const std::atomic<bool>& stop, const PlayHooks& hooks,
                  double leave_after_s) {

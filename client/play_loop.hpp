@@ -34,9 +34,6 @@ struct PlayHooks {
   std::function<void(const MatchClient&)> on_update;  // after each poll (the force loop's feed)
 };
 
-// The p-quantile (0..1) of `v`, nearest rank; 0 when empty.
-double percentile(std::vector<double> v, double p);
-
 PlaySummary play(MatchClient& client, const Controller& controller, const std::atomic<bool>& stop,
                  const PlayHooks& hooks, double leave_after_s = 0.0);
 

@@ -16,6 +16,7 @@
 #include "dds_util.hpp"
 #include "input_gate.hpp"
 #include "kenka/bots.hpp"
+#include "kenka/percentile.hpp"
 #include "kenka/replay.hpp"
 #include "send_pacer.hpp"
 #include "snapshot_codec.hpp"
@@ -43,13 +44,6 @@ std::string json_escape(const std::string& s) {
     }
   }
   return o;
-}
-
-double percentile(std::vector<double> v, double p) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const auto k = static_cast<std::size_t>(std::min<double>(v.size() - 1, std::floor(p * (v.size() - 1) + 0.5)));
-  return v[k];
 }
 
 kenka_net_EventKind wire_kind(EventKind k) {

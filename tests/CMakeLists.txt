@@ -17,6 +17,7 @@ add_executable(kenka_core_tests
   core/line_contacts_test.cpp
   core/line_crossing_test.cpp
   core/match_test.cpp
+  core/percentile_test.cpp
   core/replay_test.cpp
   core/retry_islands_test.cpp
   core/spar_bending_test.cpp
