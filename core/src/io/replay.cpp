@@ -12,6 +12,7 @@
 
 #include "io/text_file.hpp"
 #include "kenka/asset_error.hpp"
+#include "platform/fnv1a.hpp"
 
 #ifndef KENKA_BUILD_ID
 #define KENKA_BUILD_ID "unknown"
@@ -38,15 +39,6 @@ std::uint32_t crc32(const char* data, std::size_t n, std::uint32_t crc = 0) {
   crc = ~crc;
   for (std::size_t i = 0; i < n; ++i) crc = table[(crc ^ static_cast<unsigned char>(data[i])) & 0xffu] ^ (crc >> 8);
   return ~crc;
-}
-
-std::uint64_t fnv(const std::string& s) {
-  std::uint64_t h = 1469598103934665603ull;
-  for (unsigned char c : s) {
-    h ^= c;
-    h *= 1099511628211ull;
-  }
-  return h;
 }
 
 // Little-endian binary writing and checked reading.
@@ -202,7 +194,7 @@ std::string config_to_text(const MatchConfig& c, const std::string& arena_ref) {
   std::ostringstream o;
   o << "kenka-match 1\n";
   o << "arena " << arena_ref << "\n";
-  o << "arena_fnv " << hex(fnv(file_text(resolve_arena_path(arena_ref)))) << "\n";
+  o << "arena_fnv " << hex(fnv1a(file_text(resolve_arena_path(arena_ref)))) << "\n";
   o << "seed " << c.seed << "\n";
   o << "wind " << g17(c.wind_m_s) << " " << g17(c.wind_direction_deg) << " " << g17(c.gustiness) << " "
     << g17(c.wind_spinup_s) << " " << c.wind_hz << "\n";
@@ -217,7 +209,7 @@ std::string config_to_text(const MatchConfig& c, const std::string& arena_ref) {
       << "\n";
   }
   for (const PlayerConfig& p : c.players) {
-    o << "player " << p.name << "|" << p.kite << "|" << hex(fnv(file_text(resolve_kite_path(p.kite)))) << "|"
+    o << "player " << p.name << "|" << p.kite << "|" << hex(fnv1a(file_text(resolve_kite_path(p.kite)))) << "|"
       << g17(p.line.length_m) << "|" << p.line.segments << "|" << p.line.material << "|" << g17(p.line.diameter_m)
       << "|" << g17(p.line.abrasiveness) << "|" << p.team << "|" << p.bot << "\n";
   }
@@ -253,7 +245,7 @@ MatchConfig config_from_text(const std::string& text, const std::string& source,
     } else if (key == "arena_fnv") {
       std::string h;
       l >> h;
-      if (h != hex(fnv(file_text(resolve_arena_path(arena_ref))))) {
+      if (h != hex(fnv1a(file_text(resolve_arena_path(arena_ref))))) {
         fail("the arena file " + resolve_arena_path(arena_ref) + " has changed since the replay was recorded");
       }
     } else if (key == "seed") {
@@ -293,7 +285,7 @@ MatchConfig config_from_text(const std::string& text, const std::string& source,
       } catch (const AssetError& e) {
         fail(std::string("the replay's kite: ") + e.what());
       }
-      if (f[2] != hex(fnv(kite_text)))
+      if (f[2] != hex(fnv1a(kite_text)))
         fail("the kite file " + resolve_kite_path(p.kite) + " has changed since the replay was recorded");
       try {
         p.line.length_m = std::stod(f[3]);

@@ -1,20 +1,13 @@
 #include <cstring>
 
 #include "kenka/world.hpp"
+#include "platform/fnv1a.hpp"
 
 namespace kenka {
 
 namespace {
 
-struct Fnv1a {
-  std::uint64_t h = 1469598103934665603ull;
-  void bytes(const void* p, std::size_t n) {
-    const auto* b = static_cast<const unsigned char*>(p);
-    for (std::size_t i = 0; i < n; ++i) {
-      h ^= b[i];
-      h *= 1099511628211ull;
-    }
-  }
+struct Hasher : Fnv1a {
   void num(double d) {
     if (d == 0.0) d = 0.0;  // +0 and -0 hash alike
     std::uint64_t u;
@@ -39,7 +32,7 @@ struct Fnv1a {
 }  // namespace
 
 std::uint64_t state_hash(const State& s) {
-  Fnv1a f;
+  Hasher f;
   f.bytes(&s.tick, sizeof s.tick);
   const std::uint64_t wind = s.wind.u.empty() ? 0 : wind_state_hash(s.wind);
   f.bytes(&wind, sizeof wind);

@@ -2,9 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 
 #include "kenka/rng.hpp"
+#include "platform/fnv1a.hpp"
 #include "platform/parallel_chunks.hpp"
 #include "platform/wide_kernels.hpp"
 #include "wind/wind_grid_detail.hpp"
@@ -346,27 +346,19 @@ void measure_divergence(const WindGridModel& g, const WindGridState& s, double u
 }
 
 std::uint64_t wind_state_hash(const WindGridState& s) {
-  std::uint64_t h = 1469598103934665603ull;
+  Fnv1a h;
   auto mix = [&](const std::vector<float>& f) {
     for (float x : f) {
-      std::uint32_t bits;
-      if (x == 0.0f) x = 0.0f;
-      std::memcpy(&bits, &x, sizeof bits);
-      for (int b = 0; b < 4; ++b) {
-        h ^= (bits >> (8 * b)) & 0xffu;
-        h *= 1099511628211ull;
-      }
+      if (x == 0.0f) x = 0.0f;  // +0 and -0 hash alike
+      h.bytes(&x, sizeof x);
     }
   };
   mix(s.u);
   mix(s.v);
   mix(s.w);
   mix(s.pressure);
-  for (int b = 0; b < 8; ++b) {
-    h ^= (s.steps >> (8 * b)) & 0xffu;
-    h *= 1099511628211ull;
-  }
-  return h;
+  h.bytes(&s.steps, sizeof s.steps);
+  return h.h;
 }
 
 WindStepStats wind_step(const WindGridModel& g, WindGridState& s, const WindInflow& inflow, double dt_s,
