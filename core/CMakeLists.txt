@@ -23,12 +23,16 @@ add_library(kenka_core
   src/flier/tension_predictor.cpp
   src/flier/tridiagonal.cpp
   src/io/arena.cpp
+  src/io/binary_codec.cpp
   src/io/height_map.cpp
   src/io/kite_design.cpp
+  src/io/match_config_text.cpp
   src/io/replay.cpp
+  src/io/state_codec.cpp
   src/io/text_file.cpp
   src/match/bots.cpp
   src/match/match.cpp
+  src/match/replay_play.cpp
   src/match/scenario.cpp
   src/platform/parallel_chunks.cpp
   src/platform/wide_kernels.cpp
