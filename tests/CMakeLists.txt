@@ -21,6 +21,7 @@ add_executable(kenka_core_tests
   core/replay_test.cpp
   core/retry_islands_test.cpp
   core/spar_bending_test.cpp
+  core/state_fields_test.cpp
   core/step_test.cpp
   core/step_workspace_test.cpp
   core/tension_predictor_test.cpp

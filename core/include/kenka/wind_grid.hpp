@@ -162,6 +162,8 @@ double reference_speed(const WindGridModel& grid, const WindInflow& inflow);
 void measure_divergence(const WindGridModel& grid, const WindGridState& state, double u_ref, double& max_out,
                         double& rms_out, int threads = 1);
 
+// FNV-1a over the wind's fields, its clock aside (step/state_hash.cpp, as state_hash() takes
+// them): bit-identical winds, same hash.
 std::uint64_t wind_state_hash(const WindGridState& state);
 
 }  // namespace kenka

@@ -165,7 +165,9 @@ StepReport step(const Model& model, State& state, const Inputs& inputs, StepWork
 // no wind computed ahead): for a single tick; a loop holds a workspace.
 StepReport step(const Model& model, State& state, const Inputs& inputs);
 
-// FNV-1a over every number in the state, in a fixed order: bit-identical states, same hash.
+// FNV-1a over the state's fields as core/src/io/state_fields.hpp lists them, in a fixed order
+// (a few left out: the segments' tensions, the kite's angle of attack, the wind's clock):
+// bit-identical states, same hash.
 std::uint64_t state_hash(const State& state);
 
 // Derived quantities for reports and tests.

@@ -1,7 +1,12 @@
-// The whole State as bytes and back: a replay's keyframes (docs/replay-format.md, "The State").
+// The whole State as bytes and back: a replay's keyframes (docs/replay-format.md, "The State"),
+// field by field as io/state_fields.hpp lists them.
 #include <string>
+#include <type_traits>
+#include <utility>
+#include <vector>
 
 #include "io/binary_codec.hpp"
+#include "io/state_fields.hpp"
 #include "kenka/replay.hpp"
 
 namespace kenka {
@@ -11,164 +16,123 @@ using detail::BinaryOut;
 
 namespace {
 
-void put_chain(BinaryOut& o, const ChainState& c) {
-  o.u64(c.x.size());
-  for (const auto& p : c.x) o.vec3(p);
-  for (const auto& p : c.v) o.vec3(p);
-  o.u64(c.rest_m.size());
-  for (double r : c.rest_m) o.f64(r);
-  for (double m : c.material_m) o.f64(m);
-  o.u64(c.tension_n.size());
-  for (double t : c.tension_n) o.f64(t);
-}
+// Numbers as their bytes (a flag as one byte, 0 or 1), vectors and quaternions as their
+// components (a quaternion w, x, y, z), a sequence as its count (unless its Length says it has
+// an earlier one's) and its items, a struct as its fields.
+struct Writer {
+  BinaryOut& o;
 
-ChainState get_chain(BinaryIn& in) {
-  ChainState c;
-  const std::uint64_t nodes = in.count(48);
-  c.x.resize(nodes);
-  c.v.resize(nodes);
-  for (auto& p : c.x) p = in.vec3();
-  for (auto& p : c.v) p = in.vec3();
-  const std::uint64_t segs = in.count(8);
-  if (segs + 1 != nodes && !(segs == 0 && nodes == 0)) in.fail("a chain's segments do not match its nodes");
-  c.rest_m.resize(segs);
-  for (double& r : c.rest_m) r = in.f64();
-  c.material_m.resize(nodes);
-  for (double& m : c.material_m) m = in.f64();
-  c.tension_n.resize(in.count(8));
-  for (double& t : c.tension_n) t = in.f64();
-  return c;
-}
+  template <class F>
+  void operator()(const F& f, const Length& length, const Hashed&) {
+    if constexpr (Listed<const F>) {
+      visit_fields(f, *this);
+    } else if constexpr (detail::is_vector<F>) {
+      if (length.kind != Length::Same) o.u64(f.size());
+      using Item = typename F::value_type;
+      if constexpr (std::is_arithmetic_v<Item> && !std::is_same_v<Item, bool>) {
+        o.raw(f.data(), f.size() * sizeof(Item));
+      } else {
+        for (const Item& item : f) (*this)(item, Length{}, Hashed{});
+      }
+    } else if constexpr (std::is_same_v<F, WearRecord>) {
+      o.u64(f.size());
+      for (const WearSpot& w : f) visit_fields(w, *this);
+    } else {
+      put(f);
+    }
+  }
+
+  template <class F>
+  void put(const F& x) {
+    if constexpr (std::is_same_v<F, bool>) {
+      o.u8(x ? 1 : 0);
+    } else if constexpr (std::is_arithmetic_v<F>) {
+      o.raw(&x, sizeof x);
+    } else if constexpr (std::is_same_v<F, Vec3>) {
+      o.vec3(x);
+    } else if constexpr (std::is_same_v<F, Vec2>) {
+      o.vec2(x);
+    } else if constexpr (std::is_same_v<F, Quat>) {
+      o.f64(x.w());
+      o.f64(x.x());
+      o.f64(x.y());
+      o.f64(x.z());
+    } else {
+      static_assert(
+          detail::unknown_field<F>,
+          "a State field of a type the keyframe cannot write: a struct needs a visit_fields (io/state_fields.hpp)");
+    }
+  }
+};
+
+// The same back, checked: a count larger than the bytes left could hold, a chain's segments
+// that do not match its nodes, wear spots out of order and bytes left over are refused. Items
+// are read one by one, so that a keyframe cut short is reported at the item it ends in; the
+// wind's floats in one go, reported at their start.
+struct Reader {
+  BinaryIn& in;
+
+  template <class F>
+  void operator()(F& f, const Length& length, const Hashed&) {
+    if constexpr (Listed<F>) {
+      visit_fields(f, *this);
+    } else if constexpr (detail::is_vector<F>) {
+      std::size_t n = length.n;
+      if (length.kind != Length::Same) n = in.count(length.least_bytes);
+      if (length.kind == Length::Segments && n + 1 != length.n && !(n == 0 && length.n == 0)) {
+        in.fail("a chain's segments do not match its nodes");
+      }
+      f.resize(n);
+      using Item = typename F::value_type;
+      if constexpr (std::is_same_v<Item, float>) {
+        in.raw(f.data(), f.size() * sizeof(Item));  // the wind's, a million or so: in one go
+      } else {
+        for (Item& item : f) (*this)(item, Length{}, Hashed{});
+      }
+    } else if constexpr (std::is_same_v<F, WearRecord>) {
+      std::vector<WearSpot> spots(in.count(length.least_bytes));
+      for (WearSpot& w : spots) visit_fields(w, *this);
+      if (!f.assign(std::move(spots))) in.fail("a line's wear spots are not in order of their bins");
+    } else {
+      get(f);
+    }
+  }
+
+  template <class F>
+  void get(F& x) {
+    if constexpr (std::is_same_v<F, bool>) {
+      x = in.u8() != 0;
+    } else if constexpr (std::is_arithmetic_v<F>) {
+      x = in.number<F>();
+    } else if constexpr (std::is_same_v<F, Vec3>) {
+      x = in.vec3();
+    } else if constexpr (std::is_same_v<F, Vec2>) {
+      x = in.vec2();
+    } else if constexpr (std::is_same_v<F, Quat>) {
+      const double w = in.f64(), a = in.f64(), b = in.f64(), c = in.f64();
+      x = Quat(w, a, b, c);
+    } else {
+      static_assert(
+          detail::unknown_field<F>,
+          "a State field of a type the keyframe cannot read: a struct needs a visit_fields (io/state_fields.hpp)");
+    }
+  }
+};
 
 }  // namespace
 
 std::string serialize_state(const State& s) {
   BinaryOut o;
-  o.u64(s.tick);
-  o.f32s(s.wind.u);
-  o.f32s(s.wind.v);
-  o.f32s(s.wind.w);
-  o.f32s(s.wind.pressure);
-  o.u64(s.wind.steps);
-  o.f64(s.wind.time_s);
-  o.u64(s.fliers.size());
-  for (const FlierState& f : s.fliers) {
-    const KiteBodyState& k = f.kite;
-    o.vec3(k.x);
-    o.vec3(k.v);
-    o.f64(k.q.w());
-    o.f64(k.q.x());
-    o.f64(k.q.y());
-    o.f64(k.q.z());
-    o.vec3(k.w_body);
-    o.f64(k.spar_load_n);
-    o.f64(k.span_ratio);
-    o.f64(k.angle_of_attack_deg);
-    put_chain(o, f.line);
-    o.u64(f.tails.size());
-    for (const auto& t : f.tails) put_chain(o, t);
-    o.vec3(f.hand);
-    o.vec3(f.hand_v);
-    o.f64(f.reel_material_m);
-    o.u8(f.line_cut ? 1 : 0);
-    put_chain(o, f.remnant);
-    o.u64(f.wear.size());
-    for (const WearSpot& w : f.wear) {
-      o.i64(w.bin);
-      o.f64(w.worn_m3);
-      o.i32(w.last_cutter);
-    }
-    o.i32(f.overload_ticks);
-  }
-  o.u64(s.contacts.hooks.size());
-  for (const Hook& h : s.contacts.hooks) {
-    o.i32(h.flier_a);
-    o.i32(h.chain_a);
-    o.i32(h.flier_b);
-    o.i32(h.chain_b);
-    o.f64(h.s_a_m);
-    o.f64(h.s_b_m);
-    o.i32(h.side);
-    o.u64(h.since_tick);
-  }
-  o.u64(s.players.size());
-  for (const PlayerState& p : s.players) {
-    o.vec2(p.x);
-    o.vec2(p.v);
-    o.vec3(p.workspace_m);
-    o.u8(p.connected ? 1 : 0);
-  }
-  o.u8(s.progress.started ? 1 : 0);
-  o.u8(s.progress.over ? 1 : 0);
-  o.u64(s.progress.score.size());
-  for (double x : s.progress.score) o.f64(x);
-  o.u64(s.progress.down.size());
-  for (auto d : s.progress.down) o.u8(d);
+  Writer w{o};
+  visit_fields(s, w);
   return o.b;
 }
 
 State deserialize_state(const std::string& bytes, const std::string& source) {
   BinaryIn in{bytes, 0, source};
   State s;
-  s.tick = in.u64();
-  s.wind.u = in.f32s();
-  s.wind.v = in.f32s();
-  s.wind.w = in.f32s();
-  s.wind.pressure = in.f32s();
-  s.wind.steps = in.u64();
-  s.wind.time_s = in.f64();
-  s.fliers.resize(in.count(100));
-  for (FlierState& f : s.fliers) {
-    KiteBodyState& k = f.kite;
-    k.x = in.vec3();
-    k.v = in.vec3();
-    const double w = in.f64(), x = in.f64(), y = in.f64(), z = in.f64();
-    k.q = Quat(w, x, y, z);
-    k.w_body = in.vec3();
-    k.spar_load_n = in.f64();
-    k.span_ratio = in.f64();
-    k.angle_of_attack_deg = in.f64();
-    f.line = get_chain(in);
-    f.tails.resize(in.count(24));
-    for (auto& t : f.tails) t = get_chain(in);
-    f.hand = in.vec3();
-    f.hand_v = in.vec3();
-    f.reel_material_m = in.f64();
-    f.line_cut = in.u8() != 0;
-    f.remnant = get_chain(in);
-    std::vector<WearSpot> spots(in.count(20));
-    for (WearSpot& w : spots) {
-      w.bin = in.i64();
-      w.worn_m3 = in.f64();
-      w.last_cutter = in.i32();
-    }
-    if (!f.wear.assign(std::move(spots))) in.fail("a line's wear spots are not in order of their bins");
-    f.overload_ticks = in.i32();
-  }
-  s.contacts.hooks.resize(in.count(44));
-  for (Hook& h : s.contacts.hooks) {
-    h.flier_a = in.i32();
-    h.chain_a = in.i32();
-    h.flier_b = in.i32();
-    h.chain_b = in.i32();
-    h.s_a_m = in.f64();
-    h.s_b_m = in.f64();
-    h.side = in.i32();
-    h.since_tick = in.u64();
-  }
-  s.players.resize(in.count(57));
-  for (PlayerState& p : s.players) {
-    p.x = in.vec2();
-    p.v = in.vec2();
-    p.workspace_m = in.vec3();
-    p.connected = in.u8() != 0;
-  }
-  s.progress.started = in.u8() != 0;
-  s.progress.over = in.u8() != 0;
-  s.progress.score.resize(in.count(8));
-  for (double& x : s.progress.score) x = in.f64();
-  s.progress.down.resize(in.count(1));
-  for (auto& d : s.progress.down) d = in.u8();
+  Reader r{in};
+  visit_fields(s, r);
   if (in.at != bytes.size()) in.fail("bytes left over after the state");
   return s;
 }

@@ -1,6 +1,6 @@
-// FNV-1a, 64 bits (Fowler, Noll and Vo): the state hash and the wind's (step/state_hash.cpp,
-// wind/wind_grid.cpp) and the replay config's hashes of the asset files (io/replay.cpp). A
-// checksum of bytes in their order, not a defence against anyone choosing them.
+// FNV-1a, 64 bits (Fowler, Noll and Vo): the state hash and the wind's (step/state_hash.cpp)
+// and the replay config's hashes of the asset files (io/match_config_text.cpp). A checksum of
+// bytes in their order, not a defence against anyone choosing them.
 #pragma once
 
 #include <bit>

@@ -1,5 +1,9 @@
+// The state hash and the wind's: FNV-1a over the fields io/state_fields.hpp lists, each as its
+// Hashed rule says, in the list's order or its HashOrder.
 #include <cstring>
+#include <type_traits>
 
+#include "io/state_fields.hpp"
 #include "kenka/world.hpp"
 #include "platform/fnv1a.hpp"
 
@@ -7,85 +11,96 @@ namespace kenka {
 
 namespace {
 
-struct Hasher : Fnv1a {
-  void num(double d) {
-    if (d == 0.0) d = 0.0;  // +0 and -0 hash alike
-    std::uint64_t u;
-    std::memcpy(&u, &d, sizeof u);
-    bytes(&u, sizeof u);
+struct Hasher {
+  Fnv1a& f;
+
+  template <class F>
+  void operator()(const F& x, const Length&, const Hashed& rule) {
+    switch (rule.kind) {
+      case Hashed::Not:
+        return;
+      case Hashed::Text:
+        if (rule.when) f.bytes(rule.text, std::strlen(rule.text));
+        return;
+      case Hashed::Apart: {
+        const std::uint64_t own = rule.when ? apart(x) : 0;
+        f.bytes(&own, sizeof own);
+        return;
+      }
+      case Hashed::WithLength:
+        if constexpr (detail::is_vector<F>) {
+          if (!rule.when) return;
+          const std::uint64_t n = x.size();
+          f.bytes(&n, sizeof n);
+        }
+        break;
+      case Hashed::Whole:
+        if (!rule.when) return;
+        break;
+    }
+    take(x);
   }
-  void vec(const Vec3& v) {
-    num(v.x());
-    num(v.y());
-    num(v.z());
+
+  template <class F>
+  static std::uint64_t apart(const F& x) {
+    Fnv1a own;
+    Hasher{own}.take(x);
+    return own.h;
   }
-  void chain(const ChainState& c) {
-    const std::uint64_t n = c.x.size();
-    bytes(&n, sizeof n);
-    for (const auto& p : c.x) vec(p);
-    for (const auto& p : c.v) vec(p);
-    for (double r : c.rest_m) num(r);
-    for (double r : c.material_m) num(r);
+
+  template <class F>
+  void take(const F& x) {
+    if constexpr (Listed<const F>) {
+      if constexpr (HashOrder<F>::order.empty()) {
+        visit_fields(x, *this);
+      } else {
+        for (const int wanted : HashOrder<F>::order) {
+          Pick pick{*this, wanted};
+          visit_fields(x, pick);
+        }
+      }
+    } else if constexpr (detail::is_vector<F> || std::is_same_v<F, WearRecord>) {
+      for (const auto& item : x) take(item);
+    } else if constexpr (std::is_floating_point_v<F>) {
+      F d = x;
+      if (d == 0) d = 0;  // +0 and -0 hash alike
+      f.bytes(&d, sizeof d);
+    } else if constexpr (std::is_arithmetic_v<F>) {
+      f.bytes(&x, sizeof x);
+    } else if constexpr (std::is_same_v<F, Vec3> || std::is_same_v<F, Vec2>) {
+      for (Eigen::Index i = 0; i < x.size(); ++i) take(x[i]);
+    } else if constexpr (std::is_same_v<F, Quat>) {
+      take(x.w());
+      take(x.x());
+      take(x.y());
+      take(x.z());
+    } else {
+      static_assert(
+          detail::unknown_field<F>,
+          "a State field of a type the hash cannot take: a struct needs a visit_fields (io/state_fields.hpp)");
+    }
   }
+
+  // Hands on the field at place `wanted` of a list alone.
+  struct Pick {
+    Hasher& to;
+    int wanted;
+    int at = 0;
+    template <class F>
+    void operator()(const F& x, const Length& length, const Hashed& rule) {
+      if (at++ == wanted) to(x, length, rule);
+    }
+  };
 };
 
 }  // namespace
 
 std::uint64_t state_hash(const State& s) {
-  Hasher f;
-  f.bytes(&s.tick, sizeof s.tick);
-  const std::uint64_t wind = s.wind.u.empty() ? 0 : wind_state_hash(s.wind);
-  f.bytes(&wind, sizeof wind);
-  for (const auto& fl : s.fliers) {
-    const auto& k = fl.kite;
-    f.vec(k.x);
-    f.vec(k.v);
-    f.num(k.q.w());
-    f.num(k.q.x());
-    f.num(k.q.y());
-    f.num(k.q.z());
-    f.vec(k.w_body);
-    f.num(k.spar_load_n);
-    f.num(k.span_ratio);
-    f.chain(fl.line);
-    for (const auto& t : fl.tails) f.chain(t);
-    f.vec(fl.hand);
-    f.vec(fl.hand_v);
-    f.num(fl.reel_material_m);
-    // The fight's parts only where present, so that a lone flier hashes as it always has.
-    if (fl.line_cut) {
-      f.bytes("cut", 3);
-      f.chain(fl.remnant);
-    }
-    if (fl.overload_ticks != 0) f.bytes(&fl.overload_ticks, sizeof fl.overload_ticks);
-    for (const auto& w : fl.wear) {
-      f.bytes(&w.bin, sizeof w.bin);
-      f.num(w.worn_m3);
-      f.bytes(&w.last_cutter, sizeof w.last_cutter);
-    }
-  }
-  for (const auto& hk : s.contacts.hooks) {
-    const int ids[5] = {hk.flier_a, hk.chain_a, hk.flier_b, hk.chain_b, hk.side};
-    f.bytes(ids, sizeof ids);
-    f.num(hk.s_a_m);
-    f.num(hk.s_b_m);
-    f.bytes(&hk.since_tick, sizeof hk.since_tick);
-  }
-  for (const auto& p : s.players) {
-    f.num(p.x.x());
-    f.num(p.x.y());
-    f.num(p.v.x());
-    f.num(p.v.y());
-    f.vec(p.workspace_m);
-    f.bytes(&p.connected, sizeof p.connected);
-  }
-  if (s.progress.started) {
-    const std::uint8_t flags[2] = {s.progress.started, s.progress.over};
-    f.bytes(flags, sizeof flags);
-    for (double x : s.progress.score) f.num(x);
-    for (auto d : s.progress.down) f.bytes(&d, sizeof d);
-  }
-  return f.h;
+  return Hasher::apart(s);
+}
+
+std::uint64_t wind_state_hash(const WindGridState& s) {
+  return Hasher::apart(s);
 }
 
 Vec3 bridle_world(const FlierModel& flier, const KiteBodyState& kite) {

@@ -4,7 +4,6 @@
 #include <cmath>
 
 #include "kenka/rng.hpp"
-#include "platform/fnv1a.hpp"
 #include "platform/parallel_chunks.hpp"
 #include "platform/wide_kernels.hpp"
 #include "wind/wind_grid_detail.hpp"
@@ -343,22 +342,6 @@ void measure_divergence(const WindGridModel& g, const WindGridState& s, double u
   for (long c : count) n += c;
   max_out = *std::max_element(mx.begin(), mx.end());
   rms_out = n > 0 ? std::sqrt(detail::ordered_sum(sum2) / n) : 0.0;
-}
-
-std::uint64_t wind_state_hash(const WindGridState& s) {
-  Fnv1a h;
-  auto mix = [&](const std::vector<float>& f) {
-    for (float x : f) {
-      if (x == 0.0f) x = 0.0f;  // +0 and -0 hash alike
-      h.bytes(&x, sizeof x);
-    }
-  };
-  mix(s.u);
-  mix(s.v);
-  mix(s.w);
-  mix(s.pressure);
-  h.bytes(&s.steps, sizeof s.steps);
-  return h.h;
 }
 
 WindStepStats wind_step(const WindGridModel& g, WindGridState& s, const WindInflow& inflow, double dt_s,
