@@ -16,6 +16,7 @@
 #include "kenka/asset_error.hpp"
 #include "kenka/bots.hpp"
 #include "kenka/haptics/device.hpp"
+#include "kenka/percentile.hpp"
 #include "kenka/replay.hpp"
 #include "kenka/scenario.hpp"
 #include "protocol/dds_util.hpp"
@@ -214,7 +215,7 @@ int run_client(const char* who, client::ClientSettings cs, BotKind bot, const Bo
     if (haptic) {
       const client::ForceLoopSummary f = haptic->stop();
       const std::vector<double>& transit_ms = haptic->feed_transit_ms();
-      haptic_json = force_loop_json(f, client::percentile(transit_ms, 0.5), client::percentile(transit_ms, 0.99));
+      haptic_json = force_loop_json(f, percentile(transit_ms, 0.5), percentile(transit_ms, 0.99));
       if (!hc.force_log.empty()) {
         std::ostringstream csv;
         csv << "t_s,feed_tick,feed_tension_n,force_n,wanted_n\n";

@@ -14,6 +14,7 @@
 #include "cli/wind_picture.hpp"
 #include "kenka/arena.hpp"
 #include "kenka/asset_error.hpp"
+#include "kenka/percentile.hpp"
 #include "kenka/wind_grid.hpp"
 
 namespace kenka::cli {
@@ -69,12 +70,6 @@ const char* kHelp =
 
 const char* warm_start_name(const WindSolverSettings& s) {
   return s.warm_start == WindSolverSettings::WarmStart::Last ? "last" : "leftover";
-}
-
-double percentile(std::vector<double> v, double q) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  return v[std::min(v.size() - 1, static_cast<std::size_t>(q * (v.size() - 1) + 0.5))];
 }
 
 }  // namespace

@@ -15,6 +15,7 @@
 
 #include "kenka/bots.hpp"
 #include "kenka/hand_feel.hpp"
+#include "kenka/percentile.hpp"
 #include "kenka/replay.hpp"
 #include "protocol/dds_util.hpp"
 #include "protocol/snapshot_codec.hpp"
@@ -44,13 +45,6 @@ std::string json_escape(const std::string& s) {
     }
   }
   return o;
-}
-
-double percentile(std::vector<double> v, double p) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const auto k = static_cast<std::size_t>(std::min<double>(v.size() - 1, std::floor(p * (v.size() - 1) + 0.5)));
-  return v[k];
 }
 
 kenka_net_EventKind wire_kind(EventKind k) {

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 
 #include "kenka/rng.hpp"
 #include "platform/parallel_chunks.hpp"
@@ -343,30 +342,6 @@ void measure_divergence(const WindGridModel& g, const WindGridState& s, double u
   for (long c : count) n += c;
   max_out = *std::max_element(mx.begin(), mx.end());
   rms_out = n > 0 ? std::sqrt(detail::ordered_sum(sum2) / n) : 0.0;
-}
-
-std::uint64_t wind_state_hash(const WindGridState& s) {
-  std::uint64_t h = 1469598103934665603ull;
-  auto mix = [&](const std::vector<float>& f) {
-    for (float x : f) {
-      std::uint32_t bits;
-      if (x == 0.0f) x = 0.0f;
-      std::memcpy(&bits, &x, sizeof bits);
-      for (int b = 0; b < 4; ++b) {
-        h ^= (bits >> (8 * b)) & 0xffu;
-        h *= 1099511628211ull;
-      }
-    }
-  };
-  mix(s.u);
-  mix(s.v);
-  mix(s.w);
-  mix(s.pressure);
-  for (int b = 0; b < 8; ++b) {
-    h ^= (s.steps >> (8 * b)) & 0xffu;
-    h *= 1099511628211ull;
-  }
-  return h;
 }
 
 WindStepStats wind_step(const WindGridModel& g, WindGridState& s, const WindInflow& inflow, double dt_s,
