@@ -1,7 +1,11 @@
-# The match host: its input gate, its send pacer and the host itself, over the protocol.
+# The match host: its input gate, its send pacer, its slot table, its publisher, its report and
+# the host itself, over the protocol.
 add_library(kenka_server
   input_gate.cpp
   send_pacer.cpp
+  slot_table.cpp
+  publisher.cpp
+  host_report.cpp
   match_host.cpp
 )
 target_include_directories(kenka_server PUBLIC ${PROJECT_SOURCE_DIR})

@@ -1,0 +1,211 @@
+#include "server/publisher.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <stdexcept>
+
+#include "kenka/hand_feel.hpp"
+#include "kenka/replay.hpp"
+#include "protocol/dds_util.hpp"
+#include "server/host_report.hpp"
+
+namespace kenka::server {
+
+namespace {
+
+kenka_net_EventKind wire_kind(EventKind k) {
+  switch (k) {
+    case EventKind::Start:
+      return kenka_net_START;
+    case EventKind::Contact:
+      return kenka_net_CONTACT;
+    case EventKind::Cut:
+      return kenka_net_CUT;
+    case EventKind::KiteDown:
+      return kenka_net_KITE_DOWN;
+    case EventKind::End:
+      return kenka_net_END;
+  }
+  return kenka_net_START;
+}
+
+}  // namespace
+
+Publisher::Publisher(const HostSettings& set, const Match& match, const SlotTable& slots, const HostLog& log)
+    : set_(set), match_(match), slots_(slots), log_(log) {
+  check_budget();
+  origin_ = net::quantisation_origin(set_.config.arena.size_m);
+  for (std::size_t i = 0; i < set_.config.players.size(); ++i)
+    player_plan_.emplace_back(static_cast<int>(i), set_.snapshot_hz);
+  public_plan_ = net::SnapshotPlanner(-1, public_hz());
+  restate_config();
+}
+
+std::size_t Publisher::player_budget_bytes() const {
+  const double b = set_.budget_kbit_s * 1000.0 / 8.0 / set_.snapshot_hz - net::haptic_feed_bytes(set_.match_id.size());
+  return static_cast<std::size_t>(std::max(0.0, b));
+}
+
+std::size_t Publisher::public_budget_bytes() const {
+  return static_cast<std::size_t>(set_.budget_kbit_s * 1000.0 / 8.0 / public_hz());
+}
+
+void Publisher::check_budget() {
+  const auto need = [&](int viewer, int hz, std::size_t have, const char* what) {
+    const std::size_t min = net::SnapshotPlanner::min_budget_bytes(static_cast<int>(set_.config.players.size()), viewer,
+                                                                   set_.match_id.size());
+    if (have >= min) return;
+    throw std::invalid_argument("--budget " + std::to_string(static_cast<int>(set_.budget_kbit_s)) + " kbit/s leaves " +
+                                std::to_string(have) + " bytes for each of " + what + " at " + std::to_string(hz) +
+                                " Hz; it needs " + std::to_string(min) + " (raise --budget or lower --snapshot)");
+  };
+  need(0, set_.snapshot_hz, player_budget_bytes(), "a player's snapshots");
+  const int players = static_cast<int>(set_.config.players.size());
+  const std::size_t public_min = net::SnapshotPlanner::min_budget_bytes(players, -1, set_.match_id.size());
+  public_hz_ = 0;
+  for (int hz = std::min(set_.snapshot_hz, 60); hz >= 1 && public_hz_ == 0; --hz) {
+    if (set_.tick_hz % hz == 0 && set_.budget_kbit_s * 1000.0 / 8.0 / hz >= static_cast<double>(public_min))
+      public_hz_ = hz;
+  }
+  if (public_hz_ == 0) {
+    throw std::invalid_argument("--budget " + std::to_string(static_cast<int>(set_.budget_kbit_s)) +
+                                " kbit/s cannot carry every kite of " + std::to_string(players) +
+                                " players even once a second (raise --budget)");
+  }
+}
+
+void Publisher::open(dds_entity_t participant, const net::Topics& topics) {
+  ann_w_ = net::make_writer(participant, topics.announcement, net::QosKind::Announcement);
+  snap_w_ = net::make_writer(participant, topics.snapshot, net::QosKind::Snapshot);
+  event_w_ = net::make_writer(participant, topics.event, net::QosKind::Event);
+  for (std::size_t i = 0; i < slots_.size(); ++i) {
+    const std::string part = net::player_partition(set_.match_id, static_cast<int>(i));
+    dds_qos_t* q = dds_create_qos();
+    dds_qset_partition1(q, part.c_str());
+    const dds_entity_t pub = net::check(dds_create_publisher(participant, q, nullptr), "creating a publisher");
+    dds_delete_qos(q);
+    haptic_w_.push_back(net::make_writer(pub, topics.haptic, net::QosKind::Haptic));
+    player_snap_w_.push_back(net::make_writer(pub, topics.snapshot, net::QosKind::Snapshot));
+  }
+}
+
+void Publisher::restate_config() {
+  config_text_ = config_to_text(set_.config, set_.arena_ref);
+}
+
+void Publisher::announce(kenka_net_MatchPhase phase) {
+  kenka_net_Announcement a{};
+  net::put(a.match_id, set_.match_id);
+  a.protocol = kenka_net_kProtocolVersion;
+  a.incarnation = slots_.incarnation();
+  net::put(a.arena, set_.config.arena.name);
+  a.phase = phase;
+  a.slots = static_cast<std::uint16_t>(slots_.size());
+  a.free_slots = static_cast<std::uint16_t>(slots_.free_slots());
+  a.tick_hz = static_cast<std::uint16_t>(set_.tick_hz);
+  a.snapshot_hz = static_cast<std::uint16_t>(set_.snapshot_hz);
+  a.tick = match_.state.tick;
+  a.match_s = set_.config.rules.match_s;
+  a.config = config_text_.data();
+  std::vector<kenka_net_SlotInfo> info(slots_.size());
+  for (std::size_t i = 0; i < slots_.size(); ++i) {
+    net::put(info[i].name, slots_[i].joined ? slots_[i].name : std::string());
+    info[i].bot = slots_[i].bot;
+    info[i].connected = slots_[i].connected;
+    info[i].team = static_cast<std::int16_t>(set_.config.players[i].team);
+    net::put(info[i].kite, set_.config.players[i].kite);
+  }
+  a.players._buffer = info.data();
+  a.players._length = a.players._maximum = static_cast<std::uint32_t>(info.size());
+  a.players._release = false;
+  net::check(dds_write(ann_w_, &a), "writing the announcement");
+}
+
+void Publisher::event(std::uint64_t tick, kenka_net_EventKind kind, int player, int other, double height_m,
+                      const std::string& text) {
+  kenka_net_MatchEvent e{};
+  net::put(e.match_id, set_.match_id);
+  e.seq = event_seq_++;
+  e.tick = tick;
+  e.kind = kind;
+  e.player = static_cast<std::int16_t>(player);
+  e.other = static_cast<std::int16_t>(other);
+  e.height_m = static_cast<float>(height_m);
+  net::put(e.text, text);
+  net::check(dds_write(event_w_, &e), "writing an event");
+}
+
+void Publisher::report_events(const StepReport& r) {
+  for (const MatchEvent& e : r.events) {
+    if (e.kind == EventKind::Contact) {  // lines that part and touch again within a second: one contact
+      const auto key = std::make_pair(std::min(e.player, e.other), std::max(e.player, e.other));
+      const auto it = last_contact_.find(key);
+      const bool again = it != last_contact_.end() && e.tick - it->second < static_cast<std::uint64_t>(set_.tick_hz);
+      last_contact_[key] = e.tick;
+      if (again) continue;
+    }
+    const auto name = [&](int i) { return i < 0 ? std::string("-") : slots_[i].name; };
+    std::string text = event_name(e.kind);
+    if (e.kind == EventKind::Contact) text = "contact " + name(e.player) + " and " + name(e.other);
+    if (e.kind == EventKind::Cut)
+      text = "cut " + name(e.player) + "'s line" + (e.other >= 0 ? " by " + name(e.other) : "");
+    if (e.kind == EventKind::KiteDown) text = "down " + name(e.player) + "'s kite";
+    if (e.kind == EventKind::End) text = result_text(slots_, match_.state);
+    char head[32];
+    std::snprintf(head, sizeof head, "%7.2f s  ", e.tick * match_.model.dt_s);
+    log_(head + text, "{\"event\":\"" + std::string(event_name(e.kind)) + "\",\"tick\":" + std::to_string(e.tick) +
+                          ",\"player\":" + std::to_string(e.player) + ",\"other\":" + std::to_string(e.other) +
+                          ",\"height_m\":" + std::to_string(e.height_m) + "}");
+    event(e.tick, wire_kind(e.kind), e.player, e.other, e.height_m, text);
+  }
+}
+
+void Publisher::send_snapshots(Clock::time_point tick_began) {
+  const State& st = match_.state;
+  const bool players_due = st.tick % static_cast<std::uint64_t>(std::max(1, set_.tick_hz / set_.snapshot_hz)) == 0;
+  const bool public_due = st.tick % static_cast<std::uint64_t>(std::max(1, set_.tick_hz / public_hz())) == 0;
+  if (!players_due && !public_due) return;
+  std::vector<bool> connected(slots_.size());
+  for (std::size_t i = 0; i < slots_.size(); ++i) connected[i] = slots_[i].connected;
+  const Vec3 centre(0.5 * set_.config.arena.size_m.x(), 0.5 * set_.config.arena.size_m.y(), 10.0);
+  const Vec3 wind = match_.model.wind.has_grid ? sample_wind(match_.model.wind.grid, st.wind, centre)
+                                               : match_.model.wind.velocity_m_s;
+  const double left_s = std::max(0.0, set_.config.rules.match_s - st.tick * match_.model.dt_s);
+  const auto send = [&](net::SnapshotPlanner& planner, std::size_t budget, dds_entity_t w) {
+    const net::SnapshotPlan plan = planner.next(st, set_.match_id.size(), budget);
+    net::encode_snapshot(set_.match_id, origin_, st, slots_.input_age(), connected, wind, left_s, plan, snap_);
+    const double since_us = std::chrono::duration<double, std::micro>(Clock::now() - tick_began).count();
+    snap_.sample.sent_us = static_cast<std::uint16_t>(std::clamp(since_us, 0.0, 65535.0));
+    net::check(dds_write(w, &snap_.sample), "writing a snapshot");
+    ++snapshots_;
+    snapshot_payload_bytes_ += net::snapshot_payload_bytes(snap_.sample);
+  };
+  if (public_due) send(public_plan_, public_budget_bytes(), snap_w_);
+  if (!players_due) return;
+  for (std::size_t i = 0; i < slots_.size(); ++i) {
+    if (slots_[i].bot || !slots_[i].connected) continue;
+    send(player_plan_[i], player_budget_bytes(), player_snap_w_[i]);
+  }
+}
+
+void Publisher::send_feeds() {
+  const State& st = match_.state;
+  if (st.tick % static_cast<std::uint64_t>(std::max(1, set_.tick_hz / set_.snapshot_hz)) != 0) return;
+  for (std::size_t i = 0; i < slots_.size(); ++i) {
+    if (slots_[i].bot || !slots_[i].connected) continue;
+    kenka_net_HapticFeed h{};
+    net::put(h.match_id, set_.match_id);
+    h.player = static_cast<std::int16_t>(i);
+    h.tick = st.tick;
+    const HandFeel feel = hand_feel(match_.model.fliers[i], st.fliers[i]);
+    h.tension_n = static_cast<float>(feel.tension_n);
+    h.stiffness_n_m = static_cast<float>(feel.stiffness_n_m);
+    for (int a = 0; a < 3; ++a) {
+      h.direction[a] = static_cast<float>(feel.direction[a]);
+    }
+    h.input_tick = slots_.gate().newest_tick(static_cast<int>(i));
+    net::check(dds_write(haptic_w_[i], &h), "writing a haptic feed");
+  }
+}
+
+}  // namespace kenka::server
