@@ -9,6 +9,7 @@
 #include "cli/args.hpp"
 #include "cli/atomic_file.hpp"
 #include "cli/commands.hpp"
+#include "cli/json_out.hpp"
 #include "client/force_loop.hpp"
 #include "client/haptic_player.hpp"
 #include "client/match_client.hpp"
@@ -135,23 +136,28 @@ struct HapticChoice {
   std::string force_log;
 };
 
-std::string force_loop_json(const client::ForceLoopSummary& f, double transit_p50_ms, double transit_p99_ms) {
-  char buf[1024];
-  std::snprintf(buf, sizeof buf,
-                "{\"servo_rate_hz\":%.2f,\"period_mean_ms\":%.4f,\"period_p99_ms\":%.3f,\"period_max_ms\":%.3f,"
-                "\"overruns\":%llu,\"realtime\":%s,\"max_force_n\":%.4f,\"clamp_n\":%.3f,\"force_scale\":%.4f,"
-                "\"coupling_n_m\":%.1f,\"feeds\":%llu,\"feed_transit_p50_ms\":%.3f,\"feed_transit_p99_ms\":%.3f,"
-                "\"safety\":{\"clamped\":%llu,\"rate_limited\":%llu,\"soft_start\":%llu,\"stale\":%llu,\"cut\":%llu,"
-                "\"not_finite\":%llu}}",
-                f.servo.rate_hz, f.servo.period_mean_ms, f.servo.period_p99_ms, f.servo.period_max_ms,
-                static_cast<unsigned long long>(f.servo.overruns), f.servo.realtime ? "true" : "false",
-                f.safety.max_force_n, f.clamp_n, f.force_scale, f.coupling_stiffness_n_m,
-                static_cast<unsigned long long>(f.feeds), transit_p50_ms, transit_p99_ms,
-                static_cast<unsigned long long>(f.safety.clamped),
-                static_cast<unsigned long long>(f.safety.rate_limited),
-                static_cast<unsigned long long>(f.safety.soft_start), static_cast<unsigned long long>(f.safety.stale),
-                static_cast<unsigned long long>(f.safety.cut), static_cast<unsigned long long>(f.safety.not_finite));
-  return buf;
+Json force_loop_json(const client::ForceLoopSummary& f, double transit_p50_ms, double transit_p99_ms) {
+  Json j;
+  j["servo_rate_hz"] = f.servo.rate_hz;
+  j["period_mean_ms"] = f.servo.period_mean_ms;
+  j["period_p99_ms"] = f.servo.period_p99_ms;
+  j["period_max_ms"] = f.servo.period_max_ms;
+  j["overruns"] = f.servo.overruns;
+  j["realtime"] = f.servo.realtime;
+  j["max_force_n"] = f.safety.max_force_n;
+  j["clamp_n"] = f.clamp_n;
+  j["force_scale"] = f.force_scale;
+  j["coupling_n_m"] = f.coupling_stiffness_n_m;
+  j["feeds"] = f.feeds;
+  j["feed_transit_p50_ms"] = transit_p50_ms;
+  j["feed_transit_p99_ms"] = transit_p99_ms;
+  j["safety"] = Json{{"clamped", f.safety.clamped},
+                     {"rate_limited", f.safety.rate_limited},
+                     {"soft_start", f.safety.soft_start},
+                     {"stale", f.safety.stale},
+                     {"cut", f.safety.cut},
+                     {"not_finite", f.safety.not_finite}};
+  return j;
 }
 
 // `bot` decides the legs, the reel and (through the device, on the haptic path) the hand.
@@ -210,7 +216,7 @@ int run_client(const char* who, client::ClientSettings cs, BotKind bot, const Bo
       return haptic ? haptic->input(want, tick) : want;
     };
     const client::PlaySummary s = client::play(client, controller, g_stop, hooks, leave_after_s);
-    std::string haptic_json;
+    Json haptic_json;  // null without the haptic path
     if (haptic) {
       const client::ForceLoopSummary f = haptic->stop();
       const std::vector<double>& transit_ms = haptic->feed_transit_ms();
@@ -238,18 +244,26 @@ int run_client(const char* who, client::ClientSettings cs, BotKind bot, const Bo
       }
     }
     if (json) {
-      std::printf(
-          "{\"match\":\"%s\",\"player\":%d,\"why_over\":\"%s\",\"seconds\":%.2f,\"snapshots\":%llu,"
-          "\"rejected_snapshots\":%llu,\"inputs_sent\":%llu,\"events\":%llu,\"latency_p50_ms\":%.3f,"
-          "\"latency_p99_ms\":%.3f,\"latency_max_ms\":%.3f,\"late_inputs\":%llu,\"input_lead_ms\":%.2f,"
-          "\"snapshot_bytes_per_s\":%.0f,\"haptic_bytes_per_s\":%.0f,\"score\":%.1f,"
-          "\"kite_down\":%s%s%s}\n",
-          client.match_id().c_str(), client.player(), s.why_over.c_str(), s.seconds,
-          static_cast<unsigned long long>(s.snapshots), static_cast<unsigned long long>(s.rejected_snapshots),
-          static_cast<unsigned long long>(s.inputs_sent), static_cast<unsigned long long>(s.events), s.latency_p50_ms,
-          s.latency_p99_ms, s.latency_max_ms, static_cast<unsigned long long>(s.late_inputs), s.input_lead_ms,
-          s.snapshot_bytes_per_s, s.haptic_bytes_per_s, s.final_score, s.kite_down ? "true" : "false",
-          haptic_json.empty() ? "" : ",\"force_loop\":", haptic_json.c_str());
+      Json j;
+      j["match"] = client.match_id();
+      j["player"] = client.player();
+      j["why_over"] = s.why_over;
+      j["seconds"] = s.seconds;
+      j["snapshots"] = s.snapshots;
+      j["rejected_snapshots"] = s.rejected_snapshots;
+      j["inputs_sent"] = s.inputs_sent;
+      j["events"] = s.events;
+      j["latency_p50_ms"] = s.latency_p50_ms;
+      j["latency_p99_ms"] = s.latency_p99_ms;
+      j["latency_max_ms"] = s.latency_max_ms;
+      j["late_inputs"] = s.late_inputs;
+      j["input_lead_ms"] = s.input_lead_ms;
+      j["snapshot_bytes_per_s"] = s.snapshot_bytes_per_s;
+      j["haptic_bytes_per_s"] = s.haptic_bytes_per_s;
+      j["score"] = s.final_score;
+      j["kite_down"] = s.kite_down;
+      if (!haptic_json.is_null()) j["force_loop"] = haptic_json;
+      print_json(j);
     } else {
       std::printf(
           "%s: %s after %.1f s; %llu snapshots (%.1f kB/s, %.1f kB/s with the haptic feed), input to snapshot "

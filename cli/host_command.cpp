@@ -9,6 +9,7 @@
 
 #include "cli/args.hpp"
 #include "cli/commands.hpp"
+#include "cli/json_out.hpp"
 #include "kenka/asset_error.hpp"
 #include "kenka/bots.hpp"
 #include "kenka/replay.hpp"
@@ -159,9 +160,9 @@ int host_command(const std::vector<std::string>& argv) {
     std::fprintf(stderr, "kenka host: %s\n", e.what());
     return 2;
   }
-  const server::HostLog log = [json](const std::string& text, const std::string& js) {
+  const server::HostLog log = [json](const std::string& text, const Json& js) {
     if (json) {
-      if (!js.empty()) std::printf("%s\n", js.c_str());
+      if (!js.is_null()) print_json(js);
     } else {
       std::printf("%s\n", text.c_str());
     }

@@ -8,6 +8,7 @@
 
 #include "cli/args.hpp"
 #include "cli/commands.hpp"
+#include "cli/json_out.hpp"
 #include "client/match_client.hpp"
 #include "client/play_loop.hpp"
 #include "client/render/mjpeg_server.hpp"
@@ -192,17 +193,25 @@ int spectate_command(const std::vector<std::string>& argv) {
     const double span_s = std::chrono::duration<double>(last_frame_at - first_frame_at).count();
     const double fps_got = frames > 1 && span_s > 0 ? (frames - 1) / span_s : 0.0;
     if (json) {
-      std::printf(
-          "{\"match\":\"%s\",\"why_over\":\"%s\",\"seconds\":%.2f,\"frames\":%llu,\"fps\":%.2f,\"late_frames\":%llu,"
-          "\"draw_p50_ms\":%.2f,\"draw_p99_ms\":%.2f,\"encode_p50_ms\":%.2f,\"snapshot_to_frame_p50_ms\":%.2f,"
-          "\"snapshot_to_frame_p99_ms\":%.2f,\"stream\":{\"published\":%llu,\"sent\":%llu,\"skipped\":%llu,"
-          "\"viewers\":%llu,\"dropped\":%llu},\"video\":\"%s\"}\n",
-          client.match_id().c_str(), why.c_str(), secs, static_cast<unsigned long long>(frames), fps_got,
-          static_cast<unsigned long long>(late), client::percentile(draw_ms, 0.5), client::percentile(draw_ms, 0.99),
-          client::percentile(encode_ms, 0.5), client::percentile(age_ms, 0.5), client::percentile(age_ms, 0.99),
-          static_cast<unsigned long long>(st.frames_published), static_cast<unsigned long long>(st.frames_sent),
-          static_cast<unsigned long long>(st.frames_skipped), static_cast<unsigned long long>(st.viewers_total),
-          static_cast<unsigned long long>(st.viewers_dropped), out.c_str());
+      Json j;
+      j["match"] = client.match_id();
+      j["why_over"] = why;
+      j["seconds"] = secs;
+      j["frames"] = static_cast<std::uint64_t>(frames);
+      j["fps"] = fps_got;
+      j["late_frames"] = static_cast<std::uint64_t>(late);
+      j["draw_p50_ms"] = client::percentile(draw_ms, 0.5);
+      j["draw_p99_ms"] = client::percentile(draw_ms, 0.99);
+      j["encode_p50_ms"] = client::percentile(encode_ms, 0.5);
+      j["snapshot_to_frame_p50_ms"] = client::percentile(age_ms, 0.5);
+      j["snapshot_to_frame_p99_ms"] = client::percentile(age_ms, 0.99);
+      j["stream"] = Json{{"published", static_cast<std::uint64_t>(st.frames_published)},
+                         {"sent", static_cast<std::uint64_t>(st.frames_sent)},
+                         {"skipped", static_cast<std::uint64_t>(st.frames_skipped)},
+                         {"viewers", static_cast<std::uint64_t>(st.viewers_total)},
+                         {"dropped", static_cast<std::uint64_t>(st.viewers_dropped)}};
+      j["video"] = out;
+      print_json(j);
     } else {
       std::printf(
           "spectate: %s after %.1f s; %llu frames (%.1f a second, %llu late), draw %.1f ms and encode %.1f ms a "

@@ -12,7 +12,7 @@ packages=(
   libopencv-dev          # cli/, client/render: PNG pictures, the HUD's text, JPEG and video (FFmpeg)
   libfcl-dev             # core/: collisions between lines, tails and kites
   libbox2d-dev           # core/: the players on the ground
-  nlohmann-json3-dev     # cli/: the commands' --json output
+  nlohmann-json3-dev     # cli/, server/: the commands' --json output and the host's log
   cyclonedds-dev cyclonedds-tools  # protocol/, server/, client/: the network (C API, idlc)
   python3 python3-venv   # tests/net: the Python DDS peer (its cyclonedds package comes from PyPI)
   libegl-dev libopengl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri  # client/render: EGL, OpenGL 3.3, llvmpipe

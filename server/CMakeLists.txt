@@ -9,4 +9,4 @@ add_library(kenka_server
   match_host.cpp
 )
 target_include_directories(kenka_server PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(kenka_server PUBLIC kenka_protocol)
+target_link_libraries(kenka_server PUBLIC kenka_protocol nlohmann_json::nlohmann_json)

@@ -20,23 +20,6 @@ double percentile(std::vector<double> v, double p) {
 
 }  // namespace
 
-std::string json_escape(const std::string& s) {
-  std::string o;
-  for (char c : s) {
-    if (c == '"' || c == '\\') {
-      o += '\\';
-      o += c;
-    } else if (static_cast<unsigned char>(c) < 0x20) {
-      char b[8];
-      std::snprintf(b, sizeof b, "\\u%04x", c);
-      o += b;
-    } else {
-      o += c;
-    }
-  }
-  return o;
-}
-
 std::string result_text(const SlotTable& slots, const State& state) {
   std::ostringstream o;
   o.precision(3);
@@ -87,27 +70,42 @@ void HostReport::finish(bool stopped, const Match& match, const SlotTable& slots
                 stats.tick_period_p99_ms, static_cast<unsigned long long>(stats.late_ticks), stats.step_mean_ms,
                 stats.step_p99_ms, static_cast<unsigned long long>(stats.inputs_accepted),
                 static_cast<unsigned long long>(stats.inputs_rejected));
-  std::ostringstream js;
-  js << "{\"event\":\"" << (stopped ? "closed" : "result") << "\",\"ticks\":" << stats.ticks
-     << ",\"seconds\":" << match.state.tick * match.model.dt_s << ",\"state_hash\":\"" << std::hex
-     << state_hash(match.state) << std::dec << "\",\"tick_period_mean_ms\":" << stats.tick_period_mean_ms
-     << ",\"tick_period_p99_ms\":" << stats.tick_period_p99_ms << ",\"late_ticks\":" << stats.late_ticks
-     << ",\"refined_ticks\":" << stats.refined_ticks << ",\"step_mean_ms\":" << stats.step_mean_ms
-     << ",\"step_p99_ms\":" << stats.step_p99_ms << ",\"snapshot_phase_ms\":" << 1e3 * snapshot_phase_s
-     << ",\"snapshots\":" << stats.snapshots << ",\"snapshot_payload_bytes\":" << stats.snapshot_payload_bytes
-     << ",\"inputs\":{\"accepted\":" << c.accepted_samples << ",\"unknown_player\":" << c.unknown_player
-     << ",\"wrong_participant\":" << c.wrong_participant << ",\"bad_token\":" << c.bad_token
-     << ",\"not_finite\":" << c.not_finite << ",\"out_of_range\":" << c.out_of_range << ",\"stale\":" << c.stale
-     << ",\"future\":" << c.future << ",\"flood\":" << c.flood << "},\"malformed\":" << stats.malformed
-     << ",\"players\":[";
+  std::ostringstream hash;
+  hash << std::hex << state_hash(match.state);
+  Json j;
+  j["event"] = stopped ? "closed" : "result";
+  j["ticks"] = stats.ticks;
+  j["seconds"] = match.state.tick * match.model.dt_s;
+  j["state_hash"] = hash.str();
+  j["tick_period_mean_ms"] = stats.tick_period_mean_ms;
+  j["tick_period_p99_ms"] = stats.tick_period_p99_ms;
+  j["late_ticks"] = stats.late_ticks;
+  j["refined_ticks"] = stats.refined_ticks;
+  j["step_mean_ms"] = stats.step_mean_ms;
+  j["step_p99_ms"] = stats.step_p99_ms;
+  j["snapshot_phase_ms"] = 1e3 * snapshot_phase_s;
+  j["snapshots"] = stats.snapshots;
+  j["snapshot_payload_bytes"] = stats.snapshot_payload_bytes;
+  j["inputs"] = Json{{"accepted", c.accepted_samples},
+                     {"unknown_player", c.unknown_player},
+                     {"wrong_participant", c.wrong_participant},
+                     {"bad_token", c.bad_token},
+                     {"not_finite", c.not_finite},
+                     {"out_of_range", c.out_of_range},
+                     {"stale", c.stale},
+                     {"future", c.future},
+                     {"flood", c.flood}};
+  j["malformed"] = stats.malformed;
+  Json players = Json::array();
   for (std::size_t i = 0; i < slots.size(); ++i) {
-    js << (i ? "," : "") << "{\"name\":\"" << json_escape(slots[i].name)
-       << "\",\"bot\":" << (slots[i].bot ? "true" : "false") << ",\"joined\":" << (slots[i].joined ? "true" : "false")
-       << ",\"connected\":" << (slots[i].connected ? "true" : "false")
-       << ",\"score\":" << (i < match.state.progress.score.size() ? match.state.progress.score[i] : 0.0) << "}";
+    players.push_back(Json{{"name", slots[i].name},
+                           {"bot", slots[i].bot},
+                           {"joined", slots[i].joined},
+                           {"connected", slots[i].connected},
+                           {"score", i < match.state.progress.score.size() ? match.state.progress.score[i] : 0.0}});
   }
-  js << "]}";
-  log(buf, js.str());
+  j["players"] = players;
+  log(buf, j);
   for (std::size_t i = 0; i < slots.size(); ++i) {
     char line[160];
     std::snprintf(line, sizeof line, "  %-16s %6.1f points%s", slots[i].name.c_str(),
@@ -115,7 +113,7 @@ void HostReport::finish(bool stopped, const Match& match, const SlotTable& slots
                   !slots[i].joined      ? "  (empty)"
                   : !slots[i].connected ? "  (disconnected)"
                                         : "");
-    log(line, "");
+    log(line, nullptr);
   }
 }
 

@@ -36,7 +36,4 @@ class HostReport {
 // The scores, as the end's event says them: "name score, ..." in at most 63 characters.
 std::string result_text(const SlotTable& slots, const State& state);
 
-// A string's characters as they go between the quotes of a JSON string.
-std::string json_escape(const std::string& s);
-
 }  // namespace kenka::server

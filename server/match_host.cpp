@@ -70,9 +70,11 @@ struct MatchHost::Impl {
     pub.announce(phase);
     log("announced: match " + set.match_id + " on " + set.config.arena.name + ", " + std::to_string(slots.size()) +
             " slots, domain " + std::to_string(set.domain),
-        "{\"event\":\"announced\",\"match\":\"" + json_escape(set.match_id) + "\",\"arena\":\"" +
-            json_escape(set.config.arena.name) + "\",\"slots\":" + std::to_string(slots.size()) +
-            ",\"domain\":" + std::to_string(set.domain) + "}");
+        Json{{"event", "announced"},
+             {"match", set.match_id},
+             {"arena", set.config.arena.name},
+             {"slots", slots.size()},
+             {"domain", set.domain}});
   }
 
   // Join requests, inputs and lost or quiet clients, before each tick and in the lobby.
@@ -100,9 +102,11 @@ struct MatchHost::Impl {
     log("started: " + std::to_string(slots.size()) + " players, " + std::to_string(set.tick_hz) + " Hz ticks, " +
             std::to_string(set.snapshot_hz) + " Hz snapshots to players, " + std::to_string(pub.public_hz()) +
             " Hz to spectators, within " + std::to_string(static_cast<int>(set.budget_kbit_s)) + " kbit/s a client",
-        "{\"event\":\"started\",\"players\":" + std::to_string(slots.size()) + ",\"snapshot_hz\":" +
-            std::to_string(set.snapshot_hz) + ",\"public_hz\":" + std::to_string(pub.public_hz()) +
-            ",\"budget_kbit_s\":" + std::to_string(static_cast<int>(set.budget_kbit_s)) + "}");
+        Json{{"event", "started"},
+             {"players", slots.size()},
+             {"snapshot_hz", set.snapshot_hz},
+             {"public_hz", pub.public_hz()},
+             {"budget_kbit_s", static_cast<int>(set.budget_kbit_s)}});
     pub.announce(phase);
   }
 
@@ -124,9 +128,7 @@ struct MatchHost::Impl {
           s0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(pacer.phase_s())));
     pub.send_snapshots(s0);
     if (writer) writer->record(in, match.state);
-    if (!r.ok())
-      log("engine: " + r.errors.front(),
-          "{\"event\":\"engine_error\",\"what\":\"" + json_escape(r.errors.front()) + "\"}");
+    if (!r.ok()) log("engine: " + r.errors.front(), Json{{"event", "engine_error"}, {"what", r.errors.front()}});
     pub.report_events(r);
     report.tick(last_tick, s0, s1, r.refined_ticks > 0);
   }
@@ -134,7 +136,7 @@ struct MatchHost::Impl {
   void finish_replay() {
     if (!writer) return;
     writer->finish();
-    log("replay: " + writer->path(), "{\"event\":\"replay\",\"path\":\"" + json_escape(writer->path()) + "\"}");
+    log("replay: " + writer->path(), Json{{"event", "replay"}, {"path", writer->path()}});
     writer.reset();
   }
 

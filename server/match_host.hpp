@@ -6,6 +6,7 @@
 #include <atomic>
 #include <cstdint>
 #include <functional>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -29,8 +30,12 @@ struct HostSettings {
   double linger_s = 1.0;         // after the end, so that the last reliable samples get out
 };
 
-// One line of the host's log: `text` for a person, `json` (an object) for --json.
-using HostLog = std::function<void(const std::string& text, const std::string& json)>;
+// The host's JSON lines: their fields in the order given.
+using Json = nlohmann::ordered_json;
+
+// One line of the host's log: `text` for a person, `json` (an object, or null for none) for
+// --json, which the caller prints.
+using HostLog = std::function<void(const std::string& text, const Json& json)>;
 
 struct HostStats {
   std::uint64_t ticks = 0, late_ticks = 0, snapshots = 0, refined_ticks = 0;

@@ -153,9 +153,11 @@ void Publisher::report_events(const StepReport& r) {
     if (e.kind == EventKind::End) text = result_text(slots_, match_.state);
     char head[32];
     std::snprintf(head, sizeof head, "%7.2f s  ", e.tick * match_.model.dt_s);
-    log_(head + text, "{\"event\":\"" + std::string(event_name(e.kind)) + "\",\"tick\":" + std::to_string(e.tick) +
-                          ",\"player\":" + std::to_string(e.player) + ",\"other\":" + std::to_string(e.other) +
-                          ",\"height_m\":" + std::to_string(e.height_m) + "}");
+    log_(head + text, Json{{"event", event_name(e.kind)},
+                           {"tick", e.tick},
+                           {"player", e.player},
+                           {"other", e.other},
+                           {"height_m", e.height_m}});
     event(e.tick, wire_kind(e.kind), e.player, e.other, e.height_m, text);
   }
 }

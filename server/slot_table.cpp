@@ -4,7 +4,6 @@
 #include <cstring>
 
 #include "protocol/dds_util.hpp"
-#include "server/host_report.hpp"
 #include "server/publisher.hpp"
 
 namespace kenka::server {
@@ -64,7 +63,7 @@ int SlotTable::free_slots() const {
 void SlotTable::once(const std::string& key, const std::string& text) {
   if (logged_once_.insert(key).second) {
     ++malformed_;
-    log_("ignored: " + text, "{\"event\":\"ignored\",\"why\":\"" + json_escape(text) + "\"}");
+    log_("ignored: " + text, Json{{"event", "ignored"}, {"why", text}});
   }
 }
 
@@ -153,15 +152,17 @@ void SlotTable::handle_joins(Publisher& pub, kenka_net_MatchPhase phase, std::ui
         reply.token = s.token;
         log_((rejoin ? "rejoined: " : "joined: ") + s.name + " as player " + std::to_string(player) +
                  (kind == "bot" ? " (bot)" : ""),
-             "{\"event\":\"" + std::string(rejoin ? "rejoined" : "joined") + "\",\"player\":" + std::to_string(player) +
-                 ",\"name\":\"" + json_escape(s.name) + "\",\"kind\":\"" + json_escape(kind) +
-                 "\",\"tick\":" + std::to_string(tick) + "}");
+             Json{{"event", rejoin ? "rejoined" : "joined"},
+                  {"player", player},
+                  {"name", s.name},
+                  {"kind", kind},
+                  {"tick", tick}});
         pub.event(tick, kenka_net_JOINED, player, -1, 0.0, s.name);
         pub.announce(phase);
       } else if (!reply.accepted) {
         net::put(reply.reason, why);
         log_("refused: " + (name.empty() ? std::string("a client") : name) + ": " + why,
-             "{\"event\":\"refused\",\"name\":\"" + json_escape(name) + "\",\"why\":\"" + json_escape(why) + "\"}");
+             Json{{"event", "refused"}, {"name", name}, {"why", why}});
       }
       replies_[key] = reply;
       net::check(dds_write(reply_w_, &reply), "writing a join reply");
@@ -175,9 +176,8 @@ void SlotTable::disconnect(Publisher& pub, kenka_net_MatchPhase phase, std::uint
   Slot& s = slots_[i];
   if (!s.connected) return;
   s.connected = false;
-  log_("left: " + s.name + " (" + why + ")", "{\"event\":\"left\",\"player\":" + std::to_string(i) + ",\"name\":\"" +
-                                                 json_escape(s.name) + "\",\"why\":\"" + json_escape(why) +
-                                                 "\",\"tick\":" + std::to_string(tick) + "}");
+  log_("left: " + s.name + " (" + why + ")",
+       Json{{"event", "left"}, {"player", i}, {"name", s.name}, {"why", why}, {"tick", tick}});
   pub.event(tick, kenka_net_LEFT, i, -1, 0.0, why);
   pub.announce(phase);
 }
@@ -212,7 +212,7 @@ void SlotTable::take_inputs(Publisher& pub, kenka_net_MatchPhase phase, std::uin
         slots_[p].heard = true;
         if (!slots_[p].connected && slots_[p].joined) {
           slots_[p].connected = true;
-          log_("back: " + slots_[p].name, "{\"event\":\"back\",\"player\":" + std::to_string(p) + "}");
+          log_("back: " + slots_[p].name, Json{{"event", "back"}, {"player", p}});
           pub.event(tick, kenka_net_JOINED, p, -1, 0.0, slots_[p].name);
           pub.announce(phase);
         }
