@@ -33,6 +33,18 @@ find_package(box2d 2.4 REQUIRED)
 find_package(CycloneDDS 0.10 REQUIRED)
 # JSON written by the commands (--json): nlohmann-json, header-only.
 find_package(nlohmann_json 3 REQUIRED)
+# The browser's HTTP and WebSocket: civetweb. Found by its header and library, not by its
+# package config: Debian's names /usr/bin/civetweb, which comes in the separate `civetweb`
+# package (the stand-alone server), and fails without it.
+find_path(CIVETWEB_INCLUDE_DIR civetweb.h REQUIRED)
+find_library(CIVETWEB_LIBRARY civetweb REQUIRED)
+file(STRINGS "${CIVETWEB_INCLUDE_DIR}/civetweb.h" civetweb_version_line REGEX "^#define CIVETWEB_VERSION \"")
+if(NOT civetweb_version_line MATCHES "\"1\\.(1[5-9]|[2-9][0-9])")
+  message(FATAL_ERROR "civetweb 1.15 or later wanted (libcivetweb-dev); found: ${civetweb_version_line}")
+endif()
+add_library(civetweb::civetweb UNKNOWN IMPORTED)
+set_target_properties(civetweb::civetweb PROPERTIES IMPORTED_LOCATION "${CIVETWEB_LIBRARY}"
+  INTERFACE_INCLUDE_DIRECTORIES "${CIVETWEB_INCLUDE_DIR}" INTERFACE_LINK_LIBRARIES "Threads::Threads;${CMAKE_DL_LIBS}")
 
 set(KENKA_ASSET_DIR "${CMAKE_CURRENT_SOURCE_DIR}/assets" CACHE PATH
     "Where kenka finds its assets when KENKA_ASSETS is not set")

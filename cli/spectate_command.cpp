@@ -11,9 +11,9 @@
 #include "cli/json_out.hpp"
 #include "client/match_client.hpp"
 #include "client/play_loop.hpp"
-#include "client/render/mjpeg_server.hpp"
 #include "client/render/renderer.hpp"
 #include "client/render/video_out.hpp"
+#include "client/web/frame_server.hpp"
 #include "kenka/asset_error.hpp"
 #include "kenka/percentile.hpp"
 #include "kenka/replay.hpp"
@@ -65,6 +65,7 @@ int spectate_command(const std::vector<std::string>& argv) {
   cs.name = "spectator";
   std::string http, out;
   render::CameraChoice camera;
+  std::string a_camera;  // as given, for errors
   int width = 1280, height = 720, quality = 80;
   double fps = 30.0, seconds = 0.0;
   bool json = false;
@@ -85,7 +86,8 @@ int spectate_command(const std::vector<std::string>& argv) {
     if (http.empty() && out.empty()) throw UsageError("nothing to do: give --http HOST:PORT, --out VIDEO or both");
     if (!out.empty()) check_video_path(out);
     std::string why;
-    if (!render::parse_camera(a.str("camera", "orbit"), camera, why)) throw UsageError("--camera: " + why);
+    a_camera = a.str("camera", "orbit");
+    if (!render::parse_camera(a_camera, camera, why)) throw UsageError("--camera: " + why);
     read_frame_options(a, width, height, fps);
     quality = static_cast<int>(a.integer_in("quality", 80, 10, 100));
     seconds = a.num("seconds", 0.0);
@@ -100,12 +102,25 @@ int spectate_command(const std::vector<std::string>& argv) {
   using Clock = std::chrono::steady_clock;
   try {
     // The address first: one in use is said before the match is looked for.
-    std::unique_ptr<render::MjpegServer> server;
-    if (!http.empty()) server = std::make_unique<render::MjpegServer>(http, "kenka: a kite fight, live");
+    std::unique_ptr<web::FrameServer> server;
+    if (!http.empty()) {
+      web::FrameServerOptions o;
+      o.address = http;
+      o.title = "kenka: a kite fight, live";
+      server = std::make_unique<web::FrameServer>(o);
+    }
     net::use_loopback_config_unless_set();
     const AeroTable aero = AeroTable::load(asset_dir() + "/aero/flat_kite.aero");
     client::MatchClient client(cs, aero);
     client.join();
+    // A camera on a player the match does not have would silently show another one.
+    if (camera.kind != render::CameraKind::Orbit && camera.player >= client.world().players()) {
+      std::fprintf(stderr,
+                   "kenka spectate: --camera %s: match %s has %d players, numbered 0 to %d as the host's log "
+                   "numbers them\n",
+                   a_camera.c_str(), client.match_id().c_str(), client.world().players(), client.world().players() - 1);
+      return 2;
+    }
     render::Renderer renderer(width, height);
     client::WorldView& world = client.world();
     State shown = world.state();
@@ -189,7 +204,7 @@ int spectate_command(const std::vector<std::string>& argv) {
     }
     if (video) video->close();
     const double secs = std::chrono::duration<double>(Clock::now() - t0).count();
-    const render::StreamStats st = server ? server->stats() : render::StreamStats{};
+    const web::StreamStats st = server ? server->stats() : web::StreamStats{};
     // The rate from the first frame to the last (not counting the wait for the first snapshot).
     const double span_s = std::chrono::duration<double>(last_frame_at - first_frame_at).count();
     const double fps_got = frames > 1 && span_s > 0 ? (frames - 1) / span_s : 0.0;

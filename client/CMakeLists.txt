@@ -14,3 +14,4 @@ add_library(kenka_client
 target_include_directories(kenka_client PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(kenka_client PUBLIC kenka_protocol kenka_haptics)
 add_subdirectory(render)
+add_subdirectory(web)

@@ -119,13 +119,20 @@ gtest_discover_tests(kenka_haptics_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRON
 
 # Off-screen rendering (issue #7): a fixed scene against a pinhole camera and a golden image,
 # replays rendered to video and decoded (test_environment.cpp: Mesa's cache and ASan's leak check).
-add_executable(kenka_render_tests client/render/mjpeg_server_test.cpp client/render/renderer_test.cpp
+add_executable(kenka_render_tests client/render/renderer_test.cpp
   client/render/replay_render_test.cpp client/render/test_environment.cpp client/render/wind_streaks_test.cpp)
 target_include_directories(kenka_render_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(kenka_render_tests PRIVATE kenka_render GTest::gtest_main)
 target_compile_definitions(kenka_render_tests PRIVATE KENKA_TEST_ASSET_DIR="${PROJECT_SOURCE_DIR}/assets"
   KENKA_TEST_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 gtest_discover_tests(kenka_render_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "KENKA_ASSETS=${PROJECT_SOURCE_DIR}/assets")
+
+# What a browser is served (issue #32): the page, the stream and the WebSocket, with civetweb's
+# own WebSocket client as the peer and raw bytes as the hostile one.
+add_executable(kenka_web_tests client/web/frame_server_test.cpp)
+target_include_directories(kenka_web_tests PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(kenka_web_tests PRIVATE kenka_web civetweb::civetweb GTest::gtest_main)
+gtest_discover_tests(kenka_web_tests DISCOVERY_TIMEOUT 60)
 
 # The network (issue #5): real processes on real DDS over loopback, each test on its own domain.
 add_executable(kenka_rogue net/rogue_client.cpp)

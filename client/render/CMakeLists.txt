@@ -6,7 +6,6 @@ find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio)
 add_library(kenka_render
   camera.cpp
   egl_context.cpp
-  mjpeg_server.cpp
   renderer.cpp
   replay_render.cpp
   scene.cpp
