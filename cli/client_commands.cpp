@@ -47,7 +47,7 @@ const char* kJoinHelp =
     "                    through OpenHaptics (libHD.so, loaded at run time); gamepad: the\n"
     "                    sticks move the stylus, buttons 1 and 2 reel (no force); keyboard:\n"
     "                    arrows, w and s move it 5 mm a press, o and i reel, space stops,\n"
-    "                    c centres (no force)\n"
+    "                    c centres, q leaves (no force; needs a terminal)\n"
     "  --gamepad PATH    the gamepad's joystick device (default /dev/input/js0)\n"
     "  --force-preset P  child, adult (default) or strong: the pull at the stylus per newton\n"
     "                    of line tension (0.006, 0.012, 0.018)\n"
@@ -130,6 +130,15 @@ const char* kind_text(kenka_net_EventKind k) {
   return "?";
 }
 
+// The keys (or buttons) of a device without force, said when it joins.
+const char* key_help(const std::string& device) {
+  if (device == "keyboard")
+    return "keys: arrows move your hand left, right, forward and back (5 mm a press), w and s raise and lower "
+           "it, o lets line out, i reels in, space stops the reel, c centres the hand, q leaves the match";
+  return "gamepad: the left stick places your hand left, right, forward and back in its box, the right stick "
+         "up raises it, button 1 lets line out and button 2 reels in while held; Ctrl-C leaves the match";
+}
+
 // The haptic path (client/haptic_player.hpp), and where its force log goes.
 struct HapticChoice {
   bool on = false;  // false: no device (a bot's plain path)
@@ -183,9 +192,13 @@ int run_client(const char* who, client::ClientSettings cs, BotKind bot, const Bo
       haptic->start(client);
       if (!json) {
         const client::ForceLoopSettings& fs = haptic->loop_settings();
-        std::printf("device: %s; pull %.3f x tension, clamp %.2f N, coupling %.0f N/m\n",
-                    haptic->device().name().c_str(), hc.set.force_scale, fs.safety.clamp_n,
-                    fs.feel.coupling_stiffness_n_m);
+        if (haptic->device().displays_force())
+          std::printf("device: %s; pull %.3f x tension, clamp %.2f N, coupling %.0f N/m\n",
+                      haptic->device().name().c_str(), hc.set.force_scale, fs.safety.clamp_n,
+                      fs.feel.coupling_stiffness_n_m);
+        else
+          std::printf("device: %s (moves your hand; it displays no force)\n%s\n", haptic->device().name().c_str(),
+                      key_help(hc.set.device));
         std::fflush(stdout);
       }
     }
@@ -193,7 +206,11 @@ int run_client(const char* who, client::ClientSettings cs, BotKind bot, const Bo
     client::PlayHooks hooks;
     hooks.on_event = [&](const client::ClientEvent& e) {
       if (json) return;
-      std::printf("%7.2f s  %-8s %s\n", e.tick * dt, kind_text(e.kind), e.text.c_str());
+      // The host's text names the kind itself where it says more than the kind ("cut alice's
+      // line by bob"); a joined or left event's text is only the name or the reason.
+      const std::string kind = kind_text(e.kind);
+      const std::string text = e.text.rfind(kind, 0) == 0 ? e.text : kind + "  " + e.text;
+      std::printf("%7.2f s  %s\n", e.tick * dt, text.c_str());
       std::fflush(stdout);
     };
     hooks.on_second = [&](const client::MatchClient& c) {
@@ -210,7 +227,12 @@ int run_client(const char* who, client::ClientSettings cs, BotKind bot, const Bo
       std::fflush(stdout);
     };
     hooks.on_update = [&](const client::MatchClient& c) {
-      if (haptic) haptic->update(c);
+      if (!haptic) return;
+      haptic->update(c);
+      if (haptic->device().wants_to_leave() && !g_stop.exchange(true) && !json) {
+        std::printf("leaving the match (q)\n");
+        std::fflush(stdout);
+      }
     };
     const client::Controller controller = [&](const Model& m, const State& st, int p, std::uint64_t tick) {
       const PlayerInput want = bot_input(bot, m, st, p, bs);
@@ -233,7 +255,10 @@ int run_client(const char* who, client::ClientSettings cs, BotKind bot, const Bo
         }
         write_file_atomically(hc.force_log, csv.str());
       }
-      if (!json) {
+      if (!json && !haptic->device().displays_force()) {
+        std::printf("device loop: %.1f Hz (period p99 %.2f ms, max %.2f ms)\n", f.servo.rate_hz, f.servo.period_p99_ms,
+                    f.servo.period_max_ms);
+      } else if (!json) {
         std::printf(
             "force loop: %.1f Hz (period p99 %.2f ms, max %.2f ms%s); largest force %.3f N of a %.2f N clamp; "
             "safety acted: clamp %llu, rate %llu, soft start %llu, stale feed %llu, cut %llu, NaN %llu ticks\n",

@@ -1,5 +1,7 @@
 #include "client/haptic_player.hpp"
 
+#include <unistd.h>
+
 #include <chrono>
 #include <stdexcept>
 
@@ -24,6 +26,11 @@ HapticPlayer::HapticPlayer(const HapticSettings& settings) : set_(settings) {
   } else if (set_.device == "gamepad") {
     device_ = std::make_unique<haptics::GamepadDevice>(set_.gamepad);
   } else if (set_.device == "keyboard") {
+    // Without a terminal no key could ever come: the slot would be taken and played by nobody.
+    if (!::isatty(0))
+      throw haptics::DeviceError(
+          "standard input is not a terminal, and the keyboard device reads its keys from one: run kenka join in "
+          "a terminal, or choose another --device");
     device_ = std::make_unique<haptics::KeyboardDevice>(0);
   } else if (set_.device == "sim") {
     auto d = std::make_unique<haptics::SimDevice>();

@@ -228,6 +228,8 @@ bool MatchClient::poll() {
   std::sort(early_.begin(), early_.end(), [](const ClientEvent& a, const ClientEvent& b) { return a.seq < b.seq; });
   while (!early_.empty() && early_.front().seq <= next_event_) {
     if (early_.front().seq == next_event_) {
+      if (early_.front().kind == kenka_net_JOINED && world_)
+        world_->name_player(early_.front().player, early_.front().text);
       events_.push_back(early_.front());
       ++next_event_;
     }

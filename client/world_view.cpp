@@ -56,7 +56,9 @@ std::string WorldView::apply(const kenka_net_Snapshot& s) {
     f.kite.v = k.kite_v;
     f.kite.q = k.attitude;
     f.line_cut = k.cut;
-    if (i < static_cast<int>(st.progress.down.size())) st.progress.down[i] = k.down;
+    // The client's world never steps, so the rules never size these: the snapshots do.
+    if (st.progress.down.size() != st.fliers.size()) st.progress.down.resize(st.fliers.size(), 0);
+    st.progress.down[i] = k.down;
     // Until its shape arrives, a line runs straight from the hand to the kite.
     if (f.line.x.size() < 2 || !tr.have) fill_chain(f.line, {k.hand, k.kite}, k.line_m);
     // The line keeps its last shape; its rest lengths follow the line paid out.
@@ -72,8 +74,10 @@ std::string WorldView::apply(const kenka_net_Snapshot& s) {
     tr.last_tick = v.tick;
     tr.have = true;
   }
-  for (int i = 0; i < static_cast<int>(v.score.size()) && i < static_cast<int>(st.progress.score.size()); ++i)
-    st.progress.score[i] = v.score[i];
+  if (!v.score.empty()) {
+    st.progress.score.resize(st.fliers.size(), 0.0);
+    for (int i = 0; i < static_cast<int>(v.score.size()) && i < players(); ++i) st.progress.score[i] = v.score[i];
+  }
   for (const net::ChainView& c : v.chains) {
     FlierState& f = st.fliers[c.player];
     const Track& tr = tracks_[c.player];
@@ -90,6 +94,13 @@ std::string WorldView::apply(const kenka_net_Snapshot& s) {
   last_ = std::move(v);
   ++snapshots_;
   return "";
+}
+
+void WorldView::name_player(int player, const std::string& name) {
+  if (player < 0 || player >= players() || name.empty()) return;
+  if (player < static_cast<int>(match_.config.players.size())) match_.config.players[player].name = name;
+  if (player < static_cast<int>(match_.model.ground_players.players.size()))
+    match_.model.ground_players.players[player].name = name;
 }
 
 net::KiteView WorldView::kite_at(int player, double tick) const {

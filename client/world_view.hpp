@@ -19,6 +19,9 @@ class WorldView {
 
   // Applies a snapshot newer than the last; returns "" or why it was rejected (nothing changes).
   std::string apply(const kenka_net_Snapshot& s);
+  // A player's name as the host's joined event says it (the config announced before they
+  // joined has a placeholder); out-of-range players are ignored.
+  void name_player(int player, const std::string& name);
 
   const Model& model() const { return match_.model; }
   const State& state() const { return match_.state; }

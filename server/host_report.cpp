@@ -10,11 +10,22 @@
 namespace kenka::server {
 
 std::string result_text(const SlotTable& slots, const State& state) {
+  const auto score = [&](std::size_t i) { return i < state.progress.score.size() ? state.progress.score[i] : 0.0; };
+  // Who won first, so that it survives the wire's 63 characters; a shared top score (no points
+  // at all included) is a draw.
+  double best = -1e300;
+  int leaders = 0;
+  std::size_t winner = 0;
+  for (std::size_t i = 0; i < slots.size(); ++i) {
+    if (score(i) > best)
+      best = score(i), leaders = 1, winner = i;
+    else if (score(i) == best)
+      ++leaders;
+  }
   std::ostringstream o;
   o.precision(3);
-  for (std::size_t i = 0; i < slots.size(); ++i) {
-    o << (i ? ", " : "") << slots[i].name << " " << (i < state.progress.score.size() ? state.progress.score[i] : 0.0);
-  }
+  o << (leaders == 1 ? slots[winner].name + " wins: " : std::string("a draw: "));
+  for (std::size_t i = 0; i < slots.size(); ++i) o << (i ? ", " : "") << slots[i].name << " " << score(i);
   return o.str().substr(0, 63);
 }
 

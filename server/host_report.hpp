@@ -33,7 +33,8 @@ class HostReport {
   std::vector<double> periods_, steps_;
 };
 
-// The scores, as the end's event says them: "name score, ..." in at most 63 characters.
+// The scores, as the end's event says them, the winner or a draw first: "alice wins: alice 3,
+// bob 1" or "a draw: alice 0, bob 0", in at most 63 characters.
 std::string result_text(const SlotTable& slots, const State& state);
 
 }  // namespace kenka::server

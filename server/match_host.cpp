@@ -1,6 +1,8 @@
 #include "server/match_host.hpp"
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <memory>
 #include <thread>
 
@@ -36,6 +38,7 @@ struct MatchHost::Impl {
   HostReport report;
   SendPacer pacer;
   kenka_net_MatchPhase phase = kenka_net_LOBBY;
+  int last_free = -1;  // the free slots last said in the lobby
   Clock::time_point t0;
   net::Owned participant;
   std::unique_ptr<ReplayWriter> writer;
@@ -82,6 +85,24 @@ struct MatchHost::Impl {
     slots.handle_joins(pub, phase, match.state.tick, [this] { return now_s(); });
     slots.take_inputs(pub, phase, match.state.tick, t);
     slots.handle_lost(pub, phase, match.state.tick, t);
+  }
+
+  // In the lobby, each time the free slots change: how many more the match waits for, and who
+  // is in.
+  void say_waiting(double t) {
+    const int free = slots.free_slots();
+    if (free == last_free) return;
+    last_free = free;
+    std::string in;
+    for (std::size_t i = 0; i < slots.size(); ++i)
+      if (slots[i].joined) in += (in.empty() ? "" : ", ") + slots[i].name;
+    std::string text =
+        set.start_when_full
+            ? "waiting for " + std::to_string(free) + " more player" + (free == 1 ? "" : "s")
+            : "waiting: " + std::to_string(free) + " of " + std::to_string(slots.size()) + " slots free, starting in " +
+                  std::to_string(static_cast<int>(std::ceil(std::max(0.0, set.start_after_s - t)))) + " s";
+    if (!in.empty()) text += " (in: " + in + ")";
+    log(text, Json{{"event", "waiting"}, {"free", free}, {"slots", slots.size()}});
   }
 
   bool ready_to_start(double t) const {
@@ -170,6 +191,7 @@ struct MatchHost::Impl {
       listen(t);
       if (phase == kenka_net_LOBBY) {
         if (!ready_to_start(t)) {
+          say_waiting(t);
           if (t - last_announce > 1.0) pub.announce(phase), last_announce = t;
           std::this_thread::sleep_for(std::chrono::milliseconds(5));
           continue;

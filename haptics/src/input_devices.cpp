@@ -131,6 +131,8 @@ std::optional<Key> KeyDecoder::feed(char c) {
       return Key::StopReel;
     case 'c':
       return Key::Centre;
+    case 'q':
+      return Key::Quit;
     default:
       return std::nullopt;
   }
@@ -200,6 +202,9 @@ void KeyboardDevice::apply(Key k) {
       break;
     case Key::Centre:
       p.setZero();
+      break;
+    case Key::Quit:
+      quit_.store(true);
       break;
   }
   p = p.cwiseMax(-half).cwiseMin(half);

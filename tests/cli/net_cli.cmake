@@ -41,6 +41,13 @@ execute_process(COMMAND ${KENKA} join --device gamepad --gamepad /nonexistent/js
 if(NOT rc EQUAL 1 OR NOT err MATCHES "cannot read the gamepad /nonexistent/js7")
   message(FATAL_ERROR "kenka join --device gamepad without a pad (${rc}): ${err}")
 endif()
+# The keyboard without a terminal (ctest's standard input is none): refused before any slot is
+# taken, where it used to take one and play the match with no input at all.
+execute_process(COMMAND ${KENKA} join --device keyboard --domain 229 INPUT_FILE /dev/null
+  RESULT_VARIABLE rc ERROR_VARIABLE err)
+if(NOT rc EQUAL 1 OR NOT err MATCHES "--device keyboard: standard input is not a terminal")
+  message(FATAL_ERROR "kenka join --device keyboard without a terminal (${rc}): ${err}")
+endif()
 # The library there but no device answering: the HD error text.
 execute_process(COMMAND ${CMAKE_COMMAND} -E env FAKE_HD_FAIL=hdInitDevice ${KENKA} join --device phantom
   --hd-library ${FAKE_HD} --domain 229 RESULT_VARIABLE rc ERROR_VARIABLE err)

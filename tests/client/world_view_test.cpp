@@ -67,6 +67,45 @@ TEST(WorldView, FollowsTheSnapshotsAndInterpolatesBetweenThem) {
   EXPECT_EQ(view.state().tick, host.state.tick);
 }
 
+// The client's world never steps, so nothing but the snapshots sizes the rules' per-player
+// records: a score and a kite down sent by the host must show (they stayed 0 on the
+// spectator's HUD while the host had scored a cut, issue #32).
+TEST(WorldView, TheHostsScoreAndAKiteDownShowThoughTheClientNeverSteps) {
+  const MatchConfig c = two_players("flier", "");
+  Match host = make_match(c, test::aero());
+  WorldView view(config_to_text(c, "pocket"), test::aero());
+  ASSERT_TRUE(view.state().progress.score.empty()) << "the premise: a fresh world has no score yet";
+  Inputs none;
+  none.players.resize(2);
+  for (int t = 0; t < 12; ++t) step(host.model, host.state, none, host.workspace);
+  host.state.progress.score = {0.0, 2.5};  // as the rules leave them after a cut
+  host.state.progress.down = {1, 0};
+  net::SnapshotBuffers b;
+  net::SnapshotPlan ss;
+  ss.kites = {0, 1};
+  net::encode_snapshot("m", net::quantisation_origin(c.arena.size_m), host.state, {}, {}, Vec3::Zero(), 0.0, ss, b);
+  ASSERT_EQ(view.apply(b.sample), "");
+  ASSERT_EQ(view.state().progress.score.size(), 2u);
+  EXPECT_DOUBLE_EQ(view.state().progress.score[1], 2.5);
+  EXPECT_DOUBLE_EQ(view.state().progress.score[0], 0.0);
+  ASSERT_EQ(view.state().progress.down.size(), 2u);
+  EXPECT_EQ(view.state().progress.down[0], 1);
+  EXPECT_EQ(view.state().progress.down[1], 0);
+}
+
+// A player who joins after the config was announced is named by the host's joined event; the
+// HUD reads the names from the world's config.
+TEST(WorldView, AJoinedEventNamesThePlayerInTheWorldsConfig) {
+  WorldView view(config_to_text(two_players("flier", ""), "pocket"), test::aero());
+  view.name_player(1, "alice");
+  EXPECT_EQ(view.config().players[1].name, "alice");
+  EXPECT_EQ(view.model().ground_players.players[1].name, "alice");
+  view.name_player(7, "nobody");  // out of range: ignored
+  view.name_player(-1, "nobody");
+  view.name_player(0, "");
+  EXPECT_EQ(view.config().players[0].name, "bot");
+}
+
 TEST(WorldView, AKiteMissingFromASnapshotKeepsItsLastAndInterpolatesBetweenItsOwnSamples) {
   // A player's stream (docs/protocol.md) has its own kite in every snapshot, another's now and
   // then: that one is drawn from its own last two samples, not from snapshots it was not in.

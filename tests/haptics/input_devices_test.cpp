@@ -57,8 +57,8 @@ TEST(KeyDecoder, ReadsArrowsAndLetters) {
   for (char c : std::string("\x1b[A\x1b[D"
                             "wio c\x1b[Bq"))
     if (auto k = d.feed(c)) keys.push_back(*k);
-  const std::vector<Key> want = {Key::Up,      Key::Left,     Key::Raise,  Key::ReelIn,
-                                 Key::ReelOut, Key::StopReel, Key::Centre, Key::Down};
+  const std::vector<Key> want = {Key::Up,       Key::Left,   Key::Raise, Key::ReelIn, Key::ReelOut,
+                                 Key::StopReel, Key::Centre, Key::Down,  Key::Quit};
   EXPECT_EQ(keys, want);
 }
 
@@ -82,6 +82,13 @@ TEST(KeyboardDevice, KeysStepTheStylusWithinTheWorkspace) {
   ASSERT_EQ(write(p[1], many.data(), many.size()), static_cast<ssize_t>(many.size()));
   kb.poll();
   EXPECT_DOUBLE_EQ(kb.reading().position_m.y(), no_force_limits().workspace_half_m.y());
+  // q asks to leave, and moves nothing.
+  EXPECT_FALSE(kb.wants_to_leave());
+  ASSERT_EQ(write(p[1], "q", 1), 1);
+  kb.poll();
+  EXPECT_TRUE(kb.wants_to_leave());
+  EXPECT_DOUBLE_EQ(kb.reading().position_m.y(), no_force_limits().workspace_half_m.y());
+  EXPECT_FALSE(kb.displays_force());
   close(p[0]);
   close(p[1]);
 }

@@ -64,6 +64,10 @@ class Device {
   virtual void stop() = 0;
   // Servo timing so far: the period between successive callbacks.
   virtual ServoStats servo_stats() const = 0;
+  // The player asked, on the device itself, to leave the match (the keyboard's q).
+  virtual bool wants_to_leave() const { return false; }
+  // Whether it displays force at all (the keyboard and the gamepad only move the hand).
+  bool displays_force() const { return limits().max_continuous_force_n > 0.0; }
 };
 
 }  // namespace kenka::haptics

@@ -5,6 +5,7 @@
 // force loop's clamp is zero.
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <mutex>
 #include <optional>
@@ -62,7 +63,7 @@ class GamepadDevice final : public Device {
 };
 
 // Keys of a terminal, decoded from the bytes it sends (arrows as ESC [ A..D).
-enum class Key : std::uint8_t { Left, Right, Up, Down, Raise, Lower, ReelOut, ReelIn, StopReel, Centre };
+enum class Key : std::uint8_t { Left, Right, Up, Down, Raise, Lower, ReelOut, ReelIn, StopReel, Centre, Quit };
 class KeyDecoder {
  public:
   std::optional<Key> feed(char c);
@@ -72,9 +73,10 @@ class KeyDecoder {
 };
 
 // The keyboard: arrows move the stylus left, right, forward and back by 5 mm a press, w and s
-// raise and lower it, o lets line out and i reels in until space; c centres the stylus. Reads
-// the terminal's standard input in raw mode (restored on stop), or any stream of bytes that is
-// not a terminal (the tests').
+// raise and lower it, o lets line out and i reels in until space; c centres the stylus; q asks
+// to leave the match. Reads the terminal's standard input in raw mode (restored on stop), or
+// any stream of bytes that is not a terminal (the tests'; kenka join refuses a keyboard without
+// a terminal, where no key could ever come).
 class KeyboardDevice final : public Device {
  public:
   explicit KeyboardDevice(int fd = 0);
@@ -90,6 +92,7 @@ class KeyboardDevice final : public Device {
   void start(ServoCallback servo) override;
   void stop() override;
   ServoStats servo_stats() const override { return thread_.stats(); }
+  bool wants_to_leave() const override { return quit_.load(); }
 
   static constexpr double kStep_m = 0.005;
 
@@ -101,6 +104,7 @@ class KeyboardDevice final : public Device {
   mutable std::mutex mutex_;
   KeyDecoder decoder_;
   DeviceReading state_;
+  std::atomic<bool> quit_{false};
   ServoThread thread_;
 };
 
