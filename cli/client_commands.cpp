@@ -1,10 +1,13 @@
 // kenka join and kenka bot: clients of a match host over DDS.
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <csignal>
 #include <cstdio>
+#include <deque>
 #include <memory>
 #include <sstream>
+#include <thread>
 
 #include "cli/args.hpp"
 #include "cli/atomic_file.hpp"
@@ -14,6 +17,8 @@
 #include "client/haptic_player.hpp"
 #include "client/match_client.hpp"
 #include "client/play_loop.hpp"
+#include "client/view/player_view.hpp"
+#include "client/view/view_feed.hpp"
 #include "kenka/asset_error.hpp"
 #include "kenka/bots.hpp"
 #include "kenka/haptics/device.hpp"
@@ -34,6 +39,13 @@ const char* kJoinHelp =
     "end (with --json, one JSON object), with the force loop's: servo rate and period, the largest\n"
     "force sent, the clamp and how often each safety limit acted.\n"
     "\n"
+    "Your view: open the address it prints (`your view: http://127.0.0.1:8090/`) in a browser to\n"
+    "see your kite from behind your hand (keys 1-3: chase, eye, orbit), with the pull on your\n"
+    "line against its breaking load, line out, the wind, the height, the other kites by name and\n"
+    "colour, the score, the events and the clock; after the end the result stays a minute.\n"
+    "The view is not authenticated: give --view a LAN address (0.0.0.0:PORT) only where you trust\n"
+    "everyone who can reach that port.\n"
+    "\n"
     "The device moves your hand (its workspace mapped about your shoulder) and displays the pull\n"
     "of your line, beta_F times its tension, from a 1 kHz servo loop: clamped to the device's\n"
     "continuous force, changing at most 1/25 of it a millisecond, starting softly, and falling\n"
@@ -42,6 +54,10 @@ const char* kJoinHelp =
     "options:\n"
     "  --match ID        the match to join (default: the only one announced)\n"
     "  --name NAME       your name (default player)\n"
+    "  --view HOST:PORT  where to serve your view (default 127.0.0.1:8090; where that port is\n"
+    "                    taken, the next free one of the 20 after it, and the line says which)\n"
+    "  --view-size WxH   its picture (default 960x540)\n"
+    "  --no-view         no view\n"
     "  --device KIND     sim (default): a simulated Omni held by a virtual hand that keeps\n"
     "                    the kite flying and feels the line; phantom: a PHANTOM (Omni, Touch)\n"
     "                    through OpenHaptics (libHD.so, loaded at run time); gamepad: the\n"
@@ -139,6 +155,68 @@ const char* key_help(const std::string& device) {
          "up raises it, button 1 lets line out and button 2 reels in while held; Ctrl-C leaves the match";
 }
 
+// The player's view in a browser (client/view/): on for a person, off for a bot.
+struct ViewChoice {
+  bool on = false;
+  client::PlayerViewSettings set;
+};
+
+// The player's view, fed from the play loop: the world each frame, the last events, and whose
+// line touches the player's (a contact event names it; it holds for 1.5 s).
+struct ViewFeeder {
+  std::unique_ptr<client::PlayerView> view;
+  std::deque<std::string> events;
+  std::string touching, result;
+  double touching_until_s = -1.0;
+  double reel_rate_m_s = 0.0;
+  std::chrono::steady_clock::time_point last_shown{};
+  double period_s = 1.0 / 60.0;
+
+  void event(const client::MatchClient& c, const client::ClientEvent& e, const std::string& line) {
+    if (!view) return;
+    events.push_back(line);
+    while (events.size() > 5) events.pop_front();
+    const int me = c.player();
+    if (e.kind == kenka_net_CONTACT && (e.player == me || e.other == me)) {
+      const int other = e.player == me ? e.other : e.player;
+      const auto& players = c.world().config().players;
+      touching = other >= 0 && other < static_cast<int>(players.size()) ? players[other].name : "another line";
+      touching_until_s = static_cast<double>(e.tick) * c.world().model().dt_s + 1.5;
+    }
+    if (e.kind == kenka_net_JOINED) view->name_player(e.player, e.text);
+    if (e.kind == kenka_net_END) result = e.text;
+  }
+  void update(const client::MatchClient& c) {
+    if (!view) return;
+    const auto now = std::chrono::steady_clock::now();
+    if (std::chrono::duration<double>(now - last_shown).count() < period_s) return;
+    last_shown = now;
+    const client::WorldView& w = c.world();
+    const int me = c.player();
+    const Vec3 ws =
+        me >= 0 && me < static_cast<int>(w.state().players.size()) ? w.state().players[me].workspace_m : Vec3::Zero();
+    const double t = static_cast<double>(w.state().tick) * w.model().dt_s;
+    for (int i = 0; i < static_cast<int>(w.config().players.size()); ++i)
+      view->name_player(i, w.config().players[i].name);
+    client::ViewFacts facts = client::view_facts(c, events, t <= touching_until_s ? touching : "", reel_rate_m_s);
+    facts.result = result;
+    view->show(client::view_state(w, me, c.display_tick(), ws), facts);
+  }
+  // After the end: the result stays up while a page shows it, for at most a minute.
+  void linger(const client::MatchClient& c, bool json) {
+    if (!view || !view->watched()) return;
+    last_shown = {};
+    update(c);
+    if (!json) {
+      std::printf("the result stays on your view until you close it, a minute at most (Ctrl-C leaves now)\n");
+      std::fflush(stdout);
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    while (view->watched() && !g_stop.load() && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(60))
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+};
+
 // The haptic path (client/haptic_player.hpp), and where its force log goes.
 struct HapticChoice {
   bool on = false;  // false: no device (a bot's plain path)
@@ -172,7 +250,7 @@ Json force_loop_json(const client::ForceLoopSummary& f, double transit_p50_ms, d
 
 // `bot` decides the legs, the reel and (through the device, on the haptic path) the hand.
 int run_client(const char* who, client::ClientSettings cs, BotKind bot, const BotSettings& bs, const HapticChoice& hc,
-               double leave_after_s, bool json) {
+               const ViewChoice& vc, double leave_after_s, bool json) {
   std::signal(SIGINT, on_client_signal);
   std::signal(SIGTERM, on_client_signal);
   try {
@@ -186,6 +264,18 @@ int run_client(const char* who, client::ClientSettings cs, BotKind bot, const Bo
     if (!json) {
       std::printf("joined match %s as player %d (%s); to rejoin: --rejoin %d:%llu\n", client.match_id().c_str(),
                   client.player(), cs.name.c_str(), client.player(), static_cast<unsigned long long>(client.token()));
+      std::fflush(stdout);
+    }
+    ViewFeeder feeder;
+    if (vc.on) {
+      try {
+        feeder.view = std::make_unique<client::PlayerView>(vc.set, client.world().config(), client.world().model(),
+                                                           client.player());
+        feeder.period_s = 0.5 / vc.set.fps;
+        if (!json) std::printf("your view: %s\n", feeder.view->url().c_str());
+      } catch (const web::WebError& e) {
+        std::fprintf(stderr, "kenka %s: %s; playing without the view\n", who, e.what());
+      }
       std::fflush(stdout);
     }
     if (haptic) {
@@ -205,11 +295,14 @@ int run_client(const char* who, client::ClientSettings cs, BotKind bot, const Bo
     const double dt = 1.0 / client.tick_hz();
     client::PlayHooks hooks;
     hooks.on_event = [&](const client::ClientEvent& e) {
-      if (json) return;
       // The host's text names the kind itself where it says more than the kind ("cut alice's
       // line by bob"); a joined or left event's text is only the name or the reason.
       const std::string kind = kind_text(e.kind);
       const std::string text = e.text.rfind(kind, 0) == 0 ? e.text : kind + "  " + e.text;
+      char when[32];
+      std::snprintf(when, sizeof when, "%.1f s  ", e.tick * dt);
+      feeder.event(client, e, when + text);
+      if (json) return;
       std::printf("%7.2f s  %s\n", e.tick * dt, text.c_str());
       std::fflush(stdout);
     };
@@ -227,6 +320,7 @@ int run_client(const char* who, client::ClientSettings cs, BotKind bot, const Bo
       std::fflush(stdout);
     };
     hooks.on_update = [&](const client::MatchClient& c) {
+      feeder.update(c);
       if (!haptic) return;
       haptic->update(c);
       if (haptic->device().wants_to_leave() && !g_stop.exchange(true) && !json) {
@@ -236,7 +330,9 @@ int run_client(const char* who, client::ClientSettings cs, BotKind bot, const Bo
     };
     const client::Controller controller = [&](const Model& m, const State& st, int p, std::uint64_t tick) {
       const PlayerInput want = bot_input(bot, m, st, p, bs);
-      return haptic ? haptic->input(want, tick) : want;
+      const PlayerInput in = haptic ? haptic->input(want, tick) : want;
+      feeder.reel_rate_m_s = in.reel_rate_m_s;
+      return in;
     };
     const client::PlaySummary s = client::play(client, controller, g_stop, hooks, leave_after_s);
     Json haptic_json;  // null without the haptic path
@@ -300,6 +396,7 @@ int run_client(const char* who, client::ClientSettings cs, BotKind bot, const Bo
           s.latency_p99_ms, s.input_lead_ms, static_cast<unsigned long long>(s.late_inputs), s.final_score,
           s.kite_down ? " (kite down)" : "");
     }
+    feeder.linger(client, json);
     return 0;
   } catch (const haptics::DeviceError& e) {
     std::fprintf(stderr, "kenka %s: --device %s: %s\n", who, hc.set.device.c_str(), e.what());
@@ -332,19 +429,38 @@ void common(const Args& a, client::ClientSettings& cs) {
 int join_command(const std::vector<std::string>& argv) {
   client::ClientSettings cs;
   HapticChoice hc;
+  ViewChoice vc;
   double leave = 0.0;
   bool json = false;
   try {
-    Args a(argv,
-           {"match", "name", "device", "domain", "rejoin", "leave-after", "timeout", "assets", "force-preset",
-            "force-scale", "reach", "reel-speed", "legs", "hd-library", "force-log", "servo-priority", "gamepad",
-            "input-lead"},
-           {"json", "help"});
+    Args a(argv, {"match",     "name",           "device",      "domain",     "rejoin",     "leave-after", "timeout",
+                  "assets",    "force-preset",   "force-scale", "reach",      "reel-speed", "legs",        "hd-library",
+                  "force-log", "servo-priority", "gamepad",     "input-lead", "view",       "view-size"},
+           {"json", "help", "no-view"});
     if (a.has("help")) {
       std::fputs(kJoinHelp, stdout);
       return 0;
     }
     common(a, cs);
+    vc.on = !a.has("no-view");
+    if (a.has("no-view") && (a.has("view") || a.has("view-size")))
+      throw UsageError("--no-view and --view or --view-size: one or the other");
+    vc.set.address = a.str("view", vc.set.address);
+    {
+      const auto colon = vc.set.address.rfind(':');
+      char* end = nullptr;
+      const std::string port = colon == std::string::npos ? "" : vc.set.address.substr(colon + 1);
+      const long p = std::strtol(port.c_str(), &end, 10);
+      if (colon == std::string::npos || colon == 0 || port.empty() || *end != '\0' || p < 1 || p > 65535)
+        throw UsageError("--view wants HOST:PORT, e.g. 127.0.0.1:8090 (0.0.0.0:PORT for the LAN)");
+    }
+    if (a.has("view-size")) {
+      if (!parse_size(a.str("view-size", ""), vc.set.width, vc.set.height))
+        throw UsageError("--view-size wants WxH, e.g. 960x540");
+      if (vc.set.width < 160 || vc.set.height < 90 || vc.set.width > 3840 || vc.set.height > 2160 || vc.set.width % 2 ||
+          vc.set.height % 2)
+        throw UsageError("--view-size must be even, 160x90 to 3840x2160");
+    }
     cs.name = a.str("name", "player");
     cs.kind = "player";
     hc.on = true;
@@ -390,7 +506,7 @@ int join_command(const std::vector<std::string>& argv) {
   }
   // The legs, and the simulated hand's aim, are the flier's judgement: hold the stylus at the
   // workspace's centre and walk to keep the kite up.
-  return run_client("join", cs, BotKind::Flier, BotSettings{}, hc, leave, json);
+  return run_client("join", cs, BotKind::Flier, BotSettings{}, hc, vc, leave, json);
 }
 
 int bot_command(const std::vector<std::string>& argv) {
@@ -427,7 +543,7 @@ int bot_command(const std::vector<std::string>& argv) {
     std::fprintf(stderr, "kenka bot: %s\n", e.what());
     return 2;
   }
-  return run_client("bot", cs, kind, bs, hc, leave, json);
+  return run_client("bot", cs, kind, bs, hc, ViewChoice{}, leave, json);
 }
 
 }  // namespace kenka::cli

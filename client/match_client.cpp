@@ -188,6 +188,13 @@ bool MatchClient::poll() {
     if (text_of(a.match_id, sizeof a.match_id) != match_id_) return;
     if (a.incarnation != incarnation_) restarted = true;
     phase_ = a.phase;
+    free_slots_ = a.free_slots;
+    match_s_ = a.match_s;
+    // The roster names the players who joined before this client did, as their events would.
+    for (std::uint32_t i = 0; world_ && i < a.players._length; ++i) {
+      const std::string name = text_of(a.players._buffer[i].name, sizeof a.players._buffer[i].name);
+      if (!name.empty()) world_->name_player(static_cast<int>(i), name);
+    }
   });
   take_all<kenka_net_Snapshot>(snap_r_, [&](const kenka_net_Snapshot& s) {
     if (text_of(s.match_id, sizeof s.match_id) != match_id_) return;

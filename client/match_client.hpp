@@ -104,6 +104,10 @@ class MatchClient {
   const std::string& why_over() const { return why_; }
   std::uint64_t rejected_snapshots() const { return rejected_snapshots_; }
   bool running() const { return phase_ == kenka_net_RUNNING; }
+  kenka_net_MatchPhase phase() const { return phase_; }
+  // From the host's newest announcement: the slots still free, and the match's length.
+  int free_slots() const { return free_slots_; }
+  double match_s() const { return match_s_; }
   // For tools that speak the protocol beyond this class (the tests' rogue client).
   dds_entity_t participant() const { return participant_.get(); }
   const net::Topics& topics() const { return topics_; }
@@ -128,6 +132,8 @@ class MatchClient {
   std::uint64_t incarnation_ = 0, token_ = 0;
   int player_ = -1, tick_hz_ = 120, snapshot_hz_ = 60;
   kenka_net_MatchPhase phase_ = kenka_net_LOBBY;
+  int free_slots_ = 0;
+  double match_s_ = 0.0;
   std::unique_ptr<WorldView> world_;
   std::vector<ClientEvent> events_;
   std::uint32_t next_event_ = 0;

@@ -164,8 +164,11 @@ void Publisher::report_events(const StepReport& r) {
 
 void Publisher::send_snapshots(Clock::time_point tick_began) {
   const State& st = match_.state;
-  const bool players_due = st.tick % static_cast<std::uint64_t>(std::max(1, set_.tick_hz / set_.snapshot_hz)) == 0;
-  const bool public_due = st.tick % static_cast<std::uint64_t>(std::max(1, set_.tick_hz / public_hz())) == 0;
+  // The last tick always goes out: it carries the final score, which a client shows at the end.
+  const bool last = st.progress.over;
+  const bool players_due =
+      last || st.tick % static_cast<std::uint64_t>(std::max(1, set_.tick_hz / set_.snapshot_hz)) == 0;
+  const bool public_due = last || st.tick % static_cast<std::uint64_t>(std::max(1, set_.tick_hz / public_hz())) == 0;
   if (!players_due && !public_due) return;
   std::vector<bool> connected(slots_.size());
   for (std::size_t i = 0; i < slots_.size(); ++i) connected[i] = slots_[i].connected;

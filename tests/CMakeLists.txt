@@ -119,7 +119,7 @@ gtest_discover_tests(kenka_haptics_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRON
 
 # Off-screen rendering (issue #7): a fixed scene against a pinhole camera and a golden image,
 # replays rendered to video and decoded (test_environment.cpp: Mesa's cache and ASan's leak check).
-add_executable(kenka_render_tests client/render/renderer_test.cpp
+add_executable(kenka_render_tests client/render/camera_test.cpp client/render/renderer_test.cpp
   client/render/replay_render_test.cpp client/render/test_environment.cpp client/render/wind_streaks_test.cpp)
 target_include_directories(kenka_render_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(kenka_render_tests PRIVATE kenka_render GTest::gtest_main)
@@ -133,6 +133,15 @@ add_executable(kenka_web_tests client/web/frame_server_test.cpp)
 target_include_directories(kenka_web_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(kenka_web_tests PRIVATE kenka_web civetweb::civetweb GTest::gtest_main)
 gtest_discover_tests(kenka_web_tests DISCOVERY_TIMEOUT 60)
+
+# The player's view (issue #32): a real match's state drawn by the EGL renderer and served over
+# civetweb, read back by civetweb's WebSocket client.
+add_executable(kenka_view_tests client/view/player_view_test.cpp client/render/test_environment.cpp)
+target_include_directories(kenka_view_tests PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(kenka_view_tests PRIVATE kenka_view civetweb::civetweb nlohmann_json::nlohmann_json
+  GTest::gtest_main)
+target_compile_definitions(kenka_view_tests PRIVATE KENKA_TEST_ASSET_DIR="${PROJECT_SOURCE_DIR}/assets")
+gtest_discover_tests(kenka_view_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "KENKA_ASSETS=${PROJECT_SOURCE_DIR}/assets")
 
 # The network (issue #5): real processes on real DDS over loopback, each test on its own domain.
 add_executable(kenka_rogue net/rogue_client.cpp)

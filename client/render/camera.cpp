@@ -1,5 +1,6 @@
 #include "client/render/camera.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 
@@ -14,8 +15,10 @@ bool parse_camera(const std::string& text, CameraChoice& out, std::string& why) 
     out.kind = CameraKind::Follow;
   } else if (kind == "eye") {
     out.kind = CameraKind::Eye;
+  } else if (kind == "chase") {
+    out.kind = CameraKind::Chase;
   } else {
-    why = "unknown camera '" + text + "' (orbit, follow[:PLAYER], eye[:PLAYER])";
+    why = "unknown camera '" + text + "' (orbit, follow[:PLAYER], eye[:PLAYER], chase[:PLAYER])";
     return false;
   }
   out.player = 0;
@@ -23,7 +26,7 @@ bool parse_camera(const std::string& text, CameraChoice& out, std::string& why) 
     char* end = nullptr;
     const long p = std::strtol(text.c_str() + colon + 1, &end, 10);
     if (kind == "orbit" || end == text.c_str() + colon + 1 || *end != '\0' || p < 0 || p > 15) {
-      why = "camera '" + text + "': the player is a number 0 to 15 after follow: or eye:";
+      why = "camera '" + text + "': the player is a number 0 to 15 after follow:, eye: or chase:";
       return false;
     }
     out.player = static_cast<int>(p);
@@ -56,7 +59,53 @@ Eigen::Matrix4d Camera::projection(double aspect) const {
   return p;
 }
 
-Camera place_camera(const CameraChoice& choice, const State& state, double t_s) {
+namespace {
+
+// Just behind and above the player's hand, looking up the line: turned (about the vertical) as
+// little as keeps the nearest opponent's kite inside the frame's middle 80 % while the player's
+// own stays there too, and pitched so that the player's kite sits kChaseKiteFromTop of the way
+// down from the top edge. Pinhole: a point at angle a above the axis lands at
+// tan(a) / tan(fov / 2) of the half-height above the centre.
+Camera chase(const State& state, int p, double aspect) {
+  const FlierState& f = state.fliers[p];
+  Camera c;
+  c.fov_y_deg = kChaseFovY_deg;
+  Vec3 back = f.hand - f.kite.x;
+  back.z() = 0.0;
+  back = back.norm() > 1e-6 ? Vec3(back.normalized()) : Vec3(-1, 0, 0);
+  c.eye = f.hand + 5.0 * back + Vec3(0, 0, 2.0);
+  const auto yaw_of = [&](const Vec3& x) { return std::atan2(x.y() - c.eye.y(), x.x() - c.eye.x()); };
+  const auto wrap = [](double a) { return std::remainder(a, 2.0 * kPi); };
+  const double half_y = 0.5 * kChaseFovY_deg * kPi / 180.0;
+  const double half_x = std::atan(aspect * std::tan(half_y));
+  const double room = 0.8 * half_x;  // the frame's middle 80 %, in yaw
+  double yaw = yaw_of(f.kite.x);
+  // The nearest opponent still flying.
+  int near = -1;
+  double best = 1e300;
+  for (int i = 0; i < static_cast<int>(state.fliers.size()); ++i) {
+    if (i == p || state.fliers[i].line_cut) continue;
+    const double d = (state.fliers[i].kite.x - f.kite.x).squaredNorm();
+    if (d < best) best = d, near = i;
+  }
+  if (near >= 0) {
+    const double off = wrap(yaw_of(state.fliers[near].kite.x) - yaw);
+    // Turn towards it by what it is past the room, never so far that the own kite leaves it.
+    const double turn = std::clamp(std::abs(off) - room, 0.0, room);
+    yaw += off > 0 ? turn : -turn;
+  }
+  const Vec3 to_kite = f.kite.x - c.eye;
+  const double horizontal = std::max(1e-6, std::hypot(to_kite.x(), to_kite.y()));
+  const double kite_up = std::atan2(to_kite.z(), horizontal);
+  // The kite 1/3 of the way down: 1/3 of the half-height above the centre.
+  const double pitch = kite_up - std::atan((1.0 - 2.0 * kChaseKiteFromTop) * std::tan(half_y));
+  c.target = c.eye + Vec3(std::cos(pitch) * std::cos(yaw), std::cos(pitch) * std::sin(yaw), std::sin(pitch));
+  return c;
+}
+
+}  // namespace
+
+Camera place_camera(const CameraChoice& choice, const State& state, double t_s, double aspect) {
   Camera c;
   if (state.fliers.empty()) return c;
   const int p = std::clamp(choice.player, 0, static_cast<int>(state.fliers.size()) - 1);
@@ -97,6 +146,9 @@ Camera place_camera(const CameraChoice& choice, const State& state, double t_s) 
       c.fov_y_deg = 60.0;
       break;
     }
+    case CameraKind::Chase:
+      c = chase(state, p, aspect);
+      break;
   }
   if ((c.target - c.eye).norm() < 1e-3) c.target = c.eye + Vec3(1, 0, 0);
   return c;

@@ -9,13 +9,14 @@
 
 namespace kenka::render {
 
-enum class CameraKind { Orbit, Follow, Eye };
+enum class CameraKind { Orbit, Follow, Eye, Chase };
 
 struct CameraChoice {
   CameraKind kind = CameraKind::Orbit;
-  int player = 0;  // for Follow and Eye
+  int player = 0;  // for Follow, Eye and Chase
 };
-// "orbit", "follow", "follow:2", "eye:1"; false with `why` set when it is none of them.
+// "orbit", "follow", "follow:2", "eye:1", "chase:0"; false with `why` set when it is none of
+// them.
 bool parse_camera(const std::string& text, CameraChoice& out, std::string& why);
 
 struct Camera {
@@ -26,6 +27,13 @@ struct Camera {
 };
 
 // The camera for `choice` at `t_s` over this world (the orbit turns slowly about the fight).
-Camera place_camera(const CameraChoice& choice, const State& state, double t_s);
+// `aspect` (width over height) is the chase camera's, which frames by it.
+Camera place_camera(const CameraChoice& choice, const State& state, double t_s, double aspect = 16.0 / 9.0);
+
+// The chase camera's lens, and where it holds the player's kite: a third of the way down from
+// the frame's top edge (so that the line runs up the picture to it, and the sky above has room
+// for the kites that come at it).
+constexpr double kChaseFovY_deg = 55.0;
+constexpr double kChaseKiteFromTop = 1.0 / 3.0;
 
 }  // namespace kenka::render

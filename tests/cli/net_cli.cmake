@@ -18,6 +18,10 @@ expect_usage_error(host "--budget 64 kbit/s leaves 14 bytes for each of a player
   --budget 64 --snapshot 120 --bots flier --id t --domain 229)
 expect_usage_error(join "--device: unknown device 'wiimote'" --device wiimote)
 expect_usage_error(join "--rejoin wants PLAYER:TOKEN" --rejoin 3)
+expect_usage_error(join "--view wants HOST:PORT" --view nowhere)
+expect_usage_error(join "--view wants HOST:PORT" --view 127.0.0.1:70000)
+expect_usage_error(join "--no-view and --view or --view-size: one or the other" --no-view --view 127.0.0.1:8090)
+expect_usage_error(join "--view-size must be even" --view-size 961x540)
 expect_usage_error(bot "--kind: unknown bot 'pilot'" --kind pilot)
 # Nothing to join: said plainly, exit 1 (domain 229 has no host in the tests).
 execute_process(COMMAND ${KENKA} bot --domain 229 --timeout 1 RESULT_VARIABLE rc ERROR_VARIABLE err)
