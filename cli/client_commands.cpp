@@ -63,7 +63,8 @@ const char* kJoinHelp =
     "                    through OpenHaptics (libHD.so, loaded at run time); gamepad: the\n"
     "                    sticks move the stylus, buttons 1 and 2 reel (no force); keyboard:\n"
     "                    arrows, w and s move it 5 mm a press, o and i reel, space stops,\n"
-    "                    c centres, q leaves (no force; needs a terminal)\n"
+    "                    c centres, q leaves (no force; needs a terminal); browser: the page of\n"
+    "                    your view, with the keyboard's keys or a gamepad it sees (no force)\n"
     "  --gamepad PATH    the gamepad's joystick device (default /dev/input/js0)\n"
     "  --force-preset P  child, adult (default) or strong: the pull at the stylus per newton\n"
     "                    of line tension (0.006, 0.012, 0.018)\n"
@@ -148,6 +149,9 @@ const char* kind_text(kenka_net_EventKind k) {
 
 // The keys (or buttons) of a device without force, said when it joins.
 const char* key_help(const std::string& device) {
+  if (device == "browser")
+    return "the page at your view's address is your device: its keys (arrows, w, s, o, i, space, c as the keyboard "
+           "device's) or a gamepad it sees; only the first page open controls your kite";
   if (device == "keyboard")
     return "keys: arrows move your hand left, right, forward and back (5 mm a press), w and s raise and lower "
            "it, o lets line out, i reels in, space stops the reel, c centres the hand, q leaves the match";
@@ -272,8 +276,13 @@ int run_client(const char* who, client::ClientSettings cs, BotKind bot, const Bo
         feeder.view = std::make_unique<client::PlayerView>(vc.set, client.world().config(), client.world().model(),
                                                            client.player());
         feeder.period_s = 0.5 / vc.set.fps;
+        if (haptic) feeder.view->set_browser(haptic->browser());
         if (!json) std::printf("your view: %s\n", feeder.view->url().c_str());
       } catch (const web::WebError& e) {
+        if (haptic && haptic->browser()) {
+          std::fprintf(stderr, "kenka %s: %s, and --device browser plays from the view\n", who, e.what());
+          return 1;
+        }
         std::fprintf(stderr, "kenka %s: %s; playing without the view\n", who, e.what());
       }
       std::fflush(stdout);
@@ -466,8 +475,10 @@ int join_command(const std::vector<std::string>& argv) {
     hc.on = true;
     hc.set.device = a.str("device", "sim");
     if (hc.set.device != "sim" && hc.set.device != "phantom" && hc.set.device != "gamepad" &&
-        hc.set.device != "keyboard")
-      throw UsageError("--device: unknown device '" + hc.set.device + "' (sim, phantom, gamepad, keyboard)");
+        hc.set.device != "keyboard" && hc.set.device != "browser")
+      throw UsageError("--device: unknown device '" + hc.set.device + "' (sim, phantom, gamepad, keyboard, browser)");
+    if (hc.set.device == "browser" && !vc.on)
+      throw UsageError("--device browser plays from the view: not with --no-view");
     hc.set.gamepad = a.str("gamepad", hc.set.gamepad);
     if (a.has("force-preset") && a.has("force-scale"))
       throw UsageError("--force-preset and --force-scale: one or the other");

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <stdexcept>
 
+#include "client/browser_device.hpp"
 #include "kenka/haptics/force_safety.hpp"
 #include "kenka/haptics/input_devices.hpp"
 #include "kenka/haptics/phantom_device.hpp"
@@ -32,13 +33,17 @@ HapticPlayer::HapticPlayer(const HapticSettings& settings) : set_(settings) {
           "standard input is not a terminal, and the keyboard device reads its keys from one: run kenka join in "
           "a terminal, or choose another --device");
     device_ = std::make_unique<haptics::KeyboardDevice>(0);
+  } else if (set_.device == "browser") {
+    auto d = std::make_unique<BrowserDevice>();
+    browser_ = d.get();
+    device_ = std::move(d);
   } else if (set_.device == "sim") {
     auto d = std::make_unique<haptics::SimDevice>();
     d->set_servo_priority(set_.servo_priority);
     sim_ = d.get();
     device_ = std::move(d);
   } else {
-    throw std::invalid_argument("unknown device '" + set_.device + "' (sim, phantom, gamepad, keyboard)");
+    throw std::invalid_argument("unknown device '" + set_.device + "' (sim, phantom, gamepad, keyboard, browser)");
   }
 }
 

@@ -20,6 +20,8 @@ class SimDevice;
 
 namespace kenka::client {
 
+class BrowserDevice;
+
 struct HapticSettings {
   // sim: a simulated Omni held by a virtual hand that the controller aims; phantom: a PHANTOM
   // through OpenHaptics; gamepad, keyboard: no force.
@@ -59,6 +61,8 @@ class HapticPlayer {
   ForceLoopSummary stop();
 
   const haptics::Device& device() const { return *device_; }
+  // The browser device, where it is that one (the player's view feeds it the page's controls).
+  BrowserDevice* browser() const { return browser_; }
   const ForceLoopSettings& loop_settings() const { return loop_settings_; }
   const ForceLoop& loop() const { return *loop_; }
   // Each feed's time from the host's write to this client's take (ms).
@@ -70,6 +74,7 @@ class HapticPlayer {
   HapticSettings set_;
   std::unique_ptr<haptics::Device> device_;
   haptics::SimDevice* sim_ = nullptr;  // the device, where it is the simulated one
+  BrowserDevice* browser_ = nullptr;   // the device, where it is the browser
   ForceLoopSettings loop_settings_;
   std::unique_ptr<ForceLoop> loop_;
   bool started_ = false;

@@ -107,6 +107,7 @@ add_executable(kenka_haptics_tests
   haptics/input_devices_test.cpp
   haptics/phantom_device_test.cpp
   haptics/sim_device_test.cpp
+  client/browser_device_test.cpp
   client/force_loop_test.cpp
   client/line_end_model_test.cpp
 )

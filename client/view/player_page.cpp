@@ -51,7 +51,7 @@ html,body{margin:0;height:100%;background:#101820;color:#f2f2f2;font:15px/1.35 s
 <div class="panel" id="events"></div>
 <div class="panel" id="help">
   <div>camera: <button data-cam="chase">1 chase</button><button data-cam="eye">2 eye</button><button data-cam="orbit">3 orbit</button></div>
-  <div>your device moves the hand and reels the line (the terminal's keys, a gamepad or a stylus)</div>
+  <div id="devhelp">your device moves the hand and reels the line (the terminal's keys, a gamepad or a stylus)</div>
   <div id="fps"></div>
 </div>
 <div class="panel" id="trouble"></div>
@@ -96,6 +96,9 @@ function show() {
   for (const e of st.events) { const d = document.createElement("div"); d.textContent = e; ev.appendChild(d); }
   ev.style.display = st.events.length ? "block" : "none";
   for (const b of document.querySelectorAll("#help button")) b.classList.toggle("on", b.dataset.cam === st.camera);
+  if (st.browser_device) text($("devhelp"), "this page is your device: arrows move your hand left, right, forward and back (5 mm a press), " +
+    "w and s raise and lower it, o lets line out, i reels in, space stops the reel, c centres; or a gamepad's sticks " +
+    "and buttons 1 and 2. Only the first page open controls your kite.");
   const marks = $("marks"); marks.replaceChildren();
   for (const k of (st.kites || [])) {
     const m = document.createElement("div"); m.className = "mark" + (k.in_view ? "" : " edge");
@@ -126,10 +129,48 @@ function show() {
 }
 function send(o) { if (ws && ws.readyState === 1) ws.send(JSON.stringify(o)); }
 for (const b of document.querySelectorAll("#help button")) b.onclick = () => send({camera: b.dataset.cam});
+// The browser as the device (--device browser): the terminal keyboard's mapping and the gamepad
+// device's, sent as the stylus position in the device's workspace and the reel buttons (0 stop,
+// 1 let out, 2 reel in). Only the first page open controls; the client refuses the others'.
+const STEP = 0.005, ctl = {p: [0, 0, 0], buttons: 0};
+let sentAt = 0, dirty = false, padUsed = false;
+function half() { return (st && st.workspace_half_m) || [0.08, 0.06, 0.035]; }
+function clampCtl() { const h = half(); for (let a = 0; a < 3; ++a) ctl.p[a] = Math.max(-h[a], Math.min(h[a], ctl.p[a])); dirty = true; }
+function sendCtl(force) {
+  if (!st || !st.browser_device) return;
+  const now = performance.now();
+  if ((dirty && now - sentAt > 15) || force || now - sentAt > 250) {
+    send({stylus: ctl.p.map(v => Math.round(v * 1e5) / 1e5), buttons: ctl.buttons}); sentAt = now; dirty = false;
+  }
+}
+const keyMoves = {ArrowLeft: [0, -1], ArrowRight: [0, 1], ArrowUp: [1, 1], ArrowDown: [1, -1], w: [2, 1], s: [2, -1]};
 document.addEventListener("keydown", e => {
   const cam = {"1": "chase", "2": "eye", "3": "orbit"}[e.key];
-  if (cam) { send({camera: cam}); e.preventDefault(); }
+  if (cam) { send({camera: cam}); e.preventDefault(); return; }
+  if (!st || !st.browser_device) return;
+  const mv = keyMoves[e.key];
+  if (mv) ctl.p[mv[0]] += mv[1] * STEP;
+  else if (e.key === "o") ctl.buttons = 1;
+  else if (e.key === "i") ctl.buttons = 2;
+  else if (e.key === " ") ctl.buttons = 0;
+  else if (e.key === "c") ctl.p = [0, 0, 0];
+  else return;
+  e.preventDefault(); clampCtl(); sendCtl(true);
 });
+setInterval(() => {
+  const pads = navigator.getGamepads ? [...navigator.getGamepads()].filter(Boolean) : [];
+  if (st && st.browser_device && pads.length) {
+    const g = pads[0], h = half(), ax = i => (g.axes[i] || 0);
+    const moved = Math.abs(ax(0)) + Math.abs(ax(1)) + Math.abs(ax(3)) > 0.05 || g.buttons.some(b => b.pressed);
+    if (moved || padUsed) {
+      padUsed = true;
+      ctl.p = [ax(0) * h[0], -ax(1) * h[1], -ax(3) * h[2]];
+      ctl.buttons = g.buttons[0] && g.buttons[0].pressed ? 1 : g.buttons[1] && g.buttons[1].pressed ? 2 : 0;
+      clampCtl();
+    }
+  }
+  sendCtl(false);
+}, 16);
 let ws = null;
 try {
   ws = new WebSocket("ws://" + location.host + "/ws");

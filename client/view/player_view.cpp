@@ -10,6 +10,7 @@
 #include "client/render/scene.hpp"
 #include "client/render/video_out.hpp"
 #include "client/view/player_page.hpp"
+#include "kenka/haptics/input_devices.hpp"
 
 namespace kenka::client {
 
@@ -78,6 +79,10 @@ Json marker(const render::Camera& cam, double aspect, const Vec3& world) {
 PlayerView::PlayerView(const PlayerViewSettings& settings, const MatchConfig& config, const Model& model, int player)
     : set_(settings), config_(config), model_(model), player_(player), server_(server_options(settings)) {
   server_.on_message([this](const web::PageMessage& m) { return on_message(m); });
+  // The controlling page gone: the hand stays where it is, the reel stops.
+  server_.on_close([this](int, bool was_first) {
+    if (BrowserDevice* b = browser_.load(); b && was_first) b->page_gone();
+  });
   thread_ = std::thread([this] { draw_loop(); });
 }
 
@@ -111,10 +116,19 @@ void PlayerView::name_player(int player, const std::string& name) {
     config_.players[player].name = name;
 }
 
-// The page's messages are untrusted: one small JSON object, {"camera": "chase"|"eye"|"orbit"},
-// from the first page; anything else is dropped (and counted by the server).
+void PlayerView::set_browser(BrowserDevice* device) {
+  browser_.store(device);
+}
+
+// The page's messages are untrusted: one small JSON object from the first page, the browser
+// device's controls (parse_browser_control says what they must be) or {"camera": "chase"|"eye"|
+// "orbit"}; anything else is dropped (and counted by the server).
 bool PlayerView::on_message(const web::PageMessage& m) {
   if (!m.first) return false;
+  if (m.text.find("\"stylus\"") != std::string_view::npos) {
+    BrowserDevice* b = browser_.load();
+    return b && b->take(m.text);
+  }
   const Json j = Json::parse(m.text, nullptr, false);
   if (j.is_discarded() || !j.is_object() || j.size() != 1 || !j.contains("camera") || !j["camera"].is_string())
     return false;
@@ -195,6 +209,9 @@ void PlayerView::draw_loop() {
     j["events"] = facts.events;
     j["result"] = facts.result;
     j["trouble"] = renderer ? "" : "no picture: " + trouble();
+    j["browser_device"] = browser_.load() != nullptr;
+    const Vec3 half = haptics::no_force_limits().workspace_half_m;
+    j["workspace_half_m"] = {half.x(), half.y(), half.z()};
     // Drawn only while a page watches: a frame costs a CPU renderer 10-20 ms, which a player
     // without a browser open (and the machine's other work) should not pay.
     const bool drawable = renderer && server_.stats().viewers_now > 0 && facts.phase != "waiting" &&

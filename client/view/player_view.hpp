@@ -17,6 +17,7 @@
 #include <thread>
 #include <vector>
 
+#include "client/browser_device.hpp"
 #include "client/render/camera.hpp"
 #include "client/web/frame_server.hpp"
 #include "kenka/match.hpp"
@@ -56,6 +57,8 @@ class PlayerView {
   std::string url() const { return server_.url(); }
   // The world to draw next (a copy is kept) and what the HUD says.
   void show(const State& state, const ViewFacts& facts);
+  // The device the first page's controls go to (--device browser); null: the page only watches.
+  void set_browser(BrowserDevice* device);
   // A player's name, once the host has said it.
   void name_player(int player, const std::string& name);
   // The camera the page chose (chase, eye, orbit); chase until it chooses.
@@ -76,6 +79,7 @@ class PlayerView {
   int player_;
   web::FrameServer server_;
   std::atomic<render::CameraKind> camera_{render::CameraKind::Chase};
+  std::atomic<BrowserDevice*> browser_{nullptr};
   std::atomic<std::uint64_t> frames_{0};
   mutable std::mutex mutex_;
   std::condition_variable fresh_;

@@ -148,6 +148,42 @@ TEST(PlayerView, ShowsTheWaitingRosterThenThePictureWithTheHudsFacts) {
   EXPECT_EQ(view.stream_stats().messages_dropped, 3u);
 }
 
+// --device browser: the first page's controls reach the device, a second page's do not, and
+// the first page gone leaves the hand where it is with the reel stopped.
+TEST(PlayerView, OnlyTheFirstPageControlsTheBrowserDevice) {
+  const MatchConfig c = two_players();
+  Match m = make_match(c, test::aero());
+  PlayerViewSettings set;
+  set.address = "127.0.0.1:0";
+  set.width = 160;
+  set.height = 90;
+  PlayerView view(set, c, m.model, 0);
+  BrowserDevice device;
+  view.set_browser(&device);
+  auto first = std::make_unique<test::Page>();
+  ASSERT_TRUE(first->open(port_of(view.url())));
+  for (int i = 0; i < 500 && view.stream_stats().viewers_now < 1; ++i) std::this_thread::sleep_for(10ms);
+  test::Page second;
+  ASSERT_TRUE(second.open(port_of(view.url())));
+  for (int i = 0; i < 500 && view.stream_stats().viewers_now < 2; ++i) std::this_thread::sleep_for(10ms);
+  first->send_text(R"({"stylus":[0.02,0.01,0.0],"buttons":1})");
+  for (int i = 0; i < 500 && view.stream_stats().messages_in < 1; ++i) std::this_thread::sleep_for(10ms);
+  EXPECT_DOUBLE_EQ(device.reading().position_m.x(), 0.02);
+  EXPECT_EQ(device.reading().buttons, 1u);
+  second.send_text(R"({"stylus":[-0.02,0.0,0.0],"buttons":2})");
+  for (int i = 0; i < 500 && view.stream_stats().messages_dropped < 1; ++i) std::this_thread::sleep_for(10ms);
+  EXPECT_EQ(view.stream_stats().messages_dropped, 1u) << "a watching page's control was taken";
+  EXPECT_DOUBLE_EQ(device.reading().position_m.x(), 0.02);
+  first.reset();
+  for (int i = 0; i < 500 && device.reading().buttons != 0; ++i) std::this_thread::sleep_for(10ms);
+  EXPECT_EQ(device.reading().buttons, 0u) << "the reel goes on after the controlling page left";
+  EXPECT_DOUBLE_EQ(device.reading().position_m.x(), 0.02) << "the hand moved when the page left";
+  // The second page is the first now: it controls.
+  second.send_text(R"({"stylus":[-0.02,0.0,0.0],"buttons":2})");
+  for (int i = 0; i < 500 && view.stream_stats().messages_in < 2; ++i) std::this_thread::sleep_for(10ms);
+  EXPECT_DOUBLE_EQ(device.reading().position_m.x(), -0.02);
+}
+
 TEST(ViewState, PlacesTheHandWhereTheDeviceHasItNowAsTheHostWould) {
   const MatchConfig c = two_players();
   Match m = make_match(c, test::aero());
