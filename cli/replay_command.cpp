@@ -122,7 +122,12 @@ int replay_command(const std::vector<std::string>& argv) {
                          {"z", k.z()},
                          {"cut", m.state.fliers[i].line_cut},
                          {"score", i < m.state.progress.score.size() ? m.state.progress.score[i] : 0.0},
-                         {"hand_tension_n", hand_tension_n(m.state.fliers[i])}});
+                         {"hand_tension_n", hand_tension_n(m.state.fliers[i])},
+                         {"hand", {m.state.fliers[i].hand.x(), m.state.fliers[i].hand.y(), m.state.fliers[i].hand.z()}},
+                         {"workspace_m", i < m.state.players.size()
+                                             ? Json{m.state.players[i].workspace_m.x(), m.state.players[i].workspace_m.y(),
+                                                    m.state.players[i].workspace_m.z()}
+                                             : Json()}});
       }
       print_json(out);
     } else {

@@ -12,7 +12,7 @@ const char* const kPage = R"KENKA(<!DOCTYPE html>
 <style>
 html,body{margin:0;height:100%;background:#101820;color:#f2f2f2;font:15px/1.35 system-ui,sans-serif;overflow:hidden}
 #stage{position:relative;width:100vw;height:100vh}
-#pic{position:absolute;inset:0;width:100%;height:100%;object-fit:contain;background:#1d2733}
+#pic{position:absolute;inset:0;width:100%;height:100%;object-fit:contain;background:#1d2733;visibility:hidden}
 .panel{position:absolute;background:rgba(10,16,24,.62);border-radius:6px;padding:8px 11px}
 #me{left:12px;top:12px;min-width:230px}
 #bar{height:12px;background:#2a3642;border-radius:6px;overflow:hidden;margin:4px 0 6px}
@@ -21,8 +21,8 @@ html,body{margin:0;height:100%;background:#101820;color:#f2f2f2;font:15px/1.35 s
 #scores{right:12px;top:12px;min-width:180px}
 #scores div{display:flex;gap:8px;align-items:center}
 .sw{display:inline-block;width:11px;height:11px;border-radius:2px}
-#events{left:12px;bottom:12px;max-width:45%}
-#help{right:12px;bottom:12px;font-size:13px}
+#events{left:12px;bottom:12px;max-width:44%}
+#help{right:12px;bottom:12px;font-size:13px;max-width:min(44%,520px)}
 #help button{font:inherit;margin:2px;padding:2px 8px;border-radius:4px;border:1px solid #567;background:#223;color:#eee}
 #help button.on{background:#3b6ea5}
 #warn{left:50%;top:52px;transform:translateX(-50%);background:rgba(180,40,30,.85);display:none;font-weight:600}
@@ -178,11 +178,11 @@ try {
   ws.onmessage = e => {
     if (typeof e.data === "string") { try { st = JSON.parse(e.data); } catch (x) { return; } show(); return; }
     const url = URL.createObjectURL(new Blob([new Uint8Array(e.data, 16)], {type: "image/jpeg"}));
-    const pic = $("pic"); pic.onload = () => URL.revokeObjectURL(url); pic.src = url; ++frames;
+    const pic = $("pic"); pic.onload = () => { URL.revokeObjectURL(url); pic.style.visibility = "visible"; }; pic.src = url; ++frames;
   };
   ws.onclose = () => { gone = true; const tr = $("trouble"); text(tr, "the client has gone: the match is over for this page"); tr.style.display = "block"; };
-  ws.onerror = () => { if (!frames) $("pic").src = "/stream.mjpg"; };
-} catch (x) { $("pic").src = "/stream.mjpg"; }
+  ws.onerror = () => { if (!frames) { $("pic").src = "/stream.mjpg"; $("pic").style.visibility = "visible"; } };
+} catch (x) { $("pic").src = "/stream.mjpg"; $("pic").style.visibility = "visible"; }
 setInterval(() => { text($("fps"), (frames - lastCount) + " frames a second"); lastCount = frames; }, 1000);
 </script></body></html>
 )KENKA";
