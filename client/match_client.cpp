@@ -191,9 +191,11 @@ bool MatchClient::poll() {
     free_slots_ = a.free_slots;
     match_s_ = a.match_s;
     // The roster names the players who joined before this client did, as their events would.
+    slot_free_.assign(a.players._length, false);
     for (std::uint32_t i = 0; world_ && i < a.players._length; ++i) {
       const std::string name = text_of(a.players._buffer[i].name, sizeof a.players._buffer[i].name);
       if (!name.empty()) world_->name_player(static_cast<int>(i), name);
+      slot_free_[i] = name.empty();
     }
   });
   take_all<kenka_net_Snapshot>(snap_r_, [&](const kenka_net_Snapshot& s) {

@@ -107,6 +107,8 @@ class MatchClient {
   kenka_net_MatchPhase phase() const { return phase_; }
   // From the host's newest announcement: the slots still free, and the match's length.
   int free_slots() const { return free_slots_; }
+  // Which slots no one has taken yet, by player (empty until an announcement came).
+  const std::vector<bool>& slot_free() const { return slot_free_; }
   double match_s() const { return match_s_; }
   // For tools that speak the protocol beyond this class (the tests' rogue client).
   dds_entity_t participant() const { return participant_.get(); }
@@ -133,6 +135,7 @@ class MatchClient {
   int player_ = -1, tick_hz_ = 120, snapshot_hz_ = 60;
   kenka_net_MatchPhase phase_ = kenka_net_LOBBY;
   int free_slots_ = 0;
+  std::vector<bool> slot_free_;
   double match_s_ = 0.0;
   std::unique_ptr<WorldView> world_;
   std::vector<ClientEvent> events_;

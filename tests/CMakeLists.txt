@@ -141,7 +141,8 @@ add_executable(kenka_view_tests client/view/player_view_test.cpp client/render/t
 target_include_directories(kenka_view_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(kenka_view_tests PRIVATE kenka_view civetweb::civetweb nlohmann_json::nlohmann_json
   GTest::gtest_main)
-target_compile_definitions(kenka_view_tests PRIVATE KENKA_TEST_ASSET_DIR="${PROJECT_SOURCE_DIR}/assets")
+target_compile_definitions(kenka_view_tests PRIVATE KENKA_TEST_ASSET_DIR="${PROJECT_SOURCE_DIR}/assets"
+  KENKA_TEST_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 gtest_discover_tests(kenka_view_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "KENKA_ASSETS=${PROJECT_SOURCE_DIR}/assets")
 
 # The network (issue #5): real processes on real DDS over loopback, each test on its own domain.

@@ -207,8 +207,9 @@ void build_fliers(const SceneSource& src, const Camera& cam, double pixel_at_1m,
       }
       ribbon(out, pts, 0.004, spar_colour, cam, pixel_at_1m);
     }
-    // The line (and what the hand still holds after a cut), the tails.
-    const Vec3 line_colour = fm.line_abrasiveness > 0.5 ? Vec3(0.55, 0.1, 0.1) : Vec3(0.92, 0.92, 0.88);
+    // The line (and what the hand still holds after a cut), the tails. The line in its player's
+    // colour, so that crossing lines can be told apart; manja (glass-coated) darker.
+    const Vec3 line_colour = fm.line_abrasiveness > 0.5 ? Vec3(0.6 * colour) : colour;
     ribbon(out, f.line.x, 0.5 * fm.line.width_m, line_colour, cam, pixel_at_1m);
     if (f.line_cut) ribbon(out, f.remnant.x, 0.5 * fm.line.width_m, line_colour, cam, pixel_at_1m);
     for (std::size_t t = 0; t < f.tails.size(); ++t) {

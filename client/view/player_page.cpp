@@ -75,7 +75,7 @@ function show() {
   const free = st.waiting_for;
   text($("waittext"), free > 0 ? "waiting for " + free + " more player" + (free === 1 ? "" : "s") : "waiting for the start");
   const roster = $("roster"); roster.replaceChildren();
-  for (const p of st.roster) { const li = document.createElement("li"); li.appendChild(row(p.colour, p.name + (p.me ? " (you)" : ""))); roster.appendChild(li); }
+  for (const p of st.roster) { const li = document.createElement("li"); li.appendChild(row(p.colour, p.free ? "a free slot" : p.name + (p.me ? " (you)" : ""))); roster.appendChild(li); }
   const me = st.me;
   text($("tension"), me.tension_n.toFixed(1));
   text($("breaking"), me.breaking_n > 0 ? me.breaking_n.toFixed(0) : "?");

@@ -203,7 +203,8 @@ void PlayerView::draw_loop() {
                             {"colour", css_colour(static_cast<int>(i))},
                             {"score", score},
                             {"cut", cut},
-                            {"me", static_cast<int>(i) == player_}});
+                            {"me", static_cast<int>(i) == player_},
+                            {"free", i < facts.slot_free.size() && facts.slot_free[i]}});
     }
     j["roster"] = roster;
     j["events"] = facts.events;

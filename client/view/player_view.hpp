@@ -35,6 +35,7 @@ struct PlayerViewSettings {
 struct ViewFacts {
   std::string phase = "waiting";  // waiting, running, over
   int waiting_for = 0;            // free slots, before the start
+  std::vector<bool> slot_free;    // by player: no one in that slot yet
   double clock_s = 0.0, left_s = -1.0;
   double tension_n = 0.0, breaking_n = 0.0, line_m = 0.0;
   std::string reel = "stop";     // out, in, stop

@@ -38,6 +38,7 @@ ViewFacts view_facts(const MatchClient& c, const std::deque<std::string>& events
   const int me = c.player();
   f.phase = c.phase() == kenka_net_LOBBY ? "waiting" : c.running() ? "running" : "over";
   f.waiting_for = c.free_slots();
+  f.slot_free = c.slot_free();
   f.clock_s = static_cast<double>(w.state().tick) * w.model().dt_s;
   f.left_s = c.match_s() > 0.0 ? std::max(0.0, c.match_s() - f.clock_s) : -1.0;
   if (me >= 0 && me < w.players()) {

@@ -22,7 +22,7 @@ timeout 150 python3 "$(dirname "$0")/cdp.py" "$BROWSER" "http://127.0.0.1:$PORT/
 wait_for $H 60 || fail "the host failed"
 wait_for $J 90 || fail "the join failed"
 check "last['waiting_text'] == 'waiting for 1 more player'" page.json "the waiting screen said how many it waits for"
-check "any('pilot (you)' in r for r in last['roster']) and any('flier 1' in r for r in last['roster'])" page.json "the waiting screen showed the roster"
+check "any('pilot (you)' in r for r in last['roster']) and any('flier 1' in r for r in last['roster']) and any('a free slot' in r for r in last['roster'])" page.json "the waiting screen showed the roster, the free slot as one"
 check "'this page is your device' in last['help']" page.json "the page said it is the device, with its keys"
 # The keys reached the match: the hand's device position at the end, from the replay.
 T=$(py "last['ticks']" host.jsonl)

@@ -9,9 +9,11 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cstdlib>
 #include <condition_variable>
 #include <mutex>
 #include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <string>
 #include <thread>
@@ -137,6 +139,17 @@ TEST(PlayerView, ShowsTheWaitingRosterThenThePictureWithTheHudsFacts) {
   for (int y = 60 - 25; y <= 60 + 25; ++y)
     for (int x = 160 - 40; x <= 160 + 40; ++x) near_third += reddish(img.at<cv::Vec3b>(y, x));
   EXPECT_GT(near_third, 3) << "the player's kite is not where the chase camera holds it";
+  // The whole picture against a golden image: the chase camera and the players' colours (each
+  // kite's washi and line in its player's colour). PSNR over 30 dB, as the renderer's golden.
+  const std::string golden = std::string(KENKA_TEST_SOURCE_DIR) + "/client/view/golden/chase_two_players.png";
+  if (std::getenv("KENKA_WRITE_GOLDEN")) {
+    ASSERT_TRUE(cv::imwrite(golden, img));
+  } else {
+    const cv::Mat want = cv::imread(golden);
+    ASSERT_FALSE(want.empty()) << "no golden image at " << golden << " (KENKA_WRITE_GOLDEN=1 makes it)";
+    ASSERT_EQ(want.size(), img.size());
+    EXPECT_GT(cv::PSNR(img, want), 30.0);
+  }
   // The page's camera choice is taken; a malformed or unknown one is dropped and counted.
   page.send_text(R"({"camera":"eye"})");
   page.send_text("{\"camera\":");
