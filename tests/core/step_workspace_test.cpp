@@ -19,7 +19,12 @@ std::atomic<long> g_allocations{0};
 }  // namespace
 
 // Counts the allocations made while g_counting is set (the whole test binary allocates through
-// these; they only count).
+// these; they only count). Not under AddressSanitizer, whose own operator new checks every
+// delete against its new for the whole binary: there the count is not taken.
+#if defined(__SANITIZE_ADDRESS__)
+#define KENKA_COUNTS_ALLOCATIONS 0
+#else
+#define KENKA_COUNTS_ALLOCATIONS 1
 void* operator new(std::size_t n) {
   if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
   if (void* p = std::malloc(n ? n : 1)) return p;
@@ -31,6 +36,7 @@ void operator delete(void* p) noexcept {
 void operator delete(void* p, std::size_t) noexcept {
   std::free(p);
 }
+#endif
 
 namespace kenka {
 namespace {
@@ -102,6 +108,7 @@ TEST(StepWorkspace, ACopiedMatchStepsApartFromItsOriginal) {
 // projection iterations (the report is the caller's, one a tick) and nothing else. (The fliers'
 // wear records had been set aside in a vector of the tick's own.)
 TEST(StepWorkspace, AFlightsTickAllocatesOnlyItsReport) {
+  if (!KENKA_COUNTS_ALLOCATIONS) GTEST_SKIP() << "AddressSanitizer replaces operator new: allocations not counted";
   FlyScenario sc;
   sc.design = test::design("rokkaku");  // bowed spars and tails: every stage of a flier
   sc.seed = 3;
