@@ -204,6 +204,7 @@ struct ViewFeeder {
       view->name_player(i, w.config().players[i].name);
     client::ViewFacts facts = client::view_facts(c, events, t <= touching_until_s ? touching : "", reel_rate_m_s);
     facts.result = result;
+    facts.workspace_m = ws;
     view->show(client::view_state(w, me, c.display_tick(), ws), facts);
   }
   // After the end: the result stays up while a page shows it, for at most a minute.
@@ -394,6 +395,19 @@ int run_client(const char* who, client::ClientSettings cs, BotKind bot, const Bo
       j["score"] = s.final_score;
       j["kite_down"] = s.kite_down;
       if (!haptic_json.is_null()) j["force_loop"] = haptic_json;
+      if (feeder.view) {
+        const web::StreamStats st = feeder.view->stream_stats();
+        j["view"] = Json{{"url", feeder.view->url()},
+                         {"frames", feeder.view->frames_drawn()},
+                         {"draw_p50_ms", percentile(feeder.view->draw_ms(), 0.5)},
+                         {"draw_p99_ms", percentile(feeder.view->draw_ms(), 0.99)},
+                         {"encode_p50_ms", percentile(feeder.view->encode_ms(), 0.5)},
+                         {"frames_sent", st.frames_sent},
+                         {"frames_skipped", st.frames_skipped},
+                         {"pages", st.viewers_total},
+                         {"messages_in", st.messages_in},
+                         {"messages_dropped", st.messages_dropped}};
+      }
       print_json(j);
     } else {
       std::printf(

@@ -100,6 +100,16 @@ std::string PlayerView::trouble() const {
   return trouble_;
 }
 
+std::vector<double> PlayerView::draw_ms() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return draw_ms_;
+}
+
+std::vector<double> PlayerView::encode_ms() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return encode_ms_;
+}
+
 void PlayerView::show(const State& state, const ViewFacts& facts) {
   {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -193,6 +203,7 @@ void PlayerView::draw_loop() {
     me["wind_m_s"] = facts.wind_m_s.head<2>().norm();
     me["wind_dir_deg"] = std::atan2(facts.wind_m_s.y(), facts.wind_m_s.x()) * 180.0 / kPi;
     me["height_m"] = facts.kite_height_m;
+    me["workspace_m"] = {facts.workspace_m.x(), facts.workspace_m.y(), facts.workspace_m.z()};
     me["touching"] = facts.touching;
     j["me"] = me;
     Json roster = Json::array();
@@ -232,7 +243,9 @@ void PlayerView::draw_loop() {
         const render::Camera cam = render::place_camera(choice, state, facts.clock_s, aspect);
         render::Hud hud;
         hud.show = false;  // the page draws the HUD, sharper as HTML
+        const auto t0 = std::chrono::steady_clock::now();
         const cv::Mat frame = renderer->render(src, cam, hud);
+        const auto t1 = std::chrono::steady_clock::now();
         for (int i = 0; i < static_cast<int>(state.fliers.size()); ++i) {
           if (i == player_) continue;
           Json k = marker(cam, aspect, state.fliers[i].kite.x);
@@ -245,8 +258,13 @@ void PlayerView::draw_loop() {
         j["kites"] = kites;
         j["frame"] = frames_.load() + 1;  // the picture that follows this state
         server_.publish_state(j.dump(-1, ' ', false, Json::error_handler_t::replace));
-        server_.publish(render::jpeg(frame, set_.jpeg_quality));
+        std::vector<unsigned char> jpeg = render::jpeg(frame, set_.jpeg_quality);
+        const auto t2 = std::chrono::steady_clock::now();
+        server_.publish(std::move(jpeg));
         frames_.fetch_add(1);
+        std::lock_guard<std::mutex> lock(mutex_);
+        draw_ms_.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
+        encode_ms_.push_back(std::chrono::duration<double, std::milli>(t2 - t1).count());
       } catch (const std::exception& e) {
         std::lock_guard<std::mutex> lock(mutex_);
         trouble_ = e.what();

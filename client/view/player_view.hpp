@@ -41,6 +41,7 @@ struct ViewFacts {
   std::string reel = "stop";     // out, in, stop
   Vec3 wind_m_s = Vec3::Zero();  // as the snapshots carry it: the host samples the field's middle, 10 m up
   double kite_height_m = 0.0;
+  Vec3 workspace_m = Vec3::Zero();  // where the hand is drawn, in the workspace (the page times its keys by it)
   std::string touching;             // the other player whose line touches this one's, if any
   std::vector<std::string> events;  // the last few, newest last
   std::string result;               // after the end: the host's words
@@ -69,6 +70,9 @@ class PlayerView {
   // Why there is no picture ("" while there is one): the renderer could not start.
   std::string trouble() const;
   web::StreamStats stream_stats() const { return server_.stats(); }
+  // The time each drawn frame took to render and to encode as JPEG (ms), in order.
+  std::vector<double> draw_ms() const;
+  std::vector<double> encode_ms() const;
   std::uint64_t frames_drawn() const { return frames_.load(); }
 
  private:
@@ -89,6 +93,7 @@ class PlayerView {
   std::uint64_t version_ = 0;
   bool stop_ = false;
   std::string trouble_;
+  std::vector<double> draw_ms_, encode_ms_;
   std::thread thread_;
 };
 

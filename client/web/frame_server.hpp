@@ -81,7 +81,8 @@ class FrameServer {
   void publish_state(std::string json);
 
   // Called on civetweb's threads, one message at a time per socket; return false to count the
-  // message as dropped (malformed). Set before the first page connects.
+  // message as dropped (malformed). Set before the first page connects. The handlers may be
+  // called until the destructor begins: what they refer to must outlive the server.
   void on_message(std::function<bool(const PageMessage&)> handler);
   // Called when a socket closes, with whether it was the first one.
   void on_close(std::function<void(int socket, bool was_first)> handler);

@@ -8,6 +8,10 @@ class Browser:
     def __init__(self, binary, width=1100, height=640):
         to_chrome_r, self._to_chrome = os.pipe()
         self._from_chrome, from_chrome_w = os.pipe()
+        # Inheritable, for a pipe that already is descriptor 3 or 4 keeps its close-on-exec
+        # through a dup2 onto itself.
+        os.set_inheritable(to_chrome_r, True)
+        os.set_inheritable(from_chrome_w, True)
 
         def fds():
             os.dup2(to_chrome_r, 3)
@@ -85,7 +89,60 @@ class Browser:
         self.proc.kill()
 
 
+# Timing from inside the page (bench/view_bench.sh): a key's press to the first picture after the
+# state that shows the hand moved (the view publishes a frame's state, then the frame), by the
+# page's own clock; and the pictures a second.
+TIMER_JS = r"""
+(() => {
+  window.__lat = []; window.__frames = 0; window.__pending = null; window.__moved = false;
+  let last = null;
+  document.addEventListener("keydown", () => { window.__pending = performance.now(); window.__moved = false; }, true);
+  const orig = ws.onmessage;
+  ws.onmessage = e => {
+    if (typeof e.data === "string") {
+      try {
+        const w = JSON.parse(e.data).me.workspace_m[0];
+        if (window.__pending !== null && last !== null && w !== last) window.__moved = true;
+        last = w;
+      } catch (x) {}
+    } else {
+      ++window.__frames;
+      if (window.__pending !== null && window.__moved) {
+        window.__lat.push(performance.now() - window.__pending); window.__pending = null; window.__moved = false;
+      }
+    }
+    orig(e);
+  };
+  return true;
+})()
+"""
+
+
+def latency(binary, url, seconds):
+    b = Browser(binary)
+    try:
+        b.open(url)
+        b.wait_for("document.getElementById('pic') && document.getElementById('pic').src.startsWith('blob:')", 60,
+                   "the page never showed the live picture")
+        time.sleep(2.0)
+        b.eval(TIMER_JS)
+        t0, f0 = time.time(), b.eval("window.__frames")
+        right = True
+        while time.time() - t0 < seconds:
+            b.key("ArrowRight" if right else "ArrowLeft", "ArrowRight" if right else "ArrowLeft", 39 if right else 37)
+            right = not right
+            time.sleep(0.35)
+        frames = b.eval("window.__frames") - f0
+        lat = b.eval("window.__lat")
+        print(json.dumps({"latency_ms": lat, "fps": frames / (time.time() - t0)}))
+    finally:
+        b.close()
+
+
 def main():
+    if sys.argv[1] == "latency":  # cdp.py latency CHROMIUM URL SECONDS
+        latency(sys.argv[2], sys.argv[3], float(sys.argv[4]))
+        return
     # cdp.py CHROMIUM URL BOT_CMD...: the waiting screen, then (once BOT_CMD has joined) the
     # live picture; keys pressed; the result screen at the end; screenshots of each.
     binary, url, bot = sys.argv[1], sys.argv[2], sys.argv[3:]

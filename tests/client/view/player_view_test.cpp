@@ -9,8 +9,8 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
-#include <cstdlib>
 #include <condition_variable>
+#include <cstdlib>
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
@@ -170,8 +170,8 @@ TEST(PlayerView, OnlyTheFirstPageControlsTheBrowserDevice) {
   set.address = "127.0.0.1:0";
   set.width = 160;
   set.height = 90;
+  BrowserDevice device;  // outlives the view, whose handlers may reach it until the view goes
   PlayerView view(set, c, m.model, 0);
-  BrowserDevice device;
   view.set_browser(&device);
   auto first = std::make_unique<test::Page>();
   ASSERT_TRUE(first->open(port_of(view.url())));

@@ -13,6 +13,7 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <chrono>
 #include <condition_variable>
 #include <cstring>
@@ -223,11 +224,13 @@ TEST(FrameServer, ASocketGetsTheStateThenEachNewFrameWithItsNumberAndTime) {
 }
 
 TEST(FrameServer, ThePagesMessagesComeInAndTheOldestPageIsFirst) {
-  FrameServer server(local());
+  // What the handlers write to outlives the server: they may be called until it is gone (a
+  // page closed at the end of the test is handled on civetweb's thread).
   std::mutex m;
   std::vector<std::pair<int, bool>> got;  // socket, first
   std::vector<std::string> texts;
   std::vector<std::pair<int, bool>> closed;
+  FrameServer server(local());
   server.on_message([&](const PageMessage& pm) {
     std::lock_guard<std::mutex> lock(m);
     got.emplace_back(pm.socket, pm.first);
@@ -267,10 +270,10 @@ TEST(FrameServer, ThePagesMessagesComeInAndTheOldestPageIsFirst) {
 }
 
 TEST(FrameServer, HostilePagesAreDroppedAndCountedAndTheServerGoesOn) {
+  std::atomic<int> handled{0};  // outlives the server (its handler may run until the server goes)
   FrameServerOptions o = local();
   o.max_message_bytes = 64;
   FrameServer server(o);
-  int handled = 0;
   server.on_message([&](const PageMessage&) {
     ++handled;
     return true;
