@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstring>
+#include <iterator>
 
 namespace kenka::web {
 
@@ -78,7 +79,7 @@ int stream_handler(mg_connection* c, void*) {
   return self(c)->serve_stream(c);
 }
 int ws_connect(const mg_connection* c, void*) {
-  return self(c)->socket_connecting();
+  return self(c)->socket_connecting(c);
 }
 void ws_ready(mg_connection* c, void*) {
   self(c)->socket_ready(c);
@@ -315,17 +316,25 @@ void FrameServer::start_log(const char* message) {
   if (starting_ && start_log_.empty()) start_log_ = message;
 }
 
-int FrameServer::socket_connecting() {
+int FrameServer::socket_connecting(const mg_connection* c) {
   std::lock_guard<std::mutex> lock(mutex_);
-  if (stop_.load() || sockets_.size() >= static_cast<std::size_t>(kMaxSockets)) {
+  // Sockets count from their request, not from their handshake's end: many pages asking at once
+  // must not all get in before the first is ready. A request whose handshake then fails gets
+  // no other handler call, so one still pending after 5 s is let go.
+  const auto now = std::chrono::steady_clock::now();
+  for (auto it = pending_.begin(); it != pending_.end();)
+    it = now - it->second > std::chrono::seconds(5) ? pending_.erase(it) : std::next(it);
+  if (stop_.load() || sockets_.size() + pending_.size() >= static_cast<std::size_t>(kMaxSockets)) {
     ++stats_.sockets_refused;
     return 1;  // civetweb closes it, and calls no other handler for it
   }
+  pending_[c] = now;
   return 0;
 }
 
 void FrameServer::socket_ready(mg_connection* c) {
   std::lock_guard<std::mutex> lock(mutex_);
+  pending_.erase(c);
   auto s = std::make_unique<Socket>();
   s->id = next_socket_++;
   s->conn = c;
@@ -407,6 +416,7 @@ void FrameServer::socket_closed(const mg_connection* c) {
   std::function<void(int, bool)> handler;
   {
     std::lock_guard<std::mutex> lock(mutex_);
+    pending_.erase(c);
     const auto it = sockets_.find(c);
     if (it == sockets_.end()) return;
     s = std::move(it->second);

@@ -14,6 +14,7 @@
 #pragma once
 
 #include <atomic>
+#include <chrono>
 #include <condition_variable>
 #include <cstdint>
 #include <functional>
@@ -95,7 +96,7 @@ class FrameServer {
   int serve_page(mg_connection* c);
   int serve_frame(mg_connection* c);
   int serve_stream(mg_connection* c);
-  int socket_connecting();
+  int socket_connecting(const mg_connection* c);
   void socket_ready(mg_connection* c);
   int socket_data(mg_connection* c, int bits, const char* data, std::size_t size);
   void socket_closed(const mg_connection* c);
@@ -119,8 +120,9 @@ class FrameServer {
   StreamStats stats_;
   int next_socket_ = 1;
   std::atomic<bool> starting_{false};
-  std::string start_log_;                                            // civetweb's first complaint while starting
-  std::map<const mg_connection*, std::unique_ptr<Socket>> sockets_;  // keyed by address only to find one
+  std::string start_log_;  // civetweb's first complaint while starting
+  std::map<const mg_connection*, std::chrono::steady_clock::time_point> pending_;  // asked, not yet ready
+  std::map<const mg_connection*, std::unique_ptr<Socket>> sockets_;                // keyed by address only to find one
   std::function<bool(const PageMessage&)> on_message_;
   std::function<void(int, bool)> on_close_;
 };
