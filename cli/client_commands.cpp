@@ -187,7 +187,6 @@ struct ViewFeeder {
       touching = other >= 0 && other < static_cast<int>(players.size()) ? players[other].name : "another line";
       touching_until_s = static_cast<double>(e.tick) * c.world().model().dt_s + 1.5;
     }
-    if (e.kind == kenka_net_JOINED) view->name_player(e.player, e.text);
     if (e.kind == kenka_net_END) result = e.text;
   }
   void update(const client::MatchClient& c) {
