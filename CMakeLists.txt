@@ -46,6 +46,12 @@ add_library(civetweb::civetweb UNKNOWN IMPORTED)
 set_target_properties(civetweb::civetweb PROPERTIES IMPORTED_LOCATION "${CIVETWEB_LIBRARY}"
   INTERFACE_INCLUDE_DIRECTORIES "${CIVETWEB_INCLUDE_DIR}" INTERFACE_LINK_LIBRARIES "Threads::Threads;${CMAKE_DL_LIBS}")
 
+# Trust on the network (issue #33): libsodium's Ed25519 signatures, X25519 key agreement and
+# keyed BLAKE2b. Debian ships no CMake config for it, only pkg-config's, found through CMake's
+# FindPkgConfig.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(sodium REQUIRED IMPORTED_TARGET libsodium>=1.0.18)
+
 set(KENKA_ASSET_DIR "${CMAKE_CURRENT_SOURCE_DIR}/assets" CACHE PATH
     "Where kenka finds its assets when KENKA_ASSETS is not set")
 

@@ -17,3 +17,8 @@ endforeach()
 # Rendering (issue #7): its own program, so that kenka_bench needs no EGL.
 add_executable(kenka_render_bench render_bench.cpp)
 target_link_libraries(kenka_render_bench PRIVATE kenka_render benchmark::benchmark_main)
+
+# The trust model's costs (issue #33): the protocol's seals against the streams they ride on.
+add_executable(kenka_trust_bench trust_bench.cpp)
+target_link_libraries(kenka_trust_bench PRIVATE kenka_protocol benchmark::benchmark_main)
+target_compile_definitions(kenka_trust_bench PRIVATE KENKA_BENCH_ASSET_DIR="${PROJECT_SOURCE_DIR}/assets")

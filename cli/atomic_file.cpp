@@ -1,5 +1,6 @@
 #include "cli/atomic_file.hpp"
 
+#include <fcntl.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -9,10 +10,17 @@
 
 namespace kenka::cli {
 
-void write_file_atomically(const std::string& path, const std::string& contents) {
+void write_file_atomically(const std::string& path, const std::string& contents, unsigned mode) {
   const std::string tmp = path + ".tmp." + std::to_string(::getpid());
-  std::FILE* f = std::fopen(tmp.c_str(), "wb");
-  if (f == nullptr) throw std::runtime_error(path + ": cannot write (" + std::strerror(errno) + ")");
+  // O_EXCL and O_NOFOLLOW: a link planted at the temporary's name is not written through.
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, static_cast<mode_t>(mode));
+  std::FILE* f = fd < 0 ? nullptr : ::fdopen(fd, "wb");
+  if (f == nullptr) {
+    const int e = errno;
+    if (fd >= 0) ::close(fd);
+    if (e != EEXIST) std::remove(tmp.c_str());
+    throw std::runtime_error(path + ": cannot write (" + std::strerror(e) + ")");
+  }
   const bool ok = std::fwrite(contents.data(), 1, contents.size(), f) == contents.size() && std::fflush(f) == 0 &&
                   ::fsync(::fileno(f)) == 0;
   const int err = errno;

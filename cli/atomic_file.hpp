@@ -6,7 +6,8 @@
 
 namespace kenka::cli {
 
-// Throws std::runtime_error naming the path and the reason.
-void write_file_atomically(const std::string& path, const std::string& contents);
+// Throws std::runtime_error naming the path and the reason. `mode`: the new file's permissions
+// (less the umask); 0600 for a secret, which is never readable by others, not even briefly.
+void write_file_atomically(const std::string& path, const std::string& contents, unsigned mode = 0666);
 
 }  // namespace kenka::cli

@@ -13,6 +13,7 @@
 #include "cli/atomic_file.hpp"
 #include "cli/commands.hpp"
 #include "cli/json_out.hpp"
+#include "cli/rejoin_file.hpp"
 #include "client/force_loop.hpp"
 #include "client/haptic_player.hpp"
 #include "client/match_client.hpp"
@@ -84,15 +85,20 @@ const char* kJoinHelp =
     "                    latency, but too little for the network and this machine and inputs\n"
     "                    miss their tick: every two misses in a second add 0.5 ms to the\n"
     "                    lead (up to a tick), a second without one takes 0.25 ms off again\n"
-    "  --rejoin PLAYER:TOKEN   take back your player after a lost connection (the token is\n"
-    "                    printed when you join)\n"
+    "  --rejoin MATCH    take your kite in MATCH back after a lost connection: this proves you\n"
+    "                    hold the key you joined with, which join keeps (mode 0600) in\n"
+    "                    $XDG_STATE_HOME/kenka/ (else ~/.local/state/kenka/); a client of\n"
+    "                    yours still playing it is told it was taken over, and leaves\n"
+    "  --host-key FP     join only the host whose key has this fingerprint (printed by the\n"
+    "                    host and by every client when it joins)\n"
     "  --leave-after S   leave after S seconds (default: stay to the end)\n"
     "  --timeout S       how long to look for the match (default 10)\n"
     "  --json            the summary as one JSON object\n"
     "  --assets DIR      asset folder (must match the host's; default $KENKA_ASSETS)\n"
     "\n"
     "Exit status: 0 played to the end (or left), 1 the match could not be found or joined, or\n"
-    "the device could not be opened, 2 bad arguments.\n";
+    "the device could not be opened, 2 bad arguments, 3 the host went away (no word from it for\n"
+    "3 s), 4 your kite was taken over by a rejoin with your key from another process.\n";
 
 const char* kBotHelp =
     "usage: kenka bot [options]\n"
@@ -115,10 +121,12 @@ const char* kBotHelp =
     "                  see kenka join --help)\n"
     "  --leave-after S leave after S seconds (default: stay to the end)\n"
     "  --timeout S     how long to look for the match (default 10)\n"
+    "  --host-key FP   join only the host whose key has this fingerprint\n"
     "  --json          the summary as one JSON object\n"
     "  --assets DIR    asset folder (must match the host's)\n"
     "\n"
-    "Exit status: 0 played to the end, 1 the match could not be found or joined, 2 bad arguments.\n";
+    "Exit status: 0 played to the end, 1 the match could not be found or joined, 2 bad arguments,\n"
+    "3 the host went away.\n";
 
 std::atomic<bool> g_stop{false};
 extern "C" void on_client_signal(int) {
@@ -143,6 +151,8 @@ const char* kind_text(kenka_net_EventKind k) {
       return "left";
     case kenka_net_RESTART:
       return "closing";
+    case kenka_net_TAKEN_OVER:
+      return "taken over";
   }
   return "?";
 }
@@ -265,9 +275,30 @@ int run_client(const char* who, client::ClientSettings cs, BotKind bot, const Bo
     const AeroTable aero = AeroTable::load(asset_dir() + "/aero/flat_kite.aero");
     client::MatchClient client(cs, aero);
     client.join();
+    // What a rejoin needs, for a person's client (a bot's process is its own and does not come
+    // back).
+    std::string saved;
+    if (std::string(who) == "join") {
+      try {
+        RejoinRecord rec;
+        rec.match = client.match_id();
+        rec.name = cs.name;
+        rec.host_key = client.host_key();
+        rec.player = client.player();
+        rec.incarnation = client.incarnation();
+        rec.identity = client.identity();
+        save_rejoin(rec);
+        saved = rejoin_path(rec.match);
+      } catch (const std::exception& e) {
+        std::fprintf(stderr, "kenka %s: %s; a rejoin will not be possible\n", who, e.what());
+      }
+    }
     if (!json) {
-      std::printf("joined match %s as player %d (%s); to rejoin: --rejoin %d:%llu\n", client.match_id().c_str(),
-                  client.player(), cs.name.c_str(), client.player(), static_cast<unsigned long long>(client.token()));
+      std::printf("joined match %s as player %d (%s); host key %s\n", client.match_id().c_str(), client.player(),
+                  cs.name.c_str(), client.host_key().c_str());
+      if (!saved.empty())
+        std::printf("to take your kite back after a lost connection: kenka join --rejoin %s\n",
+                    client.match_id().c_str());
       std::fflush(stdout);
     }
     ViewFeeder feeder;
@@ -393,6 +424,13 @@ int run_client(const char* who, client::ClientSettings cs, BotKind bot, const Bo
       j["haptic_bytes_per_s"] = s.haptic_bytes_per_s;
       j["score"] = s.final_score;
       j["kite_down"] = s.kite_down;
+      j["host_key"] = client.host_key();
+      j["host_gone"] = client.host_gone();
+      j["taken_over"] = client.taken_over();
+      j["dropped"] = Json{{"foreign", client.dropped().foreign},
+                          {"forged", client.dropped().forged},
+                          {"feeds", client.dropped().feeds},
+                          {"rival_announcements", client.dropped().rival_announcements}};
       if (!haptic_json.is_null()) j["force_loop"] = haptic_json;
       if (feeder.view) {
         const web::StreamStats st = feeder.view->stream_stats();
@@ -419,6 +457,14 @@ int run_client(const char* who, client::ClientSettings cs, BotKind bot, const Bo
           s.kite_down ? " (kite down)" : "");
     }
     feeder.linger(client, json);
+    if (client.taken_over()) {
+      std::fprintf(stderr, "kenka %s: %s\n", who, client.why_over().c_str());
+      return 4;
+    }
+    if (client.host_gone()) {
+      std::fprintf(stderr, "kenka %s: %s\n", who, client.why_over().c_str());
+      return 3;
+    }
     return 0;
   } catch (const haptics::DeviceError& e) {
     std::fprintf(stderr, "kenka %s: --device %s: %s\n", who, hc.set.device.c_str(), e.what());
@@ -441,6 +487,9 @@ void common(const Args& a, client::ClientSettings& cs) {
   cs.domain = static_cast<int>(a.integer_in("domain", 0, 0, 230));
   cs.find_timeout_s = a.num("timeout", 10.0);
   if (!(cs.find_timeout_s > 0.0 && cs.find_timeout_s <= 600.0)) throw UsageError("--timeout must be in (0, 600] s");
+  cs.host_key = a.str("host-key", "");
+  if (a.has("host-key") && !net::is_fingerprint(cs.host_key))
+    throw UsageError("--host-key wants a key's fingerprint: 32 hex digits, as the host prints it");
   const double lead_ms = a.num("input-lead", 1e3 * cs.input_lead_s);
   if (!(lead_ms >= 0.5 && lead_ms <= 1000.0)) throw UsageError("--input-lead must be 0.5 to 1000 ms");
   cs.input_lead_s = 1e-3 * lead_ms;
@@ -457,7 +506,7 @@ int join_command(const std::vector<std::string>& argv) {
   try {
     Args a(argv, {"match",     "name",           "device",      "domain",     "rejoin",     "leave-after", "timeout",
                   "assets",    "force-preset",   "force-scale", "reach",      "reel-speed", "legs",        "hd-library",
-                  "force-log", "servo-priority", "gamepad",     "input-lead", "view",       "view-size"},
+                  "force-log", "servo-priority", "gamepad",     "input-lead", "view",       "view-size",   "host-key"},
            {"json", "help", "no-view"});
     if (a.has("help")) {
       std::fputs(kJoinHelp, stdout);
@@ -514,13 +563,24 @@ int join_command(const std::vector<std::string>& argv) {
     if (!hc.force_log.empty()) require_writable("force-log", hc.force_log);
     hc.set.keep_log = !hc.force_log.empty();
     if (a.has("rejoin")) {
-      const std::string r = a.str("rejoin", "");
-      const auto colon = r.find(':');
-      char* end = nullptr;
-      if (colon == std::string::npos) throw UsageError("--rejoin wants PLAYER:TOKEN");
-      cs.rejoin_player = static_cast<int>(std::strtol(r.substr(0, colon).c_str(), &end, 10));
-      cs.rejoin_token = std::strtoull(r.substr(colon + 1).c_str(), &end, 10);
-      if (cs.rejoin_token == 0) throw UsageError("--rejoin: the token is the number printed when you joined");
+      const std::string m = a.str("rejoin", "");
+      if (m.empty() || m.find(':') != std::string::npos)
+        throw UsageError("--rejoin wants the match's id (kenka join --rejoin MATCH), as printed when you joined");
+      if (a.has("match") && cs.match_id != m) throw UsageError("--rejoin " + m + " and --match " + cs.match_id);
+      RejoinRecord rec;
+      try {
+        rec = load_rejoin(m);
+      } catch (const std::runtime_error& e) {
+        std::fprintf(stderr, "kenka join: --rejoin: %s\n", e.what());
+        return 1;
+      }
+      cs.match_id = m;
+      cs.rejoin_player = rec.player;
+      cs.identity = rec.identity;
+      cs.has_identity = true;
+      if (!a.has("name")) cs.name = rec.name;
+      // The host that knows this key: one that restarted since has forgotten the player.
+      if (!a.has("host-key")) cs.host_key = rec.host_key;
     }
     leave = a.num("leave-after", 0.0);
     json = a.has("json");
@@ -543,7 +603,7 @@ int bot_command(const std::vector<std::string>& argv) {
   try {
     Args a(argv,
            {"match", "kind", "name", "seed", "domain", "leave-after", "timeout", "assets", "device", "force-scale",
-            "input-lead"},
+            "input-lead", "host-key"},
            {"json", "help"});
     if (a.has("help")) {
       std::fputs(kBotHelp, stdout);

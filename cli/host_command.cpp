@@ -51,11 +51,15 @@ const char* kHelp =
     "                      the lines' shapes as the budget allows (docs/protocol.md)\n"
     "  --pace on|off       send snapshots at a steady point of each tick, late enough for 99\n"
     "                      steps in 100 (default on): an input's answer comes a tick after it\n"
+    "  --spectators N      spectators admitted at once, 0..256 (default 32)\n"
     "  --threads N         wind threads (default 2); with 2 or more each wind step runs\n"
     "                      ahead on N - 1 of them, off the tick; the same match either way\n"
     "  --json              the log as JSON lines\n"
     "  --assets DIR        asset folder (default $KENKA_ASSETS or the source tree's assets/)\n"
     "\n"
+    "The host signs what it sends with a key made for the match and prints its fingerprint:\n"
+    "players can pin it (kenka join --host-key FP). Inputs count only with a MAC under the\n"
+    "session key each player agrees with the host as it joins (docs/protocol.md, \"Trust\").\n"
     "DDS stays on the loopback interface (assets/dds/loopback.xml) unless CYCLONEDDS_URI names\n"
     "another configuration; docs/protocol.md says how to play over a LAN.\n"
     "Exit status: 0 the match ended (or was stopped with Ctrl-C), 1 it failed, 2 bad arguments.\n";
@@ -71,9 +75,9 @@ int host_command(const std::vector<std::string>& argv) {
   server::HostSettings hs;
   bool json = false;
   try {
-    Args a(argv,
-           {"arena", "slots", "bots",  "id",   "tick",  "snapshot", "start-after", "seconds", "record",  "domain",
-            "kites", "line",  "manja", "wind", "gusts", "seed",     "budget",      "pace",    "threads", "assets"},
+    Args a(argv, {"arena",   "slots",  "bots",   "id",         "tick",  "snapshot", "start-after",
+                  "seconds", "record", "domain", "spectators", "kites", "line",     "manja",
+                  "wind",    "gusts",  "seed",   "budget",     "pace",  "threads",  "assets"},
            {"start-when-full", "teams", "json", "help"});
     if (a.has("help")) {
       std::fputs(kHelp, stdout);
@@ -152,6 +156,14 @@ int host_command(const std::vector<std::string>& argv) {
       hs.match_id = c.arena.name + "-" + hex;
     }
     if (hs.match_id.size() > 32) throw UsageError("--id is at most 32 characters");
+    for (char ch : hs.match_id) {
+      const bool ok = (ch >= 'a' && ch <= 'z') || (ch >= 'A' && ch <= 'Z') || (ch >= '0' && ch <= '9') || ch == '.' ||
+                      ch == '_' || ch == '-';
+      if (!ok || hs.match_id[0] == '.')
+        throw UsageError("--id: letters, digits, '.', '_' and '-' only (not starting with '.'), not '" + hs.match_id +
+                         "'");
+    }
+    hs.max_spectators = static_cast<int>(a.integer_in("spectators", 32, 0, 256));
     json = a.has("json");
   } catch (const UsageError& e) {
     std::fprintf(stderr, "kenka host: %s\n", e.what());

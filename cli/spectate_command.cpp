@@ -46,11 +46,12 @@ const char* kHelp =
     "  --seconds S      leave after S seconds (default: stay to the end)\n"
     "  --domain ID      DDS domain, 0..230 (default 0)\n"
     "  --timeout S      how long to look for the match (default 10)\n"
+    "  --host-key FP    watch only the host whose key has this fingerprint\n"
     "  --json           the summary as one JSON object\n"
     "  --assets DIR     asset folder (must match the host's)\n"
     "\n"
     "Exit status: 0 watched to the end (or left), 1 no match, or rendering or the address\n"
-    "failed, 2 bad arguments.\n";
+    "failed, 2 bad arguments, 3 the host went away.\n";
 
 std::atomic<bool> g_stop{false};
 extern "C" void on_spectate_signal(int) {
@@ -70,7 +71,9 @@ int spectate_command(const std::vector<std::string>& argv) {
   double fps = 30.0, seconds = 0.0;
   bool json = false;
   try {
-    Args a(argv, {"match", "http", "out", "camera", "size", "fps", "quality", "seconds", "domain", "timeout", "assets"},
+    Args a(argv,
+           {"match", "http", "out", "camera", "size", "fps", "quality", "seconds", "domain", "timeout", "assets",
+            "host-key"},
            {"json", "help"});
     if (a.has("help")) {
       std::fputs(kHelp, stdout);
@@ -81,6 +84,9 @@ int spectate_command(const std::vector<std::string>& argv) {
     cs.domain = static_cast<int>(a.integer_in("domain", 0, 0, 230));
     cs.find_timeout_s = a.num("timeout", 10.0);
     if (!(cs.find_timeout_s > 0.0 && cs.find_timeout_s <= 600.0)) throw UsageError("--timeout must be in (0, 600] s");
+    cs.host_key = a.str("host-key", "");
+    if (a.has("host-key") && !net::is_fingerprint(cs.host_key))
+      throw UsageError("--host-key wants a key's fingerprint: 32 hex digits, as the host prints it");
     http = a.str("http", "");
     out = a.str("out", "");
     if (http.empty() && out.empty()) throw UsageError("nothing to do: give --http HOST:PORT, --out VIDEO or both");
@@ -133,8 +139,9 @@ int spectate_command(const std::vector<std::string>& argv) {
     std::unique_ptr<render::VideoOut> video;
     if (!out.empty()) video = std::make_unique<render::VideoOut>(out, fps, cv::Size(width, height));
     if (!json) {
-      std::printf("watching match %s (%s)%s%s\n", client.match_id().c_str(), renderer.description().c_str(),
-                  server ? "; streaming at " : "", server ? server->url().c_str() : "");
+      std::printf("watching match %s (%s)%s%s; host key %s\n", client.match_id().c_str(),
+                  renderer.description().c_str(), server ? "; streaming at " : "", server ? server->url().c_str() : "",
+                  client.host_key().c_str());
       std::fflush(stdout);
     }
     const auto t0 = Clock::now();
@@ -227,6 +234,11 @@ int spectate_command(const std::vector<std::string>& argv) {
                          {"viewers", static_cast<std::uint64_t>(st.viewers_total)},
                          {"dropped", static_cast<std::uint64_t>(st.viewers_dropped)}};
       j["video"] = out;
+      j["host_key"] = client.host_key();
+      j["host_gone"] = client.host_gone();
+      j["dropped"] = Json{{"foreign", client.dropped().foreign},
+                          {"forged", client.dropped().forged},
+                          {"rival_announcements", client.dropped().rival_announcements}};
       print_json(j);
     } else {
       std::printf(
@@ -238,6 +250,10 @@ int spectate_command(const std::vector<std::string>& argv) {
           static_cast<unsigned long long>(st.frames_sent), static_cast<unsigned long long>(st.viewers_total),
           static_cast<unsigned long long>(st.frames_skipped), static_cast<unsigned long long>(st.viewers_dropped),
           out.empty() ? "" : "; video ", out.c_str());
+    }
+    if (client.host_gone()) {
+      std::fprintf(stderr, "kenka spectate: %s\n", client.why_over().c_str());
+      return 3;
     }
     return 0;
   } catch (const render::RenderError& e) {

@@ -1,11 +1,14 @@
 #include "client/match_client.hpp"
 
 #include <algorithm>
+#include <cstdio>
 #include <cstring>
 #include <map>
-#include <random>
+#include <set>
 #include <thread>
 #include <type_traits>
+
+#include "protocol/wire_auth.hpp"
 
 namespace kenka::client {
 
@@ -58,6 +61,39 @@ MatchClient::~MatchClient() {
   participant_.reset();
 }
 
+bool MatchClient::from_host(dds_entity_t reader, const dds_sample_info_t& info) {
+  const auto key = std::make_pair(reader, info.publication_handle);
+  auto it = writer_is_host_.find(key);
+  if (it != writer_is_host_.end()) return it->second;
+  dds_guid_t g;
+  const bool host = net::writer_participant(reader, info.publication_handle, g) && net::guid_text(g) == host_guid_;
+  if (writer_is_host_.size() < 4096) writer_is_host_[key] = host;
+  return host;
+}
+
+void MatchClient::check_host_alive() {
+  const auto now = Clock::now();
+  if (now - last_alive_check_ < std::chrono::milliseconds(250)) return;
+  last_alive_check_ = now;
+  // The host's announcement writer goes with its participant (killed: when its lease runs out).
+  dds_builtintopic_endpoint_t* e = dds_get_matched_publication_data(ann_r_, host_ann_);
+  if (!e) {
+    host_gone_ = true;
+    why_ = rival_seen_ ? "the host is gone, and another host (another key) now announces the match: it restarted?"
+                       : "the host is gone (its DDS participant left or stopped answering)";
+    return;
+  }
+  dds_builtintopic_free_endpoint(e);
+  const auto since = std::max(last_snapshot_at_, running_since_);
+  if (phase_ == kenka_net_RUNNING && running_since_ != Clock::time_point{} &&
+      std::chrono::duration<double>(now - since).count() > set_.host_silence_s) {
+    host_gone_ = true;
+    char text[96];
+    std::snprintf(text, sizeof text, "the host is gone (no snapshot from it for %.0f s)", set_.host_silence_s);
+    why_ = text;
+  }
+}
+
 bool MatchClient::find_match() {
   struct Seen {
     kenka_net_MatchPhase phase;
@@ -65,54 +101,102 @@ bool MatchClient::find_match() {
     std::uint32_t protocol;
     std::string config;
     int tick_hz, snapshot_hz;
+    net::PublicKey sign, kx;
+    dds_instance_handle_t writer;
   };
-  std::map<std::string, Seen> seen;
+  // By match, then by the announcing participant: two hosts may claim one match id.
+  std::map<std::string, std::map<std::string, Seen>> seen;
+  std::uint64_t unsigned_seen = 0, unpinned = 0;
+  std::set<dds_instance_handle_t> writers;  // every announcer heard from, whatever it said
   const auto t0 = Clock::now();
   Clock::time_point first{};
+  const auto list = [&](const std::map<std::string, std::map<std::string, Seen>>& m) {
+    std::string names;
+    for (const auto& [id, hosts] : m) names += (names.empty() ? "" : ", ") + id;
+    return names;
+  };
   for (;;) {
-    take_all<kenka_net_Announcement>(ann_r_, [&](const kenka_net_Announcement& a) {
-      Seen s{a.phase, a.incarnation, a.protocol, a.config ? a.config : "", a.tick_hz, a.snapshot_hz};
-      seen[text_of(a.match_id, sizeof a.match_id)] = s;
+    take_all<kenka_net_Announcement>(ann_r_, [&](const kenka_net_Announcement& a, const dds_sample_info_t& info) {
+      writers.insert(info.publication_handle);
+      const net::PublicKey sign = net::key_of(a.host_sign_key);
+      if (a.protocol == kenka_net_kProtocolVersion && !net::authentic(a, sign, scratch_)) {
+        ++unsigned_seen;
+        return;
+      }
+      if (!set_.host_key.empty() && !net::fingerprint_matches(set_.host_key, sign)) {
+        ++unpinned;
+        return;
+      }
+      dds_guid_t g;
+      if (!net::writer_participant(ann_r_, info.publication_handle, g)) return;
+      Seen s{a.phase,
+             a.incarnation,
+             a.protocol,
+             a.config ? a.config : "",
+             a.tick_hz,
+             a.snapshot_hz,
+             sign,
+             net::key_of(a.host_kx_key),
+             info.publication_handle};
+      seen[text_of(a.match_id, sizeof a.match_id)][net::guid_text(g)] = s;
     });
     const double waited = std::chrono::duration<double>(Clock::now() - t0).count();
     if (!seen.empty() && first == Clock::time_point{}) first = Clock::now();
     std::string pick;
+    // Give other hosts' announcements a moment to arrive before taking the only one (or the
+    // only host of the one named): every announcer matched so far has been heard from, or
+    // 1.5 s have passed since the first (one still being discovered may not show as matched).
+    const double since_first = std::chrono::duration<double>(Clock::now() - first).count();
+    dds_subscription_matched_status_t matched{};
+    dds_get_subscription_matched_status(ann_r_, &matched);
+    const bool settled = !seen.empty() && since_first > 0.3 &&
+                         (writers.size() >= static_cast<std::size_t>(matched.current_count) || since_first > 1.5);
     if (!set_.match_id.empty()) {
-      if (seen.count(set_.match_id)) pick = set_.match_id;
-    } else if (!seen.empty() && std::chrono::duration<double>(Clock::now() - first).count() > 0.3) {
-      // Give other hosts' announcements a moment to arrive before taking the only one.
-      if (seen.size() > 1) {
-        std::string names;
-        for (const auto& [id, s] : seen) names += (names.empty() ? "" : ", ") + id;
-        throw net::NetError("several matches are announced (" + names + "): say which with --match");
-      }
+      if (seen.count(set_.match_id) && settled) pick = set_.match_id;
+    } else if (settled) {
+      if (seen.size() > 1)
+        throw net::NetError("several matches are announced (" + list(seen) + "): say which with --match");
       pick = seen.begin()->first;
     }
     if (!pick.empty()) {
-      const Seen& s = seen[pick];
+      const auto& hosts = seen[pick];
+      if (hosts.size() > 1) {
+        std::string keys;
+        for (const auto& [guid, h] : hosts) keys += (keys.empty() ? "" : ", ") + net::fingerprint(h.sign);
+        throw net::NetError("match " + pick + " is announced by " + std::to_string(hosts.size()) + " hosts (keys " +
+                            keys + "): pin the one you mean with --host-key");
+      }
+      const auto& [guid, s] = *hosts.begin();
       if (s.protocol != kenka_net_kProtocolVersion) {
         throw net::NetError("match " + pick + " speaks protocol " + std::to_string(s.protocol) +
                             "; this client speaks " + std::to_string(kenka_net_kProtocolVersion));
       }
       match_id_ = pick;
+      host_guid_ = guid;
+      host_sign_ = s.sign;
+      host_kx_ = s.kx;
+      host_ann_ = s.writer;
       incarnation_ = s.incarnation;
       config_text_ = s.config;
       phase_ = s.phase;
       tick_hz_ = std::max(1, s.tick_hz);
       tick_clock_.set_tick_hz(tick_hz_);
       snapshot_hz_ = std::max(1, s.snapshot_hz);
+      if (phase_ == kenka_net_RUNNING) running_since_ = Clock::now();
       return true;
     }
     if (waited > set_.find_timeout_s) {
+      std::string also;
+      if (unpinned) also = " (announcements under other keys than --host-key " + set_.host_key + " were passed over)";
+      if (unsigned_seen)
+        also += " (" + std::to_string(unsigned_seen) + " announcements whose signature did not verify were dropped)";
       if (!set_.match_id.empty() && !seen.empty()) {
-        std::string names;
-        for (const auto& [id, s] : seen) names += (names.empty() ? "" : ", ") + id;
         throw net::NetError("no match '" + set_.match_id + "' on domain " + std::to_string(set_.domain) +
-                            " (announced: " + names + ")");
+                            " (announced: " + list(seen) + ")" + also);
       }
       throw net::NetError("no match announced on domain " + std::to_string(set_.domain) + " within " +
                           std::to_string(static_cast<int>(set_.find_timeout_s)) +
-                          " s (is `kenka host` running there?)");
+                          " s (is `kenka host` running there?)" + also);
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
@@ -123,19 +207,25 @@ void MatchClient::join() {
   // The world first (it takes a moment: the wind spins up), so that a player is ready to play
   // when the host counts it in.
   world_ = std::make_unique<WorldView>(config_text_, aero_);
-  std::mt19937_64 rng(std::random_device{}());
+  identity_ = set_.has_identity ? set_.identity : net::SigningKey::generate();
+  kx_ = net::KxKey::generate();
   kenka_net_JoinRequest req{};
   net::put(req.match_id, match_id_);
-  req.nonce = rng();
+  req.nonce = net::random_u64();
   req.protocol = kenka_net_kProtocolVersion;
   net::put(req.name, set_.name);
   net::put(req.client_kind, set_.kind);
-  req.rejoin_token = set_.rejoin_token;
+  req.incarnation = incarnation_;
+  net::put_key(req.client_sign_key, identity_.public_key);
+  net::put_key(req.client_kx_key, kx_.public_key);
   req.rejoin_player = static_cast<std::int16_t>(set_.rejoin_player);
+  net::seal(req, identity_, scratch_);
   // The host's reader may not have matched ours yet: wait for the match, then ask (again now
-  // and then; the host answers a repeated request with the same reply).
+  // and then; the host answers a repeated request with the same reply). A rejoin is asked a
+  // challenge first, and answers it with a new request.
   const auto t0 = Clock::now();
   auto asked = Clock::time_point{};
+  bool challenged = false;
   for (;;) {
     dds_publication_matched_status_t st;
     dds_get_publication_matched_status(req_w_, &st);
@@ -143,18 +233,41 @@ void MatchClient::join() {
       net::check(dds_write(req_w_, &req), "sending the join request");
       asked = Clock::now();
     }
-    bool got = false;
-    take_all<kenka_net_JoinReply>(reply_r_, [&](const kenka_net_JoinReply& r) {
-      if (got || r.nonce != req.nonce || text_of(r.match_id, sizeof r.match_id) != match_id_) return;
+    bool got = false, again = false;
+    take_all<kenka_net_JoinReply>(reply_r_, [&](const kenka_net_JoinReply& r, const dds_sample_info_t& info) {
+      if (got || again || r.nonce != req.nonce || text_of(r.match_id, sizeof r.match_id) != match_id_) return;
+      // Only the bound host's, signed by its key, for the key this request presented.
+      if (!from_host(reply_r_, info)) {
+        ++dropped_.foreign;
+        return;
+      }
+      if (!net::authentic(r, host_sign_, scratch_) ||
+          std::memcmp(r.client_kx_key, req.client_kx_key, sizeof req.client_kx_key) != 0) {
+        ++dropped_.forged;
+        return;
+      }
+      if (r.answer == kenka_net_JOIN_CHALLENGE && set_.rejoin_player >= 0 && !challenged) {
+        challenged = true;
+        again = true;
+        std::memcpy(req.challenge, r.challenge, sizeof req.challenge);
+        req.nonce = net::random_u64();
+        net::seal(req, identity_, scratch_);
+        return;
+      }
       got = true;
-      if (!r.accepted) {
+      if (r.answer != kenka_net_JOIN_ACCEPTED) {
         why_ = text_of(r.reason, sizeof r.reason);
+        if (why_.empty()) why_ = "no reason given";
         return;
       }
       player_ = r.player;
-      token_ = r.token;
-      incarnation_ = r.incarnation;
+      join_seq_ = r.event_seq;
     });
+    if (again) {
+      net::check(dds_write(req_w_, &req), "answering the host's challenge");
+      asked = Clock::now();
+      continue;
+    }
     if (got) break;
     if (std::chrono::duration<double>(Clock::now() - t0).count() > set_.find_timeout_s) {
       throw net::NetError("no reply from the host of match " + match_id_ + " within " +
@@ -162,8 +275,14 @@ void MatchClient::join() {
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
+  // Every reply to every client comes to this reader: it is not needed any more. The request
+  // writer stays: the host counts a spectator's seat by it.
+  dds_delete(reply_r_);
+  reply_r_ = 0;
   if (!why_.empty()) throw net::NetError("match " + match_id_ + " refused to let us join: " + why_);
   if (player_ >= 0) {
+    session_ = net::client_session(kx_, host_kx_);
+    if (!session_.valid) throw net::NetError("the host's X25519 key is not one a session can be agreed with");
     input_w_ = net::make_writer(participant_.get(), topics_.input, net::QosKind::InputWriter);
     const std::string part = net::player_partition(match_id_, player_);
     dds_qos_t* q = dds_create_qos();
@@ -183,10 +302,19 @@ void MatchClient::join() {
 }
 
 bool MatchClient::poll() {
-  bool restarted = false;
-  take_all<kenka_net_Announcement>(ann_r_, [&](const kenka_net_Announcement& a) {
+  take_all<kenka_net_Announcement>(ann_r_, [&](const kenka_net_Announcement& a, const dds_sample_info_t& info) {
     if (text_of(a.match_id, sizeof a.match_id) != match_id_) return;
-    if (a.incarnation != incarnation_) restarted = true;
+    if (!from_host(ann_r_, info)) {
+      // Another host, or a forger, under this match's id: this client stays with its own.
+      ++dropped_.rival_announcements;
+      rival_seen_ = true;
+      return;
+    }
+    if (!net::authentic(a, host_sign_, scratch_)) {
+      ++dropped_.forged;
+      return;
+    }
+    if (a.phase == kenka_net_RUNNING && phase_ != kenka_net_RUNNING) running_since_ = Clock::now();
     phase_ = a.phase;
     free_slots_ = a.free_slots;
     match_s_ = a.match_s;
@@ -198,8 +326,18 @@ bool MatchClient::poll() {
       slot_free_[i] = name.empty();
     }
   });
-  take_all<kenka_net_Snapshot>(snap_r_, [&](const kenka_net_Snapshot& s) {
+  take_all<kenka_net_Snapshot>(snap_r_, [&](const kenka_net_Snapshot& s, const dds_sample_info_t& info) {
     if (text_of(s.match_id, sizeof s.match_id) != match_id_) return;
+    if (!from_host(snap_r_, info)) {
+      ++dropped_.foreign;
+      return;
+    }
+    const bool ok =
+        player_ >= 0 ? net::authentic_mac(s, session_.rx, scratch_) : net::authentic_signature(s, host_sign_, scratch_);
+    if (!ok) {
+      ++dropped_.forged;
+      return;
+    }
     const std::string bad = world_->apply(s);
     if (!bad.empty()) {
       ++rejected_snapshots_;
@@ -229,17 +367,35 @@ bool MatchClient::poll() {
       }
     }
   });
-  take_all<kenka_net_MatchEvent>(event_r_, [&](const kenka_net_MatchEvent& e) {
+  take_all<kenka_net_MatchEvent>(event_r_, [&](const kenka_net_MatchEvent& e, const dds_sample_info_t& info) {
     if (text_of(e.match_id, sizeof e.match_id) != match_id_) return;
+    if (!from_host(event_r_, info)) {
+      ++dropped_.foreign;
+      return;
+    }
+    if (!net::authentic(e, host_sign_, scratch_)) {
+      ++dropped_.forged;
+      return;
+    }
     ClientEvent c{e.seq, e.tick, e.kind, e.player, e.other, e.height_m, text_of(e.text, sizeof e.text)};
     early_.push_back(c);
   });
   std::sort(early_.begin(), early_.end(), [](const ClientEvent& a, const ClientEvent& b) { return a.seq < b.seq; });
   while (!early_.empty() && early_.front().seq <= next_event_) {
     if (early_.front().seq == next_event_) {
-      if (early_.front().kind == kenka_net_JOINED && world_)
-        world_->name_player(early_.front().player, early_.front().text);
-      events_.push_back(early_.front());
+      const ClientEvent& e = early_.front();
+      if ((e.kind == kenka_net_JOINED || e.kind == kenka_net_TAKEN_OVER) && world_)
+        world_->name_player(e.player, e.text);
+      // A rejoin with this client's key, after this client's own join: its player is not its own any more.
+      if (e.kind == kenka_net_TAKEN_OVER && player_ >= 0 && e.player == player_ && e.seq > join_seq_ && !taken_over_) {
+        taken_over_ = true;
+        char text[160];
+        std::snprintf(text, sizeof text,
+                      "your kite was taken over at %.1f s by a rejoin with your key from another process",
+                      static_cast<double>(e.tick) / tick_hz_);
+        why_ = text;
+      }
+      events_.push_back(e);
       ++next_event_;
     }
     early_.erase(early_.begin());
@@ -247,18 +403,20 @@ bool MatchClient::poll() {
   if (haptic_r_) {
     take_all<kenka_net_HapticFeed>(haptic_r_, [&](const kenka_net_HapticFeed& h, const dds_sample_info_t& info) {
       if (h.player != player_ || (haptic_.valid && h.tick <= haptic_.tick)) return;
+      // A feed drives a force device in someone's hand: only the host's, under the session key.
+      if (!from_host(haptic_r_, info) || !net::authentic(h, match_id_, session_.rx, scratch_)) {
+        ++dropped_.feeds;
+        return;
+      }
       haptic_ = {h.tick, h.tension_n, h.stiffness_n_m, Vec3(h.direction[0], h.direction[1], h.direction[2]), true,
                  h.input_tick,
                  // Writer's clock to ours: meaningful where both run on one machine (the bench).
                  1e-6 * static_cast<double>(dds_time() - info.source_timestamp)};
       ++haptic_feeds_;
-      haptic_bytes_ += net::haptic_feed_bytes(strnlen(h.match_id, sizeof h.match_id));
+      haptic_bytes_ += net::haptic_feed_bytes();
     });
   }
-  if (restarted) {
-    why_ = "the host restarted";
-    return false;
-  }
+  if (taken_over_) return false;
   if (phase_ == kenka_net_OVER) {
     why_ = "the match is over";
     return false;
@@ -267,7 +425,8 @@ bool MatchClient::poll() {
     why_ = "the host closed the match";
     return false;
   }
-  return true;
+  check_host_alive();
+  return !host_gone_;
 }
 
 std::vector<ClientEvent> MatchClient::take_events() {
@@ -292,14 +451,18 @@ void MatchClient::send(const PlayerInput& in, std::uint64_t tick) {
   kenka_net_PlayerInput s{};
   net::put(s.match_id, match_id_);
   s.player = static_cast<std::int16_t>(player_);
-  s.token = token_;
   s.serial = ++serial_;
   s.frames._buffer = frames.data();
   s.frames._length = s.frames._maximum = static_cast<std::uint32_t>(frames.size());
   s.frames._release = false;
+  net::seal(s, session_.tx, scratch_);
   net::check(dds_write(input_w_, &s), "sending an input");
   pending_.emplace_back(tick, Clock::now());
   while (pending_.size() > 1000) pending_.pop_front();
+}
+
+void MatchClient::seal(kenka_net_PlayerInput& sample) {
+  net::seal(sample, session_.tx, scratch_);
 }
 
 std::uint64_t MatchClient::host_tick_estimate(bool by_arrival) const {

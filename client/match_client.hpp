@@ -1,11 +1,15 @@
-// A client of a match host (issue #5): finds the match, joins it (player, bot or spectator),
-// keeps a WorldView from the snapshots, reads the events and its haptic feed, and sends its
-// player's inputs, each sample repeating the last few frames.
+// A client of a match host (issues #5 and #33): finds the match, binds to the participant and
+// key that announce it, joins it (player, bot or spectator) with its own keys, keeps a
+// WorldView from the snapshots, reads the events and its haptic feed, and sends its player's
+// inputs, each sample repeating the last few frames and MACed under the session key. What does
+// not come from the bound host, or does not verify, is dropped and counted. It notices a host
+// that is gone, and a takeover of its player by a rejoin with its key.
 #pragma once
 
 #include <chrono>
 #include <cstdint>
 #include <deque>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -14,6 +18,7 @@
 #include "client/world_view.hpp"
 #include "kenka/fight.hpp"
 #include "protocol/dds_util.hpp"
+#include "protocol/keys.hpp"
 #include "protocol/topics.hpp"
 
 namespace kenka::client {
@@ -24,8 +29,15 @@ struct ClientSettings {
   std::string kind = "player";  // player, bot or spectator
   int domain = 0;
   double find_timeout_s = 10.0;  // for the announcement and the join reply
-  std::uint64_t rejoin_token = 0;
+  // The key this client proves itself by (a rejoin's: the one its player joined with); made
+  // anew where not given.
+  bool has_identity = false;
+  net::SigningKey identity;
   int rejoin_player = -1;
+  std::string host_key;  // a fingerprint to pin the host to; empty: the one that announces
+  // A running match's host that sends no snapshot for this long counts as gone (a host whose
+  // DDS participant is gone counts at once).
+  double host_silence_s = 3.0;
   // How long before the host's tick that takes it each input is sent (play_loop.cpp). A tick
   // or more: each input goes as soon as the snapshot before it has come.
   double input_lead_s = 0.003;
@@ -65,8 +77,8 @@ class MatchClient {
   // Sleeps until a snapshot or event arrives, or `timeout_s` has passed.
   void wait(double timeout_s);
 
-  // Takes what has arrived. Returns false once the match is over or its host has closed or
-  // restarted (`why` says which).
+  // Takes what has arrived. Returns false once the match is over, its host has closed,
+  // restarted or gone, or this client's player was taken over (`why` says which).
   bool poll();
   // New events since the last call, in order.
   std::vector<ClientEvent> take_events();
@@ -92,7 +104,18 @@ class MatchClient {
   }
 
   int player() const { return player_; }
-  std::uint64_t token() const { return token_; }
+  // The host's key's fingerprint, and this client's identity (what a rejoin needs).
+  std::string host_key() const { return net::fingerprint(host_sign_); }
+  const net::SigningKey& identity() const { return identity_; }
+  std::uint64_t incarnation() const { return incarnation_; }
+  bool host_gone() const { return host_gone_; }
+  bool taken_over() const { return taken_over_; }
+  // Samples dropped: from a participant other than the bound host, or not verifying (a MAC or
+  // signature), by topic; and other hosts' announcements of this match.
+  struct Dropped {
+    std::uint64_t foreign = 0, forged = 0, feeds = 0, rival_announcements = 0;
+  };
+  const Dropped& dropped() const { return dropped_; }
   const std::string& match_id() const { return match_id_; }
   int tick_hz() const { return tick_hz_; }
   int snapshot_hz() const { return snapshot_hz_; }
@@ -110,7 +133,9 @@ class MatchClient {
   // Which slots no one has taken yet, by player (empty until an announcement came).
   const std::vector<bool>& slot_free() const { return slot_free_; }
   double match_s() const { return match_s_; }
-  // For tools that speak the protocol beyond this class (the tests' rogue client).
+  // For tools that speak the protocol beyond this class (the tests' rogue client): MACs a
+  // sample under this client's session key.
+  void seal(kenka_net_PlayerInput& sample);
   dds_entity_t participant() const { return participant_.get(); }
   const net::Topics& topics() const { return topics_; }
 
@@ -124,6 +149,9 @@ class MatchClient {
 
  private:
   bool find_match();
+  // Whether the sample's writer belongs to the bound host's participant.
+  bool from_host(dds_entity_t reader, const dds_sample_info_t& info);
+  void check_host_alive();
   ClientSettings set_;
   const AeroTable& aero_;
   net::Owned participant_;
@@ -131,7 +159,19 @@ class MatchClient {
   dds_entity_t waitset_ = 0;
   dds_entity_t ann_r_ = 0, req_w_ = 0, reply_r_ = 0, input_w_ = 0, snap_r_ = 0, event_r_ = 0, haptic_r_ = 0;
   std::string match_id_, config_text_, why_;
-  std::uint64_t incarnation_ = 0, token_ = 0;
+  std::uint64_t incarnation_ = 0;
+  net::SigningKey identity_;
+  net::KxKey kx_;
+  net::Session session_;
+  net::PublicKey host_sign_{}, host_kx_{};
+  std::string host_guid_;
+  dds_instance_handle_t host_ann_ = 0;
+  std::map<std::pair<dds_entity_t, dds_instance_handle_t>, bool> writer_is_host_;
+  std::uint32_t join_seq_ = 0;
+  bool host_gone_ = false, taken_over_ = false, rival_seen_ = false;
+  Clock::time_point last_alive_check_{}, running_since_{};
+  Dropped dropped_;
+  net::Bytes scratch_;
   int player_ = -1, tick_hz_ = 120, snapshot_hz_ = 60;
   kenka_net_MatchPhase phase_ = kenka_net_LOBBY;
   int free_slots_ = 0;

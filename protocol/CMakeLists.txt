@@ -6,10 +6,12 @@ idlc_generate(TARGET kenka_idl FILES kenka.idl BASE_DIR ${PROJECT_SOURCE_DIR} WA
 
 add_library(kenka_protocol
   dds_util.cpp
+  keys.cpp
   snapshot_codec.cpp
   snapshot_planner.cpp
   topics.cpp
+  wire_auth.cpp
 )
 # The repository's root is the include root: "protocol/topics.hpp".
 target_include_directories(kenka_protocol PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(kenka_protocol PUBLIC kenka_core kenka_idl CycloneDDS::ddsc)
+target_link_libraries(kenka_protocol PUBLIC kenka_core kenka_idl CycloneDDS::ddsc PkgConfig::sodium)

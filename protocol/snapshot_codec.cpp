@@ -181,6 +181,10 @@ void encode_snapshot(const std::string& match_id, const Vec3& origin, const Stat
   s.chains._buffer = out.chains.data();
   s.chains._length = s.chains._maximum = static_cast<std::uint32_t>(out.chains.size());
   s.chains._release = false;
+  // Sealed after encoding (wire_auth.hpp), in `out.auth`.
+  s.auth._buffer = nullptr;
+  s.auth._length = s.auth._maximum = 0;
+  s.auth._release = false;
 }
 
 const KiteView* SnapshotView::kite_of(int player) const {
@@ -302,22 +306,24 @@ std::size_t snapshot_payload_bytes(const kenka_net_Snapshot& s) {
     c.add(4, 4);
     c.add(s.chains._buffer[i].bend._length, 1);
   }
+  c.add(4, 4);  // auth
+  c.add(s.auth._length, 1);
   c.align(4);  // the payload is padded to whole 4 bytes (the header says by how much)
   return 4 + c.b;
 }
 
-std::size_t haptic_feed_bytes(std::size_t match_id_chars) {
+std::size_t haptic_feed_bytes() {
   CdrCount c;
-  c.add(4 + match_id_chars + 1, 4);  // match_id
-  c.add(2, 2);                       // player
-  c.add(8, 8);                       // tick
-  c.add(20, 4);                      // tension, stiffness, direction
-  c.add(8, 8);                       // input_tick
+  c.add(2, 2);                          // player
+  c.add(8, 8);                          // tick
+  c.add(20, 4);                         // tension, stiffness, direction
+  c.add(8, 8);                          // input_tick
+  c.add(kenka_net_kStreamMacBytes, 1);  // mac
   c.align(4);
   return 4 + c.b;
 }
 
-std::size_t snapshot_head_bytes(std::size_t match_id_chars, std::size_t score) {
+std::size_t snapshot_head_bytes(std::size_t match_id_chars, std::size_t score, std::size_t auth_bytes) {
   CdrCount c;  // exactly as snapshot_payload_bytes counts it, up to the kites
   c.add(4 + match_id_chars + 1, 4);
   c.add(8, 8);
@@ -326,7 +332,9 @@ std::size_t snapshot_head_bytes(std::size_t match_id_chars, std::size_t score) {
   c.add(4, 4);
   c.add(2 * score, 2);
   c.add(4, 4);
-  return 4 + c.b + 3 + 4 + 3;  // then at most: the pad before the chains' count, it, the last pad
+  // Then at most: the pad before the chains' count, it, the pad before the auth's count, it,
+  // the auth, the last pad.
+  return 4 + c.b + 3 + 4 + 3 + 4 + auth_bytes + 3;
 }
 
 std::size_t chain_snap_bytes(int nodes, int max_points) {

@@ -40,6 +40,7 @@ struct SnapshotBuffers {
   std::vector<kenka_net_ChainSnap> chains;
   std::vector<std::vector<std::uint8_t>> bends;
   std::vector<std::int16_t> score;
+  std::vector<std::uint8_t> auth, scratch;  // the MAC or signature, and the bytes it covers
   kenka_net_Snapshot sample{};
 };
 
@@ -80,13 +81,17 @@ SnapshotView decode_snapshot(const kenka_net_Snapshot& s, const Vec3& origin, in
 // Bytes of the snapshot's serialised payload (XCDR1, as DDS sends it), for the bandwidth figures.
 std::size_t snapshot_payload_bytes(const kenka_net_Snapshot& s);
 
-// Bytes of a HapticFeed's payload (XCDR1) for a match id of that many characters.
-std::size_t haptic_feed_bytes(std::size_t match_id_chars);
+// Bytes of a HapticFeed's payload (XCDR1).
+std::size_t haptic_feed_bytes();
 
 // Upper bounds on what the parts of a snapshot add to its payload, for planning within a byte
-// budget: the fixed part with `score` entries, one kite (35 bytes and a pad), one chain of
-// `nodes` nodes.
-std::size_t snapshot_head_bytes(std::size_t match_id_chars, std::size_t score);
+// budget: the fixed part with `score` entries and `auth_bytes` of MAC or signature, one kite (35
+// bytes and a pad), one chain of `nodes` nodes.
+std::size_t snapshot_head_bytes(std::size_t match_id_chars, std::size_t score, std::size_t auth_bytes);
+// A player's stream carries a MAC, the public one the host's signature (docs/protocol.md).
+constexpr std::size_t snapshot_auth_bytes(int viewer) {
+  return viewer >= 0 ? kenka_net_kStreamMacBytes : kenka_net_kSignatureBytes;
+}
 constexpr std::size_t kKiteSnapBytes = 36;
 std::size_t chain_snap_bytes(int nodes, int max_points = kMaxChainPoints);
 

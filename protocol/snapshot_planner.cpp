@@ -35,7 +35,8 @@ std::size_t SnapshotPlanner::min_budget_bytes(int players, int viewer, std::size
   // have to wait one more, so it needs room beside the rest only as much as a chain does.
   std::size_t biggest = std::max(chain_snap_bytes(kMaxChainPoints), 2 * n);
   if (viewer >= 0 && n > 1) biggest = std::max(biggest, kKiteSnapBytes);
-  return snapshot_head_bytes(match_id_chars, 0) + (viewer >= 0 ? 1 : n) * kKiteSnapBytes + biggest;
+  return snapshot_head_bytes(match_id_chars, 0, snapshot_auth_bytes(viewer)) + (viewer >= 0 ? 1 : n) * kKiteSnapBytes +
+         biggest;
 }
 
 SnapshotPlan SnapshotPlanner::next(const State& state, std::size_t match_id_chars, std::size_t budget_bytes) {
@@ -47,7 +48,7 @@ SnapshotPlan SnapshotPlanner::next(const State& state, std::size_t match_id_char
     since_score_ = 0;
     sent_score_ = score;
   }
-  std::size_t used = snapshot_head_bytes(match_id_chars, plan.score ? n : 0);
+  std::size_t used = snapshot_head_bytes(match_id_chars, plan.score ? n : 0, snapshot_auth_bytes(viewer_));
   kite_sum_.resize(n, 0.0);
 
   // The others in the order they have waited (ties: kites first, then by player and chain, so

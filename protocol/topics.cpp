@@ -23,6 +23,14 @@ dds_qos_t* make_qos(QosKind kind) {
       dds_qset_durability(q, DDS_DURABILITY_VOLATILE);
       dds_qset_history(q, DDS_HISTORY_KEEP_ALL, 0);
       break;
+    case QosKind::JoinRequestReader:
+      // The host's: every request once, but at most so many waiting (a flood beyond them waits
+      // in its own writer, which reliability makes block, rather than in the host's memory).
+      dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
+      dds_qset_durability(q, DDS_DURABILITY_VOLATILE);
+      dds_qset_history(q, DDS_HISTORY_KEEP_ALL, 0);
+      dds_qset_resource_limits(q, 4096, 4, 4096);
+      break;
     case QosKind::InputWriter:
       // Fresh beats complete: a lost sample is covered by the frames the next one repeats. The
       // lease lets the host notice a client that died.

@@ -25,7 +25,7 @@ std::string player_partition(const std::string& match_id, int player);
 // How long an input writer may go quiet before the host counts its player as gone.
 constexpr double kInputLivelinessLease_s = 1.0;
 
-enum class QosKind { Announcement, Join, InputWriter, InputReader, Snapshot, Event, Haptic };
+enum class QosKind { Announcement, Join, JoinRequestReader, InputWriter, InputReader, Snapshot, Event, Haptic };
 // A new QoS object (dds_delete_qos it).
 dds_qos_t* make_qos(QosKind kind);
 

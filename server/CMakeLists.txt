@@ -3,6 +3,7 @@
 add_library(kenka_server
   input_gate.cpp
   send_pacer.cpp
+  player_name.cpp
   slot_table.cpp
   publisher.cpp
   host_report.cpp

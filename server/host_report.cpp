@@ -89,12 +89,29 @@ void HostReport::finish(bool stopped, const Match& match, const SlotTable& slots
   j["inputs"] = Json{{"accepted", c.accepted_samples},
                      {"unknown_player", c.unknown_player},
                      {"wrong_participant", c.wrong_participant},
-                     {"bad_token", c.bad_token},
+                     {"bad_mac", c.bad_mac},
+                     {"replayed", c.replayed},
                      {"not_finite", c.not_finite},
                      {"out_of_range", c.out_of_range},
                      {"stale", c.stale},
                      {"future", c.future},
-                     {"flood", c.flood}};
+                     {"flood", c.flood},
+                     {"filtered", slots.filtered_inputs()}};
+  const JoinCounters& jc = slots.joins();
+  j["joins"] = Json{{"requests", jc.requests},
+                    {"accepted", jc.accepted},
+                    {"refused", jc.refused},
+                    {"flood", jc.flood},
+                    {"bad_proof", jc.bad_proof},
+                    {"challenges", jc.challenges},
+                    {"rejoins", jc.rejoins},
+                    {"takeovers", jc.takeovers},
+                    {"spectators", jc.spectators},
+                    {"spectators_refused", jc.spectators_refused},
+                    {"names_sanitised", jc.names_sanitised},
+                    {"replies_pruned", jc.replies_pruned},
+                    {"filtered", slots.filtered_joins()}};
+  j["rival_hosts"] = pub.rival_hosts();
   j["malformed"] = stats.malformed;
   Json players = Json::array();
   for (std::size_t i = 0; i < slots.size(); ++i) {

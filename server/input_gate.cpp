@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "protocol/wire_auth.hpp"
+
 namespace kenka::server {
 
 InputGate::InputGate(int players, int tick_hz, double flood_factor)
@@ -10,10 +12,11 @@ InputGate::InputGate(int players, int tick_hz, double flood_factor)
       rate_(flood_factor * tick_hz),
       burst_(flood_factor * tick_hz * 0.25) {}
 
-void InputGate::bind(int player, const std::string& participant, std::uint64_t token) {
+void InputGate::bind(int player, const std::string& participant, const net::SessionKey& key) {
   Slot& s = slots_.at(player);
   s.participant = participant;
-  s.token = token;
+  s.key = key;
+  s.serial = 0;
   s.bound = true;
   s.bucket = burst_;
 }
@@ -37,9 +40,10 @@ std::uint64_t InputGate::newest_tick(int player) const {
   return n < 0 ? 0 : static_cast<std::uint64_t>(n);
 }
 
-Offer InputGate::offer(int player, const std::string& participant, std::uint64_t token,
-                       const std::vector<GateFrame>& frames, std::uint64_t now_tick, double now_s) {
+Offer InputGate::offer(const kenka_net_PlayerInput& sample, const std::string& participant, std::uint64_t now_tick,
+                       double now_s) {
   Offer out;
+  const int player = sample.player;
   const auto refuse = [&out](std::uint64_t& counter, const char* why) {
     ++counter;
     if (!out.refused) out.refused = why;
@@ -53,10 +57,15 @@ Offer InputGate::offer(int player, const std::string& participant, std::uint64_t
     refuse(counters_.wrong_participant, "input for a player it did not join as");
     return out;
   }
-  if (token != s.token) {
-    refuse(counters_.bad_token, "input with a wrong token");
+  if (!net::authentic(sample, s.key, scratch_)) {
+    refuse(counters_.bad_mac, "input without a valid MAC");
     return out;
   }
+  if (sample.serial <= s.serial) {
+    refuse(counters_.replayed, "input with a serial already taken (a sample sent again)");
+    return out;
+  }
+  s.serial = sample.serial;
   // Token bucket, per player: refills at `rate_` samples a second up to `burst_`.
   s.bucket = std::min(burst_, s.bucket + (now_s - s.bucket_s) * rate_);
   s.bucket_s = now_s;
@@ -66,7 +75,8 @@ Offer InputGate::offer(int player, const std::string& participant, std::uint64_t
   }
   s.bucket -= 1.0;
   int taken = 0;
-  for (const GateFrame& f : frames) {
+  for (std::uint32_t j = 0; j < sample.frames._length; ++j) {
+    const kenka_net_InputFrame& f = sample.frames._buffer[j];
     const float values[] = {f.workspace_m[0], f.workspace_m[1], f.workspace_m[2],
                             f.reel_rate_m_s,  f.walk_m_s[0],    f.walk_m_s[1]};
     if (!std::all_of(std::begin(values), std::end(values), [](float v) { return std::isfinite(v); })) {
@@ -96,7 +106,7 @@ Offer InputGate::offer(int player, const std::string& participant, std::uint64_t
     s.newest = std::max<std::int64_t>(s.newest, static_cast<std::int64_t>(f.tick));
     ++taken;
   }
-  if (taken == 0 && !frames.empty()) return out;
+  if (taken == 0 && sample.frames._length != 0) return out;
   ++counters_.accepted_samples;
   counters_.accepted_frames += static_cast<std::uint64_t>(taken);
   out.accepted = true;

@@ -71,13 +71,15 @@ struct MatchHost::Impl {
       if (slots[i].bot) pub.event(0, kenka_net_JOINED, i, -1, 0.0, slots[i].name);
     }
     pub.announce(phase);
+    const std::string key = net::fingerprint(slots.host_key().public_key);
     log("announced: match " + set.match_id + " on " + set.config.arena.name + ", " + std::to_string(slots.size()) +
-            " slots, domain " + std::to_string(set.domain),
+            " slots, domain " + std::to_string(set.domain) + "; host key " + key,
         Json{{"event", "announced"},
              {"match", set.match_id},
              {"arena", set.config.arena.name},
              {"slots", slots.size()},
-             {"domain", set.domain}});
+             {"domain", set.domain},
+             {"host_key", key}});
   }
 
   // Join requests, inputs and lost or quiet clients, before each tick and in the lobby.
@@ -85,6 +87,7 @@ struct MatchHost::Impl {
     slots.handle_joins(pub, phase, match.state.tick, [this] { return now_s(); });
     slots.take_inputs(pub, phase, match.state.tick, t);
     slots.handle_lost(pub, phase, match.state.tick, t);
+    pub.watch_rivals();
   }
 
   // In the lobby, each time the free slots change: how many more the match waits for, and who

@@ -28,6 +28,7 @@ struct HostSettings {
   double budget_kbit_s = 256.0;  // per client: its snapshots and haptic feed (docs/protocol.md)
   bool pace_snapshots = true;    // send them at a steady point of the tick (send_pacer.hpp)
   double linger_s = 1.0;         // after the end, so that the last reliable samples get out
+  int max_spectators = 32;       // spectators it admits at once (docs/protocol.md, "Trust")
 };
 
 // The host's JSON lines: their fields in the order given.

@@ -2,11 +2,13 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <cstring>
 #include <stdexcept>
 
 #include "kenka/hand_feel.hpp"
 #include "kenka/replay.hpp"
 #include "protocol/dds_util.hpp"
+#include "protocol/wire_auth.hpp"
 #include "server/host_report.hpp"
 
 namespace kenka::server {
@@ -42,7 +44,7 @@ Publisher::Publisher(const HostSettings& set, const Match& match, const SlotTabl
 }
 
 std::size_t Publisher::player_budget_bytes() const {
-  const double b = set_.budget_kbit_s * 1000.0 / 8.0 / set_.snapshot_hz - net::haptic_feed_bytes(set_.match_id.size());
+  const double b = set_.budget_kbit_s * 1000.0 / 8.0 / set_.snapshot_hz - net::haptic_feed_bytes();
   return static_cast<std::size_t>(std::max(0.0, b));
 }
 
@@ -76,6 +78,10 @@ void Publisher::check_budget() {
 
 void Publisher::open(dds_entity_t participant, const net::Topics& topics) {
   ann_w_ = net::make_writer(participant, topics.announcement, net::QosKind::Announcement);
+  ann_r_ = net::make_reader(participant, topics.announcement, net::QosKind::Announcement);
+  dds_guid_t g;
+  net::check(dds_get_guid(participant, &g), "reading the host's own GUID");
+  own_guid_ = net::guid_text(g);
   snap_w_ = net::make_writer(participant, topics.snapshot, net::QosKind::Snapshot);
   event_w_ = net::make_writer(participant, topics.event, net::QosKind::Event);
   for (std::size_t i = 0; i < slots_.size(); ++i) {
@@ -86,6 +92,30 @@ void Publisher::open(dds_entity_t participant, const net::Topics& topics) {
     dds_delete_qos(q);
     haptic_w_.push_back(net::make_writer(pub, topics.haptic, net::QosKind::Haptic));
     player_snap_w_.push_back(net::make_writer(pub, topics.snapshot, net::QosKind::Snapshot));
+  }
+}
+
+void Publisher::watch_rivals() {
+  void* samples[8] = {nullptr};
+  dds_sample_info_t infos[8];
+  for (;;) {
+    const dds_return_t n = dds_take(ann_r_, samples, infos, 8, 8);
+    if (n <= 0) break;
+    for (int k = 0; k < n; ++k) {
+      if (!infos[k].valid_data) continue;
+      const auto* a = static_cast<const kenka_net_Announcement*>(samples[k]);
+      if (std::strncmp(a->match_id, set_.match_id.c_str(), sizeof a->match_id) != 0) continue;
+      dds_guid_t g;
+      if (!net::writer_participant(ann_r_, infos[k].publication_handle, g)) continue;
+      const std::string who = net::guid_text(g);
+      if (who == own_guid_ || rivals_.size() >= 64 || !rivals_.insert(who).second) continue;
+      const std::string fp = net::fingerprint(net::key_of(a->host_sign_key));
+      log_("warning: participant " + who.substr(0, 12) + " also announces match " + set_.match_id + " (key " + fp +
+               "); this host's key is " + net::fingerprint(slots_.host_key().public_key) +
+               ": clients stay with the host whose key they joined; pick another --id for a second match",
+           Json{{"event", "rival_host"}, {"participant", who}, {"key", fp}});
+    }
+    dds_return_loan(ann_r_, samples, n);
   }
 }
 
@@ -118,11 +148,14 @@ void Publisher::announce(kenka_net_MatchPhase phase) {
   a.players._buffer = info.data();
   a.players._length = a.players._maximum = static_cast<std::uint32_t>(info.size());
   a.players._release = false;
+  net::put_key(a.host_sign_key, slots_.host_key().public_key);
+  net::put_key(a.host_kx_key, slots_.host_kx().public_key);
+  net::seal(a, slots_.host_key(), scratch_);
   net::check(dds_write(ann_w_, &a), "writing the announcement");
 }
 
-void Publisher::event(std::uint64_t tick, kenka_net_EventKind kind, int player, int other, double height_m,
-                      const std::string& text) {
+std::uint32_t Publisher::event(std::uint64_t tick, kenka_net_EventKind kind, int player, int other, double height_m,
+                               const std::string& text) {
   kenka_net_MatchEvent e{};
   net::put(e.match_id, set_.match_id);
   e.seq = event_seq_++;
@@ -132,7 +165,9 @@ void Publisher::event(std::uint64_t tick, kenka_net_EventKind kind, int player, 
   e.other = static_cast<std::int16_t>(other);
   e.height_m = static_cast<float>(height_m);
   net::put(e.text, text);
+  net::seal(e, slots_.host_key(), scratch_);
   net::check(dds_write(event_w_, &e), "writing an event");
+  return e.seq;
 }
 
 void Publisher::report_events(const StepReport& r) {
@@ -176,20 +211,26 @@ void Publisher::send_snapshots(Clock::time_point tick_began) {
   const Vec3 wind = match_.model.wind.has_grid ? sample_wind(match_.model.wind.grid, st.wind, centre)
                                                : match_.model.wind.velocity_m_s;
   const double left_s = std::max(0.0, set_.config.rules.match_s - st.tick * match_.model.dt_s);
-  const auto send = [&](net::SnapshotPlanner& planner, std::size_t budget, dds_entity_t w) {
+  // A player's stream is MACed under its session key; the public one is signed (anyone may
+  // read it, and only the host can have written it).
+  const auto send = [&](net::SnapshotPlanner& planner, std::size_t budget, dds_entity_t w, int player) {
     const net::SnapshotPlan plan = planner.next(st, set_.match_id.size(), budget);
     net::encode_snapshot(set_.match_id, origin_, st, slots_.input_age(), connected, wind, left_s, plan, snap_);
     const double since_us = std::chrono::duration<double, std::micro>(Clock::now() - tick_began).count();
     snap_.sample.sent_us = static_cast<std::uint16_t>(std::clamp(since_us, 0.0, 65535.0));
+    if (player >= 0)
+      net::seal_mac(snap_.sample, slots_[player].session.tx, snap_.scratch, snap_.auth);
+    else
+      net::seal_signature(snap_.sample, slots_.host_key(), snap_.scratch, snap_.auth);
     net::check(dds_write(w, &snap_.sample), "writing a snapshot");
     ++snapshots_;
     snapshot_payload_bytes_ += net::snapshot_payload_bytes(snap_.sample);
   };
-  if (public_due) send(public_plan_, public_budget_bytes(), snap_w_);
+  if (public_due) send(public_plan_, public_budget_bytes(), snap_w_, -1);
   if (!players_due) return;
   for (std::size_t i = 0; i < slots_.size(); ++i) {
     if (slots_[i].bot || !slots_[i].connected) continue;
-    send(player_plan_[i], player_budget_bytes(), player_snap_w_[i]);
+    send(player_plan_[i], player_budget_bytes(), player_snap_w_[i], static_cast<int>(i));
   }
 }
 
@@ -199,7 +240,6 @@ void Publisher::send_feeds() {
   for (std::size_t i = 0; i < slots_.size(); ++i) {
     if (slots_[i].bot || !slots_[i].connected) continue;
     kenka_net_HapticFeed h{};
-    net::put(h.match_id, set_.match_id);
     h.player = static_cast<std::int16_t>(i);
     h.tick = st.tick;
     const HandFeel feel = hand_feel(match_.model.fliers[i], st.fliers[i]);
@@ -209,6 +249,7 @@ void Publisher::send_feeds() {
       h.direction[a] = static_cast<float>(feel.direction[a]);
     }
     h.input_tick = slots_.gate().newest_tick(static_cast<int>(i));
+    net::seal(h, set_.match_id, slots_[i].session.tx, scratch_);
     net::check(dds_write(haptic_w_[i], &h), "writing a haptic feed");
   }
 }

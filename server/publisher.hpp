@@ -9,6 +9,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <map>
+#include <set>
 #include <string>
 #include <utility>
 #include <vector>
@@ -40,8 +41,9 @@ class Publisher {
   // The config text announced: again at the start, with the players' names in it.
   void restate_config();
   void announce(kenka_net_MatchPhase phase);
-  void event(std::uint64_t tick, kenka_net_EventKind kind, int player, int other, double height_m,
-             const std::string& text);
+  // Signed and published; returns its seq.
+  std::uint32_t event(std::uint64_t tick, kenka_net_EventKind kind, int player, int other, double height_m,
+                      const std::string& text);
   // A step's events: logged, and published (a contact of the same two lines within a second
   // is the same contact).
   void report_events(const StepReport& r);
@@ -54,6 +56,10 @@ class Publisher {
   // Spectators and other tools read the public stream, every kite in every snapshot: at most
   // 60 Hz, enough to watch, and less where every kite would not fit the budget.
   int public_hz() const { return public_hz_; }
+  // Another participant announcing this match id (a second host, or a forger): each is warned
+  // of once in the log and counted; clients stay with the host whose key they joined.
+  void watch_rivals();
+  std::uint64_t rival_hosts() const { return rivals_.size(); }
   std::uint64_t snapshots() const { return snapshots_; }
   std::uint64_t snapshot_payload_bytes() const { return snapshot_payload_bytes_; }
 
@@ -74,9 +80,12 @@ class Publisher {
   std::map<std::pair<int, int>, std::uint64_t> last_contact_;
   std::uint64_t snapshots_ = 0, snapshot_payload_bytes_ = 0;
 
-  dds_entity_t ann_w_ = 0, snap_w_ = 0, event_w_ = 0;
+  dds_entity_t ann_w_ = 0, ann_r_ = 0, snap_w_ = 0, event_w_ = 0;
+  std::string own_guid_;
+  std::set<std::string> rivals_;
   std::vector<dds_entity_t> haptic_w_, player_snap_w_;
   net::SnapshotBuffers snap_;
+  net::Bytes scratch_;
   net::SnapshotPlanner public_plan_{-1, 60};
   std::vector<net::SnapshotPlanner> player_plan_;
 };

@@ -1,15 +1,19 @@
-// The host's slot table (issue #31): who holds each slot, the join requests and their replies,
-// the inputs taken through the gate, clients that are gone or quiet, rejoins and returns. What
-// it decides goes out through the publisher (events, announcements) and the host's log.
+// The host's slot table (issues #31 and #33): who holds each slot, the join requests and their
+// replies, the inputs taken through the gate, clients that are gone or quiet, rejoins (by a
+// challenge signed with the key the player joined with) and takeovers. It holds the match's
+// host keys and each player's session keys. What it decides goes out through the publisher
+// (events, announcements) and the host's log.
 #pragma once
 
 #include <dds/dds.h>
 
+#include <array>
+#include <atomic>
 #include <cstdint>
+#include <deque>
 #include <functional>
 #include <map>
 #include <mutex>
-#include <random>
 #include <set>
 #include <string>
 #include <utility>
@@ -18,6 +22,7 @@
 #include "kenka/bots.hpp"
 #include "kenka/match.hpp"
 #include "protocol/kenka.h"
+#include "protocol/keys.hpp"
 #include "protocol/topics.hpp"
 #include "server/input_gate.hpp"
 #include "server/match_host.hpp"
@@ -31,10 +36,17 @@ struct Slot {
   bool bot = false;
   BotKind kind = BotKind::Flier;
   bool joined = false, connected = false;
-  std::uint64_t token = 0;
+  net::PublicKey identity{};  // the Ed25519 key it joined with: a rejoin must prove it
+  net::Session session;       // agreed at its join: rx MACs its inputs, tx its stream
   std::string participant;
   double last_input_s = 0.0;
   bool heard = false;  // an input has come since it joined
+};
+
+// What the join requests came to, for the host's JSON result.
+struct JoinCounters {
+  std::uint64_t requests = 0, accepted = 0, refused = 0, flood = 0, bad_proof = 0, challenges = 0, rejoins = 0,
+                takeovers = 0, spectators = 0, spectators_refused = 0, names_sanitised = 0, replies_pruned = 0;
 };
 
 class SlotTable {
@@ -44,16 +56,24 @@ class SlotTable {
   SlotTable(const SlotTable&) = delete;
   SlotTable& operator=(const SlotTable&) = delete;
 
-  // The join and input readers (the latter with the listener that hears of lost writers) and
-  // the join replies' writer. The participant must go before this table does.
+  // The join and input readers (filtered to this match's samples, and to its players' keys, so
+  // that a stranger cannot fill them with instances) with the listeners that hear of lost
+  // writers, and the join replies' writer. The participant must go before this table does.
   void open(dds_entity_t participant, const net::Topics& topics);
 
   std::size_t size() const { return slots_.size(); }
   const Slot& operator[](std::size_t i) const { return slots_[i]; }
   int free_slots() const;
   std::uint64_t incarnation() const { return incarnation_; }
+  const net::SigningKey& host_key() const { return host_key_; }
+  const net::KxKey& host_kx() const { return host_kx_; }
   const InputGate& gate() const { return gate_; }
+  const JoinCounters& joins() const { return joins_; }
   std::uint64_t malformed() const { return malformed_; }
+  // Samples the topic filters kept out: another match's, or inputs for a player id this match
+  // has no (human) slot for.
+  std::uint64_t filtered_inputs() const { return filtered_inputs_.load(); }
+  std::uint64_t filtered_joins() const { return filtered_joins_.load(); }
   // Each player's input's age in ticks, as the last inputs() found it (-1: none yet).
   const std::vector<int>& input_age() const { return input_age_; }
 
@@ -71,29 +91,71 @@ class SlotTable {
   // disconnected one's hand held where it was.
   Inputs inputs(const Match& match);
 
+  // The limits on what strangers can make the host do (docs/protocol.md, "Trust").
+  static constexpr double kJoinsPerSecond = 4.0;  // per participant, after a burst of
+  static constexpr double kJoinBurst = 8.0;
+  static constexpr int kJoinsPerTick = 256;  // taken from DDS a tick; the rest wait there
+  static constexpr std::size_t kMaxChallenges = 64;
+  static constexpr double kChallengeLife_s = 10.0;
+  static constexpr std::size_t kMaxReplies = 4096;
+  static constexpr double kReplyLife_s = 30.0;  // a repeated request within it gets the same reply
+  static constexpr std::size_t kMaxRequesters = 1024;
+
  private:
   static void on_liveliness(dds_entity_t, const dds_liveliness_changed_status_t st, void* arg);
   static void on_matched(dds_entity_t, const dds_subscription_matched_status_t st, void* arg);
+  static void on_requester_gone(dds_entity_t, const dds_subscription_matched_status_t st, void* arg);
+  static bool ours(const void* sample, void* arg);
   std::string owner_of(dds_instance_handle_t h, dds_entity_t reader);
   void once(const std::string& key, const std::string& text);
+  void note_once(const std::string& key, const std::string& text, const Json& json);
   void disconnect(Publisher& pub, kenka_net_MatchPhase phase, std::uint64_t tick, int i, const std::string& why);
+  // One request from `who`: the reply (JOIN_ACCEPTED, JOIN_REFUSED or JOIN_CHALLENGE).
+  kenka_net_JoinReply answer(Publisher& pub, kenka_net_MatchPhase phase, std::uint64_t tick,
+                             const kenka_net_JoinRequest& r, const std::string& who, double now);
+  bool join_allowed(const std::string& who, double now);
+  void prune(double now);
 
   const HostSettings& set_;
   const HostLog& log_;
   std::vector<Slot> slots_;
   InputGate gate_;
-  std::mt19937_64 token_rng_;
+  net::SigningKey host_key_;
+  net::KxKey host_kx_;
   std::uint64_t incarnation_ = 0;
   std::vector<int> input_age_;
   std::uint64_t malformed_ = 0;
+  mutable std::atomic<std::uint64_t> filtered_inputs_{0}, filtered_joins_{0};  // DDS threads count them
+  JoinCounters joins_;
+  net::Bytes scratch_;
 
   dds_entity_t reply_w_ = 0, join_r_ = 0, input_r_ = 0;
   dds_listener_t* listener_ = nullptr;
+  dds_listener_t* join_listener_ = nullptr;
   std::mutex lost_mutex_;
-  std::vector<dds_instance_handle_t> lost_;  // input writers that died or left (DDS threads fill it)
-  std::map<dds_instance_handle_t, std::string> writer_owner_;
+  std::vector<dds_instance_handle_t> lost_;             // input writers that died or left (DDS threads fill it)
+  std::vector<dds_instance_handle_t> lost_requesters_;  // join-request writers likewise
+  std::map<dds_instance_handle_t, std::string> writer_owner_, requester_owner_;
   std::set<std::string> logged_once_;
-  std::map<std::pair<std::string, std::uint64_t>, kenka_net_JoinReply> replies_;  // by participant, nonce
+
+  struct Challenge {
+    int player = -1;
+    std::array<std::uint8_t, 32> bytes{};
+    double issued_s = 0.0;
+  };
+  std::map<std::string, Challenge> challenges_;  // by participant
+  struct Bucket {
+    double tokens = kJoinBurst, at_s = 0.0;
+  };
+  std::map<std::string, Bucket> requesters_;  // by participant
+  struct Reply {
+    kenka_net_JoinReply reply;
+    double at_s;
+  };
+  std::map<std::pair<std::string, std::uint64_t>, Reply> replies_;  // by participant, nonce
+  std::deque<std::pair<double, std::pair<std::string, std::uint64_t>>> reply_order_;
+  std::map<std::string, int> spectators_;  // seats by participant
+  int seated_ = 0;
 };
 
 }  // namespace kenka::server

@@ -75,6 +75,7 @@ add_test(NAME cli.readme_example COMMAND ${CMAKE_COMMAND}
 set_tests_properties(cli.readme_example PROPERTIES ENVIRONMENT "KENKA_ASSETS=${PROJECT_SOURCE_DIR}/assets")
 add_test(NAME cli.wind COMMAND ${CMAKE_COMMAND} -DKENKA=$<TARGET_FILE:kenka> -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/wind_cli.cmake)
 add_test(NAME cli.net COMMAND ${CMAKE_COMMAND} -DKENKA=$<TARGET_FILE:kenka> -DFAKE_HD=$<TARGET_FILE:fake_hd>
+  -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/cli-net
   -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/net_cli.cmake)
 set_tests_properties(cli.net PROPERTIES ENVIRONMENT "KENKA_ASSETS=${PROJECT_SOURCE_DIR}/assets")
 add_test(NAME cli.match COMMAND ${CMAKE_COMMAND} -DKENKA=$<TARGET_FILE:kenka> -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/match_cli.cmake)
@@ -90,12 +91,20 @@ set_tests_properties(cli.wind cli.match cli.replay PROPERTIES ENVIRONMENT "KENKA
 
 # The protocol, the host's gate and the client's world, without a network (also under ASan).
 add_executable(kenka_net_tests protocol/snapshot_codec_test.cpp protocol/snapshot_planner_test.cpp
-  server/input_gate_test.cpp server/send_pacer_test.cpp
+  protocol/keys_test.cpp protocol/wire_auth_test.cpp
+  server/input_gate_test.cpp server/player_name_test.cpp server/send_pacer_test.cpp
   client/tick_clock_test.cpp client/world_view_test.cpp)
 target_include_directories(kenka_net_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(kenka_net_tests PRIVATE kenka_server kenka_client GTest::gtest_main)
 target_compile_definitions(kenka_net_tests PRIVATE KENKA_TEST_ASSET_DIR="${PROJECT_SOURCE_DIR}/assets")
 gtest_discover_tests(kenka_net_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "KENKA_ASSETS=${PROJECT_SOURCE_DIR}/assets")
+
+# What `kenka join` keeps for a rejoin (issue #33): the command line's file, on its own.
+add_executable(kenka_rejoin_file_tests cli/rejoin_file_test.cpp ${PROJECT_SOURCE_DIR}/cli/rejoin_file.cpp
+  ${PROJECT_SOURCE_DIR}/cli/atomic_file.cpp)
+target_include_directories(kenka_rejoin_file_tests PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(kenka_rejoin_file_tests PRIVATE kenka_protocol nlohmann_json::nlohmann_json GTest::gtest_main)
+gtest_discover_tests(kenka_rejoin_file_tests DISCOVERY_TIMEOUT 60)
 
 # The device layer and the force loop (issue #6): the PHANTOM backend against a fake HD library
 # built here, the simulated device, the safety stage, the line end's model.
@@ -151,7 +160,8 @@ target_link_libraries(kenka_rogue PRIVATE kenka_client)
 add_executable(kenka_mjpeg_reader net/mjpeg_reader.cpp)
 target_include_directories(kenka_mjpeg_reader PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(kenka_mjpeg_reader PRIVATE kenka_render)  # for OpenCV's imgcodecs and videoio
-foreach(t match_with_bot_processes killed_bot rogue_client late_join python_peer haptic_join spectate browser_join)
+foreach(t match_with_bot_processes killed_bot rogue_client late_join python_peer haptic_join spectate browser_join
+    rogue_hash takeover host_gone dup_host)
   add_test(NAME net.${t} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/net/${t}.sh)
   set_tests_properties(net.${t} PROPERTIES LABELS net TIMEOUT 300 SKIP_RETURN_CODE 77
     ENVIRONMENT "KENKA=$<TARGET_FILE:kenka>;FAKE_HD=$<TARGET_FILE:fake_hd>;MJPEG_READER=$<TARGET_FILE:kenka_mjpeg_reader>;MESA_SHADER_CACHE_DISABLE=true;KENKA_ROGUE=$<TARGET_FILE:kenka_rogue>;KENKA_ASSETS=${PROJECT_SOURCE_DIR}/assets;KENKA_IDL=${PROJECT_SOURCE_DIR}/protocol/kenka.idl;WORK=${CMAKE_CURRENT_BINARY_DIR}/net")

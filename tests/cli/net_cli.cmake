@@ -14,10 +14,20 @@ expect_usage_error(host "--domain must be 0 to 230" --domain 231)
 expect_usage_error(host "unknown bot 'pilot'" --bots pilot)
 expect_usage_error(host "--id is at most 32 characters" --id aaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaa)
 expect_usage_error(host "--pace: on or off, not 'sometimes'" --pace sometimes)
-expect_usage_error(host "--budget 64 kbit/s leaves 14 bytes for each of a player's snapshots at 120 Hz; it needs"
+expect_usage_error(host "--budget 64 kbit/s leaves 6 bytes for each of a player's snapshots at 120 Hz; it needs"
   --budget 64 --snapshot 120 --bots flier --id t --domain 229)
 expect_usage_error(join "--device: unknown device 'wiimote'" --device wiimote)
-expect_usage_error(join "--rejoin wants PLAYER:TOKEN" --rejoin 3)
+expect_usage_error(join "--rejoin wants the match's id" --rejoin 3:1234)
+expect_usage_error(join "--host-key wants a key's fingerprint" --host-key 1234)
+expect_usage_error(spectate "--host-key wants a key's fingerprint" --host-key zz --http 127.0.0.1:0)
+expect_usage_error(host "--id: letters, digits, '.', '_' and '-' only" --id "a/b")
+expect_usage_error(host "--spectators must be" --spectators 1000)
+# A rejoin with nothing kept for it: said plainly, naming the file, exit 1.
+execute_process(COMMAND ${CMAKE_COMMAND} -E env XDG_STATE_HOME=${WORK_DIR}/no-state ${KENKA} join --rejoin nomatch --domain 229
+  RESULT_VARIABLE rc ERROR_VARIABLE err)
+if(NOT rc EQUAL 1 OR NOT err MATCHES "nothing to rejoin match nomatch with: .*/kenka/rejoin-nomatch.json is missing")
+  message(FATAL_ERROR "kenka join --rejoin with no file (${rc}): ${err}")
+endif()
 expect_usage_error(join "--view wants HOST:PORT" --view nowhere)
 expect_usage_error(join "--view wants HOST:PORT" --view 127.0.0.1:70000)
 expect_usage_error(join "--no-view and --view or --view-size: one or the other" --no-view --view 127.0.0.1:8090)

@@ -1,20 +1,33 @@
-// A rogue client for the host's trust tests (issue #5): joins as a player, then sends what a
-// cheat or a broken client would: inputs for another player (with its own token, and from a
-// participant that never joined), its own player with a wrong token, NaN and out-of-range
-// frames, frames for ticks long past and far ahead, and a 10 kHz flood. Every bad input
-// drives hard (reel out at 5 m/s, walk at full speed) so that one that got through would show
-// in the victim's line. Prints one JSON object: what it sent and the victim's line as the
-// snapshots showed it before and after.
+// A rogue for the host's and the clients' trust tests (issues #5 and #33). Two modes:
+//
+// `player`: joins as a player, then sends what a cheat or a broken client would: inputs for
+// another player (MACed under its own session key), from a participant that never joined
+// (with a guessed MAC), its own player under a guessed key, a valid sample of its own sent
+// again, NaN and out-of-range frames, ticks long past and far ahead, a 10 kHz flood, and
+// rejoins of the victim's slot (with its own key, and with a key it cannot sign for). Every
+// bad input drives hard (reel out at 5 m/s, walk at full speed) so that one that got through
+// would show in the victim's line.
+//
+// `stranger`: never joins. Writes 200 input instances (player ids the match has and has not),
+// a fake announcement, fake snapshots (public and in the victim's partition), fake events and
+// a fake haptic feed of 500 N under the real match id, and floods join requests.
+//
+// Prints one JSON object: what it sent and, in player mode, the victim's line as the snapshots
+// showed it before and after.
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "client/match_client.hpp"
 #include "kenka/scenario.hpp"
 #include "protocol/dds_util.hpp"
+#include "protocol/keys.hpp"
 #include "protocol/topics.hpp"
+#include "protocol/wire_auth.hpp"
 
 using namespace kenka;
 using namespace kenka::client;
@@ -22,7 +35,7 @@ using Clock = std::chrono::steady_clock;
 
 namespace {
 
-kenka_net_PlayerInput input(const std::string& match, int player, std::uint64_t token, std::uint64_t tick,
+kenka_net_PlayerInput input(const std::string& match, int player, std::uint64_t serial, std::uint64_t tick,
                             kenka_net_InputFrame* frame, float reel, float ws) {
   frame->tick = tick;
   frame->workspace_m[0] = frame->workspace_m[1] = frame->workspace_m[2] = ws;
@@ -33,11 +46,11 @@ kenka_net_PlayerInput input(const std::string& match, int player, std::uint64_t 
   kenka_net_PlayerInput s{};
   net::put(s.match_id, match);
   s.player = static_cast<std::int16_t>(player);
-  s.token = token;
-  s.serial = 1;
+  s.serial = serial;
   s.frames._buffer = frame;
   s.frames._length = s.frames._maximum = 1;
   s.frames._release = false;
+  net::random_bytes(s.mac, sizeof s.mac);  // a guess, unless sealed after
   return s;
 }
 
@@ -49,68 +62,229 @@ void pump(MatchClient& c, double seconds) {
   }
 }
 
+// Runs `each` at `rate_hz` for `seconds`.
+template <typename F>
+long paced(double seconds, double rate_hz, F&& each) {
+  const auto end = Clock::now() + std::chrono::duration<double>(seconds);
+  const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / rate_hz));
+  auto next = Clock::now();
+  long n = 0;
+  while (Clock::now() < end) {
+    each();
+    ++n;
+    next += period;
+    std::this_thread::sleep_until(next);
+  }
+  return n;
+}
+
+kenka_net_JoinRequest join_request(const std::string& match, std::uint64_t incarnation, const net::SigningKey& key,
+                                   int rejoin, const std::string& name) {
+  kenka_net_JoinRequest r{};
+  net::put(r.match_id, match);
+  r.nonce = net::random_u64();
+  r.protocol = kenka_net_kProtocolVersion;
+  net::put(r.name, name);
+  net::put(r.client_kind, "player");
+  r.incarnation = incarnation;
+  net::put_key(r.client_sign_key, key.public_key);
+  net::put_key(r.client_kx_key, net::KxKey::generate().public_key);
+  r.rejoin_player = static_cast<std::int16_t>(rejoin);
+  net::Bytes scratch;
+  net::seal(r, key, scratch);
+  return r;
+}
+
+int player_mode(int domain, int victim) {
+  const AeroTable aero = AeroTable::load(asset_dir() + "/aero/flat_kite.aero");
+  ClientSettings cs;
+  cs.name = "rogue";
+  cs.domain = domain;
+  MatchClient c(cs, aero);
+  c.join();
+  const std::string match = c.match_id();
+  const int me = c.player();
+  const dds_entity_t w = net::make_writer(c.participant(), c.topics().input, net::QosKind::InputWriter);
+  const dds_entity_t jw = net::make_writer(c.participant(), c.topics().join_request, net::QosKind::Join);
+  // A second participant that never joined.
+  net::Owned stranger(net::make_participant(domain));
+  const net::Topics st = net::make_topics(stranger.get());
+  const dds_entity_t w2 = net::make_writer(stranger.get(), st.input, net::QosKind::InputWriter);
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));  // let the host's readers match
+  while (!c.running() || !c.world().has_snapshot()) pump(c, 0.05);
+  pump(c, 1.0);
+  const double victim_line_before = c.world().kite(victim).line_m;
+  long sent = 0;
+  std::uint64_t serial = 1u << 20;  // above what the rogue's own client sent
+  const float nan = std::nanf("");
+  // `seal`: MACed under the rogue's session key (else the guess stays).
+  auto burst = [&](dds_entity_t writer, int player, bool seal, float reel, float ws, std::int64_t dtick, double seconds,
+                   double rate_hz) {
+    sent += paced(seconds, rate_hz, [&] {
+      kenka_net_InputFrame f;
+      const std::int64_t tick = static_cast<std::int64_t>(c.host_tick_estimate()) + dtick;
+      kenka_net_PlayerInput s =
+          input(match, player, ++serial, static_cast<std::uint64_t>(std::max<std::int64_t>(tick, 0)), &f, reel, ws);
+      if (seal) c.seal(s);
+      dds_write(writer, &s);
+      c.poll();
+    });
+  };
+  burst(w, victim, true, 5.0f, 0.2f, 1, 2.0, 240.0);    // another player, MACed under its own key
+  burst(w2, victim, false, 5.0f, 0.2f, 1, 1.0, 240.0);  // from a participant that never joined
+  burst(w, me, false, 5.0f, 0.2f, 1, 1.0, 240.0);       // its own player, a guessed MAC
+  burst(w, me, true, nan, 0.0f, 1, 1.0, 240.0);         // NaN
+  burst(w, me, true, 5.0f, 3.0f, 1, 1.0, 240.0);        // a device 3 m from its centre
+  burst(w, me, true, 1.0f, 0.0f, -100000, 1.0, 240.0);  // ticks long past
+  burst(w, me, true, 1.0f, 0.0f, 100000, 1.0, 240.0);   // ticks far ahead
+  burst(w, me, true, 0.0f, 0.0f, 1, 3.0, 10000.0);      // a 10 kHz flood
+  // A valid sample of its own, recorded and sent again and again (its serial is taken).
+  {
+    kenka_net_InputFrame f;
+    kenka_net_PlayerInput s = input(match, me, ++serial, c.host_tick_estimate() + 1, &f, 5.0f, 0.2f);
+    c.seal(s);
+    dds_write(w, &s);
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    sent += paced(1.0, 240.0, [&] {
+      dds_write(w, &s);  // the same bytes, MAC and all
+      c.poll();
+    });
+  }
+  // Rejoins of the victim's slot: with the rogue's own key (not the victim's), and claiming a
+  // key it holds no secret for (its proof cannot verify).
+  long rejoins = 0;
+  {
+    const net::SigningKey own = c.identity();
+    kenka_net_JoinRequest r = join_request(match, c.incarnation(), own, victim, "rogue");
+    dds_write(jw, &r);
+    kenka_net_JoinRequest forged = join_request(match, c.incarnation(), net::SigningKey::generate(), victim, "rogue");
+    net::random_bytes(forged.client_sign_key, sizeof forged.client_sign_key);  // not the key that signed it
+    dds_write(jw, &forged);
+    rejoins = 2;
+  }
+  pump(c, 1.0);
+  const double victim_line_after = c.world().kite(victim).line_m;
+  std::printf(
+      "{\"mode\":\"player\",\"player\":%d,\"victim\":%d,\"sent\":%ld,\"rejoins\":%ld,\"victim_line_before_m\":%.2f,"
+      "\"victim_line_after_m\":%.2f}\n",
+      me, victim, sent, rejoins, victim_line_before, victim_line_after);
+  return 0;
+}
+
+int stranger_mode(int domain, int victim, double seconds) {
+  net::Owned p(net::make_participant(domain));
+  const net::Topics t = net::make_topics(p.get());
+  const dds_entity_t ann_r = net::make_reader(p.get(), t.announcement, net::QosKind::Announcement);
+  // Find the real match.
+  std::string match;
+  std::uint64_t incarnation = 0;
+  for (int i = 0; i < 1000 && match.empty(); ++i) {
+    void* samples[1] = {nullptr};
+    dds_sample_info_t info[1];
+    if (dds_take(ann_r, samples, info, 1, 1) > 0) {
+      if (info[0].valid_data) {
+        const auto* a = static_cast<const kenka_net_Announcement*>(samples[0]);
+        match = a->match_id;
+        incarnation = a->incarnation;
+      }
+      dds_return_loan(ann_r, samples, 1);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  if (match.empty()) throw net::NetError("no match announced");
+  const net::SigningKey mine = net::SigningKey::generate();
+  net::Bytes scratch;
+  const dds_entity_t in_w = net::make_writer(p.get(), t.input, net::QosKind::InputWriter);
+  const dds_entity_t ann_w = net::make_writer(p.get(), t.announcement, net::QosKind::Announcement);
+  const dds_entity_t snap_w = net::make_writer(p.get(), t.snapshot, net::QosKind::Snapshot);
+  const dds_entity_t ev_w = net::make_writer(p.get(), t.event, net::QosKind::Event);
+  const dds_entity_t join_w = net::make_writer(p.get(), t.join_request, net::QosKind::Join);
+  dds_qos_t* q = dds_create_qos();
+  const std::string part = net::player_partition(match, victim);
+  dds_qset_partition1(q, part.c_str());
+  const dds_entity_t pub = net::check(dds_create_publisher(p.get(), q, nullptr), "a publisher");
+  dds_delete_qos(q);
+  const dds_entity_t own_snap_w = net::make_writer(pub, t.snapshot, net::QosKind::Snapshot);
+  const dds_entity_t hap_w = net::make_writer(pub, t.haptic, net::QosKind::Haptic);
+  std::this_thread::sleep_for(std::chrono::milliseconds(700));  // let everyone match
+  long inputs = 0, fakes = 0, joins = 0;
+  std::uint32_t seq = 100000;
+  std::uint64_t serial = 0;
+  const long rounds = paced(seconds, 100.0, [&] {
+    // 200 input instances: ids 0..199, a guessed MAC each.
+    for (int player = 0; player < 200; ++player) {
+      kenka_net_InputFrame f;
+      kenka_net_PlayerInput s = input(match, player, ++serial, 0, &f, 5.0f, 0.2f);
+      dds_write(in_w, &s);
+      ++inputs;
+    }
+    // A fake announcement: the match over, under its own key.
+    kenka_net_Announcement a{};
+    net::put(a.match_id, match);
+    a.protocol = kenka_net_kProtocolVersion;
+    a.incarnation = incarnation;
+    a.phase = kenka_net_OVER;
+    a.slots = 2;
+    a.config = const_cast<char*>("");
+    net::put_key(a.host_sign_key, mine.public_key);
+    net::seal(a, mine, scratch);
+    dds_write(ann_w, &a);
+    // Fake snapshots (an empty world at a tick far ahead), a fake end and a fake pull of 500 N.
+    kenka_net_Snapshot sn{};
+    net::put(sn.match_id, match);
+    sn.tick = 1u << 30;
+    sn.clock_s = 0.0f;
+    net::Bytes auth(64, 0x5a);
+    sn.auth._buffer = auth.data();
+    sn.auth._length = sn.auth._maximum = 64;
+    dds_write(snap_w, &sn);
+    sn.auth._length = sn.auth._maximum = 16;
+    dds_write(own_snap_w, &sn);
+    kenka_net_MatchEvent e{};
+    net::put(e.match_id, match);
+    e.seq = seq++;
+    e.kind = kenka_net_END;
+    e.player = static_cast<std::int16_t>(victim);
+    net::put(e.text, "rogue wins");
+    net::seal(e, mine, scratch);
+    dds_write(ev_w, &e);
+    kenka_net_HapticFeed h{};
+    h.player = static_cast<std::int16_t>(victim);
+    h.tick = 1u << 30;
+    h.tension_n = 500.0f;
+    h.stiffness_n_m = 1e5f;
+    h.direction[2] = 1.0f;
+    dds_write(hap_w, &h);
+    fakes += 5;
+    // A join flood: 50 requests each round, each a new nonce.
+    for (int k = 0; k < 50; ++k) {
+      kenka_net_JoinRequest r = join_request(match, incarnation, mine, -1, "flood");
+      dds_write(join_w, &r);
+      ++joins;
+    }
+  });
+  std::printf("{\"mode\":\"stranger\",\"victim\":%d,\"rounds\":%ld,\"inputs\":%ld,\"fakes\":%ld,\"joins\":%ld}\n",
+              victim, rounds, inputs, fakes, joins);
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc < 3) {
-    std::fprintf(stderr, "usage: kenka_rogue DOMAIN VICTIM\n");
+  if (argc < 4) {
+    std::fprintf(stderr, "usage: kenka_rogue DOMAIN VICTIM player|stranger [SECONDS]\n");
     return 2;
   }
   const int domain = std::atoi(argv[1]);
   const int victim = std::atoi(argv[2]);
+  const std::string mode = argv[3];
+  const double seconds = argc > 4 ? std::atof(argv[4]) : 5.0;
   try {
     net::use_loopback_config_unless_set();
-    const AeroTable aero = AeroTable::load(asset_dir() + "/aero/flat_kite.aero");
-    ClientSettings cs;
-    cs.name = "rogue";
-    cs.domain = domain;
-    MatchClient c(cs, aero);
-    c.join();
-    const std::string match = c.match_id();
-    const int me = c.player();
-    const std::uint64_t token = c.token();
-    const dds_entity_t w = net::make_writer(c.participant(), c.topics().input, net::QosKind::InputWriter);
-    // A second participant that never joined.
-    net::Owned stranger(net::make_participant(domain));
-    const net::Topics st = net::make_topics(stranger.get());
-    const dds_entity_t w2 = net::make_writer(stranger.get(), st.input, net::QosKind::InputWriter);
-    std::this_thread::sleep_for(std::chrono::milliseconds(500));  // let the host's reader match
-    while (!c.running() || !c.world().has_snapshot()) pump(c, 0.05);
-    pump(c, 1.0);
-    const double victim_line_before = c.world().kite(victim).line_m;
-    long sent = 0;
-    const float nan = std::nanf("");
-    auto burst = [&](dds_entity_t writer, int player, std::uint64_t tok, float reel, float ws, std::int64_t dtick,
-                     double seconds, double rate_hz) {
-      const auto end = Clock::now() + std::chrono::duration<double>(seconds);
-      const auto period = std::chrono::duration<double>(1.0 / rate_hz);
-      auto next = Clock::now();
-      while (Clock::now() < end) {
-        kenka_net_InputFrame f;
-        const std::int64_t tick = static_cast<std::int64_t>(c.host_tick_estimate()) + dtick;
-        kenka_net_PlayerInput s =
-            input(match, player, tok, static_cast<std::uint64_t>(std::max<std::int64_t>(tick, 0)), &f, reel, ws);
-        dds_write(writer, &s);
-        ++sent;
-        next += std::chrono::duration_cast<Clock::duration>(period);
-        c.poll();
-        std::this_thread::sleep_until(next);
-      }
-    };
-    burst(w, victim, token, 5.0f, 0.2f, 1, 2.0, 240.0);        // another player, with its own token
-    burst(w2, victim, token, 5.0f, 0.2f, 1, 1.0, 240.0);       // from a participant that never joined
-    burst(w, me, token ^ 0x5555u, 5.0f, 0.2f, 1, 1.0, 240.0);  // its own player, a wrong token
-    burst(w, me, token, nan, 0.0f, 1, 1.0, 240.0);             // NaN
-    burst(w, me, token, 5.0f, 3.0f, 1, 1.0, 240.0);            // a device 3 m from its centre
-    burst(w, me, token, 1.0f, 0.0f, -100000, 1.0, 240.0);      // ticks long past
-    burst(w, me, token, 1.0f, 0.0f, 100000, 1.0, 240.0);       // ticks far ahead
-    burst(w, me, token, 0.0f, 0.0f, 1, 3.0, 10000.0);          // a 10 kHz flood
-    pump(c, 1.0);
-    const double victim_line_after = c.world().kite(victim).line_m;
-    std::printf(
-        "{\"player\":%d,\"victim\":%d,\"sent\":%ld,\"victim_line_before_m\":%.2f,\"victim_line_after_m\":%.2f}\n", me,
-        victim, sent, victim_line_before, victim_line_after);
-    return 0;
+    if (mode == "player") return player_mode(domain, victim);
+    if (mode == "stranger") return stranger_mode(domain, victim, seconds);
+    std::fprintf(stderr, "kenka_rogue: unknown mode '%s'\n", mode.c_str());
+    return 2;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "kenka_rogue: %s\n", e.what());
     return 1;

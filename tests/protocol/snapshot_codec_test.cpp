@@ -126,11 +126,10 @@ TEST(SnapshotCodec, TheDecodedWorldIsTheHostsWithinTheQuantisation) {
 }
 
 TEST(SnapshotCodec, TheHapticFeedIsCountedAsDdsSerialisesIt) {
-  for (const char* id : {"m", "meadow-1a2b", "a-match-id-of-thirty-two-chars!!"}) {
-    kenka_net_HapticFeed h{};
-    put(h.match_id, id);
-    EXPECT_EQ(haptic_feed_bytes(std::strlen(id)), cdr_size(h)) << id;
-  }
+  kenka_net_HapticFeed h{};
+  h.player = 3;
+  EXPECT_EQ(haptic_feed_bytes(), cdr_size(h));
+  EXPECT_EQ(haptic_feed_bytes(), 60u);  // 68 before its MAC: the match id it no longer carries paid for it
 }
 
 TEST(SnapshotCodec, ThePayloadIsCountedAsDdsSerialisesIt) {
@@ -145,15 +144,22 @@ TEST(SnapshotCodec, ThePayloadIsCountedAsDdsSerialisesIt) {
       if (variant == 1) plan.score = false;
       if (variant == 2) plan.kites = {1};
       encode_snapshot(id, origin, m.state, {}, {}, Vec3::Zero(), 0.0, plan, b);
+      // The auth as each stream carries it: a player's MAC, the public stream's signature.
+      const int viewer = variant == 2 ? 1 : -1;
+      std::vector<std::uint8_t> auth(snapshot_auth_bytes(viewer), 0xa5);
+      b.sample.auth._buffer = auth.data();
+      b.sample.auth._length = b.sample.auth._maximum = static_cast<std::uint32_t>(auth.size());
+      b.sample.auth._release = false;
       EXPECT_EQ(snapshot_payload_bytes(b.sample), cdr_size(b.sample)) << id << " variant " << variant;
       EXPECT_LE(
           snapshot_payload_bytes(b.sample),
-          snapshot_head_bytes(std::strlen(id), b.sample.score._length) + b.sample.kites._length * kKiteSnapBytes + [&] {
-            std::size_t c = 0;
-            for (const ChainRef& r : plan.chains)
-              c += chain_snap_bytes(static_cast<int>(chain_of(m.state, r).x.size()));
-            return c;
-          }());
+          snapshot_head_bytes(std::strlen(id), b.sample.score._length, auth.size()) +
+              b.sample.kites._length * kKiteSnapBytes + [&] {
+                std::size_t c = 0;
+                for (const ChainRef& r : plan.chains)
+                  c += chain_snap_bytes(static_cast<int>(chain_of(m.state, r).x.size()));
+                return c;
+              }());
     }
   }
 }

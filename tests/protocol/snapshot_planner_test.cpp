@@ -82,23 +82,24 @@ Waits run(const Match& m, int viewer, std::size_t budget, int n) {
 TEST(SnapshotPlanner, APlayersStreamAt120HzStaysWithin256KbitPerSecond) {
   const Match m = eight_players();
   // 256 kbit/s at 120 snapshots a second, less the haptic feed sent beside each.
-  const std::size_t budget = 256000 / 8 / 120 - haptic_feed_bytes(11);
+  const std::size_t budget = 256000 / 8 / 120 - haptic_feed_bytes();
   ASSERT_GE(budget, SnapshotPlanner::min_budget_bytes(8, 3, 11));
   const Waits w = run(m, 3, budget, 1200);
   EXPECT_LE(w.most_bytes, budget);
   EXPECT_GT(w.mean_bytes, 0.85 * budget);  // the budget is used, not wasted
   EXPECT_TRUE(w.own_kite_always);
-  // 198 bytes a snapshot: the head and the own kite take 94, about one more kite, or two, or a
-  // line. In the meadow's line-up (players 7.5 m apart, player 3 fourth) the others weigh 2.4
-  // (7.5 m off) down to 1.05 (30 m). Measured: each kite within 14 snapshots (117 ms: the
-  // farthest), each line within 17, a tail within 52 (with a head 4 bytes longer, 12, 18, 58:
-  // the greedy packing's waits do not follow the room left smoothly).
-  EXPECT_LE(w.longest_kite, 14);
-  EXPECT_LE(w.longest_line, 17);
-  EXPECT_LE(w.longest_chain, 52);
+  // 206 bytes a snapshot: the head (with its 8-byte MAC) and the own kite take 109, about two
+  // more kites or a line. In the meadow's line-up (players 7.5 m apart, player 3 fourth) the
+  // others weigh 2.4 (7.5 m off) down to 1.05 (30 m). Measured: each kite within 12 snapshots
+  // (100 ms: the farthest), each line within 18, a tail within 58 (before the MACs, with a
+  // 198-byte budget and a head 12 bytes shorter: 14, 17, 52; the greedy packing's waits do not
+  // follow the room left smoothly).
+  EXPECT_LE(w.longest_kite, 12);
+  EXPECT_LE(w.longest_line, 18);
+  EXPECT_LE(w.longest_chain, 58);
   // At 60 Hz (465 bytes), measured: each other kite within 4 snapshots (67 ms), each line
   // within 5, a tail within 12.
-  const Waits w60 = run(m, 3, 256000 / 8 / 60 - haptic_feed_bytes(11), 600);
+  const Waits w60 = run(m, 3, 256000 / 8 / 60 - haptic_feed_bytes(), 600);
   EXPECT_LE(w60.longest_kite, 4);
   EXPECT_LE(w60.longest_line, 5);
   EXPECT_LE(w60.longest_chain, 12);
@@ -148,7 +149,7 @@ TEST(SnapshotPlanner, ALineNearThePlayersOwnComesMoreOften) {
   five.kite.x = three.kite.x + Vec3(-10, 0, 0);
   ASSERT_LT(closest_points(three.hand, three.kite.x, five.hand, five.kite.x).distance, 1.0);
   SnapshotPlanner planner(3, 120);
-  const std::size_t budget = 256000 / 8 / 120 - haptic_feed_bytes(11);
+  const std::size_t budget = 256000 / 8 / 120 - haptic_feed_bytes();
   std::map<ChainRef, int> sent;
   std::vector<int> kites(8, 0);
   for (int s = 0; s < 1200; ++s) {
