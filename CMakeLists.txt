@@ -50,6 +50,9 @@ set_target_properties(civetweb::civetweb PROPERTIES IMPORTED_LOCATION "${CIVETWE
 # keyed BLAKE2b. Debian ships no CMake config for it, only pkg-config's, found through CMake's
 # FindPkgConfig.
 find_package(PkgConfig REQUIRED)
+# The secure mode's match authority (issue #33, `kenka certs`): certificates and S/MIME-signed
+# documents, with OpenSSL's library (the one DDS Security's own plugins use).
+find_package(OpenSSL 3 REQUIRED)
 pkg_check_modules(sodium REQUIRED IMPORTED_TARGET libsodium>=1.0.18)
 
 set(KENKA_ASSET_DIR "${CMAKE_CURRENT_SOURCE_DIR}/assets" CACHE PATH

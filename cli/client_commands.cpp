@@ -91,6 +91,8 @@ const char* kJoinHelp =
     "                    yours still playing it is told it was taken over, and leaves\n"
     "  --host-key FP     join only the host whose key has this fingerprint (printed by the\n"
     "                    host and by every client when it joins)\n"
+    "  --secure FOLDER   secure mode (DDS Security): the identity folder you were given\n"
+    "                    (`kenka certs issue AUTHORITY NAME --role player`)\n"
     "  --leave-after S   leave after S seconds (default: stay to the end)\n"
     "  --timeout S       how long to look for the match (default 10)\n"
     "  --json            the summary as one JSON object\n"
@@ -122,6 +124,7 @@ const char* kBotHelp =
     "  --leave-after S leave after S seconds (default: stay to the end)\n"
     "  --timeout S     how long to look for the match (default 10)\n"
     "  --host-key FP   join only the host whose key has this fingerprint\n"
+    "  --secure FOLDER secure mode: the bot's identity folder (kenka certs issue --role player)\n"
     "  --json          the summary as one JSON object\n"
     "  --assets DIR    asset folder (must match the host's)\n"
     "\n"
@@ -490,6 +493,15 @@ void common(const Args& a, client::ClientSettings& cs) {
   cs.host_key = a.str("host-key", "");
   if (a.has("host-key") && !net::is_fingerprint(cs.host_key))
     throw UsageError("--host-key wants a key's fingerprint: 32 hex digits, as the host prints it");
+  if (a.has("secure")) {
+    try {
+      cs.secure = net::load_secure_identity(a.str("secure", ""));
+    } catch (const net::NetError& e) {
+      throw UsageError(std::string("--secure: ") + e.what());
+    }
+    if (cs.secure.role == "host")
+      throw UsageError("--secure " + cs.secure.dir + " is a host's identity, not a player's");
+  }
   const double lead_ms = a.num("input-lead", 1e3 * cs.input_lead_s);
   if (!(lead_ms >= 0.5 && lead_ms <= 1000.0)) throw UsageError("--input-lead must be 0.5 to 1000 ms");
   cs.input_lead_s = 1e-3 * lead_ms;
@@ -504,9 +516,10 @@ int join_command(const std::vector<std::string>& argv) {
   double leave = 0.0;
   bool json = false;
   try {
-    Args a(argv, {"match",     "name",           "device",      "domain",     "rejoin",     "leave-after", "timeout",
-                  "assets",    "force-preset",   "force-scale", "reach",      "reel-speed", "legs",        "hd-library",
-                  "force-log", "servo-priority", "gamepad",     "input-lead", "view",       "view-size",   "host-key"},
+    Args a(argv, {"match",   "name",       "device",       "domain",         "rejoin",  "leave-after",
+                  "timeout", "assets",     "force-preset", "force-scale",    "reach",   "reel-speed",
+                  "legs",    "hd-library", "force-log",    "servo-priority", "gamepad", "input-lead",
+                  "view",    "view-size",  "host-key",     "secure"},
            {"json", "help", "no-view"});
     if (a.has("help")) {
       std::fputs(kJoinHelp, stdout);
@@ -603,7 +616,7 @@ int bot_command(const std::vector<std::string>& argv) {
   try {
     Args a(argv,
            {"match", "kind", "name", "seed", "domain", "leave-after", "timeout", "assets", "device", "force-scale",
-            "input-lead", "host-key"},
+            "input-lead", "host-key", "secure"},
            {"json", "help"});
     if (a.has("help")) {
       std::fputs(kBotHelp, stdout);

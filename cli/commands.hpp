@@ -15,5 +15,6 @@ int host_command(const std::vector<std::string>& args);
 int join_command(const std::vector<std::string>& args);
 int bot_command(const std::vector<std::string>& args);
 int spectate_command(const std::vector<std::string>& args);  // spectate_command.cpp
+int certs_command(const std::vector<std::string>& args);     // certs_command.cpp
 
 }  // namespace kenka::cli

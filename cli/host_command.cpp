@@ -14,6 +14,7 @@
 #include "kenka/bots.hpp"
 #include "kenka/replay.hpp"
 #include "protocol/dds_util.hpp"
+#include "protocol/secure_mode.hpp"
 #include "server/match_host.hpp"
 
 namespace kenka::cli {
@@ -52,6 +53,9 @@ const char* kHelp =
     "  --pace on|off       send snapshots at a steady point of each tick, late enough for 99\n"
     "                      steps in 100 (default on): an input's answer comes a tick after it\n"
     "  --spectators N      spectators admitted at once, 0..256 (default 32)\n"
+    "  --secure FOLDER     secure mode (DDS Security): the host's identity from\n"
+    "                      `kenka certs issue AUTHORITY NAME --role host`; only participants\n"
+    "                      with certificates from that authority can discover the match\n"
     "  --threads N         wind threads (default 2); with 2 or more each wind step runs\n"
     "                      ahead on N - 1 of them, off the tick; the same match either way\n"
     "  --json              the log as JSON lines\n"
@@ -75,9 +79,9 @@ int host_command(const std::vector<std::string>& argv) {
   server::HostSettings hs;
   bool json = false;
   try {
-    Args a(argv, {"arena",   "slots",  "bots",   "id",         "tick",  "snapshot", "start-after",
-                  "seconds", "record", "domain", "spectators", "kites", "line",     "manja",
-                  "wind",    "gusts",  "seed",   "budget",     "pace",  "threads",  "assets"},
+    Args a(argv, {"arena",  "slots",  "bots",       "id",      "tick",   "snapshot", "start-after", "seconds",
+                  "record", "domain", "spectators", "kites",   "line",   "manja",    "wind",        "gusts",
+                  "seed",   "budget", "pace",       "threads", "assets", "secure"},
            {"start-when-full", "teams", "json", "help"});
     if (a.has("help")) {
       std::fputs(kHelp, stdout);
@@ -164,6 +168,7 @@ int host_command(const std::vector<std::string>& argv) {
                          "'");
     }
     hs.max_spectators = static_cast<int>(a.integer_in("spectators", 32, 0, 256));
+    hs.secure_dir = a.str("secure", "");
     json = a.has("json");
   } catch (const UsageError& e) {
     std::fprintf(stderr, "kenka host: %s\n", e.what());
@@ -183,10 +188,19 @@ int host_command(const std::vector<std::string>& argv) {
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   try {
+    if (!hs.secure_dir.empty()) {
+      const net::SecureIdentity id = net::load_secure_identity(hs.secure_dir);
+      if (id.role != "host")
+        throw UsageError("--secure " + hs.secure_dir + " is a " + id.role +
+                         "'s identity; the host needs one issued --role host");
+    }
     const std::string dds = net::use_loopback_config_unless_set();
     if (!json) std::printf("DDS: %s\n", dds.c_str());
     server::MatchHost host(hs, AeroTable::load(asset_dir() + "/aero/flat_kite.aero"), log);
     return host.run(g_stop);
+  } catch (const UsageError& e) {
+    std::fprintf(stderr, "kenka host: %s\n", e.what());
+    return 2;
   } catch (const AssetError& e) {
     std::fprintf(stderr, "kenka host: %s\n", e.what());
     return 2;

@@ -21,6 +21,7 @@ const char* kUsage =
     "  join     join a hosted match as a player\n"
     "  bot      a bot player in its own process, joining a hosted match over DDS\n"
     "  spectate watch a hosted match: a live stream for browsers and/or a video file\n"
+    "  certs    a match authority and its participants' certificates, for the secure mode\n"
     "  help     show this text, or `kenka help <command>` for a command's options\n"
     "\n"
     "Run `kenka <command> --help` for the options of a command.\n";
@@ -44,6 +45,7 @@ int main(int argc, char** argv) {
     if (!args.empty() && args[0] == "join") return kenka::cli::join_command({"--help"});
     if (!args.empty() && args[0] == "bot") return kenka::cli::bot_command({"--help"});
     if (!args.empty() && args[0] == "spectate") return kenka::cli::spectate_command({"--help"});
+    if (!args.empty() && args[0] == "certs") return kenka::cli::certs_command({"--help"});
     std::fputs(kUsage, stdout);
     return 0;
   }
@@ -55,6 +57,7 @@ int main(int argc, char** argv) {
   if (cmd == "join") return kenka::cli::join_command(args);
   if (cmd == "bot") return kenka::cli::bot_command(args);
   if (cmd == "spectate") return kenka::cli::spectate_command(args);
+  if (cmd == "certs") return kenka::cli::certs_command(args);
   std::fprintf(stderr, "kenka: unknown command '%s' (try `kenka --help`)\n", cmd.c_str());
   return 2;
 }

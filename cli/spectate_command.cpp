@@ -47,6 +47,7 @@ const char* kHelp =
     "  --domain ID      DDS domain, 0..230 (default 0)\n"
     "  --timeout S      how long to look for the match (default 10)\n"
     "  --host-key FP    watch only the host whose key has this fingerprint\n"
+    "  --secure FOLDER  secure mode: the identity folder (kenka certs issue --role spectator)\n"
     "  --json           the summary as one JSON object\n"
     "  --assets DIR     asset folder (must match the host's)\n"
     "\n"
@@ -73,7 +74,7 @@ int spectate_command(const std::vector<std::string>& argv) {
   try {
     Args a(argv,
            {"match", "http", "out", "camera", "size", "fps", "quality", "seconds", "domain", "timeout", "assets",
-            "host-key"},
+            "host-key", "secure"},
            {"json", "help"});
     if (a.has("help")) {
       std::fputs(kHelp, stdout);
@@ -87,6 +88,13 @@ int spectate_command(const std::vector<std::string>& argv) {
     cs.host_key = a.str("host-key", "");
     if (a.has("host-key") && !net::is_fingerprint(cs.host_key))
       throw UsageError("--host-key wants a key's fingerprint: 32 hex digits, as the host prints it");
+    if (a.has("secure")) {
+      try {
+        cs.secure = net::load_secure_identity(a.str("secure", ""));
+      } catch (const net::NetError& e) {
+        throw UsageError(std::string("--secure: ") + e.what());
+      }
+    }
     http = a.str("http", "");
     out = a.str("out", "");
     if (http.empty() && out.empty()) throw UsageError("nothing to do: give --http HOST:PORT, --out VIDEO or both");

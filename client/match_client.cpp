@@ -39,11 +39,10 @@ std::string text_of(const char* s, std::size_t n) {
 }  // namespace
 
 MatchClient::MatchClient(ClientSettings settings, const AeroTable& aero) : set_(std::move(settings)), aero_(aero) {
-  participant_ = net::Owned(net::make_participant(set_.domain));
-  topics_ = net::make_topics(participant_.get());
+  participant_ = net::Owned(net::make_participant(set_.domain, set_.secure.dir));
+  topics_ = net::make_topics(participant_.get(), set_.kind != "spectator");
   ann_r_ = net::make_reader(participant_.get(), topics_.announcement, net::QosKind::Announcement);
   reply_r_ = net::make_reader(participant_.get(), topics_.join_reply, net::QosKind::Join);
-  req_w_ = net::make_writer(participant_.get(), topics_.join_request, net::QosKind::Join);
   snap_r_ = net::make_reader(participant_.get(), topics_.snapshot, net::QosKind::Snapshot);
   event_r_ = net::make_reader(participant_.get(), topics_.event, net::QosKind::Event);
   waitset_ = net::check(dds_create_waitset(participant_.get()), "creating a waitset");
@@ -208,6 +207,17 @@ void MatchClient::join() {
   // when the host counts it in.
   world_ = std::make_unique<WorldView>(config_text_, aero_);
   identity_ = set_.has_identity ? set_.identity : net::SigningKey::generate();
+  // Secure mode: requests and inputs go in this client's own partition, named after its
+  // certificate (its permissions allow no other); the default partition otherwise.
+  from_ = participant_.get();
+  if (set_.secure.on()) {
+    dds_qos_t* q = dds_create_qos();
+    const std::string part = net::from_partition(match_id_, set_.secure.name);
+    dds_qset_partition1(q, part.c_str());
+    from_ = net::check(dds_create_publisher(participant_.get(), q, nullptr), "creating this client's publisher");
+    dds_delete_qos(q);
+  }
+  req_w_ = net::make_writer(from_, topics_.join_request, net::QosKind::Join);
   kx_ = net::KxKey::generate();
   kenka_net_JoinRequest req{};
   net::put(req.match_id, match_id_);
@@ -283,7 +293,7 @@ void MatchClient::join() {
   if (player_ >= 0) {
     session_ = net::client_session(kx_, host_kx_);
     if (!session_.valid) throw net::NetError("the host's X25519 key is not one a session can be agreed with");
-    input_w_ = net::make_writer(participant_.get(), topics_.input, net::QosKind::InputWriter);
+    input_w_ = net::make_writer(from_, topics_.input, net::QosKind::InputWriter);
     const std::string part = net::player_partition(match_id_, player_);
     dds_qos_t* q = dds_create_qos();
     dds_qset_partition1(q, part.c_str());

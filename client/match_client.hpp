@@ -19,6 +19,7 @@
 #include "kenka/fight.hpp"
 #include "protocol/dds_util.hpp"
 #include "protocol/keys.hpp"
+#include "protocol/secure_mode.hpp"
 #include "protocol/topics.hpp"
 
 namespace kenka::client {
@@ -34,7 +35,8 @@ struct ClientSettings {
   bool has_identity = false;
   net::SigningKey identity;
   int rejoin_player = -1;
-  std::string host_key;  // a fingerprint to pin the host to; empty: the one that announces
+  std::string host_key;        // a fingerprint to pin the host to; empty: the one that announces
+  net::SecureIdentity secure;  // secure mode (DDS Security): the identity folder; empty: off
   // A running match's host that sends no snapshot for this long counts as gone (a host whose
   // DDS participant is gone counts at once).
   double host_silence_s = 3.0;
@@ -157,6 +159,7 @@ class MatchClient {
   net::Owned participant_;
   net::Topics topics_;
   dds_entity_t waitset_ = 0;
+  dds_entity_t from_ = 0;  // the participant, or in secure mode the publisher of this client's partition
   dds_entity_t ann_r_ = 0, req_w_ = 0, reply_r_ = 0, input_w_ = 0, snap_r_ = 0, event_r_ = 0, haptic_r_ = 0;
   std::string match_id_, config_text_, why_;
   std::uint64_t incarnation_ = 0;

@@ -5,6 +5,7 @@
 #include <cstring>
 
 #include "kenka/scenario.hpp"
+#include "protocol/secure_mode.hpp"
 
 namespace kenka::net {
 
@@ -27,10 +28,18 @@ std::string use_loopback_config_unless_set() {
   return "loopback only (" + path + ")";
 }
 
-dds_entity_t make_participant(int domain) {
+dds_entity_t make_participant(int domain, const std::string& secure_dir) {
   if (domain < 0 || domain > 230) throw NetError("--domain must be 0 to 230, got " + std::to_string(domain));
-  return check(dds_create_participant(static_cast<dds_domainid_t>(domain), nullptr, nullptr),
-               "creating a DDS participant on domain " + std::to_string(domain));
+  if (secure_dir.empty())
+    return check(dds_create_participant(static_cast<dds_domainid_t>(domain), nullptr, nullptr),
+                 "creating a DDS participant on domain " + std::to_string(domain));
+  const SecureIdentity id = load_secure_identity(secure_dir);
+  dds_qos_t* q = dds_create_qos();
+  set_security(q, id);
+  const dds_entity_t p = dds_create_participant(static_cast<dds_domainid_t>(domain), q, nullptr);
+  dds_delete_qos(q);
+  return check(p, "creating a secure DDS participant on domain " + std::to_string(domain) + " with " + secure_dir +
+                      " (its certificate, key and signed documents: are they from one authority, and in date?)");
 }
 
 std::string guid_text(const dds_guid_t& g) {

@@ -22,8 +22,9 @@ dds_entity_t check(dds_entity_t rc, const std::string& what);
 // unless the user has set one; returns the configuration in use, for the log.
 std::string use_loopback_config_unless_set();
 
-// A participant on `domain` (0..230: each id takes its own UDP ports).
-dds_entity_t make_participant(int domain);
+// A participant on `domain` (0..230: each id takes its own UDP ports); with `secure_dir` (an
+// identity folder of `kenka certs issue`), one that speaks DDS Security (secure_mode.hpp).
+dds_entity_t make_participant(int domain, const std::string& secure_dir = std::string());
 
 // Deletes the entity (and its children) when it goes out of scope.
 class Owned {

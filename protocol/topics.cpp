@@ -66,15 +66,35 @@ dds_qos_t* make_qos(QosKind kind) {
   return q;
 }
 
-Topics make_topics(dds_entity_t p) {
+namespace {
+
+// The descriptor without its XTypes type information (issue #33): a peer whose type differs in
+// a detail Debian's Cyclone DDS 0.10.2 mis-parses (a `uint8` where the IDL says `octet`) made
+// the host fetch that peer's type object to check assignability, and crash parsing it
+// (cyclonedds#1554). Without type information on our side, endpoints match by type name and the
+// peer's type is never looked up; samples are still checked against our own type as they are
+// deserialised, and the decoders check every value.
+dds_topic_descriptor_t without_type_information(const dds_topic_descriptor_t& d) {
+  return dds_topic_descriptor_t{
+      d.m_size,     d.m_align,    d.m_flagset & ~static_cast<std::uint32_t>(DDS_TOPIC_XTYPES_METADATA),
+      d.m_nkeys,    d.m_typename, d.m_keys,
+      d.m_nops,     d.m_ops,      d.m_meta,
+      {nullptr, 0}, {nullptr, 0}, d.restrict_data_representation};
+}
+
+}  // namespace
+
+Topics make_topics(dds_entity_t p, bool input) {
   Topics t;
   auto topic = [&](const dds_topic_descriptor_t* d, const char* name) {
-    return check(dds_create_topic(p, d, name, nullptr, nullptr), std::string("creating topic ") + name);
+    // Cyclone copies what it needs of the descriptor when it makes the topic.
+    const dds_topic_descriptor_t plain = without_type_information(*d);
+    return check(dds_create_topic(p, &plain, name, nullptr, nullptr), std::string("creating topic ") + name);
   };
   t.announcement = topic(&kenka_net_Announcement_desc, kAnnouncementTopic);
   t.join_request = topic(&kenka_net_JoinRequest_desc, kJoinRequestTopic);
   t.join_reply = topic(&kenka_net_JoinReply_desc, kJoinReplyTopic);
-  t.input = topic(&kenka_net_PlayerInput_desc, kInputTopic);
+  if (input) t.input = topic(&kenka_net_PlayerInput_desc, kInputTopic);
   t.snapshot = topic(&kenka_net_Snapshot_desc, kSnapshotTopic);
   t.event = topic(&kenka_net_MatchEvent_desc, kEventTopic);
   t.haptic = topic(&kenka_net_HapticFeed_desc, kHapticTopic);

@@ -32,8 +32,10 @@ dds_qos_t* make_qos(QosKind kind);
 struct Topics {
   dds_entity_t announcement = 0, join_request = 0, join_reply = 0, input = 0, snapshot = 0, event = 0, haptic = 0;
 };
-// Creates (or finds) every topic on `participant`.
-Topics make_topics(dds_entity_t participant);
+// Creates (or finds) every topic on `participant`; without `input`, all but the input topic
+// (a spectator's: in the secure mode its permissions do not name that topic, and DDS Security
+// refuses to create a topic a participant may neither write nor read).
+Topics make_topics(dds_entity_t participant, bool input = true);
 
 // A reader or writer of `topic` with the QoS of `kind`, on `parent` (participant, subscriber or
 // publisher).

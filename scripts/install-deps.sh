@@ -15,6 +15,7 @@ packages=(
   nlohmann-json3-dev     # cli/, server/: the commands' --json output and the host's log
   cyclonedds-dev cyclonedds-tools  # protocol/, server/, client/: the network (C API, idlc)
   libsodium-dev          # protocol/: keys, signatures and MACs on the network (issue #33)
+  libssl-dev             # cli/: the secure mode's match authority, kenka certs (issue #33)
   libcivetweb-dev        # client/web: HTTP and WebSocket for the browser (spectators, the player's view)
   python3 python3-venv   # tests/net: the Python DDS peer (its cyclonedds package comes from PyPI)
   libegl-dev libopengl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri  # client/render: EGL, OpenGL 3.3, llvmpipe

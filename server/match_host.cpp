@@ -59,7 +59,7 @@ struct MatchHost::Impl {
   double now_s() const { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
   void open() {
-    participant = net::Owned(net::make_participant(set.domain));
+    participant = net::Owned(net::make_participant(set.domain, set.secure_dir));
     const net::Topics topics = net::make_topics(participant.get());
     slots.open(participant.get(), topics);
     pub.open(participant.get(), topics);
@@ -73,13 +73,15 @@ struct MatchHost::Impl {
     pub.announce(phase);
     const std::string key = net::fingerprint(slots.host_key().public_key);
     log("announced: match " + set.match_id + " on " + set.config.arena.name + ", " + std::to_string(slots.size()) +
-            " slots, domain " + std::to_string(set.domain) + "; host key " + key,
+            " slots, domain " + std::to_string(set.domain) + "; host key " + key +
+            (set.secure_dir.empty() ? std::string() : "; secure mode (DDS Security, " + set.secure_dir + ")"),
         Json{{"event", "announced"},
              {"match", set.match_id},
              {"arena", set.config.arena.name},
              {"slots", slots.size()},
              {"domain", set.domain},
-             {"host_key", key}});
+             {"host_key", key},
+             {"secure", !set.secure_dir.empty()}});
   }
 
   // Join requests, inputs and lost or quiet clients, before each tick and in the lobby.

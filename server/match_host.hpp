@@ -29,6 +29,7 @@ struct HostSettings {
   bool pace_snapshots = true;    // send them at a steady point of the tick (send_pacer.hpp)
   double linger_s = 1.0;         // after the end, so that the last reliable samples get out
   int max_spectators = 32;       // spectators it admits at once (docs/protocol.md, "Trust")
+  std::string secure_dir;        // secure mode: the host's identity folder (kenka certs issue)
 };
 
 // The host's JSON lines: their fields in the order given.

@@ -4,6 +4,7 @@
 #include <cstring>
 
 #include "protocol/dds_util.hpp"
+#include "protocol/secure_mode.hpp"
 #include "protocol/wire_auth.hpp"
 #include "server/player_name.hpp"
 #include "server/publisher.hpp"
@@ -90,7 +91,18 @@ void SlotTable::open(dds_entity_t participant, const net::Topics& topics) {
   net::check(dds_set_topic_filter_extended(topics.join_request, &join_filter), "filtering the join requests");
   join_listener_ = dds_create_listener(this);
   dds_lset_subscription_matched(join_listener_, on_requester_gone);
-  join_r_ = net::make_reader(participant, topics.join_request, net::QosKind::JoinRequestReader, join_listener_);
+  // Secure mode: the requests and inputs come in each client's own partition, named after its
+  // certificate, which its permissions let it write in and no other.
+  secure_ = !set_.secure_dir.empty();
+  dds_entity_t from = participant;
+  if (secure_) {
+    dds_qos_t* q = dds_create_qos();
+    const std::string part = net::from_partitions(set_.match_id);
+    dds_qset_partition1(q, part.c_str());
+    from = net::check(dds_create_subscriber(participant, q, nullptr), "creating the clients' subscriber");
+    dds_delete_qos(q);
+  }
+  join_r_ = net::make_reader(from, topics.join_request, net::QosKind::JoinRequestReader, join_listener_);
   // Inputs: this match's, and a player id within its slots (a stranger's 200 made-up keys
   // never become instances). The filter function is plain C: a lambda without captures.
   dds_topic_filter input_filter{};
@@ -109,7 +121,7 @@ void SlotTable::open(dds_entity_t participant, const net::Topics& topics) {
   listener_ = dds_create_listener(this);
   dds_lset_liveliness_changed(listener_, on_liveliness);
   dds_lset_subscription_matched(listener_, on_matched);
-  input_r_ = net::make_reader(participant, topics.input, net::QosKind::InputReader, listener_);
+  input_r_ = net::make_reader(from, topics.input, net::QosKind::InputReader, listener_);
 }
 
 int SlotTable::free_slots() const {
@@ -134,6 +146,25 @@ std::string SlotTable::owner_of(dds_instance_handle_t h, dds_entity_t reader) {
   dds_guid_t g;
   if (!net::writer_participant(reader, h, g)) return std::string();
   return writer_owner_[h] = net::guid_text(g);
+}
+
+std::string SlotTable::name_of_writer(dds_instance_handle_t h, dds_entity_t reader) {
+  if (!secure_) return std::string();
+  const auto key = std::make_pair(reader, h);
+  if (auto it = writer_name_.find(key); it != writer_name_.end()) return it->second;
+  std::string name;
+  if (dds_builtintopic_endpoint_t* e = dds_get_matched_publication_data(reader, h)) {
+    uint32_t n = 0;
+    char** parts = nullptr;
+    if (e->qos && dds_qget_partition(e->qos, &n, &parts)) {
+      if (n == 1) name = net::name_of_from_partition(set_.match_id, parts[0]);
+      for (uint32_t i = 0; i < n; ++i) dds_free(parts[i]);
+      dds_free(parts);
+    }
+    dds_builtintopic_free_endpoint(e);
+  }
+  if (writer_name_.size() < kMaxRequesters) writer_name_[key] = name;
+  return name;
 }
 
 bool SlotTable::join_allowed(const std::string& who, double now) {
@@ -166,7 +197,8 @@ void SlotTable::prune(double now) {
 }
 
 kenka_net_JoinReply SlotTable::answer(Publisher& pub, kenka_net_MatchPhase phase, std::uint64_t tick,
-                                      const kenka_net_JoinRequest& r, const std::string& who, double now) {
+                                      const kenka_net_JoinRequest& r, const std::string& who,
+                                      const std::string& cert_name, double now) {
   kenka_net_JoinReply reply{};
   net::put(reply.match_id, set_.match_id);
   reply.nonce = r.nonce;
@@ -188,6 +220,8 @@ kenka_net_JoinReply SlotTable::answer(Publisher& pub, kenka_net_MatchPhase phase
     why = "the request's signature does not verify under the key it presents";
   } else if (r.incarnation != incarnation_) {
     why = "the request is for another run of this host (it restarted): look for the match again";
+  } else if (secure_ && cert_name.empty()) {
+    why = "in secure mode a request must come in its certificate's own partition";
   } else if (phase == kenka_net_OVER || phase == kenka_net_CLOSING) {
     why = "the match is over";
   } else if (kind == "spectator") {
@@ -267,6 +301,7 @@ kenka_net_JoinReply SlotTable::answer(Publisher& pub, kenka_net_MatchPhase phase
       s.joined = s.connected = true;
       s.heard = false;
       s.participant = who;
+      s.identity_name = cert_name;
       s.last_input_s = now;
       gate_.bind(player, who, session.rx);
       reply.answer = kenka_net_JOIN_ACCEPTED;
@@ -358,7 +393,8 @@ void SlotTable::handle_joins(Publisher& pub, kenka_net_MatchPhase phase, std::ui
         net::check(dds_write(reply_w_, &it->second.reply), "writing a join reply");
         continue;
       }
-      kenka_net_JoinReply reply = answer(pub, phase, tick, *r, who, now);
+      kenka_net_JoinReply reply =
+          answer(pub, phase, tick, *r, who, name_of_writer(infos[k].publication_handle, join_r_), now);
       net::seal(reply, host_key_, scratch_);
       replies_[key] = Reply{reply, now};
       reply_order_.emplace_back(now, key);
@@ -392,6 +428,14 @@ void SlotTable::take_inputs(Publisher& pub, kenka_net_MatchPhase phase, std::uin
       const auto* s = static_cast<const kenka_net_PlayerInput*>(samples[k]);
       if (std::strncmp(s->match_id, set_.match_id.c_str(), sizeof s->match_id) != 0) continue;
       const std::string who = owner_of(infos[k].publication_handle, input_r_);
+      // Secure mode: only from the certificate the player joined under (its own partition).
+      if (secure_ && s->player >= 0 && s->player < static_cast<int>(slots_.size()) &&
+          name_of_writer(infos[k].publication_handle, input_r_) != slots_[s->player].identity_name) {
+        once(who + "cert", "input for player " + std::to_string(s->player) +
+                               " from another certificate than it joined under (participant " + who.substr(0, 12) +
+                               "; said once)");
+        continue;
+      }
       const Offer offer = gate_.offer(*s, who, tick, t);
       if (offer.accepted) {
         const int p = s->player;

@@ -39,6 +39,7 @@ struct Slot {
   net::PublicKey identity{};  // the Ed25519 key it joined with: a rejoin must prove it
   net::Session session;       // agreed at its join: rx MACs its inputs, tx its stream
   std::string participant;
+  std::string identity_name;  // secure mode: the certificate's name it joined under
   double last_input_s = 0.0;
   bool heard = false;  // an input has come since it joined
 };
@@ -107,12 +108,16 @@ class SlotTable {
   static void on_requester_gone(dds_entity_t, const dds_subscription_matched_status_t st, void* arg);
   static bool ours(const void* sample, void* arg);
   std::string owner_of(dds_instance_handle_t h, dds_entity_t reader);
+  // Secure mode: the certificate's name whose partition the writer writes in (DDS Security's
+  // permissions let a participant write only in its own); empty in the default mode.
+  std::string name_of_writer(dds_instance_handle_t h, dds_entity_t reader);
   void once(const std::string& key, const std::string& text);
   void note_once(const std::string& key, const std::string& text, const Json& json);
   void disconnect(Publisher& pub, kenka_net_MatchPhase phase, std::uint64_t tick, int i, const std::string& why);
   // One request from `who`: the reply (JOIN_ACCEPTED, JOIN_REFUSED or JOIN_CHALLENGE).
   kenka_net_JoinReply answer(Publisher& pub, kenka_net_MatchPhase phase, std::uint64_t tick,
-                             const kenka_net_JoinRequest& r, const std::string& who, double now);
+                             const kenka_net_JoinRequest& r, const std::string& who, const std::string& cert_name,
+                             double now);
   bool join_allowed(const std::string& who, double now);
   void prune(double now);
 
@@ -136,6 +141,8 @@ class SlotTable {
   std::vector<dds_instance_handle_t> lost_;             // input writers that died or left (DDS threads fill it)
   std::vector<dds_instance_handle_t> lost_requesters_;  // join-request writers likewise
   std::map<dds_instance_handle_t, std::string> writer_owner_, requester_owner_;
+  std::map<std::pair<dds_entity_t, dds_instance_handle_t>, std::string> writer_name_;
+  bool secure_ = false;
   std::set<std::string> logged_once_;
 
   struct Challenge {

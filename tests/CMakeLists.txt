@@ -106,6 +106,17 @@ target_include_directories(kenka_rejoin_file_tests PRIVATE ${PROJECT_SOURCE_DIR}
 target_link_libraries(kenka_rejoin_file_tests PRIVATE kenka_protocol nlohmann_json::nlohmann_json GTest::gtest_main)
 gtest_discover_tests(kenka_rejoin_file_tests DISCOVERY_TIMEOUT 60)
 
+# The secure mode's match authority (issue #33), checked with OpenSSL as a second method; and
+# the tool that makes an expired identity for the secure mode's network test.
+add_library(kenka_match_authority STATIC ${PROJECT_SOURCE_DIR}/cli/match_authority.cpp ${PROJECT_SOURCE_DIR}/cli/atomic_file.cpp)
+target_include_directories(kenka_match_authority PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(kenka_match_authority PUBLIC OpenSSL::Crypto)
+add_executable(kenka_match_authority_tests cli/match_authority_test.cpp)
+target_link_libraries(kenka_match_authority_tests PRIVATE kenka_match_authority GTest::gtest_main)
+gtest_discover_tests(kenka_match_authority_tests DISCOVERY_TIMEOUT 60)
+add_executable(kenka_cert_tool net/cert_tool.cpp)
+target_link_libraries(kenka_cert_tool PRIVATE kenka_match_authority)
+
 # The device layer and the force loop (issue #6): the PHANTOM backend against a fake HD library
 # built here, the simulated device, the safety stage, the line end's model.
 add_library(fake_hd SHARED haptics/fake_hd.c)
@@ -161,15 +172,15 @@ add_executable(kenka_mjpeg_reader net/mjpeg_reader.cpp)
 target_include_directories(kenka_mjpeg_reader PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(kenka_mjpeg_reader PRIVATE kenka_render)  # for OpenCV's imgcodecs and videoio
 foreach(t match_with_bot_processes killed_bot rogue_client late_join python_peer haptic_join spectate browser_join
-    rogue_hash takeover host_gone dup_host)
+    rogue_hash takeover host_gone dup_host python_rogue secure_match)
   add_test(NAME net.${t} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/net/${t}.sh)
   set_tests_properties(net.${t} PROPERTIES LABELS net TIMEOUT 300 SKIP_RETURN_CODE 77
-    ENVIRONMENT "KENKA=$<TARGET_FILE:kenka>;FAKE_HD=$<TARGET_FILE:fake_hd>;MJPEG_READER=$<TARGET_FILE:kenka_mjpeg_reader>;MESA_SHADER_CACHE_DISABLE=true;KENKA_ROGUE=$<TARGET_FILE:kenka_rogue>;KENKA_ASSETS=${PROJECT_SOURCE_DIR}/assets;KENKA_IDL=${PROJECT_SOURCE_DIR}/protocol/kenka.idl;WORK=${CMAKE_CURRENT_BINARY_DIR}/net")
+    ENVIRONMENT "KENKA=$<TARGET_FILE:kenka>;FAKE_HD=$<TARGET_FILE:fake_hd>;MJPEG_READER=$<TARGET_FILE:kenka_mjpeg_reader>;MESA_SHADER_CACHE_DISABLE=true;KENKA_ROGUE=$<TARGET_FILE:kenka_rogue>;CERT_TOOL=$<TARGET_FILE:kenka_cert_tool>;KENKA_ASSETS=${PROJECT_SOURCE_DIR}/assets;KENKA_IDL=${PROJECT_SOURCE_DIR}/protocol/kenka.idl;WORK=${CMAKE_CURRENT_BINARY_DIR}/net")
 endforeach()
 # The spectators' test judges the match's tick rate: nothing else runs beside it.
 set_tests_properties(net.spectate PROPERTIES RUN_SERIAL TRUE)
 # Those whose thresholds depend on the machine's speed (rates, tick periods, late ticks; listed
 # with their thresholds in tests/README.md) carry the label `timing` too: on a loaded machine
 # rerun a failure of one before concluding.
-set_tests_properties(net.match_with_bot_processes net.rogue_client net.haptic_join net.spectate
+set_tests_properties(net.match_with_bot_processes net.rogue_client net.haptic_join net.spectate net.host_gone
   PROPERTIES LABELS "net;timing")

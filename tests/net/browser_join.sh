@@ -14,7 +14,7 @@ fi
 start host.jsonl "$KENKA" host --slots 3 --bots flier --start-when-full --id net-b1 --domain $D --seconds 16 \
   --record match.kenkarpl --json
 H=$LAST
-start join.txt "$KENKA" join --device browser --view 127.0.0.1:$PORT --name pilot --domain $D
+start join.txt kenka_render join --device browser --view 127.0.0.1:$PORT --name pilot --domain $D
 J=$LAST
 wait_until 20 "the join never printed its view's address" grep -q "your view: http://127.0.0.1:$PORT/" join.txt
 timeout 150 python3 "$(dirname "$0")/cdp.py" "$BROWSER" "http://127.0.0.1:$PORT/" \

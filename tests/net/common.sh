@@ -38,4 +38,20 @@ last=lines[-1] if lines else {}
 print($1)" "$1" "$2"; }
 # check EXPR FILE WHAT: fails with WHAT unless EXPR holds.
 check() { [ "$(py "$1" "$2")" = "True" ] || fail "$3 ($1 on $2)"; }
+# kenka_render ARGS...: `$KENKA ARGS` for a process that draws (join with its view, spectate).
+# Mesa keeps allocations to the end of the process and unloads its driver before an ASan
+# build's LeakSanitizer looks, which then finds them in an unknown module: not ours to check
+# for leaks (the cli tests' renders do the same). Everything else in it is still checked.
+kenka_render() { ASAN_OPTIONS="${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0" "$KENKA" "$@"; }
+# need_python_peer: Python's `cyclonedds` (PyPI, its own libddsc) in a virtual environment at
+# $VENV, installed the first time; a test that needs it skips (exit 77) where it cannot be.
+need_python_peer() {
+  VENV="$WORK/pyvenv"
+  if [ ! -x "$VENV/bin/python" ] || ! "$VENV/bin/python" -c "import cyclonedds" 2>/dev/null; then
+    if ! { python3 -m venv "$VENV" && "$VENV/bin/pip" install -q "cyclonedds==11.0.1"; } > pip.log 2>&1; then
+      echo "SKIP: the cyclonedds package from PyPI cannot be installed here (see $WORK/$TEST/pip.log)"
+      exit 77
+    fi
+  fi
+}
 mkdir -p "$WORK/$TEST" && cd "$WORK/$TEST" && rm -f ./*

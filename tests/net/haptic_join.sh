@@ -8,9 +8,9 @@ source "$(dirname "$0")/common.sh"
 BETA=0.01
 start host.jsonl "$KENKA" host --slots 3 --bots flier --id net-h1 --domain $D --seconds 30 --manja 0 --record m.kenkarpl --json
 H=$LAST
-start join.json "$KENKA" join --device sim --force-scale $BETA --force-log force.csv --domain $D --json
+start join.json kenka_render join --device sim --force-scale $BETA --force-log force.csv --domain $D --json
 J=$LAST
-FAKE_HD_THREAD=1 start phantom.json "$KENKA" join --device phantom --hd-library "$FAKE_HD" --name omni --domain $D --json
+FAKE_HD_THREAD=1 start phantom.json kenka_render join --device phantom --hd-library "$FAKE_HD" --name omni --domain $D --json
 P=$LAST
 wait_for $H 120 || fail "the host failed"
 wait_for $J 20 || fail "the sim client failed"

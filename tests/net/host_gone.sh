@@ -9,7 +9,7 @@ H=$LAST
 start bot.log "$KENKA" bot --kind flier --name steady --domain $D; B=$LAST
 start join.log "$KENKA" join --name alice --domain $D --no-view --device sim; J=$LAST
 wait_until 30 "the match did not start" grep -q '"started"' host.jsonl
-start spectate.log "$KENKA" spectate --domain $D --http 127.0.0.1:0 --size 320x180 --fps 5; W=$LAST
+start spectate.log kenka_render spectate --domain $D --http 127.0.0.1:0 --size 320x180 --fps 5; W=$LAST
 wait_until 30 "the spectator did not start" grep -q "watching match" spectate.log
 sleep 2
 kill -9 $H

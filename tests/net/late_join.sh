@@ -6,7 +6,7 @@ source "$(dirname "$0")/common.sh"
 start host.log "$KENKA" host --bots flier,flier --slots 3 --start-after 0 --id net-t4 --domain $D --seconds 15
 H=$LAST
 sleep 5
-start join.log "$KENKA" join --name latecomer --domain $D
+start join.log kenka_render join --name latecomer --domain $D
 J=$LAST
 wait_for $J 40 || fail "the late client failed"
 wait_for $H 40 || fail "the host failed"

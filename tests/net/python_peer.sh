@@ -4,13 +4,7 @@
 # cannot be installed.
 TEST=python_peer; D=15
 source "$(dirname "$0")/common.sh"
-VENV="$WORK/pyvenv"
-if [ ! -x "$VENV/bin/python" ] || ! "$VENV/bin/python" -c "import cyclonedds" 2>/dev/null; then
-  if ! { python3 -m venv "$VENV" && "$VENV/bin/pip" install -q "cyclonedds==11.0.1"; } > pip.log 2>&1; then
-    echo "SKIP: the cyclonedds package from PyPI cannot be installed here (see $WORK/$TEST/pip.log)"
-    exit 77
-  fi
-fi
+need_python_peer
 start host.jsonl "$KENKA" host --bots flier,flier,fighter --slots 3 --id net-t5 --domain $D --seconds 25 --json
 H=$LAST
 # The same loopback-only DDS configuration as kenka uses by default.

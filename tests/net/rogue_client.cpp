@@ -12,6 +12,9 @@
 // a fake announcement, fake snapshots (public and in the victim's partition), fake events and
 // a fake haptic feed of 500 N under the real match id, and floods join requests.
 //
+// `secure`: with a player's certificate from the match's own authority, tries to make writers
+// of the host's topics and of inputs in another player's partition; DDS Security refuses them.
+//
 // Prints one JSON object: what it sent and, in player mode, the victim's line as the snapshots
 // showed it before and after.
 #include <chrono>
@@ -26,6 +29,7 @@
 #include "kenka/scenario.hpp"
 #include "protocol/dds_util.hpp"
 #include "protocol/keys.hpp"
+#include "protocol/secure_mode.hpp"
 #include "protocol/topics.hpp"
 #include "protocol/wire_auth.hpp"
 
@@ -268,11 +272,47 @@ int stranger_mode(int domain, int victim, double seconds) {
   return 0;
 }
 
+// `secure DIR`: a participant with a player's certificate from the match's own authority
+// tries to write what only the host may (the announcement, join replies, snapshots, events,
+// haptic feeds) and inputs in another player's partition. DDS Security refuses each writer;
+// prints which were refused.
+int secure_mode(int domain, const std::string& dir, const std::string& other) {
+  net::Owned p(net::make_participant(domain, dir));
+  const net::Topics t = net::make_topics(p.get());
+  struct Try {
+    const char* what;
+    dds_entity_t topic;
+    std::string partition;
+  };
+  const std::vector<Try> tries = {
+      {"announcement", t.announcement, ""},
+      {"join_reply", t.join_reply, ""},
+      {"snapshot", t.snapshot, ""},
+      {"event", t.event, ""},
+      {"haptic", t.haptic, "kenka.net-t24.player0"},
+      {"input_as_another", t.input, net::from_partition("net-t24", other)},
+  };
+  std::string refused, allowed;
+  for (const Try& x : tries) {
+    dds_qos_t* q = dds_create_qos();
+    if (!x.partition.empty()) dds_qset_partition1(q, x.partition.c_str());
+    const dds_entity_t pub = dds_create_publisher(p.get(), q, nullptr);
+    dds_delete_qos(q);
+    const dds_entity_t w = pub < 0 ? pub : dds_create_writer(pub, x.topic, nullptr, nullptr);
+    std::string& into = w < 0 ? refused : allowed;
+    into += std::string(into.empty() ? "" : ",") + "\"" + x.what + "\"";
+  }
+  std::printf("{\"mode\":\"secure\",\"refused\":[%s],\"allowed\":[%s]}\n", refused.c_str(), allowed.c_str());
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   if (argc < 4) {
-    std::fprintf(stderr, "usage: kenka_rogue DOMAIN VICTIM player|stranger [SECONDS]\n");
+    std::fprintf(stderr,
+                 "usage: kenka_rogue DOMAIN VICTIM player|stranger [SECONDS]\n"
+                 "       kenka_rogue DOMAIN 0 secure IDENTITY_DIR OTHER_PLAYERS_NAME\n");
     return 2;
   }
   const int domain = std::atoi(argv[1]);
@@ -283,6 +323,7 @@ int main(int argc, char** argv) {
     net::use_loopback_config_unless_set();
     if (mode == "player") return player_mode(domain, victim);
     if (mode == "stranger") return stranger_mode(domain, victim, seconds);
+    if (mode == "secure" && argc > 5) return secure_mode(domain, argv[4], argv[5]);
     std::fprintf(stderr, "kenka_rogue: unknown mode '%s'\n", mode.c_str());
     return 2;
   } catch (const std::exception& e) {

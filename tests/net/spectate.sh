@@ -8,9 +8,9 @@ TEST=spectate; D=17; PORT=18417
 source "$(dirname "$0")/common.sh"
 start host.jsonl "$KENKA" host --slots 2 --bots fighter,flier --id net-s1 --domain $D --seconds 25 --manja 0 --json
 H=$LAST
-start spectate.json "$KENKA" spectate --http 127.0.0.1:$PORT --out watched.mp4 --size 640x360 --fps 20 --domain $D --seconds 18 --json
+start spectate.json kenka_render spectate --http 127.0.0.1:$PORT --out watched.mp4 --size 640x360 --fps 20 --domain $D --seconds 18 --json
 S=$LAST
-start spectate2.json "$KENKA" spectate --http 127.0.0.1:0 --size 320x180 --fps 10 --domain $D --json
+start spectate2.json kenka_render spectate --http 127.0.0.1:0 --size 320x180 --fps 10 --domain $D --json
 S2=$LAST
 # Wait for the stream to be up (the spectator renders once the first snapshot is in).
 for i in $(seq 1 60); do "$MJPEG_READER" page $PORT > page.json 2>/dev/null && break; sleep 0.5; done
