@@ -14,6 +14,7 @@
 #include "cli/commands.hpp"
 #include "cli/json_out.hpp"
 #include "cli/rejoin_file.hpp"
+#include "cli/trust_options.hpp"
 #include "client/force_loop.hpp"
 #include "client/haptic_player.hpp"
 #include "client/match_client.hpp"
@@ -490,18 +491,7 @@ void common(const Args& a, client::ClientSettings& cs) {
   cs.domain = static_cast<int>(a.integer_in("domain", 0, 0, 230));
   cs.find_timeout_s = a.num("timeout", 10.0);
   if (!(cs.find_timeout_s > 0.0 && cs.find_timeout_s <= 600.0)) throw UsageError("--timeout must be in (0, 600] s");
-  cs.host_key = a.str("host-key", "");
-  if (a.has("host-key") && !net::is_fingerprint(cs.host_key))
-    throw UsageError("--host-key wants a key's fingerprint: 32 hex digits, as the host prints it");
-  if (a.has("secure")) {
-    try {
-      cs.secure = net::load_secure_identity(a.str("secure", ""));
-    } catch (const net::NetError& e) {
-      throw UsageError(std::string("--secure: ") + e.what());
-    }
-    if (cs.secure.role == "host")
-      throw UsageError("--secure " + cs.secure.dir + " is a host's identity, not a player's");
-  }
+  read_trust_options(a, cs);
   const double lead_ms = a.num("input-lead", 1e3 * cs.input_lead_s);
   if (!(lead_ms >= 0.5 && lead_ms <= 1000.0)) throw UsageError("--input-lead must be 0.5 to 1000 ms");
   cs.input_lead_s = 1e-3 * lead_ms;

@@ -9,6 +9,7 @@
 #include "cli/args.hpp"
 #include "cli/commands.hpp"
 #include "cli/json_out.hpp"
+#include "cli/trust_options.hpp"
 #include "client/match_client.hpp"
 #include "client/play_loop.hpp"
 #include "client/render/renderer.hpp"
@@ -85,16 +86,7 @@ int spectate_command(const std::vector<std::string>& argv) {
     cs.domain = static_cast<int>(a.integer_in("domain", 0, 0, 230));
     cs.find_timeout_s = a.num("timeout", 10.0);
     if (!(cs.find_timeout_s > 0.0 && cs.find_timeout_s <= 600.0)) throw UsageError("--timeout must be in (0, 600] s");
-    cs.host_key = a.str("host-key", "");
-    if (a.has("host-key") && !net::is_fingerprint(cs.host_key))
-      throw UsageError("--host-key wants a key's fingerprint: 32 hex digits, as the host prints it");
-    if (a.has("secure")) {
-      try {
-        cs.secure = net::load_secure_identity(a.str("secure", ""));
-      } catch (const net::NetError& e) {
-        throw UsageError(std::string("--secure: ") + e.what());
-      }
-    }
+    read_trust_options(a, cs);
     http = a.str("http", "");
     out = a.str("out", "");
     if (http.empty() && out.empty()) throw UsageError("nothing to do: give --http HOST:PORT, --out VIDEO or both");
