@@ -8,6 +8,8 @@
 #include <cstdio>
 #include <sstream>
 
+#include "kenka/output_file.hpp"
+
 namespace kenka::cli {
 
 Args::Args(const std::vector<std::string>& argv, const std::set<std::string>& valued,
@@ -80,6 +82,39 @@ long long Args::integer_at_least(const std::string& name, long long fallback, lo
   return v;
 }
 
+double Args::num_in(const std::string& name, double fallback, double lo, double hi, const char* unit) const {
+  const double v = num(name, fallback);
+  if (!(v >= lo && v <= hi)) {
+    const auto g = [](double x) {
+      char buf[32];
+      std::snprintf(buf, sizeof buf, "%g", x);
+      return std::string(buf);
+    };
+    throw UsageError("--" + name + " must be " + g(lo) + " to " + g(hi) + (*unit ? " " : "") + unit + ", got '" +
+                     str(name, "") + "'");
+  }
+  return v;
+}
+
+std::vector<std::string> Args::list(const std::string& name, const std::string& fallback) const {
+  const std::string text = str(name, fallback);
+  std::vector<std::string> items = split_list(text);
+  if (items.empty() || text.back() == ',' ||
+      std::any_of(items.begin(), items.end(), [](const std::string& i) { return i.empty(); })) {
+    throw UsageError("--" + name + " wants a comma-separated list with no empty item, got '" + text + "'");
+  }
+  return items;
+}
+
+double parse_coating(const std::string& item) {
+  double v = 0.0;
+  auto [p, ec] = std::from_chars(item.data(), item.data() + item.size(), v);
+  if (item.empty() || ec != std::errc() || p != item.data() + item.size() || !(v >= 0.0 && v <= 1.0)) {
+    throw UsageError("--manja: '" + item + "' is not a coating from 0 to 1");
+  }
+  return v;
+}
+
 std::vector<WindChange> parse_turns(const std::string& text, double speed_m_s, double offset_s) {
   std::vector<WindChange> out;
   std::size_t start = 0;
@@ -101,6 +136,10 @@ std::vector<WindChange> parse_turns(const std::string& text, double speed_m_s, d
 }
 
 void require_writable(const std::string& option, const std::string& path) {
+  std::string why;
+  const OutputTarget target = output_target(path, why);
+  if (target == OutputTarget::Refused) throw UsageError("--" + option + " " + why);
+  if (target == OutputTarget::Stdout || target == OutputTarget::Fifo) return;
   const auto slash = path.find_last_of('/');
   const std::string dir = slash == std::string::npos ? "." : path.substr(0, std::max<std::size_t>(slash, 1));
   if (::access(dir.c_str(), W_OK) != 0) throw UsageError("--" + option + " " + path + ": cannot write in " + dir);

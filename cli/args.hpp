@@ -29,6 +29,10 @@ class Args {
   // there is no upper bound worth naming).
   long long integer_in(const std::string& name, long long fallback, long long lo, long long hi) const;
   long long integer_at_least(const std::string& name, long long fallback, long long lo) const;
+  // A number in [lo, hi]; otherwise UsageError "--name must be lo to hi UNIT, got 'text'".
+  double num_in(const std::string& name, double fallback, double lo, double hi, const char* unit = "") const;
+  // "a,b,c": its items, none of them empty; UsageError naming the option otherwise.
+  std::vector<std::string> list(const std::string& name, const std::string& fallback) const;
 
  private:
   std::map<std::string, std::string> values_;
@@ -49,6 +53,9 @@ void read_frame_options(const Args& a, int& width, int& height, double& fps);
 
 // "a,b,c" -> {"a", "b", "c"} (an option's list).
 std::vector<std::string> split_list(const std::string& text);
+
+// One item of --manja: a line's coating from 0 (bare) to 1 (full manja); UsageError otherwise.
+double parse_coating(const std::string& item);
 
 // Throws UsageError "--<option> <path>: cannot write in <dir>" unless the folder that would
 // hold `path` is writable: said before a long run rather than after it.

@@ -1,5 +1,7 @@
 // Writes a file atomically: to a temporary beside it, then rename(2), so a reader never sees
-// half a file and a failed write leaves the old one in place.
+// half a file and a failed write leaves the old one in place. A FIFO is written directly and
+// "-" is standard output; a link, a device, a folder or a socket is refused
+// (kenka/output_file.hpp).
 #pragma once
 
 #include <string>

@@ -39,7 +39,7 @@ const char* kHelp =
     "  --gusts F          over an arena, gusts of this intensity (sigma_u / U, 0..0.5; open\n"
     "                     country ~0.15), seeded by --seed (default 0.1)\n"
     "  --wind M/S         wind speed, 0..60 (default 6); over an arena, at 10 m height\n"
-    "  --direction DEG    direction the wind blows toward, from +x (default 0)\n"
+    "  --direction DEG    direction the wind blows toward, from +x, -360..360 (default 0)\n"
     "  --line M           line length, 1..1000 (default 30)\n"
     "  --segments N       line segments (default 30)\n"
     "  --material NAME    line material: polyester, nylon, dyneema (default dyneema)\n"
@@ -47,13 +47,14 @@ const char* kHelp =
     "  --seconds S        simulated time (default 30)\n"
     "  --walk M/S         walk backwards (upwind) at this speed, 0..10 (default 0)\n"
     "  --walk-after S     start walking after this many seconds (default 0)\n"
-    "  --reel M/S         let line out (>0) or reel it in (<0) at this rate (default 0)\n"
+    "  --reel M/S         let line out (>0) or reel it in (<0) at this rate, -5..5 (default 0)\n"
     "  --seed N           tilts the kite at launch by a seeded angle up to 3 deg; 0: none\n"
     "                     (default 1)\n"
     "  --no-tails         fly the design without its tails\n"
     "  --substeps N       physics substeps per 1/120 s tick (default 1)\n"
     "  --json             print the summary as one JSON object\n"
-    "  --csv FILE         write the trajectory, one row per tick (written atomically)\n"
+    "  --csv FILE         write the trajectory, one row per tick (written atomically; a FIFO\n"
+    "                     directly; '-' for standard output, the summary then on stderr)\n"
     "  --svg FILE         draw the flight: side and top views of the line, kite and tails at\n"
     "                     the end, the kite's path, elevation and tension over time\n"
     "  --assets DIR       asset folder (default $KENKA_ASSETS or the source tree's assets/)\n"
@@ -104,6 +105,9 @@ int fly_command(const std::vector<std::string>& argv) {
     svg_path = a.str("svg", "");
     if (!csv_path.empty()) require_writable("csv", csv_path);
     if (!svg_path.empty()) require_writable("svg", svg_path);
+    if (csv_path == "-" && svg_path == "-") throw UsageError("--csv - and --svg -: only one can go to standard output");
+    if (json && (csv_path == "-" || svg_path == "-"))
+      throw UsageError("--json and '-' both write to standard output: give the file a name");
     json = a.has("json");
   } catch (const UsageError& e) {
     std::fprintf(stderr, "kenka fly: %s\n", e.what());
@@ -172,6 +176,8 @@ int fly_command(const std::vector<std::string>& argv) {
 
   char hash[32];
   std::snprintf(hash, sizeof hash, "%016" PRIx64, s.state_hash);
+  // With the CSV or the SVG on standard output, the summary goes to standard error.
+  std::FILE* report = csv_path == "-" || svg_path == "-" ? stderr : stdout;
   if (json) {
     print_json({{"kite", sc.design.name},
                 {"wind_m_s", sc.wind_m_s},
@@ -191,18 +197,19 @@ int fly_command(const std::vector<std::string>& argv) {
                 {"state_hash", hex16(s.state_hash)},
                 {"errors", s.errors.size()}});
   } else {
-    std::printf("kite %s, %g m/s wind, %g m line in %d segments, %g s%s\n", sc.design.name.c_str(), sc.wind_m_s,
-                sc.line_m, sc.segments, sc.seconds,
-                sc.walk_m_s > 0 ? (", walking back at " + fmt("%g", sc.walk_m_s) + " m/s").c_str() : "");
-    std::printf("  elevation        %8.2f deg (seen from the hand)\n", s.elevation_deg);
-    std::printf("  height           %8.2f m\n", s.height_m);
-    std::printf("  angle of attack  %8.2f deg\n", s.angle_of_attack_deg);
-    std::printf("  tension at hand  %8.3f N\n", s.hand_tension_n);
-    std::printf("  max line strain  %8.2e\n", s.max_strain);
-    if (sc.reel_m_s != 0.0) std::printf("  line out         %8.2f m\n", flight.state.fliers[0].line.length_m());
-    std::printf("  settled          %8s (max attitude rate over the last 2 s: %.3g rad/s)\n", s.settled ? "yes" : "no",
-                s.max_rate_last_2s);
-    std::printf("  state hash       %s\n", hash);
+    std::fprintf(report, "kite %s, %g m/s wind, %g m line in %d segments, %g s%s\n", sc.design.name.c_str(),
+                 sc.wind_m_s, sc.line_m, sc.segments, sc.seconds,
+                 sc.walk_m_s > 0 ? (", walking back at " + fmt("%g", sc.walk_m_s) + " m/s").c_str() : "");
+    std::fprintf(report, "  elevation        %8.2f deg (seen from the hand)\n", s.elevation_deg);
+    std::fprintf(report, "  height           %8.2f m\n", s.height_m);
+    std::fprintf(report, "  angle of attack  %8.2f deg\n", s.angle_of_attack_deg);
+    std::fprintf(report, "  tension at hand  %8.3f N\n", s.hand_tension_n);
+    std::fprintf(report, "  max line strain  %8.2e\n", s.max_strain);
+    if (sc.reel_m_s != 0.0)
+      std::fprintf(report, "  line out         %8.2f m\n", flight.state.fliers[0].line.length_m());
+    std::fprintf(report, "  settled          %8s (max attitude rate over the last 2 s: %.3g rad/s)\n",
+                 s.settled ? "yes" : "no", s.max_rate_last_2s);
+    std::fprintf(report, "  state hash       %s\n", hash);
   }
   for (const auto& e : s.errors) std::fprintf(stderr, "kenka fly: %s\n", e.c_str());
   return s.errors.empty() ? 0 : 1;

@@ -114,8 +114,8 @@ int host_command(const std::vector<std::string>& argv) {
     hs.record = a.str("record", "");
     if (!hs.record.empty()) require_writable("record", hs.record);
     hs.domain = static_cast<int>(a.integer_in("domain", 0, 0, 230));
-    const std::vector<std::string> kites = split_list(a.str("kites", "rectangle"));
-    const std::vector<std::string> manja = split_list(a.str("manja", "1"));
+    const std::vector<std::string> kites = a.list("kites", "rectangle");
+    const std::vector<std::string> manja = a.list("manja", "1");
     const double line = a.num("line", 50.0);
     if (!(line >= 5.0 && line <= 500.0)) throw UsageError("--line must be 5 to 500 m");
     c.rules.teams = a.has("teams");
@@ -133,12 +133,7 @@ int host_command(const std::vector<std::string>& argv) {
       p.kite = kites[i % kites.size()];
       p.line.length_m = line;
       p.line.segments = static_cast<int>(line + 0.5);
-      const std::string& m = manja[i % manja.size()];
-      char* end = nullptr;
-      p.line.abrasiveness = std::strtod(m.c_str(), &end);
-      if (m.empty() || *end != '\0' || !(p.line.abrasiveness >= 0.0 && p.line.abrasiveness <= 1.0)) {
-        throw UsageError("--manja: '" + m + "' is not a coating from 0 to 1");
-      }
+      p.line.abrasiveness = parse_coating(manja[i % manja.size()]);
       p.team = c.rules.teams ? i % 2 : i;
       c.players.push_back(p);
     }
@@ -205,6 +200,9 @@ int host_command(const std::vector<std::string>& argv) {
     std::fprintf(stderr, "kenka host: %s\n", e.what());
     return 2;
   } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "kenka host: %s\n", e.what());
+    return 2;
+  } catch (const ReplayError& e) {  // the config (a kite given by path) or --record's file
     std::fprintf(stderr, "kenka host: %s\n", e.what());
     return 2;
   } catch (const std::exception& e) {

@@ -1,5 +1,7 @@
 // kenka: one program, one subcommand per job.
 #include <cstdio>
+#include <exception>
+#include <new>
 #include <string>
 #include <vector>
 
@@ -26,10 +28,7 @@ const char* kUsage =
     "\n"
     "Run `kenka <command> --help` for the options of a command.\n";
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  std::vector<std::string> args(argv + 1, argv + argc);
+int dispatch(std::vector<std::string> args) {
   if (args.empty()) {
     std::fputs(kUsage, stderr);
     return 2;
@@ -59,5 +58,21 @@ int main(int argc, char** argv) {
   if (cmd == "spectate") return kenka::cli::spectate_command(args);
   if (cmd == "certs") return kenka::cli::certs_command(args);
   std::fprintf(stderr, "kenka: unknown command '%s' (try `kenka --help`)\n", cmd.c_str());
+  return 2;
+}
+
+}  // namespace
+
+// Every command catches what its input can cause and says so; this is the net under them, so
+// that no exception escapes main as an abort (issue #34): one line, exit 2.
+int main(int argc, char** argv) {
+  const std::string cmd = argc > 1 ? argv[1] : "";
+  try {
+    return dispatch(std::vector<std::string>(argv + 1, argv + argc));
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr, "kenka %s: out of memory\n", cmd.c_str());
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "kenka %s: %s\n", cmd.c_str(), e.what());
+  }
   return 2;
 }

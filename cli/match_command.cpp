@@ -77,8 +77,8 @@ int match_command(const std::vector<std::string>& argv) {
     if (bots.size() < kMinPlayers || bots.size() > kMaxPlayers) {
       throw UsageError("--bots needs 2 to 16 players, got " + std::to_string(bots.size()));
     }
-    const std::vector<std::string> kites = split_list(a.str("kites", "rectangle"));
-    const std::vector<std::string> manja = split_list(a.str("manja", "1"));
+    const std::vector<std::string> kites = a.list("kites", "rectangle");
+    const std::vector<std::string> manja = a.list("manja", "1");
     const double line = a.num("line", 50.0);
     if (!(line >= 5.0 && line <= 500.0)) throw UsageError("--line must be 5 to 500 m");
     const int segments = static_cast<int>(a.integer_in("segments", static_cast<long long>(line + 0.5), 5, 1000));
@@ -94,12 +94,7 @@ int match_command(const std::vector<std::string>& argv) {
       p.kite = kites[i % kites.size()];
       p.line.length_m = line;
       p.line.segments = segments;
-      char* end = nullptr;
-      const std::string& m = manja[i % manja.size()];
-      p.line.abrasiveness = std::strtod(m.c_str(), &end);
-      if (m.empty() || *end != '\0' || !(p.line.abrasiveness >= 0.0 && p.line.abrasiveness <= 1.0)) {
-        throw UsageError("--manja: '" + m + "' is not a coating from 0 to 1");
-      }
+      p.line.abrasiveness = parse_coating(manja[i % manja.size()]);
       p.team = a.has("teams") ? static_cast<int>(i % 2) : static_cast<int>(i);
       c.players.push_back(p);
     }
@@ -157,6 +152,16 @@ int match_command(const std::vector<std::string>& argv) {
     if (!r.ok()) {
       if (progress) std::fputs("\r\033[K", stderr);
       std::fprintf(stderr, "kenka match: %s\n", r.errors.front().c_str());
+      // The replay up to here is kept whole: it is what shows the error again.
+      if (writer) {
+        try {
+          writer->finish();
+          std::fprintf(stderr, "kenka match: the replay up to tick %llu is in %s\n",
+                       static_cast<unsigned long long>(m.state.tick), record.c_str());
+        } catch (const ReplayError& e) {
+          std::fprintf(stderr, "kenka match: %s\n", e.what());
+        }
+      }
       return 1;
     }
     for (const MatchEvent& e : r.events) {

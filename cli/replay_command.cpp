@@ -20,8 +20,9 @@ const char* kHelp =
     "\n"
     "info: the replay's build, config, length, and its chunks.\n"
     "verify: re-simulates the match from its config and inputs and compares every stored state\n"
-    "  hash; prints the first tick that differs, if any (a different build is named: its\n"
-    "  physics may differ).\n"
+    "  hash and every keyframe (the whole state, byte for byte); prints the first tick that\n"
+    "  differs, if any (a different build is named: its physics may differ). A replay with no\n"
+    "  hash, or more than 10 s without one, is not verified: it says which stretch.\n"
     "seek: the match at tick N, from the nearest keyframe before it: kites, players, score,\n"
     "  the pull on each hand,\n"
     "  and the state hash (checked against the replay's where it has one).\n"
@@ -33,8 +34,10 @@ const char* kHelp =
     "  --json             for seek: one JSON object\n"
     "  --assets DIR       asset folder (default $KENKA_ASSETS or the source tree's assets/)\n"
     "\n"
-    "Exit status: 0 fine, 1 verify found a divergence, 2 bad arguments or a malformed,\n"
-    "truncated or mismatched replay (the error names the byte offset).\n";
+    "Exit status: 0 fine (verify: verified throughout), 1 verify found a divergence (seek: the\n"
+    "state differs from the stored hash), 2 bad arguments or a malformed, truncated or\n"
+    "mismatched replay (the error names the byte offset), 3 verify: no divergence where it\n"
+    "could check, but a stretch of the match carries no hash (not verified).\n";
 
 }  // namespace
 
@@ -96,13 +99,32 @@ int replay_command(const std::vector<std::string>& argv) {
       const VerifyResult v = verify_replay(r, aero);
       if (!v.note.empty()) std::printf("note: %s\n", v.note.c_str());
       if (!r.finished) std::printf("note: the recording has no end mark (it was cut short); verifying what is there\n");
+      if (v.engine_errors > 0)
+        std::printf("note: the step reported %d errors in the replay, the first: %s\n", v.engine_errors,
+                    v.first_engine_error.c_str());
       if (!v.ok) {
-        std::printf("DIVERGES at tick %" PRId64 " (%.2f s): the state hash differs from the recording%s\n",
-                    v.first_divergent_tick, v.first_divergent_tick / 120.0,
+        std::printf("DIVERGES at tick %" PRId64 " (%.2f s): the %s differs from the recording%s\n",
+                    v.first_divergent_tick, v.first_divergent_tick / 120.0, v.divergence.c_str(),
                     v.note.empty() ? "" : "; the builds differ, so the physics may have changed");
         return 1;
       }
-      std::printf("verified: %" PRIu64 " ticks replayed, %" PRIu64 " state hashes match\n", v.ticks, v.hashes_checked);
+      if (!v.complete) {
+        if (v.hashes_checked == 0) {
+          std::printf("NOT VERIFIED: the replay holds no state hash (%" PRIu64 " ticks replayed, %" PRIu64
+                      " keyframes match)\n",
+                      v.ticks, v.keyframes_checked);
+        } else {
+          std::printf("NOT VERIFIED: no state hash from tick %" PRIu64 " to %" PRIu64
+                      " (%.1f s; at most %.0f s is "
+                      "allowed); elsewhere %" PRIu64 " state hashes and %" PRIu64 " keyframes match\n",
+                      v.longest_unhashed_from, v.longest_unhashed_from + v.longest_unhashed_ticks,
+                      v.longest_unhashed_ticks / 120.0, kMaxUnhashedTicks / 120.0, v.hashes_checked,
+                      v.keyframes_checked);
+        }
+        return 3;
+      }
+      std::printf("verified: %" PRIu64 " ticks replayed, %" PRIu64 " state hashes and %" PRIu64 " keyframes match\n",
+                  v.ticks, v.hashes_checked, v.keyframes_checked);
       return 0;
     }
     const Match m = seek_replay(r, aero, static_cast<std::uint64_t>(tick));

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <stdexcept>
 
 #include "cli/args.hpp"
 #include "cli/commands.hpp"
@@ -114,7 +115,10 @@ int replay_render_command(const std::vector<std::string>& argv) {
     return 1;
   } catch (const AssetError& e) {
     std::fprintf(stderr, "kenka replay render: %s\n", e.what());
-    return 1;
+    return 2;
+  } catch (const std::invalid_argument& e) {  // the replay's config, refused by the match
+    std::fprintf(stderr, "kenka replay render: %s\n", e.what());
+    return 2;
   }
 }
 

@@ -163,7 +163,8 @@ int wind_command(const std::vector<std::string>& argv) {
     }
     if (a.has("png")) {
       png = a.str("png", "");
-      require_writable("png", png);
+      require_writable("png", png + "-plan.png");
+      require_writable("png", png + "-section.png");
     }
     json = a.has("json");
     grid = build_arena_grid(arena);

@@ -32,6 +32,8 @@ add_library(kenka_core
   src/io/height_map.cpp
   src/io/kite_design.cpp
   src/io/match_config_text.cpp
+  src/io/output_file.cpp
+  src/io/regular_file.cpp
   src/io/replay.cpp
   src/io/state_codec.cpp
   src/io/text_file.cpp
@@ -46,6 +48,7 @@ add_library(kenka_core
   src/step/finish_substep.cpp
   src/step/retry.cpp
   src/step/retry_islands.cpp
+  src/step/state_check.cpp
   src/step/state_hash.cpp
   src/step/step.cpp
   src/step/step_workspace.cpp

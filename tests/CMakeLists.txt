@@ -19,9 +19,13 @@ add_executable(kenka_core_tests
   core/line_crossing_test.cpp
   core/match_test.cpp
   core/percentile_test.cpp
+  core/output_file_test.cpp
+  core/regular_file_test.cpp
+  core/replay_hostile_test.cpp
   core/replay_test.cpp
   core/retry_islands_test.cpp
   core/spar_bending_test.cpp
+  core/state_check_test.cpp
   core/state_fields_test.cpp
   core/step_test.cpp
   core/step_workspace_test.cpp
@@ -38,7 +42,8 @@ add_executable(kenka_core_tests
 # The repository's root ("tests/fixture.hpp") and the core's private headers ("step/stages.hpp").
 target_include_directories(kenka_core_tests PRIVATE ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/core/src)
 target_link_libraries(kenka_core_tests PRIVATE kenka_core fcl GTest::gtest_main)
-target_compile_definitions(kenka_core_tests PRIVATE KENKA_TEST_ASSET_DIR="${PROJECT_SOURCE_DIR}/assets")
+target_compile_definitions(kenka_core_tests PRIVATE KENKA_TEST_ASSET_DIR="${PROJECT_SOURCE_DIR}/assets"
+  KENKA_TEST_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 gtest_discover_tests(kenka_core_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "KENKA_ASSETS=${PROJECT_SOURCE_DIR}/assets")
 
 # The bots' trials: whole matches, minutes each (label `trials`; the asan preset skips them).
@@ -79,6 +84,9 @@ add_test(NAME cli.net COMMAND ${CMAKE_COMMAND} -DKENKA=$<TARGET_FILE:kenka> -DFA
   -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/net_cli.cmake)
 set_tests_properties(cli.net PROPERTIES ENVIRONMENT "KENKA_ASSETS=${PROJECT_SOURCE_DIR}/assets")
 add_test(NAME cli.match COMMAND ${CMAKE_COMMAND} -DKENKA=$<TARGET_FILE:kenka> -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/match_cli.cmake)
+add_test(NAME cli.hostile COMMAND ${CMAKE_COMMAND} -DKENKA=$<TARGET_FILE:kenka> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/hostile_cli
+  -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/hostile_cli.cmake)
+set_tests_properties(cli.hostile PROPERTIES ENVIRONMENT "KENKA_ASSETS=${PROJECT_SOURCE_DIR}/assets")
 add_test(NAME cli.replay COMMAND ${CMAKE_COMMAND} -DKENKA=$<TARGET_FILE:kenka> -DWORK=${CMAKE_CURRENT_BINARY_DIR}
   -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/replay_cli.cmake)
 # The golden replays (made by scripts/make-golden-replays.sh): the headless match replay tests.
@@ -110,7 +118,7 @@ gtest_discover_tests(kenka_rejoin_file_tests DISCOVERY_TIMEOUT 60)
 # the tool that makes an expired identity for the secure mode's network test.
 add_library(kenka_match_authority STATIC ${PROJECT_SOURCE_DIR}/cli/match_authority.cpp ${PROJECT_SOURCE_DIR}/cli/atomic_file.cpp)
 target_include_directories(kenka_match_authority PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(kenka_match_authority PUBLIC OpenSSL::Crypto)
+target_link_libraries(kenka_match_authority PUBLIC kenka_core OpenSSL::Crypto)
 add_executable(kenka_match_authority_tests cli/match_authority_test.cpp)
 target_link_libraries(kenka_match_authority_tests PRIVATE kenka_match_authority GTest::gtest_main)
 gtest_discover_tests(kenka_match_authority_tests DISCOVERY_TIMEOUT 60)

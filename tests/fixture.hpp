@@ -8,6 +8,7 @@
 
 #include "kenka/aero_table.hpp"
 #include "kenka/kite_design.hpp"
+#include "kenka/match.hpp"
 #include "kenka/scenario.hpp"
 #include "kenka/world.hpp"
 
@@ -42,6 +43,25 @@ inline double fly_ticks(const FlyScenario& sc, Flight& f, std::uint64_t ticks) {
     worst = std::max(worst, r.max_line_strain);
   }
   return worst;
+}
+
+// A short match between bots on 20 m lines of full manja, over `arena` with its wind spun up
+// `spinup_s` first: the replay, state-check and arena tests' match.
+inline MatchConfig short_match(const std::string& arena, std::initializer_list<const char*> bots, double match_s,
+                               double spinup_s = 5.0) {
+  MatchConfig c;
+  c.arena = load_arena(resolve_arena_path(arena));
+  c.wind_spinup_s = spinup_s;
+  c.rules.match_s = match_s;
+  for (const char* bot : bots) {
+    PlayerConfig p;
+    p.bot = bot;
+    p.line.length_m = 20.0;
+    p.line.segments = 20;
+    p.line.abrasiveness = 1.0;
+    c.players.push_back(p);
+  }
+  return c;
 }
 
 inline std::uint64_t seconds_to_ticks(const Flight& f, double s) {

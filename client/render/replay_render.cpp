@@ -2,6 +2,8 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <stdexcept>
 
 #include "client/render/renderer.hpp"
 #include "client/render/video_out.hpp"
@@ -14,10 +16,18 @@ RenderResult render_replay(const Replay& replay, const AeroTable& aero, const st
   using Clock = std::chrono::steady_clock;
   Match m = seek_replay(replay, aero, 0);
   const double dt = m.model.dt_s;
+  // In seconds before any cast: --from 1e20 is no tick (its cast wrapped and rendered it all).
+  const double length_s = static_cast<double>(replay.inputs.size()) * dt;
+  if (!(s.from_s < length_s)) {
+    char why[160];
+    std::snprintf(why, sizeof why, "nothing to render: --from %g s is at or past the replay's end (%.2f s)", s.from_s,
+                  length_s);
+    throw std::invalid_argument(why);
+  }
   const auto end_tick = static_cast<std::uint64_t>(
       s.to_s >= 0 ? std::min<double>(replay.inputs.size(), std::floor(s.to_s / dt)) : replay.inputs.size());
   const auto start_tick = static_cast<std::uint64_t>(std::max(0.0, std::floor(s.from_s / dt)));
-  if (start_tick >= end_tick) throw RenderError("nothing to render: --from is at or past the end of the replay");
+  if (start_tick >= end_tick) throw std::invalid_argument("nothing to render: --to is at or before --from");
   if (start_tick > 0) m = seek_replay(replay, aero, start_tick);
   Renderer renderer(s.width, s.height);
   SceneSource src;

@@ -36,6 +36,9 @@ expect_usage_error(replay "a video's name ends in .mp4 (H.264) or .avi" render $
 expect_usage_error(replay "--size wants WxH" render ${file} --out x.mp4 --size big)
 expect_usage_error(replay "--camera: unknown camera 'drone'" render ${file} --out x.mp4 --camera drone)
 expect_usage_error(replay "--fps must be 1 to 120" render ${file} --out x.mp4 --fps 0)
+# A start past the end (issue #34: --from 1e20 wrapped to a tick and rendered it all before).
+expect_usage_error(replay "nothing to render: --from 1e+20 s is at or past the replay's end (4.00 s)" render ${file}
+  --out ${WORK}/never.avi --from 1e20)
 # (Mesa keeps allocations to the end of the process: not ours to leak-check under ASan.)
 execute_process(COMMAND ${CMAKE_COMMAND} -E env MESA_SHADER_CACHE_DISABLE=true ASAN_OPTIONS=detect_leaks=0
   ${KENKA} replay render ${file} --out ${WORK}/replay-cli.avi --size 160x90 --fps 10 --camera eye:1

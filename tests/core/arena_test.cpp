@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "kenka/asset_error.hpp"
+#include "kenka/match.hpp"
 #include "tests/fixture.hpp"
 
 namespace kenka {
@@ -20,6 +21,15 @@ int solid_cells(const WindGridModel& g) {
   int n = 0;
   for (auto c : g.solid) n += c;
   return n;
+}
+
+std::string error_of(const std::string& text) {
+  try {
+    parse_arena(text, "a.arena");
+  } catch (const AssetError& e) {
+    return e.what();
+  }
+  return "";
 }
 
 TEST(Arena, ShippedArenasLoadAndBuildTheirGrids) {
@@ -52,14 +62,6 @@ TEST(Arena, TheValleysTerrainComesFromItsHeightMapAndItsOrchardIsPorous) {
 }
 
 TEST(Arena, RejectsBadFilesNamingTheProblem) {
-  auto error_of = [](const std::string& text) {
-    try {
-      parse_arena(text, "a.arena");
-    } catch (const AssetError& e) {
-      return std::string(e.what());
-    }
-    return std::string();
-  };
   const std::string good = "name a\nsize 100 100 50\nspawn 10 10 20 20\n";
   EXPECT_EQ(error_of(good), "");
   EXPECT_EQ(error_of(good + "tree 1 2 3\n"),
@@ -71,12 +73,59 @@ TEST(Arena, RejectsBadFilesNamingTheProblem) {
   EXPECT_EQ(error_of(good + "terrain missing.pgm 10\n"),
             "a.arena:4: terrain: missing.pgm: cannot open file (No such file or directory)");
   EXPECT_EQ(error_of(good + "building 30 30 20 40 10\n"), "a.arena:4: a building needs x0 < x1 and y0 < y1");
-  EXPECT_EQ(error_of(good + "cell 0\n"), "a.arena:4: cell (m) must be positive, got 0");
+  EXPECT_EQ(error_of(good + "cell 0\n"), "a.arena:4: cell (m) must be 0.1 to 1000, got 0");
   EXPECT_EQ(error_of("name a\nsize 100 100 50\nspawn 10 10 200 20\n"),
             "a.arena:0: the spawn area lies outside the arena");
   EXPECT_EQ(error_of("name a\nsize 10 100 50\nspawn 1 10 2 20\n"),
             "a.arena:0: the arena needs at least 4 cells each way (size / cell)");
   EXPECT_EQ(error_of(good + "roughness 3\n"), "a.arena:0: roughness must be well below the cell size");
+}
+
+// Hostile arenas (issue #34): each of these made NaN positions, tripped Box2D's assertions,
+// started players inside a wall or stalled a match before.
+TEST(Arena, RefusesWhatNoMatchCouldBeFlownIn) {
+  const std::string good = "name a\nsize 100 100 50\nspawn 10 10 20 20\n";
+  EXPECT_EQ(error_of("name a\nsize 1e300 100 50\nspawn 10 10 20 20\n"),
+            "a.arena:2: size x (m) must be 1 to 10000, got 1e300");
+  EXPECT_EQ(error_of(good + "hill 50 50 20 45\n"),
+            "a.arena:0: hill 1 leaves less than two cells of air below the arena's top");
+  EXPECT_EQ(error_of(good + "building 15 15 30 30 10\n"),
+            "a.arena:0: building 1 stands in the spawn area, where players would start inside it");
+  EXPECT_EQ(error_of(good + "building 90 90 130 95 10\n"), "a.arena:0: building 1 lies outside the arena");
+  EXPECT_EQ(error_of(good + "terrain ../../etc/shadow 10\n"),
+            "a.arena:4: a terrain image is named from the arena's folder, without '..' or a leading '/'");
+  EXPECT_EQ(error_of(good + "terrain /dev/zero 10\n"),
+            "a.arena:4: a terrain image is named from the arena's folder, without '..' or a leading '/'");
+  std::string many = good;
+  for (int i = 0; i < 4097; ++i) many += "building 60 60 61 61 1\n";
+  EXPECT_EQ(error_of(many), "a.arena:4100: more than 4096 buildings");
+  // The file's words in a message are short and printable: never a line of someone's file.
+  EXPECT_EQ(error_of(good + "root:x:0:0:root:/root:/bin/bash\n"),
+            "a.arena:4: unknown key 'root:x:0:0:root:/root:/b...' (expected name, size, cell, roughness, spawn, "
+            "building, hill, trees, terrain)");
+  EXPECT_EQ(error_of(good + "\x1b[2Jcell 3\n"),
+            "a.arena:4: unknown key '\\x1b[2Jcell' (expected name, size, cell, roughness, spawn, building, hill, "
+            "trees, terrain)");
+}
+
+// 3000 buildings away from the players cost a match next to nothing: the ground's collision
+// world takes only those a player could reach this tick (the same tick's players move alike
+// with them all; ground_players.cpp).
+TEST(Arena, FarBuildingsDoNotSlowThePlayersOrMoveThem) {
+  Match plain = make_match(test::short_match("meadow", {"fighter", "flier"}, 1.0, 1.0), test::aero());
+  Match built = plain;
+  for (int i = 0; i < 3000; ++i) {
+    const Vec2 lo(120.0 + (i % 60) * 1.2, 20.0 + (i / 60) * 1.2);
+    built.model.ground_players.obstacles.push_back({lo, lo + Vec2(1.0, 1.0)});
+  }
+  for (int t = 0; t < 60; ++t) {
+    Inputs in;
+    in.players.resize(2);
+    for (auto& p : in.players) p.walk_m_s = Vec2(-1.0, 0.5);
+    step(plain.model, plain.state, in, plain.workspace);
+    step(built.model, built.state, in, built.workspace);
+  }
+  for (int i = 0; i < 2; ++i) EXPECT_EQ(plain.state.players[i].x, built.state.players[i].x);
 }
 
 TEST(Arena, AKiteInTheTownsLeeFliesLowerThanInTheOpenField) {

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "kenka/asset_error.hpp"
 #include "tests/fixture.hpp"
 
@@ -23,6 +25,31 @@ std::string error_of(const std::string& text) {
     return e.what();
   }
   return "";
+}
+
+// Hostile designs (issue #34): finite but extreme values made NaN positions and then an
+// INT_MIN index into the wind grid; a million-vertex outline hung the self-crossing check.
+TEST(KiteDesign, RefusesWhatNoKiteCouldBe) {
+  EXPECT_EQ(error_of("name t\noutline -1e300 0  0.4 0  0.4 1.2\nsail_density 0.1\nbridle 0 0.75 0.1\n"),
+            "k.kite:2: x must be -50 to 50, got -1e300");
+  EXPECT_EQ(error_of(std::string(kGood) + "sail_density 1e308\n"),
+            "k.kite:5: sail_density (kg/m^2) must be 0 to 10, got 1e308");
+  EXPECT_EQ(error_of(std::string(kGood) + "yaw_damping 1e308\n"), "k.kite:5: yaw damping must be 0 to 100, got 1e308");
+  EXPECT_EQ(error_of(std::string(kGood) + "bridle 0 0.75 1e308\n"),
+            "k.kite:5: bridle depth (m) must be 0 to 50, got 1e308");
+  EXPECT_EQ(error_of(std::string(kGood) + "tail 0 0 1 10 1e-300 0.08\n"),
+            "k.kite:5: tail width (m) must be 0.001 to 50, got 1e-300");
+  EXPECT_EQ(error_of(std::string(kGood) + "spar s 0 0 0 1.2 0.008 0.005 1e15 670\n"),
+            "k.kite:5: Young's modulus (Pa) must be 0 to 1.2e+12, got 1e15");
+  std::string tails = kGood;
+  for (int i = 0; i < 17; ++i) tails += "tail 0 0 1 10 0.04 0.08\n";
+  EXPECT_EQ(error_of(tails), "k.kite:21: more than 16 tails");
+  std::string huge = "name t\noutline";
+  for (int i = 0; i < 5000; ++i)
+    huge += " " + std::to_string(std::cos(i * 2e-3 * kPi)) + " " + std::to_string(std::sin(i * 2e-3 * kPi));
+  EXPECT_EQ(error_of(huge + "\nsail_density 0.1\nbridle 0 0 0.1\n"),
+            "k.kite:2: an outline of 5000 points; at most 4096");
+  EXPECT_EQ(error_of(std::string(kGood) + "outline 0 0 1 0 0 1\n"), "k.kite:5: a second 'outline' (a design has one)");
 }
 
 TEST(KiteDesign, ShippedDesignsLoad) {

@@ -16,19 +16,7 @@ namespace kenka {
 namespace {
 
 MatchConfig pocket_match() {
-  MatchConfig c;
-  c.arena = load_arena(resolve_arena_path("pocket"));
-  c.wind_spinup_s = 5.0;
-  c.rules.match_s = 3.0;
-  for (const char* bot : {"fighter", "flier"}) {
-    PlayerConfig p;
-    p.bot = bot;
-    p.line.length_m = 20.0;
-    p.line.segments = 20;
-    p.line.abrasiveness = 1.0;
-    c.players.push_back(p);
-  }
-  return c;
+  return test::short_match("pocket", {"fighter", "flier"}, 3.0);
 }
 
 std::string temp(const std::string& name) {

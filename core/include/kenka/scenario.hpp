@@ -17,6 +17,11 @@ namespace kenka {
 std::string asset_dir();
 // A kite design by file path, or by bare name ("rectangle" -> <assets>/kites/rectangle.kite).
 std::string resolve_kite_path(const std::string& name_or_path);
+// An asset's name as a replay's or a host's config may give it: 1 to 64 of letters, digits,
+// '.', '_' and '-', not starting with '.', so that it can only name a file in its folder.
+bool is_asset_name(const std::string& name);
+// <assets>/<folder>/<name><extension>, for a name that is_asset_name.
+std::string asset_path(const std::string& folder, const std::string& name, const std::string& extension);
 
 // One kite flown from a hand held still or walking backwards, in uniform wind.
 struct FlyScenario {

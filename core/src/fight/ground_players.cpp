@@ -45,6 +45,17 @@ void move_players(const Model& model, State& state, const Inputs& inputs, std::v
     if (want[i].norm() > top) want[i] *= top / want[i].norm();
   }
 
+  struct Reach {
+    Vec2 x;
+    double reach_m;
+  };
+  std::vector<Reach> bodies_reach;
+  bodies_reach.reserve(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double speed = std::max(want[i].norm(), state.players[i].v.norm());
+    bodies_reach.push_back({state.players[i].x, g.players[i].radius_m + speed * model.dt_s + 1.0});
+  }
+
   b2World world(b2Vec2(0.0f, 0.0f));
   // The edge of the arena and the buildings.
   {
@@ -58,6 +69,14 @@ void move_players(const Model& model, State& state, const Inputs& inputs, std::v
     edge.CreateLoop(c, 4);
     walls->CreateFixture(&edge, 0.0f);
     for (const Obstacle2D& o : g.obstacles) {
+      // Only the buildings a player could reach this tick: the world is built every tick, and
+      // 3000 buildings in it made a match 16 times slower than real time. One far from every
+      // player can make no contact (Box2D pairs only overlapping boxes, 0.1 m fattened).
+      const bool near = std::any_of(bodies_reach.begin(), bodies_reach.end(), [&](const Reach& r) {
+        const Vec2 gap = (o.lo - r.x).cwiseMax(r.x - o.hi).cwiseMax(Vec2::Zero());
+        return gap.norm() <= r.reach_m;
+      });
+      if (!near) continue;
       b2PolygonShape box;
       const Vec2 centre = 0.5 * (o.lo + o.hi), half = 0.5 * (o.hi - o.lo);
       box.SetAsBox(static_cast<float>(half.x()), static_cast<float>(half.y()),

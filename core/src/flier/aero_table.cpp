@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "io/regular_file.hpp"
 #include "io/text_file.hpp"
 
 namespace kenka {
@@ -45,7 +46,7 @@ double AeroTable::cp_fraction(double alpha_deg) const {
 }
 
 AeroTable AeroTable::load(const std::string& path) {
-  return parse(detail::read_text_file(path), path);
+  return parse(detail::read_text_file(path, detail::kMaxAeroFileBytes, "an aerodynamic table"), path);
 }
 
 AeroTable AeroTable::parse(const std::string& text, const std::string& source) {
@@ -61,7 +62,8 @@ AeroTable AeroTable::parse(const std::string& text, const std::string& source) {
     auto expect = [&](std::size_t count) {
       if (line.tokens.size() != count + 1) {
         fail(source, n,
-             "'" + k + "' takes " + std::to_string(count) + " values, got " + std::to_string(line.tokens.size() - 1));
+             "'" + detail::shown(k) + "' takes " + std::to_string(count) + " values, got " +
+                 std::to_string(line.tokens.size() - 1));
       }
     };
     if (k == "ar_low" || k == "ar_high") {
@@ -97,7 +99,7 @@ AeroTable AeroTable::parse(const std::string& text, const std::string& source) {
       if (r < 0.0 || r > 1.0) fail(source, n, "cp fraction " + line.tokens[2] + " outside [0, 1]");
       t.cp_[cp_rows++] = r;
     } else {
-      fail(source, n, "unknown key '" + k + "' (expected ar_low, ar_high, coef or cp)");
+      fail(source, n, "unknown key '" + detail::shown(k) + "' (expected ar_low, ar_high, coef or cp)");
     }
   }
   if (!have_low || !have_high) fail(source, 0, "missing ar_low or ar_high");

@@ -1,8 +1,10 @@
 #include "kenka/arena.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 
+#include "io/regular_file.hpp"
 #include "io/text_file.hpp"
 #include "kenka/asset_error.hpp"
 #include "kenka/scenario.hpp"
@@ -11,6 +13,7 @@ namespace kenka {
 
 using detail::fail;
 using detail::parse_number;
+using detail::shown;
 
 double Arena::ground_height_m(const Vec2& p) const {
   double h = terrain.at(p);
@@ -20,6 +23,33 @@ double Arena::ground_height_m(const Vec2& p) const {
   }
   return h;
 }
+
+namespace {
+
+// Bounds (issue #34). A line is at most 500 m (docs/cli.md's --line), so no match needs ground
+// beyond a few kilometres, nor air above 2 km; a 1e300 m arena tripped Box2D's assertions.
+constexpr double kMaxArenaSide_m = 10000.0;
+constexpr double kMaxArenaTop_m = 2000.0;
+// Counts: each building is a box in the wind grid and in the ground's collision world, each
+// hill and stand of trees a pass over the grid when it is built.
+constexpr std::size_t kMaxBuildings = 4096;
+constexpr std::size_t kMaxHills = 256;
+constexpr std::size_t kMaxTreeStands = 256;
+
+bool boxes_overlap(const Vec2& lo_a, const Vec2& hi_a, const Vec2& lo_b, const Vec2& hi_b) {
+  return (lo_a.array() < hi_b.array()).all() && (lo_b.array() < hi_a.array()).all();
+}
+
+// A terrain image's name: a path below the arena's folder, never above it nor absolute.
+bool terrain_path_ok(const std::string& path) {
+  if (path.empty() || path.front() == '/') return false;
+  for (const auto& part : std::filesystem::path(path)) {
+    if (part == "..") return false;
+  }
+  return true;
+}
+
+}  // namespace
 
 Arena parse_arena(const std::string& text, const std::string& source) {
   Arena a;
@@ -42,11 +72,13 @@ Arena parse_arena(const std::string& text, const std::string& source) {
       a.name = t[1];
     } else if (k == "size") {
       expect(3);
-      a.size_m = Vec3(positive(1, "size x (m)"), positive(2, "size y (m)"), positive(3, "size z (m)"));
+      a.size_m =
+          Vec3(r.in_range(1, "size x (m)", 1.0, kMaxArenaSide_m), r.in_range(2, "size y (m)", 1.0, kMaxArenaSide_m),
+               r.in_range(3, "size z (m)", 1.0, kMaxArenaTop_m));
       have_size = true;
     } else if (k == "cell") {
       expect(1);
-      a.cell_m = positive(1, "cell (m)");
+      a.cell_m = r.in_range(1, "cell (m)", 0.1, 1000.0);
     } else if (k == "roughness") {
       expect(1);
       a.roughness_m = positive(1, "roughness (m)");
@@ -57,14 +89,19 @@ Arena parse_arena(const std::string& text, const std::string& source) {
       have_spawn = true;
     } else if (k == "building") {
       expect(5);
+      if (a.buildings.size() == kMaxBuildings)
+        fail(source, n, "more than " + std::to_string(kMaxBuildings) + " buildings");
       ArenaBox b{Vec2(num(1, "x0"), num(2, "y0")), Vec2(num(3, "x1"), num(4, "y1")), positive(5, "height (m)")};
       if ((b.hi.array() <= b.lo.array()).any()) fail(source, n, "a building needs x0 < x1 and y0 < y1");
       a.buildings.push_back(b);
     } else if (k == "hill") {
       expect(4);
+      if (a.hills.size() == kMaxHills) fail(source, n, "more than " + std::to_string(kMaxHills) + " hills");
       a.hills.push_back({Vec2(num(1, "x"), num(2, "y")), positive(3, "radius (m)"), positive(4, "height (m)")});
     } else if (k == "trees") {
       r.expect(5, 6);
+      if (a.trees.size() == kMaxTreeStands)
+        fail(source, n, "more than " + std::to_string(kMaxTreeStands) + " stands of trees");
       ArenaTrees tr{Vec2(num(1, "x0"), num(2, "y0")), Vec2(num(3, "x1"), num(4, "y1")), positive(5, "height (m)")};
       if (r.values() == 6) tr.leaf_area_index = positive(6, "leaf area index");
       if ((tr.hi.array() <= tr.lo.array()).any()) fail(source, n, "trees need x0 < x1 and y0 < y1");
@@ -72,10 +109,13 @@ Arena parse_arena(const std::string& text, const std::string& source) {
       a.trees.push_back(tr);
     } else if (k == "terrain") {
       expect(2);
+      if (!terrain_path_ok(t[1]))
+        fail(source, n, "a terrain image is named from the arena's folder, without '..' or a leading '/'");
       terrain = {t[1], positive(2, "height of white (m)"), n};
     } else {
       fail(source, n,
-           "unknown key '" + k + "' (expected name, size, cell, roughness, spawn, building, hill, trees, terrain)");
+           "unknown key '" + shown(k) +
+               "' (expected name, size, cell, roughness, spawn, building, hill, trees, terrain)");
     }
   }
   if (a.name.empty()) fail(source, 0, "missing 'name'");
@@ -89,6 +129,34 @@ Arena parse_arena(const std::string& text, const std::string& source) {
     fail(source, 0, "the spawn area lies outside the arena");
   }
   if (a.roughness_m >= 0.5 * a.cell_m) fail(source, 0, "roughness must be well below the cell size");
+  // Everything stands inside the arena and leaves two cells of air above it (as the terrain
+  // must, below), so that the wind has room to pass over and a player never starts inside a wall.
+  const Vec2 floor_lo = Vec2::Zero(), floor_hi(a.size_m.x(), a.size_m.y());
+  const double top_m = a.size_m.z() - 2.0 * a.cell_m;
+  const auto inside = [&](const Vec2& lo, const Vec2& hi) {
+    return (lo.array() >= floor_lo.array()).all() && (hi.array() <= floor_hi.array()).all();
+  };
+  for (std::size_t i = 0; i < a.buildings.size(); ++i) {
+    const ArenaBox& b = a.buildings[i];
+    const std::string which = "building " + std::to_string(i + 1);
+    if (!inside(b.lo, b.hi)) fail(source, 0, which + " lies outside the arena");
+    if (b.height_m > top_m) fail(source, 0, which + " leaves less than two cells of air below the arena's top");
+    if (boxes_overlap(b.lo, b.hi, a.spawn_lo, a.spawn_hi))
+      fail(source, 0, which + " stands in the spawn area, where players would start inside it");
+  }
+  for (std::size_t i = 0; i < a.hills.size(); ++i) {
+    const ArenaHill& h = a.hills[i];
+    const std::string which = "hill " + std::to_string(i + 1);
+    if (!inside(h.centre, h.centre)) fail(source, 0, which + "'s centre lies outside the arena");
+    if (h.radius_m > kMaxArenaSide_m) fail(source, 0, which + " is wider than an arena may be");
+    if (h.height_m > top_m) fail(source, 0, which + " leaves less than two cells of air below the arena's top");
+  }
+  for (std::size_t i = 0; i < a.trees.size(); ++i) {
+    const ArenaTrees& tr = a.trees[i];
+    const std::string which = "stand of trees " + std::to_string(i + 1);
+    if (!inside(tr.lo, tr.hi)) fail(source, 0, which + " lies outside the arena");
+    if (tr.height_m > top_m) fail(source, 0, which + " leaves less than two cells of air below the arena's top");
+  }
   if (!terrain.path.empty()) {
     const std::filesystem::path p = std::filesystem::path(source).parent_path() / terrain.path;
     try {
@@ -104,7 +172,7 @@ Arena parse_arena(const std::string& text, const std::string& source) {
 }
 
 Arena load_arena(const std::string& path) {
-  return parse_arena(detail::read_text_file(path), path);
+  return parse_arena(detail::read_text_file(path, detail::kMaxArenaFileBytes, "an arena file"), path);
 }
 
 std::string resolve_arena_path(const std::string& name) {
@@ -129,8 +197,16 @@ WindGridModel build_arena_grid(const Arena& a) {
   for (const auto& tr : a.trees) {
     const double drag_per_m = kCanopyDragCoefficient * tr.leaf_area_index / tr.height_m;
     if (g.canopy_drag_per_m.empty()) g.canopy_drag_per_m.assign(g.solid.size(), 0.0f);
-    for (int j = 0; j < ny; ++j) {
-      for (int i = 0; i < nx; ++i) {
+    // Only the columns whose centres the stand covers: a pass over the whole grid for each
+    // stand made 256 stands cost minutes.
+    const auto first = [&](double lo_m, int n) {
+      return std::clamp(static_cast<int>(std::ceil(lo_m / a.cell_m - 0.5)), 0, n);
+    };
+    const auto last = [&](double hi_m, int n) {
+      return std::clamp(static_cast<int>(std::floor(hi_m / a.cell_m - 0.5)), -1, n - 1);
+    };
+    for (int j = first(tr.lo.y(), ny); j <= last(tr.hi.y(), ny); ++j) {
+      for (int i = first(tr.lo.x(), nx); i <= last(tr.hi.x(), nx); ++i) {
         const Vec2 c((i + 0.5) * a.cell_m, (j + 0.5) * a.cell_m);
         if ((c.array() < tr.lo.array()).any() || (c.array() > tr.hi.array()).any()) continue;
         const double ground = a.ground_height_m(c);

@@ -4,6 +4,7 @@
 #include <cctype>
 #include <cmath>
 
+#include "io/regular_file.hpp"
 #include "io/text_file.hpp"
 #include "kenka/asset_error.hpp"
 
@@ -81,14 +82,15 @@ HeightMap parse_height_map(const std::string& b, const std::string& source, doub
 }
 
 HeightMap load_height_map(const std::string& path, double top_m, const Vec2& extent_m) {
-  return parse_height_map(detail::read_text_file(path), path, top_m, extent_m);
+  return parse_height_map(detail::read_text_file(path, detail::kMaxTerrainFileBytes, "a terrain image"), path, top_m,
+                          extent_m);
 }
 
 double HeightMap::at(const Vec2& p) const {
   if (empty()) return 0.0;
   // Pixel (c, r) centre at x = (c + 0.5) w, y = extent - (r + 0.5) h.
-  const double gx = std::clamp(p.x() / extent_m.x() * width - 0.5, 0.0, width - 1.0);
-  const double gy = std::clamp((extent_m.y() - p.y()) / extent_m.y() * height - 0.5, 0.0, height - 1.0);
+  const double gx = clamp_coordinate(p.x() / extent_m.x() * width - 0.5, 0.0, width - 1.0);
+  const double gy = clamp_coordinate((extent_m.y() - p.y()) / extent_m.y() * height - 0.5, 0.0, height - 1.0);
   const int c = std::min(static_cast<int>(gx), width - 2), r = std::min(static_cast<int>(gy), height - 2);
   const double tx = gx - c, ty = gy - r;
   auto h = [&](int cc, int rr) { return static_cast<double>(height_m[static_cast<std::size_t>(rr) * width + cc]); };

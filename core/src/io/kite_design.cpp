@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "io/regular_file.hpp"
 #include "io/text_file.hpp"
 
 namespace kenka {
@@ -12,6 +13,7 @@ namespace {
 using detail::fail;
 using detail::parse_int;
 using detail::parse_number;
+using detail::shown;
 
 double signed_area(const std::vector<Vec2>& p) {
   double a = 0.0;
@@ -35,6 +37,24 @@ bool inside_box(const Vec2& p, const Vec2& lo, const Vec2& hi, double tol) {
   return p.x() >= lo.x() - tol && p.x() <= hi.x() + tol && p.y() >= lo.y() - tol && p.y() <= hi.y() + tol;
 }
 
+// Bounds on what a design may say (issue #34): each far beyond any kite that flies, and near
+// enough that nothing the model derives from them overflows (1e300 m outlines made NaN
+// positions, and those an INT_MIN index into the wind grid).
+constexpr double kMaxCoordinate_m =
+    50.0;  // the largest kite flown, 1019 m^2, was 40 m wide (Guinness World Records, 2005)
+constexpr double kMaxArealDensity_kg_m2 = 10.0;    // 3 mm plywood is about 2; washi 0.02-0.06
+constexpr double kMaxYoungs_pa = 1.2e12;           // diamond's, the stiffest solid: 1050-1210 GPa
+constexpr double kMaxSparDensity_kg_m3 = 22600.0;  // osmium's, the densest element
+constexpr double kMaxSparSection_m = 1.0;
+constexpr double kMinTailWidth_m = 1e-3;
+constexpr double kMaxTailLength_m = 200.0;
+constexpr double kMaxYawDamping = 100.0;  // the shipped kites use 0 to 1
+// Counts: an outline's vertices (its self-crossing check is quadratic: 4096 take ~10 ms),
+// spars and tails (each tail is a chain the step integrates).
+constexpr std::size_t kMaxOutlinePoints = 4096;
+constexpr std::size_t kMaxSpars = 64;
+constexpr std::size_t kMaxTails = 16;
+
 }  // namespace
 
 KiteDesign parse_kite_design(const std::string& text, const std::string& source) {
@@ -48,52 +68,66 @@ KiteDesign parse_kite_design(const std::string& text, const std::string& source)
     const int n = r.number();
     const std::size_t args = r.values();
     auto expect = [&](std::size_t lo, std::size_t hi) { r.expect(lo, hi); };
-    auto num = [&](std::size_t i, const char* what) { return r.num(i, what); };
     auto positive = [&](std::size_t i, const char* what) { return r.positive(i, what); };
+    auto coordinate = [&](std::size_t i, const char* what) {
+      return r.in_range(i, what, -kMaxCoordinate_m, kMaxCoordinate_m);
+    };
+    // A positive number at most `hi`.
+    auto up_to = [&](std::size_t i, const char* what, double hi) {
+      const double v = positive(i, what);
+      if (v > hi) r.in_range(i, what, 0.0, hi);
+      return v;
+    };
     if (k == "name") {
       expect(1, 1);
       d.name = t[1];
     } else if (k == "outline") {
       if (args < 6 || args % 2 != 0) fail(source, n, "'outline' takes x y pairs, at least 3 points");
-      for (std::size_t i = 1; i + 1 < t.size(); i += 2) d.outline.emplace_back(num(i, "x"), num(i + 1, "y"));
+      if (have_outline) fail(source, n, "a second 'outline' (a design has one)");
+      if (args / 2 > kMaxOutlinePoints)
+        fail(source, n,
+             "an outline of " + std::to_string(args / 2) + " points; at most " + std::to_string(kMaxOutlinePoints));
+      for (std::size_t i = 1; i + 1 < t.size(); i += 2)
+        d.outline.emplace_back(coordinate(i, "x"), coordinate(i + 1, "y"));
       have_outline = true;
       outline_line = n;
     } else if (k == "sail_density") {
       expect(1, 1);
-      d.sail_density_kg_m2 = positive(1, "sail_density (kg/m^2)");
+      d.sail_density_kg_m2 = up_to(1, "sail_density (kg/m^2)", kMaxArealDensity_kg_m2);
       have_density = true;
     } else if (k == "spar") {
       expect(9, 10);
+      if (d.spars.size() == kMaxSpars) fail(source, n, "more than " + std::to_string(kMaxSpars) + " spars");
       SparSpec s;
       s.name = t[1];
-      s.from = Vec2(num(2, "x0"), num(3, "y0"));
-      s.to = Vec2(num(4, "x1"), num(5, "y1"));
-      s.width_m = positive(6, "spar width (m)");
-      s.thickness_m = positive(7, "spar thickness (m)");
-      s.youngs_pa = positive(8, "Young's modulus (Pa)");
-      s.density_kg_m3 = positive(9, "spar density (kg/m^3)");
+      s.from = Vec2(coordinate(2, "x0"), coordinate(3, "y0"));
+      s.to = Vec2(coordinate(4, "x1"), coordinate(5, "y1"));
+      s.width_m = up_to(6, "spar width (m)", kMaxSparSection_m);
+      s.thickness_m = up_to(7, "spar thickness (m)", kMaxSparSection_m);
+      s.youngs_pa = up_to(8, "Young's modulus (Pa)", kMaxYoungs_pa);
+      s.density_kg_m3 = up_to(9, "spar density (kg/m^3)", kMaxSparDensity_kg_m3);
       if (args == 10) {
-        if (t[10] != "bows") fail(source, n, "unknown spar flag '" + t[10] + "' (expected 'bows')");
+        if (t[10] != "bows") fail(source, n, "unknown spar flag '" + shown(t[10]) + "' (expected 'bows')");
         s.bows = true;
         if (s.from.y() != s.to.y()) fail(source, n, "a spar that bows must run straight across (y0 == y1)");
       }
-      if ((s.to - s.from).norm() <= 0.0) fail(source, n, "spar '" + s.name + "' has zero length");
+      if ((s.to - s.from).norm() <= 0.0) fail(source, n, "spar '" + shown(s.name) + "' has zero length");
       d.spars.push_back(s);
     } else if (k == "bridle") {
       expect(3, 3);
-      d.bridle = Vec2(num(1, "x"), num(2, "y"));
-      d.bridle_depth_m = num(3, "bridle depth (m)");
-      if (d.bridle_depth_m < 0.0) fail(source, n, "bridle depth must be >= 0");
+      d.bridle = Vec2(coordinate(1, "x"), coordinate(2, "y"));
+      d.bridle_depth_m = r.in_range(3, "bridle depth (m)", 0.0, kMaxCoordinate_m);
       have_bridle = true;
     } else if (k == "tail") {
       expect(6, 6);
+      if (d.tails.size() == kMaxTails) fail(source, n, "more than " + std::to_string(kMaxTails) + " tails");
       TailSpec s;
-      s.anchor = Vec2(num(1, "x"), num(2, "y"));
-      s.length_m = positive(3, "tail length (m)");
+      s.anchor = Vec2(coordinate(1, "x"), coordinate(2, "y"));
+      s.length_m = up_to(3, "tail length (m)", kMaxTailLength_m);
       s.segments = parse_int(t[4], source, n, "tail segments");
       if (s.segments < 1 || s.segments > 200) fail(source, n, "tail segments must be 1..200");
-      s.width_m = positive(5, "tail width (m)");
-      s.density_kg_m2 = positive(6, "tail density (kg/m^2)");
+      s.width_m = r.in_range(5, "tail width (m)", kMinTailWidth_m, kMaxCoordinate_m);
+      s.density_kg_m2 = up_to(6, "tail density (kg/m^2)", kMaxArealDensity_kg_m2);
       d.tails.push_back(s);
     } else if (k == "strips") {
       expect(2, 2);
@@ -104,11 +138,11 @@ KiteDesign parse_kite_design(const std::string& text, const std::string& source)
       }
     } else if (k == "yaw_damping") {
       expect(1, 1);
-      d.yaw_damping = num(1, "yaw damping");
-      if (d.yaw_damping < 0.0) fail(source, n, "yaw damping must be >= 0");
+      d.yaw_damping = r.in_range(1, "yaw damping", 0.0, kMaxYawDamping);
     } else {
       fail(source, n,
-           "unknown key '" + k + "' (expected name, outline, sail_density, spar, bridle, tail, strips, yaw_damping)");
+           "unknown key '" + shown(k) +
+               "' (expected name, outline, sail_density, spar, bridle, tail, strips, yaw_damping)");
     }
   }
   if (!have_outline) fail(source, 0, "missing 'outline'");
@@ -137,7 +171,7 @@ KiteDesign parse_kite_design(const std::string& text, const std::string& source)
   const double tol = 1e-6;
   for (const auto& s : d.spars) {
     if (!inside_box(s.from, lo, hi, tol) || !inside_box(s.to, lo, hi, tol)) {
-      fail(source, 0, "spar '" + s.name + "' reaches outside the outline's bounds");
+      fail(source, 0, "spar '" + shown(s.name) + "' reaches outside the outline's bounds");
     }
   }
   if (!inside_box(d.bridle, lo, hi, tol)) fail(source, 0, "bridle point lies outside the outline's bounds");
@@ -148,7 +182,7 @@ KiteDesign parse_kite_design(const std::string& text, const std::string& source)
 }
 
 KiteDesign load_kite_design(const std::string& path) {
-  return parse_kite_design(detail::read_text_file(path), path);
+  return parse_kite_design(detail::read_text_file(path, detail::kMaxKiteFileBytes, "a kite file"), path);
 }
 
 }  // namespace kenka

@@ -10,10 +10,10 @@
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 
 #include "io/binary_codec.hpp"
+#include "io/regular_file.hpp"
+#include "kenka/output_file.hpp"
 
 #ifndef KENKA_BUILD_ID
 #define KENKA_BUILD_ID "unknown"
@@ -60,7 +60,22 @@ ReplayWriter::ReplayWriter(const std::string& path, const MatchConfig& config, c
       ticks_per_chunk_(std::max(1, ticks_per_chunk)),
       first_buffered_tick_(initial.tick),
       players_(static_cast<int>(config.players.size())) {
-  file_ = std::fopen(part_.c_str(), "wb");
+  std::string why;
+  switch (output_target(path, why)) {
+    case OutputTarget::Refused:
+      throw ReplayError(why);
+    case OutputTarget::Stdout:
+      throw ReplayError("a replay is not written to standard output, where the match reports; name a file or a FIFO");
+    case OutputTarget::Fifo:
+      file_ = std::fopen(path.c_str(), "wb");
+      direct_ = true;
+      part_ = path;
+      break;
+    case OutputTarget::New:
+    case OutputTarget::Regular:
+      file_ = std::fopen(part_.c_str(), "wb");
+      break;
+  }
   if (!file_) throw ReplayError(part_ + ": cannot write (" + std::strerror(errno) + ")");
   if (std::fwrite(kMagic, 1, sizeof kMagic, file_) != sizeof kMagic) throw ReplayError(part_ + ": write failed");
   BinaryOut h;
@@ -91,7 +106,7 @@ void ReplayWriter::chunk(std::uint32_t type, const std::string& payload) {
   if (std::fwrite(o.b.data(), 1, o.b.size(), file_) != o.b.size() || std::fflush(file_) != 0) {
     throw ReplayError(part_ + ": write failed (" + std::strerror(errno) + ")");
   }
-  ::fsync(::fileno(file_));  // on the disk before the next chunk: a crash loses at most that one
+  if (!direct_) ::fsync(::fileno(file_));  // on the disk before the next chunk: a crash loses at most that one
 }
 
 void ReplayWriter::flush_inputs() {
@@ -146,17 +161,19 @@ void ReplayWriter::finish() {
     throw ReplayError(part_ + ": close failed (" + std::strerror(errno) + ")");
   }
   file_ = nullptr;
+  if (direct_) return;
   std::error_code ec;
   std::filesystem::rename(part_, path_, ec);
   if (ec) throw ReplayError(path_ + ": cannot move " + part_ + " into place (" + ec.message() + ")");
 }
 
 Replay read_replay(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) throw ReplayError(path + ": cannot open file (" + std::strerror(errno) + ")");
-  std::ostringstream buf;
-  buf << f.rdbuf();
-  const std::string b = buf.str();
+  detail::FileBytes f = detail::read_regular_file(path, 0, "a replay");
+  if (!f.error.empty()) throw ReplayError(f.error);
+  return parse_replay(f.bytes, path);
+}
+
+Replay parse_replay(const std::string& b, const std::string& path) {
   Replay r;
   r.bytes = b.size();
   if (b.size() < sizeof kMagic || std::memcmp(b.data(), kMagic, sizeof kMagic) != 0) {
@@ -186,8 +203,10 @@ Replay read_replay(const std::string& path) {
     const std::string payload = b.substr(at + 8, length);
     BinaryIn in{payload, 0, path, start + 8};
     if (r.chunks == 0 && type != kHeader) in.fail("the first chunk is not the header");
+    if (ended) in.fail("a chunk after the end mark");
     switch (type) {
       case kHeader:
+        if (r.chunks != 0) in.fail("a second header");
         r.version = in.u32();
         if (r.version != kReplayVersion)
           in.fail("replay version " + std::to_string(r.version) + " (this kenka reads 1)");
@@ -200,7 +219,12 @@ Replay read_replay(const std::string& path) {
         if (first != r.inputs.size())
           in.fail("inputs for tick " + std::to_string(first) + " where " + std::to_string(r.inputs.size()) +
                   " was next");
-        if (players > kMaxPlayers) in.fail("inputs for " + std::to_string(players) + " players");
+        // Players first: with none, any count would fit an empty chunk (2^32 - 1 empty ticks
+        // asked for 100 GB).
+        if (players < 1 || players > kMaxPlayers) in.fail("inputs for " + std::to_string(players) + " players");
+        if (r.players != 0 && static_cast<int>(players) != r.players)
+          in.fail("inputs for " + std::to_string(players) + " players after inputs for " + std::to_string(r.players));
+        r.players = static_cast<int>(players);
         if (static_cast<std::uint64_t>(count) * players * 52 != payload.size() - 16)
           in.fail("the inputs' size does not match their count");
         for (std::uint32_t t = 0; t < count; ++t) {
@@ -219,12 +243,16 @@ Replay read_replay(const std::string& path) {
       }
       case kHash: {
         const std::uint64_t t = in.u64();
-        r.hashes[t] = in.u64();
+        // The writer stores a tick's hash after the inputs that reach it, and once.
+        if (t > r.inputs.size()) in.fail("a state hash for tick " + std::to_string(t) + ", past the inputs' end");
+        if (!r.hashes.emplace(t, in.u64()).second) in.fail("a second state hash for tick " + std::to_string(t));
         break;
       }
       case kKeyframe: {
         const std::uint64_t t = in.u64();
-        r.keyframes[t] = in.str();
+        if (t > r.inputs.size()) in.fail("a keyframe for tick " + std::to_string(t) + ", past the inputs' end");
+        if (!r.keyframes.emplace(t, in.str()).second) in.fail("a second keyframe for tick " + std::to_string(t));
+        r.keyframe_offsets[t] = start;
         break;
       }
       case kEnd:
@@ -234,6 +262,7 @@ Replay read_replay(const std::string& path) {
       default:
         in.fail("unknown chunk type " + std::to_string(type));
     }
+    if (in.at != payload.size()) in.fail("bytes left over in the chunk");
     ++r.chunks;
     at += 12 + length;
   }

@@ -3,21 +3,20 @@
 #include <cerrno>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <sstream>
 
+#include "io/regular_file.hpp"
 #include "kenka/asset_error.hpp"
 
 namespace kenka::detail {
 
-std::string read_text_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw AssetError(path + ": cannot open file (" + std::string(std::strerror(errno)) + ")");
-  std::ostringstream buf;
-  buf << in.rdbuf();
-  if (in.bad()) throw AssetError(path + ": read error");
-  return buf.str();
+std::string read_text_file(const std::string& path, std::size_t max_bytes, const char* kind) {
+  FileBytes f = read_regular_file(path, max_bytes, kind);
+  if (!f.error.empty()) throw AssetError(f.error);
+  return std::move(f.bytes);
 }
 
 std::vector<TextLine> tokenize(const std::string& text) {
@@ -36,6 +35,24 @@ std::vector<TextLine> tokenize(const std::string& text) {
   return lines;
 }
 
+std::string shown(const std::string& token) {
+  constexpr std::size_t kMax = 24;
+  std::string out;
+  for (std::size_t i = 0; i < token.size() && i < kMax; ++i) {
+    const unsigned char c = static_cast<unsigned char>(token[i]);
+    if (c >= 0x20 && c < 0x7f) {
+      out += static_cast<char>(c);
+    } else {
+      static const char* hex = "0123456789abcdef";
+      out += "\\x";
+      out += hex[c >> 4];
+      out += hex[c & 15];
+    }
+  }
+  if (token.size() > kMax) out += "...";
+  return out;
+}
+
 void fail(const std::string& source, int line, const std::string& message) {
   throw AssetError(source + ":" + std::to_string(line) + ": " + message);
 }
@@ -46,7 +63,7 @@ double parse_number(const std::string& token, const std::string& source, int lin
   const char* last = token.data() + token.size();
   auto [ptr, ec] = std::from_chars(first, last, value);
   if (ec != std::errc() || ptr != last || !std::isfinite(value)) {
-    fail(source, line, what + " '" + token + "' is not a finite number");
+    fail(source, line, what + " '" + shown(token) + "' is not a finite number");
   }
   return value;
 }
@@ -55,7 +72,7 @@ int parse_int(const std::string& token, const std::string& source, int line, con
   int value = 0;
   auto [ptr, ec] = std::from_chars(token.data(), token.data() + token.size(), value);
   if (ec != std::errc() || ptr != token.data() + token.size()) {
-    fail(source, line, what + " '" + token + "' is not an integer");
+    fail(source, line, what + " '" + shown(token) + "' is not an integer");
   }
   return value;
 }
@@ -63,8 +80,9 @@ int parse_int(const std::string& token, const std::string& source, int line, con
 void Record::expect(std::size_t lo, std::size_t hi) const {
   const std::size_t n = values();
   if (n < lo || n > hi) {
-    fail("'" + key() + "' takes " + (lo == hi ? std::to_string(lo) : std::to_string(lo) + " to " + std::to_string(hi)) +
-         " values, got " + std::to_string(n));
+    fail("'" + shown(key()) + "' takes " +
+         (lo == hi ? std::to_string(lo) : std::to_string(lo) + " to " + std::to_string(hi)) + " values, got " +
+         std::to_string(n));
   }
 }
 
@@ -75,6 +93,16 @@ double Record::num(std::size_t i, const std::string& what) const {
 double Record::positive(std::size_t i, const std::string& what) const {
   const double v = num(i, what);
   if (v <= 0.0) fail(what + " must be positive, got " + token(i));
+  return v;
+}
+
+double Record::in_range(std::size_t i, const std::string& what, double lo, double hi) const {
+  const double v = num(i, what);
+  if (!(v >= lo && v <= hi)) {
+    char buf[96];
+    std::snprintf(buf, sizeof buf, " must be %g to %g, got ", lo, hi);
+    fail(what + buf + shown(token(i)));
+  }
   return v;
 }
 

@@ -12,14 +12,19 @@ struct TextLine {
   std::vector<std::string> tokens;  // whitespace-separated; comments (#...) removed
 };
 
-// Reads `path`; throws AssetError naming the path when it cannot be read.
-std::string read_text_file(const std::string& path);
+// Reads `path`, which must be a regular file of at most `max_bytes` (io/regular_file.hpp);
+// throws AssetError naming the path and the reason otherwise. `kind`: "a kite file", ...
+std::string read_text_file(const std::string& path, std::size_t max_bytes, const char* kind);
 // Non-empty, non-comment lines of `text`.
 std::vector<TextLine> tokenize(const std::string& text);
 // Parses a finite double; throws AssetError "source:line: <what> '<token>' is not a number".
 double parse_number(const std::string& token, const std::string& source, int line, const std::string& what);
 int parse_int(const std::string& token, const std::string& source, int line, const std::string& what);
 [[noreturn]] void fail(const std::string& source, int line, const std::string& message);
+// A token of the file as an error shows it: at most 24 bytes, anything but printable ASCII as
+// \xNN, so that a message never carries more of a file than a word of it (a replay that names
+// /etc/passwd as its arena must not print the file's first line), nor a terminal's escapes.
+std::string shown(const std::string& token);
 
 // One record of an asset file: its key and values, with checks that fail naming the line.
 class Record {
@@ -34,6 +39,8 @@ class Record {
   void expect(std::size_t count) const { expect(count, count); }
   double num(std::size_t i, const std::string& what) const;
   double positive(std::size_t i, const std::string& what) const;
+  // A number in [lo, hi]: fails "what must be lo to hi, got TOKEN" otherwise.
+  double in_range(std::size_t i, const std::string& what, double lo, double hi) const;
   int integer(std::size_t i, const std::string& what) const;
   [[noreturn]] void fail(const std::string& message) const;
 

@@ -22,6 +22,15 @@ Match make_match(const MatchConfig& c, const AeroTable& aero) {
   require(std::isfinite(c.rules.match_s) && c.rules.match_s > 0.0 && c.rules.match_s <= 3600.0,
           "the match length must be in (0, 3600] s");
   require(c.wind_hz >= 1 && c.wind_hz <= 120, "the wind rate must be 1 to 120 Hz");
+  if (c.grid_cells != Eigen::Vector3i::Zero()) {
+    // The grid's x sets the cell (cubic cells over the arena): held to the arena file's own
+    // bounds, 4 cells each way at least and 4 million in all (a `grid 4096 4096 4096` asked
+    // for 69 billion).
+    require(c.grid_cells.x() > 0, "the wind grid's cells across x must be positive");
+    const Vec3 cells = c.arena.size_m / (c.arena.size_m.x() / c.grid_cells.x());
+    require(cells.minCoeff() >= 4.0 && cells.prod() <= 4.0e6,
+            "the wind grid must have 4 cells each way at least and 4 million in all");
+  }
   Match m;
   m.config = c;
   const double a = c.wind_direction_deg / kDegPerRad;

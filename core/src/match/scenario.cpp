@@ -1,5 +1,6 @@
 #include "kenka/scenario.hpp"
 
+#include <cctype>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -23,6 +24,18 @@ std::string asset_dir() {
 std::string resolve_kite_path(const std::string& name) {
   if (name.find('/') != std::string::npos || std::filesystem::exists(name)) return name;
   return asset_dir() + "/kites/" + name + ".kite";
+}
+
+bool is_asset_name(const std::string& name) {
+  if (name.empty() || name.size() > 64 || name[0] == '.') return false;
+  for (unsigned char c : name) {
+    if (!std::isalnum(c) && c != '.' && c != '_' && c != '-') return false;
+  }
+  return true;
+}
+
+std::string asset_path(const std::string& folder, const std::string& name, const std::string& extension) {
+  return asset_dir() + "/" + folder + "/" + name + extension;
 }
 
 namespace {
@@ -101,6 +114,12 @@ Flight make_flight(const FlyScenario& s, const AeroTable& aero) {
   require(s.segments >= 1 && s.segments <= 5000, "segments must be 1 to 5000");
   require(std::isfinite(s.seconds) && s.seconds > 0.0 && s.seconds <= 1.0e5, "seconds must be in (0, 100000]");
   require(std::isfinite(s.walk_m_s) && s.walk_m_s >= 0.0 && s.walk_m_s <= 10.0, "walk must be 0 to 10 m/s");
+  require(std::isfinite(s.walk_after_s) && s.walk_after_s >= 0.0 && s.walk_after_s <= 1.0e5,
+          "walk-after must be 0 to 100000 s");
+  // The players' bound (FlierModel::max_reel_m_s): a match refuses a faster reel as input.
+  require(std::isfinite(s.reel_m_s) && std::abs(s.reel_m_s) <= FlierModel{}.max_reel_m_s, "reel must be -5 to 5 m/s");
+  require(std::isfinite(s.wind_direction_deg) && std::abs(s.wind_direction_deg) <= 360.0,
+          "direction must be -360 to 360 degrees");
   require(std::isfinite(s.line_diameter_m) && s.line_diameter_m > 0.0 && s.line_diameter_m <= 0.02,
           "line diameter must be in (0, 20] mm");
   require(s.substeps >= 1 && s.substeps <= 64, "substeps must be 1 to 64");

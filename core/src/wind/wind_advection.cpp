@@ -37,7 +37,7 @@ struct Corner {
   float t;
 };
 inline Corner corner(float p, int size) {
-  const float g = std::clamp(p, 0.0f, static_cast<float>(size - 1));
+  const float g = clamp_coordinate(p, 0.0f, static_cast<float>(size - 1));
   const int i = std::max(0, std::min(static_cast<int>(g), size - 2));
   return {i, std::min(i + 1, size - 1), g - static_cast<float>(i)};
 }

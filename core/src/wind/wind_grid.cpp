@@ -159,9 +159,9 @@ namespace {
 // Trilinear interpolation of a staggered component, at continuous index (gx, gy, gz) of its
 // own lattice of size (sx, sy, sz), clamped to it.
 double trilinear(const std::vector<float>& f, int sx, int sy, int sz, double gx, double gy, double gz) {
-  gx = std::clamp(gx, 0.0, static_cast<double>(sx - 1));
-  gy = std::clamp(gy, 0.0, static_cast<double>(sy - 1));
-  gz = std::clamp(gz, 0.0, static_cast<double>(sz - 1));
+  gx = clamp_coordinate(gx, 0.0, static_cast<double>(sx - 1));
+  gy = clamp_coordinate(gy, 0.0, static_cast<double>(sy - 1));
+  gz = clamp_coordinate(gz, 0.0, static_cast<double>(sz - 1));
   const int i = std::min(static_cast<int>(gx), std::max(sx - 2, 0));
   const int j = std::min(static_cast<int>(gy), std::max(sy - 2, 0));
   const int k = std::min(static_cast<int>(gz), std::max(sz - 2, 0));

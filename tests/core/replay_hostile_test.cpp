@@ -1,0 +1,285 @@
+// Crafted replays (issue #34): files whose chunks are rewritten with their checksums fixed up,
+// so that only the reader's and the player's own checks stand between them and the step. Each
+// was a crash, a hang, an allocation of gigabytes or a false "verified" before; each must now be
+// refused with a ReplayError that names the problem, or reported for what it is.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+
+#include "kenka/bots.hpp"
+#include "kenka/replay.hpp"
+#include "tests/fixture.hpp"
+
+namespace kenka {
+namespace {
+
+// The replay's bytes, recorded once for all the tests here: 3 s, a hash every second, a
+// keyframe every second.
+const std::string& recorded() {
+  static const std::string bytes = [] {
+    const std::string path =
+        (std::filesystem::temp_directory_path() / ("kenka-test-hostile-" + std::to_string(::getpid()) + ".kenkarpl"))
+            .string();
+    const MatchConfig c = test::short_match("pocket", {"fighter", "flier"}, 3.0);
+    Match m = make_match(c, test::aero());
+    ReplayWriter w(path, c, "pocket", m.state, 120, 120, 60);
+    while (!m.state.progress.over) {
+      Inputs in;
+      for (int i = 0; i < 2; ++i) in.players.push_back(bot_input(BotKind::Fighter, m.model, m.state, i, BotSettings{}));
+      step(m.model, m.state, in, m.workspace);
+      w.record(in, m.state);
+    }
+    w.finish();
+    std::ifstream f(path, std::ios::binary);
+    std::string b((std::istreambuf_iterator<char>(f)), {});
+    std::filesystem::remove(path);
+    return b;
+  }();
+  return bytes;
+}
+
+// CRC-32 (IEEE 802.3, reflected, polynomial 0xEDB88320) bit by bit: a second method beside the
+// reader's table.
+std::uint32_t crc32_bitwise(const std::string& data) {
+  std::uint32_t crc = 0xFFFFFFFFu;
+  for (unsigned char byte : data) {
+    crc ^= byte;
+    for (int k = 0; k < 8; ++k) crc = (crc >> 1) ^ (0xEDB88320u & (0u - (crc & 1u)));
+  }
+  return ~crc;
+}
+
+struct Chunk {
+  std::uint32_t type;
+  std::string payload;
+};
+enum : std::uint32_t { kHeader = 1, kInputs = 2, kHash = 3, kKeyframe = 4, kEnd = 5 };
+
+std::vector<Chunk> chunks_of(const std::string& b) {
+  std::vector<Chunk> out;
+  for (std::size_t at = 8; at < b.size();) {
+    std::uint32_t type, length;
+    std::memcpy(&type, b.data() + at, 4);
+    std::memcpy(&length, b.data() + at + 4, 4);
+    out.push_back({type, b.substr(at + 8, length)});
+    at += 12 + length;
+  }
+  return out;
+}
+
+std::string file_of(const std::vector<Chunk>& chunks) {
+  std::string b = "KENKARPL";
+  for (const Chunk& c : chunks) {
+    std::string body(8, '\0');
+    const auto length = static_cast<std::uint32_t>(c.payload.size());
+    std::memcpy(body.data(), &c.type, 4);
+    std::memcpy(body.data() + 4, &length, 4);
+    body += c.payload;
+    const std::uint32_t crc = crc32_bitwise(body);
+    b += body;
+    b.append(reinterpret_cast<const char*>(&crc), 4);
+  }
+  return b;
+}
+
+template <class T>
+void put(std::string& s, std::size_t at, T v) {
+  std::memcpy(s.data() + at, &v, sizeof v);
+}
+template <class T>
+T get(const std::string& s, std::size_t at) {
+  T v;
+  std::memcpy(&v, s.data() + at, sizeof v);
+  return v;
+}
+
+// The message of the ReplayError that `f` throws, or "" if none.
+template <class F>
+std::string refusal(F&& f) {
+  try {
+    f();
+  } catch (const ReplayError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+#define EXPECT_REFUSED(expr, words)                                                   \
+  do {                                                                                \
+    const std::string why = refusal([&] { (void)(expr); });                           \
+    EXPECT_NE(why.find(words), std::string::npos) << "refused with: '" << why << "'"; \
+  } while (0)
+
+TEST(ReplayHostile, TheRecordingItselfVerifiesThroughout) {
+  const Replay r = parse_replay(recorded(), "good");
+  const VerifyResult v = verify_replay(r, test::aero());
+  EXPECT_TRUE(v.ok);
+  EXPECT_TRUE(v.complete);
+  EXPECT_EQ(v.hashes_checked, r.hashes.size());
+  EXPECT_EQ(v.keyframes_checked, r.keyframes.size());
+  EXPECT_LE(v.longest_unhashed_ticks, 120u);
+}
+
+TEST(ReplayHostile, AnInputsChunkOfNoPlayersCannotAskForBillionsOfTicks) {
+  std::vector<Chunk> c = chunks_of(recorded());
+  std::string payload(16, '\0');
+  put<std::uint64_t>(payload, 0, 0);
+  put<std::uint32_t>(payload, 8, 0xFFFFFFFFu);  // ticks
+  put<std::uint32_t>(payload, 12, 0);           // players
+  c.insert(c.begin() + 1, Chunk{kInputs, payload});
+  EXPECT_REFUSED(parse_replay(file_of(c), "x"), "inputs for 0 players");
+}
+
+TEST(ReplayHostile, AKeyframeForAnotherTickIsRefusedBySeek) {
+  std::vector<Chunk> c = chunks_of(recorded());
+  // The keyframe chunk's tick says 120; the state inside it is of tick 240.
+  std::string state240;
+  for (const Chunk& k : c)
+    if (k.type == kKeyframe && get<std::uint64_t>(k.payload, 0) == 240) state240 = k.payload.substr(8);
+  ASSERT_FALSE(state240.empty());
+  for (Chunk& k : c) {
+    if (k.type == kKeyframe && get<std::uint64_t>(k.payload, 0) == 120) k.payload = k.payload.substr(0, 8) + state240;
+  }
+  const Replay r = parse_replay(file_of(c), "x");
+  EXPECT_REFUSED(seek_replay(r, test::aero(), 130), "holds the state of tick 240");
+  // Verify compares the keyframe with the state it reached: the keyframe differs.
+  const VerifyResult v = verify_replay(r, test::aero());
+  EXPECT_FALSE(v.ok);
+  EXPECT_EQ(v.first_divergent_tick, 120);
+  EXPECT_EQ(v.divergence, "keyframe");
+}
+
+// A keyframe's state, read, changed and written back: consistent bytes, a state the core
+// never made.
+std::string doctored(const std::function<void(State&)>& change) {
+  std::vector<Chunk> c = chunks_of(recorded());
+  for (Chunk& k : c) {
+    if (k.type != kKeyframe || get<std::uint64_t>(k.payload, 0) != 120) continue;
+    State s = deserialize_state(k.payload.substr(16), "kf");
+    change(s);
+    const std::string bytes = serialize_state(s);
+    std::string p(16, '\0');
+    put<std::uint64_t>(p, 0, 120);
+    put<std::uint64_t>(p, 8, bytes.size());
+    k.payload = p + bytes;
+  }
+  return file_of(c);
+}
+
+TEST(ReplayHostile, KeyframesTheMatchCouldNotHaveReachedAreRefusedBeforeTheyAreStepped) {
+  const struct {
+    const char* what;
+    std::function<void(State&)> change;
+    const char* words;
+  } cases[] = {
+      {"a NaN in the wind", [](State& s) { s.wind.u[7] = std::nanf(""); }, "wind: a velocity or pressure"},
+      {"the wind cut short", [](State& s) { s.wind.w.resize(10); }, "wind: its arrays are not the sizes"},
+      {"a flier too many", [](State& s) { s.fliers.push_back(s.fliers[0]); }, "3 fliers where the match has 2"},
+      {"a tail lost", [](State& s) { s.fliers[0].tails.pop_back(); }, "tails where its kite has"},
+      {"a kite at infinity", [](State& s) { s.fliers[1].kite.x.z() = INFINITY; }, "flier 1: a position"},
+      {"a crossing on a line that is not there",
+       [](State& s) {
+         s.contacts.hooks.push_back(Hook{0, 0, 7, 0, 1.0, 1.0, 1, 0});
+       },
+       "a crossing names no line"},
+      {"a player out of the arena", [](State& s) { s.players[0].x.x() = -500.0; }, "player 0: outside the arena"},
+      {"a score for three", [](State& s) { s.progress.score.resize(3); }, "a score for another number"},
+      {"a line of one node",
+       [](State& s) {
+         ChainState& l = s.fliers[0].line;
+         l.x.resize(1), l.v.resize(1), l.material_m.resize(1), l.rest_m.clear(), l.tension_n.clear();
+       },
+       "line: fewer than 2 nodes"},
+  };
+  for (const auto& k : cases) {
+    const Replay r = parse_replay(doctored(k.change), k.what);
+    EXPECT_REFUSED(seek_replay(r, test::aero(), 121), k.words);
+  }
+}
+
+TEST(ReplayHostile, AFileWithoutHashesIsNotVerified) {
+  std::vector<Chunk> c = chunks_of(recorded()), kept;
+  for (const Chunk& k : c)
+    if (k.type != kHash) kept.push_back(k);
+  const VerifyResult v = verify_replay(parse_replay(file_of(kept), "x"), test::aero());
+  EXPECT_TRUE(v.ok);         // nothing differs ...
+  EXPECT_FALSE(v.complete);  // ... but nothing says it is the same match
+  EXPECT_EQ(v.hashes_checked, 0u);
+}
+
+TEST(ReplayHostile, HashesForTicksPastTheEndOrTwiceAreRefused) {
+  std::vector<Chunk> c = chunks_of(recorded());
+  std::string late(16, '\0');
+  put<std::uint64_t>(late, 0, 1ull << 62);
+  std::vector<Chunk> past = c;
+  past.insert(past.begin() + 2, Chunk{kHash, late});
+  EXPECT_REFUSED(parse_replay(file_of(past), "x"), "past the inputs' end");
+  std::vector<Chunk> twice = c;
+  for (std::size_t i = 0; i < twice.size(); ++i) {
+    if (twice[i].type == kHash) {
+      twice.insert(twice.begin() + static_cast<long>(i) + 1, twice[i]);
+      break;
+    }
+  }
+  EXPECT_REFUSED(parse_replay(file_of(twice), "x"), "a second state hash for tick 0");
+}
+
+// The header's config, rewritten.
+std::string with_config(const std::string& from, const std::string& to) {
+  std::vector<Chunk> c = chunks_of(recorded());
+  std::string& h = c[0].payload;
+  const std::size_t build_len = get<std::uint64_t>(h, 4);
+  const std::size_t at = 12 + build_len;
+  std::string text = h.substr(at + 8);
+  const std::size_t where = text.find(from);
+  EXPECT_NE(where, std::string::npos) << from;
+  if (where != std::string::npos) {
+    // A `from` that ends in a space stands for its whole line.
+    const std::size_t end = from.back() == ' ' ? text.find('\n', where) : where + from.size();
+    text.replace(where, end - where, to);
+  }
+  std::string p = h.substr(0, at);
+  std::string len(8, '\0');
+  put<std::uint64_t>(len, 0, text.size());
+  h = p + len + text;
+  return file_of(c);
+}
+
+TEST(ReplayHostile, TheConfigNamesAssetsOnlyFromTheAssetFolder) {
+  for (const char* arena : {"../../../../etc/passwd", "/etc/passwd", "/dev/zero", ".hidden"}) {
+    const Replay r = parse_replay(with_config("arena pocket", std::string("arena ") + arena), "x");
+    const std::string why = refusal([&] { verify_replay(r, test::aero()); });
+    EXPECT_NE(why.find("is not an asset's name"), std::string::npos) << why;
+    EXPECT_EQ(why.find("root:"), std::string::npos) << why;  // nothing of the file
+  }
+  const Replay r = parse_replay(with_config("|rectangle|", "|../kites/rectangle|"), "x");
+  EXPECT_REFUSED(verify_replay(r, test::aero()), "the kite '../kites/rectangle' is not an asset's name");
+}
+
+TEST(ReplayHostile, AbsurdConfigValuesAreRefusedNamingTheLine) {
+  const struct {
+    const char* from;
+    const char* to;
+    const char* words;
+  } cases[] = {
+      {"grid ", "grid 4096 4096 4096", "a grid's cells 4096 is out of range"},
+      {"grid ", "grid 1000 1000 1000", "4 million in all"},
+      {"tick ", "tick nan 2", "the tick (s) 'nan' is not a finite number"},
+      {"tick ", "tick 0.008 2 3", "'tick' takes 2 values, got 3"},
+      {"seed ", "seed -1", "the seed is not a 64-bit number"},
+      {"wind ", "wind 1e300 0 0 0 10", "the wind speed (m/s) 1.0000000000000001e+300 is out of range"},
+      {"kenka-match 1", "kenka-match 1\nkenka-match 1", "a second 'kenka-match'"},
+      {"kenka-match 1", "kenka-match 1\nunknown 3", "unknown key 'unknown'"},
+  };
+  for (const auto& k : cases) {
+    const std::string file = with_config(k.from, k.to);
+    const std::string why = refusal([&] { verify_replay(parse_replay(file, "x"), test::aero()); });
+    EXPECT_NE(why.find(k.words), std::string::npos) << k.to << ": '" << why << "'";
+  }
+}
+
+}  // namespace
+}  // namespace kenka
