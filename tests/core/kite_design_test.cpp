@@ -50,6 +50,9 @@ TEST(KiteDesign, RefusesWhatNoKiteCouldBe) {
   EXPECT_EQ(error_of(huge + "\nsail_density 0.1\nbridle 0 0 0.1\n"),
             "k.kite:2: an outline of 5000 points; at most 4096");
   EXPECT_EQ(error_of(std::string(kGood) + "outline 0 0 1 0 0 1\n"), "k.kite:5: a second 'outline' (a design has one)");
+  // A name is printed to terminals: no escapes in it.
+  EXPECT_EQ(error_of(std::string(kGood) + "name \x1b]0;owned\x07\n"),
+            "k.kite:5: a name holds a control character: '\\x1b]0;owned\\x07'");
 }
 
 TEST(KiteDesign, ShippedDesignsLoad) {

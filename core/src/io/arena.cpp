@@ -69,7 +69,7 @@ Arena parse_arena(const std::string& text, const std::string& source) {
     auto positive = [&](std::size_t i, const char* what) { return r.positive(i, what); };
     if (k == "name") {
       expect(1);
-      a.name = t[1];
+      a.name = r.name(1);
     } else if (k == "size") {
       expect(3);
       a.size_m =

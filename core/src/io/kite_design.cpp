@@ -80,7 +80,7 @@ KiteDesign parse_kite_design(const std::string& text, const std::string& source)
     };
     if (k == "name") {
       expect(1, 1);
-      d.name = t[1];
+      d.name = r.name(1);
     } else if (k == "outline") {
       if (args < 6 || args % 2 != 0) fail(source, n, "'outline' takes x y pairs, at least 3 points");
       if (have_outline) fail(source, n, "a second 'outline' (a design has one)");

@@ -110,6 +110,15 @@ int Record::integer(std::size_t i, const std::string& what) const {
   return parse_int(token(i), source_, line_.number, what);
 }
 
+const std::string& Record::name(std::size_t i) const {
+  const std::string& n = token(i);
+  if (n.size() > 64) fail("a name is at most 64 bytes");
+  for (unsigned char c : n) {
+    if (c < 0x20 || c == 0x7f) fail("a name holds a control character: '" + shown(n) + "'");
+  }
+  return n;
+}
+
 void Record::fail(const std::string& message) const {
   detail::fail(source_, line_.number, message);
 }

@@ -42,6 +42,8 @@ class Record {
   // A number in [lo, hi]: fails "what must be lo to hi, got TOKEN" otherwise.
   double in_range(std::size_t i, const std::string& what, double lo, double hi) const;
   int integer(std::size_t i, const std::string& what) const;
+  // A name: 1 to 64 bytes, no control characters (it is printed to terminals and logs).
+  const std::string& name(std::size_t i) const;
   [[noreturn]] void fail(const std::string& message) const;
 
  private:
