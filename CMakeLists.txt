@@ -10,6 +10,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(KENKA_WERROR "Treat warnings as errors" ON)
 option(KENKA_BUILD_TESTS "Build the tests" ON)
 option(KENKA_BUILD_BENCH "Build the benchmarks" ON)
+option(KENKA_FUZZ "Build the libFuzzer harnesses (clang; the fuzz preset)" OFF)
 
 # Determinism: no fused multiply-add contraction, no fast-math, anywhere. -fno-math-errno
 # changes no value: sqrt of a negative is NaN either way, it only need not set errno, which lets
@@ -85,4 +86,8 @@ if(KENKA_BUILD_TESTS)
 endif()
 if(KENKA_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+# The libFuzzer harnesses of the decoders (issue #34; tests/fuzz/README.md, scripts/fuzz.sh).
+if(KENKA_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()

@@ -19,6 +19,7 @@ packages=(
   libcivetweb-dev        # client/web: HTTP and WebSocket for the browser (spectators, the player's view)
   python3 python3-venv   # tests/net: the Python DDS peer (its cyclonedds package comes from PyPI)
   libegl-dev libopengl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri  # client/render: EGL, OpenGL 3.3, llvmpipe
+  clang libclang-rt-14-dev  # tests/fuzz: libFuzzer harnesses (issue #34)
 )
 
 # Wanted but not needed: the tests that use them skip, saying so, where they cannot be installed.

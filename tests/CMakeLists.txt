@@ -87,6 +87,10 @@ add_test(NAME cli.match COMMAND ${CMAKE_COMMAND} -DKENKA=$<TARGET_FILE:kenka> -P
 add_test(NAME cli.hostile COMMAND ${CMAKE_COMMAND} -DKENKA=$<TARGET_FILE:kenka> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/hostile_cli
   -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/hostile_cli.cmake)
 set_tests_properties(cli.hostile PROPERTIES ENVIRONMENT "KENKA_ASSETS=${PROJECT_SOURCE_DIR}/assets")
+# The fuzz corpus's seeds and regression files through the commands that read them (issue #34).
+add_test(NAME cli.corpus COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/corpus_cli.sh $<TARGET_FILE:kenka>
+  ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus ${CMAKE_CURRENT_BINARY_DIR}/corpus_cli)
+set_tests_properties(cli.corpus PROPERTIES ENVIRONMENT "KENKA_ASSETS=${PROJECT_SOURCE_DIR}/assets" TIMEOUT 1200)
 add_test(NAME cli.replay COMMAND ${CMAKE_COMMAND} -DKENKA=$<TARGET_FILE:kenka> -DWORK=${CMAKE_CURRENT_BINARY_DIR}
   -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/replay_cli.cmake)
 # The golden replays (made by scripts/make-golden-replays.sh): the headless match replay tests.

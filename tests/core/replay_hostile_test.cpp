@@ -200,6 +200,14 @@ TEST(ReplayHostile, KeyframesTheMatchCouldNotHaveReachedAreRefusedBeforeTheyAreS
   }
 }
 
+// Found by the keyframe harness (tests/fuzz/crashes/keyframe/empty-wind): a keyframe whose wind
+// arrays are empty handed memcpy an empty vector's null data() (UB, reported by UBSan).
+TEST(ReplayHostile, AKeyframeOfEmptyArraysNeverHandsMemcpyANullPointer) {
+  std::string bytes(16, '\0');
+  bytes[0] = 1;  // tick 1, then a wind of no u, and the data ends
+  EXPECT_REFUSED(deserialize_state(bytes, "kf"), "kf: byte 16: the data ends early");
+}
+
 TEST(ReplayHostile, AFileWithoutHashesIsNotVerified) {
   std::vector<Chunk> c = chunks_of(recorded()), kept;
   for (const Chunk& k : c)

@@ -16,7 +16,9 @@ namespace kenka::detail {
 
 struct BinaryOut {
   std::string b;
-  void raw(const void* p, std::size_t n) { b.append(static_cast<const char*>(p), n); }
+  void raw(const void* p, std::size_t n) {
+    if (n != 0) b.append(static_cast<const char*>(p), n);
+  }
   void u8(std::uint8_t v) { raw(&v, 1); }
   void u32(std::uint32_t v) { raw(&v, 4); }
   void i32(std::int32_t v) { raw(&v, 4); }
@@ -51,6 +53,7 @@ struct BinaryIn {
   [[noreturn]] void fail(const std::string& what) const;
   void raw(void* p, std::size_t n) {
     if (b.size() - at < n) fail("the data ends early");
+    if (n == 0) return;  // an empty vector's data() may be null, which memcpy must not be given
     std::memcpy(p, b.data() + at, n);
     at += n;
   }

@@ -303,7 +303,7 @@ __attribute__((target("avx2"))) inline __m256 near_x(const float* row, NearRow e
 // is back's lane mask (0xFF all lanes back, 0 none), so a uniform block reads two rows, not three
 // (and the grid's first and last rows, where the clamp makes it uniform, no row outside).
 template <Lanes kX>
-__attribute__((target("avx2"))) [[gnu::always_inline]] inline __m256 near_xy(const float* row, int sx, NearRow ends,
+[[gnu::always_inline]] __attribute__((target("avx2"))) inline __m256 near_xy(const float* row, int sx, NearRow ends,
                                                                              __m256 xback, __m256 tx, __m256 back,
                                                                              int bits, __m256 ty) {
   if (bits == 0xFF) return lerp8(near_x<kX>(row - sx, ends, xback, tx), near_x<kX>(row, ends, xback, tx), ty);
@@ -353,7 +353,7 @@ __attribute__((target("avx2"))) inline NearAxis near_axis(__m256 g, int size, __
 
 // The trilinear read of sample8_near once the lanes' corners are known, with x's lanes all kX.
 template <Lanes kX>
-__attribute__((target("avx2"))) [[gnu::always_inline]] inline __m256 near_block(const float* row, int sx, int sxy,
+[[gnu::always_inline]] __attribute__((target("avx2"))) inline __m256 near_block(const float* row, int sx, int sxy,
                                                                                 NearRow ends, const NearAxis& x,
                                                                                 const NearAxis& y, int ybits,
                                                                                 const NearAxis& z, int zbits) {
@@ -380,7 +380,7 @@ __attribute__((target("avx2"))) [[gnu::always_inline]] inline __m256 near_block(
 // its row. kClampX (kClampYZ): the block holds the row's first or last face (the row is the
 // lattice's first or last along y or z); elsewhere the clamps are left out (near_axis).
 template <bool kClampX, bool kClampYZ>
-__attribute__((target("avx2"))) [[gnu::always_inline]] inline bool sample8_near(const Lattice& L, __m256 qx, __m256 qy,
+[[gnu::always_inline]] __attribute__((target("avx2"))) inline bool sample8_near(const Lattice& L, __m256 qx, __m256 qy,
                                                                                 __m256 qz, int i0, int j, int k,
                                                                                 float* out) {
   // The faces' own indices as floats (exact: a lattice is far smaller than 2^24).

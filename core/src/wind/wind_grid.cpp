@@ -227,7 +227,7 @@ __attribute__((target("avx2"))) inline void row_pairs4(const float* f, const int
 // so that what two components' reads share (v's and w's x, shifted half a cell, on lattices of
 // the same width; u's and w's y; u's and v's z) is clamped and split once: a fifth fewer
 // instructions for the points' sampling.
-__attribute__((target("avx2"))) [[gnu::always_inline]] inline __m256d trilinear4(const float* f, int sx, int sy, int sz,
+[[gnu::always_inline]] __attribute__((target("avx2"))) inline __m256d trilinear4(const float* f, int sx, int sy, int sz,
                                                                                  __m256d gx, __m256d gy, __m256d gz) {
   gx = clamp4(gx, sx);
   gy = clamp4(gy, sy);
