@@ -176,6 +176,11 @@ TEST(ReplayHostile, KeyframesTheMatchCouldNotHaveReachedAreRefusedBeforeTheyAreS
     const char* words;
   } cases[] = {
       {"a NaN in the wind", [](State& s) { s.wind.u[7] = std::nanf(""); }, "wind: a velocity or pressure"},
+      // Found by the keyframe harness: finite, and the step hung on it.
+      {"a wind of 3e10 m/s", [](State& s) { s.wind.u[7] = 3.3e10f; }, "wind: faster than 200 m/s"},
+      {"a pressure of 4e15", [](State& s) { s.wind.pressure[3] = 4e15f; }, "wind: a pressure beyond any"},
+      {"a kite beyond the world", [](State& s) { s.fliers[0].kite.x.x() = 1e300; },
+       "a position beyond the world's limit"},
       {"the wind cut short", [](State& s) { s.wind.w.resize(10); }, "wind: its arrays are not the sizes"},
       {"a flier too many", [](State& s) { s.fliers.push_back(s.fliers[0]); }, "3 fliers where the match has 2"},
       {"a tail lost", [](State& s) { s.fliers[0].tails.pop_back(); }, "tails where its kite has"},

@@ -1,5 +1,6 @@
 #include "kenka/state_check.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -8,6 +9,26 @@
 namespace kenka {
 
 namespace {
+
+// Finite is not enough: a keyframe's wind of 3e10 m/s (found by the keyframe harness) passed
+// as finite and hung the step. Bounds far beyond any state a match makes:
+// the highest gust recorded, 113 m/s (WMO, Barrow Island, 1996), and the speed of sound, 343 m/s.
+constexpr float kMostWind_m_s = 200.0f;
+constexpr double kMostSpeed_m_s = 343.0;
+// The wind's pressure is kept as p dt / rho, a velocity potential (m^2/s): 200 m/s across the
+// largest arena, 10 km, is 2e6. A keyframe's 4e15 hung the projection that starts from it.
+constexpr float kMostPotential_m2_s = 1e7f;
+
+bool within(const std::vector<float>& f, float most) {
+  for (float x : f)
+    if (!(std::abs(x) <= most)) return false;
+  return true;
+}
+bool nodes_within(const std::vector<Vec3>& x, double most) {
+  for (const Vec3& p : x)
+    if (!(p.cwiseAbs().maxCoeff() <= most)) return false;
+  return true;
+}
 
 bool finite_floats(const std::vector<float>& f) {
   for (float x : f)
@@ -35,6 +56,9 @@ std::string wind_problem(const Model& model, const WindGridState& w) {
   }
   if (!finite_floats(w.u) || !finite_floats(w.v) || !finite_floats(w.w) || !finite_floats(w.pressure))
     return "wind: a velocity or pressure that is not finite";
+  if (!within(w.u, kMostWind_m_s) || !within(w.v, kMostWind_m_s) || !within(w.w, kMostWind_m_s))
+    return "wind: faster than 200 m/s";
+  if (!within(w.pressure, kMostPotential_m2_s)) return "wind: a pressure beyond any the wind could make";
   if (!std::isfinite(w.time_s) || w.time_s < 0.0) return "wind: its clock is not a time";
   return "";
 }
@@ -54,6 +78,15 @@ std::string chain_problem(const ChainState& c, bool may_be_empty) {
 
 std::string flier_problem(const Model& model, const FlierModel& fm, const FlierState& f, std::size_t fliers) {
   if (!detail::flier_finite(f)) return "a position, velocity or orientation that is not finite";
+  // Inside the world the model bounds hand targets to, and slower than sound.
+  const double far = model.world_limit_m;
+  const auto chain_ok = [&](const ChainState& c) {
+    return nodes_within(c.x, far) && nodes_within(c.v, kMostSpeed_m_s);
+  };
+  if (!(f.kite.x.cwiseAbs().maxCoeff() <= far) || !(f.hand.cwiseAbs().maxCoeff() <= far) ||
+      !(f.kite.v.cwiseAbs().maxCoeff() <= kMostSpeed_m_s) || !(f.hand_v.cwiseAbs().maxCoeff() <= kMostSpeed_m_s) ||
+      !chain_ok(f.line) || !chain_ok(f.remnant) || !std::all_of(f.tails.begin(), f.tails.end(), chain_ok))
+    return "a position beyond the world's limit or a speed beyond sound's";
   if (std::abs(f.kite.q.norm() - 1.0) > 1e-6) return "the kite's orientation is not a unit quaternion";
   if (!std::isfinite(f.kite.spar_load_n) || !(f.kite.span_ratio > 0.0 && f.kite.span_ratio <= 2.0))
     return "the kite's spar load or span ratio is out of range";
