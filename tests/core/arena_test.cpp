@@ -108,16 +108,21 @@ TEST(Arena, RefusesWhatNoMatchCouldBeFlownIn) {
             "trees, terrain)");
 }
 
-// 3000 buildings away from the players cost a match next to nothing: the ground's collision
-// world takes only those a player could reach this tick (the same tick's players move alike
-// with them all; ground_players.cpp).
-TEST(Arena, FarBuildingsDoNotSlowThePlayersOrMoveThem) {
+// The ground's collision world takes only the buildings a player could reach this tick
+// (ground_players.cpp; what that saves is in bench/RESULTS.md, "Hostile input"): 3000 far ones
+// leave the players exactly where they were, and one in a player's way still stops it.
+TEST(Arena, FarBuildingsLeaveThePlayersAloneAndANearOneStillStopsThem) {
   Match plain = make_match(test::short_match("meadow", {"fighter", "flier"}, 1.0, 1.0), test::aero());
   Match built = plain;
   for (int i = 0; i < 3000; ++i) {
     const Vec2 lo(120.0 + (i % 60) * 1.2, 20.0 + (i / 60) * 1.2);
     built.model.ground_players.obstacles.push_back({lo, lo + Vec2(1.0, 1.0)});
   }
+  // A wall 0.4 m behind player 0's back (it walks back, -x, 0.5 m in these 60 ticks).
+  const Vec2 start = plain.state.players[0].x;
+  const double wall_x = start.x() - 0.4;
+  built.model.ground_players.obstacles.push_back({Vec2(wall_x - 2.0, start.y() - 2.0), Vec2(wall_x, start.y() + 2.0)});
+  const double radius = built.model.ground_players.players[0].radius_m;
   for (int t = 0; t < 60; ++t) {
     Inputs in;
     in.players.resize(2);
@@ -125,7 +130,9 @@ TEST(Arena, FarBuildingsDoNotSlowThePlayersOrMoveThem) {
     step(plain.model, plain.state, in, plain.workspace);
     step(built.model, built.state, in, built.workspace);
   }
-  for (int i = 0; i < 2; ++i) EXPECT_EQ(plain.state.players[i].x, built.state.players[i].x);
+  EXPECT_EQ(plain.state.players[1].x, built.state.players[1].x);
+  EXPECT_LT(plain.state.players[0].x.x(), wall_x + radius - 0.05);  // without the wall: past it
+  EXPECT_GT(built.state.players[0].x.x(), wall_x + radius - 0.02);  // with it: held at its face
 }
 
 TEST(Arena, AKiteInTheTownsLeeFliesLowerThanInTheOpenField) {

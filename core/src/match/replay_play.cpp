@@ -1,7 +1,5 @@
 // A replay played again: its match rebuilt from the config and stepped with the recorded inputs,
 // to verify its hashes and keyframes or to reach a tick.
-#include <algorithm>
-
 #include "kenka/replay.hpp"
 #include "kenka/state_check.hpp"
 
