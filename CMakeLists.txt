@@ -34,6 +34,9 @@ find_package(box2d 2.4 REQUIRED)
 find_package(CycloneDDS 0.10 REQUIRED)
 # JSON written by the commands (--json): nlohmann-json, header-only.
 find_package(nlohmann_json 3 REQUIRED)
+# Replays (issue #34): zstd compresses their inputs and keyframes, each keyframe a delta against
+# the one before (its prefix mode); Debian's libzstd-dev ships a CMake config.
+find_package(zstd 1.4 REQUIRED CONFIG)
 # The browser's HTTP and WebSocket: civetweb. Found by its header and library, not by its
 # package config: Debian's names /usr/bin/civetweb, which comes in the separate `civetweb`
 # package (the stand-alone server), and fails without it.

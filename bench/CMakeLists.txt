@@ -22,3 +22,10 @@ target_link_libraries(kenka_render_bench PRIVATE kenka_render benchmark::benchma
 add_executable(kenka_trust_bench trust_bench.cpp)
 target_link_libraries(kenka_trust_bench PRIVATE kenka_protocol benchmark::benchmark_main)
 target_compile_definitions(kenka_trust_bench PRIVATE KENKA_BENCH_ASSET_DIR="${PROJECT_SOURCE_DIR}/assets")
+
+# Replays that scale (issue #34): the standard match recorded, its bytes against version 1's,
+# and `kenka replay verify` on it as a child process (time, peak memory).
+add_executable(kenka_replay_bench replay_bench.cpp)
+target_link_libraries(kenka_replay_bench PRIVATE kenka_core)
+target_compile_definitions(kenka_replay_bench PRIVATE KENKA_BENCH_ASSET_DIR="${PROJECT_SOURCE_DIR}/assets"
+                           KENKA_BENCH_CLI="$<TARGET_FILE:kenka>")

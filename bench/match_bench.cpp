@@ -142,6 +142,7 @@ void BM_ReplayedMatch(benchmark::State& bench) {
   }
   const kenka::AeroTable aero = kenka::AeroTable::load(kenka::asset_dir() + "/aero/flat_kite.aero");
   const kenka::Replay replay = kenka::read_replay(path);
+  const std::vector<kenka::Inputs> inputs = kenka::read_contents(replay).inputs;  // in memory: no reads in the timing
   std::int64_t refined = 0;
   std::vector<double> tick_ms;
   kenka::StageProfile profile;
@@ -153,7 +154,7 @@ void BM_ReplayedMatch(benchmark::State& bench) {
     m.model.wind.run_ahead = false;
     m.workspace.set_profile(&profile);
     bench.ResumeTiming();
-    for (const kenka::Inputs& in : replay.inputs) {
+    for (const kenka::Inputs& in : inputs) {
       const double t0 = now_s();
       refined += kenka::step(m.model, m.state, in, m.workspace).refined_ticks > 0 ? 1 : 0;
       tick_ms.push_back(1e3 * (now_s() - t0));
@@ -166,7 +167,7 @@ void BM_ReplayedMatch(benchmark::State& bench) {
   bench.counters["tick_max_ms"] = tick_ms.back();
   bench.counters["ticks_over_8ms"] =
       static_cast<double>(tick_ms.end() - std::upper_bound(tick_ms.begin(), tick_ms.end(), 1e3 / 120.0));
-  const double seconds = static_cast<double>(replay.inputs.size()) * kenka::seek_replay(replay, aero, 0).model.dt_s;
+  const double seconds = static_cast<double>(replay.ticks) * kenka::seek_replay(replay, aero, 0).model.dt_s;
   bench.counters["sim_s"] = seconds;
   bench.counters["ms_per_sim_s"] =
       benchmark::Counter(seconds / 1e3, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);

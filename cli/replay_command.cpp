@@ -1,4 +1,8 @@
 // kenka replay: what a replay holds, whether it still plays the same, and the match at a tick.
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
 #include <cinttypes>
 #include <cstdio>
 
@@ -79,9 +83,14 @@ int replay_command(const std::vector<std::string>& argv) {
       std::printf("replay %s: version %u, %" PRIu64 " bytes in %d chunks\n", path.c_str(), r.version, r.bytes,
                   r.chunks);
       std::printf("  build      %s%s\n", r.build.c_str(), r.build == build_id() ? " (this build)" : "");
-      std::printf("  length     %zu ticks (%.2f s), %zu hashes, %zu keyframes%s\n", r.inputs.size(),
-                  r.inputs.size() / 120.0, r.hashes.size(), r.keyframes.size(),
-                  r.finished ? "" : " (unfinished: no end mark)");
+      std::printf("  length     %" PRIu64 " ticks (%.2f s), %zu hashes, %zu keyframes%s\n", r.ticks, r.ticks / 120.0,
+                  r.hashes.size(), r.keyframes.size(), r.finished ? "" : " (unfinished: no end mark)");
+      std::size_t deltas = 0;
+      for (const auto& [tick, k] : r.keyframes) deltas += k.delta ? 1 : 0;
+      const double minutes = std::max(r.ticks / 7200.0, 1.0 / 7200.0);
+      std::printf("  bytes      inputs %.2f MB, keyframes %.2f MB (%zu whole, %zu deltas), %.2f MB a minute of match\n",
+                  r.input_bytes / 1e6, r.keyframe_bytes / 1e6, r.keyframes.size() - deltas, deltas,
+                  r.bytes / 1e6 / minutes);
       std::printf("  config\n");
       std::string line;
       for (char ch : r.config_text) {
@@ -96,7 +105,19 @@ int replay_command(const std::vector<std::string>& argv) {
     }
     const AeroTable aero = AeroTable::load(asset_dir() + "/aero/flat_kite.aero");
     if (action == "verify") {
-      const VerifyResult v = verify_replay(r, aero);
+      // An hour's match takes minutes to play again: where a person watches, a line that
+      // says how far it is.
+      const bool tty = ::isatty(2);
+      const auto t0 = std::chrono::steady_clock::now();
+      const auto progress = [&](std::uint64_t tick, std::uint64_t ticks) {
+        if (!tty || tick % 1200 != 0) return;
+        const double spent = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        const double done = static_cast<double>(tick) / static_cast<double>(std::max<std::uint64_t>(ticks, 1));
+        std::fprintf(stderr, "\r\033[Kverifying: %.0f of %.0f s of match, %.0f s left", tick / 120.0, ticks / 120.0,
+                     done > 0 ? spent * (1 - done) / done : 0.0);
+      };
+      const VerifyResult v = verify_replay(r, aero, progress);
+      if (tty) std::fputs("\r\033[K", stderr);
       if (!v.note.empty()) std::printf("note: %s\n", v.note.c_str());
       if (!r.finished) std::printf("note: the recording has no end mark (it was cut short); verifying what is there\n");
       if (v.engine_errors > 0)

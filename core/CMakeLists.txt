@@ -30,13 +30,16 @@ add_library(kenka_core
   src/io/arena.cpp
   src/io/binary_codec.cpp
   src/io/height_map.cpp
+  src/io/keyframe_planes.cpp
   src/io/kite_design.cpp
   src/io/match_config_text.cpp
   src/io/output_file.cpp
   src/io/regular_file.cpp
   src/io/replay.cpp
+  src/io/replay_reader.cpp
   src/io/state_codec.cpp
   src/io/text_file.cpp
+  src/io/zstd_frame.cpp
   src/match/bots.cpp
   src/match/match.cpp
   src/match/replay_play.cpp
@@ -61,6 +64,13 @@ add_library(kenka_core
   src/wind/wind_viscosity.cpp
 )
 target_include_directories(kenka_core PUBLIC include PRIVATE src)
-target_link_libraries(kenka_core PUBLIC Eigen3::Eigen Threads::Threads PRIVATE fcl box2d::box2d)
+target_link_libraries(kenka_core PUBLIC Eigen3::Eigen Threads::Threads PRIVATE fcl box2d::box2d zstd::libzstd_shared)
 target_compile_definitions(kenka_core PRIVATE KENKA_ASSET_DIR="${KENKA_ASSET_DIR}")
 set_source_files_properties(src/io/replay.cpp PROPERTIES COMPILE_DEFINITIONS "KENKA_BUILD_ID=\"${KENKA_BUILD_ID}\"")
+if(KENKA_FUZZ)
+  # clang 14's AddressSanitizer and UBSan take tens of minutes on the advection's inlined AVX2
+  # kernels (25 min for this one file, against 13 s with coverage alone), which kept the
+  # harnesses out of CI. The advection is no decoder: here it keeps libFuzzer's coverage and
+  # loses the sanitizers, which the gcc ASan + UBSan suite (the asan preset) still runs it under.
+  set_source_files_properties(src/wind/wind_advection.cpp PROPERTIES COMPILE_OPTIONS "-fno-sanitize=address,undefined")
+endif()

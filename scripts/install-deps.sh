@@ -14,6 +14,7 @@ packages=(
   libbox2d-dev           # core/: the players on the ground
   nlohmann-json3-dev     # cli/, server/: the commands' --json output and the host's log
   cyclonedds-dev cyclonedds-tools  # protocol/, server/, client/: the network (C API, idlc)
+  libzstd-dev            # core/: replays' inputs and keyframes compressed (issue #34)
   libsodium-dev          # protocol/: keys, signatures and MACs on the network (issue #33)
   libssl-dev             # cli/: the secure mode's match authority, kenka certs (issue #33)
   libcivetweb-dev        # client/web: HTTP and WebSocket for the browser (spectators, the player's view)

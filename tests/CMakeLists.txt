@@ -13,6 +13,7 @@ add_executable(kenka_core_tests
   core/flight_test.cpp
   core/height_map_test.cpp
   core/integrate_test.cpp
+  core/keyframe_planes_test.cpp
   core/kite_design_test.cpp
   core/kite_model_test.cpp
   core/line_contacts_test.cpp
@@ -38,10 +39,11 @@ add_executable(kenka_core_tests
   core/wind_multigrid_test.cpp
   core/wind_projection_test.cpp
   core/wind_viscosity_test.cpp
+  core/zstd_frame_test.cpp
 )
 # The repository's root ("tests/fixture.hpp") and the core's private headers ("step/stages.hpp").
 target_include_directories(kenka_core_tests PRIVATE ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/core/src)
-target_link_libraries(kenka_core_tests PRIVATE kenka_core fcl GTest::gtest_main)
+target_link_libraries(kenka_core_tests PRIVATE kenka_core fcl zstd::libzstd_shared GTest::gtest_main)
 target_compile_definitions(kenka_core_tests PRIVATE KENKA_TEST_ASSET_DIR="${PROJECT_SOURCE_DIR}/assets"
   KENKA_TEST_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 gtest_discover_tests(kenka_core_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "KENKA_ASSETS=${PROJECT_SOURCE_DIR}/assets")
@@ -87,6 +89,18 @@ add_test(NAME cli.match COMMAND ${CMAKE_COMMAND} -DKENKA=$<TARGET_FILE:kenka> -P
 add_test(NAME cli.hostile COMMAND ${CMAKE_COMMAND} -DKENKA=$<TARGET_FILE:kenka> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/hostile_cli
   -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/hostile_cli.cmake)
 set_tests_properties(cli.hostile PROPERTIES ENVIRONMENT "KENKA_ASSETS=${PROJECT_SOURCE_DIR}/assets")
+# The fuzz corpus's seed tool (not a harness: a plain program; tests/fuzz/README.md): writes
+# tests/fuzz/corpus/ from real files and recordings.
+add_executable(kenka_fuzz_seeds fuzz/make_seeds.cpp)
+target_include_directories(kenka_fuzz_seeds PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(kenka_fuzz_seeds PRIVATE KENKA_FUZZ_ASSETS="${PROJECT_SOURCE_DIR}/assets"
+                                                    KENKA_FUZZ_SOURCE="${PROJECT_SOURCE_DIR}")
+target_link_libraries(kenka_fuzz_seeds PRIVATE kenka_protocol kenka_core)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  # GCC 12 at -O3 reports false -Warray-bounds and -Wstringop-overread inside std::vector::insert (cdr_support.hpp's
+  # copy of a sample's bytes), as it does -Wrestrict (the top CMakeLists.txt).
+  target_compile_options(kenka_fuzz_seeds PRIVATE -Wno-array-bounds -Wno-stringop-overread)
+endif()
 # The fuzz corpus's seeds and regression files through the commands that read them (issue #34).
 add_test(NAME cli.corpus COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/corpus_cli.sh $<TARGET_FILE:kenka>
   ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus ${CMAKE_CURRENT_BINARY_DIR}/corpus_cli)

@@ -14,21 +14,23 @@ namespace kenka::render {
 RenderResult render_replay(const Replay& replay, const AeroTable& aero, const std::string& out_path,
                            const RenderSettings& s, const std::function<void(const RenderProgress&)>& progress) {
   using Clock = std::chrono::steady_clock;
-  Match m = seek_replay(replay, aero, 0);
-  const double dt = m.model.dt_s;
+  std::string arena_ref;
+  const double dt = config_from_text(replay.config_text, "replay config", arena_ref).dt_s;
   // In seconds before any cast: --from 1e20 is no tick (its cast wrapped and rendered it all).
-  const double length_s = static_cast<double>(replay.inputs.size()) * dt;
+  const double length_s = static_cast<double>(replay.ticks) * dt;
   if (!(s.from_s < length_s)) {
     char why[160];
     std::snprintf(why, sizeof why, "nothing to render: --from %g s is at or past the replay's end (%.2f s)", s.from_s,
                   length_s);
     throw std::invalid_argument(why);
   }
-  const auto end_tick = static_cast<std::uint64_t>(
-      s.to_s >= 0 ? std::min<double>(replay.inputs.size(), std::floor(s.to_s / dt)) : replay.inputs.size());
+  const auto end_tick =
+      static_cast<std::uint64_t>(s.to_s >= 0 ? std::min<double>(replay.ticks, std::floor(s.to_s / dt)) : replay.ticks);
   const auto start_tick = static_cast<std::uint64_t>(std::max(0.0, std::floor(s.from_s / dt)));
   if (start_tick >= end_tick) throw std::invalid_argument("nothing to render: --to is at or before --from");
-  if (start_tick > 0) m = seek_replay(replay, aero, start_tick);
+  // The match from the keyframe before --from, its inputs read from the file as it plays on.
+  ReplayPlayer player(replay, aero, start_tick);
+  Match& m = player.match();
   Renderer renderer(s.width, s.height);
   SceneSource src;
   src.config = &m.config;
@@ -77,7 +79,7 @@ RenderResult render_replay(const Replay& replay, const AeroTable& aero, const st
     }
     if (m.state.tick >= end_tick) break;
     const auto t0 = Clock::now();
-    step(m.model, m.state, replay.inputs[m.state.tick], m.workspace);
+    if (!player.step()) break;
     sim_s += std::chrono::duration<double>(Clock::now() - t0).count();
   }
   video.close();

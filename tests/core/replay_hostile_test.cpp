@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "io/zstd_frame.hpp"
 #include "kenka/bots.hpp"
 #include "kenka/replay.hpp"
 #include "tests/fixture.hpp"
@@ -16,16 +17,16 @@
 namespace kenka {
 namespace {
 
-// The replay's bytes, recorded once for all the tests here: 3 s, a hash every second, a
-// keyframe every second.
-const std::string& recorded() {
+// The replay's bytes as the writer makes them (version 2), recorded once for all the tests
+// here: 3 s, a hash every second, a keyframe every second, every other one a delta.
+const std::string& recorded_v2() {
   static const std::string bytes = [] {
     const std::string path =
         (std::filesystem::temp_directory_path() / ("kenka-test-hostile-" + std::to_string(::getpid()) + ".kenkarpl"))
             .string();
     const MatchConfig c = test::short_match("pocket", {"fighter", "flier"}, 3.0);
     Match m = make_match(c, test::aero());
-    ReplayWriter w(path, c, "pocket", m.state, 120, 120, 60);
+    ReplayWriter w(path, c, "pocket", m.state, ReplayCadence{120, 120, 60, 2});
     while (!m.state.progress.over) {
       Inputs in;
       for (int i = 0; i < 2; ++i) in.players.push_back(bot_input(BotKind::Fighter, m.model, m.state, i, BotSettings{}));
@@ -96,6 +97,66 @@ T get(const std::string& s, std::size_t at) {
   return v;
 }
 
+void put_u64(std::string& s, std::uint64_t v) {
+  s.append(reinterpret_cast<const char*>(&v), 8);
+}
+void put_u32(std::string& s, std::uint32_t v) {
+  s.append(reinterpret_cast<const char*>(&v), 4);
+}
+void put_str(std::string& s, const std::string& v) {
+  put_u64(s, v.size());
+  s += v;
+}
+
+// The same replay in version 1 (nothing compressed), which kenka still reads: the tests below
+// that rewrite a chunk's insides rewrite them there, where they are plain bytes.
+std::string as_version1(const std::string& v2) {
+  const Replay r = parse_replay(v2, "v2");
+  std::vector<Chunk> out;
+  std::string header;
+  put_u32(header, 1);
+  put_str(header, r.build);
+  put_str(header, r.config_text);
+  out.push_back({kHeader, header});
+  ReplayReader reader(r);
+  ReplayChunk c;
+  while (reader.next(c)) {
+    std::string p;
+    put_u64(p, c.tick);
+    switch (c.kind) {
+      case ReplayChunk::Kind::Inputs:
+        put_u32(p, static_cast<std::uint32_t>(c.count));
+        put_u32(p, static_cast<std::uint32_t>(c.inputs.front().players.size()));
+        for (const Inputs& in : c.inputs)
+          for (const PlayerInput& pi : in.players) {
+            for (double v : {pi.workspace_m.x(), pi.workspace_m.y(), pi.workspace_m.z(), pi.reel_rate_m_s,
+                             pi.walk_m_s.x(), pi.walk_m_s.y()})
+              p.append(reinterpret_cast<const char*>(&v), 8);
+            put_u32(p, pi.buttons);
+          }
+        out.push_back({kInputs, p});
+        break;
+      case ReplayChunk::Kind::Hash:
+        put_u64(p, c.hash);
+        out.push_back({kHash, p});
+        break;
+      case ReplayChunk::Kind::Keyframe:
+        put_str(p, c.state);
+        out.push_back({kKeyframe, p});
+        break;
+      case ReplayChunk::Kind::End:
+        out.push_back({kEnd, p});
+        break;
+    }
+  }
+  return file_of(out);
+}
+
+const std::string& recorded() {
+  static const std::string v1 = as_version1(recorded_v2());
+  return v1;
+}
+
 // The message of the ReplayError that `f` throws, or "" if none.
 template <class F>
 std::string refusal(F&& f) {
@@ -113,14 +174,22 @@ std::string refusal(F&& f) {
     EXPECT_NE(why.find(words), std::string::npos) << "refused with: '" << why << "'"; \
   } while (0)
 
-TEST(ReplayHostile, TheRecordingItselfVerifiesThroughout) {
-  const Replay r = parse_replay(recorded(), "good");
-  const VerifyResult v = verify_replay(r, test::aero());
-  EXPECT_TRUE(v.ok);
-  EXPECT_TRUE(v.complete);
-  EXPECT_EQ(v.hashes_checked, r.hashes.size());
-  EXPECT_EQ(v.keyframes_checked, r.keyframes.size());
-  EXPECT_LE(v.longest_unhashed_ticks, 120u);
+TEST(ReplayHostile, TheRecordingItselfVerifiesThroughoutInBothVersions) {
+  for (const std::string* bytes : {&recorded_v2(), &recorded()}) {
+    const Replay r = parse_replay(*bytes, "good");
+    EXPECT_EQ(r.version, bytes == &recorded() ? 1u : 2u);
+    const VerifyResult v = verify_replay(r, test::aero());
+    EXPECT_TRUE(v.ok);
+    EXPECT_TRUE(v.complete);
+    EXPECT_EQ(v.hashes_checked, r.hashes.size());
+    EXPECT_EQ(v.keyframes_checked, r.keyframes.size());
+    EXPECT_LE(v.longest_unhashed_ticks, 120u);
+  }
+  // Both hold the same match: the same hashes, and the same states at each keyframe.
+  const Replay a = parse_replay(recorded_v2(), "v2"), b = parse_replay(recorded(), "v1");
+  EXPECT_EQ(a.hashes, b.hashes);
+  EXPECT_EQ(read_contents(a).keyframes, read_contents(b).keyframes);
+  EXPECT_LT(a.bytes, b.bytes);
 }
 
 TEST(ReplayHostile, AnInputsChunkOfNoPlayersCannotAskForBillionsOfTicks) {
@@ -292,6 +361,124 @@ TEST(ReplayHostile, AbsurdConfigValuesAreRefusedNamingTheLine) {
     const std::string why = refusal([&] { verify_replay(parse_replay(file, "x"), test::aero()); });
     EXPECT_NE(why.find(k.words), std::string::npos) << k.to << ": '" << why << "'";
   }
+}
+
+// Version 2's frames, crafted: each is a small file that a reader taking the frame at its word
+// would have followed into gigabytes, a hang or a garbled state.
+std::vector<Chunk> v2_chunks() {
+  return chunks_of(recorded_v2());
+}
+
+std::string inputs_chunk(std::uint64_t first, std::uint32_t count, std::uint32_t players, const std::string& raw) {
+  std::string p;
+  put_u64(p, first);
+  put_u32(p, count);
+  put_u32(p, players);
+  p += detail::zstd_compress(raw, {}, 3);
+  return p;
+}
+
+TEST(ReplayHostile, AnInputsFrameThatExpandsBeyondItsCountIsRefused) {
+  std::vector<Chunk> c = v2_chunks();
+  for (Chunk& k : c) {
+    if (k.type != kInputs) continue;
+    // 60 ticks of 2 players say 6240 bytes; the frame holds 64 MiB of zeros (a few kB).
+    const std::uint64_t first = get<std::uint64_t>(k.payload, 0);
+    k.payload = inputs_chunk(first, 60, 2, std::string(64u << 20, '\0'));
+    break;
+  }
+  const Replay r = parse_replay(file_of(c), "x");  // the scan counts ticks and decodes nothing
+  EXPECT_REFUSED(verify_replay(r, test::aero()), "a zstd frame of 67108864 bytes where the chunk says 6240");
+}
+
+TEST(ReplayHostile, AnInputsChunkOfMoreThanAMinuteIsRefused) {
+  std::vector<Chunk> c = v2_chunks();
+  for (Chunk& k : c) {
+    if (k.type != kInputs) continue;
+    put<std::uint32_t>(k.payload, 8, 100000);
+    break;
+  }
+  EXPECT_REFUSED(parse_replay(file_of(c), "x"), "inputs for 100000 ticks in one chunk (at most 7200)");
+}
+
+// A few kB of zeros' frames claim ticks beyond the rules' clock (3 s here): the match would be
+// played on for as long as the file says.
+TEST(ReplayHostile, InputsPastTheMatchsEndAreRefused) {
+  std::vector<Chunk> c = v2_chunks();
+  ASSERT_EQ(c.back().type, kEnd);
+  const std::uint64_t ticks = get<std::uint64_t>(c.back().payload, 0);
+  c.pop_back();
+  std::uint64_t next = ticks;
+  for (int i = 0; i < 100; ++i, next += 7200) {
+    c.push_back({kInputs, inputs_chunk(next, 7200, 2, std::string(7200u * 2 * 52, '\0'))});
+  }
+  std::string end;
+  put_u64(end, next);
+  c.push_back({kEnd, end});
+  const std::string file = file_of(c);
+  EXPECT_LT(file.size(), 1u << 20);
+  const Replay r = parse_replay(file, "x");
+  EXPECT_EQ(r.ticks, next);  // what the file claims: 100 minutes more
+  EXPECT_REFUSED(verify_replay(r, test::aero()), "past the match's end (its rules end it by tick 361)");
+  EXPECT_REFUSED(seek_replay(r, test::aero(), next), "past the match's end");
+}
+
+TEST(ReplayHostile, KeyframeFramesAreHeldToTheirForm) {
+  const auto with_first_keyframe = [](const std::function<void(std::string&)>& change) {
+    std::vector<Chunk> c = v2_chunks();
+    for (Chunk& k : c) {
+      if (k.type != kKeyframe) continue;
+      change(k.payload);
+      break;
+    }
+    return file_of(c);
+  };
+  // A first keyframe that says it is a delta: there is nothing before it to be one against.
+  EXPECT_REFUSED(parse_replay(with_first_keyframe([](std::string& p) { p[8] = 1; }), "x"),
+                 "a delta keyframe with no keyframe before it");
+  EXPECT_REFUSED(parse_replay(with_first_keyframe([](std::string& p) { p[8] = 7; }), "x"),
+                 "a keyframe of unknown form 7");
+  // A frame that claims a terabyte: refused from the chunk's words, before anything is allocated.
+  EXPECT_REFUSED(parse_replay(with_first_keyframe([](std::string& p) { put<std::uint64_t>(p, 9, 1ull << 40); }), "x"),
+                 "a keyframe of 1099511627776 bytes (at most 268435456)");
+  // The size in the chunk and the frame's own disagree.
+  const Replay smaller = parse_replay(
+      with_first_keyframe([](std::string& p) { put<std::uint64_t>(p, 9, get<std::uint64_t>(p, 9) - 1); }), "x");
+  EXPECT_REFUSED(verify_replay(smaller, test::aero()), "where the chunk says");
+  // Bytes of the frame changed (the chunk's checksum fixed up): zstd's own checks, or the
+  // state's, refuse it; never a state made of garbage.
+  const Replay garbled = parse_replay(with_first_keyframe([](std::string& p) {
+                                        for (std::size_t i = 40; i < p.size(); i += 97) p[i] ^= 0x5a;
+                                      }),
+                                      "x");
+  const std::string why = refusal([&] { verify_replay(garbled, test::aero()); });
+  EXPECT_TRUE(why.find("keyframe: ") != std::string::npos || why.find("byte ") != std::string::npos) << why;
+  EXPECT_NE(why, "");
+}
+
+// A delta taken against another base decodes to other bytes: verify finds the keyframe differs
+// from the state it reached, and seek refuses the state or finds it of another tick.
+TEST(ReplayHostile, ADeltaOnTheWrongBaseIsNoSilentState) {
+  std::vector<Chunk> c = v2_chunks();
+  std::vector<std::size_t> keys;
+  for (std::size_t i = 0; i < c.size(); ++i)
+    if (c[i].type == kKeyframe) keys.push_back(i);
+  ASSERT_GE(keys.size(), 3u);
+  // Keyframes 0 (whole), 1 (delta on 0), 2 (whole), 3 (delta on 2): 3's frame moved to 1's place.
+  ASSERT_EQ(c[keys[1]].payload[8], 1);
+  ASSERT_GE(keys.size(), 4u);
+  ASSERT_EQ(c[keys[3]].payload[8], 1);
+  const std::uint64_t tick1 = get<std::uint64_t>(c[keys[1]].payload, 0);
+  std::string moved = c[keys[3]].payload;
+  put<std::uint64_t>(moved, 0, tick1);
+  c[keys[1]].payload = moved;
+  const Replay r = parse_replay(file_of(c), "x");
+  VerifyResult v;
+  if (refusal([&] { v = verify_replay(r, test::aero()); }).empty()) {  // or zstd refused the frame
+    EXPECT_FALSE(v.ok) << "verified a keyframe decoded against the wrong base";
+    EXPECT_EQ(v.first_divergent_tick, static_cast<std::int64_t>(tick1));
+  }
+  EXPECT_NE(refusal([&] { seek_replay(r, test::aero(), tick1 + 1); }), "");
 }
 
 }  // namespace

@@ -23,17 +23,20 @@ std::string temp(const std::string& name) {
   return (std::filesystem::temp_directory_path() / ("kenka-test-" + name)).string();
 }
 
-// Plays the match, recording it; returns the state hash at every tick.
-std::vector<std::uint64_t> record(const MatchConfig& c, const std::string& path, bool finish = true) {
+// Plays the match, recording it; returns the state hash at every tick. `tamper_tick`: the input
+// recorded for that tick is not the one played.
+std::vector<std::uint64_t> record(const MatchConfig& c, const std::string& path, bool finish = true,
+                                  std::uint64_t tamper_tick = ~0ull, ReplayCadence cadence = {120, 120, 60, 2}) {
   Match m = make_match(c, test::aero());
   std::vector<std::uint64_t> hashes{state_hash(m.state)};
-  ReplayWriter w(path, c, "pocket", m.state, 120, 120, 60);
+  ReplayWriter w(path, c, "pocket", m.state, cadence);
   const BotKind kinds[2] = {BotKind::Fighter, BotKind::Flier};
   while (!m.state.progress.over) {
     Inputs in;
     for (int i = 0; i < 2; ++i) in.players.push_back(bot_input(kinds[i], m.model, m.state, i, BotSettings{}));
     const StepReport r = step(m.model, m.state, in, m.workspace);
     EXPECT_TRUE(r.ok());
+    if (m.state.tick - 1 == tamper_tick) in.players[0].walk_m_s += Vec2(0.5, 0.0);
     w.record(in, m.state);
     hashes.push_back(state_hash(m.state));
   }
@@ -69,6 +72,13 @@ TEST(Replay, AKeyframeIsTheWholeState) {
   const State back = deserialize_state(bytes, "test");
   EXPECT_EQ(state_hash(back), state_hash(m.state));
   EXPECT_EQ(serialize_state(back), bytes);
+  // verify's comparison without the bytes made: the same answer as comparing them.
+  EXPECT_TRUE(serializes_to(m.state, bytes));
+  std::string changed = bytes;
+  changed[changed.size() / 2] ^= 1;
+  EXPECT_FALSE(serializes_to(m.state, changed));
+  EXPECT_FALSE(serializes_to(m.state, bytes.substr(0, bytes.size() - 1)));
+  EXPECT_FALSE(serializes_to(m.state, bytes + "x"));
   // And it steps on exactly as the original does.
   Match copy = m;
   copy.state = back;
@@ -104,24 +114,55 @@ TEST(Replay, ARecordedMatchVerifiesAndSeeksToTheStatesItHad) {
   const std::vector<std::uint64_t> hashes = record(pocket_match(), path);
   EXPECT_FALSE(std::filesystem::exists(path + ".part"));
   const Replay r = read_replay(path);
-  EXPECT_EQ(r.inputs.size(), hashes.size() - 1);
+  EXPECT_EQ(r.version, kReplayVersion);
+  EXPECT_EQ(r.ticks, hashes.size() - 1);
   EXPECT_EQ(r.build, build_id());
   EXPECT_GE(r.keyframes.size(), 3u);  // the start and every 120 ticks here
+  // Every other keyframe a delta against the one before (the cadence's full_keyframe_every 2).
+  int deltas = 0;
+  for (const auto& [tick, k] : r.keyframes) deltas += k.delta ? 1 : 0;
+  EXPECT_EQ(deltas, static_cast<int>(r.keyframes.size()) / 2);
   const VerifyResult v = verify_replay(r, test::aero());
   EXPECT_TRUE(v.ok) << "diverged at " << v.first_divergent_tick;
   EXPECT_EQ(v.hashes_checked, r.hashes.size());
-  for (std::uint64_t tick : {0ull, 100ull, 250ull, static_cast<unsigned long long>(r.inputs.size())}) {
+  EXPECT_EQ(v.keyframes_checked, r.keyframes.size());
+  // Seeks land from whole keyframes (ticks 0 and 240) and from deltas (120, and 360 at the end).
+  for (std::uint64_t tick : {0ull, 100ull, 130ull, 250ull, 359ull, static_cast<unsigned long long>(r.ticks)}) {
     const Match m = seek_replay(r, test::aero(), tick);
     EXPECT_EQ(state_hash(m.state), hashes[tick]) << "tick " << tick;
   }
   std::filesystem::remove(path);
 }
 
+// A keyframe due while the keyframes so far are over their budget waits for the next interval:
+// here the budget is a byte an interval, so only the first (always written) stands, and the
+// match still verifies and seeks, from tick 0.
+TEST(Replay, KeyframesOverTheirBudgetWaitForTheNextInterval) {
+  const std::string path = temp("budget.kenkarpl");
+  ReplayCadence cadence{120, 120, 60, 2};
+  cadence.keyframe_budget_bytes = 1;
+  const std::vector<std::uint64_t> hashes = record(pocket_match(), path, true, ~0ull, cadence);
+  const Replay r = read_replay(path);
+  ASSERT_EQ(r.keyframes.size(), 1u);
+  EXPECT_EQ(r.keyframes.begin()->first, 0u);
+  const VerifyResult v = verify_replay(r, test::aero());
+  EXPECT_TRUE(v.ok && v.complete);
+  EXPECT_EQ(state_hash(seek_replay(r, test::aero(), 300).state), hashes[300]);
+  // A budget of half the first keyframe's chunk: the one due at 120 waits (the first alone is
+  // over one interval's budget), the one at 240 is written (two intervals' budgets cover it).
+  cadence.keyframe_budget_bytes = (r.keyframe_bytes + 1) / 2;
+  record(pocket_match(), path, true, ~0ull, cadence);
+  const Replay half = read_replay(path);
+  EXPECT_EQ(half.keyframes.count(120), 0u);
+  EXPECT_EQ(half.keyframes.count(240), 1u);
+  EXPECT_TRUE(verify_replay(half, test::aero()).ok);
+  std::filesystem::remove(path);
+}
+
 TEST(Replay, ATamperedInputIsFoundAtItsTick) {
   const std::string path = temp("tampered.kenkarpl");
-  record(pocket_match(), path);
-  Replay r = read_replay(path);
-  r.inputs[150].players[0].walk_m_s += Vec2(0.5, 0.0);
+  record(pocket_match(), path, true, 150);
+  const Replay r = read_replay(path);
   const VerifyResult v = verify_replay(r, test::aero());
   EXPECT_FALSE(v.ok);
   EXPECT_GT(v.first_divergent_tick, 150);
@@ -152,7 +193,7 @@ TEST(Replay, AnUnfinishedRecordingStaysReadable) {
   EXPECT_FALSE(std::filesystem::exists(path));
   const Replay r = read_replay(path + ".part");
   // Everything but the inputs still buffered (under one chunk of 60 ticks) is there.
-  EXPECT_GT(r.inputs.size() + 60, hashes.size() - 1);
+  EXPECT_GT(r.ticks + 60, hashes.size() - 1);
   EXPECT_TRUE(verify_replay(r, test::aero()).ok);
   std::filesystem::remove(path + ".part");
 }

@@ -39,7 +39,7 @@ TEST(StateCheck, EveryKeyframeOfTheGoldenReplaysPasses) {
     std::string arena;
     const Match m = make_match(config_from_text(r.config_text, name, arena), test::aero());
     ASSERT_FALSE(r.keyframes.empty());
-    for (const auto& [tick, bytes] : r.keyframes) {
+    for (const auto& [tick, bytes] : read_contents(r).keyframes) {
       EXPECT_EQ(state_problem(m.model, deserialize_state(bytes, name)), "") << name << " tick " << tick;
     }
   }

@@ -35,10 +35,5 @@ kenka_fuzz_target(snapshot kenka_client)
 kenka_fuzz_target(idl kenka_server kenka_client)
 kenka_fuzz_target(browser_control kenka_client)
 
-# The seed tool (not a harness: a plain program, sanitised like the rest): writes corpus/.
-add_executable(kenka_fuzz_seeds make_seeds.cpp)
-target_include_directories(kenka_fuzz_seeds PRIVATE ${PROJECT_SOURCE_DIR})
-target_compile_definitions(kenka_fuzz_seeds PRIVATE KENKA_FUZZ_ASSETS="${PROJECT_SOURCE_DIR}/assets"
-                                                    KENKA_FUZZ_SOURCE="${PROJECT_SOURCE_DIR}")
-target_link_libraries(kenka_fuzz_seeds PRIVATE kenka_protocol kenka_core)
+# The seed tool (tests/CMakeLists.txt: in every build, so that seeds are remade without clang).
 add_dependencies(kenka_fuzz kenka_fuzz_seeds)

@@ -73,8 +73,9 @@ void copy_files(const fs::path& dir, const std::string& ext, const std::string& 
 
 // The replay's keyframes and config, for their own harnesses.
 void keyframes_and_config(const std::string& stem, const Replay& r, bool first_keyframe = true) {
-  for (const auto& [tick, k] : r.keyframes)
-    if (first_keyframe || tick != r.keyframes.begin()->first)
+  const ReplayContents contents = read_contents(r);
+  for (const auto& [tick, k] : contents.keyframes)
+    if (first_keyframe || tick != contents.keyframes.begin()->first)
       write("keyframe", stem + "-tick" + std::to_string(tick), k);
   write("config", stem + ".config", r.config_text);
 }
@@ -114,11 +115,13 @@ void short_replay(const Replay& golden, const AeroTable& aero) {
   std::string arena_ref;
   const MatchConfig c = config_from_text(golden.config_text, "pocket-chaos", arena_ref);
   Match m = make_match(c, aero);
+  const std::vector<Inputs> inputs = read_contents(golden).inputs;
   const fs::path tmp = fs::temp_directory_path() / "kenka-fuzz-seed.kenkarpl";
   {
-    ReplayWriter w(tmp.string(), c, arena_ref, m.state, 10, 30, 20);
+    // Whole keyframes and deltas both (every other one whole).
+    ReplayWriter w(tmp.string(), c, arena_ref, m.state, ReplayCadence{10, 30, 20, 2});
     for (int t = 0; t < 60; ++t) {
-      const Inputs& in = golden.inputs.at(static_cast<std::size_t>(t));
+      const Inputs& in = inputs.at(static_cast<std::size_t>(t));
       step(m.model, m.state, in, m.workspace);
       w.record(in, m.state);
     }
@@ -154,6 +157,7 @@ void put(char (&dst)[N], const std::string& s) {
 }
 
 void samples(const Match& m, const Replay& golden) {
+  const std::vector<Inputs> golden_inputs = read_contents(golden).inputs;
   const char* match = "fuzz-match";
   const net::SigningKey host = fuzz::fixed_signing_key(1), client = fuzz::fixed_signing_key(2);
   const net::SessionKey session = fuzz::fixed_session_key(3);
@@ -270,7 +274,7 @@ void samples(const Match& m, const Replay& golden) {
     p.serial = 7;
     kenka_net_InputFrame frames[3]{};
     for (int j = 0; j < 3; ++j) {
-      const PlayerInput& in = golden.inputs.at(static_cast<std::size_t>(240 - j)).players.at(1);
+      const PlayerInput& in = golden_inputs.at(static_cast<std::size_t>(240 - j)).players.at(1);
       frames[j].tick = 1000 - static_cast<std::uint64_t>(j);
       for (int a = 0; a < 3; ++a) frames[j].workspace_m[a] = static_cast<float>(in.workspace_m[a]);
       frames[j].reel_rate_m_s = static_cast<float>(in.reel_rate_m_s);

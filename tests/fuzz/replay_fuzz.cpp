@@ -1,5 +1,6 @@
-// The replay reader (issue #34): parse_replay on the file's bytes, then every keyframe through
-// deserialize_state (and the state hash over what came back) and the header's config through
+// The replay reader (issue #34): parse_replay on the file's bytes, then every chunk again through
+// ReplayReader, decoding inputs and keyframes (version 2's zstd frames and deltas), every
+// keyframe through deserialize_state (and the state hash over what came back) and the header's config through
 // config_from_text, as `kenka replay verify`, `seek` and `render` read a shared file. Each input
 // is read twice: as it is, and with every chunk's checksum fixed up, as an attacker who edits
 // a replay fixes them (else a mutated chunk never gets past its checksum). A ReplayError or an
@@ -25,15 +26,22 @@ void read(const std::string& bytes) {
   }
   kenka::fuzz::note("replay read: " + std::to_string(r.chunks) + " chunks, " + std::to_string(r.keyframes.size()) +
                     " keyframes");
-  for (const auto& [tick, keyframe] : r.keyframes) {
-    try {
-      const kenka::State s = kenka::deserialize_state(keyframe, "fuzz.kenkarpl keyframe");
-      volatile std::uint64_t h = kenka::state_hash(s);
-      (void)h;
-      kenka::fuzz::note("keyframe " + std::to_string(tick) + " read");
-    } catch (const kenka::ReplayError& e) {
-      kenka::fuzz::note(std::string("keyframe refused: ") + e.what());
+  try {
+    kenka::ReplayReader reader(r);
+    kenka::ReplayChunk c;
+    while (reader.next(c)) {
+      if (c.kind != kenka::ReplayChunk::Kind::Keyframe) continue;
+      try {
+        const kenka::State s = kenka::deserialize_state(c.state, "fuzz.kenkarpl keyframe");
+        volatile std::uint64_t h = kenka::state_hash(s);
+        (void)h;
+        kenka::fuzz::note("keyframe " + std::to_string(c.tick) + " read");
+      } catch (const kenka::ReplayError& e) {
+        kenka::fuzz::note(std::string("keyframe refused: ") + e.what());
+      }
     }
+  } catch (const kenka::ReplayError& e) {
+    kenka::fuzz::note(std::string("replay refused on decoding: ") + e.what());
   }
   try {
     std::string arena_ref;

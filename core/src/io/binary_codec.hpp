@@ -14,21 +14,16 @@
 
 namespace kenka::detail {
 
-struct BinaryOut {
-  std::string b;
-  void raw(const void* p, std::size_t n) {
-    if (n != 0) b.append(static_cast<const char*>(p), n);
-  }
-  void u8(std::uint8_t v) { raw(&v, 1); }
-  void u32(std::uint32_t v) { raw(&v, 4); }
-  void i32(std::int32_t v) { raw(&v, 4); }
-  void u64(std::uint64_t v) { raw(&v, 8); }
-  void i64(std::int64_t v) { raw(&v, 8); }
-  void f64(double v) { raw(&v, 8); }
-  void f32s(const std::vector<float>& v) {
-    u64(v.size());
-    raw(v.data(), v.size() * sizeof(float));
-  }
+// The numbers as bytes, for any sink with raw(p, n): BinaryOut appends them, state_codec.cpp's
+// comparer checks them against bytes already there.
+template <class Sink>
+struct ByteWriter {
+  void u8(std::uint8_t v) { sink().raw(&v, 1); }
+  void u32(std::uint32_t v) { sink().raw(&v, 4); }
+  void i32(std::int32_t v) { sink().raw(&v, 4); }
+  void u64(std::uint64_t v) { sink().raw(&v, 8); }
+  void i64(std::int64_t v) { sink().raw(&v, 8); }
+  void f64(double v) { sink().raw(&v, 8); }
   void vec3(const Vec3& v) {
     f64(v.x());
     f64(v.y());
@@ -37,6 +32,20 @@ struct BinaryOut {
   void vec2(const Vec2& v) {
     f64(v.x());
     f64(v.y());
+  }
+
+ private:
+  Sink& sink() { return static_cast<Sink&>(*this); }
+};
+
+struct BinaryOut : ByteWriter<BinaryOut> {
+  std::string b;
+  void raw(const void* p, std::size_t n) {
+    if (n != 0) b.append(static_cast<const char*>(p), n);
+  }
+  void f32s(const std::vector<float>& v) {
+    u64(v.size());
+    raw(v.data(), v.size() * sizeof(float));
   }
   void str(const std::string& s) {
     u64(s.size());

@@ -38,26 +38,35 @@ std::string mib(std::size_t bytes) {
 
 }  // namespace
 
-FileBytes read_regular_file(const std::string& path, std::size_t max_bytes, const char* kind) {
-  FileBytes out;
-  // O_NONBLOCK: opening a FIFO with no writer returns at once instead of waiting for one, and
-  // the fstat below then refuses it.
+int open_regular_file(const std::string& path, const char* kind, std::uint64_t& size_bytes, std::string& error) {
   const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
   if (fd < 0) {
-    out.error = path + ": cannot open file (" + std::strerror(errno) + ")";
-    return out;
+    error = path + ": cannot open file (" + std::strerror(errno) + ")";
+    return -1;
   }
   struct stat st {};
   if (::fstat(fd, &st) != 0) {
-    out.error = path + ": cannot read file (" + std::strerror(errno) + ")";
+    error = path + ": cannot read file (" + std::strerror(errno) + ")";
   } else if (!S_ISREG(st.st_mode)) {
-    out.error = path + ": " + file_type_name(st.st_mode) + ", not " + kind;
-  } else if (max_bytes != 0 && static_cast<std::size_t>(st.st_size) > max_bytes) {
-    out.error =
-        path + ": " + std::to_string(st.st_size) + " bytes, more than the " + mib(max_bytes) + " " + kind + " may be";
+    error = path + ": " + file_type_name(st.st_mode) + ", not " + kind;
+  } else {
+    size_bytes = static_cast<std::uint64_t>(st.st_size);
+    return fd;
+  }
+  ::close(fd);
+  return -1;
+}
+
+FileBytes read_regular_file(const std::string& path, std::size_t max_bytes, const char* kind) {
+  FileBytes out;
+  std::uint64_t size = 0;
+  const int fd = open_regular_file(path, kind, size, out.error);
+  if (fd < 0) return out;
+  if (max_bytes != 0 && size > max_bytes) {
+    out.error = path + ": " + std::to_string(size) + " bytes, more than the " + mib(max_bytes) + " " + kind + " may be";
   } else {
     // Read to the end, not to st_size: a file that grows while it is read is still capped.
-    out.bytes.reserve(static_cast<std::size_t>(st.st_size));
+    out.bytes.reserve(static_cast<std::size_t>(size));
     char buf[1 << 16];
     for (;;) {
       const ssize_t n = ::read(fd, buf, sizeof buf);

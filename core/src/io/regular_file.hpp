@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <string>
 
 namespace kenka::detail {
@@ -23,6 +24,10 @@ struct FileBytes {
 
 // `kind` names the file in the error ("a kite file"). `max_bytes` of 0: no cap.
 FileBytes read_regular_file(const std::string& path, std::size_t max_bytes, const char* kind);
+
+// The file opened for reading (a descriptor, its size in `size_bytes`), or -1 with `error` set,
+// under the same rules: for what is read a part at a time (a replay).
+int open_regular_file(const std::string& path, const char* kind, std::uint64_t& size_bytes, std::string& error);
 
 // What kind of thing `mode` (st_mode) names, for messages: "a folder", "a character device", ...
 const char* file_type_name(unsigned mode);

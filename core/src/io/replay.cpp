@@ -1,6 +1,6 @@
-// The replay file: its chunks, written one at a time as the match goes, and read back checked
-// (docs/replay-format.md). The State in a keyframe is io/state_codec.cpp's, the config in the
-// header io/match_config_text.cpp's; playing a replay again is match/replay_play.cpp's.
+// The replay file written: its chunks, one at a time as the match goes (docs/replay-format.md).
+// Reading it back is io/replay_reader.cpp's, the State in a keyframe io/state_codec.cpp's, the
+// config in the header io/match_config_text.cpp's; playing it again match/replay_play.cpp's.
 #include "kenka/replay.hpp"
 
 #include <unistd.h>
@@ -10,9 +10,12 @@
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
+#include <utility>
 
 #include "io/binary_codec.hpp"
-#include "io/regular_file.hpp"
+#include "io/keyframe_planes.hpp"
+#include "io/replay_chunks.hpp"
+#include "io/zstd_frame.hpp"
 #include "kenka/output_file.hpp"
 
 #ifndef KENKA_BUILD_ID
@@ -24,13 +27,7 @@ namespace kenka {
 using detail::BinaryIn;
 using detail::BinaryOut;
 
-namespace {
-
-constexpr char kMagic[8] = {'K', 'E', 'N', 'K', 'A', 'R', 'P', 'L'};
-enum ChunkType : std::uint32_t { kHeader = 1, kInputs = 2, kHash = 3, kKeyframe = 4, kEnd = 5 };
-constexpr std::uint32_t kMaxChunk = 256u << 20;  // 256 MiB: anything larger is corrupt
-
-std::uint32_t crc32(const char* data, std::size_t n, std::uint32_t crc = 0) {
+std::uint32_t detail::crc32(const char* data, std::size_t n, std::uint32_t crc) {
   static const std::array<std::uint32_t, 256> table = [] {
     std::array<std::uint32_t, 256> t{};
     for (std::uint32_t i = 0; i < 256; ++i) {
@@ -45,21 +42,27 @@ std::uint32_t crc32(const char* data, std::size_t n, std::uint32_t crc = 0) {
   return ~crc;
 }
 
-}  // namespace
-
 std::string build_id() {
   return KENKA_BUILD_ID;
 }
 
 ReplayWriter::ReplayWriter(const std::string& path, const MatchConfig& config, const std::string& arena_ref,
                            const State& initial, int hash_every, int keyframe_every, int ticks_per_chunk)
+    : ReplayWriter(path, config, arena_ref, initial, ReplayCadence{hash_every, keyframe_every, ticks_per_chunk}) {}
+
+ReplayWriter::ReplayWriter(const std::string& path, const MatchConfig& config, const std::string& arena_ref,
+                           const State& initial, const ReplayCadence& cadence)
     : path_(path),
       part_(path + ".part"),
-      hash_every_(std::max(1, hash_every)),
-      keyframe_every_(std::max(1, keyframe_every)),
-      ticks_per_chunk_(std::max(1, ticks_per_chunk)),
+      cadence_(cadence),
       first_buffered_tick_(initial.tick),
       players_(static_cast<int>(config.players.size())) {
+  cadence_.hash_every_ticks = std::max(1, cadence_.hash_every_ticks);
+  cadence_.keyframe_every_ticks = std::max(1, cadence_.keyframe_every_ticks);
+  cadence_.ticks_per_chunk = std::clamp(cadence_.ticks_per_chunk, 1, static_cast<int>(detail::kMaxTicksPerChunk));
+  cadence_.full_keyframe_every = std::max(1, cadence_.full_keyframe_every);
+  // The text first: a config that cannot be written (an asset given by path) leaves no file.
+  const std::string config_text = config_to_text(config, arena_ref);
   std::string why;
   switch (output_target(path, why)) {
     case OutputTarget::Refused:
@@ -77,36 +80,149 @@ ReplayWriter::ReplayWriter(const std::string& path, const MatchConfig& config, c
       break;
   }
   if (!file_) throw ReplayError(part_ + ": cannot write (" + std::strerror(errno) + ")");
-  if (std::fwrite(kMagic, 1, sizeof kMagic, file_) != sizeof kMagic) throw ReplayError(part_ + ": write failed");
+  if (std::fwrite(detail::kReplayMagic, 1, sizeof detail::kReplayMagic, file_) != sizeof detail::kReplayMagic)
+    throw ReplayError(part_ + ": write failed");
   BinaryOut h;
   h.u32(kReplayVersion);
   h.str(build_id());
-  h.str(config_to_text(config, arena_ref));
-  chunk(kHeader, h.b);
-  BinaryOut k;
-  k.u64(initial.tick);
-  k.str(serialize_state(initial));
-  chunk(kKeyframe, k.b);
-  BinaryOut hs;
-  hs.u64(initial.tick);
-  hs.u64(state_hash(initial));
-  chunk(kHash, hs.b);
+  h.str(config_text);
+  write_chunk(detail::kHeaderChunk, h.b);  // here, so that a disk that refuses it is said at once
+  worker_ = std::thread([this] { work(); });
+  try {
+    post(keyframe_job(initial));
+    BinaryOut hs;
+    hs.u64(initial.tick);
+    hs.u64(state_hash(initial));
+    post({detail::kHashChunk, hs.b, Job::Form::Plain, nullptr, 0});
+  } catch (...) {
+    // No destructor runs for a constructor that throws: the worker is stopped here.
+    stop_worker();
+    std::fclose(file_);
+    file_ = nullptr;
+    throw;
+  }
 }
 
 ReplayWriter::~ReplayWriter() {
-  if (file_) std::fclose(file_);  // unfinished: the .part file stays, readable up to its last chunk
+  // Unfinished: what was recorded is written, and the .part file stays, readable to its end.
+  stop_worker();
+  if (file_) std::fclose(file_);
 }
 
-void ReplayWriter::chunk(std::uint32_t type, const std::string& payload) {
+void ReplayWriter::stop_worker() {
+  if (!worker_.joinable()) return;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    closing_ = true;
+  }
+  work_ready_.notify_one();
+  worker_.join();
+}
+
+void ReplayWriter::write_chunk(std::uint32_t type, const std::string& payload) {
   BinaryOut o;
   o.u32(type);
   o.u32(static_cast<std::uint32_t>(payload.size()));
   o.b += payload;
-  o.u32(crc32(o.b.data(), o.b.size()));
+  o.u32(detail::crc32(o.b.data(), o.b.size()));
   if (std::fwrite(o.b.data(), 1, o.b.size(), file_) != o.b.size() || std::fflush(file_) != 0) {
     throw ReplayError(part_ + ": write failed (" + std::strerror(errno) + ")");
   }
   if (!direct_) ::fsync(::fileno(file_));  // on the disk before the next chunk: a crash loses at most that one
+}
+
+std::string ReplayWriter::compressed(Job& job, bool& skipped) {
+  switch (job.form) {
+    case Job::Form::Plain:
+      return std::move(job.bytes);
+    case Job::Form::Inputs: {
+      // The chunk's 16 bytes of tick, count and players, then its entries as one frame.
+      std::string p = job.bytes.substr(0, 16);
+      p += detail::zstd_compress(job.bytes.substr(16), {}, detail::kReplayZstdLevel);
+      return p;
+    }
+    case Job::Form::Keyframe: {
+      const std::uint64_t tick = job.state->tick;
+      // Within the budget, or left for the next one: where the state changes much (the lines'
+      // wear, in a long fight), keyframes come further apart rather than the file growing
+      // past its size.
+      const std::uint64_t due = tick / static_cast<std::uint64_t>(cadence_.keyframe_every_ticks);
+      if (cadence_.keyframe_budget_bytes != 0 && keyframe_bytes_ > due * cadence_.keyframe_budget_bytes) {
+        skipped = true;
+        return {};
+      }
+      std::string raw = detail::to_planes(serialize_state(*job.state));
+      job.state.reset();
+      // A delta against the keyframe before, but whole every so often (the chain that seek
+      // decodes to reach a keyframe starts there) and where the two would be more than a
+      // delta's window.
+      const bool full = keyframes_ % cadence_.full_keyframe_every == 0 || last_keyframe_.empty() ||
+                        last_keyframe_.size() + raw.size() > detail::kMaxDeltaWindowBytes;
+      BinaryOut o;
+      o.u64(tick);
+      o.u8(full ? detail::kFullKeyframe : detail::kDeltaKeyframe);
+      o.u64(raw.size());
+      o.b += detail::zstd_compress(raw, full ? std::string() : last_keyframe_, detail::kReplayZstdLevel);
+      last_keyframe_ = std::move(raw);
+      ++keyframes_;
+      keyframe_bytes_ += 12 + o.b.size();
+      return o.b;
+    }
+  }
+  return {};
+}
+
+void ReplayWriter::work() {
+  for (;;) {
+    Job job;
+    {
+      std::unique_lock<std::mutex> lock(mutex_);
+      work_ready_.wait(lock, [&] { return !jobs_.empty() || closing_; });
+      if (jobs_.empty()) return;  // closing, and all written
+      job = std::move(jobs_.front());
+      jobs_.pop_front();
+    }
+    const std::size_t size = job.queued_bytes;
+    std::string failure;
+    try {
+      bool skipped = false;
+      if (error_.empty()) {
+        const std::string payload = compressed(job, skipped);
+        if (!skipped) write_chunk(job.type, payload);
+      }
+    } catch (const std::exception& e) {
+      failure = e.what();
+    }
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      queued_bytes_ -= size;
+      if (!failure.empty() && error_.empty()) error_ = failure;
+    }
+    space_free_.notify_all();
+  }
+}
+
+ReplayWriter::Job ReplayWriter::keyframe_job(const State& state) {
+  Job job{detail::kKeyframeChunk, {}, Job::Form::Keyframe, std::make_shared<const State>(state), 0};
+  // What it will take to write, counted as such against the queue's bound: its wear records
+  // (20 bytes a spot) and its wind (4 arrays of floats) most of all.
+  std::size_t bytes = 4 * 4 * state.wind.u.size();
+  for (const FlierState& f : state.fliers) bytes += 20 * f.wear.size() + 48 * f.line.x.size();
+  job.queued_bytes = std::max<std::size_t>(bytes, 1);
+  return job;
+}
+
+void ReplayWriter::post(Job job) {
+  constexpr std::size_t kMaxQueuedBytes = std::size_t{256} << 20;
+  std::unique_lock<std::mutex> lock(mutex_);
+  if (!error_.empty()) throw ReplayError(error_);
+  space_free_.wait(lock, [&] { return queued_bytes_ < kMaxQueuedBytes || !error_.empty(); });
+  if (!error_.empty()) throw ReplayError(error_);
+  if (job.queued_bytes == 0) job.queued_bytes = job.bytes.size();
+  queued_bytes_ += job.queued_bytes;
+  jobs_.push_back(std::move(job));
+  lock.unlock();
+  work_ready_.notify_one();
 }
 
 void ReplayWriter::flush_inputs() {
@@ -124,30 +240,27 @@ void ReplayWriter::flush_inputs() {
       o.u32(pi.buttons);
     }
   }
-  chunk(kInputs, o.b);
+  post({detail::kInputsChunk, std::move(o.b), Job::Form::Inputs, nullptr, 0});
   first_buffered_tick_ += buffered_.size();
   buffered_.clear();
 }
 
 void ReplayWriter::record(const Inputs& inputs, const State& after) {
   buffered_.push_back(inputs);
-  if (static_cast<int>(buffered_.size()) >= ticks_per_chunk_) flush_inputs();
+  if (static_cast<int>(buffered_.size()) >= cadence_.ticks_per_chunk) flush_inputs();
   const std::uint64_t t = after.tick;
-  const bool hash = t % static_cast<std::uint64_t>(hash_every_) == 0;
-  const bool key = t % static_cast<std::uint64_t>(keyframe_every_) == 0;
+  const bool hash = t % static_cast<std::uint64_t>(cadence_.hash_every_ticks) == 0;
+  const bool key = t % static_cast<std::uint64_t>(cadence_.keyframe_every_ticks) == 0;
   if (hash || key) flush_inputs();
   if (hash) {
     BinaryOut o;
     o.u64(t);
     o.u64(state_hash(after));
-    chunk(kHash, o.b);
+    post({detail::kHashChunk, std::move(o.b), Job::Form::Plain, nullptr, 0});
   }
-  if (key) {
-    BinaryOut o;
-    o.u64(t);
-    o.str(serialize_state(after));
-    chunk(kKeyframe, o.b);
-  }
+  // The state is copied now, on the caller's thread; its bytes and their compression are the
+  // worker's (serializing a 40 MB state of an hour's wear took 100 ms, 12 of a host's ticks).
+  if (key) post(keyframe_job(after));
 }
 
 void ReplayWriter::finish() {
@@ -155,7 +268,13 @@ void ReplayWriter::finish() {
   flush_inputs();
   BinaryOut o;
   o.u64(first_buffered_tick_);
-  chunk(kEnd, o.b);
+  post({detail::kEndChunk, std::move(o.b), Job::Form::Plain, nullptr, 0});
+  stop_worker();
+  if (!error_.empty()) {
+    std::fclose(file_);
+    file_ = nullptr;
+    throw ReplayError(error_);
+  }
   if (std::fclose(file_) != 0) {
     file_ = nullptr;
     throw ReplayError(part_ + ": close failed (" + std::strerror(errno) + ")");
@@ -165,110 +284,6 @@ void ReplayWriter::finish() {
   std::error_code ec;
   std::filesystem::rename(part_, path_, ec);
   if (ec) throw ReplayError(path_ + ": cannot move " + part_ + " into place (" + ec.message() + ")");
-}
-
-Replay read_replay(const std::string& path) {
-  detail::FileBytes f = detail::read_regular_file(path, 0, "a replay");
-  if (!f.error.empty()) throw ReplayError(f.error);
-  return parse_replay(f.bytes, path);
-}
-
-Replay parse_replay(const std::string& b, const std::string& path) {
-  Replay r;
-  r.bytes = b.size();
-  if (b.size() < sizeof kMagic || std::memcmp(b.data(), kMagic, sizeof kMagic) != 0) {
-    throw ReplayError(path + ": byte 0: not a kenka replay (no KENKARPL mark)");
-  }
-  std::size_t at = sizeof kMagic;
-  bool ended = false;
-  while (at < b.size()) {
-    const std::size_t start = at;
-    if (b.size() - at < 8)
-      throw ReplayError(path + ": byte " + std::to_string(start) + ": the file is cut inside a chunk's header");
-    std::uint32_t type, length;
-    std::memcpy(&type, b.data() + at, 4);
-    std::memcpy(&length, b.data() + at + 4, 4);
-    if (length > kMaxChunk)
-      throw ReplayError(path + ": byte " + std::to_string(start) + ": a chunk claims " + std::to_string(length) +
-                        " bytes");
-    if (b.size() - at < 12 + static_cast<std::size_t>(length)) {
-      throw ReplayError(path + ": byte " + std::to_string(start) + ": the file is cut inside a chunk of " +
-                        std::to_string(length) + " bytes (the recording stopped here)");
-    }
-    std::uint32_t stored;
-    std::memcpy(&stored, b.data() + at + 8 + length, 4);
-    if (crc32(b.data() + at, 8 + length) != stored) {
-      throw ReplayError(path + ": byte " + std::to_string(start) + ": chunk checksum mismatch (the file is corrupt)");
-    }
-    const std::string payload = b.substr(at + 8, length);
-    BinaryIn in{payload, 0, path, start + 8};
-    if (r.chunks == 0 && type != kHeader) in.fail("the first chunk is not the header");
-    if (ended) in.fail("a chunk after the end mark");
-    switch (type) {
-      case kHeader:
-        if (r.chunks != 0) in.fail("a second header");
-        r.version = in.u32();
-        if (r.version != kReplayVersion)
-          in.fail("replay version " + std::to_string(r.version) + " (this kenka reads 1)");
-        r.build = in.str();
-        r.config_text = in.str();
-        break;
-      case kInputs: {
-        const std::uint64_t first = in.u64();
-        const std::uint32_t count = in.u32(), players = in.u32();
-        if (first != r.inputs.size())
-          in.fail("inputs for tick " + std::to_string(first) + " where " + std::to_string(r.inputs.size()) +
-                  " was next");
-        // Players first: with none, any count would fit an empty chunk (2^32 - 1 empty ticks
-        // asked for 100 GB).
-        if (players < 1 || players > kMaxPlayers) in.fail("inputs for " + std::to_string(players) + " players");
-        if (r.players != 0 && static_cast<int>(players) != r.players)
-          in.fail("inputs for " + std::to_string(players) + " players after inputs for " + std::to_string(r.players));
-        r.players = static_cast<int>(players);
-        if (static_cast<std::uint64_t>(count) * players * 52 != payload.size() - 16)
-          in.fail("the inputs' size does not match their count");
-        for (std::uint32_t t = 0; t < count; ++t) {
-          Inputs tick;
-          for (std::uint32_t p = 0; p < players; ++p) {
-            PlayerInput pi;
-            pi.workspace_m = in.vec3();
-            pi.reel_rate_m_s = in.f64();
-            pi.walk_m_s = in.vec2();
-            pi.buttons = in.u32();
-            tick.players.push_back(pi);
-          }
-          r.inputs.push_back(tick);
-        }
-        break;
-      }
-      case kHash: {
-        const std::uint64_t t = in.u64();
-        // The writer stores a tick's hash after the inputs that reach it, and once.
-        if (t > r.inputs.size()) in.fail("a state hash for tick " + std::to_string(t) + ", past the inputs' end");
-        if (!r.hashes.emplace(t, in.u64()).second) in.fail("a second state hash for tick " + std::to_string(t));
-        break;
-      }
-      case kKeyframe: {
-        const std::uint64_t t = in.u64();
-        if (t > r.inputs.size()) in.fail("a keyframe for tick " + std::to_string(t) + ", past the inputs' end");
-        if (!r.keyframes.emplace(t, in.str()).second) in.fail("a second keyframe for tick " + std::to_string(t));
-        r.keyframe_offsets[t] = start;
-        break;
-      }
-      case kEnd:
-        if (in.u64() != r.inputs.size()) in.fail("the end mark does not match the inputs");
-        ended = true;
-        break;
-      default:
-        in.fail("unknown chunk type " + std::to_string(type));
-    }
-    if (in.at != payload.size()) in.fail("bytes left over in the chunk");
-    ++r.chunks;
-    at += 12 + length;
-  }
-  if (r.chunks == 0) throw ReplayError(path + ": byte 8: no header");
-  r.finished = ended;
-  return r;
 }
 
 }  // namespace kenka

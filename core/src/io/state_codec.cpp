@@ -1,5 +1,7 @@
 // The whole State as bytes and back: a replay's keyframes (docs/replay-format.md, "The State"),
 // field by field as io/state_fields.hpp lists them.
+#include <algorithm>
+#include <cstring>
 #include <string>
 #include <type_traits>
 #include <utility>
@@ -19,8 +21,9 @@ namespace {
 // Numbers as their bytes (a flag as one byte, 0 or 1), vectors and quaternions as their
 // components (a quaternion w, x, y, z), a sequence as its count (unless its Length says it has
 // an earlier one's) and its items, a struct as its fields.
+template <class Out>
 struct Writer {
-  BinaryOut& o;
+  Out& o;
 
   template <class F>
   void operator()(const F& f, const Length& length, const Hashed&) {
@@ -121,11 +124,31 @@ struct Reader {
 
 }  // namespace
 
+// The bytes a Writer would write, compared as they come with bytes already there.
+struct CompareOut : detail::ByteWriter<CompareOut> {
+  explicit CompareOut(const std::string& e) : expect(e) {}
+  const std::string& expect;
+  std::size_t at = 0;
+  bool same = true;
+  void raw(const void* p, std::size_t n) {
+    if (same && (expect.size() - std::min(at, expect.size()) < n || (n != 0 && std::memcmp(expect.data() + at, p, n))))
+      same = false;
+    at += n;
+  }
+};
+
 std::string serialize_state(const State& s) {
   BinaryOut o;
-  Writer w{o};
+  Writer<BinaryOut> w{o};
   visit_fields(s, w);
   return o.b;
+}
+
+bool serializes_to(const State& s, const std::string& bytes) {
+  CompareOut o{bytes};
+  Writer<CompareOut> w{o};
+  visit_fields(s, w);
+  return o.same && o.at == bytes.size();
 }
 
 State deserialize_state(const std::string& bytes, const std::string& source) {

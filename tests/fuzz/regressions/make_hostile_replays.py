@@ -6,9 +6,14 @@ one-line error, or 3 for the one without hashes). Python's zlib.crc32 is the sam
 (IEEE 802.3) as the format's.
 Usage: make_hostile_replays.py GOLDEN.kenkarpl OUT_DIR
 The corpus's were made from tests/replays/pocket-chaos.kenkarpl (the smaller), but for
-regress-keyframe-wrong-tick, which needs keyframes at ticks 0 and 1200: pocket-fighter-flier."""
+regress-keyframe-wrong-tick, which needs keyframes at ticks 0 and 1200: pocket-fighter-flier.
+Given a version-2 replay (corpus/replay/short-60-ticks.kenkarpl), it writes the regress-v2-*
+files instead, their zstd frames made with the zstd program (Debian's zstd package)."""
+import os
 import struct
+import subprocess
 import sys
+import tempfile
 import zlib
 
 
@@ -45,9 +50,54 @@ def line(key, new):
     return lambda text: "\n".join(new if l.startswith(key + " ") else l for l in text.split("\n"))
 
 
+def zstd_frame(data):
+    # From a file, so that the frame says its size (from a pipe, zstd cannot know it).
+    with tempfile.NamedTemporaryFile(delete=False) as f:
+        f.write(data)
+    try:
+        return subprocess.run(["zstd", "-3", "-q", "-c", f.name], check=True, capture_output=True).stdout
+    finally:
+        os.unlink(f.name)
+
+
+def version2(cs):
+    """Frames that expand past their chunk's word, claim a match past its clock, or a form or
+    size no keyframe has."""
+    ends = [i for i, (t, p) in enumerate(cs) if t == 5]
+    ticks, = struct.unpack_from("<Q", cs[ends[0]][1], 0)
+    players, = struct.unpack_from("<I", next(p for t, p in cs if t == 2), 12)
+    first_inputs = next(i for i, (t, p) in enumerate(cs) if t == 2)
+    first_tick, count = struct.unpack_from("<QI", cs[first_inputs][1], 0)
+    bomb = [list(c) for c in cs]
+    bomb[first_inputs][1] = struct.pack("<QII", first_tick, count, players) + zstd_frame(bytes(64 << 20))
+    long_match = [list(c) for c in cs[:ends[0]]]
+    zeros = zstd_frame(bytes(7200 * players * 52))
+    for i in range(100):
+        long_match.append([2, struct.pack("<QII", ticks + 7200 * i, 7200, players) + zeros])
+    long_match.append([5, struct.pack("<Q", ticks + 7200 * 100)])
+    first_key = next(i for i, (t, p) in enumerate(cs) if t == 4)
+    delta_first = [list(c) for c in cs]
+    p = delta_first[first_key][1]
+    delta_first[first_key][1] = p[:8] + b"\x01" + p[9:]
+    terabyte = [list(c) for c in cs]
+    p = terabyte[first_key][1]
+    terabyte[first_key][1] = p[:9] + struct.pack("<Q", 1 << 40) + p[17:]
+    return {
+        "v2-inputs-bomb": bomb,
+        "v2-past-the-match": long_match,
+        "v2-delta-first": delta_first,
+        "v2-keyframe-terabyte": terabyte,
+    }
+
+
 def main():
     golden, out = sys.argv[1], sys.argv[2]
     cs = chunks(open(golden, "rb").read())
+    if struct.unpack_from("<I", cs[0][1], 0)[0] == 2:
+        for name, c in version2(cs).items():
+            with open(f"{out}/regress-{name}.kenkarpl", "wb") as f:
+                f.write(file_of(c))
+        return
     made = {
         "arena-etc-passwd": with_config(cs, line("arena", "arena ../../../../etc/passwd")),
         "arena-dev-zero": with_config(cs, line("arena", "arena /dev/zero")),
