@@ -7,11 +7,23 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "kenka/asset_error.hpp"
 #include "tests/fixture.hpp"
 
 namespace kenka {
 namespace {
+
+// Found by the keyframe harness (issue #34, crashes/keyframe/hang-after-aero-nan): a NaN angle of
+// attack was cast to a table index (undefined; UBSan's float-cast-overflow). It reads as the
+// first row; the step reports the state that made it.
+TEST(AeroTable, ANanAngleNeverBecomesAnIndex) {
+  const AeroTable& t = test::aero();
+  EXPECT_EQ(t.drag(std::nan(""), 4.0), t.drag(0.0, 4.0));
+  EXPECT_EQ(t.cp_fraction(std::nan("")), t.cp_fraction(-1e9));
+  EXPECT_TRUE(std::isnan(t.lift(std::nan(""), 4.0)));  // past 45 deg's branch: the NaN goes on
+}
 
 TEST(AeroTable, ReturnsTheTableAtItsPoints) {
   const AeroTable& t = test::aero();

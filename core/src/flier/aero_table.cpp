@@ -5,15 +5,18 @@
 
 #include "io/regular_file.hpp"
 #include "io/text_file.hpp"
+#include "kenka/math.hpp"
 
 namespace kenka {
 
 namespace {
 
-// Linear interpolation in a table sampled every 1 deg from first_deg.
+// Linear interpolation in a table sampled every 1 deg from first_deg. A NaN angle (a state gone
+// wrong, which the step reports) is read as the first row: it never becomes an index (found by
+// the keyframe harness: std::clamp passes a NaN through, and its cast is undefined).
 template <std::size_t N>
 double sample(const std::array<double, N>& table, double alpha_deg, int first_deg) {
-  const double u = std::clamp(alpha_deg - first_deg, 0.0, static_cast<double>(N - 1));
+  const double u = clamp_coordinate(alpha_deg - first_deg, 0.0, static_cast<double>(N - 1));
   const auto i = std::min(static_cast<std::size_t>(u), N - 2);
   const double t = u - static_cast<double>(i);
   return table[i] + t * (table[i + 1] - table[i]);
