@@ -15,7 +15,7 @@
 namespace kenka {
 namespace {
 
-// Found by the keyframe harness (issue #34, crashes/keyframe/hang-after-aero-nan): a NaN angle of
+// Found by the keyframe harness (issue #34, corpus/keyframe/regress-tail-stretched-3km): a NaN angle of
 // attack was cast to a table index (undefined; UBSan's float-cast-overflow). It reads as the
 // first row; the step reports the state that made it.
 TEST(AeroTable, ANanAngleNeverBecomesAnIndex) {

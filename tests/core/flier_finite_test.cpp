@@ -47,5 +47,30 @@ TEST(FlierFinite, FindsAnyInfinityOrNaNInAnyChainAndNothingElse) {
   }
 }
 
+// In the world: every position finite and within the limit on each axis, velocities aside
+// (a NaN velocity is flier_finite's to find).
+TEST(FlierFinite, InTheWorldIsEveryPositionWithinTheLimit) {
+  FlyScenario sc;
+  sc.design = test::design("rectangle");
+  const Flight f = make_flight(sc, test::aero());
+  const FlierState& good = f.state.fliers[0];
+  const double limit = f.model.world_limit_m;
+  ASSERT_TRUE(flier_in_world(good, limit));
+  FlierState s = good;
+  s.line.x[4].x() = -limit;  // on the limit is in
+  EXPECT_TRUE(flier_in_world(s, limit));
+  s.line.x[4].x() = -std::nextafter(limit, 2 * limit);
+  EXPECT_FALSE(flier_in_world(s, limit));
+  s = good;
+  s.tails[1].x.back().z() = 1e29;
+  EXPECT_FALSE(flier_in_world(s, limit)) << "a tail";
+  s = good;
+  s.kite.x.y() = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_FALSE(flier_in_world(s, limit)) << "a NaN is nowhere";
+  s = good;
+  s.line.v[2].x() = 1e29;
+  EXPECT_TRUE(flier_in_world(s, limit)) << "a velocity is no position";
+}
+
 }  // namespace
 }  // namespace kenka::detail

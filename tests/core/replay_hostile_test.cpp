@@ -248,6 +248,9 @@ TEST(ReplayHostile, KeyframesTheMatchCouldNotHaveReachedAreRefusedBeforeTheyAreS
       // Found by the keyframe harness: finite, and the step hung on it.
       {"a wind of 3e10 m/s", [](State& s) { s.wind.u[7] = 3.3e10f; }, "wind: faster than 200 m/s"},
       {"a pressure of 4e15", [](State& s) { s.wind.pressure[3] = 4e15f; }, "wind: a pressure beyond any"},
+      // Found by the keyframe harness: a tail's last node 3.5 km off, and the step hung.
+      {"a tail stretched to 3.5 km", [](State& s) { s.fliers[0].tails[0].x.back().x() += 3460.0; },
+       "flier 0: tail 1: segment"},
       {"a kite beyond the world", [](State& s) { s.fliers[0].kite.x.x() = 1e300; },
        "a position beyond the world's limit"},
       {"the wind cut short", [](State& s) { s.wind.w.resize(10); }, "wind: its arrays are not the sizes"},

@@ -4,6 +4,7 @@
 
 #include <limits>
 
+#include "step/stages.hpp"
 #include "tests/fixture.hpp"
 
 namespace kenka {
@@ -114,6 +115,25 @@ TEST(Step, RejectsInvalidInputsAndKeepsFlying) {
     EXPECT_EQ(f.state.fliers[0].hand, hand);  // held where it was
   }
   EXPECT_LT(test::fly_ticks(sc, f, 240), 0.01);
+}
+
+// A flier thrown out of the world (finite, 1e29 m away: a crafted keyframe's tail flung its
+// line there within a substep) touches nothing and is put back as the tick started: FCL's
+// penetration search (libccd's MPR) on a 1e29 m capsule against a kite never ended before.
+TEST(Step, AFlierThrownOutOfTheWorldTouchesNothingAndIsPutBack) {
+  Match m = make_match(test::short_match("pocket", {"fighter", "flier"}, 4.0), test::aero());
+  for (int k = 0; k < 120; ++k) step(m.model, m.state, Inputs{}, m.workspace);
+  ChainState& line = m.state.fliers[0].line;
+  for (std::size_t j = 6; j < line.x.size(); ++j) line.x[j] = Vec3(4.9e29, 8.4e28, 2.9e27) * (1.0 + 0.01 * j);
+  const FlierState thrown = m.state.fliers[0];
+  const StepReport r = step(m.model, m.state, Inputs{}, m.workspace);
+  ASSERT_EQ(r.errors.size(), 1u);
+  EXPECT_NE(r.errors[0].find("flier 0: state is not finite or left the world"), std::string::npos) << r.errors[0];
+  expect_same_bits(m.state.fliers[0].line, thrown.line, "line");
+  EXPECT_EQ(m.state.fliers[0].kite.x, thrown.kite.x);
+  // The other flier flies on.
+  EXPECT_TRUE(detail::flier_in_world(m.state.fliers[1], m.model.world_limit_m));
+  EXPECT_GT(m.state.fliers[1].kite.x.z(), 2.0);
 }
 
 TEST(Step, ReelingChangesTheLineWhileItFlies) {

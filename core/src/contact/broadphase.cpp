@@ -107,8 +107,10 @@ KENKA_CHAIN_CLONES Broadphase& broad_phase(const Model& model, const State& stat
   const auto margin_of = [](double moved_m) { return std::min(2.0 * moved_m, 2.0) + 0.01; };
   for (std::size_t i = 0; i < state.fliers.size(); ++i) {
     const FlierState& f = state.fliers[i];
-    // A flier gone non-finite touches nothing: the step puts it back after the substeps.
-    if (!is_active(active, static_cast<int>(i)) || !flier_finite(f)) continue;
+    // A flier gone non-finite, or thrown out of the world, touches nothing: the step puts it back
+    // after the substeps.
+    if (!is_active(active, static_cast<int>(i)) || !flier_finite(f) || !flier_in_world(f, model.world_limit_m))
+      continue;
     const int slots = static_cast<int>(2 + f.tails.size());
     double flier_moved = 0.0;
     for (int slot = 0; slot < slots; ++slot) {

@@ -2,7 +2,9 @@
 // contacts' entry check (FCL's tree build recursed without end on a NaN box, and a NaN line
 // pressed on another spread its NaN to it).
 #include <Eigen/Core>
+#include <algorithm>
 #include <bit>
+#include <cmath>
 #include <cstdint>
 
 #include "flier/flier_stages.hpp"
@@ -32,6 +34,19 @@ KENKA_CHAIN_CLONES bool all_finite(const Vec3* p, std::size_t n) {
   return (bad[0] | bad[1] | bad[2] | bad[3]) == 0;
 }
 
+// Finite and no farther than limit from 0 on any axis: the finite test above, and the largest
+// magnitude beside it (a NaN would slip past a max, so the bits test stays).
+KENKA_CHAIN_CLONES bool all_within(const Vec3* p, std::size_t n, double limit) {
+  const double* d = n > 0 ? p->data() : nullptr;
+  std::uint64_t bad = 0;
+  double most = 0.0;
+  for (std::size_t i = 0; i < 3 * n; ++i) {
+    bad |= std::bit_cast<std::uint64_t>(d[i] - d[i]);
+    most = std::max(most, std::abs(d[i]));
+  }
+  return bad == 0 && most <= limit;
+}
+
 bool chain_finite(const ChainState& c) {
   return all_finite(c.x.data(), c.x.size()) && all_finite(c.v.data(), c.v.size());
 }
@@ -44,6 +59,15 @@ bool flier_finite(const FlierState& f) {
   if (!chain_finite(f.line) || !chain_finite(f.remnant)) return false;
   for (const auto& t : f.tails)
     if (!chain_finite(t)) return false;
+  return true;
+}
+
+bool flier_in_world(const FlierState& f, double limit_m) {
+  if (!all_within(&f.kite.x, 1, limit_m)) return false;
+  if (!all_within(f.line.x.data(), f.line.x.size(), limit_m)) return false;
+  if (!all_within(f.remnant.x.data(), f.remnant.x.size(), limit_m)) return false;
+  for (const auto& t : f.tails)
+    if (!all_within(t.x.data(), t.x.size(), limit_m)) return false;
   return true;
 }
 

@@ -58,5 +58,11 @@ bool ground_contact(const Model& model, const FlierModel& flier, FlierState& s, 
 // flier_finite.cpp: every number of the flier's state is finite (checked once the tick's tries
 // are done; a flier that is not is put back).
 bool flier_finite(const FlierState& f);
+// Every position of the flier (kite, line, rest of the line, tails) finite and within limit_m of
+// the origin on each axis: a flier that is not touches nothing and is put back once the tick's
+// tries are done. Finite but absurd is as bad as NaN: a keyframe's line of 1e36 N tensions threw
+// its nodes to 1e29 m within a substep, and libccd's penetration search on a 1e29 m capsule never
+// ended (the keyframe harness, tests/fuzz/corpus/keyframe/regress-tail-stretched-3km).
+bool flier_in_world(const FlierState& f, double limit_m);
 
 }  // namespace kenka::detail

@@ -73,6 +73,13 @@ std::string chain_problem(const ChainState& c, bool may_be_empty) {
     return "a length, material coordinate or tension that is not finite";
   for (double r : c.rest_m)
     if (!(r > 0.0)) return "a segment whose rest length is not positive";
+  // The chains are inextensible: the step leaves no segment more than about 1 % longer than its
+  // rest length (retry.hpp, kLineBoundStrain), so twice it and a metre is far beyond any state a
+  // match makes. A keyframe's 8 cm tail segment 3.5 km long (the keyframe harness) flung the
+  // line to 1e29 m within a substep.
+  for (std::size_t j = 0; j < c.rest_m.size(); ++j)
+    if (!((c.x[j + 1] - c.x[j]).norm() <= 2.0 * c.rest_m[j] + 1.0))
+      return "segment " + std::to_string(j + 1) + " stretched far beyond its length";
   return "";
 }
 

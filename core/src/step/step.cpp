@@ -209,8 +209,8 @@ void try_tick(const Model& model, State& state, detail::StepScratch& ws, int n) 
 }
 
 // Once the tick's tries are done: the wear records back and the tick's wear laid on them, the
-// report's counts, and any flier whose state is not finite put back as the tick started (never
-// hand on a corrupt state).
+// report's counts, and any flier whose state is not finite, or that left the world, put back as
+// the tick started (never hand on a corrupt state).
 void finish_tick(const Model& model, State& state, detail::StepScratch& ws, StepReport& report) {
   const std::size_t fliers = state.fliers.size();
   for (std::size_t i = 0; i < fliers; ++i) {
@@ -229,12 +229,12 @@ void finish_tick(const Model& model, State& state, detail::StepScratch& ws, Step
   report.events = std::move(ws.contact_stats.new_contacts);
   for (std::size_t i = 0; i < fliers; ++i) {
     FlierState& fs = state.fliers[i];
-    if (!detail::flier_finite(fs)) {
+    if (!detail::flier_finite(fs) || !detail::flier_in_world(fs, model.world_limit_m)) {
       WearRecord kept;
       kept.swap(fs.wear);
       fs = ws.start[i];
       fs.wear.swap(kept);
-      report.errors.push_back("flier " + std::to_string(i) + ": state is not finite at tick " +
+      report.errors.push_back("flier " + std::to_string(i) + ": state is not finite or left the world at tick " +
                               std::to_string(state.tick) + "; kept the state of the tick before");
       ws.strain_now[i] = max_strain(fs.line);
     }
