@@ -29,3 +29,9 @@ add_executable(kenka_replay_bench replay_bench.cpp)
 target_link_libraries(kenka_replay_bench PRIVATE kenka_core)
 target_compile_definitions(kenka_replay_bench PRIVATE KENKA_BENCH_ASSET_DIR="${PROJECT_SOURCE_DIR}/assets"
                            KENKA_BENCH_CLI="$<TARGET_FILE:kenka>")
+
+# The kite studio (issue #35): from-image on a 4000 x 3000 photo against its decoding alone, and
+# the tune's flights a second on one thread and on all of them.
+add_executable(kenka_studio_bench studio_bench.cpp)
+target_link_libraries(kenka_studio_bench PRIVATE kenka_studio opencv_imgcodecs opencv_imgproc benchmark::benchmark_main)
+target_compile_definitions(kenka_studio_bench PRIVATE KENKA_BENCH_ASSET_DIR="${PROJECT_SOURCE_DIR}/assets")

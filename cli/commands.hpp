@@ -16,5 +16,6 @@ int join_command(const std::vector<std::string>& args);
 int bot_command(const std::vector<std::string>& args);
 int spectate_command(const std::vector<std::string>& args);  // spectate_command.cpp
 int certs_command(const std::vector<std::string>& args);     // certs_command.cpp
+int kite_command(const std::vector<std::string>& args);      // kite_command.cpp
 
 }  // namespace kenka::cli

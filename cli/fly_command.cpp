@@ -24,9 +24,10 @@ const char* kHelp =
     "\n"
     "Flies one kite on a line from a hand in uniform wind and prints how it flew: the kite's\n"
     "elevation seen from the hand, its height, angle of attack, the line tension at the hand,\n"
-    "the largest line strain, whether it settled (over the last 2 s its rotation stayed below\n"
-    "0.05 rad/s and its speed relative to the hand below 0.1 m/s), and the state hash (equal\n"
-    "hashes mean bit-identical runs).\n"
+    "the largest line strain, whether it is down (its sail rests on the ground, or it stayed\n"
+    "under 2 m for the last 5 s), whether it settled (not down, and over the last 2 s its\n"
+    "rotation stayed below 0.05 rad/s and its speed relative to the hand below 0.1 m/s), and\n"
+    "the state hash (equal hashes mean bit-identical runs).\n"
     "\n"
     "options:\n"
     "  --kite NAME|PATH   kite design: a name from assets/kites (rectangle, diamond, yakko,\n"
@@ -190,6 +191,9 @@ int fly_command(const std::vector<std::string>& argv) {
                 {"angle_of_attack_deg", s.angle_of_attack_deg},
                 {"hand_tension_n", s.hand_tension_n},
                 {"max_strain", s.max_strain},
+                {"down", s.down},
+                {"down_why", s.down_why},
+                {"max_height_last_5s_m", s.max_height_last_5s_m},
                 {"settled", s.settled},
                 {"max_rate_last_2s_rad_s", s.max_rate_last_2s},
                 {"line_out_m", flight.state.fliers[0].line.length_m()},
@@ -207,6 +211,7 @@ int fly_command(const std::vector<std::string>& argv) {
     std::fprintf(report, "  max line strain  %8.2e\n", s.max_strain);
     if (sc.reel_m_s != 0.0)
       std::fprintf(report, "  line out         %8.2f m\n", flight.state.fliers[0].line.length_m());
+    if (s.down) std::fprintf(report, "  down             %8s (%s)\n", "yes", s.down_why.c_str());
     std::fprintf(report, "  settled          %8s (max attitude rate over the last 2 s: %.3g rad/s)\n",
                  s.settled ? "yes" : "no", s.max_rate_last_2s);
     std::fprintf(report, "  state hash       %s\n", hash);

@@ -16,6 +16,7 @@ const char* kUsage =
     "\n"
     "commands:\n"
     "  fly      fly one kite in uniform wind or over an arena and report how it settles\n"
+    "  kite     make your own kite: a design from a drawing or a photo\n"
     "  wind     run the wind over an arena alone: its cost, divergence, speeds, pictures\n"
     "  match    a headless match between bots: kites that hook, saw and cut each other\n"
     "  replay   what a match replay holds, whether it still plays the same, seek in it\n"
@@ -45,6 +46,7 @@ int dispatch(std::vector<std::string> args) {
     if (!args.empty() && args[0] == "bot") return kenka::cli::bot_command({"--help"});
     if (!args.empty() && args[0] == "spectate") return kenka::cli::spectate_command({"--help"});
     if (!args.empty() && args[0] == "certs") return kenka::cli::certs_command({"--help"});
+    if (!args.empty() && args[0] == "kite") return kenka::cli::kite_command({"--help"});
     std::fputs(kUsage, stdout);
     return 0;
   }
@@ -57,6 +59,7 @@ int dispatch(std::vector<std::string> args) {
   if (cmd == "bot") return kenka::cli::bot_command(args);
   if (cmd == "spectate") return kenka::cli::spectate_command(args);
   if (cmd == "certs") return kenka::cli::certs_command(args);
+  if (cmd == "kite") return kenka::cli::kite_command(args);
   std::fprintf(stderr, "kenka: unknown command '%s' (try `kenka --help`)\n", cmd.c_str());
   return 2;
 }

@@ -76,6 +76,8 @@ kenka_expect_output(cli.fly_json "\"settled\":true.*\"state_hash\":\"[0-9a-f]+\"
 add_test(NAME cli.fly_bad_kite_file COMMAND ${CMAKE_COMMAND}
   -DKENKA=$<TARGET_FILE:kenka> -DSRC=${CMAKE_CURRENT_SOURCE_DIR}
   -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/fly_errors.cmake)
+add_test(NAME cli.kite COMMAND ${CMAKE_COMMAND} -DKENKA=$<TARGET_FILE:kenka> -DASSETS=${PROJECT_SOURCE_DIR}/assets
+  -DWORK=${CMAKE_CURRENT_BINARY_DIR}/kite_cli -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/kite_cli.cmake)
 add_test(NAME cli.readme_example COMMAND ${CMAKE_COMMAND}
   -DKENKA=$<TARGET_FILE:kenka> -DREADME=${PROJECT_SOURCE_DIR}/README.md
   -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/readme_example.cmake)
@@ -95,7 +97,7 @@ add_executable(kenka_fuzz_seeds fuzz/make_seeds.cpp)
 target_include_directories(kenka_fuzz_seeds PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(kenka_fuzz_seeds PRIVATE KENKA_FUZZ_ASSETS="${PROJECT_SOURCE_DIR}/assets"
                                                     KENKA_FUZZ_SOURCE="${PROJECT_SOURCE_DIR}")
-target_link_libraries(kenka_fuzz_seeds PRIVATE kenka_protocol kenka_core)
+target_link_libraries(kenka_fuzz_seeds PRIVATE kenka_protocol kenka_core kenka_studio opencv_imgcodecs opencv_imgproc)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
   # GCC 12 at -O3 reports false -Warray-bounds and -Wstringop-overread inside std::vector::insert (cdr_support.hpp's
   # copy of a sample's bytes), as it does -Wrestrict (the top CMakeLists.txt).
@@ -173,6 +175,14 @@ target_link_libraries(kenka_render_tests PRIVATE kenka_render GTest::gtest_main)
 target_compile_definitions(kenka_render_tests PRIVATE KENKA_TEST_ASSET_DIR="${PROJECT_SOURCE_DIR}/assets"
   KENKA_TEST_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 gtest_discover_tests(kenka_render_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "KENKA_ASSETS=${PROJECT_SOURCE_DIR}/assets")
+
+# The kite studio (issue #35): designs from the shipped drawings, the pictures refused, and the
+# tune of badly bridled shipped designs.
+add_executable(kenka_studio_tests studio/from_image_test.cpp studio/kite_tune_test.cpp)
+target_include_directories(kenka_studio_tests PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(kenka_studio_tests PRIVATE kenka_studio opencv_imgcodecs opencv_imgproc GTest::gtest_main)
+target_compile_definitions(kenka_studio_tests PRIVATE KENKA_TEST_ASSET_DIR="${PROJECT_SOURCE_DIR}/assets")
+gtest_discover_tests(kenka_studio_tests DISCOVERY_TIMEOUT 60)
 
 # What a browser is served (issue #32): the page, the stream and the WebSocket, with civetweb's
 # own WebSocket client as the peer and raw bytes as the hostile one.

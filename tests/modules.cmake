@@ -1,15 +1,18 @@
 # The modules outside the core (docs/architecture.md, "Host and clients"): the protocol that
 # both sides speak includes neither side; the host includes nothing of the client nor the client
 # of the host; none of them includes the command line. Includes name their module's folder from
-# the repository's root ("protocol/topics.hpp"); the core's public headers are kenka/...
+# the repository's root ("protocol/topics.hpp"); the core's public headers are kenka/... The
+# kite studio (studio/) includes the core only.
 # Usage: cmake -DROOT=<repository> -P modules.cmake
 set(forbidden_protocol server client cli)
 set(forbidden_server client cli)
 set(forbidden_client server cli)
+# The kite studio (designs from pictures) stands on the core alone.
+set(forbidden_studio protocol server client cli)
 
 set(problems "")
 set(checked 0)
-foreach(module protocol server client)
+foreach(module protocol server client studio)
   file(GLOB_RECURSE files RELATIVE "${ROOT}" "${ROOT}/${module}/*.cpp" "${ROOT}/${module}/*.hpp")
   if(NOT files)
     message(FATAL_ERROR "modules: no sources under ${ROOT}/${module}")
@@ -34,4 +37,4 @@ endforeach()
 if(problems)
   message(FATAL_ERROR "modules broken:\n${problems}")
 endif()
-message(STATUS "modules: ${checked} includes in protocol/, server/, client/, none across")
+message(STATUS "modules: ${checked} includes in protocol/, server/, client/, studio/, none across")

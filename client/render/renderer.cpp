@@ -4,8 +4,12 @@
 #include <GL/gl.h>
 #include <GL/glext.h>
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 namespace kenka::render {
@@ -31,7 +35,8 @@ void main() {
 )";
 
 // Materials: 0 lit, 1 ground (a field's patches), 2 washi (paper fibres, a border and a mon,
-// the crest, in the middle: procedural, drawn by the shader), 3 unlit. Two-sided light from a
+// the crest, in the middle: procedural, drawn by the shader), 3 unlit, 4 + N the sail's own
+// picture in layer N of the sail textures, alpha included (the paper, 3.6). Two-sided light from a
 // high sun, and haze towards the horizon colour with distance.
 const char* kMeshFs = R"(#version 330 core
 in vec3 w_pos;
@@ -42,6 +47,7 @@ flat in int v_m;
 uniform vec3 sun;
 uniform vec3 eye;
 uniform vec3 haze;
+uniform sampler2DArray sails;
 out vec4 colour;
 float hash(vec2 q) { return fract(sin(dot(q, vec2(127.1, 311.7))) * 43758.5453); }
 float noise(vec2 q) {
@@ -65,6 +71,11 @@ void main() {
     float edge = min(min(v_uv.x, 1.0 - v_uv.x), min(v_uv.y, 1.0 - v_uv.y));
     if (edge < 0.05) col = vec3(0.12, 0.10, 0.10);  // the border band
     base = col * (1.0 - fibre);
+  } else if (v_m >= 4) {
+    // The sail's own picture: its top row at the outline box's top; see-through where its alpha is.
+    vec4 t = texture(sails, vec3(v_uv.x, 1.0 - v_uv.y, float(v_m - 4)));
+    if (t.a < 0.5) discard;
+    base = t.rgb;
   }
   vec3 lit = base;
   if (v_m != 3) {
@@ -157,6 +168,54 @@ void set_vec3(unsigned prog, const char* name, const Vec3& v) {
 
 const Vec3 kHaze(0.78, 0.84, 0.90);
 
+// Sail textures: each picture scaled to one layer of this size; as many layers as players.
+constexpr int kSailTexture_px = 512;
+constexpr int kSailLayers = 16;
+// A texture is a design's (a shared file): read only when it is a regular file of at most this
+// (issue #35's host limit is 1 MB; a little room for pictures made elsewhere).
+constexpr std::uintmax_t kMaxSailTextureBytes = 4u << 20;
+
+// The picture at path as RGBA rows of kSailTexture_px, top row first; empty with `why` set where
+// it cannot be.
+cv::Mat read_sail_texture(const std::string& path, std::string& why) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) {
+    why = "not a regular file";
+    return {};
+  }
+  const std::uintmax_t bytes = std::filesystem::file_size(path, ec);
+  if (ec || bytes > kMaxSailTextureBytes) {
+    why = "over 4 MiB";
+    return {};
+  }
+  std::ifstream in(path, std::ios::binary);
+  std::vector<unsigned char> data(bytes);
+  if (!in.read(reinterpret_cast<char*>(data.data()), static_cast<std::streamsize>(bytes))) {
+    why = "cannot be read";
+    return {};
+  }
+  cv::Mat img;
+  try {
+    img = cv::imdecode(data, cv::IMREAD_UNCHANGED);
+  } catch (const cv::Exception&) {
+    img.release();
+  }
+  if (img.empty() || img.depth() != CV_8U || img.cols > 4096 || img.rows > 4096) {
+    why = "not an 8-bit picture of at most 4096 x 4096";
+    return {};
+  }
+  cv::Mat rgba;
+  if (img.channels() == 4) {
+    cv::cvtColor(img, rgba, cv::COLOR_BGRA2RGBA);
+  } else if (img.channels() == 3) {
+    cv::cvtColor(img, rgba, cv::COLOR_BGR2RGBA);
+  } else {
+    cv::cvtColor(img, rgba, cv::COLOR_GRAY2RGBA);
+  }
+  cv::resize(rgba, rgba, cv::Size(kSailTexture_px, kSailTexture_px), 0, 0, cv::INTER_AREA);
+  return rgba;
+}
+
 }  // namespace
 
 Hud hud_of(const MatchConfig* config, const State& state, double t_s, double dt_s) {
@@ -205,6 +264,7 @@ Renderer::~Renderer() {
   glDeleteBuffers(1, &dynamic_vbo_);
   glDeleteVertexArrays(1, &vao_);
   glDeleteVertexArrays(1, &sky_vao_);
+  if (sail_tex_ != 0) glDeleteTextures(1, &sail_tex_);
   glDeleteProgram(mesh_prog_);
   glDeleteProgram(sky_prog_);
   glDeleteRenderbuffers(1, &colour_rb_);
@@ -219,6 +279,38 @@ void Renderer::set_arena(const SceneSource& src) {
   glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(scratch_.size() * sizeof(Vertex)), scratch_.data(),
                GL_STATIC_DRAW);
   static_count_ = static_cast<int>(scratch_.size());
+}
+
+int Renderer::sail_layer(const std::string& path) {
+  for (std::size_t i = 0; i < sail_paths_.size(); ++i)
+    if (sail_paths_[i] == path) return static_cast<int>(i);
+  if (sail_paths_.size() >= static_cast<std::size_t>(kSailLayers)) return -1;
+  std::string why;
+  const cv::Mat rgba = read_sail_texture(path, why);
+  if (rgba.empty()) {
+    std::fprintf(stderr, "kenka: the sail's picture %s: %s; the sail is drawn as washi\n", path.c_str(), why.c_str());
+    failed_paths_.push_back(path);
+    return -1;
+  }
+  if (sail_tex_ == 0) {
+    glGenTextures(1, &sail_tex_);
+    glBindTexture(GL_TEXTURE_2D_ARRAY, sail_tex_);
+    glTexImage3D(GL_TEXTURE_2D_ARRAY, 0, GL_RGBA8, kSailTexture_px, kSailTexture_px, kSailLayers, 0, GL_RGBA,
+                 GL_UNSIGNED_BYTE, nullptr);
+    glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  }
+  const int layer = static_cast<int>(sail_paths_.size());
+  glBindTexture(GL_TEXTURE_2D_ARRAY, sail_tex_);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  glTexSubImage3D(GL_TEXTURE_2D_ARRAY, 0, 0, 0, layer, kSailTexture_px, kSailTexture_px, 1, GL_RGBA, GL_UNSIGNED_BYTE,
+                  rgba.data);
+  // A kite far off is a few pixels: mipmaps, or its picture shimmers.
+  glGenerateMipmap(GL_TEXTURE_2D_ARRAY);
+  sail_paths_.push_back(path);
+  return layer;
 }
 
 bool Renderer::project(const Vec3& world, cv::Point2d& px) const {
@@ -259,7 +351,17 @@ cv::Mat Renderer::render(const SceneSource& src, const Camera& cam, const Hud& h
   }
   scratch_.clear();
   const double pixel_at_1m = 2.0 * std::tan(0.5 * cam.fov_y_deg * kPi / 180.0) / h_;
-  build_fliers(src, cam, pixel_at_1m, scratch_);
+  sail_layers_.assign(src.designs.size(), -1);
+  for (std::size_t i = 0; i < src.designs.size(); ++i) {
+    const std::string& path = src.designs[i].texture_path;
+    if (!path.empty() && std::find(failed_paths_.begin(), failed_paths_.end(), path) == failed_paths_.end())
+      sail_layers_[i] = sail_layer(path);
+  }
+  glUseProgram(mesh_prog_);
+  glActiveTexture(GL_TEXTURE0);
+  glBindTexture(GL_TEXTURE_2D_ARRAY, sail_tex_);
+  glUniform1i(glGetUniformLocation(mesh_prog_, "sails"), 0);
+  build_fliers(src, cam, pixel_at_1m, scratch_, sail_layers_);
   if (!scratch_.empty()) {
     glBindBuffer(GL_ARRAY_BUFFER, dynamic_vbo_);
     glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(scratch_.size() * sizeof(Vertex)), scratch_.data(),

@@ -1,6 +1,6 @@
 // Renders the fight off-screen: an OpenGL 3.3 core context on EGL (egl_context.hpp), a
 // framebuffer object of the frame's size, one shader for the sky and one for everything else
-// (lit, ground, washi and unlit materials), the frame read back into an OpenCV image with the
+// (lit, ground, washi, unlit, and the sails' own pictures), the frame read back into an OpenCV image with the
 // HUD drawn over it (player names, line tension, score, clock).
 #pragma once
 
@@ -51,10 +51,18 @@ class Renderer {
   const std::string& description() const { return ctx_.description(); }
 
  private:
+  // The layer of the sail texture at `path` (a design's texture_path), loaded the first time it
+  // is asked for; -1 where it cannot be read (said once on stderr; the sail is drawn as washi).
+  int sail_layer(const std::string& path);
+
   EglContext ctx_;
   int w_, h_;
   unsigned fbo_ = 0, colour_rb_ = 0, depth_rb_ = 0, vao_ = 0, static_vbo_ = 0, dynamic_vbo_ = 0, sky_vao_ = 0;
   unsigned mesh_prog_ = 0, sky_prog_ = 0;
+  unsigned sail_tex_ = 0;                  // a 2D array texture, one layer a design's picture
+  std::vector<std::string> sail_paths_;    // the path of each layer
+  std::vector<std::string> failed_paths_;  // pictures that could not be read, not tried again
+  std::vector<int> sail_layers_;           // this frame's, one a flier
   int static_count_ = 0;
   Eigen::Matrix4d vp_ = Eigen::Matrix4d::Identity();
   std::vector<Vertex> scratch_;

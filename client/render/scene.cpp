@@ -158,7 +158,8 @@ void build_arena(const SceneSource& src, std::vector<Vertex>& out) {
   }
 }
 
-void build_fliers(const SceneSource& src, const Camera& cam, double pixel_at_1m, std::vector<Vertex>& out) {
+void build_fliers(const SceneSource& src, const Camera& cam, double pixel_at_1m, std::vector<Vertex>& out,
+                  const std::vector<int>& sail_layers) {
   const Model& m = *src.model;
   const State& s = *src.state;
   if (src.wind_streaks) {
@@ -169,7 +170,8 @@ void build_fliers(const SceneSource& src, const Camera& cam, double pixel_at_1m,
     const FlierModel& fm = m.fliers[i];
     const Vec3 colour = player_colour(static_cast<int>(i));
     const Mat3 R = f.kite.q.toRotationMatrix();
-    // The sail, triangulated from its outline, textured as washi in design coordinates.
+    // The sail, triangulated from its outline, textured in design coordinates over the outline's
+    // box: its own picture where it has one, else washi.
     const auto& ob = fm.kite.outline_body;
     std::vector<Vec2> poly;
     Vec2 lo = Vec2::Constant(1e9), hi = Vec2::Constant(-1e9);
@@ -179,9 +181,10 @@ void build_fliers(const SceneSource& src, const Camera& cam, double pixel_at_1m,
       hi = hi.cwiseMax(poly.back());
     }
     const Vec3 normal = R.col(2);
+    const int sail_material = i < sail_layers.size() && sail_layers[i] >= 0 ? kSail + sail_layers[i] : kWashi;
     for (int k : triangulate(poly)) {
       const Vec2 uv = (poly[k] - lo).cwiseQuotient((hi - lo).cwiseMax(Vec2::Constant(1e-6)));
-      put(out, f.kite.x + R * ob[k], normal, colour, 1, uv, kWashi);
+      put(out, f.kite.x + R * ob[k], normal, colour, 1, uv, sail_material);
     }
     // The spars: straight ones from the design, the bowed ones as they bend now.
     const Vec3 spar_colour(0.45, 0.33, 0.18);

@@ -15,7 +15,8 @@
 
 namespace kenka::render {
 
-enum Material : int { kLit = 0, kGround = 1, kWashi = 2, kUnlit = 3 };
+// kSail + N: the sail's own picture, layer N of the renderer's sail textures (issue #35).
+enum Material : int { kLit = 0, kGround = 1, kWashi = 2, kUnlit = 3, kSail = 4 };
 
 struct Vertex {
   float p[3];
@@ -39,8 +40,10 @@ struct SceneSource {
 
 // The static part: ground and arena.
 void build_arena(const SceneSource& src, std::vector<Vertex>& out);
-// The moving part: kites, lines, tails, players.
-void build_fliers(const SceneSource& src, const Camera& cam, double pixel_at_1m, std::vector<Vertex>& out);
+// The moving part: kites, lines, tails, players. sail_layers: for each flier, the layer of its
+// sail's texture, or -1 (or none given) for washi.
+void build_fliers(const SceneSource& src, const Camera& cam, double pixel_at_1m, std::vector<Vertex>& out,
+                  const std::vector<int>& sail_layers = {});
 
 // Loads each player's design (by name or path, as the config gives it) for the spars.
 std::vector<KiteDesign> designs_of(const MatchConfig& config);

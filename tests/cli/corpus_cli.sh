@@ -58,5 +58,9 @@ for f in "$corpus"/pgm/*; do
   printf 'name t\nsize 100 100 60\ncell 5\nspawn 10 10 20 20\nterrain terrain.pgm 20\n' > terrain.arena
   run "pgm $(basename "$f")" fly --arena terrain.arena --spinup 0 --seconds 0.2 --json
 done
+for f in "$corpus"/picture/*; do
+  rm -f drawn.kite drawn.png
+  run "picture $(basename "$f")" kite from-image "$f" --out drawn.kite
+done
 echo "corpus through the CLI: $runs runs, $bad failed"
 [ $runs -gt 0 ] && [ $bad -eq 0 ]

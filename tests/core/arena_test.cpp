@@ -75,10 +75,10 @@ TEST(Arena, RejectsBadFilesNamingTheProblem) {
   EXPECT_EQ(error_of(good + "building 30 30 20 40 10\n"), "a.arena:4: a building needs x0 < x1 and y0 < y1");
   EXPECT_EQ(error_of(good + "cell 0\n"), "a.arena:4: cell (m) must be 0.1 to 1000, got 0");
   EXPECT_EQ(error_of("name a\nsize 100 100 50\nspawn 10 10 200 20\n"),
-            "a.arena:0: the spawn area lies outside the arena");
+            "a.arena:3: the spawn area lies outside the arena");
   EXPECT_EQ(error_of("name a\nsize 10 100 50\nspawn 1 10 2 20\n"),
-            "a.arena:0: the arena needs at least 4 cells each way (size / cell)");
-  EXPECT_EQ(error_of(good + "roughness 3\n"), "a.arena:0: roughness must be well below the cell size");
+            "a.arena:2: the arena needs at least 4 cells each way (size / cell)");
+  EXPECT_EQ(error_of(good + "roughness 3\n"), "a.arena:4: roughness must be well below the cell size");
 }
 
 // Hostile arenas (issue #34): each of these made NaN positions, tripped Box2D's assertions,
@@ -88,10 +88,10 @@ TEST(Arena, RefusesWhatNoMatchCouldBeFlownIn) {
   EXPECT_EQ(error_of("name a\nsize 1e300 100 50\nspawn 10 10 20 20\n"),
             "a.arena:2: size x (m) must be 1 to 10000, got 1e300");
   EXPECT_EQ(error_of(good + "hill 50 50 20 45\n"),
-            "a.arena:0: hill 1 leaves less than two cells of air below the arena's top");
+            "a.arena:4: hill 1 leaves less than two cells of air below the arena's top");
   EXPECT_EQ(error_of(good + "building 15 15 30 30 10\n"),
-            "a.arena:0: building 1 stands in the spawn area, where players would start inside it");
-  EXPECT_EQ(error_of(good + "building 90 90 130 95 10\n"), "a.arena:0: building 1 lies outside the arena");
+            "a.arena:4: building 1 stands in the spawn area, where players would start inside it");
+  EXPECT_EQ(error_of(good + "building 90 90 130 95 10\n"), "a.arena:4: building 1 lies outside the arena");
   EXPECT_EQ(error_of(good + "terrain ../../etc/shadow 10\n"),
             "a.arena:4: a terrain image is named from the arena's folder, without '..' or a leading '/'");
   EXPECT_EQ(error_of(good + "terrain /dev/zero 10\n"),

@@ -168,6 +168,7 @@ TEST(Flight, TheFourShapesSettleAtDifferentEquilibria) {
     const FlightSummary s = run_flight(sc, f);
     EXPECT_TRUE(s.errors.empty());
     EXPECT_TRUE(s.settled) << name << ": rate " << s.max_rate_last_2s;
+    EXPECT_FALSE(s.down) << name << ": " << s.down_why;
     EXPECT_GT(s.height_m, 10.0) << name;
     EXPECT_LT(s.max_strain, 0.01) << name;
     results.push_back(s);
@@ -199,6 +200,43 @@ TEST(Flight, WithoutWindTheKiteFallsAndLiesOnTheGround) {
   for (const auto& p : s.line.x) EXPECT_GE(p.z(), -2e-3);
   for (const auto& t : s.tails)
     for (const auto& p : t.x) EXPECT_GE(p.z(), -1e-6);
+}
+
+// Issue #35: a kite that lies still on the grass is down, not settled. Without wind the
+// rectangle falls and its sail rests on the ground; a star with its bridle knot low and close
+// (0.2 m up a 1.2 m star, 5 cm out) never gets up: it comes to rest on the ground.
+TEST(Flight, AKiteOnTheGroundIsDownNotSettled) {
+  FlyScenario calm;
+  calm.design = test::design("rectangle");
+  calm.wind_m_s = 0.0;
+  calm.seconds = 40.0;  // the line's drag lets it down slowly: still falling at 20 s
+  Flight f = make_flight(calm, test::aero());
+  const FlightSummary lying = run_flight(calm, f);
+  EXPECT_TRUE(lying.down);
+  EXPECT_EQ(lying.down_why, "the sail rests on the ground");
+  EXPECT_FALSE(lying.settled) << "still, but on the ground";
+  EXPECT_LT(lying.max_rate_last_2s, 0.05) << "it is still: only being down keeps it from settled";
+
+  FlyScenario star;
+  star.design = parse_kite_design(
+      "name star\n"
+      "outline 0.0 1.2  -0.1469 0.8023  -0.5706 0.7854  -0.2378 0.5227  -0.3527 0.1146  0.0 0.35  0.3527 0.1146"
+      "  0.2378 0.5227  0.5706 0.7854  0.1469 0.8023\n"
+      "sail_density 0.04\n"
+      "spar spine 0 0.125 0 1.190 0.008 0.005 13e9 670\n"
+      "spar cross -0.5706 0.7854 0.5706 0.7854 0.008 0.005 13e9 670 bows\n"
+      "bridle 0 0.2 0.05\n"
+      "yaw_damping 0.5\n",
+      "star.kite");
+  star.seconds = 30.0;
+  star.seed = 1;  // `kenka fly`'s default launch tilt (with none, this star rises on its own)
+  Flight g = make_flight(star, test::aero());
+  const FlightSummary s = run_flight(star, g);
+  EXPECT_TRUE(s.down) << "height " << s.height_m;
+  EXPECT_LT(s.max_height_last_5s_m, 2.0);
+  EXPECT_EQ(s.down_why, "the sail rests on the ground");
+  EXPECT_FALSE(s.settled);
+  // And the shipped kites that fly are not down (TheFourShapesSettleAtDifferentEquilibria).
 }
 
 TEST(Flight, AGaleAndAJerkingHandBreakNothing) {

@@ -86,9 +86,9 @@ TEST(KiteDesign, ClockwiseOutlinesAreTurnedAround) {
 }
 
 TEST(KiteDesign, RejectsBadFilesNamingTheProblem) {
-  EXPECT_EQ(
-      error_of(std::string(kGood) + "colour red\n"),
-      "k.kite:5: unknown key 'colour' (expected name, outline, sail_density, spar, bridle, tail, strips, yaw_damping)");
+  EXPECT_EQ(error_of(std::string(kGood) + "colour red\n"),
+            "k.kite:5: unknown key 'colour' (expected name, outline, sail_density, spar, bridle, tail, strips, "
+            "yaw_damping, texture)");
   EXPECT_EQ(error_of(std::string(kGood) + "spar s 0 0 0 1.2 0.008 thick 13e9 670\n"),
             "k.kite:5: spar thickness (m) 'thick' is not a finite number");
   EXPECT_EQ(error_of(std::string(kGood) + "spar s 0 0 0 1.2 0.008 -0.005 13e9 670\n"),
@@ -96,17 +96,39 @@ TEST(KiteDesign, RejectsBadFilesNamingTheProblem) {
   EXPECT_EQ(error_of(std::string(kGood) + "tail 0 0 1 0 0.04 0.08\n"), "k.kite:5: tail segments must be 1..200");
   EXPECT_EQ(error_of(std::string(kGood) + "spar s -0.4 0.2 0.4 0.3 0.008 0.004 13e9 670 bows\n"),
             "k.kite:5: a spar that bows must run straight across (y0 == y1)");
-  EXPECT_EQ(error_of("name t\nsail_density 0.1\nbridle 0 0.75 0.1\n"), "k.kite:0: missing 'outline'");
+  EXPECT_EQ(error_of("name t\nsail_density 0.1\nbridle 0 0.75 0.1\n"),
+            "k.kite: missing 'outline' (the sail: outline x1 y1 x2 y2 ...)");
+  // Issue #35: what is missing names the file, and what a record says wrong names its line.
+  EXPECT_EQ(error_of("outline 0 0 1 0 0 1\nsail_density 0.1\nbridle 0.2 0.2 0.1\n"),
+            "k.kite: missing 'name' (name NAME)");
+  EXPECT_EQ(error_of(std::string(kGood) + "spar spine 0 0 0 3 0.008 0.004 13e9 670\n"),
+            "k.kite:5: spar 'spine' reaches outside the outline's bounds");
+  EXPECT_EQ(error_of(std::string(kGood) + "tail 0 0 1 4 0.04 0.08\ntail 9 0 1 4 0.04 0.08\n"),
+            "k.kite:6: a tail anchor lies outside the outline's bounds");
   EXPECT_EQ(error_of("name t\noutline 0 0  2 0  0 1  1 1\nsail_density 0.1\nbridle 0.5 0.5 0\n"),
             "k.kite:2: outline crosses itself (edges 2 and 4)");
   EXPECT_EQ(error_of("name t\noutline 0 0  1 0  2 0\nsail_density 0.1\nbridle 0 0 0\n"),
             "k.kite:2: outline has (almost) no area");
   EXPECT_EQ(error_of(std::string(kGood) + "bridle 3 0.75 0.1\n"),
-            "k.kite:0: bridle point lies outside the outline's bounds");
+            "k.kite:5: bridle point lies outside the outline's bounds");
   EXPECT_EQ(error_of(std::string(kGood) + "sail_density nan\n"),
             "k.kite:5: sail_density (kg/m^2) 'nan' is not a finite number");
   EXPECT_EQ(error_of("outline 1 2 3\n"), "k.kite:1: 'outline' takes x y pairs, at least 3 points");
   EXPECT_THROW(load_kite_design("/nonexistent/x.kite"), AssetError);
+}
+
+// The sail's picture (issue #35): a .png named from the design's folder; a shared design that
+// names anything else is refused, naming the line, before anything is read.
+TEST(KiteDesign, ATextureIsAPngBesideTheDesign) {
+  EXPECT_EQ(parse_kite_design(std::string(kGood) + "texture my.png\n", "k.kite").texture, "my.png");
+  EXPECT_EQ(parse_kite_design(std::string(kGood) + "texture art/my.png\n", "k.kite").texture, "art/my.png");
+  for (const char* bad :
+       {"../my.png", "/etc/shadow.png", "/dev/zero", "art/../../x.png", "my.jpg", ".png", "./my.png", "a\\b.png"}) {
+    EXPECT_EQ(error_of(std::string(kGood) + "texture " + bad + "\n").rfind("k.kite:5: a texture is a .png named", 0),
+              0u)
+        << bad;
+  }
+  EXPECT_EQ(error_of(std::string(kGood) + "texture a.png b.png\n").rfind("k.kite:5: ", 0), 0u);
 }
 
 }  // namespace

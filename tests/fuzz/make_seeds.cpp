@@ -3,7 +3,8 @@
 // binary P5 and as 16-bit P5), the golden replays and a short one recorded here, their keyframes
 // and configs, snapshots encoded from the State of the golden replay pocket-chaos at tick 240,
 // every IDL message as the host and the client write it (signed or MACed with the harnesses'
-// fixed keys, each also with the "seal it" bit) and the browser's control messages.
+// fixed keys, each also with the "seal it" bit), the browser's control messages, and the
+// shipped drawings of kites (assets/kites/drawings/) made small, as PNG and JPEG.
 //   kenka_fuzz_seeds OUT_DIR       (OUT_DIR: tests/fuzz/corpus; run from anywhere)
 // Files are named after what they hold; existing files of the same name are overwritten, no
 // other file is touched.
@@ -15,6 +16,8 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -338,6 +341,32 @@ void browser_controls() {
   for (const char* m : msgs) write("browser_control", "message-" + std::to_string(i++), std::string(m));
 }
 
+// The shipped drawings, made small (at most 160 pixels a side: the fuzzer mutates their bytes),
+// as PNG (the wanwan with its alpha channel) and as JPEG; a PNG whose header claims 8000 x 6000;
+// a JPEG cut off in its first scan.
+void pictures(const fs::path& drawings) {
+  for (const char* name : {"yakko", "star", "wanwan"}) {
+    const cv::Mat full = cv::imread((drawings / (std::string(name) + ".png")).string(), cv::IMREAD_UNCHANGED);
+    cv::Mat small;
+    const double f = 160.0 / std::max(full.cols, full.rows);
+    cv::resize(full, small, cv::Size(), f, f, cv::INTER_AREA);
+    std::vector<std::uint8_t> png, jpeg;
+    cv::imencode(".png", small, png, {cv::IMWRITE_PNG_COMPRESSION, 9});
+    write("picture", std::string(name) + ".png", png);
+    cv::Mat bgr = small;
+    if (small.channels() == 4) cv::cvtColor(small, bgr, cv::COLOR_BGRA2BGR);
+    cv::imencode(".jpg", bgr, jpeg, {cv::IMWRITE_JPEG_QUALITY, 80});
+    write("picture", std::string(name) + ".jpg", jpeg);
+    if (std::string(name) == "yakko") {
+      jpeg.resize(jpeg.size() / 2);
+      write("picture", "yakko-cut-short.jpg", jpeg);
+    }
+  }
+  const std::vector<std::uint8_t> big = {0x89, 'P', 'N', 'G',  '\r', '\n', 0x1a, '\n', 0,    0, 0, 13, 'I', 'H', 'D',
+                                         'R',  0,   0,   0x1f, 0x40, 0,    0,    0x17, 0x70, 8, 6, 0,  0,   0};
+  write("picture", "claims-48-megapixels.png", big);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -368,6 +397,7 @@ int main(int argc, char** argv) {
   const Match m = seek_replay(chaos, aero, 240);
   samples(m, chaos);
   browser_controls();
+  pictures(assets / "kites" / "drawings");
   std::cout << "kenka_fuzz_seeds: wrote the seeds under " << out.string() << "\n";
   return 0;
 }

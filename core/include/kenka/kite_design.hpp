@@ -39,9 +39,16 @@ struct KiteDesign {
   int pitch_strips = 1;      // strips across the span, each reaching top and bottom (3.6)
   int roll_strips = 1;       // strips up the height, each reaching left and right
   double yaw_damping = 0.0;  // dimensionless, see kite_model.hpp
+  // The sail's picture (issue #35): a PNG named from the design's folder, drawn over the sail's
+  // outline box (its top row at the box's top), alpha included. Only the renderer reads it; the
+  // physics never does. `texture` as the file says it, `texture_path` found from the file's
+  // folder by load_kite_design (parse_kite_design leaves it as `texture`).
+  std::string texture;
+  std::string texture_path;
 };
 
-// Parses a design; `source` names it in errors. Throws AssetError "source:line: problem".
+// Parses a design; `source` names it in errors. Throws AssetError "source:line: problem", or
+// "source: problem" for what is missing.
 KiteDesign parse_kite_design(const std::string& text, const std::string& source);
 KiteDesign load_kite_design(const std::string& path);
 

@@ -90,7 +90,14 @@ struct FlightSummary {
   double angle_of_attack_deg = 0.0;
   double hand_tension_n = 0.0;
   double max_strain = 0.0;  // over the whole flight
-  bool settled = false;     // attitude rates below 0.05 rad/s and speed below 0.1 m/s over the last 2 s
+  // Attitude rates below 0.05 rad/s and speed below 0.1 m/s over the last 2 s, and not down.
+  bool settled = false;
+  // Down: the sail rests on the ground as the flight ends, or the kite stayed under 2 m above
+  // the ground over the last 5 s (or all of a shorter flight). A kite lying still on the grass
+  // was "settled" before (issue #35). down_why says which, empty when it flies.
+  bool down = false;
+  std::string down_why;
+  double max_height_last_5s_m = 0.0;  // above the ground under the kite
   double max_rate_last_2s = 0.0;
   std::uint64_t state_hash = 0;
   std::uint64_t ticks = 0;

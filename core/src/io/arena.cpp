@@ -54,6 +54,9 @@ bool terrain_path_ok(const std::string& path) {
 Arena parse_arena(const std::string& text, const std::string& source) {
   Arena a;
   bool have_size = false, have_spawn = false;
+  // Where each record was said, for the checks after the records.
+  int size_line = 0, cell_line = 0, roughness_line = 0, spawn_line = 0;
+  std::vector<int> building_lines, hill_lines, tree_lines;
   struct TerrainRecord {
     std::string path;
     double top_m = 0.0;
@@ -76,17 +79,21 @@ Arena parse_arena(const std::string& text, const std::string& source) {
           Vec3(r.in_range(1, "size x (m)", 1.0, kMaxArenaSide_m), r.in_range(2, "size y (m)", 1.0, kMaxArenaSide_m),
                r.in_range(3, "size z (m)", 1.0, kMaxArenaTop_m));
       have_size = true;
+      size_line = n;
     } else if (k == "cell") {
       expect(1);
       a.cell_m = r.in_range(1, "cell (m)", 0.1, 1000.0);
+      cell_line = n;
     } else if (k == "roughness") {
       expect(1);
       a.roughness_m = positive(1, "roughness (m)");
+      roughness_line = n;
     } else if (k == "spawn") {
       expect(4);
       a.spawn_lo = Vec2(num(1, "x0"), num(2, "y0"));
       a.spawn_hi = Vec2(num(3, "x1"), num(4, "y1"));
       have_spawn = true;
+      spawn_line = n;
     } else if (k == "building") {
       expect(5);
       if (a.buildings.size() == kMaxBuildings)
@@ -94,10 +101,12 @@ Arena parse_arena(const std::string& text, const std::string& source) {
       ArenaBox b{Vec2(num(1, "x0"), num(2, "y0")), Vec2(num(3, "x1"), num(4, "y1")), positive(5, "height (m)")};
       if ((b.hi.array() <= b.lo.array()).any()) fail(source, n, "a building needs x0 < x1 and y0 < y1");
       a.buildings.push_back(b);
+      building_lines.push_back(n);
     } else if (k == "hill") {
       expect(4);
       if (a.hills.size() == kMaxHills) fail(source, n, "more than " + std::to_string(kMaxHills) + " hills");
       a.hills.push_back({Vec2(num(1, "x"), num(2, "y")), positive(3, "radius (m)"), positive(4, "height (m)")});
+      hill_lines.push_back(n);
     } else if (k == "trees") {
       r.expect(5, 6);
       if (a.trees.size() == kMaxTreeStands)
@@ -107,6 +116,7 @@ Arena parse_arena(const std::string& text, const std::string& source) {
       if ((tr.hi.array() <= tr.lo.array()).any()) fail(source, n, "trees need x0 < x1 and y0 < y1");
       if (tr.leaf_area_index > 20.0) fail(source, n, "a leaf area index above 20 is not a tree (forests: 3-6)");
       a.trees.push_back(tr);
+      tree_lines.push_back(n);
     } else if (k == "terrain") {
       expect(2);
       if (!terrain_path_ok(t[1]))
@@ -122,13 +132,15 @@ Arena parse_arena(const std::string& text, const std::string& source) {
   if (!have_size) fail(source, 0, "missing 'size'");
   if (!have_spawn) fail(source, 0, "missing 'spawn'");
   const Vec3 cells = a.size_m / a.cell_m;
-  if (cells.minCoeff() < 4.0) fail(source, 0, "the arena needs at least 4 cells each way (size / cell)");
-  if (cells.prod() > 4.0e6) fail(source, 0, "the arena has more than 4 million cells (size / cell)");
+  if (cells.minCoeff() < 4.0)
+    fail(source, std::max(size_line, cell_line), "the arena needs at least 4 cells each way (size / cell)");
+  if (cells.prod() > 4.0e6)
+    fail(source, std::max(size_line, cell_line), "the arena has more than 4 million cells (size / cell)");
   if ((a.spawn_lo.array() < 0.0).any() || a.spawn_hi.x() > a.size_m.x() || a.spawn_hi.y() > a.size_m.y() ||
       (a.spawn_hi.array() < a.spawn_lo.array()).any()) {
-    fail(source, 0, "the spawn area lies outside the arena");
+    fail(source, spawn_line, "the spawn area lies outside the arena");
   }
-  if (a.roughness_m >= 0.5 * a.cell_m) fail(source, 0, "roughness must be well below the cell size");
+  if (a.roughness_m >= 0.5 * a.cell_m) fail(source, roughness_line, "roughness must be well below the cell size");
   // Everything stands inside the arena and leaves two cells of air above it (as the terrain
   // must, below), so that the wind has room to pass over and a player never starts inside a wall.
   const Vec2 floor_lo = Vec2::Zero(), floor_hi(a.size_m.x(), a.size_m.y());
@@ -139,23 +151,26 @@ Arena parse_arena(const std::string& text, const std::string& source) {
   for (std::size_t i = 0; i < a.buildings.size(); ++i) {
     const ArenaBox& b = a.buildings[i];
     const std::string which = "building " + std::to_string(i + 1);
-    if (!inside(b.lo, b.hi)) fail(source, 0, which + " lies outside the arena");
-    if (b.height_m > top_m) fail(source, 0, which + " leaves less than two cells of air below the arena's top");
+    if (!inside(b.lo, b.hi)) fail(source, building_lines[i], which + " lies outside the arena");
+    if (b.height_m > top_m)
+      fail(source, building_lines[i], which + " leaves less than two cells of air below the arena's top");
     if (boxes_overlap(b.lo, b.hi, a.spawn_lo, a.spawn_hi))
-      fail(source, 0, which + " stands in the spawn area, where players would start inside it");
+      fail(source, building_lines[i], which + " stands in the spawn area, where players would start inside it");
   }
   for (std::size_t i = 0; i < a.hills.size(); ++i) {
     const ArenaHill& h = a.hills[i];
     const std::string which = "hill " + std::to_string(i + 1);
-    if (!inside(h.centre, h.centre)) fail(source, 0, which + "'s centre lies outside the arena");
-    if (h.radius_m > kMaxArenaSide_m) fail(source, 0, which + " is wider than an arena may be");
-    if (h.height_m > top_m) fail(source, 0, which + " leaves less than two cells of air below the arena's top");
+    if (!inside(h.centre, h.centre)) fail(source, hill_lines[i], which + "'s centre lies outside the arena");
+    if (h.radius_m > kMaxArenaSide_m) fail(source, hill_lines[i], which + " is wider than an arena may be");
+    if (h.height_m > top_m)
+      fail(source, hill_lines[i], which + " leaves less than two cells of air below the arena's top");
   }
   for (std::size_t i = 0; i < a.trees.size(); ++i) {
     const ArenaTrees& tr = a.trees[i];
     const std::string which = "stand of trees " + std::to_string(i + 1);
-    if (!inside(tr.lo, tr.hi)) fail(source, 0, which + " lies outside the arena");
-    if (tr.height_m > top_m) fail(source, 0, which + " leaves less than two cells of air below the arena's top");
+    if (!inside(tr.lo, tr.hi)) fail(source, tree_lines[i], which + " lies outside the arena");
+    if (tr.height_m > top_m)
+      fail(source, tree_lines[i], which + " leaves less than two cells of air below the arena's top");
   }
   if (!terrain.path.empty()) {
     const std::filesystem::path p = std::filesystem::path(source).parent_path() / terrain.path;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 
 #include "io/regular_file.hpp"
 #include "io/text_file.hpp"
@@ -55,12 +56,25 @@ constexpr std::size_t kMaxOutlinePoints = 4096;
 constexpr std::size_t kMaxSpars = 64;
 constexpr std::size_t kMaxTails = 16;
 
+// A texture's name: a .png below the design's folder, never above it nor absolute (a shared
+// design must not make the renderer read /etc/shadow or /dev/zero).
+bool texture_name_ok(const std::string& name) {
+  if (name.empty() || name.front() == '/' || name.size() > 255) return false;
+  if (name.size() < 5 || name.compare(name.size() - 4, 4, ".png") != 0) return false;
+  for (const auto& part : std::filesystem::path(name))
+    if (part == ".." || part == ".") return false;
+  for (char c : name)
+    if (static_cast<unsigned char>(c) < 0x20 || c == '\\') return false;
+  return true;
+}
+
 }  // namespace
 
 KiteDesign parse_kite_design(const std::string& text, const std::string& source) {
   KiteDesign d;
   bool have_outline = false, have_density = false, have_bridle = false;
-  int outline_line = 0;
+  int outline_line = 0, bridle_line = 0;
+  std::vector<int> spar_lines, tail_lines;  // where each was said, for the checks after the records
   for (const auto& line : detail::tokenize(text)) {
     const detail::Record r(line, source);
     const auto& t = line.tokens;
@@ -113,11 +127,13 @@ KiteDesign parse_kite_design(const std::string& text, const std::string& source)
       }
       if ((s.to - s.from).norm() <= 0.0) fail(source, n, "spar '" + shown(s.name) + "' has zero length");
       d.spars.push_back(s);
+      spar_lines.push_back(n);
     } else if (k == "bridle") {
       expect(3, 3);
       d.bridle = Vec2(coordinate(1, "x"), coordinate(2, "y"));
       d.bridle_depth_m = r.in_range(3, "bridle depth (m)", 0.0, kMaxCoordinate_m);
       have_bridle = true;
+      bridle_line = n;
     } else if (k == "tail") {
       expect(6, 6);
       if (d.tails.size() == kMaxTails) fail(source, n, "more than " + std::to_string(kMaxTails) + " tails");
@@ -129,6 +145,7 @@ KiteDesign parse_kite_design(const std::string& text, const std::string& source)
       s.width_m = r.in_range(5, "tail width (m)", kMinTailWidth_m, kMaxCoordinate_m);
       s.density_kg_m2 = up_to(6, "tail density (kg/m^2)", kMaxArealDensity_kg_m2);
       d.tails.push_back(s);
+      tail_lines.push_back(n);
     } else if (k == "strips") {
       expect(2, 2);
       d.pitch_strips = parse_int(t[1], source, n, "pitch strips");
@@ -136,19 +153,27 @@ KiteDesign parse_kite_design(const std::string& text, const std::string& source)
       if (d.pitch_strips < 1 || d.pitch_strips > 64 || d.roll_strips < 1 || d.roll_strips > 64) {
         fail(source, n, "strip counts must be 1..64");
       }
+    } else if (k == "texture") {
+      expect(1, 1);
+      if (!texture_name_ok(t[1]))
+        fail(source, n,
+             "a texture is a .png named from the design's folder, without '..' or a leading '/' (got '" + shown(t[1]) +
+                 "')");
+      d.texture = t[1];
     } else if (k == "yaw_damping") {
       expect(1, 1);
       d.yaw_damping = r.in_range(1, "yaw damping", 0.0, kMaxYawDamping);
     } else {
       fail(source, n,
            "unknown key '" + shown(k) +
-               "' (expected name, outline, sail_density, spar, bridle, tail, strips, yaw_damping)");
+               "' (expected name, outline, sail_density, spar, bridle, tail, strips, yaw_damping, texture)");
     }
   }
-  if (!have_outline) fail(source, 0, "missing 'outline'");
-  if (!have_density) fail(source, 0, "missing 'sail_density'");
-  if (!have_bridle) fail(source, 0, "missing 'bridle'");
-  if (d.name.empty()) fail(source, 0, "missing 'name'");
+  // Missing records have no line: the file as a whole is named.
+  if (!have_outline) fail(source, 0, "missing 'outline' (the sail: outline x1 y1 x2 y2 ...)");
+  if (!have_density) fail(source, 0, "missing 'sail_density' (sail_density KG_M2)");
+  if (!have_bridle) fail(source, 0, "missing 'bridle' (bridle x y DEPTH)");
+  if (d.name.empty()) fail(source, 0, "missing 'name' (name NAME)");
 
   const double area = signed_area(d.outline);
   if (std::abs(area) < 1e-4) fail(source, outline_line, "outline has (almost) no area");
@@ -169,20 +194,24 @@ KiteDesign parse_kite_design(const std::string& text, const std::string& source)
     hi = hi.cwiseMax(p);
   }
   const double tol = 1e-6;
-  for (const auto& s : d.spars) {
+  for (std::size_t i = 0; i < d.spars.size(); ++i) {
+    const SparSpec& s = d.spars[i];
     if (!inside_box(s.from, lo, hi, tol) || !inside_box(s.to, lo, hi, tol)) {
-      fail(source, 0, "spar '" + shown(s.name) + "' reaches outside the outline's bounds");
+      fail(source, spar_lines[i], "spar '" + shown(s.name) + "' reaches outside the outline's bounds");
     }
   }
-  if (!inside_box(d.bridle, lo, hi, tol)) fail(source, 0, "bridle point lies outside the outline's bounds");
-  for (const auto& s : d.tails) {
-    if (!inside_box(s.anchor, lo, hi, tol)) fail(source, 0, "a tail anchor lies outside the outline's bounds");
+  if (!inside_box(d.bridle, lo, hi, tol)) fail(source, bridle_line, "bridle point lies outside the outline's bounds");
+  for (std::size_t i = 0; i < d.tails.size(); ++i) {
+    if (!inside_box(d.tails[i].anchor, lo, hi, tol))
+      fail(source, tail_lines[i], "a tail anchor lies outside the outline's bounds");
   }
   return d;
 }
 
 KiteDesign load_kite_design(const std::string& path) {
-  return parse_kite_design(detail::read_text_file(path, detail::kMaxKiteFileBytes, "a kite file"), path);
+  KiteDesign d = parse_kite_design(detail::read_text_file(path, detail::kMaxKiteFileBytes, "a kite file"), path);
+  if (!d.texture.empty()) d.texture_path = (std::filesystem::path(path).parent_path() / d.texture).string();
+  return d;
 }
 
 }  // namespace kenka

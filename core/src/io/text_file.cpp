@@ -54,6 +54,8 @@ std::string shown(const std::string& token) {
 }
 
 void fail(const std::string& source, int line, const std::string& message) {
+  // Line 0 is the file as a whole (a record that is missing): no line to name.
+  if (line <= 0) throw AssetError(source + ": " + message);
   throw AssetError(source + ":" + std::to_string(line) + ": " + message);
 }
 

@@ -20,6 +20,8 @@ std::vector<TextLine> tokenize(const std::string& text);
 // Parses a finite double; throws AssetError "source:line: <what> '<token>' is not a number".
 double parse_number(const std::string& token, const std::string& source, int line, const std::string& what);
 int parse_int(const std::string& token, const std::string& source, int line, const std::string& what);
+// Throws AssetError "source:line: message", or "source: message" for line 0 (the file as a
+// whole: a record that is missing).
 [[noreturn]] void fail(const std::string& source, int line, const std::string& message);
 // A token of the file as an error shows it: at most 24 bytes, anything but printable ASCII as
 // \xNN, so that a message never carries more of a file than a word of it (a replay that names

@@ -316,11 +316,37 @@ FlightSample sample_flight(const Flight& f) {
           fs.line.length_m()};
 }
 
+namespace {
+
+// A kite is down when it stayed under 2 m for the last 5 s (issue #35), or when its sail
+// touches the ground: a corner within 2 cm of it (the ground's contact leaves it on the surface).
+constexpr double kDownHeight_m = 2.0;
+constexpr double kDownWindow_s = 5.0;
+constexpr double kOnGround_m = 0.02;
+
+double height_above_ground(const Flight& f) {
+  const Vec3& x = f.state.fliers[0].kite.x;
+  return x.z() - f.model.ground.height_at(x.x(), x.y());
+}
+
+bool sail_on_ground(const Flight& f) {
+  const KiteBodyState& k = f.state.fliers[0].kite;
+  const Mat3 R = k.q.toRotationMatrix();
+  for (const Vec3& corner : f.model.fliers[0].kite.outline_body) {
+    const Vec3 p = k.x + R * corner;
+    if (p.z() - f.model.ground.height_at(p.x(), p.y()) < kOnGround_m) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
 FlightSummary run_flight(const FlyScenario& s, Flight& f, const std::function<void(const FlightSample&)>& on_sample) {
   FlightSummary out;
   const auto ticks = static_cast<std::uint64_t>(std::llround(s.seconds / f.model.dt_s));
   const auto window = static_cast<std::uint64_t>(std::llround(2.0 / f.model.dt_s));
-  double rate = 0.0, speed = 0.0;
+  const auto down_window = static_cast<std::uint64_t>(std::llround(kDownWindow_s / f.model.dt_s));
+  double rate = 0.0, speed = 0.0, high = 0.0;
   for (std::uint64_t i = 0; i < ticks; ++i) {
     const StepReport r = step(f.model, f.state, fly_inputs(s, f, f.state.tick), f.workspace);
     out.rejected_inputs += r.rejected_inputs;
@@ -334,6 +360,7 @@ FlightSummary run_flight(const FlyScenario& s, Flight& f, const std::function<vo
       // Walking moves the hand; settling is judged relative to it.
       speed = std::max(speed, (smp.kite_v - f.state.fliers[0].hand_v).norm());
     }
+    if (i + down_window >= ticks) high = std::max(high, height_above_ground(f));
   }
   const FlightSample last = sample_flight(f);
   out.elevation_deg = last.elevation_deg;
@@ -341,7 +368,15 @@ FlightSummary run_flight(const FlyScenario& s, Flight& f, const std::function<vo
   out.angle_of_attack_deg = last.angle_of_attack_deg;
   out.hand_tension_n = last.hand_tension_n;
   out.max_rate_last_2s = rate;
-  out.settled = out.errors.empty() && rate < 0.05 && speed < 0.1;
+  out.max_height_last_5s_m = high;
+  if (sail_on_ground(f)) {
+    out.down_why = "the sail rests on the ground";
+  } else if (high < kDownHeight_m) {
+    out.down_why = "under " + std::to_string(static_cast<int>(kDownHeight_m)) + " m for the last " +
+                   std::to_string(static_cast<int>(kDownWindow_s)) + " s";
+  }
+  out.down = !out.down_why.empty();
+  out.settled = out.errors.empty() && rate < 0.05 && speed < 0.1 && !out.down;
   out.state_hash = state_hash(f.state);
   out.ticks = f.state.tick;
   return out;

@@ -131,6 +131,46 @@ TEST_F(RendererTest, MatchesTheGoldenImage) {
   EXPECT_GT(cv::PSNR(frame, want), 30.0);
 }
 
+// A sail's own picture (issue #35) is drawn over the outline's box, its top row at the sail's
+// top and its see-through part not drawn at all: a picture whose right half is green above and
+// magenta below, and whose left half is clear, on the fixed scene's rectangle.
+TEST_F(RendererTest, TheSailsOwnPictureIsDrawnOnItAlphaIncluded) {
+  const std::string path = ::testing::TempDir() + "/half_clear_sail.png";
+  cv::Mat pic(64, 64, CV_8UC4, cv::Scalar(0, 0, 0, 0));
+  pic(cv::Rect(32, 0, 32, 32)).setTo(cv::Scalar(0, 255, 0, 255));     // BGRA: green, top right
+  pic(cv::Rect(32, 32, 32, 32)).setTo(cv::Scalar(255, 0, 255, 255));  // magenta, bottom right
+  ASSERT_TRUE(cv::imwrite(path, pic));
+  src.designs[0].texture_path = path;
+  Renderer textured(kW, kH);
+  textured.set_arena(src);
+  Hud hud;
+  hud.show = false;
+  const cv::Mat img = textured.render(src, scene.cam, hud);
+  const FlierState& f = scene.flight.state.fliers[0];
+  const KiteModel& km = scene.flight.model.fliers[0].kite;
+  double lo = 1e9, hi = -1e9;  // the outline's box up the sail, in the body frame
+  for (const Vec3& p : km.outline_body) lo = std::min(lo, p.y()), hi = std::max(hi, p.y());
+  const auto seen = [&](double across, double up) {
+    const Vec3 p = f.kite.x + f.kite.q * Vec3(across * km.span_m, lo + up * (hi - lo), 0.0);
+    double u, v;
+    EXPECT_TRUE(pinhole(scene.cam, p, u, v));
+    return at(img, u, v);  // BGR
+  };
+  const cv::Vec3b top_right = seen(0.25, 0.75), bottom_right = seen(0.25, 0.25), left = seen(-0.25, 0.5);
+  EXPECT_GT(top_right[1], top_right[2] + 60) << "green above";
+  EXPECT_GT(top_right[1], top_right[0] + 60) << "green above";
+  EXPECT_GT(bottom_right[2], bottom_right[1] + 60) << "magenta below";
+  EXPECT_GT(bottom_right[0], bottom_right[1] + 60) << "magenta below";
+  // The clear half shows what is behind the sail (the sky: blue over red), not washi's vermilion.
+  EXPECT_GT(left[0], left[2]) << "the sky through the clear half";
+  // A picture that cannot be read leaves washi, and the frame is drawn.
+  src.designs[0].texture_path = ::testing::TempDir() + "/no_such_sail.png";
+  Renderer plain(kW, kH);
+  plain.set_arena(src);
+  const cv::Mat washi = plain.render(src, scene.cam, hud);
+  EXPECT_GT(cv::PSNR(washi, frame), 40.0) << "as without a picture";
+}
+
 TEST(Camera, ParsesItsKinds) {
   CameraChoice c;
   std::string why;

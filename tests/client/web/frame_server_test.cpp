@@ -157,8 +157,9 @@ TEST(FrameServer, AViewerThatNeverReadsDoesNotHoldUpPublishing) {
   EXPECT_EQ(server.stats().frames_published, 200u);
   EXPECT_EQ(server.stats().viewers_now, 1u) << "the viewer was not being served";
   // And the stalled viewer is dropped, so it holds no worker for long: civetweb gives up on a
-  // write after 5 s without progress, a frame's parts in turn (14 s here, on 2 busy cores).
-  EXPECT_TRUE(eventually([&] { return server.stats().viewers_now == 0; }, 30))
+  // write after 5 s without progress, a frame's parts in turn (14 s here, on 2 busy cores; over
+  // 30 s once, in a full `ctest -j2` beside the tune's flights, so the bound is 60 s).
+  EXPECT_TRUE(eventually([&] { return server.stats().viewers_now == 0; }, 60))
       << "the stalled viewer was never dropped";
   EXPECT_EQ(server.stats().viewers_dropped, 1u);
   close(fd);
