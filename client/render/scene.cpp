@@ -117,7 +117,17 @@ Vec3 player_colour(int player) {
 
 std::vector<KiteDesign> designs_of(const MatchConfig& config) {
   std::vector<KiteDesign> out;
-  for (const PlayerConfig& p : config.players) out.push_back(load_kite_design(resolve_kite_path(p.kite)));
+  for (const PlayerConfig& p : config.players) {
+    if (p.kite_text.empty()) {
+      out.push_back(load_kite_design(resolve_kite_path(p.kite)));
+      continue;
+    }
+    // The design the match carries (issue #35). Its picture is not carried yet: where the asset
+    // folder has one by the name the design gives, it is drawn; else the sail is washi.
+    KiteDesign d = parse_kite_design(p.kite_text, p.kite);
+    if (!d.texture.empty()) d.texture_path = asset_dir() + "/kites/" + d.texture;
+    out.push_back(d);
+  }
   return out;
 }
 

@@ -45,7 +45,8 @@ void build_arena(const SceneSource& src, std::vector<Vertex>& out);
 void build_fliers(const SceneSource& src, const Camera& cam, double pixel_at_1m, std::vector<Vertex>& out,
                   const std::vector<int>& sail_layers = {});
 
-// Loads each player's design (by name or path, as the config gives it) for the spars.
+// Each player's design for the spars and the sail's picture: the text the config carries, else
+// the file it names (by name or path).
 std::vector<KiteDesign> designs_of(const MatchConfig& config);
 
 }  // namespace kenka::render

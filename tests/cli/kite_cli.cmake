@@ -72,3 +72,27 @@ expect_usage_error(kite "--wind must be LO..HI or one speed" tune ${WORK}/mine.k
 expect_usage_error(kite "which design?" tune --wind 6)
 expect_usage_error(kite "cannot open file" tune ${WORK}/none.kite)
 
+# The design travels with the match (issue #35): a match flown with the new design, recorded,
+# verifies and renders from an asset folder that does not have it, after the design's own file
+# has changed.
+file(MAKE_DIRECTORY ${WORK}/assets/kites ${WORK}/bare/kites)
+file(COPY ${ASSETS}/aero ${ASSETS}/arenas DESTINATION ${WORK}/assets)
+file(COPY ${ASSETS}/aero ${ASSETS}/arenas ${ASSETS}/kites/rectangle.kite DESTINATION ${WORK}/bare)
+file(RENAME ${WORK}/bare/rectangle.kite ${WORK}/bare/kites/rectangle.kite)
+file(COPY ${WORK}/mine.kite ${WORK}/mine.png ${ASSETS}/kites/rectangle.kite DESTINATION ${WORK}/assets/kites)
+execute_process(COMMAND ${KENKA} match --assets ${WORK}/assets --kites mine,rectangle --bots flier,flier --seconds 3
+                --record ${WORK}/carried.kenkarpl RESULT_VARIABLE rc OUTPUT_QUIET ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "a match with the drawn design failed (${rc}): ${err}")
+endif()
+file(WRITE ${WORK}/assets/kites/mine.kite "name changed\n")
+execute_process(COMMAND ${KENKA} replay verify ${WORK}/carried.kenkarpl --assets ${WORK}/bare RESULT_VARIABLE rc
+                OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 0 OR NOT out MATCHES "^verified")
+  message(FATAL_ERROR "the replay did not verify without its design's file (${rc}):\n${out}${err}")
+endif()
+execute_process(COMMAND ${KENKA} replay render ${WORK}/carried.kenkarpl --assets ${WORK}/bare --out ${WORK}/carried.avi
+                --to 0.5 --size 320x180 RESULT_VARIABLE rc OUTPUT_QUIET ERROR_VARIABLE err)
+if(NOT rc EQUAL 0 OR NOT EXISTS ${WORK}/carried.avi)
+  message(FATAL_ERROR "the replay did not render without its design's file (${rc}):\n${err}")
+endif()

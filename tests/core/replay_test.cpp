@@ -222,5 +222,52 @@ TEST(Replay, TheConfigTextKeepsPeopleAndTheirNames) {
   EXPECT_EQ(config_to_text(back, arena), config_to_text(c, "pocket"));
 }
 
+// Issue #35: a config carries each design's own text (the `design` record), and a config read
+// back is built from it, not from the asset folder: a design that no folder holds, with every
+// byte a text file may have (tabs, a return, a backslash, a control byte in a comment).
+TEST(Replay, TheConfigCarriesEachDesignsText) {
+  MatchConfig c = pocket_match();
+  const std::string own =
+      "# mine\t(tab), a back\\slash, a \x01 byte\r\nname nowhere\noutline -0.4 0  0.4 0  0.4 1.2  -0.4 1.2\n"
+      "sail_density 0.1\nbridle 0 0.75 0.1\nyaw_damping 0.5\n";
+  c.players[1].kite = "nowhere-kite";
+  c.players[1].kite_text = own;
+  const std::string text = config_to_text(c, "pocket");
+  EXPECT_NE(text.find("\ndesign nowhere-kite "), std::string::npos);
+  EXPECT_NE(text.find("\ndesign rectangle "), std::string::npos) << "the asset's design is carried too";
+  std::string arena;
+  const MatchConfig back = config_from_text(text, "test", arena);
+  EXPECT_EQ(back.players[1].kite_text, own);
+  EXPECT_EQ(config_to_text(back, arena), text);
+  // The match is built from the carried text: the nowhere kite's 0.8 m span.
+  const Match m = make_match(back, test::aero());
+  EXPECT_NEAR(m.model.fliers[1].kite.span_m, 0.8, 1e-9);
+  // What a hostile config may say of a design is refused, naming the line.
+  const auto refused = [&](const std::string& from, const std::string& to) {
+    std::string bad = text;
+    const std::size_t at = bad.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    bad.replace(at, from.size(), to);
+    try {
+      config_from_text(bad, "test", arena);
+    } catch (const ReplayError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(refused("# mine", "# mune").find("does not match its hash"), std::string::npos);
+  EXPECT_NE(refused("\\t(tab)", "\\q(tab)").find("holds an escape"), std::string::npos);
+  EXPECT_NE(refused("design nowhere-kite", "design ../etc/passwd").find("is not an asset's name"), std::string::npos);
+  EXPECT_NE(refused("design nowhere-kite ", "design nowhere-kite  ").find("one space apart"), std::string::npos);
+  const std::size_t d = text.find("design rectangle");
+  std::string twice = text;
+  twice.insert(d, text.substr(d, text.find('\n', d) - d + 1));
+  EXPECT_THROW(config_from_text(twice, "test", arena), ReplayError);
+  // A design the loader refuses is refused here, before any match is built.
+  MatchConfig broken = c;
+  broken.players[1].kite_text = "name x\noutline 0 0 1 0\n";
+  EXPECT_THROW(config_from_text(config_to_text(broken, "pocket"), "test", arena), ReplayError);
+}
+
 }  // namespace
 }  // namespace kenka

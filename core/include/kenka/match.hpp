@@ -25,6 +25,11 @@ struct LineSpec {
 struct PlayerConfig {
   std::string name;
   std::string kite = "rectangle";  // a design name or .kite path
+  // The design's own text (a .kite file's content), carried with the match (issue #35): a
+  // config read from a replay or an announcement that has its `design` record fills it, and the
+  // match is built from it, whatever the asset folder holds. Empty: read `kite` from the asset
+  // folder (make_match fills it then, so that what is recorded is what was flown).
+  std::string kite_text;
   LineSpec line;
   int team = 0;
   std::string bot;  // "flier", "fighter", "chaos", or empty for a person

@@ -4,6 +4,7 @@
 #include <cinttypes>
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <set>
 #include <sstream>
 #include <string>
@@ -13,6 +14,7 @@
 #include "io/text_file.hpp"
 #include "kenka/arena.hpp"
 #include "kenka/asset_error.hpp"
+#include "kenka/kite_design.hpp"
 #include "kenka/line_material.hpp"
 #include "kenka/replay.hpp"
 #include "platform/fnv1a.hpp"
@@ -45,6 +47,84 @@ std::string g17(double v) {
   return buf;
 }
 
+// A design's text on one line of the config: backslash, newline, return and tab as \\ \n \r
+// \t, any other byte under 0x20 and 0x7f as \xNN; everything else as it is.
+std::string escaped(const std::string& text) {
+  std::string out;
+  out.reserve(text.size() + text.size() / 16);
+  for (unsigned char ch : text) {
+    switch (ch) {
+      case '\\':
+        out += "\\\\";
+        break;
+      case '\n':
+        out += "\\n";
+        break;
+      case '\r':
+        out += "\\r";
+        break;
+      case '\t':
+        out += "\\t";
+        break;
+      default:
+        if (ch < 0x20 || ch == 0x7f) {
+          char b[8];
+          std::snprintf(b, sizeof b, "\\x%02x", ch);
+          out += b;
+        } else {
+          out += static_cast<char>(ch);
+        }
+    }
+  }
+  return out;
+}
+
+// The design's text back; false for an escape that escaped() does not write.
+bool unescaped(const std::string& line, std::string& text) {
+  text.clear();
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    const char ch = line[i];
+    if (static_cast<unsigned char>(ch) < 0x20 || ch == 0x7f) return false;
+    if (ch != '\\') {
+      text += ch;
+      continue;
+    }
+    if (++i == line.size()) return false;
+    switch (line[i]) {
+      case '\\':
+        text += '\\';
+        break;
+      case 'n':
+        text += '\n';
+        break;
+      case 'r':
+        text += '\r';
+        break;
+      case 't':
+        text += '\t';
+        break;
+      case 'x': {
+        if (i + 2 >= line.size()) return false;
+        unsigned value = 0;
+        auto [p, ec] = std::from_chars(line.data() + i + 1, line.data() + i + 3, value, 16);
+        if (ec != std::errc() || p != line.data() + i + 3) return false;
+        text += static_cast<char>(value);
+        i += 2;
+        break;
+      }
+      default:
+        return false;
+    }
+  }
+  return true;
+}
+
+// Each player's design text: the one the config carries, else the asset file's.
+std::string design_text_of(const PlayerConfig& p) {
+  return p.kite_text.empty() ? asset_text("kite", p.kite, "kites", ".kite", detail::kMaxKiteFileBytes, "a kite file")
+                             : p.kite_text;
+}
+
 }  // namespace
 
 std::string config_to_text(const MatchConfig& c, const std::string& arena_ref) {
@@ -67,11 +147,19 @@ std::string config_to_text(const MatchConfig& c, const std::string& arena_ref) {
     o << "turn " << g17(w.time_s) << " " << g17(w.ramp_s) << " " << g17(w.speed_m_s) << " " << g17(w.direction_deg)
       << "\n";
   }
+  // Each design the players fly, once, before the players (issue #35): a replay verifies, and a
+  // client builds the match, from these, whatever their own asset folders hold.
+  std::set<std::string> written;
   for (const PlayerConfig& p : c.players) {
-    o << "player " << p.name << "|" << p.kite << "|"
-      << hex(fnv1a(asset_text("kite", p.kite, "kites", ".kite", detail::kMaxKiteFileBytes, "a kite file"))) << "|"
-      << g17(p.line.length_m) << "|" << p.line.segments << "|" << p.line.material << "|" << g17(p.line.diameter_m)
-      << "|" << g17(p.line.abrasiveness) << "|" << p.team << "|" << p.bot << "\n";
+    if (!is_asset_name(p.kite)) design_text_of(p);  // refuses a path, naming it
+    if (!written.insert(p.kite).second) continue;
+    const std::string text = design_text_of(p);
+    o << "design " << p.kite << " " << hex(fnv1a(text)) << " " << escaped(text) << "\n";
+  }
+  for (const PlayerConfig& p : c.players) {
+    o << "player " << p.name << "|" << p.kite << "|" << hex(fnv1a(design_text_of(p))) << "|" << g17(p.line.length_m)
+      << "|" << p.line.segments << "|" << p.line.material << "|" << g17(p.line.diameter_m) << "|"
+      << g17(p.line.abrasiveness) << "|" << p.team << "|" << p.bot << "\n";
   }
   return o.str();
 }
@@ -149,13 +237,15 @@ MatchConfig config_from_text(const std::string& text, const std::string& source,
   bool have_version = false, have_arena = false;
   std::string arena_text;
   std::set<std::string> seen;
+  std::map<std::string, std::string> designs;  // name -> text, from the `design` records
   while (std::getline(in, raw)) {
     ++n;
     ConfigLine l{source, n, words(raw)};
     if (l.t.empty()) continue;
     const std::string& key = l.t[0];
     if (!have_version && key != "kenka-match") l.fail("the config does not start with 'kenka-match 1'");
-    if (key != "turn" && key != "player" && !seen.insert(key).second) l.fail("a second '" + detail::shown(key) + "'");
+    if (key != "turn" && key != "player" && key != "design" && !seen.insert(key).second)
+      l.fail("a second '" + detail::shown(key) + "'");
     if (key == "kenka-match") {
       l.need(1);
       if (l.t[1] != "1") l.fail("config version '" + detail::shown(l.t[1]) + "' is not 1");
@@ -216,6 +306,30 @@ MatchConfig config_from_text(const std::string& text, const std::string& source,
       w.direction_deg = l.num(4, "a turn's direction (deg)", -360.0, 360.0);
       if (!c.schedule.empty() && w.time_s < c.schedule.back().time_s) l.fail("the wind's turns are not in time order");
       c.schedule.push_back(w);
+    } else if (key == "design") {
+      // design NAME FNV TEXT: the design itself, its text escaped onto the line (issue #35).
+      if (l.t.size() < 4) l.fail("'design' takes a name, a hash and the design's text");
+      const std::string name = l.asset_name(l.t[1], "the design");
+      if (designs.size() == static_cast<std::size_t>(kMaxPlayers)) l.fail("more designs than players can fly");
+      if (designs.count(name)) l.fail("a second design '" + name + "'");
+      if (!is_hex16(l.t[2])) l.fail("the design's hash is not 16 hex digits");
+      // The text: what follows "design NAME HASH ", as config_to_text writes it.
+      const std::string lead = "design " + l.t[1] + " " + l.t[2] + " ";
+      if (raw.compare(0, lead.size(), lead) != 0)
+        l.fail("'design' is written 'design NAME HASH TEXT', one space apart");
+      const std::size_t at = lead.size();
+      if (raw.size() - at > 2 * detail::kMaxKiteFileBytes) l.fail("the design '" + name + "' is over 1 MiB");
+      std::string text;
+      if (!unescaped(raw.substr(at), text))
+        l.fail("the design '" + name + "' holds an escape it cannot be written with");
+      if (text.size() > detail::kMaxKiteFileBytes) l.fail("the design '" + name + "' is over 1 MiB");
+      if (l.t[2] != hex(fnv1a(text))) l.fail("the design '" + name + "' does not match its hash");
+      try {
+        (void)parse_kite_design(text, name + ".kite");
+      } catch (const AssetError& e) {
+        l.fail(std::string("the design: ") + e.what());
+      }
+      designs[name] = text;
     } else if (key == "player") {
       if (c.players.size() == static_cast<std::size_t>(kMaxPlayers))
         l.fail("more than " + std::to_string(kMaxPlayers) + " players");
@@ -234,16 +348,23 @@ MatchConfig config_from_text(const std::string& text, const std::string& source,
         if (ch < 0x20 || ch == 0x7f) l.fail("a player's name holds a control character");
       p.name = f[0];
       p.kite = l.asset_name(f[1], "the kite");
-      const std::string kite_path = asset_path("kites", p.kite, ".kite");
-      std::string kite_text;
-      try {
-        kite_text = detail::read_text_file(kite_path, detail::kMaxKiteFileBytes, "a kite file");
-      } catch (const AssetError& e) {
-        l.fail(std::string("the kite: ") + e.what());
-      }
       if (!is_hex16(f[2])) l.fail("the kite's hash is not 16 hex digits");
-      if (f[2] != hex(fnv1a(kite_text)))
-        l.fail("the kite file " + kite_path + " has changed since the match was recorded");
+      if (const auto d = designs.find(p.kite); d != designs.end()) {
+        // The design the config carries: the asset folder is not read.
+        if (f[2] != hex(fnv1a(d->second))) l.fail("the player's kite is not the design the config carries");
+        p.kite_text = d->second;
+      } else {
+        // A config without its designs (replays before issue #35): the asset folder's file,
+        // which must be the one the match was recorded with.
+        const std::string kite_path = asset_path("kites", p.kite, ".kite");
+        try {
+          p.kite_text = detail::read_text_file(kite_path, detail::kMaxKiteFileBytes, "a kite file");
+        } catch (const AssetError& e) {
+          l.fail(std::string("the kite: ") + e.what());
+        }
+        if (f[2] != hex(fnv1a(p.kite_text)))
+          l.fail("the kite file " + kite_path + " has changed since the match was recorded");
+      }
       p.line.length_m = l.number(f[3], "the line's length (m)", 5.0, 500.0);
       p.line.segments = static_cast<int>(l.integer(f[4], "the line's segments", 1, 5000));
       if (find_line_material(f[5]) == nullptr) l.fail("unknown line material '" + detail::shown(f[5]) + "'");

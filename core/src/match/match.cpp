@@ -3,6 +3,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "io/regular_file.hpp"
+#include "io/text_file.hpp"
 #include "kenka/kite_design.hpp"
 #include "kenka/line_material.hpp"
 
@@ -56,7 +58,15 @@ Match make_match(const MatchConfig& c, const AeroTable& aero) {
     require(p.line.length_m >= 5.0 && p.line.length_m <= 500.0,
             "player " + std::to_string(i + 1) + ": the line must be 5 to 500 m");
     FlyScenario s;
-    s.design = load_kite_design(resolve_kite_path(p.kite));
+    // The design from the text the match carries; read once from the asset folder where it
+    // carries none, and kept, so that a replay or an announcement holds what was flown.
+    if (p.kite_text.empty()) {
+      const std::string path = resolve_kite_path(p.kite);
+      m.config.players[i].kite_text = detail::read_text_file(path, detail::kMaxKiteFileBytes, "a kite file");
+      s.design = parse_kite_design(m.config.players[i].kite_text, path);
+    } else {
+      s.design = parse_kite_design(p.kite_text, p.kite);
+    }
     s.wind_m_s = c.wind_m_s;
     s.wind_direction_deg = c.wind_direction_deg;
     s.line_m = p.line.length_m;
