@@ -284,7 +284,8 @@ FromImageResult kite_from_image(const cv::Mat& picture, const FromImageOptions& 
     largest_component(inside, hole);
     if (hole > std::max(25.0, kHoleShare * (area + inside_area)))
       throw FromImageError(source + ": the outline has a hole through it (" + std::to_string(hole) +
-                           " pixels); a sail is one piece");
+                           " pixels); a sail is one piece (a part painted in the ground's own colour reads as a "
+                           "hole: give the picture an alpha channel)");
   }
   cv::Rect box = cv::boundingRect(sail);
   if (box.x == 0 || box.y == 0 || box.x + box.width == img.cols || box.y + box.height == img.rows)

@@ -91,7 +91,9 @@ execute_process(COMMAND ${KENKA} replay verify ${WORK}/carried.kenkarpl --assets
 if(NOT rc EQUAL 0 OR NOT out MATCHES "^verified")
   message(FATAL_ERROR "the replay did not verify without its design's file (${rc}):\n${out}${err}")
 endif()
-execute_process(COMMAND ${KENKA} replay render ${WORK}/carried.kenkarpl --assets ${WORK}/bare --out ${WORK}/carried.avi
+# (Mesa keeps allocations to the end of the process: not ours to leak-check under ASan.)
+execute_process(COMMAND ${CMAKE_COMMAND} -E env MESA_SHADER_CACHE_DISABLE=true ASAN_OPTIONS=detect_leaks=0
+                ${KENKA} replay render ${WORK}/carried.kenkarpl --assets ${WORK}/bare --out ${WORK}/carried.avi
                 --to 0.5 --size 320x180 RESULT_VARIABLE rc OUTPUT_QUIET ERROR_VARIABLE err)
 if(NOT rc EQUAL 0 OR NOT EXISTS ${WORK}/carried.avi)
   message(FATAL_ERROR "the replay did not render without its design's file (${rc}):\n${err}")
