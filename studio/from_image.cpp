@@ -39,6 +39,13 @@ constexpr double kBridleDepth = 0.1;    // of the height: rectangle 0.08, rokkak
 constexpr double kSparInset_m = 0.01;
 constexpr double kWashi_kg_m2 = 0.04;  // washi is 0.0016-0.11 kg/m^2 (physics notes)
 
+// A size scaled by f, at least a pixel each way (OpenCV's own rounding of a 1-pixel-wide kite at
+// a tenth is no pixels, and resize throws).
+cv::Size scaled(const cv::Size& s, double f) {
+  return cv::Size(std::max(1, static_cast<int>(std::lround(s.width * f))),
+                  std::max(1, static_cast<int>(std::lround(s.height * f))));
+}
+
 cv::Mat largest_component(const cv::Mat& mask, int& area) {
   cv::Mat labels, stats, centroids;
   const int n = cv::connectedComponentsWithStats(mask, labels, stats, centroids, 8, CV_32S);
@@ -90,10 +97,11 @@ cv::Vec3b border_colour(const cv::Mat& bgr) {
 std::pair<double, double> mirror_axis(const cv::Mat& sail, const cv::Rect& box, double centroid_x) {
   const double shrink = std::min(1.0, 256.0 / box.height);
   cv::Mat small;
-  cv::resize(sail(box), small, cv::Size(), shrink, shrink, cv::INTER_AREA);
+  cv::resize(sail(box), small, scaled(box.size(), shrink), 0, 0, cv::INTER_AREA);
   small = small > 127;
   const int w = small.cols;
-  const double c = (centroid_x - box.x) * shrink;
+  const double sx = static_cast<double>(w) / box.width;  // as resize scaled it across
+  const double c = (centroid_x - box.x) * sx;
   double best_iou = -1.0, best_k = 2 * c;
   const int reach = std::max(2, static_cast<int>(0.06 * w));
   for (int k = static_cast<int>(std::lround(2 * c)) - reach; k <= static_cast<int>(std::lround(2 * c)) + reach; ++k) {
@@ -110,7 +118,7 @@ std::pair<double, double> mirror_axis(const cv::Mat& sail, const cv::Rect& box, 
     const double iou = either > 0 ? static_cast<double>(both) / either : 0.0;
     if (iou > best_iou) best_iou = iou, best_k = k;
   }
-  return {box.x + (0.5 * best_k + 0.5) / shrink - 0.5, best_iou};
+  return {box.x + (0.5 * best_k + 0.5) / sx - 0.5, best_iou};
 }
 
 std::string num(double v) {
@@ -297,7 +305,7 @@ FromImageResult kite_from_image(const cv::Mat& picture, const FromImageOptions& 
   {
     const double shrink = std::min(1.0, 256.0 / std::max(box.width, box.height));
     cv::Mat small, body;
-    cv::resize(sail(box), small, cv::Size(), shrink, shrink, cv::INTER_AREA);
+    cv::resize(sail(box), small, scaled(box.size(), shrink), 0, 0, cv::INTER_AREA);
     small = small > 127;
     cv::copyMakeBorder(small, small, 2, 2, 2, 2, cv::BORDER_CONSTANT, cv::Scalar(0));
     const int k = std::max(3, static_cast<int>(std::min(box.width, box.height) * shrink) / 25) | 1;
@@ -428,7 +436,7 @@ FromImageResult kite_from_image(const cv::Mat& picture, const FromImageOptions& 
   if (from_alpha) a = cv::min(a, alpha(pbox));
   cv::insertChannel(a, crop, 3);
   const double fit = std::min(1.0, 1024.0 / std::max(crop.cols, crop.rows));
-  if (fit < 1.0) cv::resize(crop, crop, cv::Size(), fit, fit, cv::INTER_AREA);
+  if (fit < 1.0) cv::resize(crop, crop, scaled(crop.size(), fit), 0, 0, cv::INTER_AREA);
   out.texture = crop;
   return out;
 }
