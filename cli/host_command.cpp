@@ -12,6 +12,7 @@
 #include "cli/json_out.hpp"
 #include "kenka/asset_error.hpp"
 #include "kenka/bots.hpp"
+#include "kenka/design_rules.hpp"
 #include "kenka/replay.hpp"
 #include "protocol/dds_util.hpp"
 #include "protocol/secure_mode.hpp"
@@ -41,7 +42,8 @@ const char* kHelp =
     "  --seconds S         match length, the rules' clock (default 180)\n"
     "  --record FILE       write the replay (`kenka replay verify FILE` checks it)\n"
     "  --domain ID         DDS domain, 0..230 (default 0); each id is its own network\n"
-    "  --kites LIST        kite designs by slot, repeated as needed (default rectangle)\n"
+    "  --kites LIST        kite designs by slot, repeated as needed (default rectangle); each\n"
+    "                      within a match's limits: 3 m, 1 kg, 64 outline points at most\n"
     "  --line M            line length, 5..500 (default 50)\n"
     "  --manja LIST        glass coating by slot, 0..1, repeated (default 1)\n"
     "  --wind M/S          wind at 10 m (default 6)     --gusts F  gust intensity (default 0.1)\n"
@@ -131,6 +133,14 @@ int host_command(const std::vector<std::string>& argv) {
         p.name = "slot " + std::to_string(i + 1);
       }
       p.kite = kites[i % kites.size()];
+      // Every kite the host announces is one the match allows (issue #35): its players fly
+      // against it.
+      try {
+        if (const std::string why = design_problem(load_kite_design(resolve_kite_path(p.kite))); !why.empty())
+          throw UsageError("--kites: " + p.kite + ": " + why);
+      } catch (const AssetError& e) {
+        throw UsageError(std::string("--kites: ") + e.what());
+      }
       p.line.length_m = line;
       p.line.segments = static_cast<int>(line + 0.5);
       p.line.abrasiveness = parse_coating(manja[i % manja.size()]);

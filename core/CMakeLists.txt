@@ -41,6 +41,7 @@ add_library(kenka_core
   src/io/text_file.cpp
   src/io/zstd_frame.cpp
   src/match/bots.cpp
+  src/match/design_rules.cpp
   src/match/match.cpp
   src/match/replay_play.cpp
   src/match/scenario.cpp

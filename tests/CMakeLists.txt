@@ -6,6 +6,7 @@ add_executable(kenka_core_tests
   core/arena_test.cpp
   core/chain_drag_test.cpp
   core/chain_test.cpp
+  core/design_rules_test.cpp
   core/fast_projection_test.cpp
   core/hand_feel_test.cpp
   core/joint_projection_test.cpp

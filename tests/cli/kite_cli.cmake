@@ -98,3 +98,11 @@ execute_process(COMMAND ${CMAKE_COMMAND} -E env MESA_SHADER_CACHE_DISABLE=true A
 if(NOT rc EQUAL 0 OR NOT EXISTS ${WORK}/carried.avi)
   message(FATAL_ERROR "the replay did not render without its design's file (${rc}):\n${err}")
 endif()
+
+# A host announces only kites a match allows (issue #35). The rectangle at 2 kg/m^2: its
+# 0.96 m^2 sail 1.92 kg, its three bamboo spars 0.087 kg, its two tails 0.005 kg: 2.01 kg.
+file(READ ${WORK}/assets/kites/rectangle.kite rect)
+string(REPLACE "sail_density 0.11" "sail_density 2" heavy_rect "${rect}")
+file(WRITE ${WORK}/assets/kites/lead.kite "${heavy_rect}")
+expect_usage_error(host "--kites: lead: 2.01 kg with its spars and tails; a match allows at most 1 kg" --assets
+  ${WORK}/assets --kites lead --slots 2)

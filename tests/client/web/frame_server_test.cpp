@@ -157,9 +157,18 @@ TEST(FrameServer, AViewerThatNeverReadsDoesNotHoldUpPublishing) {
   EXPECT_EQ(server.stats().frames_published, 200u);
   EXPECT_EQ(server.stats().viewers_now, 1u) << "the viewer was not being served";
   // And the stalled viewer is dropped, so it holds no worker for long: civetweb gives up on a
-  // write after 5 s without progress, a frame's parts in turn (14 s here, on 2 busy cores; over
-  // 30 s once, in a full `ctest -j2` beside the tune's flights, so the bound is 60 s).
-  EXPECT_TRUE(eventually([&] { return server.stats().viewers_now == 0; }, 60))
+  // write after 5 s without progress, a frame's parts in turn (14 s here, on 2 busy cores). A
+  // viewer is found stalled by a write that times out, so the stream goes on as a live one does,
+  // a frame every 100 ms: without, a viewer whose thread was descheduled while all 200 frames
+  // were published wrote only the last, into an empty socket buffer, and then waited for a next
+  // frame that never came (on a loaded machine, twice in a full `ctest -j2`).
+  int polls = 0;
+  EXPECT_TRUE(eventually(
+      [&] {
+        if (++polls % 10 == 0) server.publish(std::vector<unsigned char>(200000, 7));
+        return server.stats().viewers_now == 0;
+      },
+      60))
       << "the stalled viewer was never dropped";
   EXPECT_EQ(server.stats().viewers_dropped, 1u);
   close(fd);
