@@ -146,6 +146,7 @@ struct Runner {
   std::atomic<int> flights{0};
   int planned = 0;
   std::mutex report;
+  int done = 1;  // progress: the flight being reported, counted under `report`
 
   // Flies each candidate at the middle wind first; one that falls there is not flown at the
   // others (counted as falling: it is no contender), so a grid of hopeless knots costs a flight
@@ -191,7 +192,6 @@ struct Runner {
     work();
     for (std::thread& t : pool) t.join();
   }
-  int done = 1;
 };
 
 // The best of the candidates: the highest score, the earliest of equals (the order the grid

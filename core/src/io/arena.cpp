@@ -40,15 +40,6 @@ bool boxes_overlap(const Vec2& lo_a, const Vec2& hi_a, const Vec2& lo_b, const V
   return (lo_a.array() < hi_b.array()).all() && (lo_b.array() < hi_a.array()).all();
 }
 
-// A terrain image's name: a path below the arena's folder, never above it nor absolute.
-bool terrain_path_ok(const std::string& path) {
-  if (path.empty() || path.front() == '/') return false;
-  for (const auto& part : std::filesystem::path(path)) {
-    if (part == "..") return false;
-  }
-  return true;
-}
-
 }  // namespace
 
 Arena parse_arena(const std::string& text, const std::string& source) {
@@ -119,7 +110,7 @@ Arena parse_arena(const std::string& text, const std::string& source) {
       tree_lines.push_back(n);
     } else if (k == "terrain") {
       expect(2);
-      if (!terrain_path_ok(t[1]))
+      if (!detail::name_below_folder(t[1]))
         fail(source, n, "a terrain image is named from the arena's folder, without '..' or a leading '/'");
       terrain = {t[1], positive(2, "height of white (m)"), n};
     } else {

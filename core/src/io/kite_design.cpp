@@ -56,16 +56,10 @@ constexpr std::size_t kMaxOutlinePoints = 4096;
 constexpr std::size_t kMaxSpars = 64;
 constexpr std::size_t kMaxTails = 16;
 
-// A texture's name: a .png below the design's folder, never above it nor absolute (a shared
-// design must not make the renderer read /etc/shadow or /dev/zero).
+// A texture's name: a .png below the design's folder (a shared design must not make the
+// renderer read /etc/shadow or /dev/zero).
 bool texture_name_ok(const std::string& name) {
-  if (name.empty() || name.front() == '/' || name.size() > 255) return false;
-  if (name.size() < 5 || name.compare(name.size() - 4, 4, ".png") != 0) return false;
-  for (const auto& part : std::filesystem::path(name))
-    if (part == ".." || part == ".") return false;
-  for (char c : name)
-    if (static_cast<unsigned char>(c) < 0x20 || c == '\\') return false;
-  return true;
+  return detail::name_below_folder(name) && name.size() >= 5 && name.compare(name.size() - 4, 4, ".png") == 0;
 }
 
 }  // namespace

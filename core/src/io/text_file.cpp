@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -51,6 +52,15 @@ std::string shown(const std::string& token) {
   }
   if (token.size() > kMax) out += "...";
   return out;
+}
+
+bool name_below_folder(const std::string& name) {
+  if (name.empty() || name.front() == '/' || name.size() > 255) return false;
+  for (const auto& part : std::filesystem::path(name))
+    if (part == ".." || part == ".") return false;
+  for (char c : name)
+    if (static_cast<unsigned char>(c) < 0x20 || c == '\\') return false;
+  return true;
 }
 
 void fail(const std::string& source, int line, const std::string& message) {

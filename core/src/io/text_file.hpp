@@ -23,6 +23,11 @@ int parse_int(const std::string& token, const std::string& source, int line, con
 // Throws AssetError "source:line: message", or "source: message" for line 0 (the file as a
 // whole: a record that is missing).
 [[noreturn]] void fail(const std::string& source, int line, const std::string& message);
+// A file an asset names beside it (a terrain's height map, a design's texture): a relative path
+// below the asset's folder, never above it nor absolute, no `.` or `..` part, no control byte
+// or backslash, at most 255 bytes. A shared asset must not make kenka read /etc/shadow or
+// /dev/zero.
+bool name_below_folder(const std::string& name);
 // A token of the file as an error shows it: at most 24 bytes, anything but printable ASCII as
 // \xNN, so that a message never carries more of a file than a word of it (a replay that names
 // /etc/passwd as its arena must not print the file's first line), nor a terminal's escapes.
