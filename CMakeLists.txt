@@ -82,6 +82,7 @@ add_subdirectory(protocol)
 add_subdirectory(server)
 add_subdirectory(client)
 add_subdirectory(studio)
+add_subdirectory(results)
 add_subdirectory(cli)
 
 if(KENKA_BUILD_TESTS)

@@ -24,6 +24,7 @@
 #include "kenka/asset_error.hpp"
 #include "kenka/bots.hpp"
 #include "kenka/haptics/device.hpp"
+#include "kenka/kite_design.hpp"
 #include "kenka/percentile.hpp"
 #include "kenka/replay.hpp"
 #include "kenka/scenario.hpp"
@@ -56,6 +57,11 @@ const char* kJoinHelp =
     "options:\n"
     "  --match ID        the match to join (default: the only one announced)\n"
     "  --name NAME       your name (default player)\n"
+    "  --kite NAME|FILE  fly a kite of your own: a design of the asset folder, or a .kite file\n"
+    "                    (with its texture beside it, as `kenka kite from-image` writes it); it\n"
+    "                    goes to the host, which takes it only in the lobby and only within the\n"
+    "                    game's limits (3 m, 1 kg, 64 outline points, a picture of 1 MB and\n"
+    "                    1024 x 1024 px) and says why not. Default: the slot's kite"
     "  --view HOST:PORT  where to serve your view (default 127.0.0.1:8090; where that port is\n"
     "                    taken, the next free one of the 20 after it, and the line says which)\n"
     "  --view-size WxH   its picture (default 960x540)\n"
@@ -114,6 +120,7 @@ const char* kBotHelp =
     "  --kind KIND     flier (default: keeps its kite steady), fighter (crosses an opponent's\n"
     "                  line and saws at it), chaos (random valid inputs)\n"
     "  --name NAME     default: the kind\n"
+    "  --kite NAME|FILE  fly a kite of its own (see kenka join --help)\n"
     "  --seed N        the chaos bot's seed (default 1)\n"
     "  --device sim    play through the haptic path: the bot's hand commands move a simulated\n"
     "                  Omni, whose stylus (pushed by the line's pull) gives the inputs; the\n"
@@ -189,6 +196,7 @@ struct ViewFeeder {
   double reel_rate_m_s = 0.0;
   std::chrono::steady_clock::time_point last_shown{};
   double period_s = 1.0 / 60.0;
+  std::uint64_t generation = 0;  // of the client's world, as the view has it
 
   void event(const client::MatchClient& c, const client::ClientEvent& e, const std::string& line) {
     if (!view) return;
@@ -209,6 +217,10 @@ struct ViewFeeder {
     if (std::chrono::duration<double>(now - last_shown).count() < period_s) return;
     last_shown = now;
     const client::WorldView& w = c.world();
+    if (c.world_generation() != generation) {  // a player's own kite, or a picture, came
+      generation = c.world_generation();
+      view->set_match(w.config(), w.model());
+    }
     const int me = c.player();
     const Vec3 ws =
         me >= 0 && me < static_cast<int>(w.state().players.size()) ? w.state().players[me].workspace_m : Vec3::Zero();
@@ -234,6 +246,26 @@ struct ViewFeeder {
       std::this_thread::sleep_for(std::chrono::milliseconds(100));
   }
 };
+
+// --kite NAME|FILE: the design and its picture, read here so that a file that will not load is
+// said before a slot is asked for; whether the match allows it is the host's to say.
+bool own_kite(const std::string& ref, client::ClientSettings& cs, const char* who) {
+  const bool file = ref.find('/') != std::string::npos || (ref.size() > 5 && ref.ends_with(".kite"));
+  if (!file && !is_asset_name(ref)) {
+    std::fprintf(stderr, "kenka %s: --kite: '%s' is neither a design's name nor a .kite file\n", who, ref.c_str());
+    return false;
+  }
+  try {
+    const SharedKite k = load_shared_kite(file ? ref : asset_path("kites", ref, ".kite"));
+    cs.kite_name = k.name;
+    cs.kite_design = k.text;
+    cs.kite_picture = k.picture;
+  } catch (const AssetError& e) {
+    std::fprintf(stderr, "kenka %s: --kite: %s\n", who, e.what());
+    return false;
+  }
+  return true;
+}
 
 // The haptic path (client/haptic_player.hpp), and where its force log goes.
 struct HapticChoice {
@@ -431,6 +463,11 @@ int run_client(const char* who, client::ClientSettings cs, BotKind bot, const Bo
       j["host_key"] = client.host_key();
       j["host_gone"] = client.host_gone();
       j["taken_over"] = client.taken_over();
+      j["join_s"] = client.join_s();
+      j["first_snapshot_s"] = client.first_snapshot_s();
+      j["kite"] = Json{{"offer_bytes", client.offer_bytes()},
+                       {"pictures_received", client.pictures()},
+                       {"picture_bytes", client.picture_bytes()}};
       j["dropped"] = Json{{"foreign", client.dropped().foreign},
                           {"forged", client.dropped().forged},
                           {"feeds", client.dropped().feeds},
@@ -509,7 +546,7 @@ int join_command(const std::vector<std::string>& argv) {
     Args a(argv, {"match",   "name",       "device",       "domain",         "rejoin",  "leave-after",
                   "timeout", "assets",     "force-preset", "force-scale",    "reach",   "reel-speed",
                   "legs",    "hd-library", "force-log",    "servo-priority", "gamepad", "input-lead",
-                  "view",    "view-size",  "host-key",     "secure"},
+                  "view",    "view-size",  "host-key",     "secure",         "kite"},
            {"json", "help", "no-view"});
     if (a.has("help")) {
       std::fputs(kJoinHelp, stdout);
@@ -537,6 +574,10 @@ int join_command(const std::vector<std::string>& argv) {
     }
     cs.name = a.str("name", "player");
     cs.kind = "player";
+    if (a.has("kite")) {
+      if (a.has("rejoin")) throw UsageError("--kite and --rejoin: a rejoin takes back the kite you flew");
+      if (!own_kite(a.str("kite", ""), cs, "join")) return 2;
+    }
     hc.on = true;
     hc.set.device = a.str("device", "sim");
     if (hc.set.device != "sim" && hc.set.device != "phantom" && hc.set.device != "gamepad" &&
@@ -606,7 +647,7 @@ int bot_command(const std::vector<std::string>& argv) {
   try {
     Args a(argv,
            {"match", "kind", "name", "seed", "domain", "leave-after", "timeout", "assets", "device", "force-scale",
-            "input-lead", "host-key", "secure"},
+            "input-lead", "host-key", "secure", "kite"},
            {"json", "help"});
     if (a.has("help")) {
       std::fputs(kBotHelp, stdout);
@@ -617,6 +658,7 @@ int bot_command(const std::vector<std::string>& argv) {
     if (!parse_bot_kind(k, kind)) throw UsageError("--kind: unknown bot '" + k + "' (flier, fighter, chaos)");
     cs.name = a.str("name", k);
     cs.kind = "bot";
+    if (a.has("kite") && !own_kite(a.str("kite", ""), cs, "bot")) return 2;
     bs.seed = static_cast<std::uint64_t>(a.integer_at_least("seed", 1, 0));
     hc.set.device = a.str("device", "");
     if (!hc.set.device.empty() && hc.set.device != "sim")

@@ -17,5 +17,7 @@ int bot_command(const std::vector<std::string>& args);
 int spectate_command(const std::vector<std::string>& args);  // spectate_command.cpp
 int certs_command(const std::vector<std::string>& args);     // certs_command.cpp
 int kite_command(const std::vector<std::string>& args);      // kite_command.cpp
+int ratings_command(const std::vector<std::string>& args);   // results_command.cpp
+int results_command(const std::vector<std::string>& args);   // results_command.cpp
 
 }  // namespace kenka::cli

@@ -10,6 +10,7 @@
 #include "cli/args.hpp"
 #include "cli/commands.hpp"
 #include "cli/json_out.hpp"
+#include "cli/results_command.hpp"
 #include "kenka/asset_error.hpp"
 #include "kenka/bots.hpp"
 #include "kenka/design_rules.hpp"
@@ -55,6 +56,12 @@ const char* kHelp =
     "  --pace on|off       send snapshots at a steady point of each tick, late enough for 99\n"
     "                      steps in 100 (default on): an input's answer comes a tick after it\n"
     "  --spectators N      spectators admitted at once, 0..256 (default 32)\n"
+    "  --results STORE     keep the finished match, its players' places, points and cuts,\n"
+    "                      and their new ratings in a results store: `default` for\n"
+    "                      $XDG_DATA_HOME/kenka/results.sqlite, or a SQLite file (`kenka\n"
+    "                      ratings`, `kenka results` read it); a store that is locked or\n"
+    "                      down loses nothing: the result waits in $XDG_STATE_HOME/kenka/\n"
+    "                      results-spool and goes with the next match that reaches it\n"
     "  --secure FOLDER     secure mode (DDS Security): the host's identity from\n"
     "                      `kenka certs issue AUTHORITY NAME --role host`; only participants\n"
     "                      with certificates from that authority can discover the match\n"
@@ -80,10 +87,12 @@ extern "C" void on_signal(int) {
 int host_command(const std::vector<std::string>& argv) {
   server::HostSettings hs;
   bool json = false;
+  bool keep = false;  // --results
+  std::string results_url;
   try {
     Args a(argv, {"arena",  "slots",  "bots",       "id",      "tick",   "snapshot", "start-after", "seconds",
                   "record", "domain", "spectators", "kites",   "line",   "manja",    "wind",        "gusts",
-                  "seed",   "budget", "pace",       "threads", "assets", "secure"},
+                  "seed",   "budget", "pace",       "threads", "assets", "secure",   "results"},
            {"start-when-full", "teams", "json", "help"});
     if (a.has("help")) {
       std::fputs(kHelp, stdout);
@@ -174,6 +183,9 @@ int host_command(const std::vector<std::string>& argv) {
     }
     hs.max_spectators = static_cast<int>(a.integer_in("spectators", 32, 0, 256));
     hs.secure_dir = a.str("secure", "");
+    keep = a.has("results");
+    results_url = a.str("results", "");
+    if (results_url == "default") results_url.clear();
     json = a.has("json");
   } catch (const UsageError& e) {
     std::fprintf(stderr, "kenka host: %s\n", e.what());
@@ -201,8 +213,11 @@ int host_command(const std::vector<std::string>& argv) {
     }
     const std::string dds = net::use_loopback_config_unless_set();
     if (!json) std::printf("DDS: %s\n", dds.c_str());
+    if (keep) check_store(results_url, log);
     server::MatchHost host(hs, AeroTable::load(asset_dir() + "/aero/flat_kite.aero"), log);
-    return host.run(g_stop);
+    const int rc = host.run(g_stop);
+    if (keep && host.result()) keep_result(results_url, "", *host.result(), log);
+    return rc;
   } catch (const UsageError& e) {
     std::fprintf(stderr, "kenka host: %s\n", e.what());
     return 2;

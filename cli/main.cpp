@@ -6,6 +6,9 @@
 #include <vector>
 
 #include "cli/commands.hpp"
+#include "kenka/replay.hpp"
+#include "kenka/scenario.hpp"
+#include "protocol/kenka.h"
 
 namespace {
 
@@ -25,7 +28,10 @@ const char* kUsage =
     "  bot      a bot player in its own process, joining a hosted match over DDS\n"
     "  spectate watch a hosted match: a live stream for browsers and/or a video file\n"
     "  certs    a match authority and its participants' certificates, for the secure mode\n"
+    "  ratings  the leaderboard: every player's Glicko-2 rating from the matches kept\n"
+    "  results  the matches kept: who came where, their cuts, their replays\n"
     "  help     show this text, or `kenka help <command>` for a command's options\n"
+    "  version  the program's version, its protocol's and its replay format's, and its assets\n"
     "\n"
     "Run `kenka <command> --help` for the options of a command.\n";
 
@@ -36,6 +42,12 @@ int dispatch(std::vector<std::string> args) {
   }
   const std::string cmd = args[0];
   args.erase(args.begin());
+  if (cmd == "--version" || cmd == "version") {
+    std::printf("kenka %s (build %s)\nprotocol %u, replay format %u, config text %d\nassets %s\n", KENKA_VERSION,
+                kenka::build_id().c_str(), kenka_net_kProtocolVersion, kenka::kReplayVersion, 1,
+                kenka::asset_dir().c_str());
+    return 0;
+  }
   if (cmd == "help" || cmd == "--help" || cmd == "-h") {
     if (!args.empty() && args[0] == "fly") return kenka::cli::fly_command({"--help"});
     if (!args.empty() && args[0] == "wind") return kenka::cli::wind_command({"--help"});
@@ -47,6 +59,8 @@ int dispatch(std::vector<std::string> args) {
     if (!args.empty() && args[0] == "spectate") return kenka::cli::spectate_command({"--help"});
     if (!args.empty() && args[0] == "certs") return kenka::cli::certs_command({"--help"});
     if (!args.empty() && args[0] == "kite") return kenka::cli::kite_command({"--help"});
+    if (!args.empty() && args[0] == "ratings") return kenka::cli::ratings_command({"--help"});
+    if (!args.empty() && args[0] == "results") return kenka::cli::results_command({"--help"});
     std::fputs(kUsage, stdout);
     return 0;
   }
@@ -60,6 +74,8 @@ int dispatch(std::vector<std::string> args) {
   if (cmd == "spectate") return kenka::cli::spectate_command(args);
   if (cmd == "certs") return kenka::cli::certs_command(args);
   if (cmd == "kite") return kenka::cli::kite_command(args);
+  if (cmd == "ratings") return kenka::cli::ratings_command(args);
+  if (cmd == "results") return kenka::cli::results_command(args);
   std::fprintf(stderr, "kenka: unknown command '%s' (try `kenka --help`)\n", cmd.c_str());
   return 2;
 }

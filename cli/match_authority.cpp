@@ -209,13 +209,13 @@ std::string topics_xml(std::initializer_list<const char*> topics) {
 }
 
 // What each role may do. A host writes what only the host may (the announcement, the join
-// replies, snapshots, events, haptic feeds) and reads the rest; a player writes its join
-// requests and inputs, and only in the partition named after itself (the host binds the slot
-// to that name), and reads what the host writes; a spectator writes its join request and reads.
+// replies, snapshots, events, haptic feeds, the kites' pictures) and reads the rest; a player
+// writes its join requests, inputs and kite offers, and only in the partition named after itself (the host binds the
+// slot to that name), and reads what the host writes; a spectator writes its join request and reads.
 std::string permissions_xml(const std::string& name, Role role, std::time_t not_before, std::time_t not_after) {
-  const std::string host_topics =
-      topics_xml({"kenka_announcement", "kenka_join_reply", "kenka_snapshot", "kenka_event", "kenka_haptic"});
-  const std::string client_topics = topics_xml({"kenka_join_request", "kenka_input"});
+  const std::string host_topics = topics_xml({"kenka_announcement", "kenka_join_reply", "kenka_snapshot", "kenka_event",
+                                              "kenka_haptic", "kenka_kite_texture"});
+  const std::string client_topics = topics_xml({"kenka_join_request", "kenka_input", "kenka_kite_offer"});
   const std::string every = "<partitions><partition>*</partition></partitions>";
   const std::string own = "<partitions><partition>kenka.*.from." + name + "</partition></partitions>";
   std::string rule;

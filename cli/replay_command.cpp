@@ -9,6 +9,7 @@
 #include "cli/args.hpp"
 #include "cli/commands.hpp"
 #include "cli/json_out.hpp"
+#include "cli/results_command.hpp"
 #include "kenka/asset_error.hpp"
 #include "kenka/replay.hpp"
 
@@ -37,6 +38,8 @@ const char* kHelp =
     "  --tick N           for seek (a tick is 1/120 s)\n"
     "  --json             for seek: one JSON object\n"
     "  --assets DIR       asset folder (default $KENKA_ASSETS or the source tree's assets/)\n"
+    "  --results STORE    FILE may be a match's id as `kenka results` lists it: its replay, from\n"
+    "                     this results store (default $XDG_DATA_HOME/kenka/results.sqlite)\n"
     "\n"
     "Exit status: 0 fine (verify: verified throughout), 1 verify found a divergence (seek: the\n"
     "state differs from the stored hash), 2 bad arguments or a malformed, truncated or\n"
@@ -64,9 +67,11 @@ int replay_command(const std::vector<std::string>& argv) {
   }
   long long tick = 0;
   bool json = false;
+  std::string results_url;  // --results: where a match id finds its replay
   try {
-    Args a(rest, {"tick", "assets"}, {"json", "help"});
+    Args a(rest, {"tick", "assets", "results"}, {"json", "help"});
     if (a.has("assets")) ::setenv("KENKA_ASSETS", a.str("assets", "").c_str(), 1);
+    results_url = a.str("results", "");
     if (path.empty()) throw UsageError("which replay? (kenka replay " + action + " FILE)");
     if (action == "seek") {
       if (!a.has("tick")) throw UsageError("seek needs --tick N");
@@ -78,7 +83,7 @@ int replay_command(const std::vector<std::string>& argv) {
     return 2;
   }
   try {
-    const Replay r = read_replay(path);
+    const Replay r = read_replay(replay_path_of(path, results_url));
     if (action == "info") {
       std::printf("replay %s: version %u, %" PRIu64 " bytes in %d chunks\n", path.c_str(), r.version, r.bytes,
                   r.chunks);
@@ -91,6 +96,13 @@ int replay_command(const std::vector<std::string>& argv) {
       std::printf("  bytes      inputs %.2f MB, keyframes %.2f MB (%zu whole, %zu deltas), %.2f MB a minute of match\n",
                   r.input_bytes / 1e6, r.keyframe_bytes / 1e6, r.keyframes.size() - deltas, deltas,
                   r.bytes / 1e6 / minutes);
+      for (const auto& [kite, png] : r.textures) {
+        // The picture's size from its header (texture_problem has held it to PNG's).
+        const auto* u = reinterpret_cast<const unsigned char*>(png.data());
+        const auto be32 = [&](int at) { return (u[at] << 24) | (u[at + 1] << 16) | (u[at + 2] << 8) | u[at + 3]; };
+        std::printf("  picture    of the kite %s: %zu bytes, %d x %d px\n", kite.c_str(), png.size(), be32(16),
+                    be32(20));
+      }
       std::printf("  config\n");
       std::string line;
       for (char ch : r.config_text) {

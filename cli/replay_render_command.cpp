@@ -8,6 +8,7 @@
 
 #include "cli/args.hpp"
 #include "cli/commands.hpp"
+#include "cli/results_command.hpp"
 #include "client/render/egl_context.hpp"
 #include "client/render/replay_render.hpp"
 #include "kenka/asset_error.hpp"
@@ -54,13 +55,15 @@ int replay_render_command(const std::vector<std::string>& argv) {
   }
   render::RenderSettings s;
   std::string out;
+  std::string results_url;  // --results: where a match id finds its replay
   try {
-    Args a(rest, {"out", "camera", "size", "fps", "from", "to", "assets"}, {"no-hud", "wind", "help"});
+    Args a(rest, {"out", "camera", "size", "fps", "from", "to", "assets", "results"}, {"no-hud", "wind", "help"});
     if (a.has("help")) {
       std::fputs(kHelp, stdout);
       return 0;
     }
     if (a.has("assets")) ::setenv("KENKA_ASSETS", a.str("assets", "").c_str(), 1);
+    results_url = a.str("results", "");
     if (path.empty()) throw UsageError("which replay? (kenka replay render FILE --out VIDEO)");
     out = a.str("out", "");
     if (out.empty()) throw UsageError("render needs --out VIDEO (.mp4 or .avi)");
@@ -78,7 +81,7 @@ int replay_render_command(const std::vector<std::string>& argv) {
     return 2;
   }
   try {
-    const Replay r = read_replay(path);
+    const Replay r = read_replay(replay_path_of(path, results_url));
     const AeroTable aero = AeroTable::load(asset_dir() + "/aero/flat_kite.aero");
     const bool tty = ::isatty(2);
     const auto t0 = std::chrono::steady_clock::now();
@@ -106,6 +109,9 @@ int replay_render_command(const std::vector<std::string>& argv) {
         "simulate %.1f ms (%s)\n",
         out.c_str(), res.frames, s.width, s.height, s.fps, res.codec.c_str(), res.render_ms_per_frame,
         res.encode_ms_per_frame, res.simulate_ms_per_frame, res.renderer.c_str());
+    if (res.sail_pictures > 0)
+      std::printf("  %d sail picture%s the replay carries drawn on the kites\n", res.sail_pictures,
+                  res.sail_pictures == 1 ? "" : "s");
     return 0;
   } catch (const ReplayError& e) {
     std::fprintf(stderr, "kenka replay render: %s\n", e.what());

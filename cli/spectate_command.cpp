@@ -153,11 +153,18 @@ int spectate_command(const std::vector<std::string>& argv) {
     std::string why = "stopped";
     Clock::time_point snapshot_at = Clock::now();
     std::uint64_t snapshots_seen = 0;
+    std::uint64_t generation = client.world_generation();
     for (;;) {
       if (g_stop.load()) break;
       if (!client.poll()) {
         why = client.why_over();
         break;
+      }
+      if (client.world_generation() != generation) {
+        // A player's own kite, or a kite's picture, came: the designs and the sails again.
+        generation = client.world_generation();
+        src.designs = render::designs_of(world.config());
+        shown = world.state();
       }
       client.take_events();
       if (world.snapshots() != snapshots_seen) {
@@ -234,6 +241,8 @@ int spectate_command(const std::vector<std::string>& argv) {
                          {"viewers", static_cast<std::uint64_t>(st.viewers_total)},
                          {"dropped", static_cast<std::uint64_t>(st.viewers_dropped)}};
       j["video"] = out;
+      j["pictures"] =
+          Json{{"received", client.pictures()}, {"bytes", client.picture_bytes()}, {"drawn", renderer.sail_pictures()}};
       j["host_key"] = client.host_key();
       j["host_gone"] = client.host_gone();
       j["dropped"] = Json{{"foreign", client.dropped().foreign},

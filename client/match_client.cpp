@@ -45,6 +45,7 @@ MatchClient::MatchClient(ClientSettings settings, const AeroTable& aero) : set_(
   reply_r_ = net::make_reader(participant_.get(), topics_.join_reply, net::QosKind::Join);
   snap_r_ = net::make_reader(participant_.get(), topics_.snapshot, net::QosKind::Snapshot);
   event_r_ = net::make_reader(participant_.get(), topics_.event, net::QosKind::Event);
+  texture_r_ = net::make_reader(participant_.get(), topics_.kite_texture, net::QosKind::KiteTexture);
   waitset_ = net::check(dds_create_waitset(participant_.get()), "creating a waitset");
   for (dds_entity_t r : {snap_r_, event_r_, ann_r_}) {
     const dds_entity_t cond = net::check(dds_create_readcondition(r, DDS_ANY_STATE), "creating a read condition");
@@ -202,6 +203,7 @@ bool MatchClient::find_match() {
 }
 
 void MatchClient::join() {
+  const auto began = Clock::now();
   find_match();
   // The world first (it takes a moment: the wind spins up), so that a player is ready to play
   // when the host counts it in.
@@ -229,6 +231,7 @@ void MatchClient::join() {
   net::put_key(req.client_sign_key, identity_.public_key);
   net::put_key(req.client_kx_key, kx_.public_key);
   req.rejoin_player = static_cast<std::int16_t>(set_.rejoin_player);
+  if (!set_.kite_design.empty() && set_.rejoin_player < 0) req.kite_offer = offer_kite();
   net::seal(req, identity_, scratch_);
   // The host's reader may not have matched ours yet: wait for the match, then ask (again now
   // and then; the host answers a repeated request with the same reply). A rejoin is asked a
@@ -308,7 +311,68 @@ void MatchClient::join() {
     dds_delete(snap_r_);
     snap_r_ = own;
   }
-  last_snapshot_at_ = Clock::now();
+  last_snapshot_at_ = joined_at_ = Clock::now();
+  join_s_ = std::chrono::duration<double>(joined_at_ - began).count();
+}
+
+std::uint64_t MatchClient::offer_kite() {
+  if (set_.kite_design.size() > kenka_net_kMaxDesignBytes)
+    throw net::NetError("your kite's design is " + std::to_string(set_.kite_design.size()) +
+                        " bytes; the protocol carries at most " + std::to_string(kenka_net_kMaxDesignBytes));
+  if (set_.kite_picture.size() > kenka_net_kMaxPictureBytes)
+    throw net::NetError("your kite's picture is " + std::to_string(set_.kite_picture.size()) +
+                        " bytes; a match takes at most " + std::to_string(kenka_net_kMaxPictureBytes));
+  if (set_.kite_name.size() >= sizeof(kenka_net_KiteOffer{}.kite))
+    throw net::NetError("your kite's name is longer than 63 bytes");
+  offer_w_ = net::make_writer(from_, topics_.kite_offer, net::QosKind::KiteOffer);
+  auto offer = std::make_unique<kenka_net_KiteOffer>();  // 16 kB of design: not on the stack
+  net::put(offer->match_id, match_id_);
+  net::put_key(offer->client_sign_key, identity_.public_key);
+  offer->serial = net::random_u64() | 1;  // never 0, which asks for no kite
+  net::put(offer->kite, set_.kite_name);
+  std::memcpy(offer->design, set_.kite_design.data(), set_.kite_design.size());
+  offer->picture._buffer = reinterpret_cast<std::uint8_t*>(set_.kite_picture.data());
+  offer->picture._length = offer->picture._maximum = static_cast<std::uint32_t>(set_.kite_picture.size());
+  offer->picture._release = false;
+  net::seal(*offer, identity_, scratch_);
+  // The host's reader first, then the offer, acknowledged: the request that names it comes
+  // after, and the host takes offers before requests.
+  const auto t0 = Clock::now();
+  for (;;) {
+    dds_publication_matched_status_t st;
+    dds_get_publication_matched_status(offer_w_, &st);
+    if (st.current_count > 0) break;
+    if (Clock::now() - t0 > std::chrono::duration<double>(set_.find_timeout_s))
+      throw net::NetError("the host of match " + match_id_ + " takes no kite offers (is it older than this client?)");
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  net::check(dds_write(offer_w_, offer.get()), "sending your kite");
+  if (dds_wait_for_acks(offer_w_, static_cast<dds_duration_t>(set_.find_timeout_s * 1e9)) != DDS_RETCODE_OK)
+    throw net::NetError("the host did not take your kite within " +
+                        std::to_string(static_cast<int>(set_.find_timeout_s)) + " s");
+  offer_bytes_ = set_.kite_design.size() + set_.kite_picture.size();
+  return offer->serial;
+}
+
+void MatchClient::take_pictures() {
+  bool fresh = false;
+  take_all<kenka_net_KiteTexture>(texture_r_, [&](const kenka_net_KiteTexture& t, const dds_sample_info_t& info) {
+    if (text_of(t.match_id, sizeof t.match_id) != match_id_) return;
+    if (!from_host(texture_r_, info)) {
+      ++dropped_.foreign;
+      return;
+    }
+    if (t.picture._length > kenka_net_kMaxPictureBytes || (t.picture._length && !t.picture._buffer) ||
+        !net::authentic(t, host_sign_, scratch_)) {
+      ++dropped_.forged;
+      return;
+    }
+    std::string& png = pictures_[text_of(t.kite, sizeof t.kite)];
+    png.assign(reinterpret_cast<const char*>(t.picture._buffer), t.picture._length);
+    picture_bytes_ += png.size();
+    fresh = true;
+  });
+  if (fresh && world_ && world_->attach_pictures(pictures_)) ++world_generation_;
 }
 
 bool MatchClient::poll() {
@@ -326,6 +390,19 @@ bool MatchClient::poll() {
     }
     if (a.phase == kenka_net_RUNNING && phase_ != kenka_net_RUNNING) running_since_ = Clock::now();
     phase_ = a.phase;
+    // A player who joined with a kite of their own changes the match's kites (in the lobby):
+    // the world is made again with them.
+    if (world_ && a.config && config_text_ != a.config) {
+      config_text_ = a.config;
+      try {
+        if (world_->adopt(config_text_)) {
+          world_->attach_pictures(pictures_);
+          ++world_generation_;
+        }
+      } catch (const std::exception&) {
+        ++dropped_.forged;  // signed by the host, yet not a config this client can build
+      }
+    }
     free_slots_ = a.free_slots;
     match_s_ = a.match_s;
     // The roster names the players who joined before this client did, as their events would.
@@ -336,6 +413,7 @@ bool MatchClient::poll() {
       slot_free_[i] = name.empty();
     }
   });
+  take_pictures();
   take_all<kenka_net_Snapshot>(snap_r_, [&](const kenka_net_Snapshot& s, const dds_sample_info_t& info) {
     if (text_of(s.match_id, sizeof s.match_id) != match_id_) return;
     if (!from_host(snap_r_, info)) {
@@ -353,6 +431,7 @@ bool MatchClient::poll() {
       ++rejected_snapshots_;
       return;
     }
+    if (snapshot_bytes_ == 0) first_snapshot_s_ = std::chrono::duration<double>(Clock::now() - joined_at_).count();
     snapshot_bytes_ += net::snapshot_payload_bytes(s);
     if (s.tick > last_snapshot_tick_) {
       last_snapshot_tick_ = s.tick;

@@ -43,6 +43,9 @@ struct ClientSettings {
   // How long before the host's tick that takes it each input is sent (play_loop.cpp). A tick
   // or more: each input goes as soon as the snapshot before it has come.
   double input_lead_s = 0.003;
+  // A kite of the player's own (kenka join --kite): its name, the .kite text and its picture's
+  // PNG bytes. Empty design: the slot's kite.
+  std::string kite_name, kite_design, kite_picture;
 };
 
 struct ClientEvent {
@@ -148,19 +151,40 @@ class MatchClient {
   std::uint64_t snapshot_bytes() const { return snapshot_bytes_; }
   // Bytes of haptic feed payload received (a player's stream has both within its budget).
   std::uint64_t haptic_bytes() const { return haptic_bytes_; }
+  // Rises each time the world's kites or their pictures change (a player joined with a kite of
+  // their own, a picture came): a view draws its designs again then.
+  std::uint64_t world_generation() const { return world_generation_; }
+  // The kites' pictures received from the host, and their bytes.
+  std::size_t pictures() const { return pictures_.size(); }
+  std::uint64_t picture_bytes() const { return picture_bytes_; }
+  // Bytes this client sent as its kite's offer (design and picture), 0 with none.
+  std::uint64_t offer_bytes() const { return offer_bytes_; }
+  // How long join() took (finding the match, building the world, the offer, the reply), and
+  // from its end to the first snapshot (-1: none yet): what a kite of one's own costs a join.
+  double join_s() const { return join_s_; }
+  double first_snapshot_s() const { return first_snapshot_s_; }
 
  private:
   bool find_match();
   // Whether the sample's writer belongs to the bound host's participant.
   bool from_host(dds_entity_t reader, const dds_sample_info_t& info);
   void check_host_alive();
+  // A kite of its own: offered, and waited on until the host's reader has it. Returns the
+  // offer's serial for the join request.
+  std::uint64_t offer_kite();
+  void take_pictures();
   ClientSettings set_;
   const AeroTable& aero_;
   net::Owned participant_;
   net::Topics topics_;
   dds_entity_t waitset_ = 0;
   dds_entity_t from_ = 0;  // the participant, or in secure mode the publisher of this client's partition
-  dds_entity_t ann_r_ = 0, req_w_ = 0, reply_r_ = 0, input_w_ = 0, snap_r_ = 0, event_r_ = 0, haptic_r_ = 0;
+  dds_entity_t ann_r_ = 0, req_w_ = 0, reply_r_ = 0, input_w_ = 0, snap_r_ = 0, event_r_ = 0, haptic_r_ = 0,
+               texture_r_ = 0, offer_w_ = 0;
+  std::map<std::string, std::string> pictures_;  // kite -> PNG, as the host sent them
+  std::uint64_t world_generation_ = 0, picture_bytes_ = 0, offer_bytes_ = 0;
+  Clock::time_point joined_at_{};
+  double join_s_ = 0.0, first_snapshot_s_ = -1.0;
   std::string match_id_, config_text_, why_;
   std::uint64_t incarnation_ = 0;
   net::SigningKey identity_;

@@ -6,13 +6,45 @@
 
 namespace kenka::client {
 
-WorldView::WorldView(const std::string& config_text, const AeroTable& aero) {
-  MatchConfig c = config_from_text(config_text, "the host's announced config", arena_ref_);
+WorldView::WorldView(const std::string& config_text, const AeroTable& aero) : aero_(&aero) {
+  make(config_from_text(config_text, "the host's announced config", arena_ref_), aero);
+}
+
+void WorldView::make(MatchConfig c, const AeroTable& aero) {
   // The client's wind is not simulated (the snapshots say what the kites do): no spin-up.
   c.wind_spinup_s = 0.0;
   match_ = make_match(c, aero);
   origin_ = net::quantisation_origin(c.arena.size_m);
-  tracks_.resize(players());
+  tracks_.assign(players(), Track{});
+  last_ = net::SnapshotView{};
+  snapshots_ = 0;
+}
+
+bool WorldView::adopt(const std::string& config_text) {
+  std::string arena;
+  MatchConfig c = config_from_text(config_text, "the host's announced config", arena);
+  const std::vector<PlayerConfig>& now = match_.config.players;
+  bool same = c.players.size() == now.size() && arena == arena_ref_;
+  for (std::size_t i = 0; same && i < now.size(); ++i)
+    same = c.players[i].kite == now[i].kite && c.players[i].kite_text == now[i].kite_text &&
+           c.players[i].texture_fnv == now[i].texture_fnv;
+  if (same) return false;
+  for (std::size_t i = 0; i < c.players.size() && i < now.size(); ++i)
+    if (!now[i].name.empty()) c.players[i].name = now[i].name;
+  arena_ref_ = arena;
+  make(std::move(c), *aero_);
+  return true;
+}
+
+bool WorldView::attach_pictures(const std::map<std::string, std::string>& by_kite) {
+  bool any = false;
+  for (const auto& [kite, png] : by_kite) {
+    bool wanted = false;
+    for (const PlayerConfig& p : match_.config.players)
+      wanted = wanted || (p.kite == kite && p.texture_fnv != 0 && p.texture_png.empty());
+    if (wanted && attach_textures(match_.config, {{kite, png}}, false).empty()) any = true;
+  }
+  return any;
 }
 
 namespace {

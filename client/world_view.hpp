@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <map>
 #include <string>
 
 #include "kenka/match.hpp"
@@ -16,6 +17,14 @@ class WorldView {
  public:
   // Throws ReplayError (config text) or AssetError when this machine's assets differ.
   WorldView(const std::string& config_text, const AeroTable& aero);
+
+  // The host's config again: where its kites differ from this world's (a player joined with a
+  // kite of their own), the world is made again from it (names kept, no snapshot yet) and true
+  // is returned. Throws as the constructor does.
+  bool adopt(const std::string& config_text);
+  // The kites' pictures the host sent, by kite: each that is the one the config records goes
+  // into it (the others wait for a config that records them). True if any did.
+  bool attach_pictures(const std::map<std::string, std::string>& by_kite);
 
   // Applies a snapshot newer than the last; returns "" or why it was rejected (nothing changes).
   std::string apply(const kenka_net_Snapshot& s);
@@ -41,7 +50,9 @@ class WorldView {
   net::KiteView kite_at(int player, double tick) const;
 
  private:
+  void make(MatchConfig c, const AeroTable& aero);
   Match match_;
+  const AeroTable* aero_ = nullptr;
   std::string arena_ref_;
   Vec3 origin_;
   struct Track {

@@ -62,6 +62,28 @@ dds_qos_t* make_qos(QosKind kind) {
       dds_qset_reliability(q, DDS_RELIABILITY_BEST_EFFORT, 0);
       dds_qset_history(q, DDS_HISTORY_KEEP_LAST, 1);
       break;
+    case QosKind::KiteOffer:
+      // A client's one offer, whole, once (its join request follows it when the host has it).
+      dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
+      dds_qset_durability(q, DDS_DURABILITY_VOLATILE);
+      dds_qset_history(q, DDS_HISTORY_KEEP_LAST, 1);
+      break;
+    case QosKind::KiteOfferReader:
+      // The host's: an offer is up to 1 MB, and anyone may write them, so at most 8 wait here
+      // (8 MB; the host takes them every tick into a store as small). Beyond that a writer's
+      // reliable offers wait in the writer, as a flood of join requests does.
+      dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
+      dds_qset_durability(q, DDS_DURABILITY_VOLATILE);
+      dds_qset_history(q, DDS_HISTORY_KEEP_LAST, 1);
+      dds_qset_resource_limits(q, 8, 8, 1);
+      break;
+    case QosKind::KiteTexture:
+      // A kite's picture, sent once and kept for a client that comes later; the snapshots'
+      // budget never carries it.
+      dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
+      dds_qset_durability(q, DDS_DURABILITY_TRANSIENT_LOCAL);
+      dds_qset_history(q, DDS_HISTORY_KEEP_LAST, 1);
+      break;
   }
   return q;
 }
@@ -98,6 +120,8 @@ Topics make_topics(dds_entity_t p, bool input) {
   t.snapshot = topic(&kenka_net_Snapshot_desc, kSnapshotTopic);
   t.event = topic(&kenka_net_MatchEvent_desc, kEventTopic);
   t.haptic = topic(&kenka_net_HapticFeed_desc, kHapticTopic);
+  if (input) t.kite_offer = topic(&kenka_net_KiteOffer_desc, kKiteOfferTopic);
+  t.kite_texture = topic(&kenka_net_KiteTexture_desc, kKiteTextureTopic);
   return t;
 }
 

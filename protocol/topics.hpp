@@ -17,6 +17,8 @@ constexpr const char* kInputTopic = "kenka_input";
 constexpr const char* kSnapshotTopic = "kenka_snapshot";
 constexpr const char* kEventTopic = "kenka_event";
 constexpr const char* kHapticTopic = "kenka_haptic";
+constexpr const char* kKiteOfferTopic = "kenka_kite_offer";
+constexpr const char* kKiteTextureTopic = "kenka_kite_texture";
 
 // The partition that carries one player's own stream, its snapshots and haptic feed (only that
 // player's client reads it).
@@ -25,15 +27,28 @@ std::string player_partition(const std::string& match_id, int player);
 // How long an input writer may go quiet before the host counts its player as gone.
 constexpr double kInputLivelinessLease_s = 1.0;
 
-enum class QosKind { Announcement, Join, JoinRequestReader, InputWriter, InputReader, Snapshot, Event, Haptic };
+enum class QosKind {
+  Announcement,
+  Join,
+  JoinRequestReader,
+  InputWriter,
+  InputReader,
+  Snapshot,
+  Event,
+  Haptic,
+  KiteOffer,
+  KiteOfferReader,
+  KiteTexture
+};
 // A new QoS object (dds_delete_qos it).
 dds_qos_t* make_qos(QosKind kind);
 
 struct Topics {
-  dds_entity_t announcement = 0, join_request = 0, join_reply = 0, input = 0, snapshot = 0, event = 0, haptic = 0;
+  dds_entity_t announcement = 0, join_request = 0, join_reply = 0, input = 0, snapshot = 0, event = 0, haptic = 0,
+               kite_offer = 0, kite_texture = 0;
 };
-// Creates (or finds) every topic on `participant`; without `input`, all but the input topic
-// (a spectator's: in the secure mode its permissions do not name that topic, and DDS Security
+// Creates (or finds) every topic on `participant`; without `input`, all but the input and kite
+// offer topics (a spectator's: in the secure mode its permissions name neither, and DDS Security
 // refuses to create a topic a participant may neither write nor read).
 Topics make_topics(dds_entity_t participant, bool input = true);
 

@@ -60,7 +60,7 @@ class Canon {
 }  // namespace
 
 void canon(const kenka_net_Announcement& s, Bytes& out) {
-  Canon c(out, "kenka/4/announcement");
+  Canon c(out, "kenka/5/announcement");
   c.text(s.match_id);
   c.u32(s.protocol);
   c.le(s.incarnation);
@@ -87,7 +87,7 @@ void canon(const kenka_net_Announcement& s, Bytes& out) {
 }
 
 void canon(const kenka_net_JoinRequest& s, Bytes& out) {
-  Canon c(out, "kenka/4/join_request");
+  Canon c(out, "kenka/5/join_request");
   c.text(s.match_id);
   c.le(s.nonce);
   c.u32(s.protocol);
@@ -98,10 +98,30 @@ void canon(const kenka_net_JoinRequest& s, Bytes& out) {
   c.raw(s.client_kx_key);
   c.le(s.rejoin_player);
   c.raw(s.challenge);
+  c.le(s.kite_offer);
+}
+
+void canon(const kenka_net_KiteOffer& s, Bytes& out) {
+  Canon c(out, "kenka/5/kite_offer");
+  c.text(s.match_id);
+  c.raw(s.client_sign_key);
+  c.le(s.serial);
+  c.text(s.kite);
+  c.text(s.design);
+  c.u32(s.picture._length);
+  if (s.picture._length) c.raw(s.picture._buffer, s.picture._length);
+}
+
+void canon(const kenka_net_KiteTexture& s, Bytes& out) {
+  Canon c(out, "kenka/5/kite_texture");
+  c.text(s.match_id);
+  c.text(s.kite);
+  c.u32(s.picture._length);
+  if (s.picture._length) c.raw(s.picture._buffer, s.picture._length);
 }
 
 void canon(const kenka_net_JoinReply& s, Bytes& out) {
-  Canon c(out, "kenka/4/join_reply");
+  Canon c(out, "kenka/5/join_reply");
   c.text(s.match_id);
   c.le(s.nonce);
   c.u32(static_cast<std::uint32_t>(s.answer));
@@ -114,7 +134,7 @@ void canon(const kenka_net_JoinReply& s, Bytes& out) {
 }
 
 void canon(const kenka_net_PlayerInput& s, Bytes& out) {
-  Canon c(out, "kenka/4/input");
+  Canon c(out, "kenka/5/input");
   c.text(s.match_id);
   c.le(s.player);
   c.le(s.serial);
@@ -130,7 +150,7 @@ void canon(const kenka_net_PlayerInput& s, Bytes& out) {
 }
 
 void canon(const kenka_net_Snapshot& s, Bytes& out) {
-  Canon c(out, "kenka/4/snapshot");
+  Canon c(out, "kenka/5/snapshot");
   c.text(s.match_id);
   c.le(s.tick);
   c.each(s.wind);
@@ -166,7 +186,7 @@ void canon(const kenka_net_Snapshot& s, Bytes& out) {
 }
 
 void canon(const kenka_net_MatchEvent& s, Bytes& out) {
-  Canon c(out, "kenka/4/event");
+  Canon c(out, "kenka/5/event");
   c.text(s.match_id);
   c.u32(s.seq);
   c.le(s.tick);
@@ -178,7 +198,7 @@ void canon(const kenka_net_MatchEvent& s, Bytes& out) {
 }
 
 void canon(const kenka_net_HapticFeed& s, const std::string& match_id, Bytes& out) {
-  Canon c(out, "kenka/4/haptic");
+  Canon c(out, "kenka/5/haptic");
   c.str(match_id.data(), match_id.size());
   c.le(s.player);
   c.le(s.tick);
@@ -219,6 +239,20 @@ void seal(kenka_net_JoinReply& s, const SigningKey& host, Bytes& scratch) {
 }
 void seal(kenka_net_MatchEvent& s, const SigningKey& host, Bytes& scratch) {
   sign_into(s, s.signature, host, scratch);
+}
+void seal(kenka_net_KiteOffer& s, const SigningKey& client, Bytes& scratch) {
+  sign_into(s, s.proof, client, scratch);
+}
+void seal(kenka_net_KiteTexture& s, const SigningKey& host, Bytes& scratch) {
+  sign_into(s, s.signature, host, scratch);
+}
+bool authentic(const kenka_net_KiteOffer& s, Bytes& scratch) {
+  canon(s, scratch);
+  return verify(key_of(s.client_sign_key), scratch, s.proof);
+}
+bool authentic(const kenka_net_KiteTexture& s, const PublicKey& host, Bytes& scratch) {
+  canon(s, scratch);
+  return verify(host, scratch, s.signature);
 }
 bool authentic(const kenka_net_Announcement& s, const PublicKey& host, Bytes& scratch) {
   canon(s, scratch);

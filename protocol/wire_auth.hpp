@@ -21,6 +21,8 @@ void canon(const kenka_net_JoinReply& s, Bytes& out);
 void canon(const kenka_net_PlayerInput& s, Bytes& out);
 void canon(const kenka_net_Snapshot& s, Bytes& out);
 void canon(const kenka_net_MatchEvent& s, Bytes& out);
+void canon(const kenka_net_KiteOffer& s, Bytes& out);
+void canon(const kenka_net_KiteTexture& s, Bytes& out);
 // The feed names no match (its partition does): the MAC covers the match id the same.
 void canon(const kenka_net_HapticFeed& s, const std::string& match_id, Bytes& out);
 
@@ -33,6 +35,12 @@ bool authentic(const kenka_net_Announcement& s, const PublicKey& host, Bytes& sc
 bool authentic(const kenka_net_JoinRequest& s, const PublicKey& client, Bytes& scratch);
 bool authentic(const kenka_net_JoinReply& s, const PublicKey& host, Bytes& scratch);
 bool authentic(const kenka_net_MatchEvent& s, const PublicKey& host, Bytes& scratch);
+// A kite offer is signed by the key it is offered under (its own client_sign_key field), a
+// kite's picture by the host's.
+void seal(kenka_net_KiteOffer& s, const SigningKey& client, Bytes& scratch);
+void seal(kenka_net_KiteTexture& s, const SigningKey& host, Bytes& scratch);
+bool authentic(const kenka_net_KiteOffer& s, Bytes& scratch);
+bool authentic(const kenka_net_KiteTexture& s, const PublicKey& host, Bytes& scratch);
 
 // MACed under a session key (an input under the client's, a feed under the host's for that
 // player).

@@ -18,6 +18,7 @@ packages=(
   libsodium-dev          # protocol/: keys, signatures and MACs on the network (issue #33)
   libssl-dev             # cli/: the secure mode's match authority, kenka certs (issue #33)
   libcivetweb-dev        # client/web: HTTP and WebSocket for the browser (spectators, the player's view)
+  libsqlite3-dev         # results/: finished matches and ratings, embedded (issue #36)
   python3 python3-venv   # tests/net: the Python DDS peer (its cyclonedds package comes from PyPI)
   libegl-dev libopengl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri  # client/render: EGL, OpenGL 3.3, llvmpipe
   clang libclang-rt-14-dev  # tests/fuzz: libFuzzer harnesses (issue #34)

@@ -4,10 +4,11 @@ add_library(kenka_server
   input_gate.cpp
   send_pacer.cpp
   player_name.cpp
+  kite_offers.cpp
   slot_table.cpp
   publisher.cpp
   host_report.cpp
   match_host.cpp
 )
 target_include_directories(kenka_server PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(kenka_server PUBLIC kenka_protocol nlohmann_json::nlohmann_json)
+target_link_libraries(kenka_server PUBLIC kenka_protocol kenka_results nlohmann_json::nlohmann_json)

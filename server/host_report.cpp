@@ -112,6 +112,9 @@ void HostReport::finish(bool stopped, const Match& match, const SlotTable& slots
                     {"replies_pruned", jc.replies_pruned},
                     {"filtered", slots.filtered_joins()}};
   j["rival_hosts"] = pub.rival_hosts();
+  const OfferCounters& oc = slots.kite_offers();
+  j["kite_offers"] = Json{{"offers", oc.offers}, {"claimed", oc.claimed},     {"refused", oc.refused},
+                          {"forged", oc.forged}, {"malformed", oc.malformed}, {"dropped", oc.dropped}};
   j["malformed"] = stats.malformed;
   Json players = Json::array();
   for (std::size_t i = 0; i < slots.size(); ++i) {

@@ -3,7 +3,10 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <ctime>
+#include <filesystem>
 #include <memory>
+#include <sstream>
 #include <thread>
 
 #include "kenka/replay.hpp"
@@ -42,16 +45,66 @@ struct MatchHost::Impl {
   Clock::time_point t0;
   net::Owned participant;
   std::unique_ptr<ReplayWriter> writer;
+  const AeroTable& aero;
+  std::vector<bool> own_applied;  // the slot's own kite is in the config
+  bool rebuild = false;           // the config's kites changed since the match was made
+  std::vector<results::CutResult> cuts;
+  std::int64_t started_unix_s = 0;
+  std::optional<results::MatchResult> result;
 
   Impl(HostSettings s, const AeroTable& aero, HostLog l)
       : set(ticking(std::move(s))),
         log(std::move(l)),
         slots(set, log),
         pub(set, match, slots, log),
-        pacer(1.0 / set.tick_hz) {
+        pacer(1.0 / set.tick_hz),
+        aero(aero),
+        own_applied(set.config.players.size(), false) {
+    make();
+    set.config = match.config;  // with each design's text and picture, as announced
+  }
+
+  void make() {
     match = make_match(set.config, aero);
     match.model.wind.solver.threads = set.threads;
     match.model.wind.run_ahead = set.threads >= 2;  // the wind off the tick, on the other core
+  }
+
+  // Players who joined with a kite of their own (kenka join --kite; checked by the slot table):
+  // theirs go into the config, which is announced again with its pictures; the world is made
+  // again at the start.
+  void apply_own_kites() {
+    for (std::size_t i = 0; i < slots.size(); ++i) {
+      const Slot& sl = slots[i];
+      if (!sl.own_kite || own_applied[i]) continue;
+      own_applied[i] = true;
+      PlayerConfig& p = set.config.players[i];
+      // Its name, unless another kite of the match has it already (then suffixed).
+      std::string name = sl.kite.name;
+      for (std::size_t j = 0; j < set.config.players.size(); ++j) {
+        const PlayerConfig& o = set.config.players[j];
+        if (j != i && o.kite == name && (o.kite_text != sl.kite.design || o.texture_png != sl.kite.picture))
+          name = sl.kite.name.substr(0, 56) + "-p" + std::to_string(i);
+      }
+      p.kite = name;
+      p.kite_text = sl.kite.design;
+      set_texture(p, sl.kite.picture);
+      rebuild = true;
+      pub.restate_config();
+      const std::size_t bytes = pub.publish_textures();
+      log("kite: " + sl.name + " (player " + std::to_string(i) + ") flies their own kite '" + name + "' (" +
+              std::to_string(p.kite_text.size()) + " bytes of design" +
+              (p.texture_png.empty() ? std::string()
+                                     : ", a picture of " + std::to_string(p.texture_png.size()) + " bytes") +
+              ")",
+          Json{{"event", "own_kite"},
+               {"player", i},
+               {"kite", name},
+               {"design_bytes", p.kite_text.size()},
+               {"picture_bytes", p.texture_png.size()},
+               {"sent_bytes", bytes}});
+      pub.announce(phase);
+    }
   }
 
   ~Impl() { participant.reset(); }  // before the slot table's listener goes
@@ -63,6 +116,7 @@ struct MatchHost::Impl {
     const net::Topics topics = net::make_topics(participant.get());
     slots.open(participant.get(), topics);
     pub.open(participant.get(), topics);
+    pub.publish_textures();
   }
 
   // The host's own bots are there from the start; then the match is announced.
@@ -87,6 +141,7 @@ struct MatchHost::Impl {
   // Join requests, inputs and lost or quiet clients, before each tick and in the lobby.
   void listen(double t) {
     slots.handle_joins(pub, phase, match.state.tick, [this] { return now_s(); });
+    if (phase == kenka_net_LOBBY) apply_own_kites();
     slots.take_inputs(pub, phase, match.state.tick, t);
     slots.handle_lost(pub, phase, match.state.tick, t);
     pub.watch_rivals();
@@ -116,7 +171,14 @@ struct MatchHost::Impl {
   }
 
   void start() {
+    if (rebuild) {
+      // The players' own kites: the world made again with them (the wind spins up again, as it
+      // did for the first: 0.3 s on the meadow, once, before the first tick; bench/RESULTS.md).
+      make();
+      rebuild = false;
+    }
     phase = kenka_net_RUNNING;
+    started_unix_s = static_cast<std::int64_t>(std::time(nullptr));
     slots.start_quiet_clock([this] { return now_s(); });
     for (std::size_t i = 0; i < slots.size(); ++i) {
       set.config.players[i].name = slots[i].joined ? slots[i].name : "empty slot " + std::to_string(i + 1);
@@ -154,6 +216,8 @@ struct MatchHost::Impl {
           s0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(pacer.phase_s())));
     pub.send_snapshots(s0);
     if (writer) writer->record(in, match.state);
+    for (const MatchEvent& e : r.events)
+      if (e.kind == EventKind::Cut) cuts.push_back({e.other, e.player, e.tick * match.model.dt_s, e.height_m});
     if (!r.ok()) log("engine: " + r.errors.front(), Json{{"event", "engine_error"}, {"what", r.errors.front()}});
     pub.report_events(r);
     report.tick(last_tick, s0, s1, r.refined_ticks > 0);
@@ -172,10 +236,45 @@ struct MatchHost::Impl {
     // The rules' own end went out with the last step's events; a stop is said here.
     if (stopped) pub.event(match.state.tick, kenka_net_RESTART, -1, -1, 0.0, "the host is closing");
     pub.announce(phase);
+    const std::string replay_path = writer ? writer->path() : std::string();
     finish_replay();
+    if (!stopped) keep_result(replay_path);
     report.finish(stopped, match, slots, pub, pacer.phase_s(), log);
     // Give the last reliable samples (the end, the final announcement) time to reach everyone.
     std::this_thread::sleep_for(std::chrono::duration<double>(set.linger_s));
+  }
+
+  // The match as the results store keeps it: its places from the points, the players by their
+  // keys (a bot by its kind), its cuts.
+  void keep_result(const std::string& replay_path) {
+    results::MatchResult res;
+    char run[20];
+    std::snprintf(run, sizeof run, "%016llx", static_cast<unsigned long long>(slots.incarnation()));
+    res.match_id = set.match_id + "/" + run;
+    res.arena = set.arena_ref;
+    res.started_unix_s = started_unix_s;
+    res.ended_unix_s = static_cast<std::int64_t>(std::time(nullptr));
+    res.seconds = match.state.tick * match.model.dt_s;
+    std::vector<double> points(slots.size(), 0.0);
+    for (std::size_t i = 0; i < slots.size() && i < match.state.progress.score.size(); ++i)
+      points[i] = match.state.progress.score[i];
+    const std::vector<int> places = results::places_of(points);
+    for (std::size_t i = 0; i < slots.size(); ++i) {
+      results::PlayerResult p;
+      p.name = set.config.players[i].name;
+      p.bot = slots[i].bot ? set.config.players[i].bot : std::string();
+      if (!slots[i].bot && slots[i].joined) p.key = net::fingerprint(slots[i].identity);
+      p.place = places[i];
+      p.points = points[i];
+      res.players.push_back(p);
+    }
+    res.cuts = cuts;
+    res.replay = replay_path.empty() ? std::string() : std::filesystem::absolute(replay_path).string();
+    std::ostringstream hash;
+    hash << std::hex << state_hash(match.state);
+    res.state_hash = hash.str();
+    res.host_version = build_id();
+    result = res;
   }
 
   int run(const std::atomic<bool>& stop) {
@@ -230,6 +329,9 @@ int MatchHost::run(const std::atomic<bool>& stop) {
 }
 const HostStats& MatchHost::stats() const {
   return impl_->report.stats();
+}
+std::optional<results::MatchResult> MatchHost::result() const {
+  return impl_->result;
 }
 
 }  // namespace kenka::server

@@ -7,10 +7,12 @@
 #include <cstdint>
 #include <functional>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "kenka/match.hpp"
+#include "results/match_result.hpp"
 
 namespace kenka::server {
 
@@ -56,6 +58,9 @@ class MatchHost {
   // process exit code: 0 the match ran to its end (or was stopped), 1 it failed.
   int run(const std::atomic<bool>& stop);
   const HostStats& stats() const;
+  // After run: the finished match as the results store keeps it (issue #36); none where the
+  // match was stopped before its end.
+  std::optional<results::MatchResult> result() const;
 
  private:
   struct Impl;

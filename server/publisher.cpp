@@ -84,6 +84,7 @@ void Publisher::open(dds_entity_t participant, const net::Topics& topics) {
   own_guid_ = net::guid_text(g);
   snap_w_ = net::make_writer(participant, topics.snapshot, net::QosKind::Snapshot);
   event_w_ = net::make_writer(participant, topics.event, net::QosKind::Event);
+  texture_w_ = net::make_writer(participant, topics.kite_texture, net::QosKind::KiteTexture);
   for (std::size_t i = 0; i < slots_.size(); ++i) {
     const std::string part = net::player_partition(set_.match_id, static_cast<int>(i));
     dds_qos_t* q = dds_create_qos();
@@ -121,6 +122,26 @@ void Publisher::watch_rivals() {
 
 void Publisher::restate_config() {
   config_text_ = config_to_text(set_.config, set_.arena_ref);
+}
+
+std::size_t Publisher::publish_textures() {
+  std::size_t bytes = 0;
+  for (const PlayerConfig& p : set_.config.players) {
+    if (p.texture_png.empty()) continue;
+    const auto out = textures_out_.find(p.kite);
+    if (out != textures_out_.end() && out->second == p.texture_fnv) continue;
+    kenka_net_KiteTexture t{};
+    net::put(t.match_id, set_.match_id);
+    net::put(t.kite, p.kite);
+    t.picture._buffer = reinterpret_cast<std::uint8_t*>(const_cast<char*>(p.texture_png.data()));
+    t.picture._length = t.picture._maximum = static_cast<std::uint32_t>(p.texture_png.size());
+    t.picture._release = false;
+    net::seal(t, slots_.host_key(), scratch_);
+    net::check(dds_write(texture_w_, &t), "writing a kite's picture");
+    textures_out_[p.kite] = p.texture_fnv;
+    bytes += p.texture_png.size();
+  }
+  return bytes;
 }
 
 void Publisher::announce(kenka_net_MatchPhase phase) {

@@ -40,6 +40,9 @@ class Publisher {
 
   // The config text announced: again at the start, with the players' names in it.
   void restate_config();
+  // Each kite's picture that the config records and has not gone out yet (signed, once: the
+  // topic keeps it for clients that come later). Returns the bytes written.
+  std::size_t publish_textures();
   void announce(kenka_net_MatchPhase phase);
   // Signed and published; returns its seq.
   std::uint32_t event(std::uint64_t tick, kenka_net_EventKind kind, int player, int other, double height_m,
@@ -80,7 +83,8 @@ class Publisher {
   std::map<std::pair<int, int>, std::uint64_t> last_contact_;
   std::uint64_t snapshots_ = 0, snapshot_payload_bytes_ = 0;
 
-  dds_entity_t ann_w_ = 0, ann_r_ = 0, snap_w_ = 0, event_w_ = 0;
+  dds_entity_t ann_w_ = 0, ann_r_ = 0, snap_w_ = 0, event_w_ = 0, texture_w_ = 0;
+  std::map<std::string, std::uint64_t> textures_out_;  // kite -> the picture's hash, as written
   std::string own_guid_;
   std::set<std::string> rivals_;
   std::vector<dds_entity_t> haptic_w_, player_snap_w_;

@@ -122,6 +122,7 @@ void SlotTable::open(dds_entity_t participant, const net::Topics& topics) {
   dds_lset_liveliness_changed(listener_, on_liveliness);
   dds_lset_subscription_matched(listener_, on_matched);
   input_r_ = net::make_reader(from, topics.input, net::QosKind::InputReader, listener_);
+  offers_.open(from, topics.kite_offer, set_.match_id);
 }
 
 int SlotTable::free_slots() const {
@@ -213,6 +214,8 @@ kenka_net_JoinReply SlotTable::answer(Publisher& pub, kenka_net_MatchPhase phase
   const net::PublicKey identity = net::key_of(r.client_sign_key);
   std::string why;
   int player = -1;
+  OwnKite own;
+  bool has_own = false;
   if (r.protocol != kenka_net_kProtocolVersion) {
     why = "protocol " + std::to_string(r.protocol) + "; this host speaks " + std::to_string(kenka_net_kProtocolVersion);
   } else if (!net::authentic(r, identity, scratch_)) {
@@ -284,6 +287,13 @@ kenka_net_JoinReply SlotTable::answer(Publisher& pub, kenka_net_MatchPhase phase
     if (why.empty() && player < 0)
       why = "the match is full (" + std::to_string(slots_.size()) +
             " slots); a player who was in it takes their kite back with kenka join --rejoin " + set_.match_id;
+    // A kite of its own: the match builds its world at the start, so only in the lobby.
+    if (why.empty() && r.kite_offer != 0) {
+      why = phase != kenka_net_LOBBY ? "the match has started and its kites are fixed: join without --kite"
+                                     : offers_.claim(identity, r.kite_offer, own);
+      if (why.empty()) has_own = true;
+      if (!why.empty()) player = -1;
+    }
   }
   if (player >= 0) {
     const net::Session session = net::host_session(host_kx_, net::key_of(r.client_kx_key));
@@ -295,7 +305,11 @@ kenka_net_JoinReply SlotTable::answer(Publisher& pub, kenka_net_MatchPhase phase
       const bool rejoin = s.joined;
       const bool takeover = rejoin && s.connected && s.participant != who;
       const std::string before = s.participant;
-      if (!rejoin) s.name = name;
+      if (!rejoin) {
+        s.name = name;
+        s.own_kite = has_own;
+        s.kite = std::move(own);
+      }
       s.identity = identity;
       s.session = session;
       s.joined = s.connected = true;
@@ -339,6 +353,7 @@ void SlotTable::handle_joins(Publisher& pub, kenka_net_MatchPhase phase, std::ui
                              const std::function<double()>& now_s) {
   const double now = now_s();
   prune(now);
+  offers_.take(now);  // before the requests that claim them
   {
     std::vector<dds_instance_handle_t> gone;
     {

@@ -25,6 +25,7 @@
 #include "protocol/keys.hpp"
 #include "protocol/topics.hpp"
 #include "server/input_gate.hpp"
+#include "server/kite_offers.hpp"
 #include "server/match_host.hpp"
 
 namespace kenka::server {
@@ -41,7 +42,9 @@ struct Slot {
   std::string participant;
   std::string identity_name;  // secure mode: the certificate's name it joined under
   double last_input_s = 0.0;
-  bool heard = false;  // an input has come since it joined
+  bool heard = false;     // an input has come since it joined
+  bool own_kite = false;  // it joined with a kite of its own (kenka join --kite), in `kite`
+  OwnKite kite;
 };
 
 // What the join requests came to, for the host's JSON result.
@@ -70,6 +73,7 @@ class SlotTable {
   const net::KxKey& host_kx() const { return host_kx_; }
   const InputGate& gate() const { return gate_; }
   const JoinCounters& joins() const { return joins_; }
+  const OfferCounters& kite_offers() const { return offers_.counters(); }
   std::uint64_t malformed() const { return malformed_; }
   // Samples the topic filters kept out: another match's, or inputs for a player id this match
   // has no (human) slot for.
@@ -132,6 +136,7 @@ class SlotTable {
   std::uint64_t malformed_ = 0;
   mutable std::atomic<std::uint64_t> filtered_inputs_{0}, filtered_joins_{0};  // DDS threads count them
   JoinCounters joins_;
+  KiteOffers offers_;
   net::Bytes scratch_;
 
   dds_entity_t reply_w_ = 0, join_r_ = 0, input_r_ = 0;

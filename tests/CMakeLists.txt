@@ -77,6 +77,11 @@ kenka_expect_output(cli.fly_json "\"settled\":true.*\"state_hash\":\"[0-9a-f]+\"
 add_test(NAME cli.fly_bad_kite_file COMMAND ${CMAKE_COMMAND}
   -DKENKA=$<TARGET_FILE:kenka> -DSRC=${CMAKE_CURRENT_SOURCE_DIR}
   -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/fly_errors.cmake)
+add_test(NAME cli.results COMMAND ${CMAKE_COMMAND} -DKENKA=$<TARGET_FILE:kenka> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/results_cli
+  -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/results_cli.cmake)
+set_tests_properties(cli.results PROPERTIES ENVIRONMENT "KENKA_ASSETS=${PROJECT_SOURCE_DIR}/assets")
+add_test(NAME cli.install COMMAND ${CMAKE_COMMAND} -DBUILD=${CMAKE_BINARY_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/install_cli
+  -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/install_cli.cmake)
 add_test(NAME cli.kite COMMAND ${CMAKE_COMMAND} -DKENKA=$<TARGET_FILE:kenka> -DASSETS=${PROJECT_SOURCE_DIR}/assets
   -DWORK=${CMAKE_CURRENT_BINARY_DIR}/kite_cli -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/kite_cli.cmake)
 add_test(NAME cli.readme_example COMMAND ${CMAKE_COMMAND}
@@ -98,7 +103,7 @@ add_executable(kenka_fuzz_seeds fuzz/make_seeds.cpp)
 target_include_directories(kenka_fuzz_seeds PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(kenka_fuzz_seeds PRIVATE KENKA_FUZZ_ASSETS="${PROJECT_SOURCE_DIR}/assets"
                                                     KENKA_FUZZ_SOURCE="${PROJECT_SOURCE_DIR}")
-target_link_libraries(kenka_fuzz_seeds PRIVATE kenka_protocol kenka_core kenka_studio opencv_imgcodecs opencv_imgproc)
+target_link_libraries(kenka_fuzz_seeds PRIVATE kenka_protocol kenka_core kenka_studio kenka_results opencv_imgcodecs opencv_imgproc)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
   # GCC 12 at -O3 reports false -Warray-bounds and -Wstringop-overread inside std::vector::insert (cdr_support.hpp's
   # copy of a sample's bytes), as it does -Wrestrict (the top CMakeLists.txt).
@@ -185,6 +190,12 @@ target_link_libraries(kenka_studio_tests PRIVATE kenka_studio opencv_imgcodecs o
 target_compile_definitions(kenka_studio_tests PRIVATE KENKA_TEST_ASSET_DIR="${PROJECT_SOURCE_DIR}/assets")
 gtest_discover_tests(kenka_studio_tests DISCOVERY_TIMEOUT 60)
 
+# Results and ratings (issue #36): on real SQLite files (the test holds a lock itself).
+find_package(SQLite3 REQUIRED)
+add_executable(kenka_results_tests results/glicko2_test.cpp results/result_store_test.cpp)
+target_link_libraries(kenka_results_tests PRIVATE kenka_results SQLite::SQLite3 GTest::gtest_main)
+gtest_discover_tests(kenka_results_tests DISCOVERY_TIMEOUT 60)
+
 # What a browser is served (issue #32): the page, the stream and the WebSocket, with civetweb's
 # own WebSocket client as the peer and raw bytes as the hostile one.
 add_executable(kenka_web_tests client/web/frame_server_test.cpp)
@@ -209,7 +220,7 @@ add_executable(kenka_mjpeg_reader net/mjpeg_reader.cpp)
 target_include_directories(kenka_mjpeg_reader PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(kenka_mjpeg_reader PRIVATE kenka_render)  # for OpenCV's imgcodecs and videoio
 foreach(t match_with_bot_processes killed_bot rogue_client late_join python_peer haptic_join spectate browser_join
-    rogue_hash takeover host_gone dup_host python_rogue secure_match)
+    rogue_hash takeover host_gone dup_host python_rogue secure_match own_kite)
   add_test(NAME net.${t} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/net/${t}.sh)
   set_tests_properties(net.${t} PROPERTIES LABELS net TIMEOUT 300 SKIP_RETURN_CODE 77
     ENVIRONMENT "KENKA=$<TARGET_FILE:kenka>;FAKE_HD=$<TARGET_FILE:fake_hd>;MJPEG_READER=$<TARGET_FILE:kenka_mjpeg_reader>;MESA_SHADER_CACHE_DISABLE=true;KENKA_ROGUE=$<TARGET_FILE:kenka_rogue>;CERT_TOOL=$<TARGET_FILE:kenka_cert_tool>;KENKA_ASSETS=${PROJECT_SOURCE_DIR}/assets;KENKA_IDL=${PROJECT_SOURCE_DIR}/protocol/kenka.idl;WORK=${CMAKE_CURRENT_BINARY_DIR}/net")

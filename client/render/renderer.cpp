@@ -175,25 +175,9 @@ constexpr int kSailLayers = 16;
 // (issue #35's host limit is 1 MB; a little room for pictures made elsewhere).
 constexpr std::uintmax_t kMaxSailTextureBytes = 4u << 20;
 
-// The picture at path as RGBA rows of kSailTexture_px, top row first; empty with `why` set where
-// it cannot be.
-cv::Mat read_sail_texture(const std::string& path, std::string& why) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) {
-    why = "not a regular file";
-    return {};
-  }
-  const std::uintmax_t bytes = std::filesystem::file_size(path, ec);
-  if (ec || bytes > kMaxSailTextureBytes) {
-    why = "over 4 MiB";
-    return {};
-  }
-  std::ifstream in(path, std::ios::binary);
-  std::vector<unsigned char> data(bytes);
-  if (!in.read(reinterpret_cast<char*>(data.data()), static_cast<std::streamsize>(bytes))) {
-    why = "cannot be read";
-    return {};
-  }
+// A picture's bytes (PNG, or anything OpenCV reads where it came from a file) as RGBA rows of
+// kSailTexture_px, top row first; empty with `why` set where they do not decode.
+cv::Mat decode_sail_texture(const std::vector<unsigned char>& data, std::string& why) {
   cv::Mat img;
   try {
     img = cv::imdecode(data, cv::IMREAD_UNCHANGED);
@@ -214,6 +198,27 @@ cv::Mat read_sail_texture(const std::string& path, std::string& why) {
   }
   cv::resize(rgba, rgba, cv::Size(kSailTexture_px, kSailTexture_px), 0, 0, cv::INTER_AREA);
   return rgba;
+}
+
+// The picture at path, so.
+cv::Mat read_sail_texture(const std::string& path, std::string& why) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) {
+    why = "not a regular file";
+    return {};
+  }
+  const std::uintmax_t bytes = std::filesystem::file_size(path, ec);
+  if (ec || bytes > kMaxSailTextureBytes) {
+    why = "over 4 MiB";
+    return {};
+  }
+  std::ifstream in(path, std::ios::binary);
+  std::vector<unsigned char> data(bytes);
+  if (!in.read(reinterpret_cast<char*>(data.data()), static_cast<std::streamsize>(bytes))) {
+    why = "cannot be read";
+    return {};
+  }
+  return decode_sail_texture(data, why);
 }
 
 }  // namespace
@@ -281,15 +286,16 @@ void Renderer::set_arena(const SceneSource& src) {
   static_count_ = static_cast<int>(scratch_.size());
 }
 
-int Renderer::sail_layer(const std::string& path) {
+int Renderer::sail_layer(const std::string& key, const std::string* png, const std::string& path) {
   for (std::size_t i = 0; i < sail_paths_.size(); ++i)
-    if (sail_paths_[i] == path) return static_cast<int>(i);
+    if (sail_paths_[i] == key) return static_cast<int>(i);
   if (sail_paths_.size() >= static_cast<std::size_t>(kSailLayers)) return -1;
   std::string why;
-  const cv::Mat rgba = read_sail_texture(path, why);
+  const cv::Mat rgba = png ? decode_sail_texture(std::vector<unsigned char>(png->begin(), png->end()), why)
+                           : read_sail_texture(path, why);
   if (rgba.empty()) {
-    std::fprintf(stderr, "kenka: the sail's picture %s: %s; the sail is drawn as washi\n", path.c_str(), why.c_str());
-    failed_paths_.push_back(path);
+    std::fprintf(stderr, "kenka: the sail's picture %s: %s; the sail is drawn as washi\n", key.c_str(), why.c_str());
+    failed_paths_.push_back(key);
     return -1;
   }
   if (sail_tex_ == 0) {
@@ -309,7 +315,7 @@ int Renderer::sail_layer(const std::string& path) {
                   rgba.data);
   // A kite far off is a few pixels: mipmaps, or its picture shimmers.
   glGenerateMipmap(GL_TEXTURE_2D_ARRAY);
-  sail_paths_.push_back(path);
+  sail_paths_.push_back(key);
   return layer;
 }
 
@@ -353,9 +359,13 @@ cv::Mat Renderer::render(const SceneSource& src, const Camera& cam, const Hud& h
   const double pixel_at_1m = 2.0 * std::tan(0.5 * cam.fov_y_deg * kPi / 180.0) / h_;
   sail_layers_.assign(src.designs.size(), -1);
   for (std::size_t i = 0; i < src.designs.size(); ++i) {
+    // The picture the match carries (issue #35), else the one beside the design's file.
+    const PlayerConfig* p = src.config && i < src.config->players.size() ? &src.config->players[i] : nullptr;
+    const std::string* png = p && !p->texture_png.empty() ? &p->texture_png : nullptr;
     const std::string& path = src.designs[i].texture_path;
-    if (!path.empty() && std::find(failed_paths_.begin(), failed_paths_.end(), path) == failed_paths_.end())
-      sail_layers_[i] = sail_layer(path);
+    const std::string key = png ? "of the kite '" + p->kite + "' (" + std::to_string(p->texture_fnv) + ")" : path;
+    if ((png || !path.empty()) && std::find(failed_paths_.begin(), failed_paths_.end(), key) == failed_paths_.end())
+      sail_layers_[i] = sail_layer(key, png, path);
   }
   glUseProgram(mesh_prog_);
   glActiveTexture(GL_TEXTURE0);

@@ -49,18 +49,21 @@ class Renderer {
   int width() const { return w_; }
   int height() const { return h_; }
   const std::string& description() const { return ctx_.description(); }
+  // The sails' own pictures drawn so far (one a distinct picture).
+  int sail_pictures() const { return static_cast<int>(sail_paths_.size()); }
 
  private:
-  // The layer of the sail texture at `path` (a design's texture_path), loaded the first time it
-  // is asked for; -1 where it cannot be read (said once on stderr; the sail is drawn as washi).
-  int sail_layer(const std::string& path);
+  // The layer of the sail picture named `key`: the PNG bytes `png` (the match's), else the file
+  // at `path` (a design's texture_path), decoded the first time it is asked for; -1 where it
+  // cannot be (said once on stderr; the sail is drawn as washi).
+  int sail_layer(const std::string& key, const std::string* png, const std::string& path);
 
   EglContext ctx_;
   int w_, h_;
   unsigned fbo_ = 0, colour_rb_ = 0, depth_rb_ = 0, vao_ = 0, static_vbo_ = 0, dynamic_vbo_ = 0, sky_vao_ = 0;
   unsigned mesh_prog_ = 0, sky_prog_ = 0;
   unsigned sail_tex_ = 0;                  // a 2D array texture, one layer a design's picture
-  std::vector<std::string> sail_paths_;    // the path of each layer
+  std::vector<std::string> sail_paths_;    // the key of each layer
   std::vector<std::string> failed_paths_;  // pictures that could not be read, not tried again
   std::vector<int> sail_layers_;           // this frame's, one a flier
   int static_count_ = 0;

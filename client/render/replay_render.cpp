@@ -89,6 +89,7 @@ RenderResult render_replay(const Replay& replay, const AeroTable& aero, const st
     result.encode_ms_per_frame = 1e3 * encode_s / result.frames;
     result.simulate_ms_per_frame = 1e3 * sim_s / result.frames;
   }
+  result.sail_pictures = renderer.sail_pictures();
   return result;
 }
 

@@ -26,6 +26,7 @@ struct RenderProgress {
 
 struct RenderResult {
   long frames = 0;
+  int sail_pictures = 0;  // the sails' own pictures drawn (the replay's texture chunks)
   std::string codec, renderer;
   double render_ms_per_frame = 0.0, encode_ms_per_frame = 0.0, simulate_ms_per_frame = 0.0;
 };

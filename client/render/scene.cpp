@@ -122,10 +122,11 @@ std::vector<KiteDesign> designs_of(const MatchConfig& config) {
       out.push_back(load_kite_design(resolve_kite_path(p.kite)));
       continue;
     }
-    // The design the match carries (issue #35). Its picture is not carried yet: where the asset
-    // folder has one by the name the design gives, it is drawn; else the sail is washi.
+    // The design the match carries (issue #35), and its picture: the config's bytes (the
+    // renderer takes them from the config), or, for a match recorded before pictures were
+    // carried (no `texture` record), the asset folder's file by the name the design gives.
     KiteDesign d = parse_kite_design(p.kite_text, p.kite);
-    if (!d.texture.empty()) d.texture_path = asset_dir() + "/kites/" + d.texture;
+    if (!d.texture.empty() && p.texture_fnv == 0) d.texture_path = asset_dir() + "/kites/" + d.texture;
     out.push_back(d);
   }
   return out;

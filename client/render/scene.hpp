@@ -31,7 +31,7 @@ struct Vertex {
 Vec3 player_colour(int player);
 
 struct SceneSource {
-  const MatchConfig* config = nullptr;  // the arena; may be null (a bare field)
+  const MatchConfig* config = nullptr;  // the arena and the sails' pictures; may be null (a bare field)
   const Model* model = nullptr;
   const State* state = nullptr;
   std::vector<KiteDesign> designs;                                   // one a flier: the spars to draw

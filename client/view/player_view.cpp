@@ -126,6 +126,13 @@ void PlayerView::name_player(int player, const std::string& name) {
     config_.players[player].name = name;
 }
 
+void PlayerView::set_match(const MatchConfig& config, const Model& model) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  next_match_ = std::make_unique<std::pair<MatchConfig, Model>>(config, model);
+  for (std::size_t i = 0; i < config.players.size() && i < config_.players.size(); ++i)
+    if (!config_.players[i].name.empty()) next_match_->first.players[i].name = config_.players[i].name;
+}
+
 void PlayerView::set_browser(BrowserDevice* device) {
   browser_.store(device);
 }
@@ -182,6 +189,18 @@ void PlayerView::draw_loop() {
         state = state_;
         facts = facts_;
         seen = version_;
+      }
+      if (next_match_) {
+        // Only this thread reads the config and model outside the lock: replaced here, under it.
+        config_ = std::move(next_match_->first);
+        model_ = std::move(next_match_->second);
+        next_match_.reset();
+        try {
+          designs = render::designs_of(config_);
+        } catch (const std::exception& e) {
+          trouble_ = e.what();
+        }
+        arena_set = false;
       }
       names.players = config_.players;
     }

@@ -63,6 +63,9 @@ class PlayerView {
   void set_browser(BrowserDevice* device);
   // A player's name, once the host has said it.
   void name_player(int player, const std::string& name);
+  // The match's kites changed (a player joined with a kite of their own, a kite's picture came):
+  // drawn from these from the next frame (copies are kept; the names stay).
+  void set_match(const MatchConfig& config, const Model& model);
   // The camera the page chose (chase, eye, orbit); chase until it chooses.
   render::CameraKind camera() const { return camera_.load(); }
   // Whether a page is open now.
@@ -92,6 +95,7 @@ class PlayerView {
   ViewFacts facts_;
   std::uint64_t version_ = 0;
   bool stop_ = false;
+  std::unique_ptr<std::pair<MatchConfig, Model>> next_match_;  // set_match's, for the draw loop
   std::string trouble_;
   std::vector<double> draw_ms_, encode_ms_;
   std::thread thread_;

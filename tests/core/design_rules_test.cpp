@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <fstream>
+
 #include "tests/fixture.hpp"
 
 namespace kenka {
@@ -41,6 +43,33 @@ TEST(DesignRules, ADesignOverALimitIsRefusedWithItsFigure) {
   loose.max_size_m = 4.0;
   loose.max_mass_kg = 2.0;  // the big rectangle's sail alone is 9 x 0.96 m^2 x 0.11 kg/m^2 = 0.95 kg
   EXPECT_EQ(design_problem(big, loose), "");
+}
+
+// The picture a match carries is held to PNG's own header (W3C PNG 2nd edition, 5.2 and
+// 11.2.2: the signature, then IHDR's width and height as big-endian u32s) and to the limits.
+TEST(DesignRules, ASailPictureOverALimitIsRefused) {
+  for (const char* name : {"drawn-yakko", "drawn-star", "drawn-wanwan"}) {
+    std::ifstream f(test::asset(std::string("kites/") + name + ".png"), std::ios::binary);
+    const std::string png((std::istreambuf_iterator<char>(f)), {});
+    EXPECT_EQ(texture_problem(png), "") << name;
+  }
+  // A header of W x H, then as many bytes as asked.
+  const auto png_of = [](std::uint32_t w, std::uint32_t h, std::size_t bytes) {
+    std::string p("\x89PNG\r\n\x1a\n\0\0\0\x0dIHDR", 16);
+    for (std::uint32_t v : {w, h})
+      for (int s = 24; s >= 0; s -= 8) p += static_cast<char>((v >> s) & 0xff);
+    p.resize(std::max(bytes, p.size() + 9), '\0');
+    return p;
+  };
+  EXPECT_EQ(texture_problem(png_of(1024, 1024, 1000)), "");
+  EXPECT_EQ(texture_problem(png_of(2048, 512, 1000)), "a picture of 2048 x 512 px; a match allows at most 1024 x 1024");
+  EXPECT_EQ(texture_problem(png_of(512, 512, 1'400'000)), "a picture of 1.40 MB; a match allows at most 1 MB");
+  EXPECT_EQ(texture_problem(png_of(0, 512, 1000)), "not a PNG picture (its header is broken)");
+  EXPECT_EQ(texture_problem(std::string(1000, 'x')), "not a PNG picture");
+  EXPECT_EQ(texture_problem(png_of(512, 512, 1000).substr(0, 20)), "not a PNG picture");
+  TextureLimits small;
+  small.max_side_px = 256;
+  EXPECT_NE(texture_problem(png_of(512, 512, 1000), small), "");
 }
 
 }  // namespace

@@ -17,28 +17,32 @@
 namespace kenka {
 namespace {
 
-// The replay's bytes as the writer makes them (version 2), recorded once for all the tests
-// here: 3 s, a hash every second, a keyframe every second, every other one a delta.
-const std::string& recorded_v2() {
-  static const std::string bytes = [] {
-    const std::string path =
-        (std::filesystem::temp_directory_path() / ("kenka-test-hostile-" + std::to_string(::getpid()) + ".kenkarpl"))
-            .string();
-    const MatchConfig c = test::short_match("pocket", {"fighter", "flier"}, 3.0);
-    Match m = make_match(c, test::aero());
-    ReplayWriter w(path, c, "pocket", m.state, ReplayCadence{120, 120, 60, 2});
-    while (!m.state.progress.over) {
-      Inputs in;
-      for (int i = 0; i < 2; ++i) in.players.push_back(bot_input(BotKind::Fighter, m.model, m.state, i, BotSettings{}));
-      step(m.model, m.state, in, m.workspace);
-      w.record(in, m.state);
-    }
-    w.finish();
-    std::ifstream f(path, std::ios::binary);
-    std::string b((std::istreambuf_iterator<char>(f)), {});
-    std::filesystem::remove(path);
-    return b;
-  }();
+// A match of `c` played by bots of `kind`, recorded as the writer records it (a hash every
+// second, a keyframe every second, every other one a delta); the file's bytes.
+std::string recording_of(const MatchConfig& c, BotKind kind, const std::string& tag) {
+  const std::string path =
+      (std::filesystem::temp_directory_path() / ("kenka-test-" + tag + "-" + std::to_string(::getpid()) + ".kenkarpl"))
+          .string();
+  Match m = make_match(c, test::aero());
+  ReplayWriter w(path, m.config, "pocket", m.state, ReplayCadence{120, 120, 60, 2});
+  while (!m.state.progress.over) {
+    Inputs in;
+    for (int i = 0; i < 2; ++i) in.players.push_back(bot_input(kind, m.model, m.state, i, BotSettings{}));
+    step(m.model, m.state, in, m.workspace);
+    w.record(in, m.state);
+  }
+  w.finish();
+  std::ifstream f(path, std::ios::binary);
+  std::string b((std::istreambuf_iterator<char>(f)), {});
+  std::filesystem::remove(path);
+  return b;
+}
+
+// The replay's bytes as the writer makes them (version 3), recorded once for all the tests
+// here: 3 s of two fighters.
+const std::string& recorded_now() {
+  static const std::string bytes =
+      recording_of(test::short_match("pocket", {"fighter", "flier"}, 3.0), BotKind::Fighter, "hostile");
   return bytes;
 }
 
@@ -57,7 +61,7 @@ struct Chunk {
   std::uint32_t type;
   std::string payload;
 };
-enum : std::uint32_t { kHeader = 1, kInputs = 2, kHash = 3, kKeyframe = 4, kEnd = 5 };
+enum : std::uint32_t { kHeader = 1, kInputs = 2, kHash = 3, kKeyframe = 4, kEnd = 5, kTexture = 6 };
 
 std::vector<Chunk> chunks_of(const std::string& b) {
   std::vector<Chunk> out;
@@ -153,7 +157,7 @@ std::string as_version1(const std::string& v2) {
 }
 
 const std::string& recorded() {
-  static const std::string v1 = as_version1(recorded_v2());
+  static const std::string v1 = as_version1(recorded_now());
   return v1;
 }
 
@@ -175,9 +179,9 @@ std::string refusal(F&& f) {
   } while (0)
 
 TEST(ReplayHostile, TheRecordingItselfVerifiesThroughoutInBothVersions) {
-  for (const std::string* bytes : {&recorded_v2(), &recorded()}) {
+  for (const std::string* bytes : {&recorded_now(), &recorded()}) {
     const Replay r = parse_replay(*bytes, "good");
-    EXPECT_EQ(r.version, bytes == &recorded() ? 1u : 2u);
+    EXPECT_EQ(r.version, bytes == &recorded() ? 1u : kReplayVersion);
     const VerifyResult v = verify_replay(r, test::aero());
     EXPECT_TRUE(v.ok);
     EXPECT_TRUE(v.complete);
@@ -186,7 +190,7 @@ TEST(ReplayHostile, TheRecordingItselfVerifiesThroughoutInBothVersions) {
     EXPECT_LE(v.longest_unhashed_ticks, 120u);
   }
   // Both hold the same match: the same hashes, and the same states at each keyframe.
-  const Replay a = parse_replay(recorded_v2(), "v2"), b = parse_replay(recorded(), "v1");
+  const Replay a = parse_replay(recorded_now(), "v2"), b = parse_replay(recorded(), "v1");
   EXPECT_EQ(a.hashes, b.hashes);
   EXPECT_EQ(read_contents(a).keyframes, read_contents(b).keyframes);
   EXPECT_LT(a.bytes, b.bytes);
@@ -369,7 +373,7 @@ TEST(ReplayHostile, AbsurdConfigValuesAreRefusedNamingTheLine) {
 // Version 2's frames, crafted: each is a small file that a reader taking the frame at its word
 // would have followed into gigabytes, a hang or a garbled state.
 std::vector<Chunk> v2_chunks() {
-  return chunks_of(recorded_v2());
+  return chunks_of(recorded_now());
 }
 
 std::string inputs_chunk(std::uint64_t first, std::uint32_t count, std::uint32_t players, const std::string& raw) {
@@ -482,6 +486,69 @@ TEST(ReplayHostile, ADeltaOnTheWrongBaseIsNoSilentState) {
     EXPECT_EQ(v.first_divergent_tick, static_cast<std::int64_t>(tick1));
   }
   EXPECT_NE(refusal([&] { seek_replay(r, test::aero(), tick1 + 1); }), "");
+}
+
+// Issue #35: a replay whose second player flies a design with a picture (drawn-yakko-tuned) holds
+// the picture in a texture chunk after the header. Each way a crafted file could lie about it is
+// refused: the chunk missing, elsewhere, twice, under a name that is no kite's, in a version that
+// has none, with bytes that are no PNG or not the picture the config records.
+const std::string& recorded_textured() {
+  static const std::string bytes = [] {
+    MatchConfig c = test::short_match("pocket", {"flier", "flier"}, 1.0);
+    c.players[1].kite = "drawn-yakko-tuned";
+    return recording_of(c, BotKind::Flier, "textured");
+  }();
+  return bytes;
+}
+
+std::string file_bytes(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(f)), {});
+}
+
+TEST(ReplayHostile, TheSailsPictureTravelsInItsChunkAndNowhereElse) {
+  const std::vector<Chunk> good = chunks_of(recorded_textured());
+  ASSERT_GE(good.size(), 3u);
+  ASSERT_EQ(good[1].type, kTexture);
+  const std::string png = file_bytes(test::asset("kites/drawn-yakko.png"));
+  const Replay r = parse_replay(recorded_textured(), "textured");
+  ASSERT_EQ(r.textures.size(), 1u);
+  EXPECT_EQ(r.textures.at("drawn-yakko-tuned"), png);
+  EXPECT_NE(r.config_text.find("\ntexture drawn-yakko-tuned "), std::string::npos);
+  EXPECT_TRUE(verify_replay(r, test::aero()).ok);
+  const auto parsed = [](const std::vector<Chunk>& c) { return parse_replay(file_of(c), "crafted"); };
+  const auto verified = [&](const std::vector<Chunk>& c) { return verify_replay(parsed(c), test::aero()); };
+  const auto texture = [](const std::string& kite, const std::string& bytes) {
+    std::string p;
+    put_str(p, kite);
+    put_str(p, bytes);
+    return Chunk{kTexture, p};
+  };
+  std::vector<Chunk> c = good;
+  c.erase(c.begin() + 1);
+  EXPECT_REFUSED(verified(c), "has a picture (texture");
+  c = good;
+  std::swap(c[1], c[2]);
+  EXPECT_REFUSED(parsed(c), "a texture chunk away from the header");
+  c = good;
+  c.insert(c.begin() + 1, good[1]);
+  EXPECT_REFUSED(parsed(c), "a second picture for the kite 'drawn-yakko-tuned'");
+  c = good;
+  c[1] = texture("../../etc/passwd", png);
+  EXPECT_REFUSED(parsed(c), "which is no kite's name");
+  c = good;
+  c[1] = texture("drawn-yakko-tuned", std::string(2000, 'x'));
+  EXPECT_REFUSED(parsed(c), "not a PNG picture");
+  c = good;
+  c[1] = texture("drawn-yakko-tuned", file_bytes(test::asset("kites/drawn-star.png")));
+  EXPECT_REFUSED(verified(c), "is not the one its config records");
+  std::string big = png;
+  big.resize(1'200'000);
+  c[1] = texture("drawn-yakko-tuned", big);
+  EXPECT_REFUSED(parsed(c), "a picture of 1.20 MB; a match allows at most 1 MB");
+  c = good;
+  put<std::uint32_t>(c[0].payload, 0, 2);
+  EXPECT_REFUSED(parsed(c), "a texture chunk in a version 2 replay");
 }
 
 }  // namespace

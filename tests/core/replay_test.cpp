@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "kenka/asset_error.hpp"
 #include "kenka/bots.hpp"
 #include "tests/fixture.hpp"
 
@@ -267,6 +268,69 @@ TEST(Replay, TheConfigCarriesEachDesignsText) {
   MatchConfig broken = c;
   broken.players[1].kite_text = "name x\noutline 0 0 1 0\n";
   EXPECT_THROW(config_from_text(config_to_text(broken, "pocket"), "test", arena), ReplayError);
+}
+
+// Issue #35: a design's picture goes with the match by its hash in the config (`texture`), its
+// bytes beside it; attach_textures takes only the bytes the config records.
+TEST(Replay, TheConfigRecordsEachPictureByItsHash) {
+  MatchConfig c = pocket_match();
+  c.players[0].kite = "drawn-yakko-tuned";
+  const Match m = make_match(c, test::aero());
+  const PlayerConfig& p = m.config.players[0];
+  EXPECT_EQ(p.texture_png, bytes_of(test::asset("kites/drawn-yakko.png")));
+  EXPECT_NE(p.texture_fnv, 0u);
+  EXPECT_TRUE(m.config.players[1].texture_png.empty()) << "the rectangle has no picture";
+  const std::string text = config_to_text(m.config, "pocket");
+  EXPECT_NE(text.find("\ntexture drawn-yakko-tuned "), std::string::npos);
+  std::string arena;
+  MatchConfig back = config_from_text(text, "test", arena);
+  EXPECT_EQ(back.players[0].texture_fnv, p.texture_fnv);
+  EXPECT_TRUE(back.players[0].texture_png.empty()) << "the bytes are not in the text";
+  EXPECT_EQ(config_to_text(back, arena), text);
+  EXPECT_NE(attach_textures(back, {}, true).find("has a picture"), std::string::npos);
+  EXPECT_EQ(attach_textures(back, {}, false), "");
+  EXPECT_NE(attach_textures(back, {{"drawn-yakko-tuned", bytes_of(test::asset("kites/drawn-star.png"))}}, false)
+                .find("is not the one its config records"),
+            std::string::npos);
+  EXPECT_TRUE(back.players[0].texture_png.empty()) << "nothing changes on a refusal";
+  EXPECT_EQ(attach_textures(back, textures_of(m.config), true), "");
+  EXPECT_EQ(back.players[0].texture_png, p.texture_png);
+  // A record that lies is refused, naming its line.
+  const auto refused = [&](const std::string& from, const std::string& to) {
+    std::string bad = text;
+    bad.replace(bad.find(from), from.size(), to);
+    try {
+      config_from_text(bad, "test", arena);
+    } catch (const ReplayError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(refused("texture drawn-yakko-tuned", "texture rectangle").find("a texture for 'rectangle' before"),
+            std::string::npos);
+  const std::size_t t = text.find("texture drawn-yakko-tuned");
+  const std::string line = text.substr(t, text.find('\n', t) - t + 1);
+  EXPECT_NE(refused(line, "texture drawn-yakko-tuned 0000000000000000\n").find("not 16 hex digits (and not 0)"),
+            std::string::npos);
+  EXPECT_NE(refused(line, line + line).find("a second texture"), std::string::npos);
+  // A picture over the limits in the asset folder stops the match being made, naming the file.
+  MatchConfig huge = pocket_match();
+  huge.players[0].kite = "drawn-yakko-tuned";
+  huge.players[0].kite_text.clear();
+  const std::string dir = temp("huge-picture");
+  std::filesystem::create_directories(dir + "/kites");
+  std::filesystem::copy_file(test::asset("kites/drawn-yakko-tuned.kite"), dir + "/kites/drawn-yakko-tuned.kite",
+                             std::filesystem::copy_options::overwrite_existing);
+  std::string png = bytes_of(test::asset("kites/drawn-yakko.png"));
+  png.resize(1'500'000);
+  write_bytes(dir + "/kites/drawn-yakko.png", png);
+  huge.players[0].kite = dir + "/kites/drawn-yakko-tuned.kite";
+  try {
+    make_match(huge, test::aero());
+    ADD_FAILURE() << "a 1.5 MB picture was taken";
+  } catch (const AssetError& e) {
+    EXPECT_NE(std::string(e.what()).find("a picture of 1.50 MB"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 // Every kenka IDL message as the host and the client decode it (issue #34). The input's first
 // byte picks the topic (bits 0-2: 0 Announcement, 1 JoinRequest, 2 JoinReply, 3 PlayerInput,
-// 4 Snapshot, 5 MatchEvent, 6 HapticFeed; 7 is read as 6) and bit 3 says "seal it"; the rest is
+// 4 Snapshot, 5 MatchEvent, 6 HapticFeed, 7 KiteOffer or, with bit 4, KiteTexture) and bit 3
+// says "seal it"; the rest is
 // the payload of a DDS DATA submessage: the 4-byte encapsulation header and the CDR. It goes
 // through Cyclone DDS's own receive path for the generated type (cdr_support.hpp: normalize,
 // key, read), and a sample DDS would deliver then through what the receiving side does with it:
@@ -16,6 +17,10 @@
 //                 then WorldView::apply on a copy of a real client's world and kite_at
 //   MatchEvent    the client: authentic, the text, a joined player named
 //   HapticFeed    the client: authentic under the session key for this match
+//   KiteOffer     the host's kite offers: authentic under the key it names, then the kite
+//                 judged as a join would judge it (own_kite_problem: the loader, the limits)
+//   KiteTexture   the client: authentic under the host's key, the picture held to its limits
+//                 and offered to a world whose config records none like it
 // Samples from the fuzz bytes never carry a valid signature or MAC; with "seal it" the harness
 // signs or MACs the sample with the keys the checks expect (as a peer that holds them, a player
 // or a host gone bad, would), so that what lies behind the checks is fuzzed too. A sample DDS
@@ -30,11 +35,13 @@
 
 #include "client/world_view.hpp"
 #include "kenka/asset_error.hpp"
+#include "kenka/design_rules.hpp"
 #include "kenka/replay.hpp"
 #include "protocol/kenka.h"
 #include "protocol/keys.hpp"
 #include "protocol/wire_auth.hpp"
 #include "server/input_gate.hpp"
+#include "server/kite_offers.hpp"
 #include "server/player_name.hpp"
 #include "tests/fuzz/cdr_support.hpp"
 #include "tests/fuzz/client_world.hpp"
@@ -181,6 +188,29 @@ void haptic_feed(kenka_net_HapticFeed& h, bool seal) {
   (void)d;
 }
 
+void kite_offer(kenka_net_KiteOffer& o, bool seal) {
+  if (seal) {
+    net::put_key(o.client_sign_key, keys().client.public_key);
+    net::seal(o, keys().client, scratch);
+  }
+  if (!net::authentic(o, scratch)) return fuzz::note("kite offer not authentic");
+  server::OwnKite k;
+  k.name = text_of(o.kite, sizeof o.kite);
+  k.design = text_of(o.design, sizeof o.design);
+  k.picture.assign(reinterpret_cast<const char*>(o.picture._buffer), o.picture._length);
+  const std::string why = server::own_kite_problem(k);
+  fuzz::note(why.empty() ? "kite offer taken" : "kite offer refused: " + why);
+}
+
+void kite_texture(kenka_net_KiteTexture& t, bool seal) {
+  if (seal) net::seal(t, keys().host, scratch);
+  if (!net::authentic(t, keys().host.public_key, scratch)) return fuzz::note("kite picture not authentic");
+  const std::string png(reinterpret_cast<const char*>(t.picture._buffer), t.picture._length);
+  const std::string why = texture_problem(png);
+  fuzz::note(why.empty() ? "kite picture within its limits" : "kite picture refused: " + why);
+  (void)named_view().attach_pictures({{text_of(t.kite, sizeof t.kite), png}});
+}
+
 template <typename T>
 void decode(const fuzz::CdrType& type, const std::uint8_t* payload, std::size_t size, bool seal,
             void (*use)(T&, bool)) {
@@ -205,7 +235,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   static const fuzz::CdrType announcement_t(kenka_net_Announcement_desc), join_request_t(kenka_net_JoinRequest_desc),
       join_reply_t(kenka_net_JoinReply_desc), player_input_t(kenka_net_PlayerInput_desc),
       snapshot_t(kenka_net_Snapshot_desc), match_event_t(kenka_net_MatchEvent_desc),
-      haptic_feed_t(kenka_net_HapticFeed_desc);
+      haptic_feed_t(kenka_net_HapticFeed_desc), kite_offer_t(kenka_net_KiteOffer_desc),
+      kite_texture_t(kenka_net_KiteTexture_desc);
   if (size < 1) return 0;
   const bool seal = data[0] & 8;
   const std::uint8_t* p = data + 1;
@@ -217,7 +248,15 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     case 3: decode(player_input_t, p, n, seal, player_input); break;
     case 4: decode(snapshot_t, p, n, seal, snapshot); break;
     case 5: decode(match_event_t, p, n, seal, match_event); break;
-    default: decode(haptic_feed_t, p, n, seal, haptic_feed); break;
+    case 6:
+      decode(haptic_feed_t, p, n, seal, haptic_feed);
+      break;
+    default:
+      if (data[0] & 16)
+        decode(kite_texture_t, p, n, seal, kite_texture);
+      else
+        decode(kite_offer_t, p, n, seal, kite_offer);
+      break;
   }
   return 0;
 }

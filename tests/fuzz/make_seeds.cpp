@@ -16,6 +16,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <memory>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <sstream>
@@ -29,6 +30,7 @@
 #include "protocol/kenka.h"
 #include "protocol/snapshot_codec.hpp"
 #include "protocol/wire_auth.hpp"
+#include "results/match_result.hpp"
 #include "tests/fuzz/cdr_support.hpp"
 #include "tests/fuzz/fuzz_keys.hpp"
 #include "tests/fuzz/fuzz_support.hpp"
@@ -112,18 +114,23 @@ void pgm_forms(const std::string& p2) {
   write("pgm", "valley-16bit.pgm", p16);
 }
 
-// A short replay recorded here: the pocket-chaos config, 60 ticks, a hash every 10 and a
-// keyframe every 30, in chunks of 20 ticks, and the end mark.
-void short_replay(const Replay& golden, const AeroTable& aero) {
-  std::string arena_ref;
-  const MatchConfig c = config_from_text(golden.config_text, "pocket-chaos", arena_ref);
+// A 12 x 12 picture, its left half clear: a kite's picture small enough to fuzz.
+std::string tiny_png() {
+  cv::Mat pic(12, 12, CV_8UC4, cv::Scalar(40, 60, 200, 255));
+  pic(cv::Rect(0, 0, 6, 12)).setTo(cv::Scalar(0, 0, 0, 0));
+  std::vector<std::uint8_t> png;
+  cv::imencode(".png", pic, png);
+  return std::string(png.begin(), png.end());
+}
+
+// The first `ticks` of the golden inputs played on `c` and recorded with `cadence`: the file.
+std::string recorded(const MatchConfig& c, const std::string& arena_ref, const AeroTable& aero,
+                     const std::vector<Inputs>& inputs, int ticks, const ReplayCadence& cadence) {
   Match m = make_match(c, aero);
-  const std::vector<Inputs> inputs = read_contents(golden).inputs;
   const fs::path tmp = fs::temp_directory_path() / "kenka-fuzz-seed.kenkarpl";
   {
-    // Whole keyframes and deltas both (every other one whole).
-    ReplayWriter w(tmp.string(), c, arena_ref, m.state, ReplayCadence{10, 30, 20, 2});
-    for (int t = 0; t < 60; ++t) {
+    ReplayWriter w(tmp.string(), c, arena_ref, m.state, cadence);
+    for (int t = 0; t < ticks; ++t) {
       const Inputs& in = inputs.at(static_cast<std::size_t>(t));
       step(m.model, m.state, in, m.workspace);
       w.record(in, m.state);
@@ -132,10 +139,26 @@ void short_replay(const Replay& golden, const AeroTable& aero) {
   }
   const std::string bytes = slurp(tmp);
   fs::remove(tmp);
+  return bytes;
+}
+
+// A short replay recorded here: the pocket-chaos config, 60 ticks, a hash every 10 and a
+// keyframe every 30, in chunks of 20 ticks, and the end mark.
+void short_replay(const Replay& golden, const AeroTable& aero) {
+  std::string arena_ref;
+  const MatchConfig c = config_from_text(golden.config_text, "pocket-chaos", arena_ref);
+  const std::vector<Inputs> inputs = read_contents(golden).inputs;
+  // Whole keyframes and deltas both (every other one whole).
+  const std::string bytes = recorded(c, arena_ref, aero, inputs, 60, ReplayCadence{10, 30, 20, 2});
   write("replay", "short-60-ticks.kenkarpl", bytes);
   // The same cut inside its last chunk, as a crash leaves a recording.
   write("replay", "short-cut.kenkarpl", bytes.substr(0, bytes.size() - 7));
   keyframes_and_config("short", parse_replay(bytes, "short"), false);  // its first is pocket-chaos's
+  // 20 ticks of the same whose first kite carries a small picture: its texture chunk, after the
+  // header (version 3), and the config's `texture` record.
+  MatchConfig tc = c;
+  set_texture(tc.players[0], tiny_png());
+  write("replay", "short-textured.kenkarpl", recorded(tc, arena_ref, aero, inputs, 20, ReplayCadence{10, 20, 20, 2}));
   // A config with what the golden ones lack: teams and a wind turn.
   MatchConfig t = c;
   t.rules.teams = true;
@@ -326,6 +349,55 @@ void samples(const Match& m, const Replay& golden) {
     net::seal(h, match, session, scratch);
     idl(haptic_feed_t, 6, "haptic-feed", h);
   }
+
+  // A kite of one's own, offered (the drawn yakko's design, a small picture beside it), and a
+  // kite's picture as the host sends it.
+  const fuzz::CdrType kite_offer_t(kenka_net_KiteOffer_desc), kite_texture_t(kenka_net_KiteTexture_desc);
+  std::string png = tiny_png();
+  {
+    auto o = std::make_unique<kenka_net_KiteOffer>();
+    put(o->match_id, match);
+    net::put_key(o->client_sign_key, client.public_key);
+    o->serial = 77;
+    put(o->kite, "sode");
+    const std::string design = slurp(fs::path(fuzz::assets()) / "kites" / "drawn-yakko-tuned.kite");
+    put(o->design, design);
+    o->picture._buffer = reinterpret_cast<std::uint8_t*>(png.data());
+    o->picture._length = o->picture._maximum = static_cast<std::uint32_t>(png.size());
+    o->picture._release = false;
+    net::seal(*o, client, scratch);
+    idl(kite_offer_t, 7, "kite-offer", *o);
+  }
+  {
+    kenka_net_KiteTexture t{};
+    put(t.match_id, match);
+    put(t.kite, "sode");
+    t.picture._buffer = reinterpret_cast<std::uint8_t*>(png.data());
+    t.picture._length = t.picture._maximum = static_cast<std::uint32_t>(png.size());
+    t.picture._release = false;
+    net::seal(t, host, scratch);
+    idl(kite_texture_t, 7 | 16, "kite-texture", t);
+  }
+}
+
+// A finished match as the results spool keeps it, with two players and a cut, and with none.
+void spool_results() {
+  results::MatchResult r;
+  r.match_id = "meadow-3f2a/9c01e4d2a1b2c3d4";
+  r.arena = "meadow";
+  r.started_unix_s = 1766650000;
+  r.ended_unix_s = 1766650180;
+  r.seconds = 180.0;
+  r.players = {results::PlayerResult{"alice", "3f2a 9c01", "", 1, 30.4},
+               results::PlayerResult{"flier 2", "", "flier", 2, 0.0}};
+  r.cuts = {results::CutResult{0, 1, 61.5, 22.0}};
+  r.replay = "/srv/kenka/m.kenkarpl";
+  r.state_hash = "9c01e4d2a1b2c3d4";
+  r.host_version = "kenka-0.1.0-seed";
+  write("result", "two-players.json", results::to_json(r).dump() + "\n");
+  r.players.clear();
+  r.cuts.clear();
+  write("result", "no-players.json", results::to_json(r).dump() + "\n");
 }
 
 void browser_controls() {
@@ -397,6 +469,7 @@ int main(int argc, char** argv) {
   const Match m = seek_replay(chaos, aero, 240);
   samples(m, chaos);
   browser_controls();
+  spool_results();
   pictures(assets / "kites" / "drawings");
   std::cout << "kenka_fuzz_seeds: wrote the seeds under " << out.string() << "\n";
   return 0;

@@ -53,7 +53,7 @@ def main():
         return ns["JoinRequest"](match_id=match_id, nonce=nonce, protocol=found.protocol, name=name,
                                  client_kind="player", incarnation=found.incarnation,
                                  client_sign_key=zeros32, client_kx_key=zeros32, rejoin_player=-1,
-                                 challenge=zeros32, proof=zeros64)
+                                 challenge=zeros32, kite_offer=0, proof=zeros64)
     sent = 0
     if found is not None:
         time.sleep(1.0)  # let the host's reader match

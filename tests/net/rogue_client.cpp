@@ -12,6 +12,9 @@
 // a fake announcement, fake snapshots (public and in the victim's partition), fake events and
 // a fake haptic feed of 500 N under the real match id, and floods join requests.
 //
+// `kite`: joins with a kite of its own from the bytes of the files given, unchecked, and says
+// what the host answered; `forged-offer`: writes a kite offer whose proof is made up.
+//
 // `secure`: with a player's certificate from the match's own authority, tries to make writers
 // of the host's topics and of inputs in another player's partition; DDS Security refuses them.
 //
@@ -21,6 +24,8 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <memory>
+#include <stdexcept>
 #include <string>
 #include <thread>
 #include <vector>
@@ -306,13 +311,92 @@ int secure_mode(int domain, const std::string& dir, const std::string& other) {
   return 0;
 }
 
+std::string file_bytes(const char* path) {
+  std::FILE* f = std::fopen(path, "rb");
+  if (!f) throw std::runtime_error(std::string(path) + ": cannot open");
+  std::string b;
+  char buf[65536];
+  for (std::size_t n; (n = std::fread(buf, 1, sizeof buf, f)) > 0;) b.append(buf, n);
+  std::fclose(f);
+  return b;
+}
+
+std::string quoted(const std::string& s) {
+  std::string o = "\"";
+  for (char ch : s) {
+    if (ch == '"' || ch == '\\') o += '\\';
+    if (static_cast<unsigned char>(ch) >= 0x20) o += ch;
+  }
+  return o + "\"";
+}
+
+// `kite`: joins with a kite of its own made of these bytes as they are, unchecked (the
+// client's own loader would refuse most of what a hostile one sends), and says what the host
+// answered.
+int kite_mode(int domain, const std::string& name, const char* design, const char* picture) {
+  const AeroTable aero = AeroTable::load(asset_dir() + "/aero/flat_kite.aero");
+  ClientSettings cs;
+  cs.name = "kite-rogue";
+  cs.domain = domain;
+  cs.kite_name = name;
+  cs.kite_design = file_bytes(design);
+  if (picture) cs.kite_picture = file_bytes(picture);
+  MatchClient c(cs, aero);
+  std::string why;
+  try {
+    c.join();
+  } catch (const net::NetError& e) {
+    why = e.what();
+  }
+  std::printf("{\"mode\":\"kite\",\"joined\":%s,\"why\":%s}\n", why.empty() ? "true" : "false", quoted(why).c_str());
+  return 0;
+}
+
+// `forged-offer`: a kite offer under a key it cannot sign for (its proof made up), for the
+// match announced; the host must drop it (its result counts it as forged).
+int forged_offer_mode(int domain) {
+  net::Owned p(net::make_participant(domain));
+  const net::Topics t = net::make_topics(p.get());
+  const dds_entity_t ann = net::make_reader(p.get(), t.announcement, net::QosKind::Announcement);
+  const dds_entity_t w = net::make_writer(p.get(), t.kite_offer, net::QosKind::KiteOffer);
+  std::string match;
+  for (int i = 0; i < 200 && match.empty(); ++i) {
+    void* samples[1] = {nullptr};
+    dds_sample_info_t info[1];
+    if (dds_take(ann, samples, info, 1, 1) > 0) {
+      if (info[0].valid_data) match = static_cast<const kenka_net_Announcement*>(samples[0])->match_id;
+      dds_return_loan(ann, samples, 1);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  if (match.empty()) throw std::runtime_error("no match announced");
+  dds_publication_matched_status_t st{};
+  for (int i = 0; i < 200 && st.current_count == 0; ++i) {
+    dds_get_publication_matched_status(w, &st);
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  auto o = std::make_unique<kenka_net_KiteOffer>();
+  net::put(o->match_id, match);
+  net::put_key(o->client_sign_key, net::SigningKey::generate().public_key);
+  o->serial = 7;
+  net::put(o->kite, std::string("forged"));
+  net::put(o->design, std::string("name forged\n"));
+  net::random_bytes(o->proof, sizeof o->proof);
+  net::check(dds_write(w, o.get()), "writing a forged offer");
+  const bool acked = dds_wait_for_acks(w, DDS_SECS(10)) == DDS_RETCODE_OK;
+  std::printf("{\"mode\":\"forged-offer\",\"match\":\"%s\",\"acked\":%s}\n", match.c_str(), acked ? "true" : "false");
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   if (argc < 4) {
     std::fprintf(stderr,
                  "usage: kenka_rogue DOMAIN VICTIM player|stranger [SECONDS]\n"
-                 "       kenka_rogue DOMAIN 0 secure IDENTITY_DIR OTHER_PLAYERS_NAME\n");
+                 "       kenka_rogue DOMAIN 0 secure IDENTITY_DIR OTHER_PLAYERS_NAME\n"
+                 "       kenka_rogue DOMAIN 0 kite NAME DESIGN_FILE [PICTURE_FILE]\n"
+                 "       kenka_rogue DOMAIN 0 forged-offer\n");
     return 2;
   }
   const int domain = std::atoi(argv[1]);
@@ -324,6 +408,8 @@ int main(int argc, char** argv) {
     if (mode == "player") return player_mode(domain, victim);
     if (mode == "stranger") return stranger_mode(domain, victim, seconds);
     if (mode == "secure" && argc > 5) return secure_mode(domain, argv[4], argv[5]);
+    if (mode == "kite" && argc > 5) return kite_mode(domain, argv[4], argv[5], argc > 6 ? argv[6] : nullptr);
+    if (mode == "forged-offer") return forged_offer_mode(domain);
     std::fprintf(stderr, "kenka_rogue: unknown mode '%s'\n", mode.c_str());
     return 2;
   } catch (const std::exception& e) {

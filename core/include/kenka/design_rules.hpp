@@ -23,4 +23,18 @@ struct DesignLimits {
 // figure and the limit ("3.40 m across; a match allows at most 3 m").
 std::string design_problem(const KiteDesign& design, const DesignLimits& limits = {});
 
+// A sail's picture carried with the match (PNG bytes): the limits. 1024 px a side is
+// twice the renderer's 512-px layers (client/render/renderer.cpp), so that nothing drawn is lost;
+// the shipped pictures are 80 to 100 kB at about 900 px.
+struct TextureLimits {
+  std::size_t max_bytes = 1'000'000;  // 1 MB
+  int max_side_px = 1024;
+};
+
+// "" when `png` is a PNG (its signature and IHDR, W3C PNG 2nd edition, sections 5.2 and 11.2.2)
+// within the limits; else one line ("1.4 MB; a match allows at most 1 MB", "2048 x 512 px; ...",
+// "not a PNG picture"). The pixels are not decoded here: the renderer's decoder does that, and a
+// picture that fails there is drawn as washi.
+std::string texture_problem(const std::string& png, const TextureLimits& limits = {});
+
 }  // namespace kenka

@@ -52,4 +52,13 @@ struct KiteDesign {
 KiteDesign parse_kite_design(const std::string& text, const std::string& source);
 KiteDesign load_kite_design(const std::string& path);
 
+// A design file as a player brings it to a match (kenka join --kite): its name (the file's
+// stem), its text, the design, and its picture's bytes (empty where it names none). Throws
+// AssetError naming the file; the match's limits are the host's to judge.
+struct SharedKite {
+  std::string name, text, picture;
+  KiteDesign design;
+};
+SharedKite load_shared_kite(const std::string& path);
+
 }  // namespace kenka

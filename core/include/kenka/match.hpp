@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -30,6 +31,14 @@ struct PlayerConfig {
   // match is built from it, whatever the asset folder holds. Empty: read `kite` from the asset
   // folder (make_match fills it then, so that what is recorded is what was flown).
   std::string kite_text;
+  // The sail's picture (issue #35), as PNG bytes, and their FNV-1a hash, which the config's text
+  // records (`texture KITE FNV`); the bytes travel beside the text, in the replay's texture
+  // chunks and on the host's kite texture topic, not in it (the announcement is rewritten every
+  // second). A config read from text has the hash and not yet the bytes: attach_textures puts
+  // them in. make_match reads them from the asset folder where the design names a texture and
+  // the config carries no design. 0 and no bytes: the sail is washi.
+  std::string texture_png;
+  std::uint64_t texture_fnv = 0;
   LineSpec line;
   int team = 0;
   std::string bot;  // "flier", "fighter", "chaos", or empty for a person
@@ -70,6 +79,17 @@ constexpr double kMatchWindDivergence = 1e-3;
 // Builds the world: each player stands on a row across the wind in the arena's spawn area,
 // its kite launched downwind. Throws std::invalid_argument or AssetError naming the problem.
 Match make_match(const MatchConfig& config, const AeroTable& aero);
+
+// The sail pictures a config holds, by kite name (a name's players share one design).
+std::map<std::string, std::string> textures_of(const MatchConfig& config);
+// Gives each player whose config records a picture the bytes `by_kite` holds for its kite,
+// checked against the recorded hash and kenka/design_rules.hpp's texture limits. Returns ""
+// or one line naming the first kite whose picture is missing (`require_all`), or whose bytes
+// are not the ones recorded; nothing changes then. Pictures no player records are ignored.
+std::string attach_textures(MatchConfig& config, const std::map<std::string, std::string>& by_kite, bool require_all);
+
+// Gives `p` the sail picture `png` (PNG bytes; empty: none) with its hash.
+void set_texture(PlayerConfig& p, std::string png);
 
 // The standard match of issue #4's benchmark: kites of mixed shapes (rectangle, diamond, yakko,
 // rokkaku in turn, with the designs' own tails), 100 m lines in 100 segments, the meadow at

@@ -24,8 +24,9 @@
 namespace kenka {
 
 // Version 2 (issue #34) compresses inputs and keyframes with zstd, each keyframe after the first
-// as a delta against the one before it; version 1 (uncompressed) is still read.
-constexpr std::uint32_t kReplayVersion = 2;
+// as a delta against the one before it; version 3 (issue #35) adds the sails' pictures after the
+// header. Versions 1 (uncompressed) and 2 are still read.
+constexpr std::uint32_t kReplayVersion = 3;
 
 // A malformed, truncated or mismatched replay; the message names the file, the byte offset and
 // the problem.
@@ -135,6 +136,7 @@ struct Replay {
   std::uint32_t version = 0;
   std::string build;
   std::string config_text;
+  std::map<std::string, std::string> textures;       // kite name -> its sail's picture (PNG bytes)
   std::uint64_t ticks = 0;                           // of inputs: the match's length
   std::map<std::uint64_t, std::uint64_t> hashes;     // tick -> state hash after reaching that tick
   std::map<std::uint64_t, KeyframeEntry> keyframes;  // tick -> where its chunk is
@@ -187,6 +189,8 @@ class ReplayReader {
   std::uint32_t version() const;
   const std::string& build() const;
   const std::string& config_text() const;
+  // The sails' pictures (version 3), read with the header: kite name -> PNG bytes.
+  const std::map<std::string, std::string>& textures() const;
   const std::string& source() const;
   std::uint64_t file_bytes() const;
   int chunks() const;  // read so far, the header's included

@@ -13,7 +13,10 @@
 
 namespace kenka {
 
-// Where assets live: $KENKA_ASSETS if set, else the source tree's assets/ (compiled in).
+// Where assets live (issue #36): $KENKA_ASSETS if set; else beside the program that runs, as
+// `cmake --install` lays it out (<prefix>/bin/kenka, <prefix>/share/kenka/assets) or as the
+// build tree has it (build/<preset>/kenka, assets/ two folders up); else the source tree's
+// assets/ as compiled in (a test program elsewhere in the build tree).
 std::string asset_dir();
 // A kite design by file path, or by bare name ("rectangle" -> <assets>/kites/rectangle.kite).
 std::string resolve_kite_path(const std::string& name_or_path);

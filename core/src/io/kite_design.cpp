@@ -6,6 +6,7 @@
 
 #include "io/regular_file.hpp"
 #include "io/text_file.hpp"
+#include "kenka/asset_error.hpp"
 
 namespace kenka {
 
@@ -206,6 +207,20 @@ KiteDesign load_kite_design(const std::string& path) {
   KiteDesign d = parse_kite_design(detail::read_text_file(path, detail::kMaxKiteFileBytes, "a kite file"), path);
   if (!d.texture.empty()) d.texture_path = (std::filesystem::path(path).parent_path() / d.texture).string();
   return d;
+}
+
+SharedKite load_shared_kite(const std::string& path) {
+  SharedKite k;
+  k.text = detail::read_text_file(path, detail::kMaxKiteFileBytes, "a kite file");
+  k.design = parse_kite_design(k.text, path);
+  k.name = std::filesystem::path(path).stem().string();
+  if (!k.design.texture.empty()) {
+    k.design.texture_path = (std::filesystem::path(path).parent_path() / k.design.texture).string();
+    detail::FileBytes png = detail::read_regular_file(k.design.texture_path, 64u << 20, "a sail's picture");
+    if (!png.error.empty()) throw AssetError(path + ": its texture: " + png.error);
+    k.picture = std::move(png.bytes);
+  }
+  return k;
 }
 
 }  // namespace kenka

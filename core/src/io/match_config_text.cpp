@@ -14,6 +14,7 @@
 #include "io/text_file.hpp"
 #include "kenka/arena.hpp"
 #include "kenka/asset_error.hpp"
+#include "kenka/design_rules.hpp"
 #include "kenka/kite_design.hpp"
 #include "kenka/line_material.hpp"
 #include "kenka/replay.hpp"
@@ -155,6 +156,8 @@ std::string config_to_text(const MatchConfig& c, const std::string& arena_ref) {
     if (!written.insert(p.kite).second) continue;
     const std::string text = design_text_of(p);
     o << "design " << p.kite << " " << hex(fnv1a(text)) << " " << escaped(text) << "\n";
+    // Its picture by hash and size: the bytes go beside the config (replay-format.md).
+    if (p.texture_fnv != 0) o << "texture " << p.kite << " " << hex(p.texture_fnv) << "\n";
   }
   for (const PlayerConfig& p : c.players) {
     o << "player " << p.name << "|" << p.kite << "|" << hex(fnv1a(design_text_of(p))) << "|" << g17(p.line.length_m)
@@ -237,14 +240,15 @@ MatchConfig config_from_text(const std::string& text, const std::string& source,
   bool have_version = false, have_arena = false;
   std::string arena_text;
   std::set<std::string> seen;
-  std::map<std::string, std::string> designs;  // name -> text, from the `design` records
+  std::map<std::string, std::string> designs;     // name -> text, from the `design` records
+  std::map<std::string, std::uint64_t> textures;  // name -> its picture's hash (the bytes come apart)
   while (std::getline(in, raw)) {
     ++n;
     ConfigLine l{source, n, words(raw)};
     if (l.t.empty()) continue;
     const std::string& key = l.t[0];
     if (!have_version && key != "kenka-match") l.fail("the config does not start with 'kenka-match 1'");
-    if (key != "turn" && key != "player" && key != "design" && !seen.insert(key).second)
+    if (key != "turn" && key != "player" && key != "design" && key != "texture" && !seen.insert(key).second)
       l.fail("a second '" + detail::shown(key) + "'");
     if (key == "kenka-match") {
       l.need(1);
@@ -330,6 +334,14 @@ MatchConfig config_from_text(const std::string& text, const std::string& source,
         l.fail(std::string("the design: ") + e.what());
       }
       designs[name] = text;
+    } else if (key == "texture") {
+      // texture NAME FNV: the named design's picture, whose bytes travel beside the config.
+      l.need(2);
+      const std::string name = l.asset_name(l.t[1], "the texture's design");
+      if (!designs.count(name)) l.fail("a texture for '" + name + "' before its design");
+      if (textures.count(name)) l.fail("a second texture for '" + name + "'");
+      if (!is_hex16(l.t[2]) || l.t[2] == hex(0)) l.fail("the texture's hash is not 16 hex digits (and not 0)");
+      textures[name] = std::stoull(l.t[2], nullptr, 16);
     } else if (key == "player") {
       if (c.players.size() == static_cast<std::size_t>(kMaxPlayers))
         l.fail("more than " + std::to_string(kMaxPlayers) + " players");
@@ -353,6 +365,7 @@ MatchConfig config_from_text(const std::string& text, const std::string& source,
         // The design the config carries: the asset folder is not read.
         if (f[2] != hex(fnv1a(d->second))) l.fail("the player's kite is not the design the config carries");
         p.kite_text = d->second;
+        if (const auto t = textures.find(p.kite); t != textures.end()) p.texture_fnv = t->second;
       } else {
         // A config without its designs (replays before issue #35): the asset folder's file,
         // which must be the one the match was recorded with.
@@ -382,6 +395,39 @@ MatchConfig config_from_text(const std::string& text, const std::string& source,
   if (!have_version) throw ReplayError(source + ": the config is empty (no 'kenka-match 1')");
   if (!have_arena) throw ReplayError(source + ": the config names no arena");
   return c;
+}
+
+void set_texture(PlayerConfig& p, std::string png) {
+  p.texture_fnv = png.empty() ? 0 : fnv1a(png);
+  p.texture_png = std::move(png);
+}
+
+std::map<std::string, std::string> textures_of(const MatchConfig& c) {
+  std::map<std::string, std::string> out;
+  for (const PlayerConfig& p : c.players)
+    if (p.texture_fnv != 0 && !p.texture_png.empty()) out.emplace(p.kite, p.texture_png);
+  return out;
+}
+
+std::string attach_textures(MatchConfig& c, const std::map<std::string, std::string>& by_kite, bool require_all) {
+  std::vector<std::pair<std::size_t, const std::string*>> given;
+  for (std::size_t i = 0; i < c.players.size(); ++i) {
+    const PlayerConfig& p = c.players[i];
+    if (p.texture_fnv == 0) continue;
+    const auto it = by_kite.find(p.kite);
+    if (it == by_kite.end()) {
+      if (require_all) return "the kite '" + p.kite + "' has a picture (texture " + hex(p.texture_fnv) + ") not given";
+      continue;
+    }
+    if (fnv1a(it->second) != p.texture_fnv)
+      return "the picture given for the kite '" + p.kite + "' is not the one its config records (texture " +
+             hex(p.texture_fnv) + ")";
+    if (const std::string why = texture_problem(it->second); !why.empty())
+      return "the picture of the kite '" + p.kite + "': " + why;
+    given.emplace_back(i, &it->second);
+  }
+  for (const auto& [i, png] : given) c.players[i].texture_png = *png;
+  return "";
 }
 
 }  // namespace kenka

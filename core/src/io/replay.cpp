@@ -87,6 +87,14 @@ ReplayWriter::ReplayWriter(const std::string& path, const MatchConfig& config, c
   h.str(build_id());
   h.str(config_text);
   write_chunk(detail::kHeaderChunk, h.b);  // here, so that a disk that refuses it is said at once
+  // The sails' pictures, each once, right after the header (version 3): a replay is the whole
+  // match, wherever it is copied.
+  for (const auto& [kite, png] : textures_of(config)) {
+    BinaryOut t;
+    t.str(kite);
+    t.str(png);
+    write_chunk(detail::kTextureChunk, t.b);
+  }
   worker_ = std::thread([this] { work(); });
   try {
     post(keyframe_job(initial));

@@ -14,7 +14,8 @@ enum ReplayChunkType : std::uint32_t {
   kInputsChunk = 2,
   kHashChunk = 3,
   kKeyframeChunk = 4,
-  kEndChunk = 5
+  kEndChunk = 5,
+  kTextureChunk = 6  // version 3
 };
 constexpr std::uint32_t kMaxChunkBytes = 256u << 20;        // 256 MiB: anything larger is corrupt
 constexpr std::uint64_t kMaxKeyframeRawBytes = 256u << 20;  // a keyframe decompressed

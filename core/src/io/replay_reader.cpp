@@ -13,8 +13,11 @@
 #include "io/keyframe_planes.hpp"
 #include "io/regular_file.hpp"
 #include "io/replay_chunks.hpp"
+#include "io/text_file.hpp"
 #include "io/zstd_frame.hpp"
+#include "kenka/design_rules.hpp"
 #include "kenka/replay.hpp"
+#include "kenka/scenario.hpp"
 
 namespace kenka {
 
@@ -30,6 +33,7 @@ struct ReplayReader::Impl {
 
   std::uint32_t version = 0;
   std::string build, config_text;
+  std::map<std::string, std::string> textures;
   int chunks = 0;
   bool ended = false;
   std::uint64_t ticks = 0;  // of inputs so far
@@ -77,6 +81,25 @@ struct ReplayReader::Impl {
     at = sizeof detail::kReplayMagic;
     ReplayChunk header;
     if (!next(header)) fail_at(at, "no header");
+    // The sails' pictures stand right after the header (version 3): read with it.
+    std::string head;
+    while (at < length() && read_at(at, 4, head) && head.compare(0, 4, "\x06\0\0\0", 4) == 0) {
+      std::uint32_t type;
+      std::string payload;
+      std::uint64_t start;
+      next_raw(type, payload, start);
+      BinaryIn in{payload, 0, source, start + 8};
+      if (version < 3) in.fail("a texture chunk in a version " + std::to_string(version) + " replay");
+      if (textures.size() == static_cast<std::size_t>(kMaxPlayers)) in.fail("more pictures than players");
+      const std::string kite = in.str();
+      if (!is_asset_name(kite)) in.fail("a picture for '" + detail::shown(kite) + "', which is no kite's name");
+      std::string png = in.str();
+      if (in.at != payload.size()) in.fail("bytes left over in the chunk");
+      if (const std::string why = texture_problem(png); !why.empty())
+        in.fail("the picture of the kite '" + kite + "': " + why);
+      if (!textures.emplace(kite, std::move(png)).second) in.fail("a second picture for the kite '" + kite + "'");
+      ++chunks;
+    }
   }
 
   // The next chunk's type and payload (checked against its CRC); false at the file's end.
@@ -150,8 +173,8 @@ struct ReplayReader::Impl {
       case detail::kHeaderChunk:
         if (chunks != 0) in.fail("a second header");
         version = in.u32();
-        if (version != 1 && version != kReplayVersion)
-          in.fail("replay version " + std::to_string(version) + " (this kenka reads 1 and 2)");
+        if (version < 1 || version > kReplayVersion)
+          in.fail("replay version " + std::to_string(version) + " (this kenka reads 1 to 3)");
         build = in.str();
         config_text = in.str();
         break;
@@ -243,6 +266,8 @@ struct ReplayReader::Impl {
         if (c.tick != ticks) in.fail("the end mark does not match the inputs");
         ended = true;
         break;
+      case detail::kTextureChunk:
+        in.fail("a texture chunk away from the header (the pictures stand right after it)");
       default:
         in.fail("unknown chunk type " + std::to_string(type));
     }
@@ -290,6 +315,10 @@ const std::string& ReplayReader::config_text() const {
   return impl_->config_text;
 }
 
+const std::map<std::string, std::string>& ReplayReader::textures() const {
+  return impl_->textures;
+}
+
 std::uint64_t ReplayReader::file_bytes() const {
   return impl_->length();
 }
@@ -310,6 +339,7 @@ Replay scan(ReplayReader reader, Replay r) {
   r.version = reader.version();
   r.build = reader.build();
   r.config_text = reader.config_text();
+  r.textures = reader.textures();
   r.bytes = reader.file_bytes();
   ReplayChunk c;
   while (reader.next(c)) {

@@ -1,7 +1,9 @@
 #include "kenka/design_rules.hpp"
 
 #include <algorithm>
+#include <cstdint>
 #include <cstdio>
+#include <cstring>
 
 #include "kenka/asset_error.hpp"
 #include "kenka/kite_model.hpp"
@@ -33,6 +35,33 @@ std::string design_problem(const KiteDesign& d, const DesignLimits& limits) {
   if (!(mass <= limits.max_mass_kg)) {
     std::snprintf(b, sizeof b, "%.2f kg with its spars and tails; a match allows at most %g kg", mass,
                   limits.max_mass_kg);
+    return b;
+  }
+  return "";
+}
+
+std::string texture_problem(const std::string& png, const TextureLimits& limits) {
+  char b[200];
+  if (png.size() > limits.max_bytes) {
+    std::snprintf(b, sizeof b, "a picture of %.2f MB; a match allows at most %.2g MB", png.size() / 1e6,
+                  limits.max_bytes / 1e6);
+    return b;
+  }
+  // The signature, then the first chunk, which must be IHDR of 13 bytes: width and height are
+  // its first two big-endian u32s (PNG 2nd edition, sections 5.2, 5.3 and 11.2.2).
+  static const unsigned char kSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  const auto* u = reinterpret_cast<const unsigned char*>(png.data());
+  if (png.size() < 33 || !std::equal(kSignature, kSignature + 8, u) || std::memcmp(u + 12, "IHDR", 4) != 0)
+    return "not a PNG picture";
+  const auto be32 = [&](std::size_t at) {
+    return (std::uint32_t{u[at]} << 24) | (std::uint32_t{u[at + 1]} << 16) | (std::uint32_t{u[at + 2]} << 8) |
+           u[at + 3];
+  };
+  const std::uint32_t w = be32(16), h = be32(20);
+  if (be32(8) != 13 || w == 0 || h == 0) return "not a PNG picture (its header is broken)";
+  if (w > static_cast<std::uint32_t>(limits.max_side_px) || h > static_cast<std::uint32_t>(limits.max_side_px)) {
+    std::snprintf(b, sizeof b, "a picture of %u x %u px; a match allows at most %d x %d", w, h, limits.max_side_px,
+                  limits.max_side_px);
     return b;
   }
   return "";

@@ -1,12 +1,16 @@
 #include "kenka/match.hpp"
 
 #include <cmath>
+#include <filesystem>
 #include <stdexcept>
 
 #include "io/regular_file.hpp"
 #include "io/text_file.hpp"
+#include "kenka/asset_error.hpp"
+#include "kenka/design_rules.hpp"
 #include "kenka/kite_design.hpp"
 #include "kenka/line_material.hpp"
+#include "platform/fnv1a.hpp"
 
 namespace kenka {
 
@@ -64,9 +68,21 @@ Match make_match(const MatchConfig& c, const AeroTable& aero) {
       const std::string path = resolve_kite_path(p.kite);
       m.config.players[i].kite_text = detail::read_text_file(path, detail::kMaxKiteFileBytes, "a kite file");
       s.design = parse_kite_design(m.config.players[i].kite_text, path);
+      if (!s.design.texture.empty() && p.texture_png.empty()) {
+        // Its picture too, once, within the limits a match holds every picture to.
+        const std::string png_path = (std::filesystem::path(path).parent_path() / s.design.texture).string();
+        detail::FileBytes png = detail::read_regular_file(png_path, 64u << 20, "a sail's picture");
+        if (!png.error.empty()) throw AssetError(path + ": its texture: " + png.error);
+        if (const std::string why = texture_problem(png.bytes); !why.empty())
+          throw AssetError(path + ": its texture " + png_path + ": " + why);
+        m.config.players[i].texture_fnv = fnv1a(png.bytes);
+        m.config.players[i].texture_png = std::move(png.bytes);
+      }
     } else {
       s.design = parse_kite_design(p.kite_text, p.kite);
     }
+    if (!m.config.players[i].texture_png.empty())
+      m.config.players[i].texture_fnv = fnv1a(m.config.players[i].texture_png);
     s.wind_m_s = c.wind_m_s;
     s.wind_direction_deg = c.wind_direction_deg;
     s.line_m = p.line.length_m;

@@ -13,6 +13,10 @@ namespace {
 Match match_of(const Replay& r, const AeroTable& aero) {
   std::string arena_ref;
   MatchConfig c = config_from_text(r.config_text, "replay config", arena_ref);
+  // The pictures the replay holds, each the one its config records (only a renderer needs them;
+  // a replay that lacks one is a broken file all the same).
+  if (const std::string why = attach_textures(c, r.textures, true); !why.empty())
+    throw ReplayError(r.source + ": " + why);
   Match m;
   try {
     m = make_match(c, aero);

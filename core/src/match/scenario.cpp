@@ -16,8 +16,30 @@
 
 namespace kenka {
 
+namespace {
+
+// The asset folder beside the running program, found once: a moved clone or an installed
+// program finds its own assets, not the build machine's (a folder counts where it holds
+// aero/flat_kite.aero, which every command reads).
+const std::string& assets_beside_program() {
+  static const std::string dir = [] {
+    std::error_code ec;
+    const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+    if (ec) return std::string();
+    for (const std::filesystem::path& d : {exe.parent_path().parent_path() / "share" / "kenka" / "assets",
+                                           exe.parent_path().parent_path().parent_path() / "assets"}) {
+      if (std::filesystem::is_regular_file(d / "aero" / "flat_kite.aero", ec)) return d.string();
+    }
+    return std::string();
+  }();
+  return dir;
+}
+
+}  // namespace
+
 std::string asset_dir() {
   if (const char* env = std::getenv("KENKA_ASSETS"); env != nullptr && *env != '\0') return env;
+  if (const std::string& beside = assets_beside_program(); !beside.empty()) return beside;
   return KENKA_ASSET_DIR;
 }
 

@@ -163,6 +163,19 @@ TEST_F(RendererTest, TheSailsOwnPictureIsDrawnOnItAlphaIncluded) {
   EXPECT_GT(bottom_right[0], bottom_right[1] + 60) << "magenta below";
   // The clear half shows what is behind the sail (the sky: blue over red), not washi's vermilion.
   EXPECT_GT(left[0], left[2]) << "the sky through the clear half";
+  // The same picture carried as the match's PNG bytes (a replay's, a host's), with no file.
+  std::vector<unsigned char> png;
+  ASSERT_TRUE(cv::imencode(".png", pic, png));
+  MatchConfig carried;
+  carried.players.resize(1);
+  carried.players[0].kite = "carried";
+  set_texture(carried.players[0], std::string(png.begin(), png.end()));
+  SceneSource with_bytes = src;
+  with_bytes.designs[0].texture_path.clear();
+  with_bytes.config = &carried;
+  Renderer from_bytes(kW, kH);
+  from_bytes.set_arena(with_bytes);
+  EXPECT_GT(cv::PSNR(from_bytes.render(with_bytes, scene.cam, hud), img), 40.0) << "as from the file";
   // A picture that cannot be read leaves washi, and the frame is drawn.
   src.designs[0].texture_path = ::testing::TempDir() + "/no_such_sail.png";
   Renderer plain(kW, kH);
