@@ -144,6 +144,16 @@ TEST(MatchResult, PlacesShareTiesAndJsonComesBack) {
   bad = to_json(m);
   bad["seconds"] = "long";
   EXPECT_THROW(result_from_json(bad), std::invalid_argument);
+  // Found by the `result` fuzz harness: a float where an integer goes was cast with undefined
+  // overflow (corpus/result/regress-start-time-1.8e42.json).
+  bad = to_json(m);
+  bad["started_unix_s"] = 1.8e42;
+  EXPECT_THROW(result_from_json(bad), std::invalid_argument);
+  bad["started_unix_s"] = 18446744073709551615ull;
+  EXPECT_THROW(result_from_json(bad), std::invalid_argument);
+  bad = to_json(m);
+  bad["players"][0]["place"] = 1e9;
+  EXPECT_THROW(result_from_json(bad), std::invalid_argument);
 }
 
 }  // namespace
