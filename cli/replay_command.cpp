@@ -11,6 +11,7 @@
 #include "cli/json_out.hpp"
 #include "cli/results_command.hpp"
 #include "kenka/asset_error.hpp"
+#include "kenka/design_rules.hpp"
 #include "kenka/replay.hpp"
 
 namespace kenka::cli {
@@ -97,11 +98,9 @@ int replay_command(const std::vector<std::string>& argv) {
                   r.input_bytes / 1e6, r.keyframe_bytes / 1e6, r.keyframes.size() - deltas, deltas,
                   r.bytes / 1e6 / minutes);
       for (const auto& [kite, png] : r.textures) {
-        // The picture's size from its header (texture_problem has held it to PNG's).
-        const auto* u = reinterpret_cast<const unsigned char*>(png.data());
-        const auto be32 = [&](int at) { return (u[at] << 24) | (u[at + 1] << 16) | (u[at + 2] << 8) | u[at + 3]; };
-        std::printf("  picture    of the kite %s: %zu bytes, %d x %d px\n", kite.c_str(), png.size(), be32(16),
-                    be32(20));
+        std::uint32_t w = 0, h = 0;
+        png_size(png, w, h);  // the reader has held it to texture_problem
+        std::printf("  picture    of the kite %s: %zu bytes, %u x %u px\n", kite.c_str(), png.size(), w, h);
       }
       std::printf("  config\n");
       std::string line;

@@ -135,8 +135,16 @@ void check_store(const std::string& url, const std::function<void(const std::str
 std::string replay_path_of(const std::string& file_or_match, const std::string& url) {
   std::error_code ec;
   if (std::filesystem::exists(file_or_match, ec)) return file_or_match;
+  // Only a name of a result's shape (ID/16 hex digits) is looked up, and only in a store that
+  // is there: a mistyped file name must not make an empty store in the user's data folder.
+  const std::size_t slash = file_or_match.rfind('/');
+  if (slash == std::string::npos || file_or_match.size() - slash - 1 != 16 ||
+      file_or_match.find_first_not_of("0123456789abcdef", slash + 1) != std::string::npos)
+    return file_or_match;
+  const std::string store_url = url == "default" ? std::string() : url;
+  if (store_url.empty() && !std::filesystem::exists(results::default_store_path(), ec)) return file_or_match;
   try {
-    auto store = results::open_store(url == "default" ? std::string() : url);
+    auto store = results::open_store(store_url);
     if (const auto r = store->result(file_or_match); r && !r->replay.empty()) return r->replay;
   } catch (const results::StoreError&) {
     // No store: the name is a file that is not there, and the reader says so.

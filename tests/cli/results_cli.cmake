@@ -63,3 +63,10 @@ execute_process(COMMAND ${KENKA} ratings --results ${WORK}/junk.sqlite RESULT_VA
 if(NOT rc EQUAL 1 OR NOT err MATCHES "the results store .*junk.sqlite")
   message(FATAL_ERROR "kenka ratings on a file that is no store (${rc}): ${err}")
 endif()
+# A replay name that is neither a file nor a kept match: the reader refuses it, and no store is
+# made on the way (a mistyped name must not leave an empty store in the user's data folder).
+execute_process(COMMAND ${CMAKE_COMMAND} -E env XDG_DATA_HOME=${WORK}/data ${KENKA} replay info nowhere/0123456789abcdef
+                RESULT_VARIABLE rc ERROR_VARIABLE err)
+if(NOT rc EQUAL 2 OR EXISTS ${WORK}/data/kenka/results.sqlite)
+  message(FATAL_ERROR "kenka replay info of a name that is nothing (${rc}): ${err}")
+endif()

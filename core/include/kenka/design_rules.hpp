@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <string>
 
 #include "kenka/kite_design.hpp"
@@ -36,5 +37,7 @@ struct TextureLimits {
 // "not a PNG picture"). The pixels are not decoded here: the renderer's decoder does that, and a
 // picture that fails there is drawn as washi.
 std::string texture_problem(const std::string& png, const TextureLimits& limits = {});
+// A PNG's size from its signature and IHDR; false where `png` has neither.
+bool png_size(const std::string& png, std::uint32_t& width_px, std::uint32_t& height_px);
 
 }  // namespace kenka
