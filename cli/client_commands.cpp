@@ -56,6 +56,8 @@ const char* kJoinHelp =
     "\n"
     "options:\n"
     "  --match ID        the match to join (default: the only one announced)\n"
+    "  --any             the match with a free slot that starts soonest (kenka list shows them)\n"
+    "  --label L         with --any: only matches of this label (casual, ranked, duel, ...)\n"
     "  --name NAME       your name (default player)\n"
     "  --kite NAME|FILE  fly a kite of your own: a design of the asset folder, or a .kite file\n"
     "                    (with its texture beside it, as `kenka kite from-image` writes it); it\n"
@@ -117,6 +119,7 @@ const char* kBotHelp =
     "\n"
     "options:\n"
     "  --match ID      the match to join (default: the only one announced)\n"
+    "  --any           the match with a free slot that starts soonest; --label L: of that label\n"
     "  --kind KIND     flier (default: keeps its kite steady), fighter (crosses an opponent's\n"
     "                  line and saws at it), chaos (random valid inputs)\n"
     "  --name NAME     default: the kind\n"
@@ -525,6 +528,11 @@ int run_client(const char* who, client::ClientSettings cs, BotKind bot, const Bo
 void common(const Args& a, client::ClientSettings& cs) {
   if (a.has("assets")) ::setenv("KENKA_ASSETS", a.str("assets", "").c_str(), 1);
   cs.match_id = a.str("match", "");
+  cs.any = a.has("any");
+  cs.label = a.str("label", "");
+  if (cs.any && a.has("match")) throw UsageError("--any and --match: choose one");
+  if (a.has("label") && !cs.any) throw UsageError("--label chooses among matches with --any");
+  if (cs.any && a.has("rejoin")) throw UsageError("--any and --rejoin: a rejoin names its match");
   cs.domain = static_cast<int>(a.integer_in("domain", 0, 0, 230));
   cs.find_timeout_s = a.num("timeout", 10.0);
   if (!(cs.find_timeout_s > 0.0 && cs.find_timeout_s <= 600.0)) throw UsageError("--timeout must be in (0, 600] s");
@@ -546,8 +554,8 @@ int join_command(const std::vector<std::string>& argv) {
     Args a(argv, {"match",   "name",       "device",       "domain",         "rejoin",  "leave-after",
                   "timeout", "assets",     "force-preset", "force-scale",    "reach",   "reel-speed",
                   "legs",    "hd-library", "force-log",    "servo-priority", "gamepad", "input-lead",
-                  "view",    "view-size",  "host-key",     "secure",         "kite"},
-           {"json", "help", "no-view"});
+                  "view",    "view-size",  "host-key",     "secure",         "kite",    "label"},
+           {"json", "help", "no-view", "any"});
     if (a.has("help")) {
       std::fputs(kJoinHelp, stdout);
       return 0;
@@ -647,8 +655,8 @@ int bot_command(const std::vector<std::string>& argv) {
   try {
     Args a(argv,
            {"match", "kind", "name", "seed", "domain", "leave-after", "timeout", "assets", "device", "force-scale",
-            "input-lead", "host-key", "secure", "kite"},
-           {"json", "help"});
+            "input-lead", "host-key", "secure", "kite", "label"},
+           {"json", "help", "any"});
     if (a.has("help")) {
       std::fputs(kBotHelp, stdout);
       return 0;

@@ -19,5 +19,7 @@ int certs_command(const std::vector<std::string>& args);     // certs_command.cp
 int kite_command(const std::vector<std::string>& args);      // kite_command.cpp
 int ratings_command(const std::vector<std::string>& args);   // results_command.cpp
 int results_command(const std::vector<std::string>& args);   // results_command.cpp
+int serve_command(const std::vector<std::string>& args);     // serve_command.cpp
+int list_command(const std::vector<std::string>& args);      // list_command.cpp
 
 }  // namespace kenka::cli

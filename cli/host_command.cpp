@@ -4,20 +4,17 @@
 #include <atomic>
 #include <csignal>
 #include <cstdio>
-#include <random>
-#include <sstream>
 
 #include "cli/args.hpp"
 #include "cli/commands.hpp"
 #include "cli/json_out.hpp"
 #include "cli/results_command.hpp"
 #include "kenka/asset_error.hpp"
-#include "kenka/bots.hpp"
-#include "kenka/design_rules.hpp"
 #include "kenka/replay.hpp"
 #include "protocol/dds_util.hpp"
 #include "protocol/secure_mode.hpp"
 #include "server/match_host.hpp"
+#include "server/match_offer.hpp"
 
 namespace kenka::cli {
 
@@ -99,15 +96,11 @@ int host_command(const std::vector<std::string>& argv) {
       return 0;
     }
     if (a.has("assets")) ::setenv("KENKA_ASSETS", a.str("assets", "").c_str(), 1);
-    MatchConfig& c = hs.config;
-    hs.arena_ref = a.str("arena", "meadow");
-    c.arena = load_arena(resolve_arena_path(hs.arena_ref));
-    const std::vector<std::string> bots = a.has("bots") ? split_list(a.str("bots", "")) : std::vector<std::string>{};
-    const int slots = static_cast<int>(a.integer_in(
-        "slots", std::max<long long>(2, static_cast<long long>(bots.size()) + 1), kMinPlayers, kMaxPlayers));
-    if (static_cast<int>(bots.size()) > slots) {
-      throw UsageError("--bots names " + std::to_string(bots.size()) + " bots for " + std::to_string(slots) + " slots");
-    }
+    server::MatchOffer o;
+    o.arena = hs.arena_ref = a.str("arena", "meadow");
+    o.bots = a.has("bots") ? split_list(a.str("bots", "")) : std::vector<std::string>{};
+    o.slots = static_cast<int>(a.integer_in("slots", std::max<long long>(2, static_cast<long long>(o.bots.size()) + 1),
+                                            kMinPlayers, kMaxPlayers));
     hs.tick_hz = static_cast<int>(a.integer_in("tick", 120, 30, 240));
     hs.snapshot_hz = static_cast<int>(a.integer_in("snapshot", std::min(60, hs.tick_hz), 1, hs.tick_hz));
     if (hs.tick_hz % hs.snapshot_hz != 0) {
@@ -120,47 +113,28 @@ int host_command(const std::vector<std::string>& argv) {
     hs.start_when_full = !a.has("start-after");
     hs.start_after_s = a.num("start-after", 0.0);
     if (!(hs.start_after_s >= 0.0 && hs.start_after_s <= 3600.0)) throw UsageError("--start-after must be 0 to 3600 s");
-    c.rules.match_s = a.num("seconds", 180.0);
-    if (!(c.rules.match_s > 0.0 && c.rules.match_s <= 3600.0)) throw UsageError("--seconds must be in (0, 3600]");
+    o.seconds = a.num("seconds", 180.0);
+    if (!(o.seconds > 0.0 && o.seconds <= 3600.0)) throw UsageError("--seconds must be in (0, 3600]");
     hs.record = a.str("record", "");
     if (!hs.record.empty()) require_writable("record", hs.record);
     hs.domain = static_cast<int>(a.integer_in("domain", 0, 0, 230));
-    const std::vector<std::string> kites = a.list("kites", "rectangle");
-    const std::vector<std::string> manja = a.list("manja", "1");
-    const double line = a.num("line", 50.0);
-    if (!(line >= 5.0 && line <= 500.0)) throw UsageError("--line must be 5 to 500 m");
-    c.rules.teams = a.has("teams");
-    for (int i = 0; i < slots; ++i) {
-      PlayerConfig p;
-      if (i < static_cast<int>(bots.size())) {
-        BotKind k;
-        if (!parse_bot_kind(bots[i], k))
-          throw UsageError("--bots: unknown bot '" + bots[i] + "' (flier, fighter, chaos)");
-        p.bot = bots[i];
-        p.name = bots[i] + " " + std::to_string(i + 1);
-      } else {
-        p.name = "slot " + std::to_string(i + 1);
-      }
-      p.kite = kites[i % kites.size()];
-      // Every kite the host announces is one the match allows (issue #35): its players fly
-      // against it.
-      try {
-        if (const std::string why = design_problem(load_kite_design(resolve_kite_path(p.kite))); !why.empty())
-          throw UsageError("--kites: " + p.kite + ": " + why);
-      } catch (const AssetError& e) {
-        throw UsageError(std::string("--kites: ") + e.what());
-      }
-      p.line.length_m = line;
-      p.line.segments = static_cast<int>(line + 0.5);
-      p.line.abrasiveness = parse_coating(manja[i % manja.size()]);
-      p.team = c.rules.teams ? i % 2 : i;
-      c.players.push_back(p);
+    o.kites = a.list("kites", "rectangle");
+    o.manja.clear();
+    for (const std::string& m : a.list("manja", "1")) o.manja.push_back(parse_coating(m));
+    o.line_m = a.num("line", 50.0);
+    if (!(o.line_m >= 5.0 && o.line_m <= 500.0)) throw UsageError("--line must be 5 to 500 m");
+    o.teams = a.has("teams");
+    o.wind_m_s = a.num("wind", 6.0);
+    if (!(o.wind_m_s >= 0.0 && o.wind_m_s <= 30.0)) throw UsageError("--wind must be 0 to 30 m/s");
+    o.gusts = a.num("gusts", 0.1);
+    if (!(o.gusts >= 0.0 && o.gusts <= 0.5)) throw UsageError("--gusts must be 0 to 0.5");
+    o.seed = static_cast<std::uint64_t>(a.integer_at_least("seed", 1, 0));
+    try {
+      hs.config = server::offer_config(o);
+    } catch (const server::OfferError& e) {
+      throw UsageError(std::string("--") + e.what());
     }
-    c.wind_m_s = a.num("wind", 6.0);
-    if (!(c.wind_m_s >= 0.0 && c.wind_m_s <= 30.0)) throw UsageError("--wind must be 0 to 30 m/s");
-    c.gustiness = a.num("gusts", 0.1);
-    if (!(c.gustiness >= 0.0 && c.gustiness <= 0.5)) throw UsageError("--gusts must be 0 to 0.5");
-    c.seed = static_cast<std::uint64_t>(a.integer_at_least("seed", 1, 0));
+    MatchConfig& c = hs.config;
     c.wind_hz = std::max(1, std::min(c.wind_hz, hs.tick_hz));
     hs.budget_kbit_s = static_cast<double>(a.integer_in("budget", 256, 32, 100000));
     const std::string pace = a.str("pace", "on");
@@ -168,19 +142,9 @@ int host_command(const std::vector<std::string>& argv) {
     hs.pace_snapshots = pace == "on";
     hs.threads = static_cast<int>(a.integer_in("threads", 2, 1, 16));
     hs.match_id = a.str("id", "");
-    if (hs.match_id.empty()) {
-      char hex[8];
-      std::snprintf(hex, sizeof hex, "%04x", static_cast<unsigned>(std::random_device{}() & 0xffffu));
-      hs.match_id = c.arena.name + "-" + hex;
-    }
+    if (hs.match_id.empty()) hs.match_id = server::fresh_match_id(c.arena.name);
     if (hs.match_id.size() > 32) throw UsageError("--id is at most 32 characters");
-    for (char ch : hs.match_id) {
-      const bool ok = (ch >= 'a' && ch <= 'z') || (ch >= 'A' && ch <= 'Z') || (ch >= '0' && ch <= '9') || ch == '.' ||
-                      ch == '_' || ch == '-';
-      if (!ok || hs.match_id[0] == '.')
-        throw UsageError("--id: letters, digits, '.', '_' and '-' only (not starting with '.'), not '" + hs.match_id +
-                         "'");
-    }
+    if (const std::string why = server::match_id_problem(hs.match_id); !why.empty()) throw UsageError("--id: " + why);
     hs.max_spectators = static_cast<int>(a.integer_in("spectators", 32, 0, 256));
     hs.secure_dir = a.str("secure", "");
     keep = a.has("results");

@@ -24,6 +24,9 @@ const char* kUsage =
     "  match    a headless match between bots: kites that hook, saw and cut each other\n"
     "  replay   what a match replay holds, whether it still plays the same, seek in it\n"
     "  host     host a match over DDS for players and bots to join\n"
+    "  serve    a server that stays up: many matches at once, one after another, with\n"
+    "           results, ratings and metrics\n"
+    "  list     the matches announced on the network, by any host\n"
     "  join     join a hosted match as a player\n"
     "  bot      a bot player in its own process, joining a hosted match over DDS\n"
     "  spectate watch a hosted match: a live stream for browsers and/or a video file\n"
@@ -61,6 +64,8 @@ int dispatch(std::vector<std::string> args) {
     if (!args.empty() && args[0] == "kite") return kenka::cli::kite_command({"--help"});
     if (!args.empty() && args[0] == "ratings") return kenka::cli::ratings_command({"--help"});
     if (!args.empty() && args[0] == "results") return kenka::cli::results_command({"--help"});
+    if (!args.empty() && args[0] == "serve") return kenka::cli::serve_command({"--help"});
+    if (!args.empty() && args[0] == "list") return kenka::cli::list_command({"--help"});
     std::fputs(kUsage, stdout);
     return 0;
   }
@@ -76,6 +81,8 @@ int dispatch(std::vector<std::string> args) {
   if (cmd == "kite") return kenka::cli::kite_command(args);
   if (cmd == "ratings") return kenka::cli::ratings_command(args);
   if (cmd == "results") return kenka::cli::results_command(args);
+  if (cmd == "serve") return kenka::cli::serve_command(args);
+  if (cmd == "list") return kenka::cli::list_command(args);
   std::fprintf(stderr, "kenka: unknown command '%s' (try `kenka --help`)\n", cmd.c_str());
   return 2;
 }

@@ -24,7 +24,9 @@ const char* kHelp =
     "       kenka replay seek FILE --tick N [--json]\n"
     "       kenka replay render FILE --out VIDEO [--camera KIND] [--size WxH] [--fps N]\n"
     "\n"
-    "info: the replay's build, config, length, and its chunks.\n"
+    "info: the replay's build, config, length and chunks, then its events (the cuts, the kites\n"
+    "  down, the contacts counted) and its result, from the match played again from its inputs\n"
+    "  (about a tenth of the match's length; --structure: the structure alone, at once).\n"
     "verify: re-simulates the match from its config and inputs and compares every stored state\n"
     "  hash and every keyframe (the whole state, byte for byte); prints the first tick that\n"
     "  differs, if any (a different build is named: its physics may differ). A replay with no\n"
@@ -38,6 +40,7 @@ const char* kHelp =
     "options:\n"
     "  --tick N           for seek (a tick is 1/120 s)\n"
     "  --json             for seek: one JSON object\n"
+    "  --structure        for info: only the file's structure, without playing the match\n"
     "  --assets DIR       asset folder (default $KENKA_ASSETS or the source tree's assets/)\n"
     "  --results STORE    FILE may be a match's id as `kenka results` lists it: its replay, from\n"
     "                     this results store (default $XDG_DATA_HOME/kenka/results.sqlite)\n"
@@ -46,6 +49,69 @@ const char* kHelp =
     "state differs from the stored hash), 2 bad arguments or a malformed, truncated or\n"
     "mismatched replay (the error names the byte offset), 3 verify: no divergence where it\n"
     "could check, but a stretch of the match carries no hash (not verified).\n";
+
+// The match's events and its result: the replay keeps the inputs, not what they led to, so
+// the match is played again from them (at about 10x real time on one core: a line of progress
+// where a person watches). Contacts, of which a fight has many, are counted, not listed.
+void print_events_and_result(const Replay& r) {
+  std::string arena;
+  const MatchConfig config = config_from_text(r.config_text, "the replay's config", arena);
+  const AeroTable aero = AeroTable::load(asset_dir() + "/aero/flat_kite.aero");
+  ReplayPlayer player(r, aero, 0);
+  const auto name = [&](int i) {
+    return i >= 0 && i < static_cast<int>(config.players.size()) ? config.players[i].name : "?";
+  };
+  const bool tty = ::isatty(2);
+  const double dt = player.match().model.dt_s;
+  std::printf("  events     (the match played again from its inputs)\n");
+  std::uint64_t contacts = 0;
+  double first_contact_s = -1.0;
+  while (player.step()) {
+    const std::uint64_t tick = player.match().state.tick;
+    if (tty && tick % 1200 == 0)
+      std::fprintf(stderr, "\r\033[Kplaying the match again: %.0f of %.0f s", tick * dt, r.ticks * dt);
+    for (const MatchEvent& e : player.report().events) {
+      const double t = e.tick * dt;
+      switch (e.kind) {
+        case EventKind::Contact:
+          if (contacts++ == 0) first_contact_s = t;
+          break;
+        case EventKind::Cut:
+          if (e.other >= 0)
+            std::printf("    %8.2f s  cut: %s's line cut by %s, at %.1f m\n", t, name(e.player).c_str(),
+                        name(e.other).c_str(), e.height_m);
+          else  // no line wore it through: its own pull broke it
+            std::printf("    %8.2f s  cut: %s's line broke under its own pull, at %.1f m\n", t, name(e.player).c_str(),
+                        e.height_m);
+          break;
+        case EventKind::KiteDown:
+          std::printf("    %8.2f s  down: %s's kite\n", t, name(e.player).c_str());
+          break;
+        default:
+          std::printf("    %8.2f s  %s\n", t, event_name(e.kind));
+      }
+    }
+  }
+  if (tty) std::fputs("\r\033[K", stderr);
+  if (contacts > 0)
+    std::printf("    contacts   %" PRIu64 " between lines, the first at %.2f s\n", contacts, first_contact_s);
+  const State& st = player.match().state;
+  std::vector<double> points(config.players.size(), 0.0);
+  for (std::size_t i = 0; i < points.size() && i < st.progress.score.size(); ++i) points[i] = st.progress.score[i];
+  std::vector<std::size_t> order(points.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return points[a] > points[b]; });
+  std::printf("  result     %s after %.2f s, state hash %016" PRIx64 "\n",
+              st.progress.over ? "the match's end" : "no end (it was stopped)", st.tick * dt, state_hash(st));
+  int place = 0;
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    if (k == 0 || points[order[k]] != points[order[k - 1]]) place = static_cast<int>(k) + 1;
+    const PlayerConfig& p = config.players[order[k]];
+    const bool down = order[k] < st.progress.down.size() && st.progress.down[order[k]];
+    std::printf("    %2d. %-20s %6.1f points%s%s\n", place, p.name.c_str(), points[order[k]],
+                p.bot.empty() ? "" : (" (" + p.bot + " bot)").c_str(), down ? ", kite down" : "");
+  }
+}
 
 }  // namespace
 
@@ -69,8 +135,11 @@ int replay_command(const std::vector<std::string>& argv) {
   long long tick = 0;
   bool json = false;
   std::string results_url;  // --results: where a match id finds its replay
+  bool structure_only = false;
   try {
-    Args a(rest, {"tick", "assets", "results"}, {"json", "help"});
+    Args a(rest, {"tick", "assets", "results"}, {"json", "help", "structure"});
+    structure_only = a.has("structure");
+    if (structure_only && action != "info") throw UsageError("--structure is for info");
     if (a.has("assets")) ::setenv("KENKA_ASSETS", a.str("assets", "").c_str(), 1);
     results_url = a.str("results", "");
     if (path.empty()) throw UsageError("which replay? (kenka replay " + action + " FILE)");
@@ -112,6 +181,7 @@ int replay_command(const std::vector<std::string>& argv) {
           line += ch;
         }
       }
+      if (!structure_only) print_events_and_result(r);
       return 0;
     }
     const AeroTable aero = AeroTable::load(asset_dir() + "/aero/flat_kite.aero");

@@ -7,6 +7,7 @@ add_library(kenka_client
   haptic_player.cpp
   line_end_model.cpp
   match_client.cpp
+  match_directory.cpp
   play_loop.cpp
   tick_clock.cpp
   world_view.cpp

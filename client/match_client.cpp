@@ -8,6 +8,7 @@
 #include <thread>
 #include <type_traits>
 
+#include "client/match_directory.hpp"
 #include "protocol/wire_auth.hpp"
 
 namespace kenka::client {
@@ -103,6 +104,7 @@ bool MatchClient::find_match() {
     int tick_hz, snapshot_hz;
     net::PublicKey sign, kx;
     dds_instance_handle_t writer;
+    client::ListedMatch listed;  // for --any
   };
   // By match, then by the announcing participant: two hosts may claim one match id.
   std::map<std::string, std::map<std::string, Seen>> seen;
@@ -137,7 +139,15 @@ bool MatchClient::find_match() {
              a.snapshot_hz,
              sign,
              net::key_of(a.host_kx_key),
-             info.publication_handle};
+             info.publication_handle,
+             {}};
+      s.listed.id = text_of(a.match_id, sizeof a.match_id);
+      s.listed.protocol = a.protocol;
+      s.listed.label = net::printable_text(a.label);
+      s.listed.phase = a.phase;
+      s.listed.slots = a.slots;
+      s.listed.free_slots = std::min<int>(a.free_slots, a.slots);
+      s.listed.start_in_s = a.start_in_s;
       seen[text_of(a.match_id, sizeof a.match_id)][net::guid_text(g)] = s;
     });
     const double waited = std::chrono::duration<double>(Clock::now() - t0).count();
@@ -153,6 +163,13 @@ bool MatchClient::find_match() {
                          (writers.size() >= static_cast<std::size_t>(matched.current_count) || since_first > 1.5);
     if (!set_.match_id.empty()) {
       if (seen.count(set_.match_id) && settled) pick = set_.match_id;
+    } else if (set_.any) {
+      // Of the matches one host announces (a match two claim is passed over), the soonest.
+      std::vector<client::ListedMatch> open;
+      for (const auto& [id, hosts] : seen)
+        if (hosts.size() == 1) open.push_back(hosts.begin()->second.listed);
+      if (settled)
+        if (const client::ListedMatch* m = client::soonest_free(open, set_.label)) pick = m->id;
     } else if (settled) {
       if (seen.size() > 1)
         throw net::NetError("several matches are announced (" + list(seen) + "): say which with --match");
@@ -190,6 +207,12 @@ bool MatchClient::find_match() {
       if (unpinned) also = " (announcements under other keys than --host-key " + set_.host_key + " were passed over)";
       if (unsigned_seen)
         also += " (" + std::to_string(unsigned_seen) + " announcements whose signature did not verify were dropped)";
+      if (set_.any) {
+        throw net::NetError("no match with a free slot" + (set_.label.empty() ? "" : " labelled " + set_.label) +
+                            " on domain " + std::to_string(set_.domain) + " within " +
+                            std::to_string(static_cast<int>(set_.find_timeout_s)) + " s" +
+                            (seen.empty() ? std::string() : " (announced: " + list(seen) + ")") + also);
+      }
       if (!set_.match_id.empty() && !seen.empty()) {
         throw net::NetError("no match '" + set_.match_id + "' on domain " + std::to_string(set_.domain) +
                             " (announced: " + list(seen) + ")" + also);

@@ -26,6 +26,8 @@ namespace kenka::client {
 
 struct ClientSettings {
   std::string match_id;  // empty: the only match announced
+  bool any = false;      // the one with a free slot that starts soonest (kenka join --any)
+  std::string label;     // with `any`: only matches of this label
   std::string name = "player";
   std::string kind = "player";  // player, bot or spectator
   int domain = 0;

@@ -42,6 +42,47 @@ dds_entity_t make_participant(int domain, const std::string& secure_dir) {
                       " (its certificate, key and signed documents: are they from one authority, and in date?)");
 }
 
+EntityScope::~EntityScope() {
+  // Readers and writers first (with their publishers and subscribers), then the topics they used.
+  for (auto it = groups_.rbegin(); it != groups_.rend(); ++it) dds_delete(*it);
+  for (auto it = topics_.rbegin(); it != topics_.rend(); ++it) dds_delete(*it);
+}
+
+dds_entity_t EntityScope::publisher() {
+  if (pub_ == 0)
+    groups_.push_back(pub_ = check(dds_create_publisher(participant_, nullptr, nullptr), "creating a publisher"));
+  return pub_;
+}
+
+dds_entity_t EntityScope::subscriber() {
+  if (sub_ == 0)
+    groups_.push_back(sub_ = check(dds_create_subscriber(participant_, nullptr, nullptr), "creating a subscriber"));
+  return sub_;
+}
+
+dds_entity_t EntityScope::publisher_in(const std::string& partition) {
+  dds_qos_t* q = dds_create_qos();
+  dds_qset_partition1(q, partition.c_str());
+  const dds_entity_t e = dds_create_publisher(participant_, q, nullptr);
+  dds_delete_qos(q);
+  groups_.push_back(check(e, "creating a publisher in partition " + partition));
+  return e;
+}
+
+dds_entity_t EntityScope::subscriber_in(const std::string& partition) {
+  dds_qos_t* q = dds_create_qos();
+  dds_qset_partition1(q, partition.c_str());
+  const dds_entity_t e = dds_create_subscriber(participant_, q, nullptr);
+  dds_delete_qos(q);
+  groups_.push_back(check(e, "creating a subscriber in partition " + partition));
+  return e;
+}
+
+dds_entity_t EntityScope::adopt(dds_entity_t topic) {
+  topics_.push_back(topic);
+  return topic;
+}
+
 std::string guid_text(const dds_guid_t& g) {
   char out[2 * 16 + 1];
   for (int i = 0; i < 16; ++i) std::snprintf(out + 2 * i, 3, "%02x", g.v[i]);

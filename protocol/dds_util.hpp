@@ -6,6 +6,7 @@
 
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace kenka::net {
 
@@ -53,6 +54,35 @@ class Owned {
   dds_entity_t e_ = 0;
 };
 
+// What one match makes on a participant that others may share (kenka serve runs many matches on
+// one): its topics (each its own entity, so that its topic filters are its own) and its
+// publishers and subscribers, with every reader and writer made on them. Deleting a topic does
+// not delete its readers and writers, and a reader or writer made on the participant itself
+// lands in the participant's shared implicit publisher or subscriber; so a match makes its
+// readers and writers only on the publishers and subscribers its scope gives, and the scope
+// deletes those before the topics.
+class EntityScope {
+ public:
+  explicit EntityScope(dds_entity_t participant) : participant_(participant) {}
+  ~EntityScope();
+  EntityScope(const EntityScope&) = delete;
+  EntityScope& operator=(const EntityScope&) = delete;
+  dds_entity_t participant() const { return participant_; }
+  // The scope's own publisher and subscriber in the default partition (made on first use).
+  dds_entity_t publisher();
+  dds_entity_t subscriber();
+  // New ones in `partition`, owned by the scope.
+  dds_entity_t publisher_in(const std::string& partition);
+  dds_entity_t subscriber_in(const std::string& partition);
+  // An entity the scope deletes after its publishers and subscribers (a topic).
+  dds_entity_t adopt(dds_entity_t topic);
+
+ private:
+  dds_entity_t participant_;
+  dds_entity_t pub_ = 0, sub_ = 0;
+  std::vector<dds_entity_t> groups_, topics_;
+};
+
 std::string guid_text(const dds_guid_t& g);
 bool same_guid(const dds_guid_t& a, const dds_guid_t& b);
 
@@ -66,6 +96,15 @@ void put(char (&dst)[N], const std::string& text) {
   const std::size_t n = text.size() < N - 1 ? text.size() : N - 1;
   text.copy(dst, n);
   dst[n] = '\0';
+}
+
+// A bounded IDL string from a peer as text to show: up to its bound or its NUL, with every byte
+// outside printable ASCII made '?', so that a stranger's string cannot drive a terminal.
+template <std::size_t N>
+std::string printable_text(const char (&src)[N]) {
+  std::string out;
+  for (std::size_t i = 0; i < N && src[i] != '\0'; ++i) out += (src[i] >= 0x20 && src[i] < 0x7f) ? src[i] : '?';
+  return out;
 }
 
 }  // namespace kenka::net

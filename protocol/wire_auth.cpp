@@ -60,7 +60,7 @@ class Canon {
 }  // namespace
 
 void canon(const kenka_net_Announcement& s, Bytes& out) {
-  Canon c(out, "kenka/5/announcement");
+  Canon c(out, "kenka/6/announcement");
   c.text(s.match_id);
   c.u32(s.protocol);
   c.le(s.incarnation);
@@ -72,6 +72,8 @@ void canon(const kenka_net_Announcement& s, Bytes& out) {
   c.le(s.snapshot_hz);
   c.le(s.tick);
   c.le(s.match_s);
+  c.text(s.label);
+  c.le(s.start_in_s);
   c.text(s.config);
   c.u32(s.players._length);
   for (std::uint32_t i = 0; i < s.players._length; ++i) {
@@ -87,7 +89,7 @@ void canon(const kenka_net_Announcement& s, Bytes& out) {
 }
 
 void canon(const kenka_net_JoinRequest& s, Bytes& out) {
-  Canon c(out, "kenka/5/join_request");
+  Canon c(out, "kenka/6/join_request");
   c.text(s.match_id);
   c.le(s.nonce);
   c.u32(s.protocol);
@@ -102,7 +104,7 @@ void canon(const kenka_net_JoinRequest& s, Bytes& out) {
 }
 
 void canon(const kenka_net_KiteOffer& s, Bytes& out) {
-  Canon c(out, "kenka/5/kite_offer");
+  Canon c(out, "kenka/6/kite_offer");
   c.text(s.match_id);
   c.raw(s.client_sign_key);
   c.le(s.serial);
@@ -113,7 +115,7 @@ void canon(const kenka_net_KiteOffer& s, Bytes& out) {
 }
 
 void canon(const kenka_net_KiteTexture& s, Bytes& out) {
-  Canon c(out, "kenka/5/kite_texture");
+  Canon c(out, "kenka/6/kite_texture");
   c.text(s.match_id);
   c.text(s.kite);
   c.u32(s.picture._length);
@@ -121,7 +123,7 @@ void canon(const kenka_net_KiteTexture& s, Bytes& out) {
 }
 
 void canon(const kenka_net_JoinReply& s, Bytes& out) {
-  Canon c(out, "kenka/5/join_reply");
+  Canon c(out, "kenka/6/join_reply");
   c.text(s.match_id);
   c.le(s.nonce);
   c.u32(static_cast<std::uint32_t>(s.answer));
@@ -134,7 +136,7 @@ void canon(const kenka_net_JoinReply& s, Bytes& out) {
 }
 
 void canon(const kenka_net_PlayerInput& s, Bytes& out) {
-  Canon c(out, "kenka/5/input");
+  Canon c(out, "kenka/6/input");
   c.text(s.match_id);
   c.le(s.player);
   c.le(s.serial);
@@ -150,7 +152,7 @@ void canon(const kenka_net_PlayerInput& s, Bytes& out) {
 }
 
 void canon(const kenka_net_Snapshot& s, Bytes& out) {
-  Canon c(out, "kenka/5/snapshot");
+  Canon c(out, "kenka/6/snapshot");
   c.text(s.match_id);
   c.le(s.tick);
   c.each(s.wind);
@@ -186,7 +188,7 @@ void canon(const kenka_net_Snapshot& s, Bytes& out) {
 }
 
 void canon(const kenka_net_MatchEvent& s, Bytes& out) {
-  Canon c(out, "kenka/5/event");
+  Canon c(out, "kenka/6/event");
   c.text(s.match_id);
   c.u32(s.seq);
   c.le(s.tick);
@@ -198,7 +200,7 @@ void canon(const kenka_net_MatchEvent& s, Bytes& out) {
 }
 
 void canon(const kenka_net_HapticFeed& s, const std::string& match_id, Bytes& out) {
-  Canon c(out, "kenka/5/haptic");
+  Canon c(out, "kenka/6/haptic");
   c.str(match_id.data(), match_id.size());
   c.le(s.player);
   c.le(s.tick);

@@ -2,6 +2,8 @@
 
 #include <cstdlib>
 
+#include "results/sql_connection.hpp"
+
 namespace kenka::results {
 
 const std::vector<std::string>& migrations() {
@@ -36,7 +38,7 @@ std::string default_store_path() {
 
 std::unique_ptr<ResultStore> open_store(const std::string& url) {
   if (url.rfind("postgresql://", 0) == 0 || url.rfind("postgres://", 0) == 0)
-    throw StoreError("the results store " + url + ": PostgreSQL is not built into this kenka yet");
+    return sql_store(postgres_connection(url));
   if (url.empty()) return open_sqlite_store(default_store_path());
   if (url.rfind("sqlite:", 0) == 0) return open_sqlite_store(url.substr(7));
   return open_sqlite_store(url);

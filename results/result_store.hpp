@@ -51,8 +51,9 @@ const std::vector<std::string>& migrations();
 
 // $XDG_DATA_HOME/kenka/results.sqlite, else ~/.local/share/kenka/results.sqlite.
 std::string default_store_path();
-// A store by URL: empty for the default SQLite file, a path (or sqlite:PATH) for another.
-// Throws StoreError.
+// A store by URL: empty for the default SQLite file, a path (or sqlite:PATH) for another,
+// postgresql://... (libpq's URL) for a PostgreSQL database that many hosts share. Throws
+// StoreError.
 std::unique_ptr<ResultStore> open_store(const std::string& url);
 std::unique_ptr<ResultStore> open_sqlite_store(const std::string& path);
 

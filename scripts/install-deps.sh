@@ -19,6 +19,7 @@ packages=(
   libssl-dev             # cli/: the secure mode's match authority, kenka certs (issue #33)
   libcivetweb-dev        # client/web: HTTP and WebSocket for the browser (spectators, the player's view)
   libsqlite3-dev         # results/: finished matches and ratings, embedded (issue #36)
+  libpq-dev              # results/: a PostgreSQL store that many hosts share (issue #36)
   python3 python3-venv   # tests/net: the Python DDS peer (its cyclonedds package comes from PyPI)
   libegl-dev libopengl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri  # client/render: EGL, OpenGL 3.3, llvmpipe
   clang libclang-rt-14-dev  # tests/fuzz: libFuzzer harnesses (issue #34)
@@ -27,6 +28,7 @@ packages=(
 # Wanted but not needed: the tests that use them skip, saying so, where they cannot be installed.
 optional=(
   chromium               # tests/net/spectate.sh: the spectator page in a headless browser
+  postgresql             # tests/results/postgres.sh: a real PostgreSQL server for the shared store
 )
 
 missing=()

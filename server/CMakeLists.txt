@@ -9,6 +9,9 @@ add_library(kenka_server
   publisher.cpp
   host_report.cpp
   match_host.cpp
+  match_offer.cpp
+  rotation.cpp
+  match_registry.cpp
 )
 target_include_directories(kenka_server PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(kenka_server PUBLIC kenka_protocol kenka_results nlohmann_json::nlohmann_json)

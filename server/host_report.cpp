@@ -35,6 +35,21 @@ void HostReport::tick(Clock::time_point last_tick, Clock::time_point s0, Clock::
   periods_.push_back(std::chrono::duration<double, std::milli>(s0 - last_tick).count());
 }
 
+void HostReport::recent(std::size_t n, double& period_p50, double& period_p99, double& step_p50,
+                        double& step_p99) const {
+  const auto tail = [n](const std::vector<double>& v) {
+    return std::vector<double>(v.end() - static_cast<std::ptrdiff_t>(std::min(n, v.size())), v.end());
+  };
+  // The first period is the lobby's wait, not a tick's.
+  std::vector<double> periods = tail(periods_);
+  if (periods.size() == periods_.size() && !periods.empty()) periods.erase(periods.begin());
+  const std::vector<double> steps = tail(steps_);
+  period_p50 = percentile(periods, 0.5);
+  period_p99 = percentile(periods, 0.99);
+  step_p50 = percentile(steps, 0.5);
+  step_p99 = percentile(steps, 0.99);
+}
+
 void HostReport::finish(bool stopped, const Match& match, const SlotTable& slots, const Publisher& pub,
                         double snapshot_phase_s, const HostLog& log) {
   HostStats& stats = stats_;

@@ -27,6 +27,8 @@ class HostReport {
   void finish(bool stopped, const Match& match, const SlotTable& slots, const Publisher& pub, double snapshot_phase_s,
               const HostLog& log);
   const HostStats& stats() const { return stats_; }
+  // The p50 and p99 of the last `n` ticks' periods and steps, in ms.
+  void recent(std::size_t n, double& period_p50, double& period_p99, double& step_p50, double& step_p99) const;
 
  private:
   HostStats stats_;

@@ -6,6 +6,7 @@
 #include <ctime>
 #include <filesystem>
 #include <memory>
+#include <mutex>
 #include <sstream>
 #include <thread>
 
@@ -43,7 +44,8 @@ struct MatchHost::Impl {
   kenka_net_MatchPhase phase = kenka_net_LOBBY;
   int last_free = -1;  // the free slots last said in the lobby
   Clock::time_point t0;
-  net::Owned participant;
+  net::Owned participant;                   // its own, where it shares none
+  std::unique_ptr<net::EntityScope> scope;  // what the match made on the participant
   std::unique_ptr<ReplayWriter> writer;
   const AeroTable& aero;
   std::vector<bool> own_applied;  // the slot's own kite is in the config
@@ -51,6 +53,11 @@ struct MatchHost::Impl {
   std::vector<results::CutResult> cuts;
   std::int64_t started_unix_s = 0;
   std::optional<results::MatchResult> result;
+  bool finished = false;
+  bool bots_filled = false;
+  mutable std::mutex live_mutex;
+  LiveStats live;
+  double live_at_s = -1.0;
 
   Impl(HostSettings s, const AeroTable& aero, HostLog l)
       : set(ticking(std::move(s))),
@@ -107,15 +114,24 @@ struct MatchHost::Impl {
     }
   }
 
-  ~Impl() { participant.reset(); }  // before the slot table's listener goes
+  ~Impl() {
+    // Before the slot table's listeners go: the readers that call them.
+    scope.reset();
+    participant.reset();
+  }
 
   double now_s() const { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
   void open() {
-    participant = net::Owned(net::make_participant(set.domain, set.secure_dir));
-    const net::Topics topics = net::make_topics(participant.get());
-    slots.open(participant.get(), topics);
-    pub.open(participant.get(), topics);
+    if (set.participant == 0) participant = net::Owned(net::make_participant(set.domain, set.secure_dir));
+    scope = std::make_unique<net::EntityScope>(set.participant != 0 ? set.participant : participant.get());
+    // The match's own topic entities, so that its topic filters (slot_table.cpp) are its own.
+    net::Topics topics = net::make_topics(scope->participant());
+    for (dds_entity_t* t : {&topics.announcement, &topics.join_request, &topics.join_reply, &topics.input,
+                            &topics.snapshot, &topics.event, &topics.haptic, &topics.kite_offer, &topics.kite_texture})
+      scope->adopt(*t);
+    slots.open(*scope, topics);
+    pub.open(*scope, topics);
     pub.publish_textures();
   }
 
@@ -163,6 +179,24 @@ struct MatchHost::Impl {
                   std::to_string(static_cast<int>(std::ceil(std::max(0.0, set.start_after_s - t)))) + " s";
     if (!in.empty()) text += " (in: " + in + ")";
     log(text, Json{{"event", "waiting"}, {"free", free}, {"slots", slots.size()}});
+  }
+
+  // The rotation's bots take the free slots once the wait is over (kenka serve).
+  void fill_bots(double t) {
+    if (bots_filled || set.fill_bots.empty() || t < set.fill_after_s || slots.free_slots() == 0) return;
+    bots_filled = true;
+    for (int i : slots.fill_with_bots(set.fill_bots, pub, match.state.tick)) {
+      set.config.players[i].bot = slots[i].name.substr(0, slots[i].name.find(' '));
+      set.config.players[i].name = slots[i].name;
+    }
+    pub.announce(phase);
+  }
+
+  // What the lobby announces of its start: the most seconds until it.
+  double start_in(double t) const {
+    if (!set.start_when_full) return std::max(0.0, set.start_after_s - t);
+    if (!set.fill_bots.empty() && !bots_filled) return std::max(0.0, set.fill_after_s - t);
+    return -1.0;
   }
 
   bool ready_to_start(double t) const {
@@ -252,6 +286,7 @@ struct MatchHost::Impl {
     std::snprintf(run, sizeof run, "%016llx", static_cast<unsigned long long>(slots.incarnation()));
     res.match_id = set.match_id + "/" + run;
     res.arena = set.arena_ref;
+    res.label = set.label;
     res.started_unix_s = started_unix_s;
     res.ended_unix_s = static_cast<std::int64_t>(std::time(nullptr));
     res.seconds = match.state.tick * match.model.dt_s;
@@ -277,7 +312,45 @@ struct MatchHost::Impl {
     result = res;
   }
 
-  int run(const std::atomic<bool>& stop) {
+  // Once a second, from the match's thread.
+  void refresh_live(double t, bool now = false) {
+    if (!now && t - live_at_s < 1.0) return;
+    live_at_s = t;
+    LiveStats l;
+    l.match_id = set.match_id;
+    l.label = set.label;
+    l.phase = phase == kenka_net_LOBBY     ? "lobby"
+              : phase == kenka_net_RUNNING ? "running"
+              : phase == kenka_net_OVER    ? "over"
+                                           : "closing";
+    l.slots = static_cast<int>(slots.size());
+    for (std::size_t i = 0; i < slots.size(); ++i) {
+      l.players += slots[i].joined ? 1 : 0;
+      l.connected += !slots[i].bot && slots[i].connected ? 1 : 0;
+    }
+    l.ticks = match.state.tick;
+    l.late_ticks = report.stats().late_ticks;
+    report.recent(static_cast<std::size_t>(10 * set.tick_hz), l.tick_period_p50_ms, l.tick_period_p99_ms, l.step_p50_ms,
+                  l.step_p99_ms);
+    const GateCounters& g = slots.gate().counters();
+    l.inputs_accepted = g.accepted_samples;
+    l.inputs_refused = {{"unknown_player", g.unknown_player},
+                        {"wrong_participant", g.wrong_participant},
+                        {"bad_mac", g.bad_mac},
+                        {"replayed", g.replayed},
+                        {"not_finite", g.not_finite},
+                        {"out_of_range", g.out_of_range},
+                        {"stale", g.stale},
+                        {"future", g.future},
+                        {"flood", g.flood}};
+    l.bytes_to_player = pub.bytes_to_player();
+    l.public_bytes = pub.public_bytes();
+    l.refreshed_ms = std::chrono::duration_cast<std::chrono::milliseconds>(Clock::now().time_since_epoch()).count();
+    std::lock_guard<std::mutex> lock(live_mutex);
+    live = std::move(l);
+  }
+
+  int run(const std::atomic<bool>& stop, const std::atomic<bool>* drain) {
     t0 = Clock::now();
     open();
     announce_match();
@@ -285,15 +358,29 @@ struct MatchHost::Impl {
     auto next = Clock::now();
     auto last_tick = next;
     double last_announce = 0.0;
-    bool stopped = false;
+    bool stopped = false, draining = false;
     while (!match.state.progress.over) {
       if (stop.load()) {
         stopped = true;
         break;
       }
+      if (drain && drain->load() && !draining) {
+        draining = true;
+        slots.set_draining();
+        log("draining: no new players" +
+                std::string(phase == kenka_net_LOBBY ? "; the lobby closes" : "; the match plays on to its end"),
+            Json{{"event", "draining"}, {"lobby", phase == kenka_net_LOBBY}});
+        if (phase == kenka_net_LOBBY) {
+          stopped = true;
+          break;
+        }
+      }
       const double t = now_s();
       listen(t);
+      refresh_live(t);
       if (phase == kenka_net_LOBBY) {
+        fill_bots(t);
+        pub.set_start_in(start_in(t));
         if (!ready_to_start(t)) {
           say_waiting(t);
           if (t - last_announce > 1.0) pub.announce(phase), last_announce = t;
@@ -314,7 +401,9 @@ struct MatchHost::Impl {
       if (now > next + std::chrono::milliseconds(250)) next = now;  // far behind: do not race to catch up
       std::this_thread::sleep_until(next);
     }
+    finished = !stopped;
     end(stopped);
+    refresh_live(now_s(), true);
     return 0;
   }
 };
@@ -324,8 +413,15 @@ MatchHost::MatchHost(HostSettings settings, const AeroTable& aero, HostLog log)
 MatchHost::~MatchHost() {
   delete impl_;
 }
-int MatchHost::run(const std::atomic<bool>& stop) {
-  return impl_->run(stop);
+int MatchHost::run(const std::atomic<bool>& stop, const std::atomic<bool>* drain) {
+  return impl_->run(stop, drain);
+}
+bool MatchHost::finished() const {
+  return impl_->finished;
+}
+LiveStats MatchHost::live() const {
+  std::lock_guard<std::mutex> lock(impl_->live_mutex);
+  return impl_->live;
 }
 const HostStats& MatchHost::stats() const {
   return impl_->report.stats();

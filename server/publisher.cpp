@@ -76,21 +76,18 @@ void Publisher::check_budget() {
   }
 }
 
-void Publisher::open(dds_entity_t participant, const net::Topics& topics) {
-  ann_w_ = net::make_writer(participant, topics.announcement, net::QosKind::Announcement);
-  ann_r_ = net::make_reader(participant, topics.announcement, net::QosKind::Announcement);
+void Publisher::open(net::EntityScope& scope, const net::Topics& topics) {
+  ann_w_ = net::make_writer(scope.publisher(), topics.announcement, net::QosKind::Announcement);
+  ann_r_ = net::make_reader(scope.subscriber(), topics.announcement, net::QosKind::Announcement);
   dds_guid_t g;
-  net::check(dds_get_guid(participant, &g), "reading the host's own GUID");
+  net::check(dds_get_guid(scope.participant(), &g), "reading the host's own GUID");
   own_guid_ = net::guid_text(g);
-  snap_w_ = net::make_writer(participant, topics.snapshot, net::QosKind::Snapshot);
-  event_w_ = net::make_writer(participant, topics.event, net::QosKind::Event);
-  texture_w_ = net::make_writer(participant, topics.kite_texture, net::QosKind::KiteTexture);
+  snap_w_ = net::make_writer(scope.publisher(), topics.snapshot, net::QosKind::Snapshot);
+  event_w_ = net::make_writer(scope.publisher(), topics.event, net::QosKind::Event);
+  texture_w_ = net::make_writer(scope.publisher(), topics.kite_texture, net::QosKind::KiteTexture);
+  bytes_to_player_.assign(slots_.size(), 0);
   for (std::size_t i = 0; i < slots_.size(); ++i) {
-    const std::string part = net::player_partition(set_.match_id, static_cast<int>(i));
-    dds_qos_t* q = dds_create_qos();
-    dds_qset_partition1(q, part.c_str());
-    const dds_entity_t pub = net::check(dds_create_publisher(participant, q, nullptr), "creating a publisher");
-    dds_delete_qos(q);
+    const dds_entity_t pub = scope.publisher_in(net::player_partition(set_.match_id, static_cast<int>(i)));
     haptic_w_.push_back(net::make_writer(pub, topics.haptic, net::QosKind::Haptic));
     player_snap_w_.push_back(net::make_writer(pub, topics.snapshot, net::QosKind::Snapshot));
   }
@@ -103,9 +100,27 @@ void Publisher::watch_rivals() {
     const dds_return_t n = dds_take(ann_r_, samples, infos, 8, 8);
     if (n <= 0) break;
     for (int k = 0; k < n; ++k) {
-      if (!infos[k].valid_data) continue;
+      if (!infos[k].valid_data) {
+        if (infos[k].instance_state != DDS_IST_ALIVE) others_.erase(infos[k].instance_handle);
+        continue;
+      }
       const auto* a = static_cast<const kenka_net_Announcement*>(samples[k]);
-      if (std::strncmp(a->match_id, set_.match_id.c_str(), sizeof a->match_id) != 0) continue;
+      if (std::strncmp(a->match_id, set_.match_id.c_str(), sizeof a->match_id) != 0) {
+        // Another match: a suggestion for a player this one has no room for (the player's
+        // client checks its signature and key again when it joins).
+        if (a->protocol == kenka_net_kProtocolVersion &&
+            (others_.size() < 256 || others_.count(infos[k].instance_handle))) {
+          OtherMatch& o = others_[infos[k].instance_handle];
+          o.id = net::printable_text(a->match_id);
+          o.label = net::printable_text(a->label);
+          o.arena = net::printable_text(a->arena);
+          o.phase = a->phase;
+          o.slots = a->slots;
+          o.free = std::min<int>(a->free_slots, a->slots);
+          o.start_in_s = a->start_in_s;
+        }
+        continue;
+      }
       dds_guid_t g;
       if (!net::writer_participant(ann_r_, infos[k].publication_handle, g)) continue;
       const std::string who = net::guid_text(g);
@@ -118,6 +133,26 @@ void Publisher::watch_rivals() {
     }
     dds_return_loan(ann_r_, samples, n);
   }
+}
+
+std::string Publisher::another_match() const {
+  const OtherMatch* best = nullptr;
+  auto soon = [](const OtherMatch& o) {
+    return o.phase == kenka_net_RUNNING ? 0.0 : o.start_in_s < 0 ? 1e9 : o.start_in_s;
+  };
+  for (const auto& [h, o] : others_) {
+    if (o.free <= 0 || (o.phase != kenka_net_LOBBY && o.phase != kenka_net_RUNNING) || o.id.empty()) continue;
+    if (!best) {
+      best = &o;
+      continue;
+    }
+    const bool ours = o.label == set_.label, best_ours = best->label == set_.label;
+    if (ours != best_ours ? ours : soon(o) != soon(*best) ? soon(o) < soon(*best) : o.id < best->id) best = &o;
+  }
+  if (!best) return std::string();
+  return "match " + best->id + " (" + (best->label.empty() ? std::string() : best->label + ", ") + best->arena + ", " +
+         std::to_string(best->free) + " of " + std::to_string(best->slots) + " slots free): kenka join --match " +
+         best->id;
 }
 
 void Publisher::restate_config() {
@@ -157,6 +192,8 @@ void Publisher::announce(kenka_net_MatchPhase phase) {
   a.snapshot_hz = static_cast<std::uint16_t>(set_.snapshot_hz);
   a.tick = match_.state.tick;
   a.match_s = set_.config.rules.match_s;
+  net::put(a.label, set_.label);
+  a.start_in_s = phase == kenka_net_LOBBY ? start_in_s_ : 0.0;
   a.config = config_text_.data();
   std::vector<kenka_net_SlotInfo> info(slots_.size());
   for (std::size_t i = 0; i < slots_.size(); ++i) {
@@ -245,7 +282,9 @@ void Publisher::send_snapshots(Clock::time_point tick_began) {
       net::seal_signature(snap_.sample, slots_.host_key(), snap_.scratch, snap_.auth);
     net::check(dds_write(w, &snap_.sample), "writing a snapshot");
     ++snapshots_;
-    snapshot_payload_bytes_ += net::snapshot_payload_bytes(snap_.sample);
+    const std::size_t bytes = net::snapshot_payload_bytes(snap_.sample);
+    snapshot_payload_bytes_ += bytes;
+    (player >= 0 ? bytes_to_player_[player] : public_bytes_) += bytes;
   };
   if (public_due) send(public_plan_, public_budget_bytes(), snap_w_, -1);
   if (!players_due) return;
@@ -272,6 +311,7 @@ void Publisher::send_feeds() {
     h.input_tick = slots_.gate().newest_tick(static_cast<int>(i));
     net::seal(h, set_.match_id, slots_[i].session.tx, scratch_);
     net::check(dds_write(haptic_w_[i], &h), "writing a haptic feed");
+    bytes_to_player_[i] += net::haptic_feed_bytes();
   }
 }
 

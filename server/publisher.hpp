@@ -36,7 +36,7 @@ class Publisher {
 
   // The announcement's, the events' and the public snapshots' writers, and each player's
   // snapshot and haptic writers in its own partition.
-  void open(dds_entity_t participant, const net::Topics& topics);
+  void open(net::EntityScope& scope, const net::Topics& topics);
 
   // The config text announced: again at the start, with the players' names in it.
   void restate_config();
@@ -61,10 +61,20 @@ class Publisher {
   int public_hz() const { return public_hz_; }
   // Another participant announcing this match id (a second host, or a forger): each is warned
   // of once in the log and counted; clients stay with the host whose key they joined.
+  // It also keeps what the other matches on the domain announce, for another_match().
   void watch_rivals();
+  // Another match on the domain with a free slot, as a player would be told of it ("match
+  // town-3f2a (casual, 3 of 8 slots free): kenka join --match town-3f2a"): one of this match's
+  // label before others, then the one that starts soonest; empty where there is none.
+  std::string another_match() const;
+  // In the lobby: the most seconds until the match starts (-1: when its slots are full).
+  void set_start_in(double s) { start_in_s_ = s; }
   std::uint64_t rival_hosts() const { return rivals_.size(); }
   std::uint64_t snapshots() const { return snapshots_; }
   std::uint64_t snapshot_payload_bytes() const { return snapshot_payload_bytes_; }
+  // What went to each slot (its snapshots' payloads and its feeds) and to the public stream.
+  const std::vector<std::uint64_t>& bytes_to_player() const { return bytes_to_player_; }
+  std::uint64_t public_bytes() const { return public_bytes_; }
 
  private:
   void check_budget();
@@ -81,12 +91,21 @@ class Publisher {
   std::string config_text_;  // as announced; the players' names go in at the start
   std::uint32_t event_seq_ = 0;
   std::map<std::pair<int, int>, std::uint64_t> last_contact_;
-  std::uint64_t snapshots_ = 0, snapshot_payload_bytes_ = 0;
+  std::uint64_t snapshots_ = 0, snapshot_payload_bytes_ = 0, public_bytes_ = 0;
+  std::vector<std::uint64_t> bytes_to_player_;
 
   dds_entity_t ann_w_ = 0, ann_r_ = 0, snap_w_ = 0, event_w_ = 0, texture_w_ = 0;
   std::map<std::string, std::uint64_t> textures_out_;  // kite -> the picture's hash, as written
   std::string own_guid_;
   std::set<std::string> rivals_;
+  struct OtherMatch {
+    std::string id, label, arena;
+    kenka_net_MatchPhase phase = kenka_net_LOBBY;
+    int slots = 0, free = 0;
+    double start_in_s = -1.0;
+  };
+  std::map<dds_instance_handle_t, OtherMatch> others_;  // by the announcement's instance
+  double start_in_s_ = -1.0;
   std::vector<dds_entity_t> haptic_w_, player_snap_w_;
   net::SnapshotBuffers snap_;
   net::Bytes scratch_;

@@ -36,7 +36,33 @@ SlotTable::SlotTable(const HostSettings& set, const HostLog& log)
     slots_.push_back(sl);
   }
   input_age_.assign(slots_.size(), -1);
+  takes_input_ = std::make_unique<std::atomic<bool>[]>(slots_.size());
+  for (std::size_t i = 0; i < slots_.size(); ++i) takes_input_[i].store(!slots_[i].bot);
   incarnation_ = net::random_u64();
+}
+
+std::string SlotTable::elsewhere(const Publisher& pub) const {
+  const std::string other = pub.another_match();
+  return other.empty() ? std::string() : "; try " + other;
+}
+
+std::vector<int> SlotTable::fill_with_bots(const std::vector<std::string>& kinds, Publisher& pub, std::uint64_t tick) {
+  std::vector<int> filled;
+  for (std::size_t i = 0; i < slots_.size() && !kinds.empty(); ++i) {
+    Slot& s = slots_[i];
+    if (s.joined) continue;
+    const std::string& kind = kinds[filled.size() % kinds.size()];
+    if (!parse_bot_kind(kind, s.kind)) continue;  // the rotation's entries are checked at start
+    takes_input_[i].store(false);
+    s.bot = true;
+    s.joined = s.connected = true;
+    s.name = kind + " " + std::to_string(i + 1);
+    filled.push_back(static_cast<int>(i));
+    log_("joined: " + s.name + " as player " + std::to_string(i) + " (the host's bot, for a free slot)",
+         Json{{"event", "joined"}, {"player", i}, {"name", s.name}, {"kind", "host_bot"}, {"tick", tick}});
+    pub.event(tick, kenka_net_JOINED, static_cast<int>(i), -1, 0.0, s.name);
+  }
+  return filled;
 }
 
 SlotTable::~SlotTable() {
@@ -77,9 +103,9 @@ bool SlotTable::ours(const void* sample, void* arg) {
   return std::strncmp(id, self->set_.match_id.c_str(), sizeof(kenka_net_PlayerInput{}.match_id)) == 0;
 }
 
-void SlotTable::open(dds_entity_t participant, const net::Topics& topics) {
+void SlotTable::open(net::EntityScope& scope, const net::Topics& topics) {
   static_assert(offsetof(kenka_net_PlayerInput, match_id) == 0 && offsetof(kenka_net_JoinRequest, match_id) == 0);
-  reply_w_ = net::make_writer(participant, topics.join_reply, net::QosKind::Join);
+  reply_w_ = net::make_writer(scope.publisher(), topics.join_reply, net::QosKind::Join);
   dds_topic_filter join_filter{};
   join_filter.mode = DDS_TOPIC_FILTER_SAMPLE_ARG;
   join_filter.f.sample_arg = [](const void* sample, void* arg) -> bool {
@@ -94,14 +120,7 @@ void SlotTable::open(dds_entity_t participant, const net::Topics& topics) {
   // Secure mode: the requests and inputs come in each client's own partition, named after its
   // certificate, which its permissions let it write in and no other.
   secure_ = !set_.secure_dir.empty();
-  dds_entity_t from = participant;
-  if (secure_) {
-    dds_qos_t* q = dds_create_qos();
-    const std::string part = net::from_partitions(set_.match_id);
-    dds_qset_partition1(q, part.c_str());
-    from = net::check(dds_create_subscriber(participant, q, nullptr), "creating the clients' subscriber");
-    dds_delete_qos(q);
-  }
+  const dds_entity_t from = secure_ ? scope.subscriber_in(net::from_partitions(set_.match_id)) : scope.subscriber();
   join_r_ = net::make_reader(from, topics.join_request, net::QosKind::JoinRequestReader, join_listener_);
   // Inputs: this match's, and a player id within its slots (a stranger's 200 made-up keys
   // never become instances). The filter function is plain C: a lambda without captures.
@@ -111,7 +130,7 @@ void SlotTable::open(dds_entity_t participant, const net::Topics& topics) {
     const auto* self = static_cast<const SlotTable*>(arg);
     const auto* s = static_cast<const kenka_net_PlayerInput*>(sample);
     if (ours(sample, arg) && s->player >= 0 && s->player < static_cast<int>(self->slots_.size()) &&
-        !self->slots_[s->player].bot)
+        self->takes_input_[s->player].load())
       return true;
     ++self->filtered_inputs_;
     return false;
@@ -270,6 +289,8 @@ kenka_net_JoinReply SlotTable::answer(Publisher& pub, kenka_net_MatchPhase phase
     why = "unknown client kind '" + kind + "' (player, bot, spectator)";
   } else if (name.empty()) {
     why = "a player needs a name (of printable characters)";
+  } else if (draining_) {
+    why = "the server is draining (it is going down): it takes no new players" + elsewhere(pub);
   } else {
     for (int i = 0; i < static_cast<int>(slots_.size()); ++i) {
       if (slots_[i].joined && !slots_[i].bot && slots_[i].identity == identity) {
@@ -286,11 +307,13 @@ kenka_net_JoinReply SlotTable::answer(Publisher& pub, kenka_net_MatchPhase phase
     }
     if (why.empty() && player < 0)
       why = "the match is full (" + std::to_string(slots_.size()) +
-            " slots); a player who was in it takes their kite back with kenka join --rejoin " + set_.match_id;
+            " slots); a player who was in it takes their kite back with kenka join --rejoin " + set_.match_id +
+            elsewhere(pub);
     // A kite of its own: the match builds its world at the start, so only in the lobby.
     if (why.empty() && r.kite_offer != 0) {
-      why = phase != kenka_net_LOBBY ? "the match has started and its kites are fixed: join without --kite"
-                                     : offers_.claim(identity, r.kite_offer, own);
+      why = !set_.own_kites            ? "your kite: this match flies only its own kites: join without --kite"
+            : phase != kenka_net_LOBBY ? "the match has started and its kites are fixed: join without --kite"
+                                       : offers_.claim(identity, r.kite_offer, own);
       if (why.empty()) has_own = true;
       if (!why.empty()) player = -1;
     }

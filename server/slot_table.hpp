@@ -13,6 +13,7 @@
 #include <deque>
 #include <functional>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <set>
 #include <string>
@@ -21,6 +22,7 @@
 
 #include "kenka/bots.hpp"
 #include "kenka/match.hpp"
+#include "protocol/dds_util.hpp"
 #include "protocol/kenka.h"
 #include "protocol/keys.hpp"
 #include "protocol/topics.hpp"
@@ -62,8 +64,8 @@ class SlotTable {
 
   // The join and input readers (filtered to this match's samples, and to its players' keys, so
   // that a stranger cannot fill them with instances) with the listeners that hear of lost
-  // writers, and the join replies' writer. The participant must go before this table does.
-  void open(dds_entity_t participant, const net::Topics& topics);
+  // writers, and the join replies' writer, all in `scope`, which must go before this table does.
+  void open(net::EntityScope& scope, const net::Topics& topics);
 
   std::size_t size() const { return slots_.size(); }
   const Slot& operator[](std::size_t i) const { return slots_[i]; }
@@ -89,6 +91,11 @@ class SlotTable {
                     const std::function<double()>& now_s);
   void take_inputs(Publisher& pub, kenka_net_MatchPhase phase, std::uint64_t tick, double t);
   void handle_lost(Publisher& pub, kenka_net_MatchPhase phase, std::uint64_t tick, double t);
+
+  // No new players from now (kenka serve's drain); a rejoin still gets its kite back.
+  void set_draining() { draining_ = true; }
+  // The host's own bots of `kinds` (repeated as needed) take every free slot; returns the slots.
+  std::vector<int> fill_with_bots(const std::vector<std::string>& kinds, Publisher& pub, std::uint64_t tick);
 
   // The quiet clock starts with the match.
   void start_quiet_clock(const std::function<double()>& now_s);
@@ -123,6 +130,8 @@ class SlotTable {
                              const kenka_net_JoinRequest& r, const std::string& who, const std::string& cert_name,
                              double now);
   bool join_allowed(const std::string& who, double now);
+  // "; try match X ..." where another match on the domain has a free slot, else empty.
+  std::string elsewhere(const Publisher& pub) const;
   void prune(double now);
 
   const HostSettings& set_;
@@ -148,6 +157,8 @@ class SlotTable {
   std::map<dds_instance_handle_t, std::string> writer_owner_, requester_owner_;
   std::map<std::pair<dds_entity_t, dds_instance_handle_t>, std::string> writer_name_;
   bool secure_ = false;
+  bool draining_ = false;
+  std::unique_ptr<std::atomic<bool>[]> takes_input_;  // a human's slot: the input filter, on DDS's threads, reads it
   std::set<std::string> logged_once_;
 
   struct Challenge {

@@ -126,8 +126,8 @@ set_tests_properties(cli.wind cli.match cli.replay PROPERTIES ENVIRONMENT "KENKA
 # The protocol, the host's gate and the client's world, without a network (also under ASan).
 add_executable(kenka_net_tests protocol/snapshot_codec_test.cpp protocol/snapshot_planner_test.cpp
   protocol/keys_test.cpp protocol/wire_auth_test.cpp
-  server/input_gate_test.cpp server/player_name_test.cpp server/send_pacer_test.cpp
-  client/tick_clock_test.cpp client/world_view_test.cpp)
+  server/input_gate_test.cpp server/player_name_test.cpp server/send_pacer_test.cpp server/rotation_test.cpp
+  server/match_registry_test.cpp client/tick_clock_test.cpp client/world_view_test.cpp client/match_directory_test.cpp)
 target_include_directories(kenka_net_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(kenka_net_tests PRIVATE kenka_server kenka_client GTest::gtest_main)
 target_compile_definitions(kenka_net_tests PRIVATE KENKA_TEST_ASSET_DIR="${PROJECT_SOURCE_DIR}/assets")
@@ -195,6 +195,15 @@ find_package(SQLite3 REQUIRED)
 add_executable(kenka_results_tests results/glicko2_test.cpp results/result_store_test.cpp)
 target_link_libraries(kenka_results_tests PRIVATE kenka_results SQLite::SQLite3 GTest::gtest_main)
 gtest_discover_tests(kenka_results_tests DISCOVERY_TIMEOUT 60)
+# ... and on a real PostgreSQL, which tests/results/postgres.sh starts (not as root) and stops:
+# the store's tests, then a server whose database is stopped mid-match.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(TEST_LIBPQ REQUIRED IMPORTED_TARGET libpq)
+add_executable(kenka_postgres_tests results/postgres_store_test.cpp)
+target_link_libraries(kenka_postgres_tests PRIVATE kenka_results PkgConfig::TEST_LIBPQ GTest::gtest_main)
+add_test(NAME results.postgres COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/results/postgres.sh)
+set_tests_properties(results.postgres PROPERTIES LABELS net TIMEOUT 300 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE
+  ENVIRONMENT "KENKA=$<TARGET_FILE:kenka>;PG_TESTS=$<TARGET_FILE:kenka_postgres_tests>;KENKA_ASSETS=${PROJECT_SOURCE_DIR}/assets;WORK=${CMAKE_CURRENT_BINARY_DIR}/net")
 
 # What a browser is served (issue #32): the page, the stream and the WebSocket, with civetweb's
 # own WebSocket client as the peer and raw bytes as the hostile one.
@@ -220,7 +229,7 @@ add_executable(kenka_mjpeg_reader net/mjpeg_reader.cpp)
 target_include_directories(kenka_mjpeg_reader PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(kenka_mjpeg_reader PRIVATE kenka_render)  # for OpenCV's imgcodecs and videoio
 foreach(t match_with_bot_processes killed_bot rogue_client late_join python_peer haptic_join spectate browser_join
-    rogue_hash takeover host_gone dup_host python_rogue secure_match own_kite)
+    rogue_hash takeover host_gone dup_host python_rogue secure_match own_kite serve serve_stop)
   add_test(NAME net.${t} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/net/${t}.sh)
   set_tests_properties(net.${t} PROPERTIES LABELS net TIMEOUT 300 SKIP_RETURN_CODE 77
     ENVIRONMENT "KENKA=$<TARGET_FILE:kenka>;FAKE_HD=$<TARGET_FILE:fake_hd>;MJPEG_READER=$<TARGET_FILE:kenka_mjpeg_reader>;MESA_SHADER_CACHE_DISABLE=true;KENKA_ROGUE=$<TARGET_FILE:kenka_rogue>;CERT_TOOL=$<TARGET_FILE:kenka_cert_tool>;KENKA_ASSETS=${PROJECT_SOURCE_DIR}/assets;KENKA_IDL=${PROJECT_SOURCE_DIR}/protocol/kenka.idl;WORK=${CMAKE_CURRENT_BINARY_DIR}/net")

@@ -26,3 +26,21 @@ execute_process(COMMAND ${CMAKE_COMMAND} -E env --unset=KENKA_ASSETS ${WORK}/pre
 if(NOT rc EQUAL 0 OR NOT out MATCHES "\"kite\"")
   message(FATAL_ERROR "the installed kenka fly (${rc}):\n${out}${err}")
 endif()
+# The systemd unit goes with it, and systemd's own checker takes it (where systemd-analyze is
+# there), its ExecStart pointed at the installed program.
+if(NOT EXISTS ${WORK}/prefix/lib/systemd/system/kenka-serve.service)
+  message(FATAL_ERROR "cmake --install did not put the systemd unit in lib/systemd/system")
+endif()
+find_program(SYSTEMD_ANALYZE systemd-analyze)
+if(SYSTEMD_ANALYZE)
+  file(READ ${WORK}/prefix/lib/systemd/system/kenka-serve.service unit)
+  string(REPLACE "/usr/local/bin/kenka" "${WORK}/prefix/bin/kenka" unit "${unit}")
+  file(WRITE ${WORK}/unit/kenka-serve.service "${unit}")
+  execute_process(COMMAND ${SYSTEMD_ANALYZE} verify ${WORK}/unit/kenka-serve.service RESULT_VARIABLE rc
+                  OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0 OR NOT "${out}${err}" STREQUAL "")
+    message(FATAL_ERROR "systemd-analyze verify kenka-serve.service (${rc}):\n${out}${err}")
+  endif()
+else()
+  message(STATUS "systemd-analyze is not installed: the unit's syntax is not checked")
+endif()

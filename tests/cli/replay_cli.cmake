@@ -2,13 +2,29 @@
 # seek, and one-line errors naming the byte offset of a cut file.
 set(file ${WORK}/replay_cli.kenkarpl)
 file(REMOVE ${file} ${file}.part)
-execute_process(COMMAND ${KENKA} match --arena pocket --line 20 --seconds 4 --record ${file} RESULT_VARIABLE rc OUTPUT_QUIET ERROR_VARIABLE err)
+execute_process(COMMAND ${KENKA} match --arena pocket --line 20 --seconds 4 --record ${file} RESULT_VARIABLE rc
+                OUTPUT_VARIABLE played ERROR_VARIABLE err)
 if(NOT rc EQUAL 0 OR NOT EXISTS ${file} OR EXISTS ${file}.part)
   message(FATAL_ERROR "kenka match --record failed (${rc}): ${err}")
 endif()
 execute_process(COMMAND ${KENKA} replay info ${file} RESULT_VARIABLE rc OUTPUT_VARIABLE out)
 if(NOT rc EQUAL 0 OR NOT out MATCHES "480 ticks \\(4.00 s\\)" OR NOT out MATCHES "arena pocket")
   message(FATAL_ERROR "kenka replay info (${rc}):\n${out}")
+endif()
+# Its events and result (issue #36), from the match played again: the same end, contacts and
+# final state as the match itself printed.
+string(REGEX MATCH "state hash ([0-9a-f]+)" _ "${played}")
+set(hash ${CMAKE_MATCH_1})
+string(REGEX MATCHALL "contact " contacts "${played}")
+list(LENGTH contacts n_contacts)
+if(NOT out MATCHES "events +\\(the match played again" OR NOT out MATCHES "0.00 s  start"
+   OR NOT out MATCHES "3.99 s  end" OR NOT out MATCHES "result +the match's end after 4.00 s, state hash 0*${hash}"
+   OR NOT out MATCHES "contacts +${n_contacts} between lines" OR NOT out MATCHES "1\\. fighter 1")
+  message(FATAL_ERROR "kenka replay info's events and result, against the match's own (${hash}, ${n_contacts} contacts):\n${out}")
+endif()
+execute_process(COMMAND ${KENKA} replay info ${file} --structure RESULT_VARIABLE rc OUTPUT_VARIABLE out)
+if(NOT rc EQUAL 0 OR out MATCHES "events" OR NOT out MATCHES "arena pocket")
+  message(FATAL_ERROR "kenka replay info --structure (${rc}):\n${out}")
 endif()
 execute_process(COMMAND ${KENKA} replay verify ${file} RESULT_VARIABLE rc OUTPUT_VARIABLE out)
 if(NOT rc EQUAL 0 OR NOT out MATCHES "verified: 480 ticks replayed")

@@ -29,12 +29,12 @@ TEST(WireAuth, AnInputsCanonicalBytesAreTheWorkedExample) {
   s.frames._length = s.frames._maximum = 1;
   Bytes b;
   canon(s, b);
-  // "kenka/5/input" with its length, the match id with its length, player (int16), serial
+  // "kenka/6/input" with its length, the match id with its length, player (int16), serial
   // (uint64), the frames' count, then each frame: tick, workspace x y z, reel, walk x y,
   // buttons; all little-endian.
   const std::string expected =
       "0d000000"
-      "6b656e6b612f352f696e707574"  // tag
+      "6b656e6b612f362f696e707574"  // tag
       "02000000"
       "6d31"              // match id
       "0300"              // player

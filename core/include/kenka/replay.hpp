@@ -245,6 +245,8 @@ class ReplayPlayer {
   Match& match() { return match_; }
   // The next tick, with its recorded inputs; false at the replay's end.
   bool step();
+  // What the last step reported: its events (the replay keeps none; they are the step's).
+  const StepReport& report() const { return report_; }
 
  private:
   bool next_inputs();
@@ -253,6 +255,7 @@ class ReplayPlayer {
   std::vector<Inputs> inputs_;
   std::size_t next_ = 0;
   std::uint64_t max_ticks_ = 0;
+  StepReport report_;
 };
 
 }  // namespace kenka

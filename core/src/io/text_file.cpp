@@ -11,6 +11,15 @@
 
 #include "io/regular_file.hpp"
 #include "kenka/asset_error.hpp"
+#include "kenka/text_file.hpp"
+
+namespace kenka {
+
+std::string read_text_file(const std::string& path, std::size_t max_bytes, const char* kind) {
+  return detail::read_text_file(path, max_bytes, kind);
+}
+
+}  // namespace kenka
 
 namespace kenka::detail {
 

@@ -163,7 +163,7 @@ bool ReplayPlayer::next_inputs() {
 
 bool ReplayPlayer::step() {
   if (next_ >= inputs_.size() && !next_inputs()) return false;
-  kenka::step(match_.model, match_.state, inputs_[next_++], match_.workspace);
+  report_ = kenka::step(match_.model, match_.state, inputs_[next_++], match_.workspace);
   return true;
 }
 
