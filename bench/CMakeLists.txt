@@ -35,3 +35,9 @@ target_compile_definitions(kenka_replay_bench PRIVATE KENKA_BENCH_ASSET_DIR="${P
 add_executable(kenka_studio_bench studio_bench.cpp)
 target_link_libraries(kenka_studio_bench PRIVATE kenka_studio opencv_imgcodecs opencv_imgproc benchmark::benchmark_main)
 target_compile_definitions(kenka_studio_bench PRIVATE KENKA_BENCH_ASSET_DIR="${PROJECT_SOURCE_DIR}/assets")
+
+# Results writes a second (issue #36): a match of 8 players and its ratings into SQLite and into
+# PostgreSQL (bench/results_bench.sh starts a server), against the spool's own write of the
+# same result (one file, fsync, rename) in the same run.
+add_executable(kenka_results_bench results_bench.cpp)
+target_link_libraries(kenka_results_bench PRIVATE kenka_results)

@@ -213,7 +213,8 @@ class Server {
     check_store(o_.results_url, [this](const std::string& t, const Json& j) { say("serve: " + t, j); });
   }
 
-  server::HostSettings settings_of(const server::RotationEntry& e) const {
+  // `phase`: the worker's place in the tick period (its matches' ticks fall there).
+  server::HostSettings settings_of(const server::RotationEntry& e, double phase) const {
     server::HostSettings hs;
     hs.match_id = server::fresh_match_id(e.name);
     hs.arena_ref = e.offer.arena;
@@ -228,8 +229,12 @@ class Server {
     hs.domain = o_.domain;
     hs.secure_dir = o_.secure_dir;
     hs.budget_kbit_s = o_.budget_kbit_s;
-    hs.threads = 1;  // each match on its own thread: the wind in the tick, not run ahead on another
+    // Each match's tick on its thread, its wind step ahead on another that runs in the cores'
+    // idle time: a tick's own work stays short and even (bench/RESULTS.md, "kenka serve").
+    hs.threads = 2;
+    hs.wind_in_idle_time = true;
     hs.participant = participant_.get();
+    hs.tick_phase = phase;
     if (!o_.replays_dir.empty()) hs.record = o_.replays_dir + "/" + hs.match_id + "-" + utc_stamp() + ".kenkarpl";
     return hs;
   }
@@ -241,7 +246,7 @@ class Server {
       const server::RotationEntry& e = o_.rotation[k];
       std::string id = "?";
       try {
-        server::HostSettings hs = settings_of(e);
+        server::HostSettings hs = settings_of(e, static_cast<double>(index) / o_.matches);
         id = hs.match_id;
         const std::string prefix = "[" + id + "] ";
         server::HostLog log = [this, prefix, id](const std::string& text, const Json& js) {

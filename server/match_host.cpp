@@ -1,5 +1,7 @@
 #include "server/match_host.hpp"
 
+#include <sys/prctl.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -75,6 +77,7 @@ struct MatchHost::Impl {
     match = make_match(set.config, aero);
     match.model.wind.solver.threads = set.threads;
     match.model.wind.run_ahead = set.threads >= 2;  // the wind off the tick, on the other core
+    match.model.wind.ahead_in_idle_time = set.wind_in_idle_time;
   }
 
   // Players who joined with a kite of their own (kenka join --kite; checked by the slot table):
@@ -350,7 +353,21 @@ struct MatchHost::Impl {
     live = std::move(l);
   }
 
+  // The first tick's time: now, or where the match's phase falls in the tick (kenka serve
+  // spreads its matches' ticks over the period, so that they do not all wake at once and wait
+  // for each other's steps on the cores).
+  Clock::time_point phased(Clock::time_point now) const {
+    if (set.tick_phase < 0.0) return now;
+    const auto dt = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / set.tick_hz));
+    const auto offset = std::chrono::duration_cast<Clock::duration>(dt * set.tick_phase);
+    const auto into = (now.time_since_epoch() - offset) % dt;
+    return now + (dt - into) % dt;
+  }
+
   int run(const std::atomic<bool>& stop, const std::atomic<bool>* drain) {
+    // The tick wakes from a sleep: Linux's default timer slack (50 us) would show in every
+    // period; 1 ns asks for the timer itself (this thread's alone).
+    prctl(PR_SET_TIMERSLACK, 1UL, 0UL, 0UL, 0UL);
     t0 = Clock::now();
     open();
     announce_match();
@@ -388,7 +405,8 @@ struct MatchHost::Impl {
           continue;
         }
         start();
-        next = Clock::now();
+        next = phased(Clock::now());
+        std::this_thread::sleep_until(next);
         last_tick = next;
       }
       const auto s0 = Clock::now();

@@ -41,6 +41,8 @@ struct HostSettings {
   std::vector<std::string> fill_bots;  // in-host bots that take the free slots, repeated as
   double fill_after_s = 0.0;           //   needed, this long after the announcement
   dds_entity_t participant = 0;        // one shared with other matches, not owned; 0: its own
+  double tick_phase = -1.0;            // 0..1: where in the period its ticks fall; -1: anywhere
+  bool wind_in_idle_time = false;      // with threads >= 2: the wind ahead in the cores' idle time
 };
 
 // The host's JSON lines: their fields in the order given.

@@ -3,6 +3,9 @@
 // done to the state between the ticks.
 #include <gtest/gtest.h>
 
+#include <atomic>
+#include <chrono>
+#include <thread>
 #include <vector>
 
 #include "kenka/bots.hpp"
@@ -62,6 +65,27 @@ TEST(WindAhead, TheWindComputedAheadGivesTheStateOfTheWindInPlace) {
   // Every wind step but the first (nothing was computed ahead of it) came from the worker.
   EXPECT_EQ(used_in_place, 0);
   EXPECT_EQ(used_ahead, 25);
+}
+
+// kenka serve's way (issue #36): the worker at SCHED_IDLE, on a machine kept busy by a thread
+// of the same match's priority beside it on every core; it still hands every step over, and
+// the states are the in-place ones to the bit.
+TEST(WindAhead, TheWindInIdleTimeGivesTheSameStateAndIsStillTaken) {
+  Match in_place = gusty_match(6, false), idle = gusty_match(6, true);
+  idle.model.wind.ahead_in_idle_time = true;
+  std::atomic<bool> stop{false};
+  std::vector<std::thread> busy;
+  for (unsigned i = 0; i < std::max(1u, std::thread::hardware_concurrency()); ++i)
+    busy.emplace_back([&] {
+      while (!stop.load()) std::this_thread::sleep_for(std::chrono::microseconds(200));  // wakes often
+    });
+  const int ticks = 10 * in_place.model.wind.ticks_per_step + 5;
+  int used = 0;
+  const std::vector<std::uint64_t> a = play(in_place, ticks), b = play(idle, ticks, &used);
+  stop.store(true);
+  for (std::thread& t : busy) t.join();
+  EXPECT_EQ(a, b);
+  EXPECT_EQ(used, 10);
 }
 
 // A state rewound to an earlier tick (a snapshot restored), and two matches stepped in turn on

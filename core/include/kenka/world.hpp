@@ -38,6 +38,10 @@ struct WindModel {
   // ticks keeping the last core. The same state to the bit as without: a step computed ahead is
   // used only if it started from exactly the wind now due to step (step/advance_wind.cpp).
   bool run_ahead = false;
+  // The thread that computes ahead runs only when the cores have nothing else to do (Linux's
+  // SCHED_IDLE): a server of many matches (kenka serve) keeps each tick's own work short and
+  // even, and lets the wind fill the idle time. The result is the same either way.
+  bool ahead_in_idle_time = false;
 };
 
 // The ground under the fliers: the plane z = 0, or an arena's terrain (hills) sampled at grid

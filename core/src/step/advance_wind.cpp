@@ -1,3 +1,6 @@
+#include <pthread.h>
+#include <sched.h>
+
 #include <algorithm>
 #include <condition_variable>
 #include <cstring>
@@ -48,6 +51,13 @@ bool same_solver(const WindSolverSettings& a, const WindSolverSettings& b) {
 // another state stepped with the same workspace, is stepped in place instead. So the result is
 // the same with or without it, to the bit; it only moves the wind off the tick. Owned by the
 // step's workspace; its thread is joined when the workspace goes.
+// The calling thread to Linux's SCHED_IDLE: it runs when no other thread wants the core, and a
+// thread that wakes takes the core from it at once. False where the system refuses.
+static bool set_idle_priority() {
+  sched_param none{};
+  return pthread_setschedparam(pthread_self(), SCHED_IDLE, &none) == 0;
+}
+
 class WindAhead {
  public:
   WindAhead() : worker_([this] { serve(); }) {}
@@ -75,6 +85,7 @@ class WindAhead {
       std::lock_guard<std::mutex> lock(m_);
       busy_ = true;
       have_ = true;
+      idle_wanted_ = w.ahead_in_idle_time;
     }
     wake_.notify_one();
   }
@@ -104,7 +115,9 @@ class WindAhead {
     for (;;) {
       wake_.wait(lock, [&] { return busy_ || stop_; });
       if (stop_) return;
+      const bool idle = idle_wanted_;
       lock.unlock();
+      if (idle && !idle_) idle_ = set_idle_priority();
       next_ = from_;
       wind_step(grid_, next_, inflow_, dt_s_, settings_, workspace_);
       lock.lock();
@@ -123,6 +136,8 @@ class WindAhead {
   std::mutex m_;
   std::condition_variable wake_, done_;
   bool busy_ = false, stop_ = false;  // guarded by m_
+  bool idle_wanted_ = false;          // guarded by m_
+  bool idle_ = false;                 // the worker's own: it runs in idle time
   std::thread worker_;                // last: started once the members above exist
 };
 
