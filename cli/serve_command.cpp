@@ -185,7 +185,7 @@ class Server {
     for (std::thread& w : workers) w.join();
     registry_.set_finished();
     say("serve: done: " + std::to_string(played_.load()) + (played_.load() == 1 ? " match" : " matches") +
-            " played to their end, " + std::to_string(stopped_.load()) + " stopped or closed",
+            " played to the end, " + std::to_string(stopped_.load()) + " stopped or closed",
         Json{{"event", "done"}, {"finished", played_.load()}, {"stopped", stopped_.load()}});
     metrics_.reset();
     scope_down();
