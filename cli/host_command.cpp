@@ -33,6 +33,7 @@ const char* kHelp =
     "  --slots N           players, 2 to 16 (default: the bots and one more, at least 2)\n"
     "  --bots LIST         the host's own bots in the first slots: flier, fighter, chaos\n"
     "  --id NAME           the match's id, that clients join by (default <arena>-<4 hex digits>)\n"
+    "  --label L           what players filter on (kenka list --label, kenka join --any --label)\n"
     "  --tick HZ           world ticks a second, 30..240 (default 120)\n"
     "  --snapshot HZ       snapshots a second, dividing the tick (default 60)\n"
     "  --start-when-full   start when every slot is taken (the default)\n"
@@ -89,7 +90,7 @@ int host_command(const std::vector<std::string>& argv) {
   try {
     Args a(argv, {"arena",  "slots",  "bots",       "id",      "tick",   "snapshot", "start-after", "seconds",
                   "record", "domain", "spectators", "kites",   "line",   "manja",    "wind",        "gusts",
-                  "seed",   "budget", "pace",       "threads", "assets", "secure",   "results"},
+                  "seed",   "budget", "pace",       "threads", "assets", "secure",   "results",     "label"},
            {"start-when-full", "teams", "json", "help"});
     if (a.has("help")) {
       std::fputs(kHelp, stdout);
@@ -129,6 +130,7 @@ int host_command(const std::vector<std::string>& argv) {
     o.gusts = a.num("gusts", 0.1);
     if (!(o.gusts >= 0.0 && o.gusts <= 0.5)) throw UsageError("--gusts must be 0 to 0.5");
     o.seed = static_cast<std::uint64_t>(a.integer_at_least("seed", 1, 0));
+    o.label = hs.label = a.str("label", "");
     try {
       hs.config = server::offer_config(o);
     } catch (const server::OfferError& e) {

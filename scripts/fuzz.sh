@@ -5,13 +5,13 @@
 # out-of-memory or a leak, and says where the input that did it was saved
 # (build/fuzz/crashes/<harness>/). tests/fuzz/corpus is never written to.
 # Usage: scripts/fuzz.sh [seconds] [harness...]    seconds: per harness (default 30);
-#        harnesses: replay keyframe config kite arena pgm snapshot idl browser_control picture result (default all)
+#        harnesses: replay keyframe config kite arena pgm snapshot idl browser_control picture result rotation (default all)
 # FUZZ_JOBS sets the build's parallel jobs (default: the number of cores).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 root_dir="$(pwd)"
 
-all=(replay keyframe config kite arena pgm snapshot idl browser_control picture result)
+all=(replay keyframe config kite arena pgm snapshot idl browser_control picture result rotation)
 seconds="${1:-30}"
 if [ $# -gt 0 ]; then shift; fi
 if ! [[ "$seconds" =~ ^[0-9]+$ ]] || [ "$seconds" -lt 1 ]; then

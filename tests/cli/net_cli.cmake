@@ -84,6 +84,7 @@ expect_usage_error(serve "bad-rotation.txt:6: wind: must be 0 to 30 m/s, got 99 
   --rotation ${WORK_DIR}/bad-rotation.txt)
 expect_usage_error(serve "--metrics nowhere: wants HOST:PORT" --metrics nowhere --domain 229)
 expect_usage_error(list "--wait must be 0 to 600 s" --wait 1000)
+expect_usage_error(host "--label: letters, digits, '-' and '_' only" --label "a b")
 expect_usage_error(join "--any and --match: choose one" --any --match m)
 expect_usage_error(bot "--label chooses among matches with --any" --label duel)
 # --any with nothing to join: said plainly, exit 1.

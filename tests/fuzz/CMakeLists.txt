@@ -36,6 +36,7 @@ kenka_fuzz_target(idl kenka_server kenka_client)
 kenka_fuzz_target(browser_control kenka_client)
 kenka_fuzz_target(picture kenka_studio)
 kenka_fuzz_target(result kenka_results)
+kenka_fuzz_target(rotation kenka_server)
 
 # The seed tool (tests/CMakeLists.txt: in every build, so that seeds are remade without clang).
 add_dependencies(kenka_fuzz kenka_fuzz_seeds)

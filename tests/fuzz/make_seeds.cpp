@@ -380,6 +380,16 @@ void samples(const Match& m, const Replay& golden) {
   }
 }
 
+// kenka serve's rotations (docs/operations.md): the documented example, every key once, and
+// the smallest.
+void rotations() {
+  write("rotation", "two-entries.txt",
+        "# rotation.txt\n[duel]\nlabel duel\narena riverbank\nslots 2\nfill fighter after 60\nseconds 120\n\n"
+        "[casual-town]\narena town\nslots 8\nbots flier\nstart after 90\nkites rectangle,diamond\nown-kites no\n"
+        "line 60\nmanja 1,0.5\nwind 4.5\ngusts 0.2\nseed 7\nteams yes\n");
+  write("rotation", "smallest.txt", "[a]\n");
+}
+
 // A finished match as the results spool keeps it, with two players and a cut, and with none.
 void spool_results() {
   results::MatchResult r;
@@ -470,6 +480,7 @@ int main(int argc, char** argv) {
   samples(m, chaos);
   browser_controls();
   spool_results();
+  rotations();
   pictures(assets / "kites" / "drawings");
   std::cout << "kenka_fuzz_seeds: wrote the seeds under " << out.string() << "\n";
   return 0;
