@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cstdint>
 #include <cstdlib>
+#include <thread>
 
 #include "kenka/bots.hpp"
 #include "kenka/match.hpp"
@@ -147,6 +148,7 @@ void BM_ReplayedMatch(benchmark::State& bench) {
   std::vector<double> tick_ms;
   kenka::StageProfile profile;
   profile.now_s = now_s;
+  const bool paced = bench.range(0) != 0;
   for (auto _ : bench) {
     bench.PauseTiming();
     kenka::Match m = kenka::seek_replay(replay, aero, 0);
@@ -158,10 +160,20 @@ void BM_ReplayedMatch(benchmark::State& bench) {
       const double t0 = now_s();
       refined += kenka::step(m.model, m.state, in, m.workspace).refined_ticks > 0 ? 1 : 0;
       tick_ms.push_back(1e3 * (now_s() - t0));
+      if (paced) {
+        // As a host runs it: the rest of the 120 Hz tick asleep (kenka serve, issue #36).
+        bench.PauseTiming();
+        std::this_thread::sleep_for(std::chrono::microseconds(8333) -
+                                    std::chrono::microseconds(static_cast<long>(1e3 * tick_ms.back())));
+        bench.ResumeTiming();
+      }
     }
     m.workspace.set_profile(nullptr);
   }
   // The host's tick budget is 8.33 ms at 120 Hz: the slow ticks are what it misses.
+  double sum_ms = 0.0;
+  for (double t : tick_ms) sum_ms += t;
+  bench.counters["tick_mean_ms"] = sum_ms / static_cast<double>(tick_ms.size());
   std::sort(tick_ms.begin(), tick_ms.end());
   bench.counters["tick_p99_ms"] = tick_ms[tick_ms.size() * 99 / 100];
   bench.counters["tick_max_ms"] = tick_ms.back();
@@ -174,7 +186,8 @@ void BM_ReplayedMatch(benchmark::State& bench) {
   bench.counters["refined_ticks"] = static_cast<double>(refined) / static_cast<double>(bench.iterations());
   stage_shares(bench, profile);
 }
-BENCHMARK(BM_ReplayedMatch)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
+// paced:1 sleeps out each tick's 8.33 ms as a host does, so that each tick starts cold.
+BENCHMARK(BM_ReplayedMatch)->ArgName("paced")->Arg(0)->Arg(1)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
 
 BENCHMARK(BM_StandardMatchWindAhead)
     ->ArgName("kites")
