@@ -286,7 +286,13 @@ void Publisher::send_snapshots(Clock::time_point tick_began) {
     snapshot_payload_bytes_ += bytes;
     (player >= 0 ? bytes_to_player_[player] : public_bytes_) += bytes;
   };
-  if (public_due) send(public_plan_, public_budget_bytes(), snap_w_, -1);
+  // The public stream only where someone reads it: a match of in-host bots with no spectator
+  // signs no snapshot for nobody (kenka serve's matches; bench/RESULTS.md, "A match service").
+  // A spectator's reader that matches later gets the next one.
+  dds_publication_matched_status_t readers{};
+  if (public_due && dds_get_publication_matched_status(snap_w_, &readers) == DDS_RETCODE_OK &&
+      readers.current_count > 0)
+    send(public_plan_, public_budget_bytes(), snap_w_, -1);
   if (!players_due) return;
   for (std::size_t i = 0; i < slots_.size(); ++i) {
     if (slots_[i].bot || !slots_[i].connected) continue;

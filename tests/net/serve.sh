@@ -7,7 +7,7 @@ TEST=serve; D=27
 source "$(dirname "$0")/common.sh"
 rm -rf replays state data
 cat > rotation.txt <<'ROT'
-# the duel fills with the players who come; the casual match's free slots go to bots after 15 s
+# the duel fills with the players who come; the casual match's free slots go to bots after 25 s (after the third player has asked)
 [duel]
 label duel
 slots 2
@@ -17,8 +17,8 @@ seconds 6
 label casual
 arena riverbank
 slots 3
-fill flier,fighter after 15
-seconds 20
+fill flier,fighter after 25
+seconds 10
 ROT
 start serve.log "$KENKA" serve --matches 2 --rotation rotation.txt --domain $D --replays replays --keep-replays 10 \
   --results results.sqlite --metrics 127.0.0.1:0 --json
@@ -81,7 +81,7 @@ wait_for $B2 30 || fail "b2 failed"
 # The duel ended: its result is kept, and a new duel takes its place.
 wait_until 15 "the duel's result was not written" grep -q "\"event\":\"results\".*\"match\":\"$duel/" serve.log
 wait_until 15 "no new duel followed" sh -c "grep '\"event\":\"announced\"' serve.log | grep -v '$duel' | grep -q '\"match\":\"duel-'"
-wait_until 25 "the casual match's bots did not start it" grep -q "\"event\":\"started\".*\"match\":\"$casual\"" serve.log
+wait_until 40 "the casual match's bots did not start it" grep -q "\"event\":\"started\".*\"match\":\"$casual\"" serve.log
 # Drain: the new duel's lobby closes, the casual match plays on to its end, and it exits 0.
 kill -TERM $S
 sleep 0.5
