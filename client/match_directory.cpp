@@ -10,17 +10,7 @@
 namespace kenka::client {
 
 const char* ListedMatch::phase_name() const {
-  switch (phase) {
-    case kenka_net_LOBBY:
-      return "lobby";
-    case kenka_net_RUNNING:
-      return "running";
-    case kenka_net_OVER:
-      return "over";
-    case kenka_net_CLOSING:
-      return "closing";
-  }
-  return "?";
+  return net::phase_name(phase);
 }
 
 double ListedMatch::time_left_s() const {

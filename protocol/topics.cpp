@@ -106,6 +106,20 @@ dds_topic_descriptor_t without_type_information(const dds_topic_descriptor_t& d)
 
 }  // namespace
 
+const char* phase_name(kenka_net_MatchPhase phase) {
+  switch (phase) {
+    case kenka_net_LOBBY:
+      return "lobby";
+    case kenka_net_RUNNING:
+      return "running";
+    case kenka_net_OVER:
+      return "over";
+    case kenka_net_CLOSING:
+      return "closing";
+  }
+  return "?";
+}
+
 Topics make_topics(dds_entity_t p, bool input) {
   Topics t;
   auto topic = [&](const dds_topic_descriptor_t* d, const char* name) {

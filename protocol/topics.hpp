@@ -24,6 +24,9 @@ constexpr const char* kKiteTextureTopic = "kenka_kite_texture";
 // player's client reads it).
 std::string player_partition(const std::string& match_id, int player);
 
+// A phase as people and /metrics read it: "lobby", "running", "over" or "closing".
+const char* phase_name(kenka_net_MatchPhase phase);
+
 // How long an input writer may go quiet before the host counts its player as gone.
 constexpr double kInputLivelinessLease_s = 1.0;
 

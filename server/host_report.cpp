@@ -101,17 +101,10 @@ void HostReport::finish(bool stopped, const Match& match, const SlotTable& slots
   j["snapshot_phase_ms"] = 1e3 * snapshot_phase_s;
   j["snapshots"] = stats.snapshots;
   j["snapshot_payload_bytes"] = stats.snapshot_payload_bytes;
-  j["inputs"] = Json{{"accepted", c.accepted_samples},
-                     {"unknown_player", c.unknown_player},
-                     {"wrong_participant", c.wrong_participant},
-                     {"bad_mac", c.bad_mac},
-                     {"replayed", c.replayed},
-                     {"not_finite", c.not_finite},
-                     {"out_of_range", c.out_of_range},
-                     {"stale", c.stale},
-                     {"future", c.future},
-                     {"flood", c.flood},
-                     {"filtered", slots.filtered_inputs()}};
+  Json inputs{{"accepted", c.accepted_samples}};
+  for (const auto& [reason, n] : c.by_reason()) inputs[reason] = n;
+  inputs["filtered"] = slots.filtered_inputs();
+  j["inputs"] = inputs;
   const JoinCounters& jc = slots.joins();
   j["joins"] = Json{{"requests", jc.requests},
                     {"accepted", jc.accepted},

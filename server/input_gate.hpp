@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <map>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "kenka/fight.hpp"
@@ -21,6 +22,18 @@ struct GateCounters {
   std::uint64_t accepted_samples = 0, accepted_frames = 0;
   std::uint64_t unknown_player = 0, wrong_participant = 0, bad_mac = 0, replayed = 0, not_finite = 0, out_of_range = 0,
                 stale = 0, future = 0, flood = 0;
+  // Each reason a sample was refused, with its count, in one order (the host's result, /metrics).
+  std::vector<std::pair<const char*, std::uint64_t>> by_reason() const {
+    return {{"unknown_player", unknown_player},
+            {"wrong_participant", wrong_participant},
+            {"bad_mac", bad_mac},
+            {"replayed", replayed},
+            {"not_finite", not_finite},
+            {"out_of_range", out_of_range},
+            {"stale", stale},
+            {"future", future},
+            {"flood", flood}};
+  }
   std::uint64_t rejected() const {
     return unknown_player + wrong_participant + bad_mac + replayed + not_finite + out_of_range + stale + future + flood;
   }

@@ -189,7 +189,7 @@ struct MatchHost::Impl {
     if (bots_filled || set.fill_bots.empty() || t < set.fill_after_s || slots.free_slots() == 0) return;
     bots_filled = true;
     for (int i : slots.fill_with_bots(set.fill_bots, pub, match.state.tick)) {
-      set.config.players[i].bot = slots[i].name.substr(0, slots[i].name.find(' '));
+      set.config.players[i].bot = bot_name(slots[i].kind);
       set.config.players[i].name = slots[i].name;
     }
     pub.announce(phase);
@@ -322,10 +322,7 @@ struct MatchHost::Impl {
     LiveStats l;
     l.match_id = set.match_id;
     l.label = set.label;
-    l.phase = phase == kenka_net_LOBBY     ? "lobby"
-              : phase == kenka_net_RUNNING ? "running"
-              : phase == kenka_net_OVER    ? "over"
-                                           : "closing";
+    l.phase = net::phase_name(phase);
     l.slots = static_cast<int>(slots.size());
     for (std::size_t i = 0; i < slots.size(); ++i) {
       l.players += slots[i].joined ? 1 : 0;
@@ -337,15 +334,7 @@ struct MatchHost::Impl {
                   l.step_p99_ms);
     const GateCounters& g = slots.gate().counters();
     l.inputs_accepted = g.accepted_samples;
-    l.inputs_refused = {{"unknown_player", g.unknown_player},
-                        {"wrong_participant", g.wrong_participant},
-                        {"bad_mac", g.bad_mac},
-                        {"replayed", g.replayed},
-                        {"not_finite", g.not_finite},
-                        {"out_of_range", g.out_of_range},
-                        {"stale", g.stale},
-                        {"future", g.future},
-                        {"flood", g.flood}};
+    for (const auto& [reason, n] : g.by_reason()) l.inputs_refused.emplace_back(reason, n);
     l.bytes_to_player = pub.bytes_to_player();
     l.public_bytes = pub.public_bytes();
     l.refreshed_ms = std::chrono::duration_cast<std::chrono::milliseconds>(Clock::now().time_since_epoch()).count();
